@@ -1,0 +1,94 @@
+# mvp-gnc: one CMake project for the Python wheel, the C++ install (vehicle deploy) and the tests.
+cmake_minimum_required(VERSION 3.18)
+project(mvp_gnc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static core links into the Python module too
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MVP_BUILD_PYTHON "Build the Python extension module mvp_gnc._core" ON)
+option(MVP_BUILD_TESTS "Build the GoogleTest suite and the install/consumer test" OFF)
+option(MVP_BUILD_BENCH "Build the benchmarks under bench/" OFF)
+option(MVP_WITH_CERES "Build the Ceres-based calibration tools" ON)
+option(MVP_REQUIRE_ALL "Fail (instead of switching a component off) when an optional dependency is missing" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(MvpDependencies)
+include(GNUInstallDirs)
+
+set(MVP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# ---- the vehicle core: everything up to runtime; Eigen + yaml-cpp only ------------------------------
+file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/core/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/config/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/actuators/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/allocation/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/control/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/simulation/*.cpp")
+add_library(mvp_core STATIC ${MVP_CORE_SOURCES})
+add_library(mvp::core ALIAS mvp_core)
+set_target_properties(mvp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mvp_core)
+target_include_directories(mvp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mvp_core PUBLIC Eigen3::Eigen PRIVATE ${MVP_YAML_TARGET})
+target_compile_options(mvp_core PRIVATE ${MVP_WARNINGS})
+
+# ---- offline tools (optional components) ---------------------------------------------------------
+if(MVP_HAVE_CERES)
+  file(GLOB_RECURSE MVP_CALIBRATION_SOURCES CONFIGURE_DEPENDS
+       "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/calibration/*.cpp")
+  if(MVP_CALIBRATION_SOURCES)
+    add_library(mvp_calibration STATIC ${MVP_CALIBRATION_SOURCES})
+    add_library(mvp::calibration ALIAS mvp_calibration)
+    set_target_properties(mvp_calibration PROPERTIES EXPORT_NAME calibration)
+    target_link_libraries(mvp_calibration PUBLIC mvp_core PRIVATE Ceres::ceres)
+    target_compile_options(mvp_calibration PRIVATE ${MVP_WARNINGS})
+  endif()
+endif()
+
+# ---- C++ install for the vehicle: find_package(mvp_gnc) + mvp::core --------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS mvp_core EXPORT mvp_gncTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(DIRECTORY cpp/include/mvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(EXPORT mvp_gncTargets NAMESPACE mvp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc
+        COMPONENT dev)
+configure_package_config_file(cmake/mvp_gncConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/mvp_gncConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/mvp_gncConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/mvp_gncConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/mvp_gncConfigVersion.cmake"
+              cmake/FindMvpYamlCpp.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc COMPONENT dev)
+
+# ---- Python extension ------------------------------------------------------------------------------
+if(MVP_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  mvp_find_pybind11()
+  file(GLOB MVP_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/cpp/*.cpp")
+  pybind11_add_module(_core MODULE ${MVP_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE mvp_core)
+  if(TARGET mvp_calibration)
+    target_link_libraries(_core PRIVATE mvp_calibration)
+    target_compile_definitions(_core PRIVATE MVP_HAVE_CALIBRATION=1)
+  endif()
+  target_compile_definitions(_core PRIVATE MVP_VERSION="${PROJECT_VERSION}")
+  install(TARGETS _core LIBRARY DESTINATION mvp_gnc COMPONENT python)
+endif()
+
+# ---- tests and benchmarks --------------------------------------------------------------------------
+if(MVP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(MVP_BUILD_BENCH OR MVP_BUILD_TESTS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Set-up of a fresh Debian 12 or 13 machine, idempotent: Debian packages, the pinned Python build
+# and test requirements, then the build and install of mvp_gnc (C++ core, Python module, C++ tests)
+# into build/py, which later runs reuse.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+
+APT_PACKAGES=(
+  build-essential pkg-config          # compiler, pkg-config (Ipopt, GeographicLib)
+  libeigen3-dev libyaml-cpp-dev libgeographiclib-dev   # the vehicle build
+  libceres-dev                         # calibration and tuning tools
+  libgtest-dev libgmock-dev            # C++ tests
+  python3-venv
+)
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "== installing Debian packages: ${missing[*]}"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+echo "== Python requirements ($("$PY" --version))"
+"$PY" -m pip install -q -c requirements/constraints.txt -r requirements/build.txt -r requirements/test.txt
+
+echo "== building and installing mvp_gnc (build/py)"
+"$PY" -m pip install -q "${MVP_PIP_BUILD_ARGS[@]}" .
