@@ -1,0 +1,176 @@
+#pragma once
+// The vehicle description: typed structs filled by the strict YAML loader (vehicle_yaml.hpp) and
+// read by every module. Everything is in SI units, in the body frame (FRD: x forward, y starboard,
+// z down) with its origin at the centre of gravity; poses given in other frames in the YAML are
+// converted by the loader. The schema with every key is documented in docs/vehicle_config.md.
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mvp/actuators/thrust_curve.hpp"
+#include "mvp/core/dof.hpp"
+#include "mvp/core/error.hpp"
+#include "mvp/core/rotation.hpp"
+#include "mvp/core/types.hpp"
+
+namespace mvp {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A closed interval [min, max].
+struct Limits {
+  double min = -kInf;
+  double max = kInf;
+  bool contains(double v) const noexcept { return v >= min && v <= max; }
+  bool operator==(const Limits& o) const { return min == o.min && max == o.max; }
+};
+
+enum class ThrusterKind { fixed, articulated };
+const char* to_string(ThrusterKind kind) noexcept;
+
+/// A servo that turns an articulated thruster about one axis.
+struct Articulation {
+  /// Servo axis (unit) in the thruster's base frame; perpendicular to the thrust axis (+x). At servo
+  /// angle α the thrust direction is Rot(axis, α)·x̂ in the base frame.
+  Vector3 axis = Vector3::UnitZ();
+  Limits angle_limits_rad{-kPi, kPi};  ///< servo travel, rad
+  double speed_rad_s = 1.0;            ///< servo slew rate ω, rad/s (> 0)
+  bool reversible = false;             ///< may the thruster push backwards (negative thrust)?
+  bool operator==(const Articulation& o) const {
+    return axis == o.axis && angle_limits_rad == o.angle_limits_rad &&
+           speed_rad_s == o.speed_rad_s && reversible == o.reversible;
+  }
+};
+
+struct ThrusterConfig {
+  std::string name;
+  ThrusterKind kind = ThrusterKind::fixed;
+  /// Pose of the thruster (its base frame at servo angle 0 when articulated) in the body frame; the
+  /// thrust acts along the pose's +x axis, at its origin.
+  Pose pose;
+  ThrustCurveSpec thrust_curve;
+  Limits limits_N;  ///< force limits as configured, N (min < max)
+  /// The force limits actually usable: limits_N intersected with what the thrust curve can give
+  /// (a warning says so where they differ).
+  Limits effective_limits_N;
+  double slew_N_per_s = kInf;  ///< largest change of force per second (inf: unlimited)
+  std::optional<Articulation> articulation;  ///< present iff kind == articulated
+
+  /// Unit thrust direction in the body frame (at servo angle 0).
+  Vector3 direction() const { return pose.rotation().col(0); }
+  bool operator==(const ThrusterConfig& o) const;
+};
+
+enum class HullShape { cylinder, box };
+const char* to_string(HullShape shape) noexcept;
+
+/// Hull dimensions, for the submerged fraction at the surface (a cylinder lies along body x).
+struct Hull {
+  HullShape shape = HullShape::cylinder;
+  double length_m = 1.0;
+  double diameter_m = 0.0;  ///< cylinder
+  double width_m = 0.0;     ///< box (along y)
+  double height_m = 0.0;    ///< box (along z)
+  double height_extent_m() const { return shape == HullShape::cylinder ? diameter_m : height_m; }
+  bool operator==(const Hull& o) const {
+    return shape == o.shape && length_m == o.length_m && diameter_m == o.diameter_m &&
+           width_m == o.width_m && height_m == o.height_m;
+  }
+};
+
+struct RigidBody {
+  double mass_kg = 0.0;
+  Matrix3 inertia_kg_m2 = Matrix3::Zero();  ///< about the CG, body axes
+  Vector3 cb_m = Vector3::Zero();           ///< centre of buoyancy relative to the CG, body frame
+  double volume_m3 = 0.0;                   ///< displaced volume, fully submerged
+  double water_density_kg_m3 = 1025.0;
+  Hull hull;
+
+  double weight_N() const { return mass_kg * kGravity; }
+  double buoyancy_N() const { return volume_m3 * water_density_kg_m3 * kGravity; }
+  bool operator==(const RigidBody& o) const {
+    return mass_kg == o.mass_kg && inertia_kg_m2 == o.inertia_kg_m2 && cb_m == o.cb_m &&
+           volume_m3 == o.volume_m3 && water_density_kg_m3 == o.water_density_kg_m3 &&
+           hull == o.hull;
+  }
+};
+
+/// Fossen's hydrodynamic matrices over (u v w p q r), all as positive magnitudes in
+///   (M_RB + M_A) ν̇ + C(ν) ν + (D_l + D_q |ν|) ν + g(η) = τ.
+struct Hydrodynamics {
+  Matrix6 added_mass = Matrix6::Zero();         ///< M_A, kg and kg·m²
+  Matrix6 linear_damping = Matrix6::Zero();     ///< D_l, N·s/m and N·m·s/rad
+  Matrix6 quadratic_damping = Matrix6::Zero();  ///< D_q, N·s²/m² and N·m·s²/rad²
+  bool operator==(const Hydrodynamics& o) const {
+    return added_mass == o.added_mass && linear_damping == o.linear_damping &&
+           quadratic_damping == o.quadratic_damping;
+  }
+};
+
+enum class SensorType { imu, dvl, depth, gps, ahrs, usbl };
+const char* to_string(SensorType type) noexcept;
+
+struct SensorConfig {
+  std::string name;
+  SensorType type = SensorType::imu;
+  Pose mount;           ///< sensor frame in the body frame
+  double rate_Hz = 0.0; ///< nominal output rate (> 0)
+  std::string preset;   ///< optional named specification (e.g. `mems`, `tactical`, `a50`)
+  /// Named numeric specifications (noise densities, ...); the allowed names per type are listed in
+  /// sensor_spec_names(); units are in the names.
+  std::vector<std::pair<std::string, double>> specs;
+  bool operator==(const SensorConfig& o) const {
+    return name == o.name && type == o.type && mount == o.mount && rate_Hz == o.rate_Hz &&
+           preset == o.preset && specs == o.specs;
+  }
+};
+/// Specification names a sensor type accepts.
+const std::vector<std::string>& sensor_spec_names(SensorType type);
+
+struct PidGains {
+  double p = 0.0;
+  double i = 0.0;
+  double d = 0.0;
+  double integral_limit = kInf;  ///< |integral contribution| bound (in the DOF's force/torque units)
+  double output_limit = kInf;    ///< |output| bound, N or N·m
+  bool operator==(const PidGains& o) const {
+    return p == o.p && i == o.i && d == o.d && integral_limit == o.integral_limit &&
+           output_limit == o.output_limit;
+  }
+};
+
+/// A control mode: a named set of DOFs, each with its PID gains.
+struct ControlMode {
+  std::string name;
+  DofSet dofs;
+  std::array<PidGains, kNumDofs> gains{};  ///< meaningful for the DOFs in `dofs`
+  const PidGains& gain(Dof dof) const { return gains[static_cast<std::size_t>(index(dof))]; }
+  bool operator==(const ControlMode& o) const;
+};
+
+struct Vehicle {
+  std::string name;
+  std::string description;
+  RigidBody body;
+  Hydrodynamics hydrodynamics;
+  std::vector<ThrusterConfig> thrusters;
+  std::vector<SensorConfig> sensors;
+  std::vector<ControlMode> control_modes;
+  /// Physically suspicious but legal values found while loading, in the one message form.
+  std::vector<ConfigIssue> warnings;
+
+  int num_fixed() const;
+  int num_articulated() const;
+  /// Allocation variables: N fixed + 2 M articulated (paper Eq. 5).
+  int num_allocation_columns() const { return num_fixed() + 2 * num_articulated(); }
+  const ControlMode* find_mode(const std::string& name) const;
+  const ThrusterConfig* find_thruster(const std::string& name) const;
+  /// Equality of the description (warnings are not compared).
+  bool operator==(const Vehicle& o) const;
+  bool operator!=(const Vehicle& o) const { return !(*this == o); }
+};
+
+}  // namespace mvp

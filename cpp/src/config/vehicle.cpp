@@ -1,0 +1,97 @@
+#include "mvp/config/vehicle.hpp"
+
+#include <algorithm>
+
+namespace mvp {
+
+const char* to_string(ThrusterKind kind) noexcept {
+  return kind == ThrusterKind::fixed ? "fixed" : "articulated";
+}
+
+const char* to_string(HullShape shape) noexcept {
+  return shape == HullShape::cylinder ? "cylinder" : "box";
+}
+
+const char* to_string(SensorType type) noexcept {
+  switch (type) {
+    case SensorType::imu: return "imu";
+    case SensorType::dvl: return "dvl";
+    case SensorType::depth: return "depth";
+    case SensorType::gps: return "gps";
+    case SensorType::ahrs: return "ahrs";
+    case SensorType::usbl: return "usbl";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& sensor_spec_names(SensorType type) {
+  static const std::vector<std::string> imu = {
+      "gyro_noise_rad_s_sqrtHz",   "accel_noise_m_s2_sqrtHz",     "gyro_bias_instability_rad_s",
+      "accel_bias_instability_m_s2", "gyro_turn_on_bias_rad_s",   "accel_turn_on_bias_m_s2",
+      "gyro_bias_time_constant_s", "accel_bias_time_constant_s"};
+  static const std::vector<std::string> dvl = {"velocity_noise_m_s", "scale_error",
+                                               "max_altitude_m", "min_altitude_m",
+                                               "dropout_probability"};
+  static const std::vector<std::string> depth = {"noise_m", "bias_m"};
+  static const std::vector<std::string> gps = {"horizontal_noise_m", "vertical_noise_m",
+                                               "max_depth_m"};
+  static const std::vector<std::string> ahrs = {"heading_noise_rad", "attitude_noise_rad",
+                                                "heading_bias_rad"};
+  static const std::vector<std::string> usbl = {"position_noise_m", "range_noise_fraction",
+                                                "latency_s"};
+  switch (type) {
+    case SensorType::imu: return imu;
+    case SensorType::dvl: return dvl;
+    case SensorType::depth: return depth;
+    case SensorType::gps: return gps;
+    case SensorType::ahrs: return ahrs;
+    case SensorType::usbl: return usbl;
+  }
+  return imu;
+}
+
+bool ThrusterConfig::operator==(const ThrusterConfig& o) const {
+  return name == o.name && kind == o.kind && pose == o.pose && thrust_curve == o.thrust_curve &&
+         limits_N == o.limits_N && effective_limits_N == o.effective_limits_N &&
+         slew_N_per_s == o.slew_N_per_s && articulation == o.articulation;
+}
+
+bool ControlMode::operator==(const ControlMode& o) const {
+  if (name != o.name || dofs != o.dofs) return false;
+  for (Dof dof : dofs.to_vector()) {
+    if (!(gain(dof) == o.gain(dof))) return false;
+  }
+  return true;
+}
+
+int Vehicle::num_fixed() const {
+  return static_cast<int>(std::count_if(thrusters.begin(), thrusters.end(), [](const auto& t) {
+    return t.kind == ThrusterKind::fixed;
+  }));
+}
+
+int Vehicle::num_articulated() const {
+  return static_cast<int>(thrusters.size()) - num_fixed();
+}
+
+const ControlMode* Vehicle::find_mode(const std::string& mode_name) const {
+  for (const auto& m : control_modes) {
+    if (m.name == mode_name) return &m;
+  }
+  return nullptr;
+}
+
+const ThrusterConfig* Vehicle::find_thruster(const std::string& thruster_name) const {
+  for (const auto& t : thrusters) {
+    if (t.name == thruster_name) return &t;
+  }
+  return nullptr;
+}
+
+bool Vehicle::operator==(const Vehicle& o) const {
+  return name == o.name && description == o.description && body == o.body &&
+         hydrodynamics == o.hydrodynamics && thrusters == o.thrusters && sensors == o.sensors &&
+         control_modes == o.control_modes;
+}
+
+}  // namespace mvp

@@ -1,0 +1,1136 @@
+#include "mvp/config/vehicle_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+namespace mvp {
+namespace {
+
+// ---------------------------------------------------------------------------------------------------
+// Strict reading: every access is recorded, unread keys are reported as unknown, every problem is
+// collected (never thrown at the first one) so that the user sees all of them at once.
+
+struct Issues {
+  std::vector<ConfigIssue> errors;
+  std::vector<ConfigIssue> warnings;
+  void error(std::string path, std::string value, std::string expected) {
+    errors.push_back(ConfigIssue{std::move(path), std::move(value), std::move(expected)});
+  }
+  void warn(std::string path, std::string value, std::string expected) {
+    warnings.push_back(ConfigIssue{std::move(path), std::move(value), std::move(expected)});
+  }
+};
+
+std::string render_flow(const YAML::Node& node) {
+  if (!node.IsDefined()) return "(missing)";
+  if (node.IsNull()) return "null";
+  if (node.IsScalar()) return node.Scalar();
+  std::string text;
+  if (node.IsSequence()) {
+    for (const auto& item : node) text += (text.empty() ? "" : ", ") + render_flow(item);
+    return "[" + text + "]";
+  }
+  for (const auto& kv : node) {
+    text += (text.empty() ? "" : ", ") + render_flow(kv.first) + ": " + render_flow(kv.second);
+  }
+  return "{" + text + "}";
+}
+
+/// A node as the user wrote it, on one line (shortened when long).
+std::string render(const YAML::Node& node) {
+  std::string text = render_flow(node);
+  if (text.size() > 80) text = text.substr(0, 77) + "...";
+  return text;
+}
+
+std::optional<double> parse_number(const YAML::Node& node) {
+  if (!node.IsDefined() || !node.IsScalar()) return std::nullopt;
+  std::string s = node.Scalar();
+  if (node.Tag() == "!") return std::nullopt;  // a quoted string is not a number
+  if (s == ".inf" || s == ".Inf" || s == "inf" || s == "+.inf") return kInf;
+  if (s == "-.inf" || s == "-.Inf" || s == "-inf") return -kInf;
+  if (s == ".nan" || s == ".NaN" || s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == nullptr || *end != '\0') return std::nullopt;
+  return v;
+}
+
+std::string vec_text(const std::vector<double>& v) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) text += (i ? ", " : "") + format_number(v[i]);
+  return text + "]";
+}
+
+class Map {
+ public:
+  Map(const YAML::Node& node, std::string path, Issues& issues)
+      : node_(node), path_(std::move(path)), issues_(&issues) {
+    ok_ = node.IsDefined() && node.IsMap();
+    if (!ok_) issues.error(path_, render(node), "expected a mapping of keys");
+  }
+  bool ok() const { return ok_; }
+  const std::string& path() const { return path_; }
+  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  Issues& issues() const { return *issues_; }
+
+  bool has(const std::string& key) {
+    if (!ok_) return false;
+    used_.insert(key);
+    const YAML::Node n = node_[key];
+    return n.IsDefined() && !n.IsNull();
+  }
+  YAML::Node get(const std::string& key) {
+    used_.insert(key);
+    return ok_ ? node_[key] : YAML::Node();
+  }
+  bool missing(const std::string& key, bool required, const std::string& what) {
+    if (has(key)) return false;
+    if (required && ok_) issues_->error(at(key), "(missing)", "required: " + what);
+    return true;
+  }
+
+  std::optional<double> number(const std::string& key, bool required, const std::string& what) {
+    if (missing(key, required, what)) return std::nullopt;
+    const YAML::Node n = get(key);
+    auto v = parse_number(n);
+    if (!v || std::isnan(*v)) {
+      issues_->error(at(key), render(n), "expected a number: " + what);
+      return std::nullopt;
+    }
+    return v;
+  }
+  double number_or(const std::string& key, double fallback, const std::string& what) {
+    return number(key, false, what).value_or(fallback);
+  }
+  std::optional<std::string> string(const std::string& key, bool required,
+                                    const std::string& what) {
+    if (missing(key, required, what)) return std::nullopt;
+    const YAML::Node n = get(key);
+    if (!n.IsScalar()) {
+      issues_->error(at(key), render(n), "expected text: " + what);
+      return std::nullopt;
+    }
+    return n.Scalar();
+  }
+  std::optional<bool> boolean(const std::string& key, bool required, const std::string& what) {
+    if (missing(key, required, what)) return std::nullopt;
+    const YAML::Node n = get(key);
+    const std::string s = n.IsScalar() ? n.Scalar() : "";
+    if (s == "true" || s == "True" || s == "yes") return true;
+    if (s == "false" || s == "False" || s == "no") return false;
+    issues_->error(at(key), render(n), "expected true or false: " + what);
+    return std::nullopt;
+  }
+  /// A list of numbers; `size` < 0 means any non-empty length.
+  std::optional<std::vector<double>> numbers(const std::string& key, bool required, int size,
+                                             const std::string& what) {
+    if (missing(key, required, what)) return std::nullopt;
+    return numbers_of(get(key), at(key), size, what);
+  }
+  std::optional<std::vector<double>> numbers_of(const YAML::Node& n, const std::string& where,
+                                                int size, const std::string& what) {
+    const std::string expect = (size > 0 ? "expected a list of " + std::to_string(size) + " numbers"
+                                         : std::string("expected a non-empty list of numbers")) +
+                               ": " + what;
+    if (!n.IsSequence() || (size > 0 && static_cast<int>(n.size()) != size) || n.size() == 0) {
+      issues_->error(where, render(n), expect);
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (const auto& item : n) {
+      auto v = parse_number(item);
+      if (!v || !std::isfinite(*v)) {
+        issues_->error(where, render(n), expect + " (finite)");
+        return std::nullopt;
+      }
+      out.push_back(*v);
+    }
+    return out;
+  }
+  /// Reports every key that was never asked for.
+  void finish() {
+    if (!ok_) return;
+    std::vector<std::string> known(used_.begin(), used_.end());
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : render(kv.first);
+      if (used_.count(key) == 0) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        issues_->error(at(key), render(kv.second), "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  Issues* issues_;
+  bool ok_ = false;
+  std::set<std::string> used_;
+};
+
+std::string indexed(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+bool valid_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+// --- poses ----------------------------------------------------------------------------------------
+
+using FrameMap = std::map<std::string, Pose>;  // frame name → that frame's pose in the body frame
+
+/// position_m and rpy_rad | quaternion_wxyz of a mapping (the frame key is the caller's).
+std::optional<Pose> read_transform(Map& m, bool orientation_required) {
+  auto p = m.numbers("position_m", true, 3, "x, y, z in m");
+  const bool has_rpy = m.has("rpy_rad"), has_q = m.has("quaternion_wxyz");
+  Pose pose;
+  bool ok = p.has_value();
+  if (p) pose.position_m = Vector3((*p)[0], (*p)[1], (*p)[2]);
+  if (has_rpy && has_q) {
+    m.issues().error(m.at("quaternion_wxyz"), render(m.get("quaternion_wxyz")),
+                     "give either rpy_rad or quaternion_wxyz, not both");
+    return std::nullopt;
+  }
+  if (has_rpy) {
+    auto rpy = m.numbers("rpy_rad", true, 3, "roll, pitch, yaw in rad (ZYX)");
+    if (rpy) pose.orientation = quaternion_from_euler(Vector3((*rpy)[0], (*rpy)[1], (*rpy)[2]));
+    ok = ok && rpy.has_value();
+  } else if (has_q) {
+    auto q = m.numbers("quaternion_wxyz", true, 4, "unit quaternion w, x, y, z");
+    if (q) {
+      Quaternion quat((*q)[0], (*q)[1], (*q)[2], (*q)[3]);
+      const double norm = quat.norm();
+      if (std::abs(norm - 1.0) > 1e-6) {
+        m.issues().error(m.at("quaternion_wxyz"), vec_text(*q),
+                         "must be a unit quaternion (norm " + format_number(norm) + ")");
+        ok = false;
+      } else {
+        // Renormalise only when it changes something, so that saved files read back bit-exact.
+        if (std::abs(norm - 1.0) > 4e-16) quat.normalize();
+        pose.orientation = quat;
+      }
+    } else {
+      ok = false;
+    }
+  } else if (orientation_required) {
+    m.issues().error(m.at("rpy_rad"), "(missing)",
+                     "required: an orientation, rpy_rad [roll, pitch, yaw] or quaternion_wxyz");
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return pose;
+}
+
+/// A pose block with an optional `frame`, converted to the body frame.
+std::optional<Pose> read_pose(const YAML::Node& node, const std::string& path, Issues& issues,
+                              const FrameMap& frames, bool orientation_required) {
+  Map m(node, path, issues);
+  if (!m.ok()) return std::nullopt;
+  std::string frame = "body";
+  if (auto f = m.string("frame", false, "a frame named under `frames`, or body")) frame = *f;
+  auto pose = read_transform(m, orientation_required);
+  m.finish();
+  if (frame != "body" && frames.count(frame) == 0) {
+    std::string list = "body";
+    for (const auto& kv : frames) list += ", " + kv.first;
+    issues.error(m.at("frame"), frame, "unknown frame (defined: " + list + ")");
+    return std::nullopt;
+  }
+  if (!pose) return std::nullopt;
+  if (frame == "body") return pose;
+  return frames.at(frame) * *pose;
+}
+
+FrameMap read_frames(Map& top, Issues& issues) {
+  FrameMap frames;
+  if (!top.has("frames")) return frames;
+  Map fm(top.get("frames"), "frames", issues);
+  if (!fm.ok()) return frames;
+  for (const auto& kv : top.get("frames")) {
+    const std::string name = kv.first.Scalar();
+    Map f(kv.second, fm.at(name), issues);
+    fm.has(name);
+    if (!f.ok()) continue;
+    if (name == "body") {
+      issues.error(f.path(), render(kv.second), "`body` is the body frame itself; use another name");
+      continue;
+    }
+    const bool a = f.has("body_in_frame"), b = f.has("frame_in_body");
+    if (a == b) {
+      issues.error(f.at("body_in_frame"), a ? "given with frame_in_body" : "(missing)",
+                   "give exactly one of body_in_frame (the body frame's pose in this frame, as a "
+                   "URDF gives the CG link) or frame_in_body");
+      f.finish();
+      continue;
+    }
+    const std::string key = a ? "body_in_frame" : "frame_in_body";
+    Map t(f.get(key), f.at(key), issues);
+    if (t.ok()) {
+      if (auto pose = read_transform(t, true)) frames[name] = a ? pose->inverse() : *pose;
+      t.finish();
+    }
+    f.finish();
+  }
+  return frames;
+}
+
+// --- blocks ---------------------------------------------------------------------------------------
+
+std::optional<Limits> read_limits(Map& parent, const std::string& key, bool required,
+                                  const std::string& unit) {
+  if (parent.missing(key, required, "{min, max} in " + unit)) return std::nullopt;
+  Map m(parent.get(key), parent.at(key), parent.issues());
+  if (!m.ok()) return std::nullopt;
+  auto lo = m.number("min", true, unit);
+  auto hi = m.number("max", true, unit);
+  m.finish();
+  if (!lo || !hi) return std::nullopt;
+  if (!(*lo < *hi)) {
+    parent.issues().error(m.at("max"), format_number(*hi),
+                          "must be > " + m.at("min") + " (" + format_number(*lo) + ")");
+    return std::nullopt;
+  }
+  return Limits{*lo, *hi};
+}
+
+/// A 6-vector (diagonal) or a 6×6 list of rows; `size` 3 for the inertia.
+template <int N>
+std::optional<Eigen::Matrix<double, N, N>> read_matrix(Map& m, const std::string& key,
+                                                       bool required, const std::string& what) {
+  if (m.missing(key, required, what)) return std::nullopt;
+  const YAML::Node n = m.get(key);
+  const std::string where = m.at(key);
+  Issues& issues = m.issues();
+  const std::string expect = "expected a list of " + std::to_string(N) + " numbers (diagonal) or " +
+                             std::to_string(N) + " rows of " + std::to_string(N) + ": " + what;
+  if (!n.IsSequence() || static_cast<int>(n.size()) != N) {
+    issues.error(where, render(n), expect);
+    return std::nullopt;
+  }
+  Eigen::Matrix<double, N, N> out = Eigen::Matrix<double, N, N>::Zero();
+  if (n[0].IsSequence()) {
+    for (int r = 0; r < N; ++r) {
+      auto row = m.numbers_of(n[static_cast<std::size_t>(r)], indexed(where, r), N, what);
+      if (!row) return std::nullopt;
+      for (int c = 0; c < N; ++c) out(r, c) = (*row)[static_cast<std::size_t>(c)];
+    }
+  } else {
+    auto diag = m.numbers_of(n, where, N, what);
+    if (!diag) return std::nullopt;
+    for (int i = 0; i < N; ++i) out(i, i) = (*diag)[static_cast<std::size_t>(i)];
+  }
+  return out;
+}
+
+std::optional<ThrustCurveShape> read_shape(Map& m, bool in_table) {
+  ThrustCurveShape shape;
+  bool ok = true;
+  if (m.has("coefficients")) {
+    auto c = m.numbers("coefficients", true, -1, "force N = sum c_i u^i, low -> high degree");
+    ok = ok && c.has_value();
+    if (c) shape.coefficients = *c;
+  }
+  if (m.has("forward")) {
+    auto c = m.numbers("forward", true, -1, "forward-branch polynomial, low -> high degree");
+    ok = ok && c.has_value();
+    if (c) shape.forward = *c;
+  }
+  if (m.has("reverse")) {
+    auto c = m.numbers("reverse", true, -1, "reverse-branch polynomial, low -> high degree");
+    ok = ok && c.has_value();
+    if (c) shape.reverse = *c;
+  }
+  if (auto db = m.numbers("dead_band", false, 2, "[min, max] commands with no thrust")) {
+    shape.dead_band_min = (*db)[0];
+    shape.dead_band_max = (*db)[1];
+  } else if (m.has("dead_band")) {
+    ok = false;
+  }
+  if (auto v = m.number("voltage_V", in_table, "supply voltage of this curve, V")) shape.voltage_V = *v;
+  if (!ok) return std::nullopt;
+  return shape;
+}
+
+std::optional<ThrustCurveSpec> read_thrust_curve(Map& parent, const std::string& key) {
+  if (parent.missing(key, true, "the thrust curve block")) return std::nullopt;
+  Map m(parent.get(key), parent.at(key), parent.issues());
+  if (!m.ok()) return std::nullopt;
+  ThrustCurveSpec spec;
+  bool ok = true;
+  if (auto r = m.numbers("command_range", false, 2, "[min, max] command")) {
+    spec.command_min = (*r)[0];
+    spec.command_max = (*r)[1];
+  } else if (m.has("command_range")) {
+    ok = false;
+  }
+  if (m.has("voltage_table")) {
+    for (const char* k : {"coefficients", "forward", "reverse", "dead_band", "voltage_V"}) {
+      if (m.has(k)) {
+        m.issues().error(m.at(k), render(m.get(k)),
+                         "not beside voltage_table: give it in each voltage_table entry");
+        ok = false;
+      }
+    }
+    const YAML::Node table = m.get("voltage_table");
+    if (!table.IsSequence() || table.size() < 2) {
+      m.issues().error(m.at("voltage_table"), render(table),
+                       "a list of at least 2 entries {voltage_V, coefficients | forward/reverse, "
+                       "dead_band}");
+      ok = false;
+    } else {
+      for (std::size_t i = 0; i < table.size(); ++i) {
+        Map e(table[i], indexed(m.at("voltage_table"), i), m.issues());
+        if (!e.ok()) {
+          ok = false;
+          continue;
+        }
+        auto shape = read_shape(e, true);
+        e.finish();
+        if (shape) spec.shapes.push_back(*shape); else ok = false;
+      }
+    }
+    if (auto nv = m.number("nominal_voltage_V", false, "voltage used until the battery reports one, V"))
+      spec.nominal_voltage_V = *nv;
+  } else {
+    if (m.has("nominal_voltage_V")) {
+      m.issues().error(m.at("nominal_voltage_V"), render(m.get("nominal_voltage_V")),
+                       "only with voltage_table (a plain curve has one voltage: voltage_V)");
+      ok = false;
+    }
+    auto shape = read_shape(m, false);
+    if (shape) spec.shapes.push_back(*shape); else ok = false;
+  }
+  m.finish();
+  if (!ok) return std::nullopt;
+  try {
+    ThrustCurve check(spec, m.path());
+  } catch (const ConfigError& e) {
+    for (const auto& issue : e.issues()) m.issues().errors.push_back(issue);
+    return std::nullopt;
+  }
+  return spec;
+}
+
+std::optional<Articulation> read_articulation(Map& parent) {
+  Map m(parent.get("articulation"), parent.at("articulation"), parent.issues());
+  if (!m.ok()) return std::nullopt;
+  Articulation a;
+  bool ok = true;
+  if (auto axis = m.numbers("axis", true, 3, "servo axis in the thruster's base frame")) {
+    Vector3 v((*axis)[0], (*axis)[1], (*axis)[2]);
+    if (v.norm() < 1e-9) {
+      m.issues().error(m.at("axis"), vec_text(*axis), "must be a non-zero vector");
+      ok = false;
+    } else {
+      v.normalize();
+      if (std::abs(v.x()) > 1e-6) {
+        m.issues().error(m.at("axis"), vec_text(*axis),
+                         "must be perpendicular to the thrust axis +x of the base frame (x "
+                         "component 0)");
+        ok = false;
+      }
+      a.axis = v;
+    }
+  } else {
+    ok = false;
+  }
+  if (auto lim = read_limits(m, "angle_limits_rad", true, "rad")) {
+    if (lim->min < -2 * kPi || lim->max > 2 * kPi) {
+      m.issues().error(m.at("angle_limits_rad"),
+                       "{min: " + format_number(lim->min) + ", max: " + format_number(lim->max) + "}",
+                       "servo travel must lie within [-2 pi, 2 pi] rad");
+      ok = false;
+    }
+    a.angle_limits_rad = *lim;
+  } else {
+    ok = false;
+  }
+  if (auto w = m.number("speed_rad_s", true, "servo slew rate in rad/s, > 0")) {
+    if (!(*w > 0.0 && std::isfinite(*w))) {
+      m.issues().error(m.at("speed_rad_s"), format_number(*w), "must be > 0 and finite");
+      ok = false;
+    }
+    a.speed_rad_s = *w;
+  } else {
+    ok = false;
+  }
+  a.reversible = m.boolean("reversible", false, "may the thruster push backwards").value_or(false);
+  m.finish();
+  if (!ok) return std::nullopt;
+  return a;
+}
+
+void read_thrusters(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) {
+  if (top.missing("thrusters", true, "a list of thrusters")) return;
+  const YAML::Node list = top.get("thrusters");
+  if (!list.IsSequence() || list.size() == 0) {
+    issues.error("thrusters", render(list), "expected a non-empty list of thrusters");
+    return;
+  }
+  if (list.size() > static_cast<std::size_t>(kMaxThrusters)) {
+    issues.error("thrusters", std::to_string(list.size()) + " thrusters",
+                 "at most " + std::to_string(kMaxThrusters));
+    return;
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Map m(list[i], indexed("thrusters", i), issues);
+    if (!m.ok()) continue;
+    ThrusterConfig t;
+    bool ok = true;
+    if (auto name = m.string("name", true, "a unique name")) {
+      t.name = *name;
+      if (!valid_name(*name)) {
+        issues.error(m.at("name"), *name, "letters, digits, _ and - only");
+        ok = false;
+      } else if (!names.insert(*name).second) {
+        issues.error(m.at("name"), *name, "duplicate thruster name");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (auto kind = m.string("kind", true, "fixed or articulated")) {
+      if (*kind == "fixed") {
+        t.kind = ThrusterKind::fixed;
+      } else if (*kind == "articulated") {
+        t.kind = ThrusterKind::articulated;
+      } else {
+        issues.error(m.at("kind"), *kind, "expected fixed or articulated");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (!m.missing("pose", true, "{frame, position_m, rpy_rad | quaternion_wxyz}")) {
+      if (auto pose = read_pose(m.get("pose"), m.at("pose"), issues, frames, true)) {
+        t.pose = *pose;
+      } else {
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    auto spec = read_thrust_curve(m, "thrust_curve");
+    if (spec) t.thrust_curve = *spec; else ok = false;
+    auto lim = read_limits(m, "limits_N", true, "N");
+    if (lim) t.limits_N = *lim; else ok = false;
+    if (auto slew = m.number("slew_N_per_s", false, "largest change of force per second, > 0")) {
+      if (!(*slew > 0.0)) {
+        issues.error(m.at("slew_N_per_s"), format_number(*slew), "must be > 0 (omit: unlimited)");
+        ok = false;
+      }
+      t.slew_N_per_s = *slew;
+    }
+    const bool has_art = m.has("articulation");
+    if (t.kind == ThrusterKind::articulated) {
+      if (!has_art) {
+        issues.error(m.at("articulation"), "(missing)",
+                     "required for an articulated thruster: {axis, angle_limits_rad, speed_rad_s, "
+                     "reversible}");
+        ok = false;
+      } else if (auto a = read_articulation(m)) {
+        t.articulation = *a;
+      } else {
+        ok = false;
+      }
+    } else if (has_art) {
+      issues.error(m.at("articulation"), render(m.get("articulation")),
+                   "only for kind: articulated");
+      ok = false;
+    }
+    m.finish();
+    if (!ok) continue;
+
+    if (t.articulation && !t.articulation->reversible && t.limits_N.min < 0.0) {
+      issues.error(m.at("limits_N.min"), format_number(t.limits_N.min),
+                   "must be >= 0 for an articulated thruster that is not reversible");
+      continue;
+    }
+    // The limits actually usable: what the curve can give bounds what the config asks.
+    const ThrustCurve curve(t.thrust_curve, m.at("thrust_curve"));
+    t.effective_limits_N = t.limits_N;
+    const std::string at_v =
+        curve.voltage_aware() ? " at the nominal " + format_short(curve.voltage_V()) + " V" : "";
+    if (t.limits_N.max > curve.max_force_N()) {
+      issues.warn(m.at("limits_N.max"), format_number(t.limits_N.max),
+                  "beyond what the thrust curve can give" + at_v + " (" +
+                      format_short(curve.max_force_N()) + " N at u = " +
+                      format_short(curve.max_usable_command()) + "); the effective limit is " +
+                      format_short(curve.max_force_N()) + " N");
+      t.effective_limits_N.max = curve.max_force_N();
+    }
+    if (t.limits_N.min < curve.min_force_N()) {
+      issues.warn(m.at("limits_N.min"), format_number(t.limits_N.min),
+                  "beyond what the thrust curve can give" + at_v + " (" +
+                      format_short(curve.min_force_N()) + " N at u = " +
+                      format_short(curve.min_usable_command()) + "); the effective limit is " +
+                      format_short(curve.min_force_N()) + " N");
+      t.effective_limits_N.min = curve.min_force_N();
+    }
+    if (!(t.effective_limits_N.min < t.effective_limits_N.max)) {
+      issues.error(m.at("limits_N"),
+                   "{min: " + format_number(t.limits_N.min) + ", max: " +
+                       format_number(t.limits_N.max) + "}",
+                   "no force in these limits is reachable by the thrust curve");
+      continue;
+    }
+    v.thrusters.push_back(std::move(t));
+  }
+}
+
+void read_body(Map& top, Vehicle& v, Issues& issues) {
+  if (top.missing("body", true, "{mass_kg, inertia_kg_m2, cb_m, volume_m3 | buoyancy_N, hull}"))
+    return;
+  Map m(top.get("body"), "body", issues);
+  if (!m.ok()) return;
+  RigidBody& b = v.body;
+  if (auto mass = m.number("mass_kg", true, "vehicle mass in kg, > 0")) {
+    if (!(*mass > 0.0 && std::isfinite(*mass)))
+      issues.error(m.at("mass_kg"), format_number(*mass), "must be > 0 and finite");
+    b.mass_kg = *mass;
+  }
+  if (auto inertia = read_matrix<3>(m, "inertia_kg_m2", true, "inertia about the CG in kg m^2")) {
+    const Matrix3& I = *inertia;
+    b.inertia_kg_m2 = I;
+    const Eigen::SelfAdjointEigenSolver<Matrix3> eig(0.5 * (I + I.transpose()));
+    const double ixx = I(0, 0), iyy = I(1, 1), izz = I(2, 2);
+    if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, I.cwiseAbs().maxCoeff())) {
+      issues.error(m.at("inertia_kg_m2"), render(m.get("inertia_kg_m2")), "must be symmetric");
+    } else if (!(eig.eigenvalues().minCoeff() > 0.0)) {
+      issues.error(m.at("inertia_kg_m2"), render(m.get("inertia_kg_m2")),
+                   "must be positive definite");
+    } else if (ixx + iyy < izz * (1 - 1e-9) || ixx + izz < iyy * (1 - 1e-9) ||
+               iyy + izz < ixx * (1 - 1e-9)) {
+      issues.error(m.at("inertia_kg_m2"), render(m.get("inertia_kg_m2")),
+                   "violates the triangle inequality (each principal moment <= the sum of the "
+                   "other two): not a physical body");
+    }
+  }
+  if (auto cb = m.numbers("cb_m", true, 3, "centre of buoyancy relative to the CG, m")) {
+    b.cb_m = Vector3((*cb)[0], (*cb)[1], (*cb)[2]);
+  }
+  if (auto rho = m.number("water_density_kg_m3", false, "kg/m^3")) {
+    if (!(*rho > 0.0 && std::isfinite(*rho))) {
+      issues.error(m.at("water_density_kg_m3"), format_number(*rho), "must be > 0");
+    } else if (*rho < 990.0 || *rho > 1050.0) {
+      issues.warn(m.at("water_density_kg_m3"), format_number(*rho),
+                  "unusual for water (fresh 998, sea about 1025 kg/m^3)");
+    }
+    b.water_density_kg_m3 = *rho;
+  }
+  const bool has_vol = m.has("volume_m3"), has_buoy = m.has("buoyancy_N");
+  if (has_vol == has_buoy) {
+    issues.error(m.at("volume_m3"), has_vol ? "given with buoyancy_N" : "(missing)",
+                 "give exactly one of volume_m3 (displaced volume) or buoyancy_N");
+  } else if (has_vol) {
+    if (auto vol = m.number("volume_m3", true, "displaced volume in m^3, > 0")) {
+      if (!(*vol > 0.0 && std::isfinite(*vol)))
+        issues.error(m.at("volume_m3"), format_number(*vol), "must be > 0");
+      b.volume_m3 = *vol;
+    }
+  } else if (auto buoy = m.number("buoyancy_N", true, "buoyancy fully submerged in N, > 0")) {
+    if (!(*buoy > 0.0 && std::isfinite(*buoy)))
+      issues.error(m.at("buoyancy_N"), format_number(*buoy), "must be > 0");
+    b.volume_m3 = *buoy / (b.water_density_kg_m3 * kGravity);
+  }
+  if (!m.missing("hull", true, "{shape: cylinder|box, length_m, diameter_m | width_m, height_m}")) {
+    Map h(m.get("hull"), m.at("hull"), issues);
+    if (h.ok()) {
+      auto shape = h.string("shape", true, "cylinder or box");
+      auto positive = [&](const std::string& key) {
+        auto x = h.number(key, true, "m, > 0");
+        if (x && !(*x > 0.0 && std::isfinite(*x))) {
+          issues.error(h.at(key), format_number(*x), "must be > 0");
+        }
+        return x.value_or(0.0);
+      };
+      b.hull.length_m = positive("length_m");
+      if (shape && *shape == "cylinder") {
+        b.hull.shape = HullShape::cylinder;
+        b.hull.diameter_m = positive("diameter_m");
+      } else if (shape && *shape == "box") {
+        b.hull.shape = HullShape::box;
+        b.hull.width_m = positive("width_m");
+        b.hull.height_m = positive("height_m");
+      } else {
+        if (shape) issues.error(h.at("shape"), *shape, "expected cylinder or box");
+        for (const char* key : {"diameter_m", "width_m", "height_m"}) h.has(key);  // no cascade
+      }
+      h.finish();
+    }
+  }
+  m.finish();
+  if (b.mass_kg > 0.0 && b.volume_m3 > 0.0) {
+    const double margin = (b.buoyancy_N() - b.weight_N()) / b.weight_N();
+    if (margin < -0.05 || margin > 0.10) {
+      issues.warn(has_vol ? "body.volume_m3" : "body.buoyancy_N",
+                  format_number(has_vol ? b.volume_m3 : b.buoyancy_N()),
+                  "buoyancy is " + format_number(std::round(margin * 1000.0) / 10.0) +
+                      " % of the weight away from neutral (expected -5 % .. +10 %)");
+    }
+    const double hull_volume =
+        b.hull.shape == HullShape::cylinder
+            ? kPi / 4.0 * b.hull.diameter_m * b.hull.diameter_m * b.hull.length_m
+            : b.hull.length_m * b.hull.width_m * b.hull.height_m;
+    if (hull_volume > 0.0 && b.volume_m3 > 1.05 * hull_volume) {
+      issues.warn("body.hull", format_number(hull_volume) + " m^3",
+                  "the hull envelope is smaller than the displaced volume (" +
+                      format_number(b.volume_m3) + " m^3): the submerged fraction will be off");
+    }
+  }
+}
+
+void read_hydrodynamics(Map& top, Vehicle& v, Issues& issues) {
+  if (top.missing("hydrodynamics", true, "{added_mass, linear_damping, quadratic_damping}")) return;
+  Map m(top.get("hydrodynamics"), "hydrodynamics", issues);
+  if (!m.ok()) return;
+  struct Item {
+    const char* key;
+    Matrix6* dst;
+    const char* what;
+  } items[] = {{"added_mass", &v.hydrodynamics.added_mass, "M_A over u v w p q r (positive)"},
+               {"linear_damping", &v.hydrodynamics.linear_damping, "D_l (positive)"},
+               {"quadratic_damping", &v.hydrodynamics.quadratic_damping, "D_q (positive)"}};
+  for (const Item& item : items) {
+    auto mat = read_matrix<6>(m, item.key, true, item.what);
+    if (!mat) continue;
+    *item.dst = *mat;
+    if (mat->diagonal().minCoeff() < 0.0) {
+      issues.error(m.at(item.key), render(m.get(item.key)),
+                   "diagonal entries must be >= 0 (positive magnitudes, Fossen's M nu' + D nu = "
+                   "tau convention)");
+    }
+  }
+  m.finish();
+  const Matrix6& ma = v.hydrodynamics.added_mass;
+  if ((ma - ma.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, ma.cwiseAbs().maxCoeff())) {
+    issues.warn("hydrodynamics.added_mass", "not symmetric",
+                "an ideal-fluid added-mass matrix is symmetric; the simulator uses (M_A + M_A^T)/2");
+  }
+  if (v.hydrodynamics.linear_damping.diagonal().isZero() &&
+      v.hydrodynamics.quadratic_damping.diagonal().isZero()) {
+    issues.warn("hydrodynamics", "no damping",
+                "with zero damping a simulated vehicle never reaches a steady speed");
+  }
+}
+
+void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) {
+  if (!top.has("sensors")) return;
+  const YAML::Node list = top.get("sensors");
+  if (!list.IsSequence()) {
+    issues.error("sensors", render(list), "expected a list of sensors");
+    return;
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Map m(list[i], indexed("sensors", i), issues);
+    if (!m.ok()) continue;
+    SensorConfig s;
+    bool ok = true;
+    if (auto name = m.string("name", true, "a unique name")) {
+      s.name = *name;
+      if (!valid_name(*name) || !names.insert(*name).second) {
+        issues.error(m.at("name"), *name, "a unique name of letters, digits, _ and -");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (auto type = m.string("type", true, "imu, dvl, depth, gps, ahrs or usbl")) {
+      bool found = false;
+      for (SensorType t : {SensorType::imu, SensorType::dvl, SensorType::depth, SensorType::gps,
+                           SensorType::ahrs, SensorType::usbl}) {
+        if (*type == to_string(t)) {
+          s.type = t;
+          found = true;
+        }
+      }
+      if (!found) {
+        issues.error(m.at("type"), *type, "expected imu, dvl, depth, gps, ahrs or usbl");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (!m.missing("mount", true, "{frame, position_m, rpy_rad | quaternion_wxyz}")) {
+      if (auto pose = read_pose(m.get("mount"), m.at("mount"), issues, frames, false)) {
+        s.mount = *pose;
+      } else {
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (auto rate = m.number("rate_Hz", true, "output rate in Hz, > 0")) {
+      if (!(*rate > 0.0 && std::isfinite(*rate))) {
+        issues.error(m.at("rate_Hz"), format_number(*rate), "must be > 0");
+        ok = false;
+      }
+      s.rate_Hz = *rate;
+    } else {
+      ok = false;
+    }
+    if (auto preset = m.string("preset", false, "a named specification")) s.preset = *preset;
+    if (m.has("specs") && ok) {
+      Map sp(m.get("specs"), m.at("specs"), issues);
+      if (sp.ok()) {
+        for (const auto& name : sensor_spec_names(s.type)) {
+          if (auto x = sp.number(name, false, "see docs/vehicle_config.md")) {
+            if (!(*x >= 0.0 && std::isfinite(*x))) {
+              issues.error(sp.at(name), format_number(*x), "must be >= 0 and finite");
+              ok = false;
+            }
+            s.specs.emplace_back(name, *x);
+          }
+        }
+        sp.finish();
+      }
+    }
+    m.finish();
+    if (ok) v.sensors.push_back(std::move(s));
+  }
+}
+
+void read_control_modes(Map& top, Vehicle& v, Issues& issues) {
+  if (!top.has("control_modes")) return;
+  Map modes(top.get("control_modes"), "control_modes", issues);
+  if (!modes.ok()) return;
+  for (const auto& kv : top.get("control_modes")) {
+    const std::string name = kv.first.Scalar();
+    modes.has(name);
+    Map m(kv.second, modes.at(name), issues);
+    if (!m.ok()) continue;
+    ControlMode mode;
+    mode.name = name;
+    bool ok = true;
+    if (!valid_name(name)) {
+      issues.error(m.path(), name, "a mode name of letters, digits, _ and -");
+      ok = false;
+    }
+    for (const auto& dkv : kv.second) {
+      const std::string key = dkv.first.Scalar();
+      auto dof = parse_dof(key);
+      if (!dof) continue;  // reported as an unknown key by finish()
+      m.has(key);
+      if (mode.dofs.contains(*dof)) {
+        issues.error(m.at(key), render(dkv.second),
+                     std::string("DOF ") + to_string(*dof) + " given twice (aliases name the same DOF)");
+        ok = false;
+        continue;
+      }
+      Map g(dkv.second, m.at(key), issues);
+      if (!g.ok()) {
+        ok = false;
+        continue;
+      }
+      PidGains gains;
+      gains.p = g.number("p", true, "proportional gain, >= 0").value_or(0.0);
+      gains.i = g.number_or("i", 0.0, "integral gain, >= 0");
+      gains.d = g.number_or("d", 0.0, "derivative gain, >= 0");
+      gains.integral_limit = g.number_or("integral_limit", kInf, "bound of the integral term, > 0");
+      gains.output_limit = g.number_or("output_limit", kInf, "bound of the output, > 0");
+      g.finish();
+      for (auto [k, x] : {std::pair<const char*, double>{"p", gains.p}, {"i", gains.i}, {"d", gains.d}}) {
+        if (!(x >= 0.0 && std::isfinite(x))) {
+          issues.error(g.at(k), format_number(x), "must be >= 0 and finite");
+          ok = false;
+        }
+      }
+      for (auto [k, x] : {std::pair<const char*, double>{"integral_limit", gains.integral_limit},
+                          {"output_limit", gains.output_limit}}) {
+        if (!(x > 0.0)) {
+          issues.error(g.at(k), format_number(x), "must be > 0 (omit: unbounded)");
+          ok = false;
+        }
+      }
+      mode.dofs.insert(*dof);
+      mode.gains[static_cast<std::size_t>(index(*dof))] = gains;
+    }
+    m.finish();
+    if (mode.dofs.empty() && ok) {
+      issues.error(m.path(), render(kv.second), "a control mode needs at least one DOF");
+      ok = false;
+    }
+    if (ok) v.control_modes.push_back(std::move(mode));
+  }
+}
+
+Vehicle parse_vehicle(const YAML::Node& root, Issues& issues) {
+  Vehicle v;
+  Map top(root, "", issues);
+  if (!top.ok()) throw ConfigError(issues.errors);
+  if (auto name = top.string("name", true, "the vehicle's name")) {
+    v.name = *name;
+    if (!valid_name(*name)) issues.error("name", *name, "letters, digits, _ and - only");
+  }
+  v.description = top.string("description", false, "free text").value_or("");
+  const FrameMap frames = read_frames(top, issues);
+  read_body(top, v, issues);
+  read_hydrodynamics(top, v, issues);
+  read_thrusters(top, v, frames, issues);
+  read_sensors(top, v, frames, issues);
+  read_control_modes(top, v, issues);
+  top.finish();
+  if (v.num_allocation_columns() > kMaxAllocationColumns) {
+    issues.error("thrusters", std::to_string(v.num_allocation_columns()) + " allocation columns",
+                 "at most " + std::to_string(kMaxAllocationColumns) +
+                     " (one per fixed thruster, two per articulated one)");
+  }
+  if (!issues.errors.empty()) throw ConfigError(issues.errors);
+  v.warnings = issues.warnings;
+  return v;
+}
+
+// --- saving ---------------------------------------------------------------------------------------
+
+struct Num {
+  double v;
+};
+YAML::Emitter& operator<<(YAML::Emitter& out, Num n) {
+  if (std::isinf(n.v)) return out << (n.v > 0 ? ".inf" : "-.inf");
+  return out << format_number(n.v);
+}
+
+template <typename Seq>
+void emit_list(YAML::Emitter& out, const Seq& values) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (double x : values) out << Num{x};
+  out << YAML::EndSeq;
+}
+
+void emit_vec(YAML::Emitter& out, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::vector<double> values(v.data(), v.data() + v.size());
+  emit_list(out, values);
+}
+
+template <typename M>
+void emit_matrix(YAML::Emitter& out, const M& m) {
+  if (m.isDiagonal(0.0)) {
+    emit_vec(out, m.diagonal());
+    return;
+  }
+  out << YAML::BeginSeq;
+  for (int r = 0; r < m.rows(); ++r) {
+    Eigen::VectorXd row = m.row(r).transpose();
+    emit_vec(out, row);
+  }
+  out << YAML::EndSeq;
+}
+
+void emit_pose(YAML::Emitter& out, const Pose& p) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "position_m" << YAML::Value;
+  emit_vec(out, p.position_m);
+  out << YAML::Key << "quaternion_wxyz" << YAML::Value;
+  emit_list(out, std::vector<double>{p.orientation.w(), p.orientation.x(), p.orientation.y(),
+                                     p.orientation.z()});
+  const Vector3 rpy = p.rpy();
+  out << YAML::Comment("rpy_rad: [" + format_number(rpy.x()) + ", " + format_number(rpy.y()) +
+                       ", " + format_number(rpy.z()) + "]");
+  out << YAML::EndMap;
+}
+
+void emit_limits(YAML::Emitter& out, const Limits& l) {
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "min" << YAML::Value << Num{l.min}
+      << YAML::Key << "max" << YAML::Value << Num{l.max} << YAML::EndMap;
+}
+
+void emit_shape(YAML::Emitter& out, const ThrustCurveShape& s, bool with_voltage) {
+  if (!s.coefficients.empty()) {
+    out << YAML::Key << "coefficients" << YAML::Value;
+    emit_list(out, s.coefficients);
+  } else {
+    if (!s.forward.empty()) {
+      out << YAML::Key << "forward" << YAML::Value;
+      emit_list(out, s.forward);
+    }
+    if (!s.reverse.empty()) {
+      out << YAML::Key << "reverse" << YAML::Value;
+      emit_list(out, s.reverse);
+    }
+  }
+  out << YAML::Key << "dead_band" << YAML::Value;
+  emit_list(out, std::vector<double>{s.dead_band_min, s.dead_band_max});
+  if (with_voltage || !std::isnan(s.voltage_V)) {
+    out << YAML::Key << "voltage_V" << YAML::Value << Num{s.voltage_V};
+  }
+}
+
+void emit_curve(YAML::Emitter& out, const ThrustCurveSpec& c) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "command_range" << YAML::Value;
+  emit_list(out, std::vector<double>{c.command_min, c.command_max});
+  if (c.voltage_aware()) {
+    if (!std::isnan(c.nominal_voltage_V))
+      out << YAML::Key << "nominal_voltage_V" << YAML::Value << Num{c.nominal_voltage_V};
+    out << YAML::Key << "voltage_table" << YAML::Value << YAML::BeginSeq;
+    for (const auto& s : c.shapes) {
+      out << YAML::BeginMap;
+      emit_shape(out, s, true);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  } else if (!c.shapes.empty()) {
+    emit_shape(out, c.shapes.front(), false);
+  }
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+Vehicle load_vehicle_from_string(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                  std::to_string(e.mark.column + 1),
+                      "not valid YAML: " + e.msg);
+  }
+  Issues issues;
+  return parse_vehicle(root, issues);
+}
+
+Vehicle load_vehicle(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("file", path, "cannot be opened for reading");
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_vehicle_from_string(text.str(), path);
+}
+
+std::string vehicle_to_yaml(const Vehicle& v) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  out << YAML::Comment("mvp-gnc vehicle, canonical form: poses in the body frame (FRD, origin at "
+                       "the CG)");
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << v.name;
+  if (!v.description.empty()) out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << v.description;
+  const RigidBody& b = v.body;
+  out << YAML::Key << "body" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mass_kg" << YAML::Value << Num{b.mass_kg};
+  out << YAML::Key << "inertia_kg_m2" << YAML::Value;
+  emit_matrix(out, b.inertia_kg_m2);
+  out << YAML::Key << "cb_m" << YAML::Value;
+  emit_vec(out, b.cb_m);
+  out << YAML::Key << "volume_m3" << YAML::Value << Num{b.volume_m3};
+  out << YAML::Key << "water_density_kg_m3" << YAML::Value << Num{b.water_density_kg_m3};
+  out << YAML::Key << "hull" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "shape" << YAML::Value << to_string(b.hull.shape);
+  out << YAML::Key << "length_m" << YAML::Value << Num{b.hull.length_m};
+  if (b.hull.shape == HullShape::cylinder) {
+    out << YAML::Key << "diameter_m" << YAML::Value << Num{b.hull.diameter_m};
+  } else {
+    out << YAML::Key << "width_m" << YAML::Value << Num{b.hull.width_m};
+    out << YAML::Key << "height_m" << YAML::Value << Num{b.hull.height_m};
+  }
+  out << YAML::EndMap << YAML::EndMap;
+
+  out << YAML::Key << "hydrodynamics" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "added_mass" << YAML::Value;
+  emit_matrix(out, v.hydrodynamics.added_mass);
+  out << YAML::Key << "linear_damping" << YAML::Value;
+  emit_matrix(out, v.hydrodynamics.linear_damping);
+  out << YAML::Key << "quadratic_damping" << YAML::Value;
+  emit_matrix(out, v.hydrodynamics.quadratic_damping);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "thrusters" << YAML::Value << YAML::BeginSeq;
+  for (const auto& t : v.thrusters) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << t.name;
+    out << YAML::Key << "kind" << YAML::Value << to_string(t.kind);
+    out << YAML::Key << "pose" << YAML::Value;
+    emit_pose(out, t.pose);
+    out << YAML::Key << "thrust_curve" << YAML::Value;
+    emit_curve(out, t.thrust_curve);
+    out << YAML::Key << "limits_N" << YAML::Value;
+    emit_limits(out, t.limits_N);
+    if (std::isfinite(t.slew_N_per_s))
+      out << YAML::Key << "slew_N_per_s" << YAML::Value << Num{t.slew_N_per_s};
+    if (t.articulation) {
+      const Articulation& a = *t.articulation;
+      out << YAML::Key << "articulation" << YAML::Value << YAML::BeginMap;
+      out << YAML::Key << "axis" << YAML::Value;
+      emit_vec(out, a.axis);
+      out << YAML::Key << "angle_limits_rad" << YAML::Value;
+      emit_limits(out, a.angle_limits_rad);
+      out << YAML::Key << "speed_rad_s" << YAML::Value << Num{a.speed_rad_s};
+      out << YAML::Key << "reversible" << YAML::Value << a.reversible;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+
+  if (!v.sensors.empty()) {
+    out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+    for (const auto& s : v.sensors) {
+      out << YAML::BeginMap;
+      out << YAML::Key << "name" << YAML::Value << s.name;
+      out << YAML::Key << "type" << YAML::Value << to_string(s.type);
+      out << YAML::Key << "mount" << YAML::Value;
+      emit_pose(out, s.mount);
+      out << YAML::Key << "rate_Hz" << YAML::Value << Num{s.rate_Hz};
+      if (!s.preset.empty()) out << YAML::Key << "preset" << YAML::Value << s.preset;
+      if (!s.specs.empty()) {
+        out << YAML::Key << "specs" << YAML::Value << YAML::BeginMap;
+        for (const auto& [key, value] : s.specs) out << YAML::Key << key << YAML::Value << Num{value};
+        out << YAML::EndMap;
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+
+  if (!v.control_modes.empty()) {
+    out << YAML::Key << "control_modes" << YAML::Value << YAML::BeginMap;
+    for (const auto& mode : v.control_modes) {
+      out << YAML::Key << mode.name << YAML::Value << YAML::BeginMap;
+      for (Dof dof : mode.dofs.to_vector()) {
+        const PidGains& g = mode.gain(dof);
+        out << YAML::Key << to_string(dof) << YAML::Value << YAML::Flow << YAML::BeginMap;
+        out << YAML::Key << "p" << YAML::Value << Num{g.p};
+        out << YAML::Key << "i" << YAML::Value << Num{g.i};
+        out << YAML::Key << "d" << YAML::Value << Num{g.d};
+        out << YAML::Key << "integral_limit" << YAML::Value << Num{g.integral_limit};
+        out << YAML::Key << "output_limit" << YAML::Value << Num{g.output_limit};
+        out << YAML::EndMap;
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+void save_vehicle(const Vehicle& vehicle, const std::string& path) {
+  const std::string text = vehicle_to_yaml(vehicle);
+  std::ofstream out(path);
+  if (!out) throw ConfigError("file", path, "cannot be opened for writing");
+  out << text;
+  if (!out) throw ConfigError("file", path, "could not be written");
+}
+
+Vehicle validated(const Vehicle& vehicle) {
+  return load_vehicle_from_string(vehicle_to_yaml(vehicle), "vehicle " + vehicle.name);
+}
+
+}  // namespace mvp
