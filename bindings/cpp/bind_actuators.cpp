@@ -1,0 +1,129 @@
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "mvp/actuators/thrust_curve.hpp"
+#include "numpy_args.hpp"
+
+namespace py = pybind11;
+using namespace mvp;
+
+void bind_actuators(py::module_& m) {
+  py::class_<ThrustCurveShape>(m, "ThrustCurveShape",
+                               "A thrust curve at one supply voltage, as in the vehicle YAML.")
+      .def(py::init<>())
+      .def_readwrite("coefficients", &ThrustCurveShape::coefficients,
+                     "One polynomial for both directions: N per u^i, low -> high degree.")
+      .def_readwrite("forward", &ThrustCurveShape::forward, "Forward-branch polynomial.")
+      .def_readwrite("reverse", &ThrustCurveShape::reverse, "Reverse-branch polynomial.")
+      .def_readwrite("dead_band_min", &ThrustCurveShape::dead_band_min, "Command, <= 0.")
+      .def_readwrite("dead_band_max", &ThrustCurveShape::dead_band_max, "Command, >= 0.")
+      .def_readwrite("voltage_V", &ThrustCurveShape::voltage_V, "Supply voltage, V (nan: unstated).");
+
+  py::class_<ThrustCurveSpec>(m, "ThrustCurveSpec", "The `thrust_curve` block of a thruster.")
+      .def(py::init<>())
+      .def_readwrite("command_min", &ThrustCurveSpec::command_min)
+      .def_readwrite("command_max", &ThrustCurveSpec::command_max)
+      .def_readwrite("shapes", &ThrustCurveSpec::shapes,
+                     "One shape (plain curve) or several at increasing voltage_V.")
+      .def_readwrite("nominal_voltage_V", &ThrustCurveSpec::nominal_voltage_V)
+      .def_property_readonly("voltage_aware", &ThrustCurveSpec::voltage_aware);
+
+  py::class_<ThrustCommand>(m, "ThrustCommand", "What ThrustCurve.command() gives.")
+      .def_readonly("command", &ThrustCommand::command, "Command to send (normalised).")
+      .def_readonly("force_N", &ThrustCommand::force_N, "Force that command gives, N.")
+      .def_readonly("saturated", &ThrustCommand::saturated,
+                    "True when the requested force was not reachable.")
+      .def_readonly("status", &ThrustCommand::status)
+      .def("__iter__", [](const ThrustCommand& c) {
+        return py::iter(py::make_tuple(c.command, c.force_N, c.saturated));
+      })
+      .def("__repr__", [](const ThrustCommand& c) {
+        return "ThrustCommand(command=" + std::to_string(c.command) +
+               ", force_N=" + std::to_string(c.force_N) +
+               ", saturated=" + (c.saturated ? "True" : "False") + ")";
+      });
+
+  py::class_<ThrustCurve>(m, "ThrustCurve", R"doc(
+Static thrust curve F(u) of a thruster: force in N for a normalised command u.
+
+F is a polynomial in u (coefficients low -> high degree, paper Eq. 4), or separate forward and
+reverse polynomials, with an optional dead band [d-, d+] of commands that give no thrust. Only the
+monotone part of each branch next to the dead band is used for inversion; its ends give the
+achievable range [min_force_N, max_force_N]. command(F) inverts exactly (1e-9 N) where F is
+reachable, else returns the nearest reachable force flagged saturated; 0 N gives u = 0.
+)doc")
+      .def(py::init([](const std::vector<double>& coefficients, std::pair<double, double> range,
+                       std::pair<double, double> dead_band) {
+             ThrustCurveSpec spec;
+             spec.command_min = range.first;
+             spec.command_max = range.second;
+             ThrustCurveShape shape;
+             shape.coefficients = coefficients;
+             shape.dead_band_min = dead_band.first;
+             shape.dead_band_max = dead_band.second;
+             spec.shapes.push_back(shape);
+             return ThrustCurve(spec);
+           }),
+           py::arg("coefficients"), py::arg("command_range") = std::pair<double, double>(-1.0, 1.0),
+           py::arg("dead_band") = std::pair<double, double>(0.0, 0.0),
+           "coefficients: N per u^i, low -> high degree; command_range: (min, max) command; "
+           "dead_band: (min, max) commands with no thrust. Raises ConfigError on a bad curve.")
+      .def(py::init<const ThrustCurveSpec&, const std::string&>(), py::arg("spec"),
+           py::arg("path") = "thrust_curve", "From a vehicle's thrust-curve block.")
+      .def("force",
+           [](const ThrustCurve& c, const py::object& u) {
+             return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.force(x); });
+           },
+           py::arg("command"), "F(u) in N (scalar or array); u is clamped to the command range.")
+      .def("slope",
+           [](const ThrustCurve& c, const py::object& u) {
+             return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.slope(x); });
+           },
+           py::arg("command"), "dF/du in N per unit command (scalar or array).")
+      .def("command", &ThrustCurve::command, py::arg("force_N"),
+           "The command for a force request in N: ThrustCommand(command, force_N, saturated).")
+      .def("command_array",
+           [](const ThrustCurve& c, const py::object& forces) {
+             const Eigen::VectorXd f = py_args::dynamic_vector(forces, "force_N");
+             py::array_t<double> u(f.size()), achieved(f.size());
+             py::array_t<bool> sat(f.size());
+             auto pu = u.mutable_unchecked<1>();
+             auto pf = achieved.mutable_unchecked<1>();
+             auto ps = sat.mutable_unchecked<1>();
+             for (Eigen::Index i = 0; i < f.size(); ++i) {
+               const ThrustCommand r = c.command(f[i]);
+               pu(i) = r.command;
+               pf(i) = r.force_N;
+               ps(i) = r.saturated;
+             }
+             return py::make_tuple(u, achieved, sat);
+           },
+           py::arg("force_N"),
+           "Vectorised command(): (commands, achieved forces N, saturated) arrays of shape (n,).")
+      .def_property_readonly("min_force_N", &ThrustCurve::min_force_N, "Most negative force, N.")
+      .def_property_readonly("max_force_N", &ThrustCurve::max_force_N, "Largest force, N.")
+      .def_property_readonly("min_forward_force_N", &ThrustCurve::min_forward_force_N,
+                             "Force at the forward dead-band edge, N.")
+      .def_property_readonly("max_reverse_force_N", &ThrustCurve::max_reverse_force_N,
+                             "Force at the reverse dead-band edge, N.")
+      .def_property_readonly("min_usable_command", &ThrustCurve::min_usable_command,
+                             "Command where min_force_N is reached.")
+      .def_property_readonly("max_usable_command", &ThrustCurve::max_usable_command,
+                             "Command where max_force_N is reached.")
+      .def_property_readonly("dead_band", [](const ThrustCurve& c) {
+        return std::make_pair(c.dead_band_min(), c.dead_band_max());
+      }, "(min, max) commands of the dead band at the current voltage.")
+      .def_property_readonly("command_range", [](const ThrustCurve& c) {
+        return std::make_pair(c.command_min(), c.command_max());
+      })
+      .def_property_readonly("voltage_aware", &ThrustCurve::voltage_aware)
+      .def_property_readonly("voltage_V", &ThrustCurve::voltage_V, "Current supply voltage, V.")
+      .def("set_voltage", &ThrustCurve::set_voltage, py::arg("voltage_V"),
+           "Re-evaluate a voltage-aware curve at V; saturated outside the table's voltages.")
+      .def_property_readonly("spec", &ThrustCurve::spec)
+      .def("__repr__", [](const ThrustCurve& c) {
+        return "ThrustCurve(force " + std::to_string(c.min_force_N()) + " .. " +
+               std::to_string(c.max_force_N()) + " N)";
+      });
+}

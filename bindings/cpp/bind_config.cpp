@@ -1,0 +1,179 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+
+#include "mvp/config/vehicle.hpp"
+#include "mvp/config/vehicle_yaml.hpp"
+
+namespace py = pybind11;
+using namespace mvp;
+
+namespace {
+
+Eigen::Vector4d wxyz(const Quaternion& q) { return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()); }
+
+py::dict gains_dict(const ControlMode& mode) {
+  py::dict d;
+  for (Dof dof : mode.dofs.to_vector()) d[to_string(dof)] = mode.gain(dof);
+  return d;
+}
+
+}  // namespace
+
+void bind_config(py::module_& m) {
+  py::class_<Limits>(m, "Limits", "A closed interval [min, max].")
+      .def(py::init<double, double>(), py::arg("min"), py::arg("max"))
+      .def_readonly("min", &Limits::min)
+      .def_readonly("max", &Limits::max)
+      .def("__iter__", [](const Limits& l) { return py::iter(py::make_tuple(l.min, l.max)); })
+      .def("__repr__", [](const Limits& l) {
+        return "Limits(" + format_number(l.min) + ", " + format_number(l.max) + ")";
+      });
+
+  py::class_<Pose>(m, "Pose", "A frame's pose in its parent: p_parent = position_m + R·p_child.")
+      .def_property_readonly("position_m", [](const Pose& p) { return p.position_m; },
+                             "Origin in the parent frame, m, shape (3,).")
+      .def_property_readonly("quaternion_wxyz", [](const Pose& p) { return wxyz(p.orientation); },
+                             "Orientation (w, x, y, z), shape (4,).")
+      .def_property_readonly("rpy", &Pose::rpy, "ZYX Euler angles (roll, pitch, yaw), rad.")
+      .def_property_readonly("rotation", &Pose::rotation, "Rotation matrix child → parent (3, 3).");
+
+  py::enum_<ThrusterKind>(m, "ThrusterKind")
+      .value("fixed", ThrusterKind::fixed)
+      .value("articulated", ThrusterKind::articulated);
+
+  py::class_<Articulation>(m, "Articulation", "The servo of an articulated thruster.")
+      .def_property_readonly("axis", [](const Articulation& a) { return a.axis; },
+                             "Servo axis (unit) in the thruster's base frame.")
+      .def_readonly("angle_limits_rad", &Articulation::angle_limits_rad)
+      .def_readonly("speed_rad_s", &Articulation::speed_rad_s, "Servo slew rate, rad/s.")
+      .def_readonly("reversible", &Articulation::reversible);
+
+  py::class_<ThrusterConfig>(m, "Thruster", "A thruster of the vehicle (body frame, FRD, about the CG).")
+      .def_readonly("name", &ThrusterConfig::name)
+      .def_readonly("kind", &ThrusterConfig::kind)
+      .def_readonly("pose", &ThrusterConfig::pose,
+                    "Pose in the body frame; thrust along its +x (base frame at servo angle 0).")
+      .def_property_readonly("direction", &ThrusterConfig::direction,
+                             "Unit thrust direction in the body frame, shape (3,).")
+      .def_readonly("thrust_curve", &ThrusterConfig::thrust_curve, "The thrust-curve block.")
+      .def("curve", [](const ThrusterConfig& t) { return ThrustCurve(t.thrust_curve); },
+           "A ThrustCurve built from this thruster's block.")
+      .def_readonly("limits_N", &ThrusterConfig::limits_N, "Force limits as configured, N.")
+      .def_readonly("effective_limits_N", &ThrusterConfig::effective_limits_N,
+                    "Force limits within what the thrust curve can give, N.")
+      .def_readonly("slew_N_per_s", &ThrusterConfig::slew_N_per_s,
+                    "Largest change of force per second (inf: unlimited).")
+      .def_readonly("articulation", &ThrusterConfig::articulation, "Servo, or None when fixed.");
+
+  py::enum_<HullShape>(m, "HullShape").value("cylinder", HullShape::cylinder).value("box", HullShape::box);
+  py::class_<Hull>(m, "Hull", "Hull dimensions, m (a cylinder lies along body x).")
+      .def_readonly("shape", &Hull::shape)
+      .def_readonly("length_m", &Hull::length_m)
+      .def_readonly("diameter_m", &Hull::diameter_m)
+      .def_readonly("width_m", &Hull::width_m)
+      .def_readonly("height_m", &Hull::height_m);
+
+  py::class_<RigidBody>(m, "RigidBody", "Mass properties about the CG, body frame.")
+      .def_readonly("mass_kg", &RigidBody::mass_kg)
+      .def_property_readonly("inertia_kg_m2", [](const RigidBody& b) { return b.inertia_kg_m2; },
+                             "Inertia about the CG, kg m², shape (3, 3).")
+      .def_property_readonly("cb_m", [](const RigidBody& b) { return b.cb_m; },
+                             "Centre of buoyancy relative to the CG, m, shape (3,).")
+      .def_readonly("volume_m3", &RigidBody::volume_m3, "Displaced volume, m³.")
+      .def_readonly("water_density_kg_m3", &RigidBody::water_density_kg_m3)
+      .def_readonly("hull", &RigidBody::hull)
+      .def_property_readonly("weight_N", &RigidBody::weight_N)
+      .def_property_readonly("buoyancy_N", &RigidBody::buoyancy_N, "Buoyancy fully submerged, N.");
+
+  py::class_<Hydrodynamics>(m, "Hydrodynamics",
+                            "Fossen's matrices over (u v w p q r), positive magnitudes, (6, 6).")
+      .def_property_readonly("added_mass", [](const Hydrodynamics& h) { return h.added_mass; })
+      .def_property_readonly("linear_damping", [](const Hydrodynamics& h) { return h.linear_damping; })
+      .def_property_readonly("quadratic_damping",
+                             [](const Hydrodynamics& h) { return h.quadratic_damping; });
+
+  py::enum_<SensorType>(m, "SensorType")
+      .value("imu", SensorType::imu).value("dvl", SensorType::dvl).value("depth", SensorType::depth)
+      .value("gps", SensorType::gps).value("ahrs", SensorType::ahrs).value("usbl", SensorType::usbl);
+  py::class_<SensorConfig>(m, "Sensor", "A sensor and its mount in the body frame.")
+      .def_readonly("name", &SensorConfig::name)
+      .def_readonly("type", &SensorConfig::type)
+      .def_readonly("mount", &SensorConfig::mount)
+      .def_readonly("rate_Hz", &SensorConfig::rate_Hz)
+      .def_readonly("preset", &SensorConfig::preset)
+      .def_property_readonly("specs", [](const SensorConfig& s) {
+        py::dict d;
+        for (const auto& [k, v] : s.specs) d[k.c_str()] = v;
+        return d;
+      });
+
+  py::class_<PidGains>(m, "PidGains", "PID gains of one DOF.")
+      .def_readonly("p", &PidGains::p)
+      .def_readonly("i", &PidGains::i)
+      .def_readonly("d", &PidGains::d)
+      .def_readonly("integral_limit", &PidGains::integral_limit)
+      .def_readonly("output_limit", &PidGains::output_limit)
+      .def("__repr__", [](const PidGains& g) {
+        return "PidGains(p=" + format_number(g.p) + ", i=" + format_number(g.i) +
+               ", d=" + format_number(g.d) + ", integral_limit=" + format_number(g.integral_limit) +
+               ", output_limit=" + format_number(g.output_limit) + ")";
+      });
+
+  py::class_<ControlMode>(m, "ControlMode", "A named set of DOFs with PID gains per DOF.")
+      .def_readonly("name", &ControlMode::name)
+      .def_property_readonly("dofs", [](const ControlMode& c) {
+        py::list names;
+        for (Dof d : c.dofs.to_vector()) names.append(to_string(d));
+        return names;
+      }, "Canonical DOF names in DOF order.")
+      .def_property_readonly("gains", &gains_dict, "DOF name → PidGains.");
+
+  py::class_<Vehicle>(m, "Vehicle", R"doc(
+A vehicle description loaded from YAML (see docs/vehicle_config.md): body frame FRD with its origin
+at the CG, SI units. `warnings` lists suspicious but legal values (`path = value: expected`).
+)doc")
+      .def_readonly("name", &Vehicle::name)
+      .def_readonly("description", &Vehicle::description)
+      .def_readonly("body", &Vehicle::body)
+      .def_readonly("hydrodynamics", &Vehicle::hydrodynamics)
+      .def_readonly("thrusters", &Vehicle::thrusters)
+      .def_readonly("sensors", &Vehicle::sensors)
+      .def_readonly("control_modes", &Vehicle::control_modes)
+      .def_readonly("warnings", &Vehicle::warnings)
+      .def_property_readonly("num_allocation_columns", &Vehicle::num_allocation_columns,
+                             "N fixed + 2 M articulated thrusters (paper Eq. 5).")
+      .def("mode", [](const Vehicle& v, const std::string& name) {
+        const ControlMode* mode = v.find_mode(name);
+        if (mode == nullptr) {
+          std::string known;
+          for (const auto& c : v.control_modes) known += (known.empty() ? "" : ", ") + c.name;
+          throw InputError("mode", name, "unknown control mode (defined: " + known + ")");
+        }
+        return *mode;
+      }, py::arg("name"), "The control mode of that name; ValueError if there is none.")
+      .def("thruster", [](const Vehicle& v, const std::string& name) {
+        const ThrusterConfig* t = v.find_thruster(name);
+        if (t == nullptr) throw InputError("thruster", name, "unknown thruster");
+        return *t;
+      }, py::arg("name"))
+      .def("to_yaml", &vehicle_to_yaml,
+           "Canonical YAML (poses in the body frame); loading it gives the same vehicle.")
+      .def("__eq__", &Vehicle::operator==)
+      .def("__repr__", [](const Vehicle& v) {
+        return "Vehicle(" + v.name + ", " + std::to_string(v.thrusters.size()) + " thrusters)";
+      });
+
+  m.def("load_vehicle",
+        [](const std::filesystem::path& path) { return load_vehicle(path.string()); },
+        py::arg("path"),
+        "Load and validate a vehicle YAML file. Raises ConfigError listing every violation.");
+  m.def("load_vehicle_string", &load_vehicle_from_string, py::arg("text"),
+        py::arg("source") = "<string>", "Load a vehicle from YAML text.");
+  m.def("save_vehicle",
+        [](const Vehicle& v, const std::filesystem::path& path) { save_vehicle(v, path.string()); },
+        py::arg("vehicle"), py::arg("path"), "Write the vehicle's canonical YAML to a file.");
+}

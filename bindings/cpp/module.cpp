@@ -1,0 +1,25 @@
+// mvp_gnc._core: the C++ core exposed to Python. One bind_<module>.cpp per C++ module.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bind_core(py::module_& m);
+void bind_actuators(py::module_& m);
+void bind_config(py::module_& m);
+#ifdef MVP_HAVE_CALIBRATION
+void bind_calibration(py::module_& m);
+#endif
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "mvp-gnc C++ core (use the mvp_gnc package, which re-exports it).";
+  m.attr("__version__") = MVP_VERSION;
+  bind_core(m);
+  bind_actuators(m);
+  bind_config(m);
+#ifdef MVP_HAVE_CALIBRATION
+  bind_calibration(m);
+  m.attr("HAVE_CALIBRATION") = true;
+#else
+  m.attr("HAVE_CALIBRATION") = false;
+#endif
+}

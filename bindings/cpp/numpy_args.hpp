@@ -1,0 +1,90 @@
+#pragma once
+// numpy arguments with their shapes checked: a wrong shape raises ValueError in the one message form
+// (`rpy = shape (2,): expected shape (3,)`), not pybind11's generic TypeError.
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "mvp/core/error.hpp"
+
+namespace mvp::py_args {
+
+namespace py = pybind11;
+
+inline std::string shape_text(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+    s += std::to_string(a.shape(i));
+    if (a.ndim() == 1 || i + 1 < a.ndim()) s += a.ndim() == 1 ? "," : ", ";
+  }
+  return s + ")";
+}
+
+inline py::array_t<double, py::array::c_style | py::array::forcecast> as_array(
+    const py::handle& obj, const std::string& name) {
+  try {
+    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  throw InputError(name, py::repr(obj).cast<std::string>(), "expected an array of numbers");
+}
+
+/// A fixed-size vector from any 1-D array-like of length N.
+template <int N>
+Eigen::Matrix<double, N, 1> vector(const py::handle& obj, const std::string& name) {
+  auto a = as_array(obj, name);
+  if (!a || a.ndim() != 1 || a.shape(0) != N) {
+    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+                     "expected shape (" + std::to_string(N) + ",)");
+  }
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = a.at(i);
+  return v;
+}
+
+/// A fixed-size matrix from a 2-D array-like of shape (R, C).
+template <int R, int C>
+Eigen::Matrix<double, R, C> matrix(const py::handle& obj, const std::string& name) {
+  auto a = as_array(obj, name);
+  if (!a || a.ndim() != 2 || a.shape(0) != R || a.shape(1) != C) {
+    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+                     "expected shape (" + std::to_string(R) + ", " + std::to_string(C) + ")");
+  }
+  Eigen::Matrix<double, R, C> m;
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < C; ++c) m(r, c) = a.at(r, c);
+  return m;
+}
+
+/// A 1-D vector of any length (or of length `n` when n >= 0).
+inline Eigen::VectorXd dynamic_vector(const py::handle& obj, const std::string& name, long n = -1) {
+  auto a = as_array(obj, name);
+  if (!a || a.ndim() != 1 || (n >= 0 && a.shape(0) != n)) {
+    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+                     n >= 0 ? "expected shape (" + std::to_string(n) + ",)"
+                            : std::string("expected a 1-D array"));
+  }
+  Eigen::VectorXd v(a.shape(0));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) v[i] = a.at(i);
+  return v;
+}
+
+/// f applied to a float (returns a float) or elementwise to an array (returns an array of its shape).
+template <typename F>
+py::object map_scalar_or_array(const py::object& obj, const std::string& name, F&& f) {
+  if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
+    return py::float_(f(obj.cast<double>()));
+  }
+  auto in = as_array(obj, name);
+  py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
+  const double* src = in.data();
+  double* dst = out.mutable_data();
+  for (py::ssize_t i = 0; i < in.size(); ++i) dst[i] = f(src[i]);
+  if (in.ndim() == 0) return py::float_(dst[0]);
+  return std::move(out);
+}
+
+}  // namespace mvp::py_args
