@@ -1,0 +1,152 @@
+# ALPHA AUV (URI / GSO Ocean Robotics): a torpedo AUV with 4 fixed thrusters, one of the three
+# vehicles run with MVP in Zhou et al., "Towards Modular and Accessible AUV Systems" (Fig. auv_platforms
+# B/C: "two vertical thrusters, one horizontal thruster, and one main thruster").
+#
+# Conventions (DESIGN.md): body frame = CG origin, FRD axes (x forward, y starboard, z down); SI units,
+# radians. Derivations of every estimated number are in examples/README.md ("ALPHA").
+#
+# What is MEASURED / published (MVP's ALPHA configuration): thruster poses in the URDF base_link, the
+# thrust polynomials, the force limits, the mass (24.8 kg + 6 kg foam), the PID gains.
+# What is ESTIMATED here (no published values): volume, inertia, CB offset, hull size, added mass,
+# damping, sensor mounting offsets. Replace them with identified values when logs are available.
+name: alpha
+description: "ALPHA AUV (URI), 1.6 m class torpedo, 4 fixed thrusters (surge, sway_bow, heave_bow, heave_stern); MVP thruster poses, polynomials and gains; hull and hydrodynamics are documented estimates"
+
+frames:
+  # ALPHA's URDF base_link is z-up (x forward, y port, z up). The CG link (our body frame) sits at
+  # (0.100, 0, 0.10) in base_link and is rolled by pi, which turns z-up/y-port into FRD.
+  # Conversion used by the loader: p_body = R_bf^T (p_base - t_bf), R_thr_body = R_bf^T R_thr_base.
+  base_link:
+    body_in_frame:
+      position_m: [0.100, 0.0, 0.10]
+      rpy_rad: [3.141592653589793, 0.0, 0.0]
+
+body:
+  mass_kg: 30.8                     # 24.8 kg vehicle + 6.0 kg syntactic foam (MVP ALPHA)
+  # Solid-cylinder approximation of the hull below (L = 1.6 m, r = 0.08 m, m = 30.8 kg) -- ESTIMATE:
+  #   Ixx = m r^2 / 2             = 30.8 * 0.08^2 / 2            = 0.0986 kg m^2
+  #   Iyy = Izz = m (3 r^2 + L^2)/12 = 30.8 * (0.0192 + 2.56) / 12 = 6.620 kg m^2
+  # A uniform cylinder overestimates Iyy/Izz when the heavy parts (batteries, electronics housings)
+  # sit mid-body: REMUS 100 (1.6 m, 30.5 kg) has Iyy = Izz = 3.45 kg m^2, about half. Tune from logs.
+  inertia_kg_m2: [0.0986, 6.620, 6.620]
+  # CB 1.0 cm above the CG (ESTIMATE). Fully submerged, the metacentric height is GM = BG = 0.010 m,
+  # i.e. a righting moment W*BG*sin(phi) = 302.1 * 0.010 = 3.02 N m per unit sin(angle) in roll and pitch.
+  cb_m: [0.0, 0.0, -0.010]
+  # ESTIMATE: slightly positive buoyancy, as usual for AUVs (floats up if power is lost).
+  #   B = rho V g = 1025 * 0.0303 * 9.81 = 304.7 N;  W = 30.8 * 9.81 = 302.1 N
+  #   B - W = +2.5 N = +0.84 % of W (target band +0.5 ... +1 %).
+  # Consistency: the equivalent cylinder 1.6 m x 0.16 m holds 0.0322 m^3; nose and tail taper take ~6 %.
+  volume_m3: 0.0303
+  water_density_kg_m3: 1025.0       # sea water (ALPHA's field tests were in Narragansett Bay)
+  hull:                             # ESTIMATE: 1.6 m class torpedo, 0.16 m diameter
+    shape: cylinder
+    length_m: 1.6
+    diameter_m: 0.16
+
+hydrodynamics:
+  # Positive magnitudes in M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau, DOF order u v w p q r.
+  # Added mass -- ESTIMATE: prolate spheroid with the hull's length and diameter (a = L/2 = 0.80 m,
+  # b = d/2 = 0.08 m), Lamb's k-factors as given in Fossen (2011) Sec. 6.4 (Imlay 1961):
+  #   e = sqrt(1 - (b/a)^2) = 0.99499,  m_s = 4/3 pi rho a b^2 = 21.98 kg
+  #   alpha0 = 2 (1 - e^2)/e^3 (1/2 ln((1+e)/(1-e)) - e) = 0.04057
+  #   beta0  = 1/e^2 - (1 - e^2)/(2 e^3) ln((1+e)/(1-e))   = 0.97971
+  #   Xu = alpha0/(2 - alpha0) m_s = 0.455 kg        (~1.5 % of m: slender body)
+  #   Yv = Zw = beta0/(2 - beta0) m_s = 21.11 kg
+  #   Kp = 0 (body of revolution: no added inertia in roll)
+  #   Mq = Nr = 1/5 (b^2 - a^2)^2 (alpha0 - beta0) / (2 (b^2 - a^2) + (b^2 + a^2)(beta0 - alpha0)) m_s
+  #           = 2.511 kg m^2
+  added_mass: [0.455, 21.11, 21.11, 0.0, 2.511, 2.511]
+  # Quadratic damping -- ESTIMATE, D_q = 1/2 rho C_d A (rho = 1025):
+  #   surge: C_d = 0.30 (streamlined hull with thruster ducts and mast), A = pi r^2 = 0.02011 m^2 -> 3.09
+  #   sway, heave: cross-flow C_d = 1.1 (circular cylinder, Re ~ 1e5), A = L d = 0.256 m^2      -> 144.3
+  #   pitch, yaw: strip theory, cross-flow on each slice, 1/2 rho C_d d Int|x|^3 dx
+  #               = 1/2 rho C_d d (L/2)^4 / 2 = 0.5*1025*1.1*0.16*0.4096/2                   -> 18.47
+  #   roll: skin friction alone gives 1/2 rho C_f 2 pi r^4 L = 0.002 (C_f = 0.01); 0.05 is an
+  #         allowance for the appendages (thruster tunnels, mast)                             -> 0.05
+  quadratic_damping: [3.09, 144.3, 144.3, 0.05, 18.47, 18.47]
+  # Linear damping -- ESTIMATE: a small fraction, D_l = D_q * 0.1 m/s (or rad/s), so the linear term
+  # dominates only below ~0.1 m/s; except roll: 0.11 N m s/rad gives a damping ratio of ~0.1 for the
+  # hydrostatic roll oscillation (critical = 2 sqrt(W*BG*(Ixx + Kp)) = 2 sqrt(3.02*0.0986) = 1.09).
+  linear_damping: [0.309, 14.43, 14.43, 0.11, 1.847, 1.847]
+
+# Thruster poses: MVP's ALPHA configuration, in the URDF base_link (z-up). Positive thrust acts along
+# each pose's +x. Body-frame values below were checked with examples/tools/check_thruster_directions.py.
+# Slew limits are omitted (unlimited): no measured ESC ramp data.
+thrusters:
+  - name: surge
+    kind: fixed
+    # base_link (-0.554, 0, 0.100), no rotation -> body r = (-0.654, 0, 0.000).
+    # Positive thrust pushes the vehicle FORWARD (+x body); torque arm r x d = 0 (on the CG line).
+    pose: {frame: base_link, position_m: [-0.554, 0.0, 0.100], rpy_rad: [0.0, 0.0, 0.0]}
+    thrust_curve:
+      coefficients: [0.5038, 31.49, 29.78, 139.5, -18.66, -113.1]   # MVP ALPHA surge thruster fit (N)
+    limits_N: {min: -30.0, max: 50.0}
+  - name: sway_bow
+    kind: fixed
+    # base_link (0.57635, 0, 0.105), yaw +pi/2 -> thrust along base +y = PORT; body r = (0.47635, 0, -0.005).
+    # Positive thrust pushes the bow to PORT (-y body); torque arm (-0.005, 0, -0.476): yaw nose-to-port.
+    pose: {frame: base_link, position_m: [0.57635, 0.0, 0.105], rpy_rad: [0.0, 0.0, 1.5707963267948966]}
+    thrust_curve:
+      coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+    limits_N: {min: -35.0, max: 35.0}
+  - name: heave_bow
+    kind: fixed
+    # base_link (0.48735, 0, 0.089), pitch +pi/2 -> thrust along base -z = DOWN; body r = (0.38735, 0, 0.011).
+    # Positive thrust pushes DOWN (+z body); torque arm (0, -0.387, 0): pitch nose-down.
+    pose: {frame: base_link, position_m: [0.48735, 0.0, 0.089], rpy_rad: [0.0, 1.5707963267948966, 0.0]}
+    thrust_curve:
+      coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+    # +/-40 N kept as in MVP's ALPHA config although this T200 fit only spans -36.4 ... +48.5 N:
+    # the loader warns that -40 N is unreachable; that warning is intended.
+    limits_N: {min: -40.0, max: 40.0}
+  - name: heave_stern
+    kind: fixed
+    # base_link (-0.28045, 0, 0.089), pitch +pi/2 -> DOWN; body r = (-0.38045, 0, 0.011).
+    # Positive thrust pushes DOWN (+z body); torque arm (0, +0.380, 0): pitch nose-up.
+    pose: {frame: base_link, position_m: [-0.28045, 0.0, 0.089], rpy_rad: [0.0, 1.5707963267948966, 0.0]}
+    thrust_curve:
+      coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+    limits_N: {min: -40.0, max: 40.0}   # same intended warning as heave_bow
+
+# Sensor mounts -- ESTIMATES (plausible places, not measured), given in base_link. The mounts with
+# roll pi have their axes aligned with the body FRD axes. Body-frame positions in the comments.
+sensors:
+  - name: imu
+    type: imu
+    mount: {frame: base_link, position_m: [0.15, 0.0, 0.10], rpy_rad: [3.141592653589793, 0.0, 0.0]}   # body (0.05, 0, 0): next to the CG
+    rate_Hz: 100.0
+  - name: ahrs
+    type: ahrs
+    mount: {frame: base_link, position_m: [0.05, 0.0, 0.13], rpy_rad: [3.141592653589793, 0.0, 0.0]}   # body (-0.05, 0, -0.03): in the electronics housing
+    rate_Hz: 50.0
+  - name: dvl
+    type: dvl
+    mount: {frame: base_link, position_m: [-0.20, 0.0, 0.02], rpy_rad: [3.141592653589793, 0.0, 0.0]}   # body (-0.30, 0, 0.08): under the hull, aft of the CG, looking down
+    rate_Hz: 5.0
+  - name: depth
+    type: depth
+    mount: {frame: base_link, position_m: [-0.35, 0.0, 0.10], rpy_rad: [3.141592653589793, 0.0, 0.0]}  # body (-0.45, 0, 0): pressure port on the aft end cap
+    rate_Hz: 10.0
+  - name: gps
+    type: gps
+    mount: {frame: base_link, position_m: [-0.10, 0.0, 0.30], rpy_rad: [3.141592653589793, 0.0, 0.0]}  # body (-0.20, 0, -0.20): antenna on a mast, 0.12 m above the hull top
+    rate_Hz: 5.0
+
+# PID gains: MVP's ALPHA values (p / i / d, integral limit = +/- value); output = force (N) or moment (N m).
+# A later issue may retune them (e.g. log-driven auto-tuning with mvp_gnc.tuning).
+control_modes:
+  flight:                                   # cruising: depth, speed, pitch, heading
+    z:     {p: 10.0, i: 0.1, d: 20.0, integral_limit: 20.0}
+    u:     {p: 10.0, i: 5.0, d: 5.0,  integral_limit: 30.0}
+    pitch: {p: 10.0, i: 0.0, d: 10.0, integral_limit: 20.0}
+    yaw:   {p: 15.0, i: 1.0, d: 10.0, integral_limit: 20.0}
+  hold3:                                    # station keeping: 3-D position + pitch and heading
+    x:     {p: 2.5,  i: 1.0,  d: 5.0, integral_limit: 10.0}
+    y:     {p: 2.5,  i: 1.0,  d: 5.0, integral_limit: 10.0}
+    z:     {p: 10.0, i: 1.0,  d: 5.0, integral_limit: 20.0}
+    pitch: {p: 10.0, i: 0.01, d: 5.0, integral_limit: 20.0}
+    yaw:   {p: 10.0, i: 0.2,  d: 5.0, integral_limit: 20.0}
+  teleop:                                   # joystick: surge speed, pitch rate, yaw rate
+    u:     {p: 1.0, i: 3.0, d: 5.0, integral_limit: 10.0}
+    q:     {p: 2.0, i: 0.5, d: 3.0, integral_limit: 20.0}
+    r:     {p: 2.0, i: 0.5, d: 3.0, integral_limit: 20.0}
