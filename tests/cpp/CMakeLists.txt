@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE MVP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
+file(GLOB MVP_TEST_SUPPORT CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_executable(mvp_tests ${MVP_TEST_SOURCES} ${MVP_TEST_SUPPORT})
+target_include_directories(mvp_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(mvp_tests PRIVATE mvp_core GTest::gtest_main)
+if(TARGET mvp_calibration)
+  target_link_libraries(mvp_tests PRIVATE mvp_calibration)
+  target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_CALIBRATION=1)
+endif()
+target_compile_definitions(mvp_tests PRIVATE
+  MVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MVP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# Every heap allocation in the test binary (the static core included) goes through the counters of
+# support/alloc_counter.cpp, so that tests can prove the real-time paths allocate nothing.
+target_link_options(mvp_tests PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
+gtest_discover_tests(mvp_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES ENVIRONMENT "MVP_SHARED_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
+
+# The vehicle's view: install the C++ package, then build and run a tiny program against it with
+# find_package(mvp_gnc) and mvp::core.
+add_test(NAME install_and_consume
+  COMMAND "${CMAKE_COMMAND}"
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test
+    -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/alpha/vehicle.yaml
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)

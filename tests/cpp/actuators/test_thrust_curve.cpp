@@ -1,0 +1,237 @@
+// Thrust curves: the ALPHA (MVP) polynomials, exact inversion, dead band, saturation, voltage
+// interpolation, bad curves, and no allocation on the real-time calls.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mvp/actuators/thrust_curve.hpp"
+#include "mvp/core/error.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace mvp {
+namespace {
+
+// MVP's ALPHA fits (force N of command u in [-1, 1], low -> high degree).
+const std::vector<double> kT200 = {0.06165, 20.32, 9.632, 93.05, -2.856, -74.1};
+const std::vector<double> kSurge = {0.5038, 31.49, 29.78, 139.5, -18.66, -113.1};
+
+ThrustCurveSpec spec_with(const std::vector<double>& c, double db_min = 0.0, double db_max = 0.0) {
+  ThrustCurveSpec spec;
+  ThrustCurveShape shape;
+  shape.coefficients = c;
+  shape.dead_band_min = db_min;
+  shape.dead_band_max = db_max;
+  spec.shapes.push_back(shape);
+  return spec;
+}
+
+TEST(ThrustCurve, T200ReachableRangeIsItsMonotoneBranch) {
+  const ThrustCurve curve(kT200);
+  // The published fit peaks at 48.48 N at u = 0.920 and bottoms at -36.41 N at u = -0.890.
+  EXPECT_NEAR(curve.max_force_N(), 48.48, 0.005);
+  EXPECT_NEAR(curve.max_usable_command(), 0.920, 0.0005);
+  EXPECT_NEAR(curve.min_force_N(), -36.41, 0.005);
+  EXPECT_NEAR(curve.min_usable_command(), -0.890, 0.0005);
+  // The slope vanishes at the branch ends (they are the extrema) and is positive inside.
+  EXPECT_NEAR(curve.slope(curve.max_usable_command()), 0.0, 1e-6);
+  EXPECT_NEAR(curve.slope(curve.min_usable_command()), 0.0, 1e-6);
+  for (double u = -0.88; u < 0.91; u += 0.01) EXPECT_GT(curve.slope(u), 0.0) << u;
+  // Beyond the peak the polynomial falls: commanding past it would give less thrust.
+  EXPECT_LT(curve.force(1.0), curve.max_force_N() - 1.0);
+}
+
+TEST(ThrustCurve, InversionIsExactOnRandomReachableForces) {
+  for (const auto& coeffs : {kT200, kSurge}) {
+    const ThrustCurve curve(coeffs);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> force(curve.min_force_N(), curve.max_force_N());
+    for (int k = 0; k < 20000; ++k) {
+      const double f = force(rng);
+      const ThrustCommand c = curve.command(f);
+      ASSERT_FALSE(c.saturated) << f;
+      ASSERT_EQ(c.status, Status::ok);
+      ASSERT_NEAR(curve.force(c.command), f, 1e-9) << f;
+      ASSERT_NEAR(c.force_N, f, 1e-9);
+      ASSERT_GE(c.command, curve.min_usable_command());
+      ASSERT_LE(c.command, curve.max_usable_command());
+    }
+  }
+}
+
+TEST(ThrustCurve, CommandIsMonotoneInForce) {
+  const ThrustCurve curve(kSurge);
+  double last = -2.0;
+  for (double f = curve.min_force_N(); f <= curve.max_force_N(); f += 0.01) {
+    const double u = curve.command(f).command;
+    EXPECT_GE(u, last) << f;
+    last = u;
+  }
+}
+
+TEST(ThrustCurve, ZeroRequestStopsTheMotorWhateverFOfZero) {
+  const ThrustCurve curve(kSurge);  // f(0) = 0.5038 N
+  const ThrustCommand c = curve.command(0.0);
+  EXPECT_EQ(c.command, 0.0);
+  EXPECT_EQ(c.force_N, 0.0);
+  EXPECT_FALSE(c.saturated);
+  EXPECT_EQ(curve.force(0.0), 0.0);
+  // A small positive force below f(0) is still reachable exactly, just below u = 0.
+  const ThrustCommand small = curve.command(0.2);
+  EXPECT_FALSE(small.saturated);
+  EXPECT_LT(small.command, 0.0);
+  EXPECT_NEAR(curve.force(small.command), 0.2, 1e-9);
+}
+
+TEST(ThrustCurve, UnreachableForcesGiveTheNearestReachableFlagged) {
+  const ThrustCurve curve(kT200);
+  const ThrustCommand hi = curve.command(60.0);
+  EXPECT_TRUE(hi.saturated);
+  EXPECT_EQ(hi.status, Status::saturated);
+  EXPECT_DOUBLE_EQ(hi.command, curve.max_usable_command());
+  EXPECT_DOUBLE_EQ(hi.force_N, curve.max_force_N());
+  const ThrustCommand lo = curve.command(-40.0);  // MVP's own heave limit, beyond reach
+  EXPECT_TRUE(lo.saturated);
+  EXPECT_DOUBLE_EQ(lo.command, curve.min_usable_command());
+  EXPECT_NEAR(lo.force_N, -36.41, 0.005);
+}
+
+TEST(ThrustCurve, NonFiniteRequestFallsBackToStop) {
+  const ThrustCurve curve(kT200);
+  for (double bad : {std::nan(""), double(INFINITY), -double(INFINITY)}) {
+    const ThrustCommand c = curve.command(bad);
+    EXPECT_EQ(c.status, Status::fallback);
+    EXPECT_EQ(c.command, 0.0);
+    EXPECT_EQ(c.force_N, 0.0);
+  }
+}
+
+TEST(ThrustCurve, DeadBandIsJumpedByNonZeroRequests) {
+  const ThrustCurve curve(spec_with(kT200, -0.09, 0.09));
+  EXPECT_EQ(curve.force(0.05), 0.0);
+  EXPECT_EQ(curve.force(-0.09), 0.0);
+  const double edge = curve.min_forward_force_N();
+  EXPECT_NEAR(edge, curve.force(0.09 + 1e-15), 1e-9);
+  EXPECT_GT(edge, 0.0);
+  const ThrustCommand tiny = curve.command(0.5 * edge);
+  EXPECT_DOUBLE_EQ(tiny.command, 0.09);  // jumps the dead band
+  EXPECT_TRUE(tiny.saturated);
+  const ThrustCommand tiny_rev = curve.command(-0.01);
+  EXPECT_DOUBLE_EQ(tiny_rev.command, -0.09);
+  const ThrustCommand above = curve.command(edge + 1.0);
+  EXPECT_FALSE(above.saturated);
+  EXPECT_GT(above.command, 0.09);
+  EXPECT_NEAR(curve.force(above.command), edge + 1.0, 1e-9);
+}
+
+TEST(ThrustCurve, AsymmetricBranches) {
+  ThrustCurveSpec spec;
+  ThrustCurveShape shape;
+  shape.forward = {0.0, 40.0, 10.0};   // 50 N at u = 1
+  shape.reverse = {0.0, 30.0, -5.0};   // -35 N at u = -1
+  shape.dead_band_min = -0.05;
+  shape.dead_band_max = 0.04;
+  spec.shapes.push_back(shape);
+  const ThrustCurve curve(spec);
+  EXPECT_NEAR(curve.max_force_N(), 50.0, 1e-12);
+  EXPECT_NEAR(curve.min_force_N(), -35.0, 1e-12);
+  EXPECT_NEAR(curve.force(0.5), 40 * 0.5 + 10 * 0.25, 1e-12);
+  EXPECT_NEAR(curve.force(-0.5), -15 - 1.25, 1e-12);
+  EXPECT_DOUBLE_EQ(curve.command(-1.0).command, -0.05);  // inside the gap: jumps the dead band
+  for (double f : {-30.0, -2.0, 3.0, 45.0}) {
+    EXPECT_NEAR(curve.force(curve.command(f).command), f, 1e-9);
+  }
+}
+
+TEST(ThrustCurve, UnidirectionalCommandRange) {
+  const ThrustCurve curve({0.0, 24.9953, 6.2616, 36.1127, 2.31299}, 0.0, 1.0);
+  EXPECT_EQ(curve.min_force_N(), 0.0);
+  const ThrustCommand rev = curve.command(-5.0);
+  EXPECT_EQ(rev.command, 0.0);
+  EXPECT_TRUE(rev.saturated);
+  EXPECT_NEAR(curve.force(curve.command(25.0).command), 25.0, 1e-9);
+}
+
+TEST(ThrustCurve, VoltageTableInterpolatesTheForce) {
+  ThrustCurveSpec spec;
+  for (double v : {12.0, 16.0, 20.0}) {
+    ThrustCurveShape s;
+    const double scale = std::pow(v / 16.0, 1.1);
+    for (double c : kT200) s.coefficients.push_back(c * scale);
+    s.dead_band_min = -0.1 * 12.0 / v;
+    s.dead_band_max = 0.1 * 12.0 / v;
+    s.voltage_V = v;
+    spec.shapes.push_back(s);
+  }
+  spec.nominal_voltage_V = 16.0;
+  ThrustCurve curve(spec);
+  EXPECT_TRUE(curve.voltage_aware());
+  EXPECT_DOUBLE_EQ(curve.voltage_V(), 16.0);
+  const ThrustCurve at12(spec.shapes[0].coefficients);
+  const ThrustCurve at16(spec.shapes[1].coefficients);
+  EXPECT_NEAR(curve.force(0.5), at16.force(0.5), 1e-12);
+  EXPECT_EQ(curve.set_voltage(14.0), Status::ok);
+  EXPECT_NEAR(curve.force(0.5), 0.5 * (at12.force(0.5) + at16.force(0.5)), 1e-12);
+  EXPECT_NEAR(curve.dead_band_max(), 0.5 * (0.1 + 0.075), 1e-15);
+  EXPECT_NEAR(curve.force(curve.command(20.0).command), 20.0, 1e-9);
+  EXPECT_EQ(curve.set_voltage(25.0), Status::saturated);  // clamped to 20 V
+  EXPECT_DOUBLE_EQ(curve.voltage_V(), 20.0);
+  EXPECT_EQ(curve.set_voltage(std::nan("")), Status::fallback);
+  EXPECT_DOUBLE_EQ(curve.voltage_V(), 20.0);  // kept
+}
+
+TEST(ThrustCurve, BadCurvesNameTheField) {
+  auto message = [](const ThrustCurveSpec& spec) {
+    try {
+      ThrustCurve c(spec, "thrusters[1].thrust_curve");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // Falling at the start of the forward branch.
+  EXPECT_NE(message(spec_with({0.0, -5.0, 0.0})).find(
+                "thrusters[1].thrust_curve.coefficients = [0, -5, 0]: force must increase"),
+            std::string::npos);
+  ThrustCurveSpec range = spec_with(kT200);
+  range.command_min = 0.5;
+  EXPECT_NE(message(range).find("thrusters[1].thrust_curve.command_range = [0.5, 1]"),
+            std::string::npos);
+  EXPECT_NE(message(spec_with(kT200, 0.1, 0.2)).find("thrusters[1].thrust_curve.dead_band"),
+            std::string::npos);
+  EXPECT_NE(message(spec_with(std::vector<double>(17, 1.0))).find("at most 16 coefficients"),
+            std::string::npos);
+  EXPECT_NE(message(spec_with({0.0, std::nan("")})).find("finite"), std::string::npos);
+  ThrustCurveSpec table = spec_with(kT200);
+  table.shapes.push_back(table.shapes[0]);
+  table.shapes[0].voltage_V = 16.0;
+  table.shapes[1].voltage_V = 12.0;
+  EXPECT_NE(message(table).find("voltage_table[1].voltage_V = 12: voltages must increase"),
+            std::string::npos);
+}
+
+TEST(ThrustCurve, RealTimeCallsAllocateNothing) {
+  ThrustCurveSpec spec;
+  for (double v : {12.0, 16.0}) {
+    ThrustCurveShape s;
+    s.coefficients = kT200;
+    s.voltage_V = v;
+    spec.shapes.push_back(s);
+  }
+  ThrustCurve curve(spec);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> force(-60.0, 60.0);
+  double sink = 0.0;
+  test::AllocationCounter counter;
+  for (int k = 0; k < 2000; ++k) {
+    sink += curve.command(force(rng)).command;
+    sink += curve.force(0.3);
+    if (k % 100 == 0) sink += static_cast<double>(curve.set_voltage(12.0 + k * 0.002));
+  }
+  const long allocations = counter.count();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace mvp

@@ -1,0 +1,121 @@
+// Vehicle config: ALPHA's URDF poses converted to FRD about the CG, round trip, strict errors.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "mvp/config/vehicle_yaml.hpp"
+
+namespace mvp {
+namespace {
+
+const std::string kSource = MVP_SOURCE_DIR;
+
+Vector3 body_direction(const ThrusterConfig& t) { return t.direction(); }
+
+TEST(VehicleYaml, AlphaPosesConvertToFrdAboutTheCg) {
+  const Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  ASSERT_EQ(v.thrusters.size(), 4u);
+  // base_link is z-up; the CG link is at (0.100, 0, 0.10) rolled by π. In FRD about the CG:
+  // p_body = Rx(π)ᵀ (p_base − (0.100, 0, 0.10)), i.e. x − 0.1, −y, −(z − 0.1).
+  struct Expect {
+    const char* name;
+    Vector3 position;
+    Vector3 direction;
+  } expected[] = {
+      {"surge", Vector3(-0.654, 0.0, 0.0), Vector3::UnitX()},
+      {"heave_bow", Vector3(0.38735, 0.0, 0.011), Vector3::UnitZ()},
+      {"heave_stern", Vector3(-0.38045, 0.0, 0.011), Vector3::UnitZ()},
+      {"sway_bow", Vector3(0.47635, 0.0, -0.005), -Vector3::UnitY()},
+  };
+  for (const auto& e : expected) {
+    const ThrusterConfig* t = v.find_thruster(e.name);
+    ASSERT_NE(t, nullptr) << e.name;
+    EXPECT_LT((t->pose.position_m - e.position).norm(), 1e-12) << e.name;
+    EXPECT_LT((body_direction(*t) - e.direction).norm(), 1e-12) << e.name;
+  }
+}
+
+TEST(VehicleYaml, AlphaWarnsThatReverseHeaveIsBeyondTheCurve) {
+  const Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  ASSERT_EQ(v.warnings.size(), 2u);
+  EXPECT_EQ(v.warnings[0].path, "thrusters[2].limits_N.min");
+  EXPECT_EQ(v.warnings[0].value, "-40");
+  EXPECT_NE(v.warnings[0].expected.find("-36.4051 N at u = -0.889784"), std::string::npos);
+  const ThrusterConfig* heave = v.find_thruster("heave_bow");
+  EXPECT_NEAR(heave->effective_limits_N.min, -36.405, 1e-3);
+  EXPECT_EQ(heave->effective_limits_N.max, 40.0);
+  EXPECT_EQ(heave->limits_N.min, -40.0);
+}
+
+TEST(VehicleYaml, EveryExampleRoundTripsExactly) {
+  for (const char* name : {"alpha", "articulated_auv", "bluerov2_heavy"}) {
+    const Vehicle v = load_vehicle(kSource + "/examples/" + name + "/vehicle.yaml");
+    const std::string text = vehicle_to_yaml(v);
+    const Vehicle again = load_vehicle_from_string(text);
+    EXPECT_TRUE(again == v) << name;
+    EXPECT_EQ(vehicle_to_yaml(again), text) << name;
+    EXPECT_EQ(again.warnings, v.warnings) << name;
+  }
+}
+
+TEST(VehicleYaml, ArticulatedThrusterKeepsItsServo) {
+  const Vehicle v = load_vehicle(kSource + "/examples/articulated_auv/vehicle.yaml");
+  EXPECT_EQ(v.num_fixed(), 2);
+  EXPECT_EQ(v.num_articulated(), 2);
+  EXPECT_EQ(v.num_allocation_columns(), 6);
+  for (const auto& t : v.thrusters) {
+    if (t.kind != ThrusterKind::articulated) continue;
+    ASSERT_TRUE(t.articulation.has_value());
+    EXPECT_FALSE(t.articulation->reversible);
+    EXPECT_DOUBLE_EQ(t.articulation->speed_rad_s, 1.0);
+    EXPECT_DOUBLE_EQ(t.limits_N.min, 0.0);
+    EXPECT_DOUBLE_EQ(t.limits_N.max, 25.0);
+    // Tilts about body y.
+    EXPECT_LT((t.pose.rotation() * t.articulation->axis - Vector3::UnitY()).norm(), 1e-12);
+  }
+}
+
+TEST(VehicleYaml, ReportsEveryErrorAtOnce) {
+  const std::string yaml = R"(
+name: broken
+body: {mass_kg: -1, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.03,
+       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
+hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
+                quadratic_damping: [1, 1, 1, 1, 1, 1]}
+thrusters:
+  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
+     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: 5, max: -5}}
+  - {name: b, kind: sideways, pose: {position_m: [0, 0], rpy_rad: [0, 0, 0]},
+     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}, colour: red}
+)";
+  try {
+    load_vehicle_from_string(yaml);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    std::vector<std::string> lines;
+    for (const auto& issue : e.issues()) lines.push_back(issue.to_string());
+    auto has = [&](const std::string& s) {
+      for (const auto& l : lines)
+        if (l.find(s) != std::string::npos) return true;
+      return false;
+    };
+    EXPECT_TRUE(has("body.mass_kg = -1: must be > 0"));
+    EXPECT_TRUE(has("thrusters[0].limits_N.max = -5: must be > thrusters[0].limits_N.min (5)"));
+    EXPECT_TRUE(has("thrusters[1].kind = sideways: expected fixed or articulated"));
+    EXPECT_TRUE(has("thrusters[1].pose.position_m = [0, 0]: expected a list of 3 numbers"));
+    EXPECT_TRUE(has("thrusters[1].colour = red: unknown key"));
+    EXPECT_EQ(lines.size(), 5u) << e.what();
+  }
+}
+
+TEST(VehicleYaml, UnreadableFileNamesIt) {
+  try {
+    load_vehicle("/nonexistent/vehicle.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "file = /nonexistent/vehicle.yaml: cannot be opened for reading");
+  }
+}
+
+}  // namespace
+}  // namespace mvp
