@@ -29,6 +29,20 @@ if(MVP_WITH_CERES)
   endif()
 endif()
 
+set(MVP_HAVE_IPOPT OFF)
+if(MVP_WITH_IPOPT)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(MVP_PC_IPOPT QUIET IMPORTED_TARGET ipopt)
+  endif()
+  if(MVP_PC_IPOPT_FOUND)
+    set(MVP_HAVE_IPOPT ON)
+    message(STATUS "mvp-gnc: Ipopt ${MVP_PC_IPOPT_VERSION}: offline allocation reference ON")
+  else()
+    mvp_optional_missing(MVP_WITH_IPOPT "Ipopt (pkg-config ipopt)" "apt-get install coinor-libipopt-dev")
+  endif()
+endif()
+
 # pybind11 >= 3.0 comes from the Python build requirements (Debian 12's 2.10 cannot handle numpy 2):
 # point CMake at the pip-installed one explicitly, never at /usr/lib/cmake/pybind11.
 macro(mvp_find_pybind11)

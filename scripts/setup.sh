@@ -9,6 +9,7 @@ APT_PACKAGES=(
   build-essential pkg-config          # compiler, pkg-config (Ipopt, GeographicLib)
   libeigen3-dev libyaml-cpp-dev libgeographiclib-dev   # the vehicle build
   libceres-dev                         # calibration and tuning tools
+  coinor-libipopt-dev                  # offline allocation reference
   libgtest-dev libgmock-dev            # C++ tests
   python3-venv
 )

@@ -6,8 +6,12 @@ namespace py = pybind11;
 void bind_core(py::module_& m);
 void bind_actuators(py::module_& m);
 void bind_config(py::module_& m);
+void bind_allocation(py::module_& m);
 #ifdef MVP_HAVE_CALIBRATION
 void bind_calibration(py::module_& m);
+#endif
+#ifdef MVP_HAVE_REFERENCE
+void bind_reference(py::module_& m);
 #endif
 
 PYBIND11_MODULE(_core, m) {
@@ -16,10 +20,17 @@ PYBIND11_MODULE(_core, m) {
   bind_core(m);
   bind_actuators(m);
   bind_config(m);
+  bind_allocation(m);
 #ifdef MVP_HAVE_CALIBRATION
   bind_calibration(m);
   m.attr("HAVE_CALIBRATION") = true;
 #else
   m.attr("HAVE_CALIBRATION") = false;
+#endif
+#ifdef MVP_HAVE_REFERENCE
+  bind_reference(m);
+  m.attr("HAVE_REFERENCE") = true;
+#else
+  m.attr("HAVE_REFERENCE") = false;
 #endif
 }

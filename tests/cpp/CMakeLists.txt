@@ -11,6 +11,10 @@ if(TARGET mvp_calibration)
   target_link_libraries(mvp_tests PRIVATE mvp_calibration)
   target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_CALIBRATION=1)
 endif()
+if(TARGET mvp_reference)
+  target_link_libraries(mvp_tests PRIVATE mvp_reference)
+  target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_REFERENCE=1)
+endif()
 target_compile_definitions(mvp_tests PRIVATE
   MVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MVP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # Every heap allocation in the test binary (the static core included) goes through the counters of

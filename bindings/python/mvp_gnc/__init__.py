@@ -11,6 +11,12 @@ world frame NED, body frame FRD with its origin at the CG, DOFs in the order
 """
 
 from ._core import (
+    AllocationResult,
+    Allocator,
+    AllocatorSettings,
+    DenseQpSolver,
+    QpSettings,
+    QpStatus,
     DOF_NAMES,
     HAVE_CALIBRATION,
     MIN_COS_PITCH,
@@ -50,6 +56,12 @@ from ._core import (
 )
 
 __all__ = [
+    "AllocationResult",
+    "Allocator",
+    "AllocatorSettings",
+    "DenseQpSolver",
+    "QpSettings",
+    "QpStatus",
     "DOF_NAMES",
     "HAVE_CALIBRATION",
     "MIN_COS_PITCH",

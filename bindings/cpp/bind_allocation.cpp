@@ -1,0 +1,222 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "mvp/allocation/allocator.hpp"
+#include "mvp/allocation/qp_solver.hpp"
+#include "numpy_args.hpp"
+
+namespace py = pybind11;
+using namespace mvp;
+
+namespace {
+
+DofSet dofs_from(const py::object& obj, const Vehicle* vehicle) {
+  DofSet set;
+  if (py::isinstance<py::str>(obj)) {
+    // A control mode's name, or one DOF name.
+    const std::string name = obj.cast<std::string>();
+    if (vehicle != nullptr) {
+      if (const ControlMode* mode = vehicle->find_mode(name)) return mode->dofs;
+    }
+    set.insert(dof_from_string(name, "dofs"));
+    return set;
+  }
+  for (const py::handle& item : obj) {
+    if (py::isinstance<Dof>(item)) {
+      set.insert(item.cast<Dof>());
+    } else {
+      set.insert(dof_from_string(py::str(item).cast<std::string>(), "dofs"));
+    }
+  }
+  return set;
+}
+
+py::list dof_names(DofSet s) {
+  py::list out;
+  for (Dof d : s.to_vector()) out.append(to_string(d));
+  return out;
+}
+
+// A Python-owned Allocator that remembers its vehicle (for mode names).
+struct PyAllocator {
+  Vehicle vehicle;
+  Allocator allocator;
+  PyAllocator(const Vehicle& v, const AllocatorSettings& s) : vehicle(v), allocator(v, s) {}
+};
+
+}  // namespace
+
+void bind_allocation(py::module_& m) {
+  py::enum_<QpStatus>(m, "QpStatus", "Outcome of the dense QP solver.")
+      .value("optimal", QpStatus::optimal)
+      .value("iteration_limit", QpStatus::iteration_limit)
+      .value("infeasible", QpStatus::infeasible)
+      .value("invalid_input", QpStatus::invalid_input)
+      .def("__str__", [](QpStatus s) { return std::string(to_string(s)); });
+
+  py::class_<QpSettings>(m, "QpSettings")
+      .def(py::init([](int max_iterations, double primal_tolerance, double dual_tolerance) {
+             return QpSettings{max_iterations, primal_tolerance, dual_tolerance};
+           }),
+           py::arg("max_iterations") = 200, py::arg("primal_tolerance") = 1e-10,
+           py::arg("dual_tolerance") = 1e-12)
+      .def_readwrite("max_iterations", &QpSettings::max_iterations)
+      .def_readwrite("primal_tolerance", &QpSettings::primal_tolerance)
+      .def_readwrite("dual_tolerance", &QpSettings::dual_tolerance);
+
+  py::class_<DenseQpSolver>(m, "DenseQpSolver", R"doc(
+Dense dual active-set QP solver (Goldfarb-Idnani, bounds handled natively, warm-started):
+    minimise ½ xᵀHx + fᵀx  subject to  lb ≤ x ≤ ub,  A x ≤ b.
+H must be symmetric positive definite. Sized once at construction; solve() allocates nothing.
+)doc")
+      .def(py::init<int, int, QpSettings>(), py::arg("max_variables"), py::arg("max_inequalities"),
+           py::arg("settings") = QpSettings{})
+      .def("solve",
+           [](DenseQpSolver& s, const py::object& H, const py::object& f, const py::object& lb,
+              const py::object& ub, const py::object& A, const py::object& b, bool warm_start) {
+             const Eigen::VectorXd fv = py_args::dynamic_vector(f, "f");
+             const long n = fv.size();
+             auto Ha = py_args::as_array(H, "H");
+             if (Ha.ndim() != 2 || Ha.shape(0) != n || Ha.shape(1) != n)
+               throw InputError("H", "shape " + py_args::shape_text(Ha),
+                                "expected (" + std::to_string(n) + ", " + std::to_string(n) + ")");
+             Eigen::MatrixXd Hm(n, n);
+             for (long i = 0; i < n; ++i)
+               for (long j = 0; j < n; ++j) Hm(i, j) = Ha.at(i, j);
+             const Eigen::VectorXd lbv = py_args::dynamic_vector(lb, "lb", n);
+             const Eigen::VectorXd ubv = py_args::dynamic_vector(ub, "ub", n);
+             Eigen::MatrixXd Am(0, n);
+             Eigen::VectorXd bv(0);
+             if (!A.is_none()) {
+               auto Aa = py_args::as_array(A, "A");
+               if (Aa.ndim() != 2 || Aa.shape(1) != n)
+                 throw InputError("A", "shape " + py_args::shape_text(Aa),
+                                  "expected (m, " + std::to_string(n) + ")");
+               Am.resize(Aa.shape(0), n);
+               for (long i = 0; i < Aa.shape(0); ++i)
+                 for (long j = 0; j < n; ++j) Am(i, j) = Aa.at(i, j);
+               bv = py_args::dynamic_vector(b, "b", Aa.shape(0));
+             }
+             const QpProblemView problem{Hm, fv, lbv, ubv, Am, bv};
+             const QpStatus status = s.solve(problem, warm_start);
+             return py::make_tuple(Eigen::VectorXd(s.solution()), status);
+           },
+           py::arg("H"), py::arg("f"), py::arg("lb"), py::arg("ub"), py::arg("A") = py::none(),
+           py::arg("b") = py::none(), py::arg("warm_start") = true,
+           "Solve; returns (x (n,), QpStatus). Arrays are copied (this wrapper is for tests and "
+           "scripting; the C++ call itself allocates nothing).")
+      .def_property_readonly("iterations", &DenseQpSolver::iterations)
+      .def_property_readonly("objective", &DenseQpSolver::objective)
+      .def_property_readonly("max_violation", &DenseQpSolver::max_violation)
+      .def("reset_warm_start", &DenseQpSolver::reset_warm_start);
+
+  py::class_<AllocatorSettings>(m, "AllocatorSettings", "Settings of the thruster allocator.")
+      .def(py::init<>())
+      .def_property("dof_weights",
+                    [](const AllocatorSettings& s) { return s.dof_weights; },
+                    [](AllocatorSettings& s, const std::array<double, kNumDofs>& w) { s.dof_weights = w; },
+                    "Per-DOF weights (12, DOF order); nan = default (1 forces, 1/lever arm moments).")
+      .def_readwrite("regularization", &AllocatorSettings::regularization,
+                     "ε relative to max diag(MᵀW²M): least-norm tie-breaking.")
+      .def_readwrite("polygon_sides", &AllocatorSettings::polygon_sides,
+                     "Sides of the polygon inscribed in |F| ≤ T_max (articulated thrusters).")
+      .def_readwrite("tolerance", &AllocatorSettings::tolerance,
+                     "Relative wrench error below which the status is ok.")
+      .def_readwrite("qp", &AllocatorSettings::qp);
+
+  py::class_<AllocationResult>(m, "AllocationResult", "Outputs of one allocation cycle.")
+      .def_property_readonly("forces_N", [](const AllocationResult& r) { return r.forces_N; },
+                             "(N,) signed force along each thruster's direction, N.")
+      .def_property_readonly("servo_angles_rad", [](const AllocationResult& r) { return r.servo_angles_rad; },
+                             "(N,) servo angles after this cycle, rad (0 for fixed thrusters).")
+      .def_property_readonly("commands", [](const AllocationResult& r) { return r.commands; },
+                             "(N,) thruster commands through the thrust curves.")
+      .def_property_readonly("achieved_forces_N", [](const AllocationResult& r) { return r.achieved_forces_N; },
+                             "(N,) forces the commands give, N.")
+      .def_property_readonly("variables", [](const AllocationResult& r) { return r.variables; },
+                             "(N + 2M,) QP solution (X, Y for articulated thrusters).")
+      .def_property_readonly("wrench_desired", [](const AllocationResult& r) { return r.wrench_desired; })
+      .def_property_readonly("wrench_achieved", [](const AllocationResult& r) { return r.wrench_achieved; },
+                             "(12,) wrench the commands give, DOF order (N, N·m).")
+      .def_property_readonly("residual", [](const AllocationResult& r) { return r.residual; },
+                             "(12,) desired − achieved on the controlled DOFs, 0 elsewhere.")
+      .def_property_readonly("dofs", [](const AllocationResult& r) { return dof_names(r.dofs); })
+      .def_readonly("status", &AllocationResult::status)
+      .def_property_readonly("reason", [](const AllocationResult& r) { return std::string(r.reason); })
+      .def_readonly("qp_status", &AllocationResult::qp_status)
+      .def_readonly("qp_iterations", &AllocationResult::qp_iterations);
+
+  py::class_<PyAllocator>(m, "Allocator", R"doc(
+Thruster allocator for a vehicle (paper Eqs. 1-8): allocation matrix 12 × (N + 2M) from the thruster
+poses, a weighted least-squares QP with least-norm tie-breaking, hard force limits, servo angle and
+rate limits (the fan), slew limits and failed thrusters, then thrust-curve commands.
+)doc")
+      .def(py::init<const Vehicle&, const AllocatorSettings&>(), py::arg("vehicle"),
+           py::arg("settings") = AllocatorSettings{})
+      .def("allocation_matrix",
+           [](const PyAllocator& a, const py::object& attitude) {
+             return a.allocator.allocation_matrix(py_args::vector<3>(attitude, "attitude"));
+           },
+           py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
+           "(12, N + 2M) matrix at attitude (roll, pitch, yaw) rad and the current servo angles.")
+      .def("allocate",
+           [](PyAllocator& a, const py::object& tau, const py::object& dofs,
+              const py::object& attitude, double dt) {
+             const Vector12 t = py_args::vector<12>(tau, "tau_desired");
+             const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
+             return a.allocator.allocate(t, dofs_from(dofs, &a.vehicle), rpy, dt);
+           },
+           py::arg("tau_desired"), py::arg("dofs"), py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("dt") = 0.1,
+           "One cycle. tau_desired: (12,) desired wrench in DOF order (world rows x..yaw, body rows "
+           "u..r; N, N·m); dofs: a control mode name or DOF names; attitude: (3,) rad; dt: control "
+           "period, s. Returns an AllocationResult (a copy).")
+      .def("qp_problem",
+           [](PyAllocator& a, const py::object& tau, const py::object& dofs,
+              const py::object& attitude, double dt) {
+             const Vector12 t = py_args::vector<12>(tau, "tau_desired");
+             const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
+             if (!a.allocator.build_problem(t, dofs_from(dofs, &a.vehicle), rpy, dt)) {
+               throw InputError("tau_desired", "(this cycle)",
+                                std::string("no problem to build: ") + a.allocator.last().reason);
+             }
+             const QpProblemView p = a.allocator.qp_problem();
+             py::dict d;
+             d["H"] = Eigen::MatrixXd(p.H);
+             d["f"] = Eigen::VectorXd(p.f);
+             d["lb"] = Eigen::VectorXd(p.lb);
+             d["ub"] = Eigen::VectorXd(p.ub);
+             d["A"] = Eigen::MatrixXd(p.A);
+             d["b"] = Eigen::VectorXd(p.b);
+             return d;
+           },
+           py::arg("tau_desired"), py::arg("dofs"), py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("dt") = 0.1,
+           "The QP that allocate() would solve this cycle, without solving it: dict of H (n, n), "
+           "f (n,), lb, ub (n,), A (m, n), b (m,) for min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. "
+           "Does not change the allocator's state (servo angles, slew reference).")
+      .def("set_failed", [](PyAllocator& a, const py::object& which, bool failed) {
+             int k = -1;
+             if (py::isinstance<py::str>(which)) {
+               const std::string name = which.cast<std::string>();
+               for (std::size_t i = 0; i < a.vehicle.thrusters.size(); ++i)
+                 if (a.vehicle.thrusters[i].name == name) k = static_cast<int>(i);
+               if (k < 0) throw InputError("thruster", name, "unknown thruster");
+             } else {
+               k = which.cast<int>();
+             }
+             a.allocator.set_failed(k, failed);
+           }, py::arg("thruster"), py::arg("failed") = true, "Mark a thruster (name or index) failed.")
+      .def("set_servo_angles", [](PyAllocator& a, const py::object& angles) {
+             a.allocator.set_servo_angles(
+                 py_args::dynamic_vector(angles, "servo_angles_rad", a.allocator.num_thrusters()));
+           }, py::arg("servo_angles_rad"))
+      .def("reset", [](PyAllocator& a) { a.allocator.reset(); })
+      .def_property_readonly("num_columns", [](const PyAllocator& a) { return a.allocator.num_columns(); })
+      .def_property_readonly("dof_weights", [](const PyAllocator& a) { return a.allocator.dof_weights(); })
+      .def_property_readonly("lever_arm_m", [](const PyAllocator& a) { return a.allocator.lever_arm_m(); })
+      .def_property_readonly("polygon_loss", [](const PyAllocator& a) { return a.allocator.polygon_loss(); },
+                             "Worst-case loss of reach of the inscribed polygon, 1 − cos(π/sides).")
+      .def("column", [](const PyAllocator& a, int k) { return a.allocator.column(k); }, py::arg("thruster"));
+}
