@@ -139,8 +139,7 @@ void Allocator::set_servo_angles(const Eigen::VectorXd& angles_rad) {
 }
 
 void Allocator::reset() noexcept {
-  have_prev_ = false;
-  prev_forces_.setZero();
+  prev_forces_.setZero();  // thrusters at rest: the slew limit ramps up from zero
   solver_.reset_warm_start();
 }
 
@@ -190,7 +189,6 @@ void Allocator::fallback(const char* reason) noexcept {
   result_.status = Status::fallback;
   result_.reason = reason;
   prev_forces_.setZero();
-  have_prev_ = true;
 }
 
 const AllocationResult& Allocator::allocate(const Vector12& tau_desired, DofSet dofs,
@@ -270,7 +268,7 @@ bool Allocator::build_problem(const Vector12& tau_desired, DofSet dofs, const Ve
       continue;
     }
     double lo = t.min_N, hi = t.max_N;
-    if (have_prev_ && std::isfinite(t.slew_N_per_s)) {
+    if (std::isfinite(t.slew_N_per_s)) {
       const double step = t.slew_N_per_s * dt_s;
       const double slo = std::max(lo, prev_forces_[k] - step);
       const double shi = std::min(hi, prev_forces_[k] + step);
@@ -357,7 +355,6 @@ void Allocator::finish_outputs(const Vector3& rpy, double dt_s) noexcept {
     curve_saturated = curve_saturated || cmd.saturated;
     prev_forces_[k] = force;
   }
-  have_prev_ = true;
   result_.servo_angles_rad = angles_;
 
   // The wrench the commands give, with the thrusters where they now point.

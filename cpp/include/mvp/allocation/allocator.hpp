@@ -115,7 +115,7 @@ class Allocator {
   /// Sets the servo angles (rad, per thruster; ignored for fixed ones), e.g. from servo feedback.
   /// Angles outside their limits are clamped. Throws InputError on a size mismatch.
   void set_servo_angles(const Eigen::VectorXd& angles_rad);
-  /// Forgets the previous forces (slew reference) and the solver's warm start.
+  /// Takes the thrusters as at rest (the slew reference) and drops the solver's warm start.
   void reset() noexcept;
 
   int num_thrusters() const noexcept { return num_thrusters_; }
@@ -165,8 +165,7 @@ class Allocator {
   Eigen::MatrixXd a_;       // general inequality rows
   int rows_ = 0;            // general rows of the current problem
   Eigen::VectorXd angles_;  // current servo angles
-  Eigen::VectorXd prev_forces_;
-  bool have_prev_ = false;
+  Eigen::VectorXd prev_forces_;  // last cycle's forces (zero at start: thrusters at rest)
   AllocationResult result_;
 };
 
