@@ -1,0 +1,32 @@
+"""Calibration tools of mvp-gnc: thrust curves fitted from manufacturer bench data.
+
+>>> from mvp_gnc import calibration as cal
+>>> table = cal.read_thrust_data(["T200_12V.csv", "T200_16V.csv"])      # doctest: +SKIP
+>>> fit = cal.fit_thrust(table)                                           # doctest: +SKIP
+>>> fit.force(0.5, 14.0)                                                  # doctest: +SKIP
+>>> cal.write_curve_yaml("curve.yaml", fit.spec())                        # doctest: +SKIP
+
+Commands are the vehicle's normalised command u in [-1, 1] (PWM mapped with u = (PWM − neutral) /
+half_range, 1500 µs and 400 µs for the Blue Robotics ESCs); forces in N (kgf and lbf converted);
+voltages in V. The fit (C++, Ceres) is monotone by construction, models the dead band, fits the
+forward and reverse branches apart, and with data at several voltages a surface F(u, V) that is
+written into the vehicle config as a ``voltage_table``. CLI: ``mvp-gnc fit-thrust``.
+"""
+
+from .fit import (MVP_T200_POLYNOMIAL, RobustLoss, ThrustCurveFit, ThrustFit, ThrustFitOptions,
+                  ThrustObjective, fit_thrust, make_options, polynomial_force, table_voltages)
+from .metrics import curve_figures, data_dead_band, figures_frame, polyfit_curve
+from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataError,
+                      normalize_command_unit, normalize_force_unit, read_thrust_csv,
+                      read_thrust_data, read_thrust_xlsx, table_from_arrays)
+from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_thruster,
+                      write_curve_yaml)
+
+__all__ = [
+    "COMMAND_UNITS", "FORCE_UNITS", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
+    "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",
+    "curve_block_lines", "curve_figures", "data_dead_band", "figures_frame", "fit_thrust",
+    "format_curve_block", "make_options", "normalize_command_unit", "normalize_force_unit",
+    "polyfit_curve", "polynomial_force", "read_thrust_csv", "read_thrust_data", "read_thrust_xlsx",
+    "table_from_arrays", "table_voltages", "update_vehicle_thruster", "write_curve_yaml",
+]

@@ -1,0 +1,159 @@
+"""Writing thrust-curve blocks: a stand-alone ``curve.yaml`` and an in-place update of one thruster
+of a vehicle YAML that keeps every other byte of the file (comments and formatting included).
+
+The in-place edit is textual: PyYAML's composer locates the thruster's ``thrust_curve`` key and
+value in the text; only that span is replaced, and the result is verified by loading it with
+``mvp_gnc.load_vehicle`` before the file is replaced (atomically).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Iterable, Optional, Sequence, Union
+
+import yaml
+
+from .. import ThrustCurveSpec, load_vehicle
+
+PathLike = Union[str, Path]
+
+
+def _num(x: float) -> str:
+    """Shortest text that reads back as the same double (YAML float)."""
+    if math.isnan(x):
+        return ".nan"
+    r = repr(float(x))
+    return r if ("." in r or "e" in r or "inf" in r) else r + ".0"
+
+
+def _list(values: Iterable[float]) -> str:
+    return "[" + ", ".join(_num(v) for v in values) + "]"
+
+
+def _shape_lines(shape, with_voltage: bool) -> list:
+    out = []
+    if with_voltage:
+        out.append(f"voltage_V: {_num(shape.voltage_V)}")
+    if shape.coefficients:
+        out.append(f"coefficients: {_list(shape.coefficients)}")
+    if shape.forward:
+        out.append(f"forward: {_list(shape.forward)}")
+    if shape.reverse:
+        out.append(f"reverse: {_list(shape.reverse)}")
+    out.append(f"dead_band: {_list([shape.dead_band_min, shape.dead_band_max])}")
+    if not with_voltage and not math.isnan(shape.voltage_V):
+        out.append(f"voltage_V: {_num(shape.voltage_V)}")
+    return out
+
+
+def curve_block_lines(spec: ThrustCurveSpec) -> list:
+    """The body of a ``thrust_curve`` block (lines without the key, unindented)."""
+    lines = [f"command_range: {_list([spec.command_min, spec.command_max])}"]
+    if spec.voltage_aware:
+        if not math.isnan(spec.nominal_voltage_V):
+            lines.append(f"nominal_voltage_V: {_num(spec.nominal_voltage_V)}")
+        lines.append("voltage_table:")
+        for shape in spec.shapes:
+            body = _shape_lines(shape, True)
+            lines.append("  - " + body[0])
+            lines += ["    " + b for b in body[1:]]
+    else:
+        lines += _shape_lines(spec.shapes[0], False)
+    return lines
+
+
+def format_curve_block(spec: ThrustCurveSpec, indent: int = 0, key: str = "thrust_curve") -> str:
+    """``thrust_curve:`` and its block, the body indented by ``indent + 2`` (no trailing newline)."""
+    pad = " " * (indent + 2)
+    return f"{key}:\n" + "\n".join(pad + ln for ln in curve_block_lines(spec))
+
+
+def write_curve_yaml(path: PathLike, spec: ThrustCurveSpec, comments: Sequence[str] = ()) -> None:
+    """Writes ``thrust_curve:`` + block to ``path``, with ``# comments`` on top."""
+    head = "".join(f"# {c}\n" if c else "#\n" for c in comments)
+    Path(path).write_text(head + format_curve_block(spec) + "\n", encoding="utf-8")
+
+
+def _thruster_curve_span(text: str, thruster: str, where: str):
+    """(start, end, key column) offsets of `thrust_curve: <value>` of that thruster in `text`."""
+    root = yaml.compose(text)
+    if not isinstance(root, yaml.MappingNode):
+        raise ValueError(f"{where} = (not a mapping): expected a vehicle YAML")
+    thrusters = next((v for k, v in root.value if k.value == "thrusters"), None)
+    if not isinstance(thrusters, yaml.SequenceNode):
+        raise ValueError(f"{where}: thrusters = (missing): expected a list of thrusters")
+    names = []
+    for item in thrusters.value:
+        if not isinstance(item, yaml.MappingNode):
+            continue
+        entries = {k.value: (k, v) for k, v in item.value}
+        name = entries.get("name", (None, None))[1]
+        names.append(getattr(name, "value", None))
+        if name is None or name.value != thruster:
+            continue
+        if "thrust_curve" not in entries:
+            raise ValueError(f"{where}: thrusters[{len(names) - 1}].thrust_curve = (missing): "
+                             "expected the block to replace")
+        k, v = entries["thrust_curve"]
+        start, end = k.start_mark.index, v.end_mark.index
+        # A block value's end mark runs to the next token: step back over trailing blank and
+        # comment-only lines, which belong to what follows.
+        span = text[start:end]
+        lines = span.splitlines(keepends=True)
+        while len(lines) > 1 and (not lines[-1].strip() or lines[-1].lstrip().startswith("#")):
+            lines.pop()
+        body = "".join(lines).rstrip("\r\n")
+        # ... and over a trailing comment on the value's last line.
+        return start, start + len(body), k.start_mark.column
+    raise ValueError(f"{where}: thruster = {thruster!r}: expected one of {names}")
+
+
+def update_vehicle_thruster(vehicle: PathLike, thruster: str, spec: ThrustCurveSpec,
+                            out: Optional[PathLike] = None) -> str:
+    """Replaces thruster ``thruster``'s ``thrust_curve`` block in the vehicle YAML by ``spec``,
+    keeping the rest of the file byte for byte; writes ``out`` (default: in place) after checking
+    that the result loads with ``mvp_gnc.load_vehicle`` and carries that curve. Returns the text."""
+    path = Path(vehicle)
+    raw = path.read_bytes()
+    text = raw.decode("utf-8")
+    start, end, col = _thruster_curve_span(text, thruster, str(path))
+    # Keep a comment that trails the old value on its last line (flow style `{...}  # note`).
+    block = format_curve_block(spec, indent=col)
+    if "\r\n" in text:
+        block = block.replace("\n", "\r\n")
+    new = text[:start] + block + text[end:]
+    target = Path(out) if out is not None else path
+    fd, tmp = tempfile.mkstemp(prefix=".fit-thrust-", suffix=".yaml", dir=str(target.parent))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(new)
+        vehicle_obj = load_vehicle(tmp)
+        got = next(t for t in vehicle_obj.thrusters if t.name == thruster).thrust_curve
+        if not _same_spec(got, spec):
+            raise ValueError(f"{path}: thrusters[{thruster}].thrust_curve = (written block): "
+                             "expected it to load back as the fitted curve")
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return new
+
+
+def _same_spec(a: ThrustCurveSpec, b: ThrustCurveSpec) -> bool:
+    def eq(x, y):
+        return x == y or (math.isnan(x) and math.isnan(y))
+
+    if not (a.command_min == b.command_min and a.command_max == b.command_max
+            and eq(a.nominal_voltage_V, b.nominal_voltage_V) and len(a.shapes) == len(b.shapes)):
+        return False
+    for s, t in zip(a.shapes, b.shapes):
+        if not (list(s.forward) == list(t.forward) and list(s.reverse) == list(t.reverse)
+                and list(s.coefficients) == list(t.coefficients)
+                and s.dead_band_min == t.dead_band_min and s.dead_band_max == t.dead_band_max
+                and eq(s.voltage_V, t.voltage_V)):
+            return False
+    return True

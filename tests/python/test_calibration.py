@@ -1,0 +1,220 @@
+"""mvp_gnc.calibration: readers, the monotone thrust fit, the curve block, the T200 figures."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import mvp_gnc  # noqa: E402
+
+if not mvp_gnc.HAVE_CALIBRATION:  # pragma: no cover
+    pytest.skip("mvp_gnc built without Ceres (calibration off)", allow_module_level=True)
+
+from mvp_gnc import calibration as cal  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "tests" / "data" / "thrusters"
+SHARED = Path(os.environ.get("MVP_SHARED_DATA_DIR", REPO / ".." / "shared" / "data"))
+T200_DIR = SHARED / "thrusters"
+T200_VOLTS = (10, 12, 14, 16, 18, 20)
+
+
+def need_shared():
+    if not (T200_DIR / "T200_12V.csv").exists():
+        pytest.skip(f"shared T200 data absent ({T200_DIR})")
+
+
+@pytest.fixture(scope="module")
+def t12():
+    return cal.read_thrust_csv(DATA / "T200_12V.csv")
+
+
+@pytest.fixture(scope="module")
+def fit12(t12):
+    return cal.fit_thrust(t12)
+
+
+# ---- readers ---------------------------------------------------------------------------------
+
+def test_csv_reader_units_and_mapping(t12):
+    assert len(t12) == 201
+    assert set(t12["voltage_V"]) == {12.0}
+    np.testing.assert_allclose(t12["command"], (t12["pwm_us"] - 1500) / 400)
+    # kgf -> N: the 1100 µs row is -2.90374478666667 kgf.
+    row = t12[t12["pwm_us"] == 1100].iloc[0]
+    assert row["force_N"] == pytest.approx(-2.90374478666667 * 9.80665)
+
+
+def test_units_named_by_user_and_lbf(tmp_path):
+    p = tmp_path / "t100.csv"
+    p.write_text("pwm_width,thrust_lbs\n1100,-3.89\n1300,-1.0\n1500,0\n1700,1.5\n1900,5.1\n")
+    t = cal.read_thrust_csv(p)
+    assert t["force_N"].iloc[0] == pytest.approx(-3.89 * 4.4482216152605)
+    p2 = tmp_path / "plain.csv"
+    p2.write_text("command,force\n-1,-10\n0,0\n1,12\n")
+    t2 = cal.read_thrust_csv(p2, force_unit="kgf")
+    assert t2["force_N"].iloc[2] == pytest.approx(12 * 9.80665)
+    assert math.isnan(t2["pwm_us"].iloc[0])
+
+
+def bad(path: Path, text: str, **kw):
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ValueError) as e:
+        cal.read_thrust_csv(path, **kw)
+    return str(e.value)
+
+
+def test_bad_input_messages(tmp_path):
+    p = tmp_path / "x.csv"
+    assert "empty file" in bad(p, "")
+    assert "no data rows" in bad(p, " PWM (µs), Force (Kg f)\n")
+    msg = bad(p, " PWM (µs), RPM\n1500,0\n")
+    assert "force column" in msg and "(missing)" in msg
+    msg = bad(p, " PWM (µs), Force (Kg f)\n1500,0\n1504,abc\n")
+    assert "row 3" in msg and "Force (Kg f)" in msg and "'abc'" in msg and "expected a number" in msg
+    msg = bad(p, " PWM (µs), Force (Kg f)\n1500,0\n1504,1\n", force_unit="N")
+    assert "force_unit = N" in msg and "kgf" in msg
+    msg = bad(p, "pwm,force\n1500,0\n1504,1\n")
+    assert "no unit" in msg
+    msg = bad(p, " PWM (µs), Force (N)\n1500,0\n", force_unit="stone")
+    assert "force_unit = 'stone'" in msg
+    msg = bad(p, " PWM (µs), Force (N)\n1100,-3\n1500,0\n1900,3\n",
+              mapping=cal.CommandMapping(1000.0, 400.0))
+    assert msg.startswith("neutral_us = 1000") and "1100..1900" in msg
+    msg = bad(p, "command,force (N)\n-1,-1\n1500,0\n")
+    assert "normalised commands in [-1, 1]" in msg
+
+
+def test_single_point_and_sign_errors():
+    with pytest.raises(ValueError, match=r"data = 1 point: expected at least"):
+        cal.fit_thrust(cal.table_from_arrays([0.5], [3.0]))
+    u = np.linspace(-1, 1, 41)
+    with pytest.raises(ValueError, match=r"force_N \(forward\).*sign"):
+        cal.fit_thrust(cal.table_from_arrays(u, -10 * u))
+
+
+def test_fit_options_errors():
+    with pytest.raises(ValueError, match=r"options.degree = 16"):
+        cal.make_options(degree=16).degree and cal.fit_thrust(
+            cal.table_from_arrays(np.linspace(-1, 1, 41), 10 * np.linspace(-1, 1, 41)), degree=16)
+    with pytest.raises(ValueError, match="loss = 'l3'"):
+        cal.make_options(loss="l3")
+
+
+# ---- the fit on the shipped T200 12 V data ----------------------------------------------------
+
+def test_fit_12V_meets_figures_and_round_trips(t12, fit12):
+    curve = fit12.curve()
+    r = cal.curve_figures(curve.force, t12["command"], t12["force_N"], dead_band=curve.dead_band,
+                          usable=(curve.min_usable_command, curve.max_usable_command))
+    assert r["max_fwd_pct"] <= 1.0 and r["max_rev_pct"] <= 1.0
+    assert r["max_rel_pct"] <= 5.0
+    assert r["dead_band_err_us"] <= 8.0
+    assert r["monotone"]
+    # The monomial curve the config carries matches the Bernstein surface.
+    u = np.linspace(-1, 1, 2001)
+    np.testing.assert_allclose(curve.force(u), fit12.force(u), atol=1e-8)
+    assert np.all(np.diff(curve.force(u)) >= 0)
+    assert curve.max_usable_command == pytest.approx(1.0, abs=1e-3)
+    assert curve.min_usable_command == pytest.approx(-1.0, abs=1e-3)
+
+
+def test_mvp_polynomial_is_not_monotone():
+    c = mvp_gnc.ThrustCurve(list(cal.MVP_T200_POLYNOMIAL))
+    assert c.max_usable_command == pytest.approx(0.92, abs=0.01)
+
+
+def test_two_voltage_surface_writes_loadable_table(tmp_path):
+    table = cal.read_thrust_data([DATA / "T200_12V.csv", DATA / "T200_16V.csv"])
+    fit = cal.fit_thrust(table, degree=10, degree_voltage=1)
+    assert fit.voltage_aware and fit.voltages_V == [12.0, 16.0]
+    spec = fit.spec()
+    assert [s.voltage_V for s in spec.shapes] == [12.0, 14.0, 16.0]
+    out = tmp_path / "curve.yaml"
+    cal.write_curve_yaml(out, spec, ["test"])
+    # Load it back through the vehicle loader: splice it into the BlueROV2 example.
+    vehicle = (REPO / "examples" / "bluerov2_heavy" / "vehicle.yaml")
+    v2 = tmp_path / "v.yaml"
+    v2.write_bytes(vehicle.read_bytes())
+    cal.update_vehicle_thruster(v2, "t1_front_stbd", spec)
+    th = mvp_gnc.load_vehicle(str(v2)).thruster("t1_front_stbd")
+    curve = th.curve()
+    assert curve.voltage_aware
+    for v in (12.0, 16.0):
+        curve.set_voltage(v)
+        u = np.linspace(-1, 1, 401)
+        np.testing.assert_allclose(curve.force(u), fit.force(u, v), atol=1e-7)
+        assert np.all(np.diff(curve.force(u)) >= 0)
+    curve.set_voltage(13.3)  # interpolated slices stay monotone
+    assert np.all(np.diff(curve.force(np.linspace(-1, 1, 2001))) >= -1e-12)
+
+
+def test_in_place_update_keeps_other_bytes(tmp_path, fit12):
+    src = REPO / "examples" / "bluerov2_heavy" / "vehicle.yaml"
+    v = tmp_path / "vehicle.yaml"
+    v.write_bytes(src.read_bytes())
+    before = v.read_text()
+    new = cal.update_vehicle_thruster(v, "t3_rear_stbd", fit12.spec())
+    assert new == v.read_text()
+    key = "    thrust_curve: {coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]}\n"
+    # Exactly one (the third) of the eight identical blocks is replaced.
+    assert before.count(key) == 8 and new.count(key) == 7
+    i = before.index("name: t3_rear_stbd")
+    j = before.index(key, i)
+    assert new.startswith(before[:j]) and new.endswith(before[j + len(key):])
+    vehicle = mvp_gnc.load_vehicle(str(v))
+    assert list(vehicle.thruster("t3_rear_stbd").thrust_curve.shapes[0].forward) == \
+        list(fit12.spec().shapes[0].forward)
+    with pytest.raises(ValueError, match="thruster = 'nope'"):
+        cal.update_vehicle_thruster(v, "nope", fit12.spec())
+
+
+def test_xlsx_reader_and_t200_figures_each_voltage():
+    need_shared()
+    wb = T200_DIR / "T200-Public-Performance-Data-10-20V-September-2019.xlsx"
+    xl = cal.read_thrust_xlsx(wb)
+    csv = cal.read_thrust_data(sorted(T200_DIR.glob("T200_*V.csv")))
+    assert sorted(set(xl["voltage_V"])) == [float(v) for v in T200_VOLTS]
+    assert len(xl) == len(csv) == 6 * 201
+    for v in T200_VOLTS:
+        a = xl[xl["voltage_V"] == v].sort_values("pwm_us")
+        b = csv[csv["voltage_V"] == v].sort_values("pwm_us")
+        np.testing.assert_allclose(a["force_N"].to_numpy(), b["force_N"].to_numpy(), rtol=1e-12)
+    rows = []
+    for v in T200_VOLTS:
+        t = csv[csv["voltage_V"] == v]
+        fit = cal.fit_thrust(t)
+        curve = fit.curve()
+        r = cal.curve_figures(curve.force, t["command"], t["force_N"], dead_band=curve.dead_band,
+                              usable=(curve.min_usable_command, curve.max_usable_command))
+        rows.append(dict(voltage_V=v, **r))
+    df = pd.DataFrame(rows).set_index("voltage_V")
+    print(df.to_string())
+    assert df["monotone"].all()
+    assert (df["dead_band_err_us"] <= 8.0).all()
+    assert (df["max_rel_pct"] <= 5.0).all()
+    assert (df["max_fwd_pct"] <= 1.0).all()
+    # Reverse at 18 V: the data scatter (1124 → 1128 µs jumps 1.73 N, then falls) puts the best
+    # monotone polynomial at ~1.2 % of the reverse full thrust (0.93 % of the forward one).
+    assert (df["max_rev_pct"].drop(18) <= 1.0).all()
+    assert df.loc[18, "max_rev_pct"] <= 1.3
+
+
+def test_notebook_runs():
+    need_shared()
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    path = REPO / "notebooks" / "fit_t200_thrust_curve.ipynb"
+    nb = nbformat.read(path, as_version=4)
+    assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code"), \
+        "store the notebook without outputs"
+    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                     resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
