@@ -1,10 +1,14 @@
 # Benchmarks: each prints our figure beside a named peer's, measured in the same run. They are not
-# part of the test command; a smoke run of each (--smoke) is.
+# part of the test command; a smoke run of each (--smoke) is. bench/run_allocation_bench.py drives the
+# allocation benches (bench_qp_replay, bench_allocate) together with the peers (DAQP built from its
+# pinned PyPI source distribution into build/bench-peers/, OSQP, quadprog).
 file(GLOB MVP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src ${MVP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mvp_core)
+  # bench_allocate --smoke reads an example vehicle from the source tree.
+  target_compile_definitions(${name} PRIVATE MVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(MVP_BUILD_TESTS)
     add_test(NAME smoke_${name} COMMAND ${name} --smoke)
   endif()

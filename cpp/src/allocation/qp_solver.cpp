@@ -325,16 +325,20 @@ bool DenseQpSolver::factorize() noexcept {
       for (int i = k; i < n_; ++i) ck[i] -= cj[i] * lkj;
     }
   }
-  // J0 = L⁻ᵀ (upper triangular), column by column from Lᵀ J0 = I.
+  // J0 = L⁻ᵀ (upper triangular), column by column from Lᵀ J0 = I. The n reciprocal pivots are
+  // formed once: a division inside the substitution would sit on its dependency chain n²/2 times.
+  double* inv_diag = y_.data();  // scratch, free until build_working_set()
+  for (int i = 0; i < n_; ++i) inv_diag[i] = 1.0 / l[i + i * ld];
   double* j0 = j0_.data();
   for (int k = 0; k < n_; ++k) {
     double* ck = j0 + k * ld;
     for (int i = k + 1; i < n_; ++i) ck[i] = 0.0;
-    for (int i = k; i >= 0; --i) {
+    ck[k] = inv_diag[k];
+    for (int i = k - 1; i >= 0; --i) {
       const double* li = l + i * ld;
-      double sum = (i == k) ? 1.0 : 0.0;
+      double sum = 0.0;
       for (int t = i + 1; t <= k; ++t) sum -= li[t] * ck[t];
-      ck[i] = sum / li[i];
+      ck[i] = sum * inv_diag[i];
     }
   }
   factor_valid_ = true;
@@ -576,6 +580,31 @@ void DenseQpSolver::solve_working_set() noexcept {
   }
   for (int k = q_; k < n_; ++k) y[k] = -w[k];
   multiply(j, ld, n_, n_, y, x_.data());
+  // One step of iterative refinement on the working set: on an ill-conditioned H (κ ~ 1e9 from the
+  // allocator's small ridge) the active constraints hold only to ~ε κ |x|, and finish() pins active
+  // bounds exactly, which would move that error onto the active rows. Correct x by the minimum-norm
+  // step J₁ R⁻ᵀ r_W, r_W = c_W - N_Wᵀ x (it leaves the stationarity part J₂ᵀ(Hx + f) unchanged).
+  if (q_ > 0) {
+    double* res = rdir_.data();  // scratch, free here
+    double worst = 0.0;
+    for (int i = 0; i < q_; ++i) {
+      const ActiveConstraint c = active_[static_cast<std::size_t>(i)];
+      res[i] = rhs(c) - normal_dot_x(c);
+      worst = std::max(worst, std::abs(res[i]));
+    }
+    if (worst > 0.0) {
+      for (int i = 0; i < q_; ++i) {
+        const double* ri = r + i * ld;
+        double sum = res[i];
+        for (int k = 0; k < i; ++k) sum -= ri[k] * res[k];
+        res[i] = sum / ri[i];
+      }
+      multiply(j, ld, n_, q_, res, z_.data());
+      double* x = x_.data();
+      const double* dx = z_.data();
+      for (int i = 0; i < n_; ++i) x[i] += dx[i];
+    }
+  }
   double* u = u_.data();
   for (int i = q_ - 1; i >= 0; --i) {
     double sum = -(y[i] + w[i]);

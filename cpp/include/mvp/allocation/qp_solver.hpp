@@ -58,6 +58,8 @@
 // Guarantees on return (every status; solution() always belongs to this call):
 //   optimal          KKT conditions hold to the tolerances; x satisfies the box exactly (x is clipped
 //                    to it, active bounds hold with equality) and A x ≤ b + primal_tolerance·|a_j|.
+//                    After pinning the active bounds, one step of iterative refinement on the
+//                    working set keeps the active rows exact even on ill-conditioned H (κ ~ 1e9).
 //   iteration_limit  x is the last (dual-feasible) iterate clipped to the box: lb ≤ x ≤ ub holds
 //                    exactly, but the general rows A x ≤ b may be violated (max_violation() says by
 //                    how much). The working set is kept, so a warm-started next call continues.

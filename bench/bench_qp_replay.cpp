@@ -1,0 +1,167 @@
+// QP solve time alone on a recorded allocation sequence (issue #3): DenseQpSolver, warm-started,
+// solving the problems in their recorded order (each cycle warm-starts from the previous one, as in
+// allocate()). Timing is batched: blocks of B consecutive solves are timed together, every pass over
+// the sequence times every block once, and a block's per-solve time is its median over the passes
+// divided by B; the median and p99 are over the blocks. DAQP's driver (bench/daqp/daqp_replay.c)
+// times the same way; bench/run_allocation_bench.py runs both and prints them side by side.
+//   bench_qp_replay PROBLEMS.bin [--passes P] [--block B] [--solutions OUT.txt]
+//   bench_qp_replay --smoke      a small synthetic sequence (part of the test command)
+// The last line printed is `json: {...}` for the harness. --solutions writes one line per problem:
+// status, iterations, then x (%.17g), from a first pass with a fresh solver.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mvp/allocation/qp_solver.hpp"
+#include "replay_io.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A small sequence like allocation's: H = MᵀM + εI fixed, f from a slowly turning wrench, box
+// bounds, and (second half) a few fixed rows, some of which become active.
+std::vector<bench::Problem> synthetic(int count) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int n = 8, rows = 6;
+  Eigen::MatrixXd M(rows, n);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = g(rng);
+  Eigen::MatrixXd H = M.transpose() * M;
+  H.diagonal().array() += 1e-6 * H.diagonal().maxCoeff();
+  Eigen::MatrixXd A(4, n);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = g(rng);
+  std::vector<bench::Problem> out(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    bench::Problem& p = out[static_cast<std::size_t>(k)];
+    Eigen::VectorXd tau(rows);
+    for (int i = 0; i < rows; ++i) tau[i] = 3.0 * std::sin(0.05 * k + 1.1 * i);
+    p.H = H;
+    p.f = -M.transpose() * tau;
+    p.lb = Eigen::VectorXd::Constant(n, -1.0);
+    p.ub = Eigen::VectorXd::Constant(n, 1.0);
+    if (k >= count / 2) {
+      p.A = A;
+      p.b = Eigen::VectorXd::Constant(4, 0.5);
+    } else {
+      p.A.resize(0, n);
+      p.b.resize(0);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool smoke = false;
+  std::string input, solutions_path;
+  int passes = 31, block = 10;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--smoke") {
+      smoke = true;
+    } else if (a == "--passes" && i + 1 < argc) {
+      passes = std::atoi(argv[++i]);
+    } else if (a == "--block" && i + 1 < argc) {
+      block = std::atoi(argv[++i]);
+    } else if (a == "--solutions" && i + 1 < argc) {
+      solutions_path = argv[++i];
+    } else if (input.empty() && a[0] != '-') {
+      input = a;
+    } else {
+      std::fprintf(stderr, "usage: bench_qp_replay PROBLEMS.bin [--passes P] [--block B] "
+                           "[--solutions OUT.txt] | --smoke\n");
+      return 2;
+    }
+  }
+  if (!smoke && input.empty()) {
+    std::fprintf(stderr, "bench_qp_replay: no input file (or --smoke)\n");
+    return 2;
+  }
+  if (passes < 1 || block < 1) return 2;
+  std::vector<bench::Problem> problems;
+  try {
+    problems = smoke ? synthetic(200) : bench::read_problems(input);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_qp_replay: %s\n", e.what());
+    return 2;
+  }
+  if (smoke) passes = 3;
+  int n_max = 1, m_max = 0;
+  for (const auto& p : problems) {
+    n_max = std::max(n_max, static_cast<int>(p.H.rows()));
+    m_max = std::max(m_max, static_cast<int>(p.A.rows()));
+  }
+  std::vector<mvp::QpProblemView> views;
+  views.reserve(problems.size());
+  for (const auto& p : problems) views.push_back({p.H, p.f, p.lb, p.ub, p.A, p.b});
+
+  // Correctness pass, fresh solver.
+  int not_optimal = 0, total_iterations = 0, max_iterations = 0;
+  double worst_violation = 0.0;
+  {
+    mvp::DenseQpSolver solver(n_max, m_max);
+    std::FILE* out = solutions_path.empty() ? nullptr : std::fopen(solutions_path.c_str(), "w");
+    if (!solutions_path.empty() && out == nullptr) {
+      std::fprintf(stderr, "bench_qp_replay: cannot write %s\n", solutions_path.c_str());
+      return 2;
+    }
+    for (const auto& v : views) {
+      const mvp::QpStatus s = solver.solve(v, true);
+      if (s != mvp::QpStatus::optimal) ++not_optimal;
+      total_iterations += solver.iterations();
+      max_iterations = std::max(max_iterations, solver.iterations());
+      worst_violation = std::max(worst_violation, solver.max_violation());
+      if (out != nullptr) {
+        std::fprintf(out, "%s %d", mvp::to_string(s), solver.iterations());
+        for (Eigen::Index i = 0; i < solver.solution().size(); ++i)
+          std::fprintf(out, " %.17g", solver.solution()[i]);
+        std::fprintf(out, "\n");
+      }
+    }
+    if (out != nullptr) std::fclose(out);
+  }
+
+  // Timing: one solver kept across passes (pass 0 is a warm-up, not counted).
+  const std::size_t blocks = problems.size() / static_cast<std::size_t>(block);
+  std::vector<std::vector<double>> times(static_cast<std::size_t>(passes),
+                                         std::vector<double>(blocks));
+  mvp::DenseQpSolver solver(n_max, m_max);
+  double sink = 0.0;
+  for (int pass = -1; pass < passes; ++pass) {
+    for (std::size_t k = 0; k < blocks; ++k) {
+      const std::size_t first = k * static_cast<std::size_t>(block);
+      const auto t0 = Clock::now();
+      for (int j = 0; j < block; ++j) solver.solve(views[first + static_cast<std::size_t>(j)], true);
+      const auto t1 = Clock::now();
+      sink += solver.solution()[0];
+      if (pass >= 0) times[static_cast<std::size_t>(pass)][k] =
+          std::chrono::duration<double, std::nano>(t1 - t0).count();
+    }
+  }
+  const bench::BlockStats st = bench::block_stats(times, block);
+  std::printf("mvp DenseQpSolver (warm), %zu problems (n <= %d, m <= %d), blocks of %d, %d passes\n",
+              problems.size(), n_max, m_max, block, passes);
+  std::printf("  per solve: median %.3f us  p99 %.3f us  max %.3f us  mean %.3f us\n", st.median_us,
+              st.p99_us, st.max_us, st.mean_us);
+  std::printf("  not optimal %d, iterations mean %.2f max %d, max violation %.2e\n", not_optimal,
+              problems.empty() ? 0.0 : static_cast<double>(total_iterations) / problems.size(),
+              max_iterations, worst_violation);
+  std::printf("json: {\"solver\": \"mvp\", \"problems\": %zu, \"n\": %d, \"m\": %d, \"block\": %d, "
+              "\"passes\": %d, \"median_us\": %.6f, \"p99_us\": %.6f, \"max_us\": %.6f, "
+              "\"mean_us\": %.6f, \"not_optimal\": %d, \"max_violation\": %.6e, "
+              "\"mean_iterations\": %.4f, \"max_iterations\": %d}\n",
+              problems.size(), n_max, m_max, block, passes, st.median_us, st.p99_us, st.max_us,
+              st.mean_us, not_optimal, worst_violation,
+              problems.empty() ? 0.0 : static_cast<double>(total_iterations) / problems.size(),
+              max_iterations);
+  return (std::isfinite(sink) && not_optimal == 0 && worst_violation <= 1e-9) ? 0 : 1;
+}
