@@ -7,6 +7,7 @@ void bind_core(py::module_& m);
 void bind_actuators(py::module_& m);
 void bind_config(py::module_& m);
 void bind_allocation(py::module_& m);
+void bind_control(py::module_& m);
 #ifdef MVP_HAVE_CALIBRATION
 void bind_calibration(py::module_& m);
 #endif
@@ -21,6 +22,7 @@ PYBIND11_MODULE(_core, m) {
   bind_actuators(m);
   bind_config(m);
   bind_allocation(m);
+  bind_control(m);
 #ifdef MVP_HAVE_CALIBRATION
   bind_calibration(m);
   m.attr("HAVE_CALIBRATION") = true;

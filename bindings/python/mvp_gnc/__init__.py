@@ -11,6 +11,13 @@ world frame NED, body frame FRD with its origin at the CG, DOFs in the order
 """
 
 from ._core import (
+    Pid,
+    PidSettings,
+    PidOutput,
+    Controller,
+    ControllerSettings,
+    ControlOutput,
+    HAVE_REFERENCE,
     AllocationResult,
     Allocator,
     AllocatorSettings,
@@ -56,6 +63,13 @@ from ._core import (
 )
 
 __all__ = [
+    "Pid",
+    "PidSettings",
+    "PidOutput",
+    "Controller",
+    "ControllerSettings",
+    "ControlOutput",
+    "HAVE_REFERENCE",
     "AllocationResult",
     "Allocator",
     "AllocatorSettings",

@@ -1,0 +1,242 @@
+// mvp_gnc.Pid, PidSettings, PidOutput, Controller, ControllerSettings, ControlOutput.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "mvp/control/controller.hpp"
+#include "mvp/control/pid.hpp"
+#include "numpy_args.hpp"
+
+namespace py = pybind11;
+using namespace mvp;
+
+namespace {
+
+Dof dof_arg(const py::handle& obj) {
+  if (py::isinstance<Dof>(obj)) return obj.cast<Dof>();
+  return dof_from_string(py::str(obj).cast<std::string>(), "dof");
+}
+
+py::list dof_names(DofSet s) {
+  py::list out;
+  for (Dof d : s.to_vector()) out.append(to_string(d));
+  return out;
+}
+
+// A 12-vector in DOF order, or a dict {DOF name or alias: value} applied over `base`.
+Vector12 dof_vector(const py::object& obj, const std::string& name, const Vector12& base) {
+  if (py::isinstance<py::dict>(obj)) {
+    Vector12 v = base;
+    for (const auto& [key, value] : obj.cast<py::dict>()) {
+      Dof d;
+      if (py::isinstance<Dof>(key)) {
+        d = key.cast<Dof>();
+      } else {
+        d = dof_from_string(py::str(key).cast<std::string>(), name + " key");
+      }
+      v[index(d)] = value.cast<double>();
+    }
+    return v;
+  }
+  return py_args::vector<12>(obj, name);
+}
+
+PidGains gains_from(double p, double i, double d, double integral_limit, double output_limit) {
+  PidGains g;
+  g.p = p;
+  g.i = i;
+  g.d = d;
+  g.integral_limit = integral_limit;
+  g.output_limit = output_limit;
+  return g;
+}
+
+}  // namespace
+
+void bind_control(py::module_& m) {
+  py::class_<PidSettings>(m, "PidSettings", "Settings of one PID loop (see Pid).")
+      .def(py::init([](double derivative_filter_s, double back_calculation_gain, double max_dt_s,
+                       bool angle) {
+             PidSettings s;
+             s.derivative_filter_s = derivative_filter_s;
+             s.back_calculation_gain = back_calculation_gain;
+             s.max_dt_s = max_dt_s;
+             s.angle = angle;
+             validate(s);
+             return s;
+           }),
+           py::arg("derivative_filter_s") = 0.05, py::arg("back_calculation_gain") = 1.0,
+           py::arg("max_dt_s") = 1.0, py::arg("angle") = false)
+      .def_readwrite("derivative_filter_s", &PidSettings::derivative_filter_s,
+                     "Tf of the first-order filter on the measured derivative, s (>= 0).")
+      .def_readwrite("back_calculation_gain", &PidSettings::back_calculation_gain,
+                     "c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI); 0 = clamp only.")
+      .def_readwrite("max_dt_s", &PidSettings::max_dt_s,
+                     "dt above this is a restart (no derivative, no integration), s.")
+      .def_readwrite("angle", &PidSettings::angle, "Wrap the error and the difference to (-pi, pi].");
+
+  py::class_<PidOutput>(m, "PidOutput", "What one Pid step produced.")
+      .def_readonly("output", &PidOutput::output, "u = clip(v, ±output_limit).")
+      .def_readonly("unsaturated", &PidOutput::unsaturated, "v = p + i + d + feedforward.")
+      .def_readonly("error", &PidOutput::error, "setpoint − measurement (wrapped when angle).")
+      .def_readonly("p", &PidOutput::p)
+      .def_readonly("i", &PidOutput::i)
+      .def_readonly("d", &PidOutput::d)
+      .def_readonly("feedforward", &PidOutput::feedforward)
+      .def_readonly("filtered_rate", &PidOutput::filtered_rate)
+      .def_readonly("restarted", &PidOutput::restarted)
+      .def_readonly("feedback_limited", &PidOutput::feedback_limited)
+      .def_readonly("status", &PidOutput::status)
+      .def_property_readonly("reason", [](const PidOutput& o) { return std::string(o.reason); });
+
+  py::class_<Pid>(m, "Pid", R"doc(
+One PID loop (cpp/include/mvp/control/pid.hpp): derivative on the measurement through a first-order
+filter, back-calculation anti-windup from the achieved value given to feedback(), integral and output
+limits, restart when dt > max_dt_s. Discretisation (dt from the caller's clock):
+    I   = clip(I + Ki·e_prev·dt + min(Kt·dt, 1)·(a_prev − v_prev), ±integral_limit)
+    ẏf  = (Tf·ẏf + dt·rate) / (Tf + dt)   or   (Tf·ẏf + (y − y_prev)) / (Tf + dt)
+    v   = Kp·e + I − Kd·ẏf + feedforward,  u = clip(v, ±output_limit)
+Pid(gains, settings) or Pid(p=..., i=..., d=..., integral_limit=inf, output_limit=inf, settings=...).
+)doc")
+      .def(py::init<const PidGains&, const PidSettings&>(), py::arg("gains"),
+           py::arg("settings") = PidSettings{})
+      .def(py::init([](double p, double i, double d, double integral_limit, double output_limit,
+                       const PidSettings& settings) {
+             return Pid(gains_from(p, i, d, integral_limit, output_limit), settings);
+           }),
+           py::arg("p") = 0.0, py::arg("i") = 0.0, py::arg("d") = 0.0,
+           py::arg("integral_limit") = kInf, py::arg("output_limit") = kInf,
+           py::arg("settings") = PidSettings{})
+      .def("step",
+           [](Pid& pid, double setpoint, double measurement, double dt_s, double feedforward,
+              const py::object& rate) {
+             if (rate.is_none()) return pid.step(setpoint, measurement, dt_s, feedforward);
+             return pid.step_with_rate(setpoint, measurement, rate.cast<double>(), dt_s, feedforward);
+           },
+           py::arg("setpoint"), py::arg("measurement"), py::arg("dt_s"), py::arg("feedforward") = 0.0,
+           py::arg("rate") = py::none(),
+           "One step; the derivative from `rate` (measured derivative of the measurement) when given, "
+           "else a filtered finite difference. Returns a PidOutput (a copy).")
+      .def("feedback", &Pid::feedback, py::arg("achieved"),
+           "The value the actuators achieved for the last output (back-calculation).")
+      .def("reset", &Pid::reset)
+      .def("set_gains", &Pid::set_gains, py::arg("gains"))
+      .def_property_readonly("gains", &Pid::gains)
+      .def_property_readonly("settings", &Pid::settings)
+      .def_property_readonly("tracking_gain", &Pid::tracking_gain, "Kt, 1/s.")
+      .def_property_readonly("integral", &Pid::integral, "I, in output units.")
+      .def_property_readonly("filtered_rate", &Pid::filtered_rate)
+      .def_property_readonly("primed", &Pid::primed)
+      .def_property_readonly("last", &Pid::last);
+
+  py::class_<ControllerSettings>(m, "ControllerSettings", "Settings of the Controller.")
+      .def(py::init([](double derivative_filter_s, double back_calculation_gain, double max_dt_s,
+                       bool restoring_feedforward, bool bumpless_transfer) {
+             ControllerSettings s;
+             s.derivative_filter_s = derivative_filter_s;
+             s.back_calculation_gain = back_calculation_gain;
+             s.max_dt_s = max_dt_s;
+             s.restoring_feedforward = restoring_feedforward;
+             s.bumpless_transfer = bumpless_transfer;
+             validate(s);
+             return s;
+           }),
+           py::arg("derivative_filter_s") = 0.05, py::arg("back_calculation_gain") = 1.0,
+           py::arg("max_dt_s") = 1.0, py::arg("restoring_feedforward") = false,
+           py::arg("bumpless_transfer") = true)
+      .def_readwrite("derivative_filter_s", &ControllerSettings::derivative_filter_s,
+                     "Tf of the filter on the measured derivative, s.")
+      .def_readwrite("back_calculation_gain", &ControllerSettings::back_calculation_gain,
+                     "c in Kt = c / Tt per DOF; 0 = integral clamp only (MVP).")
+      .def_readwrite("max_dt_s", &ControllerSettings::max_dt_s,
+                     "dt above this is a restart (no derivative, no integration), s.")
+      .def_readwrite("restoring_feedforward", &ControllerSettings::restoring_feedforward,
+                     "Add g(η) (cancels weight and buoyancy) on the mode's DOFs.")
+      .def_readwrite("bumpless_transfer", &ControllerSettings::bumpless_transfer,
+                     "On a mode switch the integral absorbs a staying DOF's change of gains.");
+
+  py::class_<ControlOutput>(m, "ControlOutput", "One Controller step (arrays (12,), DOF order).")
+      .def_property_readonly("tau", [](const ControlOutput& o) { return o.tau; },
+                             "(12,) desired wrench on the mode's DOFs, 0 elsewhere: world rows "
+                             "x y z (N, NED) and roll pitch yaw (Euler-axis N·m), body rows u v w "
+                             "(N) and p q r (N·m). The allocator's tau_desired.")
+      .def_property_readonly("error", [](const ControlOutput& o) { return o.error; },
+                             "(12,) setpoint − state on the mode's DOFs (angles wrapped).")
+      .def_property_readonly("unsaturated", [](const ControlOutput& o) { return o.unsaturated; })
+      .def_property_readonly("integral", [](const ControlOutput& o) { return o.integral; })
+      .def_property_readonly("feedforward", [](const ControlOutput& o) { return o.feedforward; })
+      .def_property_readonly("dofs", [](const ControlOutput& o) { return dof_names(o.dofs); })
+      .def_readonly("restarted", &ControlOutput::restarted)
+      .def_readonly("status", &ControlOutput::status)
+      .def_property_readonly("reason", [](const ControlOutput& o) { return std::string(o.reason); });
+
+  py::class_<Controller>(m, "Controller", R"doc(
+PID per DOF of the active control mode (gains from the vehicle's control_modes), see
+cpp/include/mvp/control/controller.hpp. World DOFs (x y z roll pitch yaw) act in the world frame with
+derivatives from the state's velocities; body DOFs (u v w p q r) in the body frame. Mode switches are
+bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
+)doc")
+      .def(py::init<const Vehicle&, ControllerSettings>(), py::arg("vehicle"),
+           py::arg("settings") = ControllerSettings{})
+      .def("set_mode",
+           [](Controller& c, const py::object& mode) {
+             if (py::isinstance<py::str>(mode)) {
+               c.set_mode(mode.cast<std::string>());
+               return;
+             }
+             const int i = mode.cast<int>();
+             if (c.set_mode(i) != Status::ok) {
+               throw InputError("mode", std::to_string(i),
+                                "expected a mode index in [0, " + std::to_string(c.modes().size()) + ")");
+             }
+           },
+           py::arg("mode"), "Switch to a mode by name or index; ValueError if there is none.")
+      .def_property_readonly("mode", [](const Controller& c) { return c.mode().name; })
+      .def_property_readonly("mode_index", &Controller::mode_index)
+      .def_property_readonly("modes", [](const Controller& c) {
+        py::list names;
+        for (const auto& m : c.modes()) names.append(m.name);
+        return names;
+      })
+      .def_property_readonly("dofs", [](const Controller& c) { return dof_names(c.mode().dofs); })
+      .def("set_setpoint",
+           [](Controller& c, const py::object& setpoint) {
+             c.set_setpoint(dof_vector(setpoint, "setpoint", c.setpoint()));
+           },
+           py::arg("setpoint"),
+           "(12,) in DOF order, or a dict {DOF name or alias: value} that changes only those "
+           "DOFs. Keeps the integrals.")
+      .def_property_readonly("setpoint", [](const Controller& c) { return c.setpoint(); })
+      .def("step",
+           [](Controller& c, const py::object& state, double dt_s) {
+             return c.step(py_args::vector<12>(state, "state"), dt_s);
+           },
+           py::arg("state"), py::arg("dt_s"),
+           "One cycle. state: (12,) x y z roll pitch yaw (NED, ZYX Euler, rad) u v w p q r (body "
+           "velocities); dt_s: seconds since the last step (caller's clock). Returns a "
+           "ControlOutput (a copy).")
+      .def("feedback",
+           [](Controller& c, const py::object& achieved) {
+             c.feedback(py_args::vector<12>(achieved, "achieved"));
+           },
+           py::arg("achieved"),
+           "(12,) the wrench the allocator achieved for the last tau (AllocationResult."
+           "wrench_achieved): anti-windup.")
+      .def("reset", &Controller::reset, "Integrals and filters to zero; keeps mode and setpoint.")
+      .def_property_readonly("last", &Controller::last)
+      .def("pid", [](const Controller& c, const py::object& dof) { return c.pid(dof_arg(dof)); },
+           py::arg("dof"), "A copy of one DOF's Pid (its state and gains).")
+      .def_property_readonly("integrals", [](const Controller& c) {
+        Vector12 v;
+        for (Dof d : kAllDofs) v[index(d)] = c.pid(d).integral();
+        return v;
+      }, "(12,) every DOF's integral term (0 outside the mode).")
+      .def("restoring_feedforward",
+           [](const Controller& c, const py::object& attitude) {
+             return c.restoring_feedforward(py_args::vector<3>(attitude, "attitude"));
+           },
+           py::arg("attitude"), "(12,) g(η) on every row at attitude (roll, pitch, yaw) rad.")
+      .def_property_readonly("settings", &Controller::settings);
+}

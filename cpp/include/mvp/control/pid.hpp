@@ -1,0 +1,124 @@
+#pragma once
+// One PID loop on one DOF, with derivative on measurement, a first-order derivative filter,
+// back-calculation anti-windup fed by what the actuators actually achieved, integral and output
+// limits, and restarts on bad timing. Usable alone; the Controller (controller.hpp) runs one per DOF.
+//
+// Discretisation (step k, dt = dt_k = t_k − t_{k−1} from the caller's clock; a "restart" step is the
+// first one after construction / reset() / entering a mode, and any step with dt > max_dt_s):
+//   integral (forward Euler over the interval that just ended, skipped on a restart):
+//       I_k = clamp(I_{k−1} + Ki·e_{k−1}·dt + min(Kt·dt, 1)·(a_{k−1} − v_{k−1}),  ±integral_limit)
+//     a_{k−1} = the achieved value given to feedback() after step k−1, or the own limited output
+//     u_{k−1} when none came (then the term only acts on the output limit); Ki = 0 keeps I ≡ 0.
+//   error:        e_k = sp_k − y_k              (wrapped to (−π, π] when `angle`)
+//   derivative on the measurement y (not on e: a setpoint step gives no kick), filtered with the
+//   time constant Tf = derivative_filter_s (backward Euler, stable for every dt):
+//       rate given:          ẏf_k = (Tf·ẏf_{k−1} + dt·ẏ_k)        / (Tf + dt)
+//       finite difference:   ẏf_k = (Tf·ẏf_{k−1} + (y_k − y_{k−1})) / (Tf + dt)   (difference wrapped
+//                                                                                when `angle`)
+//     on a restart ẏf_k = 0 (no derivative term on that step).
+//   output:       v_k = Kp·e_k + I_k − Kd·ẏf_k + ff_k,   u_k = clamp(v_k, ±output_limit)
+// So with a constant error the integral after n steps is Ki·e·dt·(n − 1): the integrator starts at
+// zero and integrates the error held over each interval once that interval is known.
+//
+// Anti-windup tracking gain (Åström & Hägglund, "Advanced PID Control", §3.5): Kt = c / Tt with
+// c = back_calculation_gain (dimensionless, 1 = their rule of thumb) and
+//   Tt = √(Ti·Td) = √(Kd/Ki)  when Kd > 0,      Tt = Ti = Kp/Ki  when Kd = 0 (PI),
+// Tt = 0 (tracking within one step) for a pure I loop. The per-step factor Kt·dt is capped at 1 so
+// the tracking never overshoots. c = 0 switches back-calculation off: the integral is then only
+// clamped to ±integral_limit (MVP's behaviour).
+//
+// Real time: step(), step_with_rate(), feedback(), reset() and set_gains_bumpless() are noexcept and
+// allocate nothing. Bad input (non-finite values, dt ≤ 0) gives output 0 with Status::fallback and
+// leaves the state untouched.
+
+#include "mvp/config/vehicle.hpp"
+#include "mvp/core/status.hpp"
+
+namespace mvp {
+
+struct PidSettings {
+  double derivative_filter_s = 0.05;   ///< Tf of the derivative filter, s (≥ 0; 0 = no filter)
+  double back_calculation_gain = 1.0;  ///< c in Kt = c / Tt (≥ 0; 0 = clamp the integral only)
+  double max_dt_s = 1.0;               ///< dt above this is a restart (no derivative, no integration), s (> 0, finite)
+  bool angle = false;                  ///< wrap the error and the finite difference to (−π, π]
+};
+
+/// Throws ConfigError listing every invalid field of `settings` (paths start with `path`).
+void validate(const PidSettings& settings, const std::string& path = "settings");
+/// Throws ConfigError listing every invalid gain (p, i, d ≥ 0 finite; limits > 0, may be inf).
+void validate(const PidGains& gains, const std::string& path = "gains");
+
+/// What one step produced (all in the DOF's output unit, N or N·m, except error and rate).
+struct PidOutput {
+  double output = 0.0;       ///< u = clamp(v, ±output_limit)
+  double unsaturated = 0.0;  ///< v = p + i + d + feedforward
+  double error = 0.0;        ///< e = sp − y (wrapped when angle)
+  double p = 0.0, i = 0.0, d = 0.0, feedforward = 0.0;  ///< the terms of v
+  double filtered_rate = 0.0;  ///< ẏf, the filtered measured derivative
+  bool restarted = false;      ///< this step was a restart (no derivative, no integration)
+  bool feedback_limited = false;  ///< feedback() reported an achieved value short of the output
+  Status status = Status::ok;  ///< ok, saturated (output limit, or the feedback said so), fallback
+  const char* reason = "not run";
+};
+
+class Pid {
+ public:
+  /// Throws ConfigError on invalid gains or settings.
+  explicit Pid(const PidGains& gains = {}, const PidSettings& settings = {});
+
+  /// Step with the derivative from a filtered finite difference of the measurement.
+  const PidOutput& step(double setpoint, double measurement, double dt_s,
+                        double feedforward = 0.0) noexcept;
+  /// Step with the derivative from a measured rate of the measurement (e.g. a velocity), filtered.
+  const PidOutput& step_with_rate(double setpoint, double measurement, double measured_rate,
+                                  double dt_s, double feedforward = 0.0) noexcept;
+  /// The value the actuators achieved for the last step's output (for back-calculation). Ignored if
+  /// non-finite or when the last step was a fallback. Marks the last output saturated when it
+  /// differs from the output by more than 1e-6·(1 + |u|).
+  void feedback(double achieved) noexcept;
+  /// Integral, filter and timing to zero (the next step is a restart).
+  void reset() noexcept;
+
+  /// Setup-time gain change; throws ConfigError. Keeps the state as it is.
+  void set_gains(const PidGains& gains);
+  /// Real-time gain change for a loop that keeps running (mode switch). Bumpless: when the loop has
+  /// run and the new Ki > 0, the integral absorbs the change of the P and D terms at the last step
+  ///     I += (Kp_old − Kp_new)·e_last − (Kd_old − Kd_new)·ẏf_last      (then clamped)
+  /// so the output would not jump; with the new Ki = 0 the integral is reset (no integrator left to
+  /// hold it). `transfer` false keeps the integral as it is. Gains must be valid (not checked: use
+  /// validate() at setup).
+  void set_gains_bumpless(const PidGains& gains, bool transfer = true) noexcept;
+
+  const PidGains& gains() const noexcept { return gains_; }
+  const PidSettings& settings() const noexcept { return settings_; }
+  /// Kt, 1/s (inf for a pure I loop, 0 without an integrator or with c = 0).
+  double tracking_gain() const noexcept { return kt_; }
+  double integral() const noexcept { return integral_; }
+  double filtered_rate() const noexcept { return rate_filtered_; }
+  /// Has a step run since construction / reset() (is the next step a normal one, timing allowing)?
+  bool primed() const noexcept { return primed_; }
+  const PidOutput& last() const noexcept { return out_; }
+
+ private:
+  const PidOutput& run(double setpoint, double measurement, double rate, bool have_rate, double dt_s,
+                       double feedforward) noexcept;
+  const PidOutput& fail(const char* reason) noexcept;
+  void update_tracking_gain() noexcept;
+
+  PidGains gains_;
+  PidSettings settings_;
+  double kt_ = 0.0;
+
+  // State.
+  double integral_ = 0.0;
+  double rate_filtered_ = 0.0;
+  double last_measurement_ = 0.0;
+  double last_error_ = 0.0;
+  double last_unsaturated_ = 0.0;
+  double achieved_ = 0.0;   // what the back-calculation compares with v_{k−1}
+  bool primed_ = false;     // a valid step ran: last_* are meaningful
+  bool output_valid_ = false;  // the last step was not a fallback (feedback applies to it)
+  PidOutput out_;
+};
+
+}  // namespace mvp
