@@ -30,7 +30,8 @@ file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/actuators/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/allocation/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/control/*.cpp"
-     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/simulation/*.cpp")
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/simulation/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/*.cpp")
 add_library(mvp_core STATIC ${MVP_CORE_SOURCES})
 add_library(mvp::core ALIAS mvp_core)
 set_target_properties(mvp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mvp_core)

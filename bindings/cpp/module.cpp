@@ -8,6 +8,8 @@ void bind_actuators(py::module_& m);
 void bind_config(py::module_& m);
 void bind_allocation(py::module_& m);
 void bind_control(py::module_& m);
+void bind_simulation(py::module_& m);
+void bind_runtime(py::module_& m);
 #ifdef MVP_HAVE_CALIBRATION
 void bind_calibration(py::module_& m);
 #endif
@@ -23,6 +25,8 @@ PYBIND11_MODULE(_core, m) {
   bind_config(m);
   bind_allocation(m);
   bind_control(m);
+  bind_simulation(m);
+  bind_runtime(m);
 #ifdef MVP_HAVE_CALIBRATION
   bind_calibration(m);
   m.attr("HAVE_CALIBRATION") = true;

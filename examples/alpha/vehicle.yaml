@@ -135,11 +135,16 @@ sensors:
 # PID gains: MVP's ALPHA values (p / i / d, integral limit = +/- value); output = force (N) or moment (N m).
 # A later issue may retune them (e.g. log-driven auto-tuning with mvp_gnc.tuning).
 control_modes:
+  # flight: retuned (issue #4) in the simulator with restoring feed-forward on; MVP's gains were
+  #   z 10/0.1/20/20, u 10/5/5/30, pitch 10/0/10/20, yaw 15/1/10/20 (p/i/d/integral limit) and gave
+  #   a 1 m depth step a 12 cm steady-state error (no feed-forward) or a slow 3 cm integral tail,
+  #   28 % overshoot on a 0.5 m/s surge step and 9 % on a 90 deg heading step. The integral gains
+  #   are small because the feed-forward carries the buoyancy offset; they trim what is left.
   flight:                                   # cruising: depth, speed, pitch, heading
-    z:     {p: 10.0, i: 0.1, d: 20.0, integral_limit: 20.0}
-    u:     {p: 10.0, i: 5.0, d: 5.0,  integral_limit: 30.0}
-    pitch: {p: 10.0, i: 0.0, d: 10.0, integral_limit: 20.0}
-    yaw:   {p: 15.0, i: 1.0, d: 10.0, integral_limit: 20.0}
+    z:     {p: 20.0, i: 0.02, d: 35.0, integral_limit: 20.0}
+    u:     {p: 20.0, i: 1.0,  d: 1.0,  integral_limit: 30.0}
+    pitch: {p: 10.0, i: 0.0,  d: 10.0, integral_limit: 20.0}
+    yaw:   {p: 15.0, i: 0.05, d: 16.0, integral_limit: 20.0}
   hold3:                                    # station keeping: 3-D position + pitch and heading
     x:     {p: 2.5,  i: 1.0,  d: 5.0, integral_limit: 10.0}
     y:     {p: 2.5,  i: 1.0,  d: 5.0, integral_limit: 10.0}

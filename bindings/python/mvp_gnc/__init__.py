@@ -11,6 +11,10 @@ world frame NED, body frame FRD with its origin at the CG, DOFs in the order
 """
 
 from ._core import (
+    Simulator,
+    SimulatorSettings,
+    SimState,
+    ClosedLoop,
     Pid,
     PidSettings,
     PidOutput,
@@ -63,6 +67,10 @@ from ._core import (
 )
 
 __all__ = [
+    "Simulator",
+    "SimulatorSettings",
+    "SimState",
+    "ClosedLoop",
     "Pid",
     "PidSettings",
     "PidOutput",

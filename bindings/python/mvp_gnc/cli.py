@@ -6,9 +6,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Callable, Sequence
 
-from . import __version__
+from . import __version__, _core
 from ._core import ConfigError, load_vehicle
 from .describe import format_vehicle, vehicle_summary
 
@@ -42,8 +43,55 @@ def _register_check(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_check)
 
 
+def _step(args: argparse.Namespace) -> int:
+    from . import sim
+    from .plots import plot_response
+
+    vehicle = load_vehicle(args.vehicle)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    current = [float(c) for c in args.current.split(",")] if args.current else [0.0, 0.0, 0.0]
+    res = sim.step_response(vehicle, mode=args.mode, dof=args.dof, step=args.step,
+                            duration_s=args.duration, control_rate_Hz=args.control_rate,
+                            physics_rate_Hz=args.physics_rate, current_ned_m_s=current)
+    res.log.to_csv(out / "log.csv")
+    parquet = res.log.to_parquet(out / "log.parquet")
+    mode_dofs = vehicle.mode(args.mode).dofs
+    plot_response(res.log, mode_dofs, out / "step.png",
+                  title=f"{vehicle.name}: {args.mode} mode, {res.dof} step {args.step:+g}")
+    summary = {"vehicle": vehicle.name, "mode": args.mode, "dof": res.dof, "initial": res.initial,
+               "target": res.target, "step_time_s": res.step_time_s, **res.metrics}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    for k, v in summary.items():
+        print(f"{k:>20}: {v}")
+    print(f"wrote {out / 'log.csv'}" + (f", {parquet}" if parquet else "") +
+          f", {out / 'step.png'}, {out / 'summary.json'}")
+    return 0
+
+
+def _register_step(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("step", help="closed-loop step response in simulation",
+                       description="Simulate a step on one DOF in a control mode (controller, "
+                       "allocator, thrust curves and the 6-DOF simulator) and write log.csv (and "
+                       "log.parquet), step.png and summary.json (rise_time_s 10-90 %%, "
+                       "overshoot_percent, settling_time_s 2 %% band, steady_state_error, "
+                       "max_thrust_N). VALUE in SI units: m, rad, m/s.")
+    p.add_argument("vehicle", help="vehicle YAML file")
+    p.add_argument("--mode", required=True, help="control mode of the vehicle")
+    p.add_argument("--dof", required=True, help="DOF to step (canonical name or alias)")
+    p.add_argument("--step", required=True, type=float, metavar="VALUE", help="step size (SI, rad)")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
+    p.add_argument("--control-rate", type=float, default=20.0, help="control rate, Hz (default 20)")
+    p.add_argument("--physics-rate", type=float, default=1000.0, help="physics rate, Hz (default 1000)")
+    p.add_argument("--current", default="", help="ocean current north,east,down in m/s")
+    p.set_defaults(func=_step)
+
+
 def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
     registrars: list[Callable[[argparse._SubParsersAction], None]] = [_register_check]
+    if hasattr(_core, "ClosedLoop"):
+        registrars.append(_register_step)
     try:  # offline tools that need optional components
         from .calibration import cli as calibration_cli
     except ImportError:

@@ -1,0 +1,181 @@
+"""Closed-loop simulation from Python: controller + allocator + thrust curves + simulator, run in
+C++ (``mvp_gnc.ClosedLoop``) at a control rate of 10–100 Hz and a physics rate ≥ 200 Hz.
+
+>>> import mvp_gnc, mvp_gnc.sim as sim
+>>> v = mvp_gnc.load_vehicle("examples/alpha/vehicle.yaml")              # doctest: +SKIP
+>>> res = sim.step_response(v, mode="flight", dof="z", step=1.0)         # doctest: +SKIP
+>>> res.metrics["settling_time_s"], res.log.to_dataframe().shape          # doctest: +SKIP
+
+The log's columns are documented in docs/log_format.md.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ._core import DOF_NAMES, ClosedLoop, Status, Vehicle, parse_dof
+from .metrics import step_metrics
+
+_STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
+
+
+@dataclasses.dataclass
+class Event:
+    """At ``time_s`` (s from the run's start): switch to ``mode`` (None keeps it) and set the
+    setpoints of some DOFs (canonical names or aliases; SI units, rad)."""
+
+    time_s: float
+    mode: str | None = None
+    setpoint: Mapping[str, float] = dataclasses.field(default_factory=dict)
+
+
+class SimLog:
+    """One row per control cycle (docs/log_format.md): numpy arrays, a DataFrame, CSV, Parquet."""
+
+    def __init__(self, raw: dict[str, np.ndarray], vehicle: Vehicle) -> None:
+        self.raw = raw
+        self.thrusters = [t.name for t in vehicle.thrusters]
+        self.modes = [m.name for m in vehicle.control_modes]
+
+    @property
+    def time_s(self) -> np.ndarray:
+        return self.raw["time_s"]
+
+    def true(self, dof: str) -> np.ndarray:
+        """True state of one DOF over time."""
+        return self.raw["state"][:, int(parse_dof(dof))]
+
+    def setpoint(self, dof: str) -> np.ndarray:
+        return self.raw["setpoint"][:, int(parse_dof(dof))]
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The log as named columns, in the documented order."""
+        r = self.raw
+        cols: dict[str, Any] = {"time_s": r["time_s"],
+                                "mode": np.array([self.modes[i] for i in r["mode"]], dtype=object)}
+        for group, key in (("true", "state"), ("setpoint", "setpoint"),
+                           ("tau_desired", "tau_desired"), ("tau_achieved", "tau_achieved")):
+            for i, dof in enumerate(DOF_NAMES):
+                cols[f"{group}.{dof}"] = r[key][:, i]
+        for group in ("force_N", "command", "servo_rad", "thrust_actual_N"):
+            for j, name in enumerate(self.thrusters):
+                cols[f"{group}.{name}"] = r[group][:, j]
+        cols["status.control"] = np.array([_STATUS[int(s)] for s in r["control_status"]], dtype=object)
+        cols["status.allocation"] = np.array([_STATUS[int(s)] for s in r["allocation_status"]], dtype=object)
+        return cols
+
+    def to_dataframe(self) -> "Any":
+        """A pandas DataFrame (pandas must be installed)."""
+        import pandas as pd
+        return pd.DataFrame(self.columns())
+
+    def to_csv(self, path: str | Path) -> Path:
+        path = Path(path)
+        cols = self.columns()
+        names = list(cols)
+        with path.open("w") as out:
+            out.write(",".join(names) + "\n")
+            n = len(cols["time_s"])
+            for k in range(n):
+                out.write(",".join(
+                    (repr(float(cols[c][k])) if cols[c].dtype != object else str(cols[c][k]))
+                    for c in names) + "\n")
+        return path
+
+    def to_parquet(self, path: str | Path) -> Path | None:
+        """Writes Parquet when pyarrow is installed; returns None otherwise."""
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            return None
+        cols = self.columns()
+        table = pa.table({k: (v.tolist() if v.dtype == object else v) for k, v in cols.items()})
+        pq.write_table(table, str(path))
+        return Path(path)
+
+
+def read_log(path: str | Path) -> "Any":
+    """Reads a log written by SimLog.to_csv or to_parquet into a pandas DataFrame."""
+    import pandas as pd
+    path = Path(path)
+    return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+
+
+def run(vehicle: Vehicle, duration_s: float, *, events: Sequence[Event] = (),
+        initial_state: Sequence[float] | None = None, mode: str | None = None,
+        control_rate_Hz: float = 20.0, physics_rate_Hz: float = 1000.0,
+        current_ned_m_s: Sequence[float] = (0.0, 0.0, 0.0),
+        thruster_time_constant_s: float = 0.05, restoring_feedforward: bool = True) -> SimLog:
+    """Runs the closed loop for ``duration_s`` and returns its log.
+
+    initial_state: (12,) true state in DOF order (default: at rest, 2 m deep); the setpoints start
+    at it (velocities 0). mode: the initial control mode (default the vehicle's first).
+    restoring_feedforward: add the known weight/buoyancy wrench g(η) to the PID outputs.
+    """
+    modes = [m.name for m in vehicle.control_modes]
+    if not modes:
+        raise ValueError(f"vehicle {vehicle.name} = no control_modes: expected at least one")
+
+    def mode_index(name: str | None) -> int:
+        if name is None:
+            return -1
+        if name not in modes:
+            raise ValueError(f"mode = {name}: unknown control mode (defined: {', '.join(modes)})")
+        return modes.index(name)
+
+    state = np.zeros(12) if initial_state is None else np.asarray(initial_state, dtype=float)
+    if initial_state is None:
+        state[2] = 2.0
+    if state.shape != (12,):
+        raise ValueError(f"initial_state = shape {state.shape}: expected shape (12,)")
+    loop = ClosedLoop(vehicle, control_rate_Hz, physics_rate_Hz, thruster_time_constant_s,
+                      np.asarray(current_ned_m_s, dtype=float), restoring_feedforward)
+    loop.reset(state)
+    raw_events = [(0.0, mode_index(mode or modes[0]), {})]
+    for e in sorted(events, key=lambda e: e.time_s):
+        raw_events.append((float(e.time_s), mode_index(e.mode), {str(k): float(v) for k, v in e.setpoint.items()}))
+    return SimLog(loop.run(float(duration_s), raw_events), vehicle)
+
+
+@dataclasses.dataclass
+class StepResult:
+    log: SimLog
+    dof: str
+    initial: float
+    target: float
+    step_time_s: float
+    metrics: dict[str, float]
+
+
+def step_response(vehicle: Vehicle, *, mode: str, dof: str, step: float, duration_s: float = 60.0,
+                  step_time_s: float = 2.0, initial_state: Sequence[float] | None = None,
+                  setpoints: Mapping[str, float] | None = None, **kwargs: Any) -> StepResult:
+    """A step of ``step`` (SI units, rad) on ``dof`` in ``mode`` at ``step_time_s``; the mode's other
+    DOFs hold the initial state (or ``setpoints``). Returns the log and the figures
+    (rise_time_s, overshoot_percent, settling_time_s, steady_state_error, max_thrust_N)."""
+    canonical = str(parse_dof(dof))
+    names = {m.name: m for m in vehicle.control_modes}
+    if mode not in names:
+        raise ValueError(f"mode = {mode}: unknown control mode (defined: {', '.join(names)})")
+    if canonical not in names[mode].dofs:
+        raise ValueError(f"dof = {dof}: not controlled in mode {mode} (its DOFs: {', '.join(names[mode].dofs)})")
+    state = np.zeros(12) if initial_state is None else np.asarray(initial_state, dtype=float)
+    if initial_state is None:
+        state[2] = 2.0
+    i = DOF_NAMES.index(canonical)
+    hold = {d: float(state[DOF_NAMES.index(d)]) if DOF_NAMES.index(d) < 6 else 0.0
+            for d in names[mode].dofs}
+    hold.update({str(parse_dof(k)): float(v) for k, v in (setpoints or {}).items()})
+    initial = hold[canonical]
+    target = initial + float(step)
+    events = [Event(0.0, mode, hold), Event(step_time_s, None, {canonical: target})]
+    log = run(vehicle, duration_s, events=events, initial_state=state, mode=mode, **kwargs)
+    m = step_metrics(log.time_s, log.raw["state"][:, i], initial, target, step_time_s,
+                     angle=canonical in ("roll", "pitch", "yaw"))
+    m["max_thrust_N"] = float(np.max(np.abs(log.raw["thrust_actual_N"])))
+    return StepResult(log, canonical, initial, target, step_time_s, m)
