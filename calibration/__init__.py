@@ -14,7 +14,8 @@ written into the vehicle config as a ``voltage_table``. CLI: ``mvp-gnc fit-thrus
 """
 
 from .fit import (MVP_T200_POLYNOMIAL, RobustLoss, ThrustCurveFit, ThrustFit, ThrustFitOptions,
-                  ThrustObjective, fit_thrust, make_options, polynomial_force, table_voltages)
+                  ThrustObjective, ThrustTableFit, fit_thrust, fit_thrust_table,
+                  make_options, polynomial_force, table_voltages)
 from .metrics import curve_figures, data_dead_band, figures_frame, polyfit_curve
 from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataError,
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
@@ -25,7 +26,8 @@ from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_thru
 __all__ = [
     "COMMAND_UNITS", "FORCE_UNITS", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",
-    "curve_block_lines", "curve_figures", "data_dead_band", "figures_frame", "fit_thrust",
+    "ThrustTableFit", "curve_block_lines", "curve_figures", "data_dead_band", "figures_frame",
+    "fit_thrust", "fit_thrust_table",
     "format_curve_block", "make_options", "normalize_command_unit", "normalize_force_unit",
     "polyfit_curve", "polynomial_force", "read_thrust_csv", "read_thrust_data", "read_thrust_xlsx",
     "table_from_arrays", "table_voltages", "update_vehicle_thruster", "write_curve_yaml",

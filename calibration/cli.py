@@ -7,7 +7,7 @@ import math
 import sys
 from pathlib import Path
 
-from .fit import MVP_T200_POLYNOMIAL, fit_thrust, polynomial_force, table_voltages
+from .fit import MVP_T200_POLYNOMIAL, fit_thrust, fit_thrust_table, polynomial_force
 from .metrics import curve_figures, figures_frame, runtime_usable
 from .readers import CommandMapping, read_thrust_data
 from .yaml_io import update_vehicle_thruster, write_curve_yaml
@@ -17,7 +17,8 @@ def _fit_thrust(args: argparse.Namespace) -> int:
     if args.report is not None:
         from .report import format_report, t200_report
 
-        print(format_report(t200_report(Path(args.report), lovo=not args.no_lovo)))
+        print(format_report(t200_report(Path(args.report), lovo=not args.no_lovo,
+                                        surface=not args.no_lovo)))
         return 0
     if not args.data:
         print("error: DATA = (missing): expected one or more data files (or --report DIR)",
@@ -34,27 +35,35 @@ def _fit_thrust(args: argparse.Namespace) -> int:
     table = read_thrust_data(args.data, command_unit=args.command_unit,
                              force_unit=args.force_unit, mapping=mapping)
     has_v = bool(table["voltage_V"].notna().any())
-    fit = fit_thrust(table, voltage_V=None if has_v else args.voltage,
-                     degree=args.degree, degree_voltage=args.degree_voltage, loss=args.loss,
-                     objective=args.objective)
-    # The curve block: a voltage table for multi-voltage data, or one shape (--voltage V: the
-    # surface's slice at V).
-    if fit.voltage_aware and args.voltage is None:
-        voltages = table_voltages(fit.voltages_V)
-        spec = fit.spec(voltages, math.nan if args.nominal_voltage is None else args.nominal_voltage)
-    elif fit.voltage_aware:
-        spec = fit.spec([args.voltage])
+    volts = sorted(set(table["voltage_V"].dropna().tolist()))
+    fit_kw = dict(degree=args.degree, loss=args.loss, objective=args.objective)
+    nominal = math.nan if args.nominal_voltage is None else args.nominal_voltage
+    # The curve block: for data at several voltages a voltage table with one entry per data voltage
+    # (each that voltage's own fit); --voltage V: a plain curve at V (a data voltage: its own fit;
+    # else the slice of the joint surface F(u, V)).
+    if len(volts) > 1 and args.voltage is None:
+        fit = fit_thrust_table(table, **fit_kw)
+        spec = fit.spec(nominal)
+        degrees = fit.degrees()
     else:
-        spec = fit.spec([])
-        if args.voltage is not None:
-            spec.shapes[0].voltage_V = float(args.voltage)
+        if len(volts) > 1 and any(math.isclose(args.voltage, v) for v in volts):
+            fit = fit_thrust(table, voltage_V=args.voltage, **fit_kw)
+        else:
+            fit = fit_thrust(table, voltage_V=None if has_v else args.voltage,
+                             degree_voltage=args.degree_voltage, **fit_kw)
+        if fit.voltage_aware:
+            spec = fit.spec([args.voltage])
+        else:
+            spec = fit.spec([])
+            if args.voltage is not None:
+                spec.shapes[0].voltage_V = float(args.voltage)
+        degrees = [f"{fit.fit.forward.degree}/{fit.fit.reverse.degree}"] * max(1, len(volts))
     # Error figures, per data voltage, of the curve as the runtime will use it.
     from .. import ThrustCurve
 
     curve = ThrustCurve(spec)
     rows = []
-    volts = sorted(set(table["voltage_V"].dropna())) or [math.nan]
-    for v in volts:
+    for v, deg in zip(volts or [math.nan], degrees):
         t = table if math.isnan(v) else table[table["voltage_V"] == v]
         if curve.voltage_aware:
             curve.set_voltage(v)
@@ -63,11 +72,11 @@ def _fit_thrust(args: argparse.Namespace) -> int:
         r = curve_figures(curve.force, t["command"].to_numpy(), t["force_N"].to_numpy(),
                           dead_band=curve.dead_band, usable=runtime_usable(curve),
                           half_range_us=args.half_range_us)
-        rows.append(dict(voltage_V=v, model="fit", degree=f"{fit.fit.forward.degree}/"
-                         f"{fit.fit.reverse.degree}", **r))
+        rows.append(dict(voltage_V=v, model="fit", degree=deg, **r))
     df = figures_frame(rows)
     print(df[["voltage_V", "degree", "max_fwd_pct", "max_rev_pct", "max_rel_pct",
               "dead_band_err_us", "monotone"]].to_string(index=False, float_format="%.2f"))
+    curve = ThrustCurve(spec)  # at the nominal voltage again
     print(f"force range {curve.min_force_N:.2f} .. {curve.max_force_N:.2f} N"
           + (f" at {curve.voltage_V:g} V" if curve.voltage_aware else ""))
     src = ", ".join(Path(s.split("[")[0]).name for s in fit.sources)
@@ -117,7 +126,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--command-unit", help="us or normalized (default: from the header)")
     p.add_argument("--force-unit", help="N, kgf, gf or lbf (default: from the header)")
     p.add_argument("--degree", type=int, help="Bernstein degree per branch (default: by CV)")
-    p.add_argument("--degree-voltage", type=int, help="degree of the surface in V (default 2)")
+    p.add_argument("--degree-voltage", type=int,
+                   help="with --voltage between data voltages: degree of the surface in V (default 2)")
     p.add_argument("--loss", default="huber", choices=["none", "huber", "cauchy", "soft_l1"],
                    help="robust loss (huber)")
     p.add_argument("--objective", default="minimax", choices=["minimax", "least_squares"],

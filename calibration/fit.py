@@ -88,10 +88,14 @@ def table_voltages(voltages: Sequence[float], max_entries: int = 16) -> list:
 def make_options(*, degree: Optional[int] = None, degree_voltage: Optional[int] = None,
                  loss: str = "huber", loss_scale: float = 0.01, objective: str = "minimax",
                  dead_band: Optional[Sequence[float]] = None, continuous: bool = False,
-                 command_range: Sequence[float] = (-1.0, 1.0), **extra) -> ThrustFitOptions:
+                 command_range: Sequence[float] = (-1.0, 1.0), minimax_relative: float = 0.03,
+                 **extra) -> ThrustFitOptions:
     """ThrustFitOptions from keywords. ``degree`` None: cross-validation; ``dead_band`` None: fitted,
     else ``(min, max)`` commands; ``loss``: none, huber, cauchy, soft_l1; ``objective``: minimax
-    or least_squares; ``extra``: any other ThrustFitOptions field."""
+    or least_squares; ``minimax_relative``: the minimax band's relative part (0.03 here, tighter
+    than the C++ default 0.05: on the T200 data it holds the relative error to <= 3.6 % instead of
+    <= 5.1 % for <= 0.04 % of full thrust more absolute error); ``extra``: any other
+    ThrustFitOptions field."""
     o = ThrustFitOptions()
     o.degree = 0 if degree is None else int(degree)
     o.degree_voltage = -1 if degree_voltage is None else int(degree_voltage)
@@ -104,6 +108,7 @@ def make_options(*, degree: Optional[int] = None, degree_voltage: Optional[int] 
     except AttributeError:
         raise ValueError(f"objective = {objective!r}: expected minimax or least_squares") from None
     o.loss_scale = float(loss_scale)
+    o.minimax_relative = float(minimax_relative)
     if dead_band is not None:
         o.fit_dead_band = False
         o.dead_band_min, o.dead_band_max = (float(x) for x in dead_band)
@@ -145,6 +150,143 @@ def fit_thrust(table: pd.DataFrame, *, voltage_V: Optional[float] = None,
                                 None if np.isnan(v).all() else v, opts)
     sources = sorted(set(t["source"])) if "source" in t else []
     return ThrustCurveFit(fit=fit, table=t.reset_index(drop=True), sources=sources)
+
+
+@dataclass
+class ThrustTableFit:
+    """The voltage-aware curve the config carries: one per-voltage fit at each data voltage.
+
+    ``entries[i]`` is the fit of the data at ``voltages_V[i]`` alone (its own degree by CV and dead
+    band), certified monotone from the lowest dead-band edge of itself and its neighbours
+    (``ThrustFitOptions.monotone_from_*``), so that the runtime's linear interpolation between
+    neighbouring entries (``ThrustCurve.set_voltage``) is monotone. ``table`` is the whole thrust
+    table. Evaluate with :meth:`curve` (the runtime curve of :meth:`spec`).
+    """
+
+    entries: list
+    voltages_V: list
+    table: pd.DataFrame
+    sources: list = field(default_factory=list)
+
+    voltage_aware = True
+
+    def spec(self, nominal_voltage_V: float = math.nan) -> ThrustCurveSpec:
+        """The ``thrust_curve`` block: a voltage table with one entry per data voltage."""
+        spec = ThrustCurveSpec()
+        spec.command_min, spec.command_max = self.entries[0].fit.command_range
+        shapes = []
+        for v, e in zip(self.voltages_V, self.entries):
+            sh = e.fit.shape(v)
+            sh.voltage_V = float(v)
+            shapes.append(sh)
+        spec.shapes = shapes
+        spec.nominal_voltage_V = float(nominal_voltage_V)
+        return spec
+
+    def curve(self, nominal_voltage_V: float = math.nan) -> ThrustCurve:
+        return ThrustCurve(self.spec(nominal_voltage_V))
+
+    def force(self, command, voltage_V: float = math.nan):
+        """F(u, V) in N as the runtime gives it (the table interpolated linearly at V; NaN V:
+        the first entry)."""
+        c = self.curve()
+        if not math.isnan(voltage_V):
+            c.set_voltage(float(voltage_V))
+        return c.force(command)
+
+    def degrees(self) -> list:
+        """``"fwd/rev"`` Bernstein degree of each entry."""
+        return [f"{e.fit.forward.degree}/{e.fit.reverse.degree}" for e in self.entries]
+
+
+def fit_thrust_table(table: pd.DataFrame, **kwargs) -> ThrustTableFit:
+    """The config's voltage table from data at several voltages: each voltage fitted alone
+    (:func:`fit_thrust`, keywords as there), then refitted with the same degree and dead band but
+    certified monotone from the lowest dead-band edge among it and its neighbouring voltages (a
+    no-op where the edges agree), so that the runtime's interpolation between entries is monotone."""
+    volts = sorted(set(table["voltage_V"].dropna().tolist()))
+    if len(volts) < 2:
+        raise ValueError(f"voltage_V = {volts}: expected data at two or more voltages for a table")
+    first = [fit_thrust(table, voltage_V=v, **kwargs) for v in volts]
+    edges = np.array([f.dead_band(v) for f, v in zip(first, volts)])  # (min <= 0, max >= 0)
+    entries = []
+    for i, (v, f) in enumerate(zip(volts, first)):
+        near = slice(max(0, i - 1), i + 2)
+        from_fwd = float(np.min(edges[near, 1]))
+        from_rev = float(np.min(-edges[near, 0]))
+        # The first fit is certified from its own edges; it is kept where its polynomials are in
+        # fact monotone (and >= 0) down to the neighbours' edges, else refitted with the certificate
+        # extended there.
+        sh = f.fit.shape(v)
+        if (_rises_on(sh.forward, edges[i, 1], from_fwd, 1.0) and
+                _rises_on(sh.reverse, edges[i, 0], -from_rev, -1.0)):
+            entries.append(f)
+            continue
+        opts = make_options(**{**kwargs, "dead_band": tuple(edges[i]),
+                               "monotone_from_forward": from_fwd,
+                               "monotone_from_reverse": from_rev})
+        g = _refit_branches(table, v, f, opts)
+        entries.append(g)
+    sources = sorted(set(table["source"])) if "source" in table else []
+    return ThrustTableFit(entries=entries, voltages_V=volts, table=table.reset_index(drop=True),
+                          sources=sources)
+
+
+def _rises_on(coefficients, edge: float, start: float, sign: float) -> bool:
+    """True if the branch polynomial (monomial in u, low -> high) moves away from 0 monotonically
+    (σF rising in |u|) and keeps its sign on the extension from ``start`` to ``edge`` (commands, on
+    the branch's side; σ = ``sign``). Exact up to root-finding: no real root of F' inside."""
+    lo, hi = sorted((start, edge))
+    if hi - lo <= 1e-12:
+        return True
+    p = np.polynomial.Polynomial(list(coefficients))
+    roots = p.deriv().roots()
+    real = roots[np.abs(roots.imag) <= 1e-9].real
+    if np.any((real > lo) & (real < hi)):
+        return False
+    mid = 0.5 * (lo + hi)
+    return bool(p.deriv()(mid) > 0.0 and sign * p(start) >= 0.0)
+
+
+def _refit_branches(table, v, first, opts):
+    """Refits at voltage v with opts; the forward and reverse degrees of ``first`` kept (the C++ fit
+    takes one degree for both branches: fit twice when they differ and keep each side)."""
+    nf, nr = first.fit.forward.degree, first.fit.reverse.degree
+    opts.degree = nf
+    a = fit_thrust(table, voltage_V=v, options=opts)
+    if nr == nf:
+        return a
+    opts.degree = nr
+    b = fit_thrust(table, voltage_V=v, options=opts)
+    return _CombinedFit(a, b)
+
+
+class _CombinedFit(ThrustCurveFit):
+    """Forward branch of one fit, reverse of another (same data and dead band)."""
+
+    def __init__(self, fwd: ThrustCurveFit, rev: ThrustCurveFit):
+        super().__init__(fit=_BranchPair(fwd.fit, rev.fit), table=fwd.table, sources=fwd.sources)
+
+
+class _BranchPair:
+    def __init__(self, fwd, rev):
+        self._f, self._r = fwd, rev
+        self.forward, self.reverse = fwd.forward, rev.reverse
+        self.command_range, self.voltages_V, self.voltage_aware = \
+            fwd.command_range, fwd.voltages_V, fwd.voltage_aware
+
+    def force(self, command, voltage_V=math.nan):
+        u = np.asarray(command, float)
+        return np.where(u > 0, self._f.force(u, voltage_V), self._r.force(u, voltage_V))
+
+    def dead_band(self, voltage_V=math.nan):
+        return (self._r.dead_band(voltage_V)[0], self._f.dead_band(voltage_V)[1])
+
+    def shape(self, voltage_V=math.nan):
+        s, r = self._f.shape(voltage_V), self._r.shape(voltage_V)
+        s.reverse = list(r.reverse)
+        s.dead_band_min = r.dead_band_min
+        return s
 
 
 def polynomial_force(coefficients: Sequence[float], command) -> np.ndarray:

@@ -3,14 +3,23 @@
 
 For each T200 voltage (one CSV per voltage, ``T200_{10..20}V.csv``), beside each other:
 
-* ``ours: per-voltage`` — our fit of that voltage's data alone, as the runtime ThrustCurve;
-* ``ours: config table`` — the voltage-aware curve written into the config (the surface fitted to all
-  voltages, emitted as a voltage table), as the runtime ThrustCurve after ``set_voltage(V)``;
-* ``numpy.polyfit`` — unconstrained least squares of the same degree on the same branches and dead band;
+* ``config table`` — THE curve written into the vehicle config (:func:`.fit.fit_thrust_table`: one
+  per-voltage fit per data voltage), evaluated as the runtime ThrustCurve after ``set_voltage(V)``;
+* ``surface slice`` — the joint surface F(u, V) (Bernstein in u × quadratic in V, all voltages
+  fitted together) at V; used for the leave-one-voltage-out figures, not written to the config;
+* ``numpy.polyfit`` — unconstrained least squares of the config entry's degree on the same branches
+  and dead band;
 * ``MVP polynomial`` — MVP's published T200 fit (no dead band, one polynomial).
 
-Then leave-one-voltage-out: the surface fitted without voltage V, evaluated at V (12–18 V:
-interpolation; 10 and 20 V: extrapolation). Figures as in :mod:`.metrics`.
+Lower bounds beside them, per branch: ``iso`` — the least max error of ANY monotone function (L∞
+isotonic regression: half the largest drop of the data against the command order); ``poly15`` —
+the least max error of ANY polynomial of degree ≤ 15 (kMaxCurveDegree; monotone or not), an LP over
+the samples with |u| ≥ 0.25 (beyond every dead band), so valid whatever dead band a curve has.
+
+Then leave-one-voltage-out: the surface fitted without voltage V (degree in u fixed to the full
+surface's, dead band and V-degree fitted), evaluated at V (12–18 V: interpolation; 10 and 20 V:
+extrapolation); and for 12–18 V the config table without V, i.e. the runtime's linear interpolation
+between the entries at V ± 2 V (twice the table's real spacing). Figures as in :mod:`.metrics`.
 """
 
 from __future__ import annotations
@@ -26,8 +35,8 @@ from typing import Optional
 import numpy as np
 import pandas as pd
 
-from .. import ThrustCurve
-from .fit import MVP_T200_POLYNOMIAL, fit_thrust, polynomial_force, table_voltages
+from .. import ThrustCurve, ThrustCurveSpec
+from .fit import MVP_T200_POLYNOMIAL, fit_thrust, fit_thrust_table, polynomial_force
 from .metrics import curve_figures, figures_frame, runtime_usable
 from .readers import read_thrust_data
 
@@ -67,27 +76,31 @@ def _poly_monotone_reach(coeffs_high_first, lo, hi) -> bool:
     return bool(np.all(np.diff(np.polyval(coeffs_high_first, x)) >= -1e-9))
 
 
-def per_voltage_figures(table: pd.DataFrame, surface=None) -> pd.DataFrame:
-    """The per-voltage rows (see the module docstring)."""
+def _entry_curve(table_fit, v) -> ThrustCurve:
+    c = table_fit.curve()
+    c.set_voltage(v)
+    return c
+
+
+def per_voltage_figures(table: pd.DataFrame, table_fit=None, surface=None) -> pd.DataFrame:
+    """The per-voltage rows (see the module docstring); ``table_fit`` default: fitted here."""
+    if table_fit is None:
+        table_fit = fit_thrust_table(table)
     rows = []
-    spec = surface.spec() if surface is not None else None
-    for v in sorted(set(table["voltage_V"])):
+    for v, entry, deg in zip(table_fit.voltages_V, table_fit.entries, table_fit.degrees()):
         t = table[table["voltage_V"] == v]
         u, f = t["command"].to_numpy(), t["force_N"].to_numpy()
-        fit = fit_thrust(t)
-        curve = fit.curve()
-        r = curve_figures(curve.force, u, f, dead_band=curve.dead_band,
-                          usable=runtime_usable(curve))
-        deg = f"{fit.fit.forward.degree}/{fit.fit.reverse.degree}"
-        rows.append(dict(voltage_V=v, model="ours: per-voltage", degree=deg, **r))
-        if spec is not None:
-            c = ThrustCurve(spec)
-            c.set_voltage(v)
-            r = curve_figures(c.force, u, f, dead_band=c.dead_band, usable=runtime_usable(c))
-            rows.append(dict(voltage_V=v, model="ours: config table",
-                             degree=f"{surface.fit.forward.degree}/{surface.fit.reverse.degree}", **r))
-        db = curve.dead_band
-        model, cf, cr = _polyfit_model(u, f, db, fit.fit.forward.degree, fit.fit.reverse.degree)
+        c = _entry_curve(table_fit, v)
+        r = curve_figures(c.force, u, f, dead_band=c.dead_band, usable=runtime_usable(c))
+        rows.append(dict(voltage_V=v, model="config table", degree=deg, **r))
+        if surface is not None:
+            sc = ThrustCurve(surface.spec([v]))
+            r = curve_figures(sc.force, u, f, dead_band=sc.dead_band, usable=runtime_usable(sc))
+            rows.append(dict(voltage_V=v, model="surface slice",
+                             degree=f"{surface.fit.forward.degree}/{surface.fit.reverse.degree}",
+                             **r))
+        db = c.dead_band
+        model, cf, cr = _polyfit_model(u, f, db, entry.fit.forward.degree, entry.fit.reverse.degree)
         r = curve_figures(model, u, f, dead_band=db)
         r["monotone"] = bool(_poly_monotone_reach(cf, db[1], 1.0) and
                              _poly_monotone_reach(cr, -1.0, db[0]))
@@ -99,31 +112,126 @@ def per_voltage_figures(table: pd.DataFrame, surface=None) -> pd.DataFrame:
     return figures_frame(rows)
 
 
-def leave_one_voltage_out(table: pd.DataFrame) -> pd.DataFrame:
-    """Surface fitted without each voltage in turn, evaluated there (with its dead band)."""
-    volts = sorted(set(table["voltage_V"]))
+def isotonic_bound_pct(command, force_N) -> dict:
+    """Per branch, the least max error (% of the branch's full thrust) of any non-decreasing
+    function of the command: half the largest drop f_i - f_j over u_i < u_j (exact L∞ isotonic
+    regression)."""
+    u, f = np.asarray(command, float), np.asarray(force_N, float)
+    out = {}
+    for name, m in (("fwd", u > 0), ("rev", u < 0)):
+        o = np.argsort(u[m])
+        g = f[m][o]
+        drop = float(np.max(np.maximum.accumulate(g) - g))
+        out[name] = 100.0 * 0.5 * drop / np.max(np.abs(g))
+    return out
+
+
+def polynomial_bound_pct(command, force_N, degree: int = 15, far: float = 0.25) -> dict:
+    """Per branch, the least max error (% of full thrust) of any polynomial of ``degree`` in u over
+    the samples with |u| >= ``far`` (a subset of every curve's fitted points, so a lower bound for
+    any dead band): the Chebyshev fit as an LP (scipy HiGHS). NaN without scipy."""
+    try:
+        from scipy.optimize import linprog
+    except ImportError:  # pragma: no cover - scipy comes with the test requirements (osqp)
+        return {"fwd": math.nan, "rev": math.nan}
+    u, f = np.asarray(command, float), np.asarray(force_N, float)
+    out = {}
+    for name, side in (("fwd", 1.0), ("rev", -1.0)):
+        full = np.max(np.abs(f[side * u > 0]))
+        m = side * u >= far
+        x = (2.0 * side * u[m] - (1.0 + far)) / (1.0 - far)  # |u| in [far, 1] -> [-1, 1]
+        V = np.polynomial.chebyshev.chebvander(x, degree)
+        one = np.ones((m.sum(), 1))
+        A = np.vstack([np.hstack([V, -one]), np.hstack([-V, -one])])
+        b = np.concatenate([f[m], -f[m]])
+        cost = np.zeros(degree + 2)
+        cost[-1] = 1.0
+        r = linprog(cost, A_ub=A, b_ub=b, bounds=[(None, None)] * (degree + 1) + [(0, None)],
+                    method="highs")
+        out[name] = 100.0 * r.x[-1] / full if r.success else math.nan
+    return out
+
+
+def bounds_frame(table: pd.DataFrame) -> pd.DataFrame:
     rows = []
-    for v in volts:
+    for v in sorted(set(table["voltage_V"])):
+        t = table[table["voltage_V"] == v]
+        u, f = t["command"].to_numpy(), t["force_N"].to_numpy()
+        iso, poly = isotonic_bound_pct(u, f), polynomial_bound_pct(u, f)
+        rows.append(dict(voltage_V=v, iso_fwd_pct=iso["fwd"], iso_rev_pct=iso["rev"],
+                         poly15_fwd_pct=poly["fwd"], poly15_rev_pct=poly["rev"]))
+    return pd.DataFrame(rows)
+
+
+def leave_one_voltage_out(table: pd.DataFrame, surface=None, table_fit=None,
+                          workers: int = 2) -> pd.DataFrame:
+    """Surface fitted without each voltage in turn, evaluated there (with its dead band); and the
+    config table without each interior voltage (interpolation between its neighbours' entries).
+    ``surface``: the full surface, whose u-degree the held-out fits reuse (no CV: 3× faster)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    volts = sorted(set(table["voltage_V"]))
+    kw = {} if surface is None else {"degree": max(surface.fit.forward.degree,
+                                                   surface.fit.reverse.degree)}
+
+    def one(v):  # the C++ fit releases the GIL: threads run the held-out fits in parallel
+        return fit_thrust(table[table["voltage_V"] != v], **kw)
+
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
+        fits = list(ex.map(one, volts))
+    rows = []
+    for v, fit in zip(volts, fits):
         train = table[table["voltage_V"] != v]
         test = table[table["voltage_V"] == v]
-        fit = fit_thrust(train)
         u, f = test["command"].to_numpy(), test["force_N"].to_numpy()
         kind = "extrapolation" if v < min(train["voltage_V"]) or v > max(train["voltage_V"]) \
             else "interpolation"
         r = curve_figures(lambda x: fit.force(x, v), u, f, dead_band=fit.dead_band(v))
-        rows.append(dict(voltage_V=v, model=f"LOVO {kind}",
+        rows.append(dict(voltage_V=v, model=f"surface LOVO {kind}",
                          degree=f"{fit.fit.forward.degree}/{fit.fit.reverse.degree}", **r))
+    if table_fit is not None:
+        tv = table_fit.voltages_V
+        for i in range(1, len(tv) - 1):
+            v = tv[i]
+            spec = ThrustCurveSpec()
+            spec.command_min, spec.command_max = table_fit.spec().command_min, \
+                table_fit.spec().command_max
+            spec.shapes = [s for s in table_fit.spec().shapes if s.voltage_V != v]
+            c = ThrustCurve(spec)
+            c.set_voltage(v)
+            test = table[table["voltage_V"] == v]
+            r = curve_figures(c.force, test["command"].to_numpy(), test["force_N"].to_numpy(),
+                              dead_band=c.dead_band, usable=runtime_usable(c))
+            rows.append(dict(voltage_V=v, model="table LOVO interpolation",
+                             degree=f"{table_fit.degrees()[i - 1]} | {table_fit.degrees()[i + 1]}",
+                             **r))
     return figures_frame(rows)
 
 
-def t200_report(data_dir: Optional[Path] = None, lovo: bool = True) -> dict:
-    """All the figures as DataFrames: ``per_voltage``, ``lovo``; plus the fitted ``surface``."""
+def t200_report(data_dir: Optional[Path] = None, lovo: bool = True, surface: bool = True) -> dict:
+    """All the figures as DataFrames: ``per_voltage``, ``bounds``, ``lovo``; plus the config
+    ``table_fit``, the joint ``surface`` and ``timing`` (s per stage)."""
+    import time
+
     data_dir = Path(data_dir) if data_dir is not None else default_data_dir()
     table = read_thrust_data(t200_files(data_dir))
-    surface = fit_thrust(table)
-    out = {"table": table, "surface": surface, "per_voltage": per_voltage_figures(table, surface)}
+    timing = {}
+    t0 = time.perf_counter()
+    table_fit = fit_thrust_table(table)
+    timing["config table (6 per-voltage fits)"] = time.perf_counter() - t0
+    out = {"table": table, "table_fit": table_fit, "surface": None, "timing": timing}
+    if surface or lovo:
+        t0 = time.perf_counter()
+        out["surface"] = fit_thrust(table)
+        timing["joint surface (CV over degrees)"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    out["per_voltage"] = per_voltage_figures(table, table_fit, out["surface"])
+    out["bounds"] = bounds_frame(table)
+    timing["figures, polyfit, bounds"] = time.perf_counter() - t0
     if lovo:
-        out["lovo"] = leave_one_voltage_out(table)
+        t0 = time.perf_counter()
+        out["lovo"] = leave_one_voltage_out(table, out["surface"], table_fit)
+        timing["leave-one-voltage-out (6 surfaces, 2 threads)"] = time.perf_counter() - t0
     return out
 
 
@@ -132,20 +240,30 @@ def format_report(rep: dict) -> str:
            ("max_fwd_pct", "max_rev_pct", "max_rel_pct", "dead_band_err_us")}
     cols = ["voltage_V", "model", "degree", "max_fwd_pct", "max_rev_pct", "max_rel_pct",
             "dead_band_err_us", "monotone"]
-    s = rep["surface"]
+    tf, s = rep["table_fit"], rep["surface"]
     lines = [
         "T200 thrust-curve figures (max errors in % of each branch's full thrust; relative error",
         "where |F| >= 10 % of full thrust; dead band vs the data's, µs; monotone over [-1, 1] and",
         "usable to the ends of the range by the runtime ThrustCurve)",
-        f"surface: degree u {s.fit.forward.degree}/{s.fit.reverse.degree} (fwd/rev, by "
-        f"{5}-fold CV), degree V {s.fit.forward.degree_voltage}, config table at "
-        f"{table_voltages(s.voltages_V)} V",
-        "",
-        rep["per_voltage"][cols].to_string(index=False, formatters=fmt),
+        "config table = the curve fit-thrust writes: voltage_table entries at "
+        f"{[float(v) for v in tf.voltages_V]} V, each the fit of that voltage's data (degree u fwd/rev "
+        "by 5-fold CV), read back through ThrustCurve.set_voltage(V)",
     ]
+    if s is not None:
+        lines.append(f"surface slice = joint surface, degree u {s.fit.forward.degree}/"
+                     f"{s.fit.reverse.degree} (CV), degree V {s.fit.forward.degree_voltage}: "
+                     "for LOVO only, not written to the config")
+    lines += ["", rep["per_voltage"][cols].to_string(index=False, formatters=fmt)]
+    if "bounds" in rep:
+        lines += ["", "Lower bounds on the max error (% of full thrust) of ANY monotone function "
+                  "(iso) and of ANY", "polynomial of degree <= 15 (poly15, LP over |u| >= 0.25):",
+                  rep["bounds"].to_string(index=False, float_format=lambda x: f"{x:.3f}")]
     if "lovo" in rep:
-        lines += ["", "Leave-one-voltage-out (surface fitted without V, evaluated at V):",
+        lines += ["", "Leave-one-voltage-out (fitted without V, evaluated at V; table LOVO: the "
+                  "runtime's", "linear interpolation between the entries at V - 2 and V + 2 V):",
                   rep["lovo"][cols].to_string(index=False, formatters=fmt)]
+    if rep.get("timing"):
+        lines += ["", "time: " + "; ".join(f"{k} {v:.1f} s" for k, v in rep["timing"].items())]
     return "\n".join(lines)
 
 
@@ -155,7 +273,7 @@ def main(argv=None) -> int:
     p.add_argument("data_dir", nargs="?", help="folder with T200_{10..20}V.csv")
     p.add_argument("--no-lovo", action="store_true", help="skip leave-one-voltage-out")
     a = p.parse_args(argv)
-    print(format_report(t200_report(a.data_dir, lovo=not a.no_lovo)))
+    print(format_report(t200_report(a.data_dir, lovo=not a.no_lovo, surface=not a.no_lovo)))
     return 0
 
 

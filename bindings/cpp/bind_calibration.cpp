@@ -60,6 +60,11 @@ void bind_calibration(py::module_& parent) {
       .def_readwrite("dead_band_max", &ThrustFitOptions::dead_band_max, "Command, >= 0.")
       .def_readwrite("continuous_at_dead_band", &ThrustFitOptions::continuous_at_dead_band,
                      "Force -> 0 at the dead-band edge (no jump).")
+      .def_readwrite("monotone_from_forward", &ThrustFitOptions::monotone_from_forward,
+                     "|command| from which the forward branch is certified monotone (at most its "
+                     "dead-band edge; nan: the edge).")
+      .def_readwrite("monotone_from_reverse", &ThrustFitOptions::monotone_from_reverse,
+                     "|command| from which the reverse branch is certified monotone (nan: the edge).")
       .def_readwrite("command_min", &ThrustFitOptions::command_min, "Lowest command (<= 0).")
       .def_readwrite("command_max", &ThrustFitOptions::command_max, "Highest command (> 0).")
       .def_readwrite("max_iterations", &ThrustFitOptions::max_iterations, "Ceres iterations per solve.");

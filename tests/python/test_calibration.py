@@ -176,7 +176,57 @@ def test_in_place_update_keeps_other_bytes(tmp_path, fit12):
         cal.update_vehicle_thruster(v, "nope", fit12.spec())
 
 
-def test_xlsx_reader_and_t200_figures_each_voltage():
+def table_figures(table, tf):
+    """Figures of the config table (runtime ThrustCurve at set_voltage(V)) at each data voltage."""
+    curve = tf.curve()
+    rows = []
+    for v in tf.voltages_V:
+        t = table[table["voltage_V"] == v]
+        curve.set_voltage(v)
+        r = cal.curve_figures(curve.force, t["command"], t["force_N"], dead_band=curve.dead_band,
+                              usable=(curve.min_usable_command, curve.max_usable_command))
+        rows.append(dict(voltage_V=v, **r))
+    return pd.DataFrame(rows).set_index("voltage_V")
+
+
+def assert_interpolation_monotone(tf, step=0.1):
+    curve = tf.curve()
+    u = np.linspace(-1, 1, 4001)
+    for v in np.arange(tf.voltages_V[0], tf.voltages_V[-1] + 1e-9, step):
+        curve.set_voltage(v)
+        assert np.all(np.diff(curve.force(u)) >= -1e-9), f"{v:g} V"
+        assert curve.max_usable_command >= 1 - 1e-3 and curve.min_usable_command <= -1 + 1e-3
+
+
+def test_config_table_12_16V_meets_figures_and_loads(tmp_path):
+    """Shipped data (always runs): the table fit-thrust writes, at each data voltage."""
+    table = cal.read_thrust_data([DATA / "T200_12V.csv", DATA / "T200_16V.csv"])
+    tf = cal.fit_thrust_table(table)
+    spec = tf.spec(14.8)
+    assert [s.voltage_V for s in spec.shapes] == [12.0, 16.0] and spec.nominal_voltage_V == 14.8
+    df = table_figures(table, tf)
+    print(df.to_string())
+    assert (df["max_fwd_pct"] <= 1.0).all() and (df["max_rev_pct"] <= 1.0).all()
+    assert (df["max_rel_pct"] <= 5.0).all() and (df["dead_band_err_us"] <= 8.0).all()
+    assert df["monotone"].all()
+    assert_interpolation_monotone(tf)
+    # The entry at a data voltage is that voltage's own fit (the same curve as fitting it alone,
+    # where its certificate needs no extension to the neighbour's dead band).
+    alone = cal.fit_thrust(table, voltage_V=16.0).curve()
+    c = tf.curve()
+    c.set_voltage(16.0)
+    u = np.linspace(-1, 1, 801)
+    assert np.max(np.abs(c.force(u) - alone.force(u))) <= 0.01 * 51.5
+    v2 = tmp_path / "v.yaml"
+    v2.write_bytes((REPO / "examples" / "bluerov2_heavy" / "vehicle.yaml").read_bytes())
+    cal.update_vehicle_thruster(v2, "t1_front_stbd", spec)
+    back = mvp_gnc.load_vehicle(str(v2)).thruster("t1_front_stbd").curve()
+    back.set_voltage(12.0)
+    c.set_voltage(12.0)
+    np.testing.assert_allclose(back.force(u), c.force(u), atol=1e-9)
+
+
+def test_xlsx_reader_and_t200_config_table_each_voltage():
     need_shared()
     wb = T200_DIR / "T200-Public-Performance-Data-10-20V-September-2019.xlsx"
     xl = cal.read_thrust_xlsx(wb)
@@ -187,24 +237,27 @@ def test_xlsx_reader_and_t200_figures_each_voltage():
         a = xl[xl["voltage_V"] == v].sort_values("pwm_us")
         b = csv[csv["voltage_V"] == v].sort_values("pwm_us")
         np.testing.assert_allclose(a["force_N"].to_numpy(), b["force_N"].to_numpy(), rtol=1e-12)
-    rows = []
-    for v in T200_VOLTS:
-        t = csv[csv["voltage_V"] == v]
-        fit = cal.fit_thrust(t)
-        curve = fit.curve()
-        r = cal.curve_figures(curve.force, t["command"], t["force_N"], dead_band=curve.dead_band,
-                              usable=(curve.min_usable_command, curve.max_usable_command))
-        rows.append(dict(voltage_V=v, **r))
-    df = pd.DataFrame(rows).set_index("voltage_V")
+    tf = cal.fit_thrust_table(csv)
+    assert tf.voltages_V == [float(v) for v in T200_VOLTS]
+    df = table_figures(csv, tf)
     print(df.to_string())
     assert df["monotone"].all()
     assert (df["dead_band_err_us"] <= 8.0).all()
     assert (df["max_rel_pct"] <= 5.0).all()
     assert (df["max_fwd_pct"] <= 1.0).all()
-    # Reverse at 18 V: the data scatter (1124 → 1128 µs jumps 1.73 N, then falls) puts the best
-    # monotone polynomial at ~1.2 % of the reverse full thrust (0.93 % of the forward one).
-    assert (df["max_rev_pct"].drop(18) <= 1.0).all()
-    assert df.loc[18, "max_rev_pct"] <= 1.3
+    assert (df["max_rev_pct"].drop(18.0) <= 1.0).all()
+    # 18 V reverse: the best polynomial of degree <= 15 (runtime's limit), monotone or not, has
+    # max error >= 0.97 % of full reverse thrust on these data (LP bound, report.polynomial_bound_pct;
+    # the 1124 -> 1128 µs step of 1.73 N, three samples' worth of slope); the Bernstein certificate
+    # of monotonicity costs the rest: 1.18-1.19 %.
+    assert df.loc[18.0, "max_rev_pct"] <= 1.2
+    from mvp_gnc.calibration import report
+    t18 = csv[csv["voltage_V"] == 18.0]
+    bound = report.polynomial_bound_pct(t18["command"], t18["force_N"])["rev"]
+    assert 0.95 <= bound <= df.loc[18.0, "max_rev_pct"]
+    iso = report.isotonic_bound_pct(t18["command"], t18["force_N"])["rev"]
+    assert iso == pytest.approx(100 * 0.5 * (41.012569838296 - 40.879123298692) / 45.015966, rel=1e-6)
+    assert_interpolation_monotone(tf, step=0.05)
 
 
 def test_notebook_runs():

@@ -60,11 +60,12 @@ def test_writes_curve_yaml_and_plot(tmp_path, capsys):
 def test_voltage_table_from_two_files(tmp_path, capsys):
     out = tmp_path / "curve.yaml"
     assert main(["fit-thrust", str(DATA / "T200_12V.csv"), str(DATA / "T200_16V.csv"),
-                 "--out", str(out), "--degree", "10", "--degree-voltage", "1",
-                 "--nominal-voltage", "14.8"]) == 0
+                 "--out", str(out), "--nominal-voltage", "14.8"]) == 0
     block = yaml.safe_load(out.read_text())["thrust_curve"]
-    assert [e["voltage_V"] for e in block["voltage_table"]] == [12.0, 14.0, 16.0]
+    assert [e["voltage_V"] for e in block["voltage_table"]] == [12.0, 16.0]
     assert block["nominal_voltage_V"] == 14.8
+    text = capsys.readouterr().out
+    assert "12.00" in text and "16.00" in text and "wrote" in text
 
 
 def test_in_place_update_keeps_rest_byte_identical(tmp_path, capsys):

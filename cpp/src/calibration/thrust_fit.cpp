@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <tuple>
 
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
@@ -382,6 +383,8 @@ ThrustBranchFit fit_branch(const Samples& S, double sign, double extent, int p,
   for (int k = 0; k <= 100; ++k) base = std::min(base, eval_dead_band(B.dead_band_coefficients, k / 100.0, extent));
   for (int g = 0; g < groups; ++g)
     base = std::min(base, eval_dead_band(B.dead_band_coefficients, tg[static_cast<std::size_t>(g)], extent));
+  const double from = sign > 0 ? opt.monotone_from_forward : opt.monotone_from_reverse;
+  if (std::isfinite(from)) base = std::min(base, from);
   B.base = std::max(0.0, base);
 
   std::vector<double> edge(m);
@@ -546,6 +549,11 @@ void check_options(const ThrustFitOptions& o) {
   if (!(o.minimax_relative > 0.0)) bad("minimax_relative", format_number(o.minimax_relative), "expected a fraction > 0");
   if (o.minimax_iterations < 0) bad("minimax_iterations", std::to_string(o.minimax_iterations), "expected >= 0");
   if (o.max_iterations < 1) bad("max_iterations", std::to_string(o.max_iterations), "expected >= 1");
+  for (const auto& [key, v, e] : {std::tuple<const char*, double, double>{"monotone_from_forward", o.monotone_from_forward, o.command_max},
+                                   {"monotone_from_reverse", o.monotone_from_reverse, -o.command_min}}) {
+    if (!std::isnan(v) && !(v >= 0.0 && v < e))
+      bad(key, format_number(v), "expected NaN (the dead-band edge) or a |command| in [0, " + format_number(e) + ")");
+  }
   if (!o.fit_dead_band &&
       !(o.dead_band_min <= 0.0 && o.dead_band_min > o.command_min - 1e-15 &&
         o.dead_band_max >= 0.0 && o.dead_band_max < o.command_max))

@@ -133,6 +133,46 @@ TEST(ThrustFit, VoltageSurfaceSlicesAreMonotoneAndInterpolate) {
   }
 }
 
+// A voltage table of per-voltage fits (what fit-thrust writes): with each entry certified monotone
+// from the lowest edge of its neighbours, the runtime's interpolation between entries whose dead
+// bands differ stays monotone beyond the interpolated edge.
+TEST(ThrustFit, PerVoltageEntriesInterpolateMonotonically) {
+  auto shifted = [](double edge, double scale) {
+    ThrustData d;
+    const int per = 201;
+    d.command.resize(per);
+    d.force_N.resize(per);
+    for (int i = 0; i < per; ++i) {
+      const double u = -1.0 + 2.0 * i / (per - 1);
+      const double a = std::abs(u);
+      d.command[i] = u;
+      d.force_N[i] = a > edge ? (u > 0 ? 1.0 : -0.8) * scale * (0.5 + 40.0 * std::pow((a - edge) / (1 - edge), 1.7)) : 0.0;
+    }
+    return d;
+  };
+  ThrustFitOptions o;
+  o.degree = 10;
+  o.minimax_iterations = 10;
+  const ThrustFit lo = fit_thrust_curve(shifted(0.105, 0.8), o);
+  o.monotone_from_forward = o.monotone_from_reverse = 0.0;
+  EXPECT_THROW(fit_thrust_curve(shifted(0.065, 1.2), [&] { auto p = o; p.monotone_from_forward = 1.0; return p; }()), InputError);
+  o.monotone_from_forward = o.monotone_from_reverse = 0.065;
+  const ThrustFit hi_edge = fit_thrust_curve(shifted(0.105, 0.8), o);
+  EXPECT_NEAR(lo.forward.base, 0.105, 0.011);
+  EXPECT_DOUBLE_EQ(hi_edge.forward.base, 0.065);
+  EXPECT_DOUBLE_EQ(hi_edge.dead_band(16.0).second, lo.dead_band(16.0).second);  // edge unchanged
+  const ThrustFit other = fit_thrust_curve(shifted(0.065, 1.2), o);
+  ThrustCurveSpec spec;
+  spec.shapes = {hi_edge.shape(10.0), other.shape(12.0)};
+  spec.shapes[0].voltage_V = 10.0;
+  spec.shapes[1].voltage_V = 12.0;
+  ThrustCurve curve(spec);
+  for (double v = 10.0; v <= 12.0; v += 0.25) {
+    curve.set_voltage(v);
+    EXPECT_TRUE(monotone(curve)) << v << " V";
+  }
+}
+
 TEST(ThrustFit, MonomialConversionMatchesBernstein) {
   const std::vector<double> b{0.0, 0.5, 0.7, 2.0, 2.5};
   const auto a = bernstein_to_monomial(b);

@@ -93,6 +93,12 @@ struct ThrustFitOptions {
   double dead_band_max = 0.0;  ///< command, ≥ 0 (used when fit_dead_band is false)
   /// The force tends to 0 at the dead-band edge (no jump): δ_0j held at 0 by a SubsetManifold.
   bool continuous_at_dead_band = false;
+  /// |command| from which each branch is certified monotone (the Bernstein base b), at most its
+  /// dead-band edge; NaN: the lowest fitted edge. A voltage table of per-voltage fits sets it to the
+  /// lowest edge of the entry and its neighbours, so that the runtime's linear interpolation of two
+  /// entries (whose dead band is interpolated too) is monotone beyond the interpolated edge.
+  double monotone_from_forward = std::numeric_limits<double>::quiet_NaN();
+  double monotone_from_reverse = std::numeric_limits<double>::quiet_NaN();
   double command_min = -1.0;  ///< lowest command the vehicle sends (≤ 0)
   double command_max = 1.0;   ///< highest command the vehicle sends (> 0)
   int max_iterations = 200;   ///< Ceres iterations per solve
