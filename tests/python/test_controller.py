@@ -19,7 +19,22 @@ from numpy_pid import DOF_NAMES, NumpyController, NumpyPid  # noqa: E402
 
 @pytest.fixture
 def alpha():
-    return mvp_gnc.load_vehicle(EXAMPLES / "alpha" / "vehicle.yaml")
+    """ALPHA with MVP's published flight gains (the example carries retuned ones)."""
+    text = (EXAMPLES / "alpha" / "vehicle.yaml").read_text()
+    mvp = {"z": "{p: 10.0, i: 0.1, d: 20.0, integral_limit: 20.0}",
+           "u": "{p: 10.0, i: 5.0, d: 5.0, integral_limit: 30.0}",
+           "yaw": "{p: 15.0, i: 1.0, d: 10.0, integral_limit: 20.0}"}
+    lines, in_flight = [], False
+    for line in text.splitlines():
+        if line.startswith("  ") and not line.startswith("   "):
+            in_flight = line.strip().startswith("flight:")
+        key = line.strip().split(":")[0]
+        if in_flight and line.startswith("    ") and key in mvp:
+            line = f"    {key}: {mvp[key]}"
+        lines.append(line)
+    vehicle = mvp_gnc.load_vehicle_string("\n".join(lines) + "\n")
+    assert vehicle.mode("flight").gains["u"].i == 5.0
+    return vehicle
 
 
 def _close(a, b, tol=1e-12):

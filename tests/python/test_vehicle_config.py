@@ -183,8 +183,10 @@ def test_alpha_control_modes_carry_mvp_gains() -> None:
     vehicle = mvp_gnc.load_vehicle(ALPHA)
     flight = vehicle.mode("flight")
     assert flight.dofs == ["z", "pitch", "yaw", "u"]
-    z = flight.gains["z"]
-    assert (z.p, z.i, z.d, z.integral_limit) == (10, 0.1, 20, 20)
+    pitch = flight.gains["pitch"]  # MVP's; z, u and yaw are retuned (see the file's comment)
+    assert (pitch.p, pitch.i, pitch.d, pitch.integral_limit) == (10, 0, 10, 20)
+    z = vehicle.mode("hold3").gains["z"]
+    assert (z.p, z.i, z.d, z.integral_limit) == (10, 1, 5, 20)
     assert vehicle.mode("teleop").dofs == ["u", "q", "r"]
     with pytest.raises(ValueError, match="mode = cruise: unknown control mode"):
         vehicle.mode("cruise")

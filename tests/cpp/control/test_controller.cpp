@@ -22,7 +22,26 @@ namespace {
 const std::string kSource = MVP_SOURCE_DIR;
 constexpr double kDeg = kPi / 180.0;
 
-Vehicle alpha() { return load_vehicle(kSource + "/examples/alpha/vehicle.yaml"); }
+// ALPHA with MVP's published flight gains (the example file carries retuned ones; these tests are
+// written against MVP's: z 10/0.1/20/20, u 10/5/5/30, pitch 10/0/10/20, yaw 15/1/10/20).
+Vehicle alpha() {
+  Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  for (ControlMode& mode : v.control_modes) {
+    if (mode.name != "flight") continue;
+    auto set = [&mode](Dof d, double p, double i, double dd, double ilim) {
+      PidGains& g = mode.gains[static_cast<std::size_t>(index(d))];
+      g.p = p;
+      g.i = i;
+      g.d = dd;
+      g.integral_limit = ilim;
+    };
+    set(Dof::z, 10, 0.1, 20, 20);
+    set(Dof::u, 10, 5, 5, 30);
+    set(Dof::pitch, 10, 0, 10, 20);
+    set(Dof::yaw, 15, 1, 10, 20);
+  }
+  return v;
+}
 
 PidGains gains(double p, double i, double d, double integral_limit = kInf,
                double output_limit = kInf) {
