@@ -1,0 +1,1592 @@
+"""
+mvp-gnc C++ core (use the mvp_gnc package, which re-exports it).
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import os
+import typing
+from . import calibration
+from . import reference
+__all__: list[str] = ['AllocationResult', 'Allocator', 'AllocatorSettings', 'Articulation', 'ClosedLoop', 'ConfigError', 'ConfigIssue', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'Dof', 'HAVE_CALIBRATION', 'HAVE_REFERENCE', 'Hull', 'HullShape', 'Hydrodynamics', 'Limits', 'MIN_COS_PITCH', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorType', 'SimState', 'Simulator', 'SimulatorSettings', 'Status', 'ThrustCommand', 'ThrustCurve', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterKind', 'Vehicle', 'calibration', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'load_vehicle', 'load_vehicle_string', 'parse_dof', 'quaternion_from_euler', 'reference', 'rotation_from_euler', 'save_vehicle', 'wrap_angle']
+class ConfigIssue:
+    """
+    One configuration error or warning: `path = value: expected`.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ConfigIssue) -> bool:
+        ...
+    def __init__(self, path: str, value: str, expected: str) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def expected(self) -> str:
+        """
+        What was expected.
+        """
+    @property
+    def path(self) -> str:
+        """
+        Where, e.g. `thrusters[2].limits_N.max`.
+        """
+    @property
+    def value(self) -> str:
+        """
+        What came, as written.
+        """
+class ConfigError(ValueError):
+    """
+    A configuration that violates the schema (a ValueError). str() lists every violation, one per line, in the form `path = value: expected`; `.issues` holds them as ConfigIssue objects.
+    """
+class Status:
+    """
+    Runtime outcome shared by every module.
+    
+    Members:
+    
+      ok : as requested
+    
+      saturated : the best within the limits
+    
+      fallback : no usable solution or bad input: a safe output
+    
+      rejected : a measurement that was not used
+    """
+    __members__: typing.ClassVar[dict[str, Status]]
+    fallback: typing.ClassVar[Status]
+    ok: typing.ClassVar[Status]
+    rejected: typing.ClassVar[Status]
+    saturated: typing.ClassVar[Status]
+    @typing.overload
+    def __eq__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Dof:
+    """
+    The 12 DOFs in MVP's order: x y z roll pitch yaw u v w p q r.
+    
+    Members:
+    
+      x
+    
+      y
+    
+      z
+    
+      roll
+    
+      pitch
+    
+      yaw
+    
+      u
+    
+      v
+    
+      w
+    
+      p
+    
+      q
+    
+      r
+    """
+    __members__: typing.ClassVar[dict[str, Dof]]
+    p: typing.ClassVar[Dof]
+    pitch: typing.ClassVar[Dof]
+    q: typing.ClassVar[Dof]
+    r: typing.ClassVar[Dof]
+    roll: typing.ClassVar[Dof]
+    u: typing.ClassVar[Dof]
+    v: typing.ClassVar[Dof]
+    w: typing.ClassVar[Dof]
+    x: typing.ClassVar[Dof]
+    y: typing.ClassVar[Dof]
+    yaw: typing.ClassVar[Dof]
+    z: typing.ClassVar[Dof]
+    @typing.overload
+    def __eq__(self, other: Dof) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Dof) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def is_angle(self) -> bool:
+        """
+        roll, pitch or yaw (errors wrap at ±π)
+        """
+    @property
+    def is_world(self) -> bool:
+        """
+        x .. yaw, world (NED) frame; else a body (FRD) velocity
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ThrustCurveShape:
+    """
+    A thrust curve at one supply voltage, as in the vehicle YAML.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def coefficients(self) -> list[float]:
+        """
+        One polynomial for both directions: N per u^i, low -> high degree.
+        """
+    @coefficients.setter
+    def coefficients(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def dead_band_max(self) -> float:
+        """
+        Command, >= 0.
+        """
+    @dead_band_max.setter
+    def dead_band_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_band_min(self) -> float:
+        """
+        Command, <= 0.
+        """
+    @dead_band_min.setter
+    def dead_band_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def forward(self) -> list[float]:
+        """
+        Forward-branch polynomial.
+        """
+    @forward.setter
+    def forward(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def reverse(self) -> list[float]:
+        """
+        Reverse-branch polynomial.
+        """
+    @reverse.setter
+    def reverse(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def voltage_V(self) -> float:
+        """
+        Supply voltage, V (nan: unstated).
+        """
+    @voltage_V.setter
+    def voltage_V(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ThrustCurveSpec:
+    """
+    The `thrust_curve` block of a thruster.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def command_max(self) -> float:
+        ...
+    @command_max.setter
+    def command_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def command_min(self) -> float:
+        ...
+    @command_min.setter
+    def command_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def nominal_voltage_V(self) -> float:
+        ...
+    @nominal_voltage_V.setter
+    def nominal_voltage_V(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def shapes(self) -> list[ThrustCurveShape]:
+        """
+        One shape (plain curve) or several at increasing voltage_V.
+        """
+    @shapes.setter
+    def shapes(self, arg0: collections.abc.Sequence[ThrustCurveShape]) -> None:
+        ...
+    @property
+    def voltage_aware(self) -> bool:
+        ...
+class ThrustCommand:
+    """
+    What ThrustCurve.command() gives.
+    """
+    def __iter__(self) -> collections.abc.Iterator:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def command(self) -> float:
+        """
+        Command to send (normalised).
+        """
+    @property
+    def force_N(self) -> float:
+        """
+        Force that command gives, N.
+        """
+    @property
+    def saturated(self) -> bool:
+        """
+        True when the requested force was not reachable.
+        """
+    @property
+    def status(self) -> Status:
+        ...
+class ThrustCurve:
+    """
+    Static thrust curve F(u) of a thruster: force in N for a normalised command u.
+    
+    F is a polynomial in u (coefficients low -> high degree, paper Eq. 4), or separate forward and
+    reverse polynomials, with an optional dead band [d-, d+] of commands that give no thrust. Only the
+    monotone part of each branch next to the dead band is used for inversion; its ends give the
+    achievable range [min_force_N, max_force_N]. command(F) inverts exactly (1e-9 N) where F is
+    reachable, else returns the nearest reachable force flagged saturated; 0 N gives u = 0.
+    """
+    @typing.overload
+    def __init__(self, coefficients: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], command_range: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (-1.0, 1.0), dead_band: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> None:
+        """
+        coefficients: N per u^i, low -> high degree; command_range: (min, max) command; dead_band: (min, max) commands with no thrust. Raises ConfigError on a bad curve.
+        """
+    @typing.overload
+    def __init__(self, spec: ThrustCurveSpec, path: str = 'thrust_curve') -> None:
+        """
+        From a vehicle's thrust-curve block.
+        """
+    def __repr__(self) -> str:
+        ...
+    def command(self, force_N: typing.SupportsFloat | typing.SupportsIndex) -> ThrustCommand:
+        """
+        The command for a force request in N: ThrustCommand(command, force_N, saturated).
+        """
+    def command_array(self, force_N: typing.Any) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+        """
+        Vectorised command(): (commands, achieved forces N, saturated) arrays of shape (n,).
+        """
+    def force(self, command: typing.Any) -> typing.Any:
+        """
+        F(u) in N (scalar or array); u is clamped to the command range.
+        """
+    def set_voltage(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        Re-evaluate a voltage-aware curve at V; saturated outside the table's voltages.
+        """
+    def slope(self, command: typing.Any) -> typing.Any:
+        """
+        dF/du in N per unit command (scalar or array).
+        """
+    @property
+    def command_range(self) -> tuple[float, float]:
+        ...
+    @property
+    def dead_band(self) -> tuple[float, float]:
+        """
+        (min, max) commands of the dead band at the current voltage.
+        """
+    @property
+    def max_force_N(self) -> float:
+        """
+        Largest force, N.
+        """
+    @property
+    def max_reverse_force_N(self) -> float:
+        """
+        Force at the reverse dead-band edge, N.
+        """
+    @property
+    def max_usable_command(self) -> float:
+        """
+        Command where max_force_N is reached.
+        """
+    @property
+    def min_force_N(self) -> float:
+        """
+        Most negative force, N.
+        """
+    @property
+    def min_forward_force_N(self) -> float:
+        """
+        Force at the forward dead-band edge, N.
+        """
+    @property
+    def min_usable_command(self) -> float:
+        """
+        Command where min_force_N is reached.
+        """
+    @property
+    def spec(self) -> ThrustCurveSpec:
+        ...
+    @property
+    def voltage_V(self) -> float:
+        """
+        Current supply voltage, V.
+        """
+    @property
+    def voltage_aware(self) -> bool:
+        ...
+class Limits:
+    """
+    A closed interval [min, max].
+    """
+    def __init__(self, min: typing.SupportsFloat | typing.SupportsIndex, max: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def __iter__(self) -> collections.abc.Iterator:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def max(self) -> float:
+        ...
+    @property
+    def min(self) -> float:
+        ...
+class Pose:
+    """
+    A frame's pose in its parent: p_parent = position_m + R·p_child.
+    """
+    @property
+    def position_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Origin in the parent frame, m, shape (3,).
+        """
+    @property
+    def quaternion_wxyz(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Orientation (w, x, y, z), shape (4,).
+        """
+    @property
+    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        Rotation matrix child → parent (3, 3).
+        """
+    @property
+    def rpy(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        ZYX Euler angles (roll, pitch, yaw), rad.
+        """
+class ThrusterKind:
+    """
+    Members:
+    
+      fixed
+    
+      articulated
+    """
+    __members__: typing.ClassVar[dict[str, ThrusterKind]]
+    articulated: typing.ClassVar[ThrusterKind]
+    fixed: typing.ClassVar[ThrusterKind]
+    @typing.overload
+    def __eq__(self, other: ThrusterKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ThrusterKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Articulation:
+    """
+    The servo of an articulated thruster.
+    """
+    @property
+    def angle_limits_rad(self) -> Limits:
+        ...
+    @property
+    def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Servo axis (unit) in the thruster's base frame.
+        """
+    @property
+    def reversible(self) -> bool:
+        ...
+    @property
+    def speed_rad_s(self) -> float:
+        """
+        Servo slew rate, rad/s.
+        """
+class Thruster:
+    """
+    A thruster of the vehicle (body frame, FRD, about the CG).
+    """
+    def curve(self) -> ThrustCurve:
+        """
+        A ThrustCurve built from this thruster's block.
+        """
+    @property
+    def articulation(self) -> Articulation | None:
+        """
+        Servo, or None when fixed.
+        """
+    @property
+    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Unit thrust direction in the body frame, shape (3,).
+        """
+    @property
+    def effective_limits_N(self) -> Limits:
+        """
+        Force limits within what the thrust curve can give, N.
+        """
+    @property
+    def kind(self) -> ThrusterKind:
+        ...
+    @property
+    def limits_N(self) -> Limits:
+        """
+        Force limits as configured, N.
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def pose(self) -> Pose:
+        """
+        Pose in the body frame; thrust along its +x (base frame at servo angle 0).
+        """
+    @property
+    def slew_N_per_s(self) -> float:
+        """
+        Largest change of force per second (inf: unlimited).
+        """
+    @property
+    def thrust_curve(self) -> ThrustCurveSpec:
+        """
+        The thrust-curve block.
+        """
+class HullShape:
+    """
+    Members:
+    
+      cylinder
+    
+      box
+    """
+    __members__: typing.ClassVar[dict[str, HullShape]]
+    box: typing.ClassVar[HullShape]
+    cylinder: typing.ClassVar[HullShape]
+    @typing.overload
+    def __eq__(self, other: HullShape) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: HullShape) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Hull:
+    """
+    Hull dimensions, m (a cylinder lies along body x).
+    """
+    @property
+    def diameter_m(self) -> float:
+        ...
+    @property
+    def height_m(self) -> float:
+        ...
+    @property
+    def length_m(self) -> float:
+        ...
+    @property
+    def shape(self) -> HullShape:
+        ...
+    @property
+    def width_m(self) -> float:
+        ...
+class RigidBody:
+    """
+    Mass properties about the CG, body frame.
+    """
+    @property
+    def buoyancy_N(self) -> float:
+        """
+        Buoyancy fully submerged, N.
+        """
+    @property
+    def cb_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Centre of buoyancy relative to the CG, m, shape (3,).
+        """
+    @property
+    def hull(self) -> Hull:
+        ...
+    @property
+    def inertia_kg_m2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        Inertia about the CG, kg m², shape (3, 3).
+        """
+    @property
+    def mass_kg(self) -> float:
+        ...
+    @property
+    def volume_m3(self) -> float:
+        """
+        Displaced volume, m³.
+        """
+    @property
+    def water_density_kg_m3(self) -> float:
+        ...
+    @property
+    def weight_N(self) -> float:
+        ...
+class Hydrodynamics:
+    """
+    Fossen's matrices over (u v w p q r), positive magnitudes, (6, 6).
+    """
+    @property
+    def added_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        ...
+    @property
+    def linear_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        ...
+    @property
+    def quadratic_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        ...
+class SensorType:
+    """
+    Members:
+    
+      imu
+    
+      dvl
+    
+      depth
+    
+      gps
+    
+      ahrs
+    
+      usbl
+    """
+    __members__: typing.ClassVar[dict[str, SensorType]]
+    ahrs: typing.ClassVar[SensorType]
+    depth: typing.ClassVar[SensorType]
+    dvl: typing.ClassVar[SensorType]
+    gps: typing.ClassVar[SensorType]
+    imu: typing.ClassVar[SensorType]
+    usbl: typing.ClassVar[SensorType]
+    @typing.overload
+    def __eq__(self, other: SensorType) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: SensorType) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Sensor:
+    """
+    A sensor and its mount in the body frame.
+    """
+    @property
+    def mount(self) -> Pose:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def preset(self) -> str:
+        ...
+    @property
+    def rate_Hz(self) -> float:
+        ...
+    @property
+    def specs(self) -> dict:
+        ...
+    @property
+    def type(self) -> SensorType:
+        ...
+class PidGains:
+    """
+    PID gains of one DOF.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def d(self) -> float:
+        ...
+    @property
+    def i(self) -> float:
+        ...
+    @property
+    def integral_limit(self) -> float:
+        ...
+    @property
+    def output_limit(self) -> float:
+        ...
+    @property
+    def p(self) -> float:
+        ...
+class ControlMode:
+    """
+    A named set of DOFs with PID gains per DOF.
+    """
+    @property
+    def dofs(self) -> list:
+        """
+        Canonical DOF names in DOF order.
+        """
+    @property
+    def gains(self) -> dict:
+        """
+        DOF name → PidGains.
+        """
+    @property
+    def name(self) -> str:
+        ...
+class Vehicle:
+    """
+    A vehicle description loaded from YAML (see docs/vehicle_config.md): body frame FRD with its origin
+    at the CG, SI units. `warnings` lists suspicious but legal values (`path = value: expected`).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: Vehicle) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def mode(self, name: str) -> ControlMode:
+        """
+        The control mode of that name; ValueError if there is none.
+        """
+    def thruster(self, name: str) -> Thruster:
+        ...
+    def to_yaml(self) -> str:
+        """
+        Canonical YAML (poses in the body frame); loading it gives the same vehicle.
+        """
+    @property
+    def body(self) -> RigidBody:
+        ...
+    @property
+    def control_modes(self) -> list[ControlMode]:
+        ...
+    @property
+    def description(self) -> str:
+        ...
+    @property
+    def hydrodynamics(self) -> Hydrodynamics:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def num_allocation_columns(self) -> int:
+        """
+        N fixed + 2 M articulated thrusters (paper Eq. 5).
+        """
+    @property
+    def sensors(self) -> list[Sensor]:
+        ...
+    @property
+    def thrusters(self) -> list[Thruster]:
+        ...
+    @property
+    def warnings(self) -> list[ConfigIssue]:
+        ...
+class QpStatus:
+    """
+    Outcome of the dense QP solver.
+    
+    Members:
+    
+      optimal
+    
+      iteration_limit
+    
+      infeasible
+    
+      invalid_input
+    """
+    __members__: typing.ClassVar[dict[str, QpStatus]]
+    infeasible: typing.ClassVar[QpStatus]
+    invalid_input: typing.ClassVar[QpStatus]
+    iteration_limit: typing.ClassVar[QpStatus]
+    optimal: typing.ClassVar[QpStatus]
+    @typing.overload
+    def __eq__(self, other: QpStatus) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: QpStatus) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class QpSettings:
+    def __init__(self, max_iterations: typing.SupportsInt | typing.SupportsIndex = 200, primal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, dual_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12) -> None:
+        ...
+    @property
+    def dual_tolerance(self) -> float:
+        ...
+    @dual_tolerance.setter
+    def dual_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def primal_tolerance(self) -> float:
+        ...
+    @primal_tolerance.setter
+    def primal_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class DenseQpSolver:
+    """
+    Dense dual active-set QP solver (Goldfarb-Idnani, bounds handled natively, warm-started):
+        minimise ½ xᵀHx + fᵀx  subject to  lb ≤ x ≤ ub,  A x ≤ b.
+    H must be symmetric positive definite. Sized once at construction; solve() allocates nothing.
+    """
+    def __init__(self, max_variables: typing.SupportsInt | typing.SupportsIndex, max_inequalities: typing.SupportsInt | typing.SupportsIndex, settings: QpSettings = ...) -> None:
+        ...
+    def reset_warm_start(self) -> None:
+        ...
+    def solve(self, H: typing.Any, f: typing.Any, lb: typing.Any, ub: typing.Any, A: typing.Any = None, b: typing.Any = None, warm_start: bool = True) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], QpStatus]:
+        """
+        Solve; returns (x (n,), QpStatus). Arrays are copied (this wrapper is for tests and scripting; the C++ call itself allocates nothing).
+        """
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def max_violation(self) -> float:
+        ...
+    @property
+    def objective(self) -> float:
+        ...
+class AllocatorSettings:
+    """
+    Settings of the thruster allocator.
+    """
+    qp: QpSettings
+    def __init__(self) -> None:
+        ...
+    @property
+    def dof_weights(self) -> typing.Annotated[list[float], "FixedSize(12)"]:
+        """
+        Per-DOF weights (12, DOF order); nan = default (1 forces, 1/lever arm moments).
+        """
+    @dof_weights.setter
+    def dof_weights(self, arg1: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(12)"]) -> None:
+        ...
+    @property
+    def polygon_sides(self) -> int:
+        """
+        Sides of the polygon inscribed in |F| ≤ T_max (articulated thrusters).
+        """
+    @polygon_sides.setter
+    def polygon_sides(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def regularization(self) -> float:
+        """
+        ε relative to max diag(MᵀW²M): least-norm tie-breaking.
+        """
+    @regularization.setter
+    def regularization(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        Relative wrench error below which the status is ok.
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class AllocationResult:
+    """
+    Outputs of one allocation cycle.
+    """
+    @property
+    def achieved_forces_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) forces the commands give, N.
+        """
+    @property
+    def commands(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) thruster commands through the thrust curves.
+        """
+    @property
+    def dofs(self) -> list:
+        ...
+    @property
+    def forces_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) signed force along each thruster's direction, N.
+        """
+    @property
+    def qp_iterations(self) -> int:
+        ...
+    @property
+    def qp_status(self) -> QpStatus:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def residual(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) desired − achieved on the controlled DOFs, 0 elsewhere.
+        """
+    @property
+    def servo_angles_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) servo angles after this cycle, rad (0 for fixed thrusters).
+        """
+    @property
+    def status(self) -> Status:
+        ...
+    @property
+    def variables(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N + 2M,) QP solution (X, Y for articulated thrusters).
+        """
+    @property
+    def wrench_achieved(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) wrench the commands give, DOF order (N, N·m).
+        """
+    @property
+    def wrench_desired(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class Allocator:
+    """
+    Thruster allocator for a vehicle (paper Eqs. 1-8): allocation matrix 12 × (N + 2M) from the thruster
+    poses, a weighted least-squares QP with least-norm tie-breaking, hard force limits, servo angle and
+    rate limits (the fan), slew limits and failed thrusters, then thrust-curve commands.
+    """
+    def __init__(self, vehicle: Vehicle, settings: AllocatorSettings = ...) -> None:
+        ...
+    def allocate(self, tau_desired: typing.Any, dofs: typing.Any, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> AllocationResult:
+        """
+        One cycle. tau_desired: (12,) desired wrench in DOF order (world rows x..yaw, body rows u..r; N, N·m); dofs: a control mode name or DOF names; attitude: (3,) rad; dt: control period, s. Returns an AllocationResult (a copy).
+        """
+    def allocation_matrix(self, attitude: typing.Any = (0.0, 0.0, 0.0)) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (12, N + 2M) matrix at attitude (roll, pitch, yaw) rad and the current servo angles.
+        """
+    def column(self, thruster: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def qp_problem(self, tau_desired: typing.Any, dofs: typing.Any, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> dict:
+        """
+        The QP that allocate() would solve this cycle, without solving it: dict of H (n, n), f (n,), lb, ub (n,), A (m, n), b (m,) for min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. Does not change the allocator's state (servo angles, slew reference).
+        """
+    def reset(self) -> None:
+        ...
+    def set_failed(self, thruster: typing.Any, failed: bool = True) -> None:
+        """
+        Mark a thruster (name or index) failed.
+        """
+    def set_servo_angles(self, servo_angles_rad: typing.Any) -> None:
+        ...
+    @property
+    def dof_weights(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @property
+    def lever_arm_m(self) -> float:
+        ...
+    @property
+    def num_columns(self) -> int:
+        ...
+    @property
+    def polygon_loss(self) -> float:
+        """
+        Worst-case loss of reach of the inscribed polygon, 1 − cos(π/sides).
+        """
+class PidSettings:
+    """
+    Settings of one PID loop (see Pid).
+    """
+    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, angle: bool = False) -> None:
+        ...
+    @property
+    def angle(self) -> bool:
+        """
+        Wrap the error and the difference to (-pi, pi].
+        """
+    @angle.setter
+    def angle(self, arg0: bool) -> None:
+        ...
+    @property
+    def back_calculation_gain(self) -> float:
+        """
+        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI); 0 = clamp only.
+        """
+    @back_calculation_gain.setter
+    def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def derivative_filter_s(self) -> float:
+        """
+        Tf of the first-order filter on the measured derivative, s (>= 0).
+        """
+    @derivative_filter_s.setter
+    def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_dt_s(self) -> float:
+        """
+        dt above this is a restart (no derivative, no integration), s.
+        """
+    @max_dt_s.setter
+    def max_dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PidOutput:
+    """
+    What one Pid step produced.
+    """
+    @property
+    def d(self) -> float:
+        ...
+    @property
+    def error(self) -> float:
+        """
+        setpoint − measurement (wrapped when angle).
+        """
+    @property
+    def feedback_limited(self) -> bool:
+        ...
+    @property
+    def feedforward(self) -> float:
+        ...
+    @property
+    def filtered_rate(self) -> float:
+        ...
+    @property
+    def i(self) -> float:
+        ...
+    @property
+    def output(self) -> float:
+        """
+        u = clip(v, ±output_limit).
+        """
+    @property
+    def p(self) -> float:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def restarted(self) -> bool:
+        ...
+    @property
+    def status(self) -> Status:
+        ...
+    @property
+    def unsaturated(self) -> float:
+        """
+        v = p + i + d + feedforward.
+        """
+class Pid:
+    """
+    One PID loop (cpp/include/mvp/control/pid.hpp): derivative on the measurement through a first-order
+    filter, back-calculation anti-windup from the achieved value given to feedback(), integral and output
+    limits, restart when dt > max_dt_s. Discretisation (dt from the caller's clock):
+        I   = clip(I + Ki·e_prev·dt + min(Kt·dt, 1)·(a_prev − v_prev), ±integral_limit)
+        ẏf  = (Tf·ẏf + dt·rate) / (Tf + dt)   or   (Tf·ẏf + (y − y_prev)) / (Tf + dt)
+        v   = Kp·e + I − Kd·ẏf + feedforward,  u = clip(v, ±output_limit)
+    Pid(gains, settings) or Pid(p=..., i=..., d=..., integral_limit=inf, output_limit=inf, settings=...).
+    """
+    @typing.overload
+    def __init__(self, gains: PidGains, settings: PidSettings = ...) -> None:
+        ...
+    @typing.overload
+    def __init__(self, p: typing.SupportsFloat | typing.SupportsIndex = 0.0, i: typing.SupportsFloat | typing.SupportsIndex = 0.0, d: typing.SupportsFloat | typing.SupportsIndex = 0.0, integral_limit: typing.SupportsFloat | typing.SupportsIndex = ..., output_limit: typing.SupportsFloat | typing.SupportsIndex = ..., settings: PidSettings = ...) -> None:
+        ...
+    def feedback(self, achieved: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        The value the actuators achieved for the last output (back-calculation).
+        """
+    def reset(self) -> None:
+        ...
+    def set_gains(self, gains: PidGains) -> None:
+        ...
+    def step(self, setpoint: typing.SupportsFloat | typing.SupportsIndex, measurement: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex, feedforward: typing.SupportsFloat | typing.SupportsIndex = 0.0, rate: typing.Any = None) -> PidOutput:
+        """
+        One step; the derivative from `rate` (measured derivative of the measurement) when given, else a filtered finite difference. Returns a PidOutput (a copy).
+        """
+    @property
+    def filtered_rate(self) -> float:
+        ...
+    @property
+    def gains(self) -> PidGains:
+        ...
+    @property
+    def integral(self) -> float:
+        """
+        I, in output units.
+        """
+    @property
+    def last(self) -> PidOutput:
+        ...
+    @property
+    def primed(self) -> bool:
+        ...
+    @property
+    def settings(self) -> PidSettings:
+        ...
+    @property
+    def tracking_gain(self) -> float:
+        """
+        Kt, 1/s.
+        """
+class ControllerSettings:
+    """
+    Settings of the Controller.
+    """
+    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, restoring_feedforward: bool = False, bumpless_transfer: bool = True) -> None:
+        ...
+    @property
+    def back_calculation_gain(self) -> float:
+        """
+        c in Kt = c / Tt per DOF; 0 = integral clamp only (MVP).
+        """
+    @back_calculation_gain.setter
+    def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bumpless_transfer(self) -> bool:
+        """
+        On a mode switch the integral absorbs a staying DOF's change of gains.
+        """
+    @bumpless_transfer.setter
+    def bumpless_transfer(self, arg0: bool) -> None:
+        ...
+    @property
+    def derivative_filter_s(self) -> float:
+        """
+        Tf of the filter on the measured derivative, s.
+        """
+    @derivative_filter_s.setter
+    def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_dt_s(self) -> float:
+        """
+        dt above this is a restart (no derivative, no integration), s.
+        """
+    @max_dt_s.setter
+    def max_dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def restoring_feedforward(self) -> bool:
+        """
+        Add g(η) (cancels weight and buoyancy) on the mode's DOFs.
+        """
+    @restoring_feedforward.setter
+    def restoring_feedforward(self, arg0: bool) -> None:
+        ...
+class ControlOutput:
+    """
+    One Controller step (arrays (12,), DOF order).
+    """
+    @property
+    def dofs(self) -> list:
+        ...
+    @property
+    def error(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) setpoint − state on the mode's DOFs (angles wrapped).
+        """
+    @property
+    def feedforward(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @property
+    def integral(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def restarted(self) -> bool:
+        ...
+    @property
+    def status(self) -> Status:
+        ...
+    @property
+    def tau(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) desired wrench on the mode's DOFs, 0 elsewhere: world rows x y z (N, NED) and roll pitch yaw (Euler-axis N·m), body rows u v w (N) and p q r (N·m). The allocator's tau_desired.
+        """
+    @property
+    def unsaturated(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class Controller:
+    """
+    PID per DOF of the active control mode (gains from the vehicle's control_modes), see
+    cpp/include/mvp/control/controller.hpp. World DOFs (x y z roll pitch yaw) act in the world frame with
+    derivatives from the state's velocities; body DOFs (u v w p q r) in the body frame. Mode switches are
+    bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
+    """
+    def __init__(self, vehicle: Vehicle, settings: ControllerSettings = ...) -> None:
+        ...
+    def feedback(self, achieved: typing.Any) -> None:
+        """
+        (12,) the wrench the allocator achieved for the last tau (AllocationResult.wrench_achieved): anti-windup.
+        """
+    def pid(self, dof: typing.Any) -> Pid:
+        """
+        A copy of one DOF's Pid (its state and gains).
+        """
+    def reset(self) -> None:
+        """
+        Integrals and filters to zero; keeps mode and setpoint.
+        """
+    def restoring_feedforward(self, attitude: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) g(η) on every row at attitude (roll, pitch, yaw) rad.
+        """
+    def set_mode(self, mode: typing.Any) -> None:
+        """
+        Switch to a mode by name or index; ValueError if there is none.
+        """
+    def set_setpoint(self, setpoint: typing.Any) -> None:
+        """
+        (12,) in DOF order, or a dict {DOF name or alias: value} that changes only those DOFs. Keeps the integrals.
+        """
+    def step(self, state: typing.Any, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> ControlOutput:
+        """
+        One cycle. state: (12,) x y z roll pitch yaw (NED, ZYX Euler, rad) u v w p q r (body velocities); dt_s: seconds since the last step (caller's clock). Returns a ControlOutput (a copy).
+        """
+    @property
+    def dofs(self) -> list:
+        ...
+    @property
+    def integrals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) every DOF's integral term (0 outside the mode).
+        """
+    @property
+    def last(self) -> ControlOutput:
+        ...
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def mode_index(self) -> int:
+        ...
+    @property
+    def modes(self) -> list:
+        ...
+    @property
+    def setpoint(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @property
+    def settings(self) -> ControllerSettings:
+        ...
+class SimulatorSettings:
+    """
+    Settings of the simulator.
+    """
+    def __init__(self, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: typing.Any = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @property
+    def current_ned_m_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) ocean current, NED, m/s.
+        """
+    @current_ned_m_s.setter
+    def current_ned_m_s(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dt_s(self) -> float:
+        """
+        RK4 step, s (> 0).
+        """
+    @dt_s.setter
+    def dt_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thruster_time_constant_s(self) -> float:
+        """
+        First-order lag on thruster force, s (0: instantaneous).
+        """
+    @thruster_time_constant_s.setter
+    def thruster_time_constant_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class SimState:
+    """
+    Simulator state: everything needed to restart a run.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def position_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) CG position, NED, m.
+        """
+    @property
+    def quaternion_wxyz(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        (4,) orientation body → NED, (w, x, y, z).
+        """
+    @property
+    def servo_angles_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) actual servo angles, rad (0 for fixed thrusters).
+        """
+    @property
+    def thruster_forces_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) actual (lagged) thruster forces, N.
+        """
+    @property
+    def time_s(self) -> float:
+        ...
+    @property
+    def velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) ν = (u v w p q r), body frame, relative to the ground.
+        """
+class Simulator:
+    """
+    6-DOF AUV simulator after Fossen: M ν̇ + C(ν)ν + D(ν_r)ν_r + g(η) = τ with rigid-body and added-mass
+    Coriolis (Munk moment), linear + quadratic damping and added-mass terms on the velocity relative to the
+    ocean current, weight at the CG and buoyancy at the CB scaled by the hull's submerged fraction at the
+    surface; thrusters with a first-order lag on the thrust-curve force, rate- and angle-limited servos,
+    failure injection; fixed-step RK4. World NED, body FRD about the CG, SI units, radians. The equations
+    are in cpp/include/mvp/simulation/simulator.hpp.
+    
+    Simulator(vehicle, dt=0.001, thruster_time_constant=0.05, current=(0, 0, 0), seed=0)
+    """
+    @typing.overload
+    def __init__(self, vehicle: Vehicle, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: typing.Any = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @typing.overload
+    def __init__(self, vehicle: Vehicle, settings: SimulatorSettings) -> None:
+        ...
+    def reset(self, dof_state: typing.Any = None) -> None:
+        """
+        Start from (12,) x y z roll pitch yaw u v w p q r; forces 0, servos 0, t = 0.
+        """
+    def set_commands(self, commands: typing.Any, servo_setpoints: typing.Any = None) -> Status:
+        """
+        commands: (N,) per thruster, through its thrust curve; servo_setpoints: (N,) rad (ignored for fixed thrusters; None keeps the current setpoints). NaN stops a thruster / holds a servo (fallback); out-of-range values are clamped (saturated). Returns a Status.
+        """
+    def set_current(self, current: typing.Any) -> None:
+        """
+        Set the (3,) NED ocean current, m/s.
+        """
+    def set_state(self, state: SimState) -> None:
+        """
+        Restore a state taken from `state`.
+        """
+    def set_thruster_failed(self, thruster: typing.Any, failed: bool = True) -> None:
+        """
+        Fail (zero force at once) or restore a thruster, by index or name.
+        """
+    def step(self, duration: typing.SupportsFloat | typing.SupportsIndex) -> Status:
+        """
+        Advance by duration s in RK4 steps of dt (the last shortened). Returns a Status (fallback, state unchanged, on a negative or non-finite duration).
+        """
+    def thruster_failed(self, thruster: typing.Any) -> bool:
+        ...
+    @property
+    def acceleration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) ν̇ at the current state.
+        """
+    @property
+    def current(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) ocean current, NED, m/s.
+        """
+    @current.setter
+    def current(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dof_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        (12,) x y z roll pitch yaw u v w p q r.
+        """
+    @property
+    def dt(self) -> float:
+        ...
+    @property
+    def energy(self) -> float:
+        """
+        ½νᵀMν − W z + B₀ Φ(z_b), J.
+        """
+    @property
+    def mass_matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        """
+        (6, 6) M = M_RB + M_A.
+        """
+    @property
+    def num_thrusters(self) -> int:
+        ...
+    @property
+    def restoring_wrench_body(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) body-frame restoring wrench −g(η) (weight and buoyancy).
+        """
+    @property
+    def state(self) -> SimState:
+        """
+        SimState (a copy).
+        """
+    @property
+    def submerged_fraction(self) -> float:
+        ...
+    @property
+    def target_forces_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def thrust_wrench_body(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) body-frame wrench of the actual thruster forces (N, N·m).
+        """
+    @property
+    def thruster_names(self) -> list[str]:
+        ...
+    @property
+    def time(self) -> float:
+        """
+        Simulated time, s.
+        """
+class ClosedLoop:
+    """
+    The vehicle loop in C++: controller → allocator → thrust curves → simulator, at control_rate_Hz,
+    with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Python face.
+    """
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True) -> None:
+        ...
+    def reset(self, state: typing.Any) -> None:
+        """
+        Initial true state (12,), DOF order; setpoints hold it.
+        """
+    def run(self, duration_s: typing.SupportsFloat | typing.SupportsIndex, events: list = []) -> dict:
+        """
+        Run for duration_s; events: list of (time_s from the run's start, mode index or -1, {dof: setpoint}). Returns a dict of numpy arrays, one row per control cycle.
+        """
+    @property
+    def time_s(self) -> float:
+        ...
+def euler_from_quaternion(quaternion_wxyz: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    ZYX Euler angles (rad) of a quaternion (w, x, y, z).
+    """
+def euler_from_rotation(rotation: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    ZYX Euler angles (roll, pitch, yaw) in rad, shape (3,), of a (3, 3) rotation matrix; pitch in [-π/2, π/2]; at gimbal lock roll = 0.
+    """
+def euler_rate_matrix(rpy: typing.Any, min_cos_pitch: typing.SupportsFloat | typing.SupportsIndex = 0.008726535498373935) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], bool]:
+    """
+    Euler-rate matrix T(Θ) (Fossen Eq. 2.41), Θ̇ = T·(p, q, r); the paper's J in its allocation Eq. 1. Returns (T (3, 3), clamped): |cos pitch| is kept ≥ min_cos_pitch so T stays finite near ±90° pitch; clamped tells whether that guard acted.
+    """
+def load_vehicle(path: os.PathLike | str | bytes) -> Vehicle:
+    """
+    Load and validate a vehicle YAML file. Raises ConfigError listing every violation.
+    """
+def load_vehicle_string(text: str, source: str = '<string>') -> Vehicle:
+    """
+    Load a vehicle from YAML text.
+    """
+def parse_dof(name: str) -> Dof:
+    """
+    The DOF of a canonical name or an alias (surge=u, sway=v, heave=w, depth=z, heading=yaw); ValueError otherwise.
+    """
+def quaternion_from_euler(rpy: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    Unit quaternion (w, x, y, z), shape (4,), of R(rpy).
+    """
+def rotation_from_euler(rpy: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    R = Rz(yaw)·Ry(pitch)·Rx(roll), shape (3, 3): rotates body (FRD) vectors into the world (NED) frame. rpy: (3,) roll, pitch, yaw in rad.
+    """
+def save_vehicle(vehicle: Vehicle, path: os.PathLike | str | bytes) -> None:
+    """
+    Write the vehicle's canonical YAML to a file.
+    """
+def wrap_angle(angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    Angle(s) in rad wrapped to (-π, π].
+    """
+DOF_NAMES: tuple = ('x', 'y', 'z', 'roll', 'pitch', 'yaw', 'u', 'v', 'w', 'p', 'q', 'r')
+HAVE_CALIBRATION: bool = True
+HAVE_REFERENCE: bool = True
+MIN_COS_PITCH: float = 0.008726535498373935
+__version__: str = '0.1.0'

@@ -1,0 +1,455 @@
+"""
+Ceres fits of the calibration tools (use mvp_gnc.calibration).
+"""
+from __future__ import annotations
+import collections.abc
+import mvp_gnc._core
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'fit_thrust_curve']
+class RobustLoss:
+    """
+    Robust loss of the thrust fit.
+    
+    Members:
+    
+      none : plain least squares
+    
+      huber : quadratic below the scale, linear above
+    
+      cauchy : log(1 + r²/a²): strong outlier rejection
+    
+      soft_l1 : smooth L1
+    """
+    __members__: typing.ClassVar[dict[str, RobustLoss]]
+    cauchy: typing.ClassVar[RobustLoss]
+    huber: typing.ClassVar[RobustLoss]
+    none: typing.ClassVar[RobustLoss]
+    soft_l1: typing.ClassVar[RobustLoss]
+    @typing.overload
+    def __eq__(self, other: RobustLoss) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RobustLoss) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ThrustObjective:
+    """
+    What the final thrust fit minimises.
+    
+    Members:
+    
+      least_squares : the robust least-squares cost
+    
+      minimax : the largest error over the inliers (Lawson's reweighting after the robust fit)
+    """
+    __members__: typing.ClassVar[dict[str, ThrustObjective]]
+    least_squares: typing.ClassVar[ThrustObjective]
+    minimax: typing.ClassVar[ThrustObjective]
+    @typing.overload
+    def __eq__(self, other: ThrustObjective) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ThrustObjective) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ThrustFitOptions:
+    """
+    Settings of fit_thrust_curve().
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def command_max(self) -> float:
+        """
+        Highest command (> 0).
+        """
+    @command_max.setter
+    def command_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def command_min(self) -> float:
+        """
+        Lowest command (<= 0).
+        """
+    @command_min.setter
+    def command_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def continuous_at_dead_band(self) -> bool:
+        """
+        Force -> 0 at the dead-band edge (no jump).
+        """
+    @continuous_at_dead_band.setter
+    def continuous_at_dead_band(self, arg0: bool) -> None:
+        ...
+    @property
+    def dead_band_degree_voltage(self) -> int:
+        """
+        Degree (0 or 1) of the dead-band edges in V.
+        """
+    @dead_band_degree_voltage.setter
+    def dead_band_degree_voltage(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_band_max(self) -> float:
+        """
+        Command, >= 0.
+        """
+    @dead_band_max.setter
+    def dead_band_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dead_band_min(self) -> float:
+        """
+        Command, <= 0.
+        """
+    @dead_band_min.setter
+    def dead_band_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def degree(self) -> int:
+        """
+        Bernstein degree in u per branch (1..15); 0: chosen by cross-validation.
+        """
+    @degree.setter
+    def degree(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def degree_tolerance(self) -> float:
+        """
+        Lowest degree whose CV score is within (1 + tol) x the best.
+        """
+    @degree_tolerance.setter
+    def degree_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def degree_voltage(self) -> int:
+        """
+        Polynomial degree of the surface in V; -1: min(2, voltages - 1).
+        """
+    @degree_voltage.setter
+    def degree_voltage(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fit_dead_band(self) -> bool:
+        """
+        Fit the dead band (False: use dead_band_min/max).
+        """
+    @fit_dead_band.setter
+    def fit_dead_band(self, arg0: bool) -> None:
+        ...
+    @property
+    def folds(self) -> int:
+        """
+        K of the K-fold cross-validation.
+        """
+    @folds.setter
+    def folds(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def loss(self) -> RobustLoss:
+        """
+        RobustLoss.
+        """
+    @loss.setter
+    def loss(self, arg0: RobustLoss) -> None:
+        ...
+    @property
+    def loss_scale(self) -> float:
+        """
+        Robust-loss scale, a fraction of the branch's full thrust.
+        """
+    @loss_scale.setter
+    def loss_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_degree(self) -> int:
+        """
+        Highest degree tried by CV (<= 15).
+        """
+    @max_degree.setter
+    def max_degree(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        """
+        Ceres iterations per solve.
+        """
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_degree(self) -> int:
+        """
+        Lowest degree tried by CV.
+        """
+    @min_degree.setter
+    def min_degree(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def minimax_absolute(self) -> float:
+        """
+        Minimax tolerance band: sigma = clip(relative |F|, absolute / 4, absolute), fractions of full thrust.
+        """
+    @minimax_absolute.setter
+    def minimax_absolute(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def minimax_iterations(self) -> int:
+        """
+        Lawson iterations of the minimax refinement.
+        """
+    @minimax_iterations.setter
+    def minimax_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def minimax_relative(self) -> float:
+        ...
+    @minimax_relative.setter
+    def minimax_relative(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def monotone_from_forward(self) -> float:
+        """
+        |command| from which the forward branch is certified monotone (at most its dead-band edge; nan: the edge).
+        """
+    @monotone_from_forward.setter
+    def monotone_from_forward(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def monotone_from_reverse(self) -> float:
+        """
+        |command| from which the reverse branch is certified monotone (nan: the edge).
+        """
+    @monotone_from_reverse.setter
+    def monotone_from_reverse(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def objective(self) -> ThrustObjective:
+        """
+        ThrustObjective.
+        """
+    @objective.setter
+    def objective(self, arg0: ThrustObjective) -> None:
+        ...
+    @property
+    def outlier_threshold(self) -> float:
+        """
+        Minimax: robust-fit residuals above this fraction of full thrust are outliers.
+        """
+    @outlier_threshold.setter
+    def outlier_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ThrustBranchFit:
+    """
+    One fitted branch (forward u > 0 or reverse u < 0): F = sign * sum_kj C[k, j] B_k^n(s) B_j^p(t),
+    s = (|u| - base) / (extent - base), t = (V - V_lo) / (V_hi - V_lo); 0 inside the dead band.
+    """
+    @property
+    def base(self) -> float:
+        """
+        |command| where the Bernstein domain starts.
+        """
+    @property
+    def coefficients_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Bernstein coefficients C, N, shape (n + 1, p + 1); non-decreasing in k.
+        """
+    @property
+    def cv_degrees(self) -> list[int]:
+        """
+        Degrees tried (empty: given).
+        """
+    @property
+    def cv_scores(self) -> list[float]:
+        """
+        Mean held-out robust loss of each degree (units of full thrust squared).
+        """
+    @property
+    def dead_band_coefficients(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        |dead-band edge|(t), monomial coefficients in t.
+        """
+    @property
+    def dead_band_estimates(self) -> list[float]:
+        """
+        |command| of each voltage's profiled dead-band edge.
+        """
+    @property
+    def dead_band_voltages_V(self) -> list[float]:
+        ...
+    @property
+    def degree(self) -> int:
+        """
+        Bernstein degree n in u.
+        """
+    @property
+    def degree_voltage(self) -> int:
+        """
+        Degree p in V.
+        """
+    @property
+    def extent(self) -> float:
+        """
+        |command| at the end of the range.
+        """
+    @property
+    def force_scale_N(self) -> float:
+        """
+        Largest |F| in the data, N.
+        """
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def max_abs_N(self) -> float:
+        """
+        Largest |residual| on this side, N.
+        """
+    @property
+    def outliers(self) -> int:
+        """
+        Samples left out of the minimax refinement.
+        """
+    @property
+    def present(self) -> bool:
+        """
+        False: no branch (one-way thruster).
+        """
+    @property
+    def rms_N(self) -> float:
+        """
+        RMS residual on this side, N.
+        """
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def sign(self) -> float:
+        """
+        +1 forward, -1 reverse.
+        """
+    @property
+    def termination(self) -> str:
+        """
+        Ceres termination message.
+        """
+class ThrustFit:
+    """
+    A fitted thrust surface F(u, V) (see fit_thrust_curve).
+    """
+    def dead_band(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> tuple[float, float]:
+        """
+        (min, max) commands of the dead band at V.
+        """
+    def force(self, command: typing.Any, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> typing.Any:
+        """
+        F(u, V) in N (command scalar or array; V in volts, ignored without voltages).
+        """
+    def shape(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.ThrustCurveShape:
+        """
+        The slice at V as a ThrustCurveShape (monomial forward/reverse in u, low -> high).
+        """
+    def spec(self, voltages: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = [], nominal_voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.ThrustCurveSpec:
+        """
+        A ThrustCurveSpec: one shape, or a voltage table at `voltages` (V, increasing; default: the data voltages).
+        """
+    @property
+    def command_range(self) -> tuple[float, float]:
+        ...
+    @property
+    def forward(self) -> ThrustBranchFit:
+        ...
+    @property
+    def reverse(self) -> ThrustBranchFit:
+        ...
+    @property
+    def voltage_aware(self) -> bool:
+        ...
+    @property
+    def voltage_range(self) -> tuple[float, float]:
+        """
+        (min, max) data voltage, V (nan: single unknown voltage).
+        """
+    @property
+    def voltages_V(self) -> list[float]:
+        """
+        Distinct data voltages, V.
+        """
+def bernstein_to_monomial(bernstein: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> list[float]:
+    """
+    Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.
+    """
+def fit_thrust_curve(command: typing.Any, force_N: typing.Any, voltage_V: typing.Any = None, options: ThrustFitOptions = ...) -> ThrustFit:
+    """
+    Fit a monotone thrust surface F(u, V) with Ceres.
+    
+    command: normalised commands u, shape (n,); force_N: forces in N, shape (n,), negative in
+    reverse; voltage_V: supply voltage of each sample in V, shape (n,), or None (one unknown voltage).
+    Returns a ThrustFit. Raises ValueError naming the problem on bad input.
+    """
+MIN_INCREMENT: float = 1e-07
