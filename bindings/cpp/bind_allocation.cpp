@@ -4,33 +4,13 @@
 
 #include "mvp/allocation/allocator.hpp"
 #include "mvp/allocation/qp_solver.hpp"
+#include "dof_args.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
 using namespace mvp;
 
 namespace {
-
-DofSet dofs_from(const py::object& obj, const Vehicle* vehicle) {
-  DofSet set;
-  if (py::isinstance<py::str>(obj)) {
-    // A control mode's name, or one DOF name.
-    const std::string name = obj.cast<std::string>();
-    if (vehicle != nullptr) {
-      if (const ControlMode* mode = vehicle->find_mode(name)) return mode->dofs;
-    }
-    set.insert(dof_from_string(name, "dofs"));
-    return set;
-  }
-  for (const py::handle& item : obj) {
-    if (py::isinstance<Dof>(item)) {
-      set.insert(item.cast<Dof>());
-    } else {
-      set.insert(dof_from_string(py::str(item).cast<std::string>(), "dofs"));
-    }
-  }
-  return set;
-}
 
 py::list dof_names(DofSet s) {
   py::list out;
@@ -165,7 +145,7 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
               const py::object& attitude, double dt) {
              const Vector12 t = py_args::vector<12>(tau, "tau_desired");
              const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
-             return a.allocator.allocate(t, dofs_from(dofs, &a.vehicle), rpy, dt);
+             return a.allocator.allocate(t, py_args::dofs(dofs, &a.vehicle), rpy, dt);
            },
            py::arg("tau_desired"), py::arg("dofs"), py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("dt") = 0.1,
@@ -177,7 +157,7 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
               const py::object& attitude, double dt) {
              const Vector12 t = py_args::vector<12>(tau, "tau_desired");
              const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
-             if (!a.allocator.build_problem(t, dofs_from(dofs, &a.vehicle), rpy, dt)) {
+             if (!a.allocator.build_problem(t, py_args::dofs(dofs, &a.vehicle), rpy, dt)) {
                throw InputError("tau_desired", "(this cycle)",
                                 std::string("no problem to build: ") + a.allocator.last().reason);
              }

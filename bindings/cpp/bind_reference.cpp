@@ -8,30 +8,13 @@
 #include <string>
 
 #include "mvp/reference/articulated_reference.hpp"
+#include "dof_args.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
 using namespace mvp;
 
 namespace {
-
-DofSet dofs_of(const py::object& obj, const Vehicle& vehicle) {
-  DofSet set;
-  if (py::isinstance<py::str>(obj)) {
-    const std::string name = obj.cast<std::string>();
-    if (const ControlMode* mode = vehicle.find_mode(name)) return mode->dofs;
-    set.insert(dof_from_string(name, "dofs"));
-    return set;
-  }
-  for (const py::handle& item : obj) {
-    if (py::isinstance<Dof>(item)) {
-      set.insert(item.cast<Dof>());
-    } else {
-      set.insert(dof_from_string(py::str(item).cast<std::string>(), "dofs"));
-    }
-  }
-  return set;
-}
 
 // (T, 12) array.
 Eigen::MatrixXd wrenches_of(const py::object& obj, const std::string& name) {
@@ -166,7 +149,7 @@ limits, angle limits and |α_t − α_{t−1}| ≤ ω δt. W and ε as the Alloc
              AllocationRun run;
              {
                py::gil_scoped_release release;
-               run = r.reference.run(w, dofs_of(dofs, r.vehicle), a, dt, q);
+               run = r.reference.run(w, py_args::dofs(dofs, &r.vehicle), a, dt, q);
              }
              return run_dict(run);
            },
@@ -188,7 +171,7 @@ limits, angle limits and |α_t − α_{t−1}| ≤ ω δt. W and ε as the Alloc
              const Eigen::VectorXd q = angles.is_none() ? Eigen::VectorXd::Zero(n)
                                                         : py_args::dynamic_vector(angles, "angles_rad", n);
              const Eigen::VectorXd f = angles_of(previous_forces, n, "previous_forces_N");
-             const ReferencePlan p = r.reference.solve_window(w, dofs_of(dofs, r.vehicle), a, dt, q, f);
+             const ReferencePlan p = r.reference.solve_window(w, py_args::dofs(dofs, &r.vehicle), a, dt, q, f);
              py::dict d;
              d["forces_N"] = p.forces_N;
              d["servo_angles_rad"] = p.servo_angles_rad;
@@ -225,7 +208,7 @@ limits, angle limits and |α_t − α_{t−1}| ≤ ω δt. W and ε as the Alloc
           const Eigen::MatrixXd a = attitudes_of(attitudes, w.rows());
           const Eigen::VectorXd q = angles_of(initial_angles, static_cast<int>(vehicle.thrusters.size()),
                                               "initial_angles_rad");
-          return run_dict(run_convex(vehicle, w, dofs_of(dofs, vehicle), a, dt, settings, q));
+          return run_dict(run_convex(vehicle, w, py_args::dofs(dofs, &vehicle), a, dt, settings, q));
         },
         py::arg("vehicle"), py::arg("wrenches"), py::arg("dofs"),
         py::arg("attitudes") = py::make_tuple(0.0, 0.0, 0.0), py::arg("dt") = 0.1,
@@ -271,7 +254,7 @@ limits, angle limits and |α_t − α_{t−1}| ≤ ω δt. W and ε as the Alloc
               list.push_back(std::move(mv));
             }
           }
-          const DofSet set = dofs_of(dofs, vehicle);
+          const DofSet set = py_args::dofs(dofs, &vehicle);
           std::vector<ComparisonRow> rows;
           {
             py::gil_scoped_release release;
