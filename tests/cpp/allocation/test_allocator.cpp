@@ -312,7 +312,8 @@ TEST(Allocator, AllocateAllocatesNothingAfterConstruction) {
     }
     const long count = counter.count();
     EXPECT_EQ(count, 0) << name;
-    EXPECT_TRUE(std::isfinite(sink) || std::isnan(sink));
+    volatile double keep = sink;  // keeps the loop from being optimised away
+    (void)keep;
   }
 }
 
