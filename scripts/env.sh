@@ -3,10 +3,13 @@
 MVP_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$MVP_ROOT"
 PY="${PYTHON:-python3}"
-# A Debian system Python refuses pip installs (PEP 668): use a project venv there.
+SYSTEM_PY="$PY"
+MVP_NEED_VENV=0
+# A Debian system Python refuses pip installs (PEP 668): use a project venv there (setup.sh
+# creates it once python3-venv is installed).
 if [ -z "${VIRTUAL_ENV:-}" ] && [ -z "${PYTHON:-}" ] && \
    "$PY" -c 'import sys, sysconfig, os; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")) else 1)'; then
-  [ -x .venv/bin/python ] || "$PY" -m venv .venv
+  MVP_NEED_VENV=1
   PY="$MVP_ROOT/.venv/bin/python"
 fi
 SUDO=""

@@ -23,6 +23,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
+if [ "$MVP_NEED_VENV" = 1 ] && [ ! -x "$PY" ]; then
+  echo "== creating .venv (the system Python is externally managed)"
+  "$SYSTEM_PY" -m venv .venv
+fi
+
 echo "== Python requirements ($("$PY" --version))"
 "$PY" -m pip install -q -c requirements/constraints.txt -r requirements/build.txt -r requirements/test.txt
 
