@@ -300,27 +300,26 @@ double ThrustCurve::invert(const Branch& b, double target) const noexcept {
   return u;
 }
 
-double ThrustCurve::force(double command) const noexcept {
-  if (!(command == command)) return 0.0;
+void ThrustCurve::evaluate(double command, double& force, double& slope) const noexcept {
+  force = slope = 0.0;  // NaN, the dead band and u = 0 (a stopped motor) give no thrust
+  if (!(command == command)) return;
   const double u = std::clamp(command, command_min_, command_max_);
-  double f = 0.0, df = 0.0;
   if (u > fwd_.u_near) {
-    evaluate_polynomial(fwd_.c.data(), fwd_.degree, u, f, df);
+    evaluate_polynomial(fwd_.c.data(), fwd_.degree, u, force, slope);
   } else if (u < rev_.u_near) {
-    evaluate_polynomial(rev_.c.data(), rev_.degree, u, f, df);
+    evaluate_polynomial(rev_.c.data(), rev_.degree, u, force, slope);
   }
-  return f;  // 0 in the dead band and at u = 0
+}
+
+double ThrustCurve::force(double command) const noexcept {
+  double f = 0.0, df = 0.0;
+  evaluate(command, f, df);
+  return f;
 }
 
 double ThrustCurve::slope(double command) const noexcept {
-  if (!(command == command)) return 0.0;
-  const double u = std::clamp(command, command_min_, command_max_);
   double f = 0.0, df = 0.0;
-  if (u > fwd_.u_near) {
-    evaluate_polynomial(fwd_.c.data(), fwd_.degree, u, f, df);
-  } else if (u < rev_.u_near) {
-    evaluate_polynomial(rev_.c.data(), rev_.degree, u, f, df);
-  }
+  evaluate(command, f, df);
   return df;
 }
 

@@ -132,6 +132,8 @@ class ThrustCurve {
   void apply_shape(const Shape& shape) noexcept;
   void prepare_branch(Branch& b) const noexcept;
   double invert(const Branch& b, double f) const noexcept;
+  /// F(u) and dF/du of the branch u falls on (u clamped to the command range).
+  void evaluate(double command, double& force, double& slope) const noexcept;
 
   ThrustCurveSpec spec_;
   double command_min_ = -1.0, command_max_ = 1.0;
