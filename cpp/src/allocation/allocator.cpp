@@ -25,6 +25,18 @@ void fill_column(Eigen::Ref<Eigen::MatrixXd> m, int c, const Vector3& d, const V
   m.block<3, 1>(9, c) = moment;
 }
 
+// Most general inequality rows a cycle can need: a reversible articulated thruster takes the whole
+// polygon (`sides` rows); a forward-only one two cone rows plus the edges spanning a cone of at
+// most π (sides / 2 + 1).
+int max_general_rows(const Vehicle& vehicle, int sides) {
+  int rows = 0;
+  for (const ThrusterConfig& t : vehicle.thrusters) {
+    if (!t.articulation) continue;
+    rows += t.articulation->reversible ? sides : sides / 2 + 3;
+  }
+  return std::max(1, rows);
+}
+
 }  // namespace
 
 Allocator::Allocator(const Vehicle& vehicle, AllocatorSettings settings)
@@ -32,8 +44,7 @@ Allocator::Allocator(const Vehicle& vehicle, AllocatorSettings settings)
       num_thrusters_(static_cast<int>(vehicle.thrusters.size())),
       num_columns_(vehicle.num_allocation_columns()),
       solver_(std::max(1, vehicle.num_allocation_columns()),
-              std::max(1, vehicle.num_articulated() * (std::max(8, settings.polygon_sides) / 2 + 4)),
-              settings.qp) {
+              max_general_rows(vehicle, std::max(8, settings.polygon_sides)), settings.qp) {
   if (num_thrusters_ == 0) throw InputError("vehicle.thrusters", "[]", "need at least one thruster");
   if (settings.polygon_sides < 8) {
     throw InputError("settings.polygon_sides", std::to_string(settings.polygon_sides), "must be >= 8");
@@ -93,7 +104,7 @@ Allocator::Allocator(const Vehicle& vehicle, AllocatorSettings settings)
     polygon_sin_.push_back(std::sin(phi));
   }
   const int nc = num_columns_;
-  const int rows = std::max(1, vehicle.num_articulated() * (sides / 2 + 4));
+  const int rows = max_general_rows(vehicle, sides);
   m_.setZero(12, nc);
   ms_.setZero(12, nc);
   h_.setZero(nc, nc);
@@ -292,7 +303,7 @@ bool Allocator::build_problem(const Vector12& tau_desired, DofSet dofs, const Ve
         a_(rows, c) = polygon_cos_[static_cast<std::size_t>(j)];
         a_(rows, c + 1) = polygon_sin_[static_cast<std::size_t>(j)];
         b_[rows] = reach * edge_distance;
-        if (rows + 1 < a_.rows()) ++rows;
+        ++rows;
       }
       continue;
     }
@@ -310,7 +321,7 @@ bool Allocator::build_problem(const Vector12& tau_desired, DofSet dofs, const Ve
     // Polygon edges spanning the cone (edge j spans angles [2πj/K, 2π(j+1)/K]).
     const int first = static_cast<int>(std::floor(down * sides / (2.0 * kPi)));
     const int last = static_cast<int>(std::floor(up * sides / (2.0 * kPi)));
-    for (int j = first; j <= last && rows < a_.rows(); ++j) {
+    for (int j = first; j <= last; ++j) {
       const int jj = ((j % sides) + sides) % sides;
       a_.row(rows).setZero();
       a_(rows, c) = polygon_cos_[static_cast<std::size_t>(jj)];

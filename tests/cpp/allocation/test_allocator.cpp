@@ -278,6 +278,34 @@ TEST(Allocator, ArticulatedThrustersTurnAtTheServoRate) {
   EXPECT_NEAR(a.last().wrench_achieved[index(Dof::u)], 10.0, 1e-5);
 }
 
+// A reversible articulated thruster takes the whole polygon: its QP variables stay inside
+// |(X, Y)| <= T_max by the constraints themselves, not only by the clamp applied afterwards.
+TEST(Allocator, ReversibleArticulatedThrustersKeepTheFullPolygon) {
+  Vehicle v = example("articulated_auv");
+  for (auto& t : v.thrusters) {
+    if (!t.articulation) continue;
+    t.articulation->reversible = true;
+    t.limits_N = Limits{-25.0, 25.0};
+  }
+  v = validated(v);
+  Allocator a(v);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> big(0.0, 150.0);
+  const DofSet dofs = v.find_mode("flight5")->dofs;
+  for (int cycle = 0; cycle < 300; ++cycle) {
+    Vector12 tau;
+    for (int i = 0; i < 12; ++i) tau[i] = big(rng);
+    const AllocationResult& r = a.allocate(tau, dofs, Vector3::Zero(), 0.1);
+    ASSERT_NE(r.status, Status::fallback) << r.reason;
+    for (std::size_t k = 0; k < v.thrusters.size(); ++k) {
+      if (!v.thrusters[k].articulation) continue;
+      const int c = a.column(static_cast<int>(k));
+      EXPECT_LE(std::hypot(r.variables[c], r.variables[c + 1]), 25.0 * (1.0 + 1e-9)) << cycle;
+      EXPECT_LE(std::abs(r.forces_N[static_cast<int>(k)]), 25.0 + 1e-9);
+    }
+  }
+}
+
 TEST(Allocator, PolygonLossIsTheInscribedPolygonsWorstCase) {
   const Vehicle v = example("articulated_auv");
   AllocatorSettings s;
