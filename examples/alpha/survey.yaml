@@ -28,6 +28,8 @@ behaviors:
     yaw_rate_max_rad_s: 0.3           # the 180 deg turns of a lawnmower: 10 s each
     depth_rate_max_m_s: 0.5           # back down quickly after each surfacing
     depth_accel_max_m_s2: 0.3         # and reach that rate within ~2 s (the reference stays smooth)
+    pitch_assist_max_rad: 0.25        # pitch toward the depth ahead: no lag on the first leg's ramp
+                                      # and a quicker dive back (depth RMS 0.104 m without it)
     timeout_s: 900.0
   gps_fix:
     type: periodic_surfacing

@@ -1,6 +1,8 @@
 # The paper's simulated survey: the articulated-thruster AUV follows 5 waypoints (5 line segments
-# from where it starts, each ramping between its own end depths: 1-2, 2-4, 4-3, 3-5, 5-3 m) in the 5-DOF mode flight5 (u, z, roll, pitch, yaw),
-# then comes up to the surface. Run it: mvp-gnc sim examples/articulated_auv/survey.yaml --out out/
+# from where it starts, each ramping between its own end depths: 0-2, 2-4, 4-3, 3-5, 5-3 m) in the 5-DOF mode flight5 (u, z, roll, pitch, yaw),
+# then comes up to the surface. It starts at the surface and waits 30 s there for GPS fixes (5 Hz,
+# 1.5 m): the EKF's start position error (0.5 m 1-sigma) shrinks to ~0.12 m before the dive; the
+# tactical IMU (no magnetic heading) then holds heading by gyro alone underwater. Run it: mvp-gnc sim examples/articulated_auv/survey.yaml --out out/
 # Schema: docs/missions.md. NED metres about the datum; depths in m below the surface.
 name: articulated_survey
 vehicle: vehicle.yaml
@@ -39,8 +41,17 @@ behaviors:
   stop:
     type: timer
     duration_s: 15.0
+  wait_for_fixes:
+    type: timer
+    duration_s: 30.0
 
 states:
+  gps_fix:                    # at the surface, at rest, heading north: GPS fixes before the dive
+    mode: flight5
+    hold: {roll: 0.0, pitch: 0.0, u: 0.0, z: 0.0, yaw: 0.0}
+    behaviors:
+      wait_for_fixes: {priority: 1, on_done: survey}
+    transitions: [survey]
   survey:
     mode: flight5
     hold: {roll: 0.0}
@@ -56,13 +67,13 @@ states:
   finished:
     mode: flight5
     hold: {roll: 0.0, pitch: 0.0, u: 0.0, z: 0.0}
-initial: survey
+initial: gps_fix
 
 simulation:
   duration_s: 600.0
   control_rate_Hz: 20.0
   physics_rate_Hz: 500.0
-  initial_state: {z: 1.0}
+  initial_state: {z: 0.0}
   slew_limits: false          # the switch-spike criterion is measured without slew limits
   end_state: finished
   end_after_s: 0.0

@@ -95,16 +95,38 @@ def test_alpha_survey_completes_on_the_ekf(alpha_survey) -> None:
     assert s["navigation"] == "ekf"
     assert s["final_state"] == "finished"
     assert s["waypoints_reached"] == s["waypoints_total"] == 5
-    # Tracking against the TRUE state, on the estimate: the helm's own error (0.16 m RMS on the
-    # truth) plus the navigation error (the start is 0.5 m 1σ off until the first surfacing).
-    assert s["cross_track_rms_m"] < 0.75
-    assert s["depth_rms_m"] < 0.15
+    # Tracking against the TRUE state, on the estimate: the helm's own error (0.14 m RMS on the
+    # truth) plus the navigation error (the start is 0.5 m 1σ off until the first surfacing, the
+    # AHRS heading 1° off): the issue's goals, cross-track RMS < 0.5 m and depth RMS < 0.1 m
+    # (seed 0: 0.46 m, 0.021 m; 8 seeds: mean 0.37 m, worst 0.50 m; docs/missions.md).
+    assert s["cross_track_rms_m"] < 0.5
+    assert s["depth_rms_m"] < 0.1
     # Navigation error against the true state (MEMS IMU + AHRS, A50 DVL, GPS at each surfacing).
     assert s["nav_horizontal_rms_m"] < 1.0
     assert s["nav_horizontal_final_m"] < 2.0
     assert s["nav_depth_rms_m"] < 0.05
     assert s["nav_heading_rms_deg"] < 1.5
     assert s["nav_sensors"]["gps"]["accepted"] > 10    # fixes at the surfacings were fused
+
+
+def test_articulated_survey_meets_the_goals_on_the_ekf() -> None:
+    """The paper's survey as the README runs it (EKF, seed 0): 30 s of GPS fixes at the surface,
+    then 5 legs on the tactical IMU + A50 DVL; against the true state every waypoint is reached,
+    cross-track RMS < 0.5 m (seed 0: 0.35 m; mean of 12 seeds 0.48 m) and depth RMS < 0.1 m (every
+    seed) on the lines, and the spike criterion holds: switch peak < 2 × tracking peak."""
+    mission = missions.load_mission(EXAMPLES / "articulated_auv" / "survey.yaml")
+    runs = [missions.run_mission(mission, nav_seed=seed).summary for seed in range(12)]
+    s = runs[0]
+    assert s["navigation"] == "ekf" and s["final_state"] == "finished"
+    assert s["nav_sensors"]["gps"]["accepted"] > 100     # the fixes before the dive were fused
+    assert s["cross_track_rms_m"] < 0.5 and s["thrust_change_ratio"] < 2.0
+    assert s["nav_horizontal_rms_m"] < 0.75
+    for r in runs:
+        assert r["waypoints_reached"] == r["waypoints_total"] == 5
+        assert r["depth_rms_m"] < 0.1 and r["thrust_change_ratio"] < 2.0
+    # cross-track over the seeds: the navigation's heading error (0.57° 1σ at the start, then the
+    # gyro's) moves single seeds up to ~0.9 m; the mean stays within the goal
+    assert np.mean([r["cross_track_rms_m"] for r in runs]) < 0.5
 
 
 def test_short_articulated_survey_on_the_ekf(tmp_path: Path) -> None:
