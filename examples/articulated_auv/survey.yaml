@@ -1,6 +1,6 @@
 # The paper's simulated survey: the articulated-thruster AUV follows 5 waypoints (5 line segments
 # from where it starts, each ramping between its own end depths: 0-2, 2-4, 4-3, 3-5, 5-3 m) in the 5-DOF mode flight5 (u, z, roll, pitch, yaw),
-# then comes up to the surface. It starts at the surface and waits 30 s there for GPS fixes (5 Hz,
+# then comes up to the surface. It starts awash and waits 30 s there for GPS fixes (5 Hz,
 # 1.5 m): the EKF's start position error (0.5 m 1-sigma) shrinks to ~0.12 m before the dive; the
 # tactical IMU (no magnetic heading) then holds heading by gyro alone underwater. Run it: mvp-gnc sim examples/articulated_auv/survey.yaml --out out/
 # Schema: docs/missions.md. NED metres about the datum; depths in m below the surface.
@@ -46,9 +46,9 @@ behaviors:
     duration_s: 30.0
 
 states:
-  gps_fix:                    # at the surface, at rest, heading north: GPS fixes before the dive
+  gps_fix:                    # awash (z 0.1 m, the GPS antenna above the water), at rest, heading north
     mode: flight5
-    hold: {roll: 0.0, pitch: 0.0, u: 0.0, z: 0.0, yaw: 0.0}
+    hold: {roll: 0.0, pitch: 0.0, u: 0.0, z: 0.1, yaw: 0.0}
     behaviors:
       wait_for_fixes: {priority: 1, on_done: survey}
     transitions: [survey]
@@ -73,7 +73,7 @@ simulation:
   duration_s: 600.0
   control_rate_Hz: 20.0
   physics_rate_Hz: 500.0
-  initial_state: {z: 0.0}
+  initial_state: {z: 0.1}
   slew_limits: false          # the switch-spike criterion is measured without slew limits
   end_state: finished
   end_after_s: 0.0

@@ -112,7 +112,7 @@ def test_alpha_survey_completes_on_the_ekf(alpha_survey) -> None:
 def test_articulated_survey_meets_the_goals_on_the_ekf() -> None:
     """The paper's survey as the README runs it (EKF, seed 0): 30 s of GPS fixes at the surface,
     then 5 legs on the tactical IMU + A50 DVL; against the true state every waypoint is reached,
-    cross-track RMS < 0.5 m (seed 0: 0.35 m; mean of 12 seeds 0.48 m) and depth RMS < 0.1 m (every
+    cross-track RMS < 0.5 m (seed 0: 0.36 m; mean of 12 seeds 0.48 m) and depth RMS < 0.1 m (every
     seed) on the lines, and the spike criterion holds: switch peak < 2 × tracking peak."""
     mission = missions.load_mission(EXAMPLES / "articulated_auv" / "survey.yaml")
     runs = [missions.run_mission(mission, nav_seed=seed).summary for seed in range(12)]
