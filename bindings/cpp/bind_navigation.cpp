@@ -244,6 +244,21 @@ listing every violation.
       .def_readwrite("gyro_bias_std_rad_s", &EkfSettings::gyro_bias_std_rad_s)
       .def_readwrite("accel_bias_std_m_s2", &EkfSettings::accel_bias_std_m_s2)
       .def_readwrite("imu_timeout_s", &EkfSettings::imu_timeout_s)
+      .def_readwrite("dvl_scale_factor_std", &EkfSettings::dvl_scale_factor_std,
+                     "Initial 1-sigma of the DVL scale factor s (0.01 = 1 %; 0: not estimated).")
+      .def_readwrite("dvl_scale_factor_walk_1_s_sqrtHz", &EkfSettings::dvl_scale_factor_walk_1_s_sqrtHz,
+                     "Random walk density of s, 1/sqrt(s) (>= 0).")
+      .def_readwrite("heading_bias_std_rad", &EkfSettings::heading_bias_std_rad,
+                     "Initial 1-sigma of the AHRS / compass heading bias, rad (0: not estimated).")
+      .def_readwrite("heading_bias_walk_rad_s_sqrtHz", &EkfSettings::heading_bias_walk_rad_s_sqrtHz,
+                     "Random walk density of the heading bias, rad/s/sqrt(Hz) (>= 0).")
+      .def_readwrite("depth_bias_std_m", &EkfSettings::depth_bias_std_m,
+                     "Initial 1-sigma of the depth sensor's offset, m (0: not estimated).")
+      .def_readwrite("depth_bias_walk_m_s_sqrtHz", &EkfSettings::depth_bias_walk_m_s_sqrtHz,
+                     "Random walk density of the depth offset, m/s/sqrt(Hz) (>= 0).")
+      .def_readwrite("heading_std_includes_bias", &EkfSettings::heading_std_includes_bias,
+                     "The reported yaw sigma is the whole budget, bias included: the filter fuses "
+                     "sqrt(sigma^2 - heading_bias_std_rad^2) (floored at sigma/10).")
       .def_readwrite("gravity_m_s2", &EkfSettings::gravity_m_s2)
       .def_readwrite("water_density_kg_m3", &EkfSettings::water_density_kg_m3)
       .def_readwrite("atmospheric_pressure_Pa", &EkfSettings::atmospheric_pressure_Pa)
@@ -281,7 +296,8 @@ listing every violation.
            "The settings of a sensor slot (NavSensor or its name), editable in place.")
       .def("validate", &EkfSettings::validate)
       .def_static("from_vehicle", &EkfSettings::from_vehicle, py::arg("vehicle"),
-                  "Mounts and IMU figures (its preset, then its specs, as the simulator reads them) from a vehicle's sensors list.")
+                  "Mounts, IMU figures and the DVL scale / AHRS heading bias / depth offset 1-sigma (each "
+                  "sensor's preset, then its specs, as the simulator reads them) from a vehicle's sensors list.")
       .def_static("preset", &EkfSettings::preset, py::arg("name"),
                   "IMU presets, the same units as ImuSettings.preset: 'mems' (Xsens MTi-630 class, the defaults) or 'tactical' (Honeywell HG1700 class: ARW 0.125 deg/sqrt(h), gyro bias 1 deg/h).");
 
@@ -314,6 +330,10 @@ listing every violation.
   vec3_property(init, "velocity_m_s", &EkfInitialState::velocity_m_s, "(3,) CG, NED, m/s.");
   vec3_property(init, "gyro_bias_rad_s", &EkfInitialState::gyro_bias_rad_s, "(3,) body, rad/s.");
   vec3_property(init, "accel_bias_m_s2", &EkfInitialState::accel_bias_m_s2, "(3,) body, m/s².");
+  init.def_readwrite("dvl_scale_factor", &EkfInitialState::dvl_scale_factor,
+                     "DVL scale factor s (1-sigma: EkfSettings.dvl_scale_factor_std).")
+      .def_readwrite("heading_bias_rad", &EkfInitialState::heading_bias_rad, "Heading bias, rad.")
+      .def_readwrite("depth_bias_m", &EkfInitialState::depth_bias_m, "Depth sensor offset, m.");
   vec3_property(init, "position_std_m", &EkfInitialState::position_std_m, "(3,) 1-sigma, m.");
   vec3_property(init, "velocity_std_m_s", &EkfInitialState::velocity_std_m_s, "(3,) 1-sigma, m/s.");
   vec3_property(init, "attitude_std_rad", &EkfInitialState::attitude_std_rad, "(3,) 1-sigma, rad.");
@@ -344,8 +364,9 @@ listing every violation.
 
   // ---- the filter ---------------------------------------------------------------------------------
   py::class_<Ekf>(m, "Ekf", R"doc(
-Error-state EKF: nominal p, v (NED, CG), q (body → NED), gyro and accelerometer biases (body); 15-dim
-error state (δp, δv, δθ local, δb_g, δb_a). predict() integrates an IMU sample; update_*() fuse DVL,
+Error-state EKF: nominal p, v (NED, CG), q (body → NED), gyro and accelerometer biases (body), the
+DVL scale factor, the AHRS heading bias and the depth offset; 18-dim error state (δp, δv, δθ local,
+δb_g, δb_a, δs, δb_ψ, δb_d). predict() integrates an IMU sample; update_*() fuse DVL,
 depth (pressure), GPS, attitude, heading and position fixes with their mounts, masks, a chi-square
 gate and late-measurement replay. Every predict / update returns an UpdateResult (status, reason).
 The equations are in cpp/include/mvp/navigation/ekf.hpp.
@@ -403,10 +424,20 @@ Ekf(settings=EkfSettings())
                              "(3,) body, rad/s.")
       .def_property_readonly("accel_bias", [](const Ekf& e) { return Vector3(e.accel_bias()); },
                              "(3,) body, m/s².")
+      .def_property_readonly("dvl_scale_factor", &Ekf::dvl_scale_factor,
+                             "Estimated DVL scale factor s (the DVL reads (1 + s) times the truth).")
+      .def_property_readonly("dvl_scale_factor_std", &Ekf::dvl_scale_factor_std, "1-sigma of s.")
+      .def_property_readonly("heading_bias", &Ekf::heading_bias,
+                             "Estimated heading bias of the AHRS / compass (added to its yaw), rad.")
+      .def_property_readonly("heading_bias_std", &Ekf::heading_bias_std, "1-sigma of the heading bias, rad.")
+      .def_property_readonly("depth_bias", &Ekf::depth_bias,
+                             "Estimated depth sensor offset (added to its depth), m.")
+      .def_property_readonly("depth_bias_std", &Ekf::depth_bias_std, "1-sigma of the depth offset, m.")
       .def_property_readonly("angular_rate", [](const Ekf& e) { return Vector3(e.angular_rate()); },
                              "(3,) bias-corrected body rate of the last IMU sample, rad/s.")
-      .def_property_readonly("covariance", [](const Ekf& e) { return Matrix15(e.covariance()); },
-                             "(15, 15) error-state covariance, blocks δp δv δθ δb_g δb_a.")
+      .def_property_readonly("covariance", [](const Ekf& e) { return NavErrorMatrix(e.covariance()); },
+                             "(18, 18) error-state covariance, blocks δp δv δθ δb_g δb_a (3 each), "
+                             "then δs (DVL scale), δb_ψ (heading bias, rad), δb_d (depth offset, m).")
       .def_property_readonly("state12", &Ekf::state12,
                              "(12,) x y z roll pitch yaw (NED, rad) and u v w p q r (body).")
       .def("health", [](const Ekf& e, const py::object& which) { return e.health(sensor_arg(which)); },

@@ -86,7 +86,7 @@ nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_st
 rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
 imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
 'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. unmodelled_sensor_errors=False
-zeroes the DVL scale error, AHRS heading bias and depth bias (errors the EKF does not model).)doc")
+zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).)doc")
       .def("reset",
            [](ClosedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
            py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")

@@ -110,7 +110,7 @@ def test_ekf_dead_reckons_a_straight_line_within_its_covariance() -> None:
     sigma = np.sqrt(np.diag(ekf.covariance)[:3])
     assert np.linalg.norm(err[:2]) < 0.5
     assert np.all(np.abs(err) < 4.0 * sigma), (err, sigma)
-    assert ekf.covariance.shape == (15, 15)
+    assert ekf.covariance.shape == (18, 18)
     np.testing.assert_array_equal(ekf.covariance, ekf.covariance.T)
     s12 = ekf.state12
     assert s12.shape == (12,) and s12[6] == pytest.approx(1.0, abs=0.02)
@@ -171,3 +171,26 @@ def test_navigation_bench_smoke() -> None:
     for call in ("predict", "update_dvl", "update_depth"):
         assert out.stdout.count(call) >= 3, out.stdout
     assert "filterpy/ours C++" in out.stdout and "dense MatrixXd" in out.stdout
+
+
+def test_depth_offset_state_is_estimated_against_a_depth_reference() -> None:
+    """A depth sensor reading 0.3 m deep with a 0.5 m offset prior: a known-depth start (the surface)
+    lets the filter split the reading into depth and offset; the estimate and its std come out of
+    the Python face with the (18, 18) covariance's last diagonal entry."""
+    s = nav.EkfSettings()
+    s.depth_bias_std_m = 0.5
+    s.dvl_scale_factor_std = 0.01
+    s.heading_bias_std_rad = 0.02
+    ekf = nav.Ekf(s)
+    ekf.initialise(nav.EkfInitialState(position_std_m=[0.01, 0.01, 0.01]))
+    assert ekf.depth_bias_std == pytest.approx(0.5)
+    assert ekf.dvl_scale_factor_std == pytest.approx(0.01)
+    assert ekf.heading_bias_std == pytest.approx(0.02)
+    ekf.predict(nav.ImuSample(0.01, [0, 0, 0], [0, 0, -G]))
+    for k in range(20):
+        assert ekf.update_depth(nav.DepthMeasurement(0.01, 101325.0 + 1025.0 * G * 0.3, 100.0))
+    assert ekf.depth_bias == pytest.approx(0.3, abs=0.02)
+    assert ekf.depth_bias_std == pytest.approx(np.sqrt(ekf.covariance[17, 17]))
+    assert ekf.depth_bias_std < 0.02
+    assert ekf.position[2] == pytest.approx(0.0, abs=0.02)
+    assert ekf.dvl_scale_factor == 0.0 and ekf.heading_bias == 0.0

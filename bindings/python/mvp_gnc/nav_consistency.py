@@ -12,9 +12,9 @@ Each run flies ALPHA (or ``--vehicle``) on the EKF's estimate with the vehicle's
   dimensions D, with the bounds χ²(D) / D at 2.5 % and 97.5 %. Updates beyond the 99.9 % gate are
   rejected, which lowers the mean by about 1 %: the bounds are for an ungated filter.
 
-The presets' DVL scale error (A50: 1 %) and the MEMS AHRS's constant 1° heading bias are not in the
-filter's model (it takes each reading's white noise as independent), so with them the filter is
-overconfident over minutes; ``--white-sensors`` sets them to zero to check the filter itself.
+The presets' per-run constant errors, the DVL scale error (A50: 1 %), the MEMS AHRS's 1° heading
+bias and a depth offset, are states of the filter (EkfSettings from the same presets);
+``--white-sensors`` sets them to zero in the sensors and so in the filter.
 """
 
 from __future__ import annotations
@@ -54,8 +54,8 @@ def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, samp
                 imu_preset: str = "", dvl_preset: str = "", unmodelled_sensor_errors: bool = True,
                 progress: bool = True) -> dict[str, Any]:
     """The runs and the figures: anees with its 95 % bounds, nis_mean with its bounds, and whether
-    each lies inside (``nees_ok``, ``nis_ok``). unmodelled_sensor_errors=False zeroes the sensor
-    errors the EKF does not model (DVL scale error, AHRS heading bias, depth bias)."""
+    each lies inside (``nees_ok``, ``nis_ok``). unmodelled_sensor_errors=False zeroes the sensors'
+    constant errors (DVL scale error, AHRS heading bias, depth bias), and so the filter's states of them."""
     from scipy.stats import chi2
     from tqdm import tqdm
 
@@ -119,8 +119,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--imu-preset", choices=("mems", "tactical"), default=None, help="override the IMU preset")
     p.add_argument("--dvl-preset", choices=("a50", "dvl_0p2"), default=None, help="override the DVL preset")
     p.add_argument("--white-sensors", action="store_true",
-                   help="zero the sensor errors the EKF does not model (DVL scale error, AHRS heading "
-                   "bias, depth bias): the filter's own consistency")
+                   help="zero the sensors' constant errors (DVL scale error, AHRS heading bias, depth "
+                   "bias), in the sensors and so in the filter's states")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

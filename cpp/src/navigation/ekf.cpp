@@ -6,18 +6,24 @@
 #include <string>
 
 #include "mvp/core/error.hpp"
+#include "mvp/navigation/aiding_spec.hpp"
 
 namespace mvp {
 namespace {
 
-using Matrix3x15 = Eigen::Matrix<double, 3, 15>;
+constexpr int kN = kNavErrorStates;
 // Rows selected by a mask: capacity 3, no heap.
 using VectorM = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 using MatrixM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-using MatrixMx15 = Eigen::Matrix<double, Eigen::Dynamic, 15, 0, 3, 15>;
-using Matrix15xM = Eigen::Matrix<double, 15, Eigen::Dynamic, 0, 15, 3>;
+using MatrixMxN = Eigen::Matrix<double, Eigen::Dynamic, kN, 0, 3, kN>;
+using MatrixNxM = Eigen::Matrix<double, kN, Eigen::Dynamic, 0, kN, 3>;
 
-constexpr int kP = 0, kV = 3, kTh = 6, kBg = 9, kBa = 12;
+constexpr int kP = static_cast<int>(NavBlock::position), kV = static_cast<int>(NavBlock::velocity),
+              kTh = static_cast<int>(NavBlock::attitude), kBg = static_cast<int>(NavBlock::gyro_bias),
+              kBa = static_cast<int>(NavBlock::accel_bias),
+              kS = static_cast<int>(NavBlock::dvl_scale_factor),
+              kHb = static_cast<int>(NavBlock::heading_bias), kDb = static_cast<int>(NavBlock::depth_bias);
+static_assert(kDb + 1 == kN, "NavBlock and kNavErrorStates disagree");
 
 // Reasons (static: compared by address to sort rejections into the counters).
 constexpr const char* kNotInitialised = "filter not initialised";
@@ -88,6 +94,14 @@ Matrix3 euler_rate_to_world(const Vector3& rpy) noexcept {
 bool positive_finite(double v) noexcept { return std::isfinite(v) && v > 0.0; }
 bool positive_finite(const Vector3& v) noexcept { return v.allFinite() && (v.array() > 0.0).all(); }
 
+// The last value a sensor entry's `specs` give a name (the simulator's reading wins likewise), or null.
+const double* spec_value(const SensorConfig& c, const char* name) {
+  const double* found = nullptr;
+  for (const auto& [key, value] : c.specs)
+    if (key == name) found = &value;
+  return found;
+}
+
 std::string vec_text(const Vector3& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
          "]";
@@ -125,6 +139,12 @@ void EkfSettings::validate() const {
   positive("gyro_bias_std_rad_s", gyro_bias_std_rad_s);
   positive("accel_bias_std_m_s2", accel_bias_std_m_s2);
   positive("imu_timeout_s", imu_timeout_s);
+  non_negative("dvl_scale_factor_std", dvl_scale_factor_std);
+  non_negative("dvl_scale_factor_walk_1_s_sqrtHz", dvl_scale_factor_walk_1_s_sqrtHz);
+  non_negative("heading_bias_std_rad", heading_bias_std_rad);
+  non_negative("heading_bias_walk_rad_s_sqrtHz", heading_bias_walk_rad_s_sqrtHz);
+  non_negative("depth_bias_std_m", depth_bias_std_m);
+  non_negative("depth_bias_walk_m_s_sqrtHz", depth_bias_walk_m_s_sqrtHz);
   positive("gravity_m_s2", gravity_m_s2);
   positive("water_density_kg_m3", water_density_kg_m3);
   non_negative("atmospheric_pressure_Pa", atmospheric_pressure_Pa);
@@ -224,12 +244,36 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
         if (turn_a) s.accel_bias_std_m_s2 = from_spec.accel_bias_std_m_s2;
         break;
       }
-      case SensorType::dvl: aiding(NavSensor::dvl, c); break;
-      case SensorType::depth: aiding(NavSensor::depth, c); break;
+      case SensorType::dvl: {
+        aiding(NavSensor::dvl, c);
+        // The scale factor's 1σ as the simulator reads the same entry (simulation/sensors.cpp
+        // dvl_settings): the preset's figure, then the `scale_error` spec on top.
+        if (!c.preset.empty()) {
+          try {
+            s.dvl_scale_factor_std = DvlSpec::preset(c.preset).scale_error;
+          } catch (const InputError& e) {
+            throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
+          }
+        }
+        if (const double* v = spec_value(c, "scale_error")) s.dvl_scale_factor_std = *v;
+        break;
+      }
+      case SensorType::depth:
+        aiding(NavSensor::depth, c);
+        if (const double* v = spec_value(c, "bias_m")) s.depth_bias_std_m = *v;
+        break;
       case SensorType::gps: aiding(NavSensor::gps, c); break;
       case SensorType::ahrs:
         aiding(NavSensor::attitude, c);
         aiding(NavSensor::heading, c);
+        if (!c.preset.empty()) {
+          try {
+            s.heading_bias_std_rad = AhrsSpec::preset(c.preset).heading_bias_rad;
+          } catch (const InputError& e) {
+            throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
+          }
+        }
+        if (const double* v = spec_value(c, "heading_bias_rad")) s.heading_bias_std_rad = *v;
         break;
       case SensorType::usbl: aiding(NavSensor::position, c); break;
     }
@@ -260,6 +304,9 @@ Ekf::Ekf(const EkfSettings& settings) : settings_(settings) {
   Qc_.block<3, 3>(kTh, kTh) = Matrix3::Identity() * sg * sg;
   Qc_.block<3, 3>(kBg, kBg) = Matrix3::Identity() * sbg * sbg;
   Qc_.block<3, 3>(kBa, kBa) = Matrix3::Identity() * sba * sba;
+  Qc_(kS, kS) = settings_.dvl_scale_factor_walk_1_s_sqrtHz * settings_.dvl_scale_factor_walk_1_s_sqrtHz;
+  Qc_(kHb, kHb) = settings_.heading_bias_walk_rad_s_sqrtHz * settings_.heading_bias_walk_rad_s_sqrtHz;
+  Qc_(kDb, kDb) = settings_.depth_bias_walk_m_s_sqrtHz * settings_.depth_bias_walk_m_s_sqrtHz;
   imu_history_.resize(static_cast<std::size_t>(settings_.history_length));
   meas_history_.resize(static_cast<std::size_t>(settings_.measurement_history_length));
 }
@@ -276,6 +323,12 @@ void Ekf::initialise(const EkfInitialState& init) {
   finite("initial.velocity_m_s", init.velocity_m_s);
   finite("initial.gyro_bias_rad_s", init.gyro_bias_rad_s);
   finite("initial.accel_bias_m_s2", init.accel_bias_m_s2);
+  auto finite1 = [](const char* path, double v) {
+    if (!std::isfinite(v)) throw InputError(path, format_number(v), "must be finite");
+  };
+  finite1("initial.dvl_scale_factor", init.dvl_scale_factor);
+  finite1("initial.heading_bias_rad", init.heading_bias_rad);
+  finite1("initial.depth_bias_m", init.depth_bias_m);
   const double qn = init.orientation.norm();
   if (!std::isfinite(qn) || qn < 1e-9)
     throw InputError("initial.orientation", format_number(qn), "must be a non-zero finite quaternion");
@@ -288,9 +341,13 @@ void Ekf::initialise(const EkfInitialState& init) {
   x_.q = init.orientation.normalized();
   x_.bg = init.gyro_bias_rad_s;
   x_.ba = init.accel_bias_m_s2;
-  Vector15 d;
+  x_.s = init.dvl_scale_factor;
+  x_.bpsi = init.heading_bias_rad;
+  x_.bd = init.depth_bias_m;
+  NavErrorVector d;
   d << init.position_std_m, init.velocity_std_m_s, init.attitude_std_rad,
-      Vector3::Constant(settings_.gyro_bias_std_rad_s), Vector3::Constant(settings_.accel_bias_std_m_s2);
+      Vector3::Constant(settings_.gyro_bias_std_rad_s), Vector3::Constant(settings_.accel_bias_std_m_s2),
+      settings_.dvl_scale_factor_std, settings_.heading_bias_std_rad, settings_.depth_bias_std_m;
   x_.P = d.array().square().matrix().asDiagonal();
   time_s_ = init.time_s;
   omega_.setZero();
@@ -333,6 +390,25 @@ void Ekf::initialise_from_gps(const GpsFix& fix, const AttitudeMeasurement& atti
   init.velocity_std_m_s = Vector3::Constant(velocity_std_m_s);
   init.attitude_std_rad = attitude.std_rad;
   initialise(init);
+  // The AHRS's Euler-angle errors dΘ = Θ_true − Θ_meas = −(n + b_ψ ẑ) as δθ: the sensor frame turns
+  // by φ = E(Θ) dΘ in the world, δθ = Rᵀ φ (attitude_model). Yaw: white part plus the bias, and the
+  // bias error δb_ψ = b_ψ − 0 is minus the bias part of the yaw error: Cov(δθ, δb_ψ) = −J ẑ σ_bψ².
+  const double sb2 = settings_.heading_bias_std_rad * settings_.heading_bias_std_rad;
+  const Vector3 var(attitude.std_rad.x() * attitude.std_rad.x(), attitude.std_rad.y() * attitude.std_rad.y(),
+                    yaw_variance(attitude.std_rad.z()) + sb2);
+  const Matrix3 J = R.transpose() * euler_rate_to_world(attitude.rpy_rad);
+  x_.P.block<3, 3>(kTh, kTh) = J * var.asDiagonal() * J.transpose();
+  const Vector3 cross = -J.col(2) * sb2;
+  x_.P.block<3, 1>(kTh, kHb) = cross;
+  x_.P.block<1, 3>(kHb, kTh) = cross.transpose();
+  imu_entry(imu_count_ - 1).after = x_;  // the replay start holds the same covariance
+}
+
+double Ekf::yaw_variance(double reported_std_rad) const noexcept {
+  const double r2 = reported_std_rad * reported_std_rad;
+  if (!settings_.heading_std_includes_bias) return r2;
+  const double b = settings_.heading_bias_std_rad;
+  return std::max(r2 - b * b, 0.01 * r2);
 }
 
 // ---- prediction -----------------------------------------------------------------------------------
@@ -353,12 +429,12 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   x_.q = (x_.q * dq).normalized();
 
   // P ← Φ P Φᵀ + Q dt with Φ = I + (a few 3 × 3 blocks): apply Φ to block rows twice,
-  // P' = Φ (Φ P)ᵀ (P symmetric), about a fifth of the flops of two dense 15 × 15 products.
+  // P' = Φ (Φ P)ᵀ (P symmetric), about a fifth of the flops of two dense N × N products.
   const Matrix3 Rf = R * skew(f);
   const Matrix3 phi_p_th = -0.5 * dt * dt * Rf, phi_p_ba = -0.5 * dt * dt * R;
   const Matrix3 phi_v_th = -dt * Rf, phi_v_ba = -dt * R;
   const Matrix3 phi_th_th = dq.toRotationMatrix().transpose();
-  auto apply_phi = [&](const Matrix15& M, Matrix15& out) {
+  auto apply_phi = [&](const NavErrorMatrix& M, NavErrorMatrix& out) {
     out.middleRows<3>(kP) = M.middleRows<3>(kP) + dt * M.middleRows<3>(kV);
     out.middleRows<3>(kP).noalias() += phi_p_th * M.middleRows<3>(kTh);
     out.middleRows<3>(kP).noalias() += phi_p_ba * M.middleRows<3>(kBa);
@@ -367,11 +443,11 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
     out.middleRows<3>(kV).noalias() += phi_v_ba * M.middleRows<3>(kBa);
     out.middleRows<3>(kTh) = -dt * M.middleRows<3>(kBg);
     out.middleRows<3>(kTh).noalias() += phi_th_th * M.middleRows<3>(kTh);
-    out.middleRows<6>(kBg) = M.middleRows<6>(kBg);
+    out.middleRows<kN - kBg>(kBg) = M.middleRows<kN - kBg>(kBg);  // biases, sensor errors: constant
   };
-  Matrix15 A, P;
+  NavErrorMatrix A, P;
   apply_phi(x_.P, A);
-  const Matrix15 At = A.transpose();
+  const NavErrorMatrix At = A.transpose();
   apply_phi(At, P);
   P.noalias() += Qc_ * dt;
   x_.P = 0.5 * (P + P.transpose());
@@ -406,7 +482,7 @@ UpdateResult Ekf::predict(const ImuSample& imu) noexcept {
 
 // ---- the common correction ------------------------------------------------------------------------
 
-UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Matrix3& Rz,
+UpdateResult Ekf::correct(const Vector3& residual, const NavJacobian& H, const Matrix3& Rz,
                           const std::array<bool, 3>& use) noexcept {
   int idx[3];
   int m = 0;
@@ -415,7 +491,7 @@ UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Ma
   UpdateResult out;
   if (m == 0) return {Status::rejected, kNoAxis};
   VectorM r(m);
-  MatrixMx15 Hs(m, 15);
+  MatrixMxN Hs(m, kN);
   MatrixM Rs(m, m);
   for (int a = 0; a < m; ++a) {
     r(a) = residual(idx[a]);
@@ -423,7 +499,7 @@ UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Ma
     for (int b = 0; b < m; ++b) Rs(a, b) = Rz(idx[a], idx[b]);
   }
   if (!r.allFinite() || !Hs.allFinite()) return {Status::rejected, kNotFinite};
-  const Matrix15xM PHt = x_.P * Hs.transpose();
+  const MatrixNxM PHt = x_.P * Hs.transpose();
   MatrixM S = Hs * PHt;
   S += Rs;
   const Eigen::LLT<MatrixM> llt(S);
@@ -437,17 +513,17 @@ UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Ma
     out.reason = kGated;
     return out;
   }
-  const MatrixMx15 Kt = llt.solve(PHt.transpose());  // Kᵀ = S⁻¹ H P
-  const Matrix15xM K = Kt.transpose();
-  const Vector15 dx = PHt * Sr;
+  const MatrixMxN Kt = llt.solve(PHt.transpose());  // Kᵀ = S⁻¹ H P
+  const MatrixNxM K = Kt.transpose();
+  const NavErrorVector dx = PHt * Sr;
   // Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ, associated so that only rank-m products appear:
   // M = P − K (H P), then M − (M Hᵀ) Kᵀ. Same sum of positive semi-definite terms, ~10× fewer flops.
-  Matrix15 M = x_.P;
+  NavErrorMatrix M = x_.P;
   M.noalias() -= K * PHt.transpose();
-  const Matrix15xM MHt = M * Hs.transpose();
-  Matrix15 P = M;
+  const MatrixNxM MHt = M * Hs.transpose();
+  NavErrorMatrix P = M;
   P.noalias() -= MHt * Kt;
-  const MatrixMx15 RKt = Rs * Kt;
+  const MatrixMxN RKt = Rs * Kt;
   P.noalias() += K * RKt;
   // Inject the error and reset it (the attitude-reset Jacobian G = I − ½[δθ]×, which touches only
   // the attitude rows and columns: P ← G P Gᵀ).
@@ -457,10 +533,13 @@ UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Ma
   x_.q = (x_.q * exp_quaternion(dth)).normalized();
   x_.bg += dx.segment<3>(kBg);
   x_.ba += dx.segment<3>(kBa);
+  x_.s += dx(kS);
+  x_.bpsi += dx(kHb);
+  x_.bd += dx(kDb);
   const Matrix3 G = Matrix3::Identity() - 0.5 * skew(dth);
-  const Eigen::Matrix<double, 3, 15> rows = G * P.middleRows<3>(kTh);
+  const Eigen::Matrix<double, 3, kN> rows = G * P.middleRows<3>(kTh);
   P.middleRows<3>(kTh) = rows;
-  const Eigen::Matrix<double, 15, 3> cols = P.middleCols<3>(kTh) * G.transpose();
+  const Eigen::Matrix<double, kN, 3> cols = P.middleCols<3>(kTh) * G.transpose();
   P.middleCols<3>(kTh) = cols;
   x_.P = 0.5 * (P + P.transpose());
   return out;
@@ -468,29 +547,33 @@ UpdateResult Ekf::correct(const Vector3& residual, const Matrix3x15& H, const Ma
 
 // ---- measurement models -----------------------------------------------------------------------------
 
-void Ekf::dvl_model(Vector3& h, Matrix3x15& H) const noexcept {
+void Ekf::dvl_model(Vector3& h, NavJacobian& H) const noexcept {
   const Pose& mount = settings_.sensor(NavSensor::dvl).mount;
   const Matrix3 Rm_t = mount.rotation().transpose();
   const Matrix3 R = x_.q.toRotationMatrix();
   const Vector3 v_body = R.transpose() * x_.v;
   const Vector3& r = mount.position_m;
-  h = Rm_t * (v_body + omega_.cross(r));
+  const Vector3 h0 = Rm_t * (v_body + omega_.cross(r));  // the DVL's true velocity, sensor frame
+  const double k = 1.0 + x_.s;
+  h = k * h0;
   H.setZero();
-  H.block<3, 3>(0, kV) = Rm_t * R.transpose();
-  H.block<3, 3>(0, kTh) = Rm_t * skew(v_body);
-  H.block<3, 3>(0, kBg) = Rm_t * skew(r);
+  H.block<3, 3>(0, kV) = k * Rm_t * R.transpose();
+  H.block<3, 3>(0, kTh) = k * Rm_t * skew(v_body);
+  H.block<3, 3>(0, kBg) = k * Rm_t * skew(r);
+  H.col(kS) = h0;
 }
 
-void Ekf::depth_model(double& h, Eigen::Matrix<double, 1, 15>& H) const noexcept {
+void Ekf::depth_model(double& h, NavJacobianRow& H) const noexcept {
   const Vector3& r = settings_.sensor(NavSensor::depth).mount.position_m;
   const Matrix3 R = x_.q.toRotationMatrix();
-  h = x_.p.z() + R.row(2).dot(r);
+  h = x_.p.z() + R.row(2).dot(r) + x_.bd;
   H.setZero();
   H(0, kP + 2) = 1.0;
   H.block<1, 3>(0, kTh) = -R.row(2) * skew(r);
+  H(0, kDb) = 1.0;
 }
 
-void Ekf::position_model(const Pose& mount, Vector3& h, Matrix3x15& H) const noexcept {
+void Ekf::position_model(const Pose& mount, Vector3& h, NavJacobian& H) const noexcept {
   const Matrix3 R = x_.q.toRotationMatrix();
   h = x_.p + R * mount.position_m;
   H.setZero();
@@ -498,16 +581,18 @@ void Ekf::position_model(const Pose& mount, Vector3& h, Matrix3x15& H) const noe
   H.block<3, 3>(0, kTh) = -R * skew(mount.position_m);
 }
 
-void Ekf::attitude_model(const Pose& mount, Vector3& h, Matrix3x15& H) const noexcept {
+void Ekf::attitude_model(const Pose& mount, Vector3& h, NavJacobian& H) const noexcept {
   const Matrix3 R = x_.q.toRotationMatrix();
   const Matrix3 M = R * mount.rotation();
   h = euler_from_rotation(M);
   H.setZero();
   // M_true = R Exp(δθ) R_m = Exp(R δθ) M: a world-frame turn φ = R δθ, and dΘ = E(Θ)⁻¹ φ.
   H.block<3, 3>(0, kTh) = euler_rate_to_world(h).inverse() * R;
+  h.z() = wrap_angle(h.z() + x_.bpsi);
+  H(2, kHb) = 1.0;
 }
 
-Ekf Ekf::perturbed(const Vector15& dx) const {
+Ekf Ekf::perturbed(const NavErrorVector& dx) const {
   Ekf e(*this);
   e.x_.p += dx.segment<3>(kP);
   e.x_.v += dx.segment<3>(kV);
@@ -515,6 +600,9 @@ Ekf Ekf::perturbed(const Vector15& dx) const {
   e.x_.bg += dx.segment<3>(kBg);
   e.omega_ -= dx.segment<3>(kBg);  // ω = ω_m − b_g
   e.x_.ba += dx.segment<3>(kBa);
+  e.x_.s += dx(kS);
+  e.x_.bpsi += dx(kHb);
+  e.x_.bd += dx(kDb);
   return e;
 }
 
@@ -522,7 +610,7 @@ Ekf Ekf::perturbed(const Vector15& dx) const {
 
 UpdateResult Ekf::fuse_dvl(const DvlMeasurement& m) noexcept {
   Vector3 h;
-  Matrix3x15 H;
+  NavJacobian H;
   dvl_model(h, H);
   const auto& mask = settings_.sensor(NavSensor::dvl).mask;
   std::array<bool, 3> use{};
@@ -533,12 +621,12 @@ UpdateResult Ekf::fuse_dvl(const DvlMeasurement& m) noexcept {
 
 UpdateResult Ekf::fuse_depth(const DepthMeasurement& m) noexcept {
   double h;
-  Eigen::Matrix<double, 1, 15> H1;
+  NavJacobianRow H1;
   depth_model(h, H1);
   const double rho_g = settings_.water_density_kg_m3 * settings_.gravity_m_s2;
   const double z = (m.pressure_Pa - settings_.atmospheric_pressure_Pa) / rho_g;
   const double sd = m.std_Pa / rho_g;
-  Matrix3x15 H = Matrix3x15::Zero();
+  NavJacobian H = NavJacobian::Zero();
   H.row(0) = H1;
   Matrix3 Rz = Matrix3::Identity();
   Rz(0, 0) = sd * sd;
@@ -549,7 +637,7 @@ UpdateResult Ekf::fuse_depth(const DepthMeasurement& m) noexcept {
 UpdateResult Ekf::fuse_position_ned(const Pose& mount, const Vector3& z, const Matrix3& cov,
                                     const std::array<bool, 3>& mask) noexcept {
   Vector3 h;
-  Matrix3x15 H;
+  NavJacobian H;
   position_model(mount, h, H);
   return correct(z - h, H, cov, mask);
 }
@@ -577,11 +665,12 @@ UpdateResult Ekf::fuse_position(const PositionFix& m) noexcept {
 
 UpdateResult Ekf::fuse_attitude(const AttitudeMeasurement& m, bool heading_only) noexcept {
   Vector3 h;
-  Matrix3x15 H;
+  NavJacobian H;
   attitude_model(settings_.sensor(heading_only ? NavSensor::heading : NavSensor::attitude).mount, h, H);
   Vector3 r;
   for (int i = 0; i < 3; ++i) r(i) = wrap_angle(m.rpy_rad(i) - h(i));
-  const Matrix3 Rz = m.std_rad.array().square().matrix().asDiagonal();
+  Matrix3 Rz = m.std_rad.array().square().matrix().asDiagonal();
+  Rz(2, 2) = yaw_variance(m.std_rad.z());  // the heading bias is a state: not counted twice
   std::array<bool, 3> use = settings_.sensor(NavSensor::attitude).mask;
   if (heading_only) use = {{false, false, settings_.sensor(NavSensor::heading).mask[0]}};
   return correct(r, H, Rz, use);

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mvp/navigation/aiding_spec.hpp"
 #include "mvp/navigation/imu_spec.hpp"
 #include "mvp/simulation/simulator.hpp"
 
 namespace mvp {
 namespace {
-
-constexpr double kDeg = kPi / 180.0;
 
 void need(std::vector<ConfigIssue>& issues, const std::string& path, double value, bool ok,
           const char* expected) {
@@ -126,38 +125,26 @@ ImuSettings ImuSettings::preset(const std::string& name) {
 }
 
 DvlSettings DvlSettings::preset(const std::string& name) {
+  // The datasheet figures live in navigation/aiding_spec.hpp, shared with the EKF's settings.
+  const DvlSpec spec = DvlSpec::preset(name);
   DvlSettings s;
-  if (name == "a50") {  // Water Linked DVL A50 datasheet
-    s.rate_Hz = 8.0;               // 2–15 Hz (altitude dependent); 8 Hz typical
-    s.scale_error = 0.0101;        // long-term accuracy ±1.01 %
-    s.velocity_noise_m_s = 0.01;   // assumed single-ping noise
-    s.min_altitude_m = 0.05;
-    s.max_altitude_m = 50.0;
-    s.dropout_probability = 0.02;  // assumed
-    return s;
-  }
-  if (name == "dvl_0p2") {  // Teledyne RDI Workhorse Navigator 600 kHz class
-    s.rate_Hz = 5.0;
-    s.scale_error = 0.002;         // ±0.2 % (±0.1 cm/s)
-    s.velocity_noise_m_s = 0.003;  // assumed single-ping noise
-    s.min_altitude_m = 0.7;
-    s.max_altitude_m = 90.0;
-    s.dropout_probability = 0.01;  // assumed
-    return s;
-  }
-  throw InputError("dvl.preset", name, "expected one of a50, dvl_0p2");
+  s.rate_Hz = spec.rate_Hz;
+  s.velocity_noise_m_s = spec.velocity_noise_m_s;
+  s.scale_error = spec.scale_error;
+  s.max_altitude_m = spec.max_altitude_m;
+  s.min_altitude_m = spec.min_altitude_m;
+  s.dropout_probability = spec.dropout_probability;
+  return s;
 }
 
 AhrsSettings AhrsSettings::preset(const std::string& name) {
+  const AhrsSpec spec = AhrsSpec::preset(name);
   AhrsSettings s;
-  if (name == "mems") {  // Xsens MTi-630: heading 1° (magnetic), roll/pitch 0.2° (dynamic)
-    s.rate_Hz = 50.0;
-    s.heading_bias_rad = 1.0 * kDeg;   // the slow (magnetic) part of the 1° budget
-    s.heading_noise_rad = 0.2 * kDeg;  // assumed split of the budget: fast part
-    s.attitude_noise_rad = 0.2 * kDeg;
-    return s;
-  }
-  throw InputError("ahrs.preset", name, "expected mems");
+  s.rate_Hz = spec.rate_Hz;
+  s.heading_noise_rad = spec.heading_noise_rad;
+  s.attitude_noise_rad = spec.attitude_noise_rad;
+  s.heading_bias_rad = spec.heading_bias_rad;
+  return s;
 }
 
 // ---- validation ---------------------------------------------------------------------------------

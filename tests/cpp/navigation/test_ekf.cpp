@@ -14,12 +14,13 @@
 #include "mvp/core/error.hpp"
 #include "mvp/core/rotation.hpp"
 #include "mvp/navigation/ekf.hpp"
+#include "mvp/simulation/sensors.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mvp {
 namespace {
 
-using Matrix3x15 = Eigen::Matrix<double, 3, 15>;
+constexpr int kN = kNavErrorStates;
 
 // ---- a known smooth trajectory and its exact IMU ------------------------------------------------
 // Euler angles and CG position are closed-form functions of time; body rates from the inverse of the
@@ -77,6 +78,11 @@ EkfSettings mems_settings() {
   s.accel_bias_walk_m_s3_sqrtHz = 1e-4;
   s.gyro_bias_std_rad_s = 2e-3;
   s.accel_bias_std_m_s2 = 0.05;
+  // The aiding sensors' constant errors, each drawn per run by Simulated (the a50's 1 %, a 1°
+  // magnetic heading bias, a 5 cm depth offset).
+  s.dvl_scale_factor_std = 0.01;
+  s.heading_bias_std_rad = 1.0 * kPi / 180.0;
+  s.depth_bias_std_m = 0.05;
   s.sensor(NavSensor::dvl).mount = Pose::from_rpy(Vector3(-0.3, 0.05, 0.12), Vector3(0.0, 0.0, 0.7854));
   s.sensor(NavSensor::depth).mount = Pose::from_rpy(Vector3(-0.45, 0.0, -0.05), Vector3::Zero());
   s.sensor(NavSensor::attitude).mount = Pose::from_rpy(Vector3(0.1, 0.0, -0.1), Vector3(kPi, 0.0, 0.0));
@@ -97,10 +103,14 @@ struct RunOptions {
   Vector3 att_std = Vector3(0.005, 0.005, 0.02);
   double dvl_off_from = -1.0, dvl_off_to = -1.0;  // dropout window
   bool gating = true;
+  bool attitude = true;      // AHRS updates
+  // Constant sensor errors drawn per run from the settings' σ (DVL scale, heading bias, depth
+  // offset); the AHRS reports its whole yaw budget √(white² + bias²) as the simulator's does.
+  bool sensor_errors = true;
 };
 
 struct RunStats {
-  std::vector<double> nees;        // 15-state NEES at each IMU step
+  std::vector<double> nees;        // kNavErrorStates NEES at each IMU step
   std::vector<double> nees_pos;    // position-only NEES
   std::vector<double> pos_sigma_h; // √(P_nn + P_ee)
   std::vector<double> pos_err_h;
@@ -109,6 +119,8 @@ struct RunStats {
   long nis_dof[6] = {};
   long nis_count[6] = {};
   long rejected = 0;
+  double s_true = 0.0, bpsi_true = 0.0, bd_true = 0.0;
+  double s_est = 0.0, s_std = 0.0, bpsi_est = 0.0, bpsi_std = 0.0;  // at the end
 };
 
 class Simulated {
@@ -126,6 +138,12 @@ class Simulated {
       bg_true(i) = s_.gyro_bias_std_rad_s * n_(rng_);
       ba_true(i) = s_.accel_bias_std_m_s2 * n_(rng_);
     }
+    RunStats st;
+    if (o_.sensor_errors) {
+      st.s_true = s_.dvl_scale_factor_std * n_(rng_);
+      st.bpsi_true = s_.heading_bias_std_rad * n_(rng_);
+      st.bd_true = s_.depth_bias_std_m * n_(rng_);
+    }
     EkfInitialState init;
     init.position_std_m = Vector3::Constant(1.0);
     init.velocity_std_m_s = Vector3::Constant(0.1);
@@ -140,7 +158,6 @@ class Simulated {
     init.orientation = Quaternion(t0.R) * Quaternion(Eigen::AngleAxisd(dth.norm(), dth.normalized()).inverse());
     ekf.initialise(init);
 
-    RunStats st;
     const double dt = o_.imu_dt;
     const int steps = static_cast<int>(std::round(o_.duration_s / dt));
     const double sg = s_.gyro_noise_rad_s_sqrtHz / std::sqrt(dt), sa = s_.accel_noise_m_s2_sqrtHz / std::sqrt(dt);
@@ -164,7 +181,8 @@ class Simulated {
         const Pose& m = s_.sensor(NavSensor::dvl).mount;
         DvlMeasurement d;
         d.time_s = t;
-        d.velocity_m_s = m.rotation().transpose() * (tr.R.transpose() * tr.v + tr.omega.cross(m.position_m));
+        d.velocity_m_s = (1.0 + st.s_true) * m.rotation().transpose() *
+                         (tr.R.transpose() * tr.v + tr.omega.cross(m.position_m));
         for (int i = 0; i < 3; ++i) d.velocity_m_s(i) += o_.dvl_std * n_(rng_);
         d.std_m_s = Vector3::Constant(o_.dvl_std);
         note(st, 0, ekf.update_dvl(d));
@@ -173,19 +191,21 @@ class Simulated {
         const Pose& m = s_.sensor(NavSensor::depth).mount;
         DepthMeasurement d;
         d.time_s = t;
-        const double depth = tr.p.z() + (tr.R * m.position_m).z();
+        const double depth = tr.p.z() + (tr.R * m.position_m).z() + st.bd_true;
         d.pressure_Pa = s_.atmospheric_pressure_Pa + s_.water_density_kg_m3 * s_.gravity_m_s2 * depth +
                         o_.depth_std_Pa * n_(rng_);
         d.std_Pa = o_.depth_std_Pa;
         note(st, 1, ekf.update_depth(d));
       }
-      if (k % o_.attitude_every == 0) {
+      if (o_.attitude && k % o_.attitude_every == 0) {
         const Pose& m = s_.sensor(NavSensor::attitude).mount;
         AttitudeMeasurement a;
         a.time_s = t;
         a.rpy_rad = euler_from_rotation(tr.R * m.rotation());
         for (int i = 0; i < 3; ++i) a.rpy_rad(i) += o_.att_std(i) * n_(rng_);
+        a.rpy_rad.z() = wrap_angle(a.rpy_rad.z() + st.bpsi_true);
         a.std_rad = o_.att_std;
+        a.std_rad.z() = std::hypot(o_.att_std.z(), o_.sensor_errors ? s_.heading_bias_std_rad : 0.0);
         note(st, 2, ekf.update_attitude(a));
       }
       if (k % o_.usbl_every == 0) {
@@ -198,13 +218,16 @@ class Simulated {
         note(st, 3, ekf.update_position(f));
       }
       // Errors against the truth.
-      Vector15 e;
+      NavErrorVector e;
       e.segment<3>(0) = tr.p - ekf.position();
       e.segment<3>(3) = tr.v - ekf.velocity();
       e.segment<3>(6) = attitude_error(ekf.orientation(), tr.R);
       e.segment<3>(9) = bg_true - ekf.gyro_bias();
       e.segment<3>(12) = ba_true - ekf.accel_bias();
-      const Matrix15& P = ekf.covariance();
+      e(15) = st.s_true - ekf.dvl_scale_factor();
+      e(16) = st.bpsi_true - ekf.heading_bias();
+      e(17) = st.bd_true - ekf.depth_bias();
+      const NavErrorMatrix& P = ekf.covariance();
       st.nees.push_back(e.dot(P.ldlt().solve(e)));
       const Vector3 ep = e.head<3>();
       st.nees_pos.push_back(ep.dot(P.topLeftCorner<3, 3>().ldlt().solve(ep)));
@@ -212,6 +235,10 @@ class Simulated {
       st.pos_err_h.push_back(ep.head<2>().norm());
       st.time.push_back(t);
     }
+    st.s_est = ekf.dvl_scale_factor();
+    st.s_std = ekf.dvl_scale_factor_std();
+    st.bpsi_est = ekf.heading_bias();
+    st.bpsi_std = ekf.heading_bias_std();
     return st;
   }
 
@@ -251,6 +278,9 @@ Ekf random_filter(std::mt19937& rng, EkfSettings s = {}) {
   init.orientation = quaternion_from_euler(rpy);
   init.gyro_bias_rad_s = vec(0.01);
   init.accel_bias_m_s2 = vec(0.1);
+  init.dvl_scale_factor = 0.05 * u(rng);
+  init.heading_bias_rad = 0.1 * u(rng);
+  init.depth_bias_m = 0.5 * u(rng);
   ekf.initialise(init);
   ImuSample imu;  // gives the filter a body rate
   imu.time_s = 0.001;
@@ -261,11 +291,11 @@ Ekf random_filter(std::mt19937& rng, EkfSettings s = {}) {
 }
 
 template <class Model>
-Matrix3x15 numeric_jacobian(const Ekf& ekf, int rows, Model model, bool angles) {
-  Matrix3x15 J = Matrix3x15::Zero();
+NavJacobian numeric_jacobian(const Ekf& ekf, int rows, Model model, bool angles) {
+  NavJacobian J = NavJacobian::Zero();
   const double eps = 1e-6;
-  for (int i = 0; i < 15; ++i) {
-    Vector15 dx = Vector15::Zero();
+  for (int i = 0; i < kN; ++i) {
+    NavErrorVector dx = NavErrorVector::Zero();
     dx(i) = eps;
     const Vector3 hp = model(ekf.perturbed(dx));
     dx(i) = -eps;
@@ -284,27 +314,27 @@ TEST(Ekf, JacobiansOfEveryModelMatchNumericDifferentiation) {
   for (int trial = 0; trial < 100; ++trial) {
     const Ekf ekf = random_filter(rng);
     Vector3 h;
-    Matrix3x15 H;
+    NavJacobian H;
     // DVL
     ekf.dvl_model(h, H);
-    Matrix3x15 J = numeric_jacobian(ekf, 3, [](const Ekf& e) { Vector3 y; Matrix3x15 A; e.dvl_model(y, A); return y; }, false);
+    NavJacobian J = numeric_jacobian(ekf, 3, [](const Ekf& e) { Vector3 y; NavJacobian A; e.dvl_model(y, A); return y; }, false);
     EXPECT_LT((H - J).cwiseAbs().maxCoeff(), 1e-6) << "dvl, trial " << trial;
     // depth
     double hd;
-    Eigen::Matrix<double, 1, 15> Hd;
+    NavJacobianRow Hd;
     ekf.depth_model(hd, Hd);
-    J = numeric_jacobian(ekf, 1, [](const Ekf& e) { double y; Eigen::Matrix<double, 1, 15> A; e.depth_model(y, A); return Vector3(y, 0, 0); }, false);
+    J = numeric_jacobian(ekf, 1, [](const Ekf& e) { double y; NavJacobianRow A; e.depth_model(y, A); return Vector3(y, 0, 0); }, false);
     EXPECT_LT((Hd - J.row(0)).cwiseAbs().maxCoeff(), 1e-6) << "depth, trial " << trial;
     // position (GPS, USBL)
     const Pose mount = ekf.settings().sensor(NavSensor::gps).mount;
     ekf.position_model(mount, h, H);
-    J = numeric_jacobian(ekf, 3, [&](const Ekf& e) { Vector3 y; Matrix3x15 A; e.position_model(mount, y, A); return y; }, false);
+    J = numeric_jacobian(ekf, 3, [&](const Ekf& e) { Vector3 y; NavJacobian A; e.position_model(mount, y, A); return y; }, false);
     EXPECT_LT((H - J).cwiseAbs().maxCoeff(), 1e-6) << "position, trial " << trial;
     // attitude (the heading model is its yaw row); away from the sensor's gimbal lock
     const Pose ahrs = ekf.settings().sensor(NavSensor::attitude).mount;
     ekf.attitude_model(ahrs, h, H);
     if (std::cos(h.y()) > 0.2) {
-      J = numeric_jacobian(ekf, 3, [&](const Ekf& e) { Vector3 y; Matrix3x15 A; e.attitude_model(ahrs, y, A); return y; }, true);
+      J = numeric_jacobian(ekf, 3, [&](const Ekf& e) { Vector3 y; NavJacobian A; e.attitude_model(ahrs, y, A); return y; }, true);
       EXPECT_LT((H - J).cwiseAbs().maxCoeff(), 1e-5) << "attitude, trial " << trial;
       ++checked;
     }
@@ -318,7 +348,7 @@ TEST(Ekf, AnalyticSingleStepsAtRest) {
   Ekf ekf(s);
   EkfInitialState init;
   ekf.initialise(init);
-  const Matrix15 P0 = ekf.covariance();
+  const NavErrorMatrix P0 = ekf.covariance();
   ImuSample imu;
   imu.specific_force_m_s2 = Vector3(0, 0, -kGravity);
   for (int k = 1; k <= 100; ++k) {
@@ -393,7 +423,7 @@ TEST(Ekf, GatingRejectsAndCountsOutliersAndPassesInliers) {
   std::mt19937 rng(3);
   Ekf ekf = random_filter(rng);
   Vector3 h;
-  Matrix3x15 H;
+  NavJacobian H;
   ekf.dvl_model(h, H);
   DvlMeasurement m;
   m.time_s = ekf.time_s();
@@ -430,7 +460,7 @@ TEST(Ekf, GatingRejectsAndCountsOutliersAndPassesInliers) {
 TEST(Ekf, NanAndBadMeasurementsAreRejectedWithAReason) {
   std::mt19937 rng(5);
   Ekf ekf = random_filter(rng);
-  const Vector15 before_p = ekf.covariance().diagonal();
+  const NavErrorVector before_p = ekf.covariance().diagonal();
   DvlMeasurement d;
   d.time_s = ekf.time_s();
   d.velocity_m_s = Vector3(std::nan(""), 0, 0);
@@ -483,11 +513,11 @@ TEST(Ekf, MaskFusesOnlyTheChosenAxes) {
   EkfSettings s;
   s.sensor(NavSensor::position).mask = {{true, false, false}};
   Ekf ekf = random_filter(rng, s);
-  const Matrix15 P0 = ekf.covariance();
+  const NavErrorMatrix P0 = ekf.covariance();
   PositionFix f;
   f.time_s = ekf.time_s();
   Vector3 h;
-  Matrix3x15 H;
+  NavJacobian H;
   ekf.position_model(ekf.settings().sensor(NavSensor::position).mount, h, H);
   f.position = h + Vector3(0.5, 0.5, 0.5);
   const UpdateResult r = ekf.update_position(f);
@@ -568,7 +598,7 @@ TEST(Ekf, TooOldOrReplayOffIsRejectedNeverFusedAtTheWrongTime) {
   DepthMeasurement d;
   d.time_s = 0.3;
   d.pressure_Pa = s.atmospheric_pressure_Pa;
-  const Matrix15 P = ekf.covariance();
+  const NavErrorMatrix P = ekf.covariance();
   UpdateResult r = ekf.update_depth(d);
   EXPECT_EQ(r.status, Status::rejected);
   EXPECT_STREQ(r.reason, "late measurement older than the replay history");
@@ -675,10 +705,10 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteOverLongRandomRuns) {
         f.covariance_m2 = Matrix3::Identity() * (0.01 + u(rng));
         ekf.update_position(f);
       }
-      const Matrix15& P = ekf.covariance();
+      const NavErrorMatrix& P = ekf.covariance();
       ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0) << "step " << k;
       if (k % 250 == 0) {
-        const Eigen::SelfAdjointEigenSolver<Matrix15> es(P);
+        const Eigen::SelfAdjointEigenSolver<NavErrorMatrix> es(P);
         min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
         ASSERT_GT(es.eigenvalues().minCoeff(), 0.0) << "seed " << seed << " step " << k;
       }
@@ -740,13 +770,13 @@ TEST(Ekf, MonteCarloNeesAndNisInsideTheirChiSquareBounds) {
     rejected += st.rejected;
   }
   // Time average of the run-averaged NEES over the second half (after the initial transient).
-  // Samples in time are correlated, so the band is that of χ²(15·runs)/runs (the conservative
+  // Samples in time are correlated, so the band is that of χ²(kN·runs)/runs (the conservative
   // choice: effectively `runs` independent draws).
   double avg = 0.0;
   const std::size_t from = mean_nees.size() / 2;
   for (std::size_t k = from; k < mean_nees.size(); ++k) avg += mean_nees[k];
   avg /= static_cast<double>(mean_nees.size() - from);
-  const double lo = chi2_quantile(15.0 * runs, 0.025) / runs, hi = chi2_quantile(15.0 * runs, 0.975) / runs;
+  const double lo = chi2_quantile(kN * runs, 0.025) / runs, hi = chi2_quantile(kN * runs, 0.975) / runs;
   std::printf("time-averaged NEES %.3f in [%.3f, %.3f]\n", avg, lo, hi);
   EXPECT_GT(avg, lo);
   EXPECT_LT(avg, hi);
@@ -761,6 +791,117 @@ TEST(Ekf, MonteCarloNeesAndNisInsideTheirChiSquareBounds) {
     EXPECT_LT(mean, u) << names[j];
   }
   EXPECT_LT(rejected, 100);  // the 0.999 gate drops about 1 in 1000 good measurements
+}
+
+TEST(Ekf, ZeroSensorErrorSigmaHoldsThoseStatesAtZeroAndLeavesAValidFilter) {
+  // The defaults: no DVL scale, heading bias or depth offset is estimated. Their covariance rows
+  // stay exactly 0 under predict and every update, the estimates stay 0 (a measurement carrying
+  // such an error cannot move them), and the other 15 states keep a positive-definite covariance.
+  RunOptions o;
+  o.duration_s = 20.0;
+  EkfSettings s = mems_settings();
+  s.dvl_scale_factor_std = s.heading_bias_std_rad = s.depth_bias_std_m = 0.0;
+  Ekf ekf(s);
+  EkfInitialState init;
+  init.position_m = truth_at(0.0).p;
+  init.velocity_m_s = truth_at(0.0).v;
+  init.orientation = Quaternion(truth_at(0.0).R);
+  ekf.initialise(init);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 1; k <= 2000; ++k) {
+    const double t = 0.01 * k;
+    const Truth tr = truth_at(t);
+    ImuSample imu;
+    imu.time_s = t;
+    imu.angular_rate_rad_s = tr.omega;
+    imu.specific_force_m_s2 = specific_force(tr);
+    ASSERT_EQ(ekf.predict(imu).status, Status::ok);
+    if (k % 20 == 0) {
+      DvlMeasurement d;
+      d.time_s = t;
+      d.velocity_m_s = 1.02 * s.sensor(NavSensor::dvl).mount.rotation().transpose() *
+                       (tr.R.transpose() * tr.v + tr.omega.cross(s.sensor(NavSensor::dvl).mount.position_m));
+      ekf.update_dvl(d);
+      DepthMeasurement z;
+      z.time_s = t;
+      z.pressure_Pa = 101325.0 + 1025.0 * kGravity * (tr.p.z() + 0.3);
+      ekf.update_depth(z);
+      AttitudeMeasurement a;
+      a.time_s = t;
+      a.rpy_rad = euler_from_rotation(tr.R * s.sensor(NavSensor::attitude).mount.rotation()) +
+                  Vector3(0.0, 0.0, 0.02 * n(rng));
+      ekf.update_attitude(a);
+    }
+  }
+  const NavErrorMatrix& P = ekf.covariance();
+  EXPECT_EQ(P.bottomRows<3>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(P.rightCols<3>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(ekf.dvl_scale_factor(), 0.0);
+  EXPECT_EQ(ekf.heading_bias(), 0.0);
+  EXPECT_EQ(ekf.depth_bias(), 0.0);
+  EXPECT_EQ(ekf.dvl_scale_factor_std(), 0.0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 15, 15>> es(P.topLeftCorner<15, 15>());
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  EXPECT_TRUE(ekf.position().allFinite());
+  // The unmodelled 2 % scale and 0.3 m offset went into velocity and depth instead.
+  EXPECT_GT(std::abs(ekf.position().z() - truth_at(20.0).p.z()), 0.2);
+  // A negative σ is a ConfigError naming the field.
+  s.dvl_scale_factor_std = -0.01;
+  try {
+    Ekf bad(s);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.issues()[0].to_string(), "ekf.dvl_scale_factor_std = -0.01: must be >= 0");
+  }
+}
+
+TEST(Ekf, ScaleFactorAndHeadingBiasConvergeWithPositionFixesAndStayAtTheirPriorWithout) {
+  // At the surface: GPS-like position fixes (1 m, 1 Hz) while moving at ~1.1 m/s and turning. The
+  // DVL's 1 % scale factor and the AHRS's 1° heading bias become observable (DVL speed against the
+  // fixes' track speed; the AHRS yaw against the track's heading). Submerged (DVL, depth, AHRS
+  // only) there is no absolute reference: their σ stays near the prior (what little it shrinks comes
+  // from this trajectory's ±0.3 m/s speed changes seen by the accelerometers against the DVL and the
+  // initial NED velocity), and the errors stay inside it.
+  RunOptions surface;
+  surface.duration_s = 300.0;
+  surface.usbl_every = 100;
+  surface.usbl_std = 1.0;
+  RunOptions submerged = surface;
+  submerged.usbl_every = 1 << 30;
+  const EkfSettings s = mems_settings();
+  const double s0 = s.dvl_scale_factor_std, b0 = s.heading_bias_std_rad;
+  const int runs = 6;
+  double s_std = 0.0, b_std = 0.0, s_std_sub = 0.0, b_std_sub = 0.0, s_z = 0.0, b_z = 0.0;
+  double s_z_sub = 0.0, b_z_sub = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    const RunStats a = Simulated(s, surface, 3000u + static_cast<unsigned>(i)).run();
+    s_std += a.s_std / runs;
+    b_std += a.bpsi_std / runs;
+    // normalised errors: their mean square is 1 for an honest filter
+    s_z += std::pow((a.s_est - a.s_true) / a.s_std, 2) / runs;
+    b_z += std::pow((a.bpsi_est - a.bpsi_true) / a.bpsi_std, 2) / runs;
+    const RunStats b = Simulated(s, submerged, 3000u + static_cast<unsigned>(i)).run();
+    s_std_sub += b.s_std / runs;
+    b_std_sub += b.bpsi_std / runs;
+    s_z_sub += std::pow((b.s_est - b.s_true) / b.s_std, 2) / runs;
+    b_z_sub += std::pow((b.bpsi_est - b.bpsi_true) / b.bpsi_std, 2) / runs;
+  }
+  std::printf("surface: scale sigma %.4f %% (prior %.2f %%), heading bias sigma %.3f deg (prior %.2f); "
+              "mean z^2 %.2f, %.2f; submerged: %.4f %%, %.3f deg, mean z^2 %.2f, %.2f\n",
+              100 * s_std, 100 * s0, b_std * 180 / kPi, b0 * 180 / kPi, s_z, b_z, 100 * s_std_sub,
+              b_std_sub * 180 / kPi, s_z_sub, b_z_sub);
+  EXPECT_LT(s_std, 0.3 * s0);
+  EXPECT_LT(b_std, 0.5 * b0);
+  // χ²(6)/6 is below 16.8/6 = 2.8 with 99 %
+  EXPECT_LT(s_z, 2.8);
+  EXPECT_LT(b_z, 2.8);
+  EXPECT_GT(s_std_sub, 0.5 * s0);
+  EXPECT_GT(b_std_sub, 0.5 * b0);
+  EXPECT_GT(s_std_sub, 5.0 * s_std);  // an order of magnitude less information than with fixes
+  EXPECT_GT(b_std_sub, 5.0 * b_std);
+  EXPECT_LT(s_z_sub, 2.8);
+  EXPECT_LT(b_z_sub, 2.8);
 }
 
 TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
@@ -946,6 +1087,79 @@ TEST(Ekf, SettingsFromVehicleTakeMountsAndImuSpecs) {
   EXPECT_EQ(s.sensor(NavSensor::dvl).mount, dvl.mount);
   EXPECT_EQ(s.sensor(NavSensor::dvl).timeout_s, 2.0);
   EXPECT_EQ(s.water_density_kg_m3, 1000.0);
+}
+
+TEST(Ekf, SettingsFromVehicleTakeTheSensorErrorFiguresTheSimulatorDraws) {
+  // The DVL's and AHRS's presets (navigation/aiding_spec.hpp) and the specs on top, as the
+  // simulated sensors read the same entries.
+  Vehicle v;
+  SensorConfig dvl;
+  dvl.name = "dvl0";
+  dvl.type = SensorType::dvl;
+  dvl.preset = "a50";
+  dvl.rate_Hz = 8.0;
+  SensorConfig ahrs;
+  ahrs.name = "ahrs0";
+  ahrs.type = SensorType::ahrs;
+  ahrs.preset = "mems";
+  ahrs.rate_Hz = 50.0;
+  SensorConfig depth;
+  depth.type = SensorType::depth;
+  depth.specs = {{"noise_m", 0.01}, {"bias_m", 0.03}};
+  v.sensors = {dvl, ahrs, depth};
+  EkfSettings s = EkfSettings::from_vehicle(v);
+  EXPECT_EQ(s.dvl_scale_factor_std, 0.0101);
+  EXPECT_EQ(s.dvl_scale_factor_std, dvl_settings(dvl).scale_error);
+  EXPECT_EQ(s.heading_bias_std_rad, ahrs_settings(ahrs).heading_bias_rad);
+  EXPECT_NEAR(s.heading_bias_std_rad, kPi / 180.0, 1e-15);
+  EXPECT_EQ(s.depth_bias_std_m, 0.03);
+  v.sensors[0].specs = {{"scale_error", 0.002}};
+  v.sensors[1].specs = {{"heading_bias_rad", 0.0}};
+  s = EkfSettings::from_vehicle(v);
+  EXPECT_EQ(s.dvl_scale_factor_std, 0.002);
+  EXPECT_EQ(s.heading_bias_std_rad, 0.0);
+  v.sensors[0].preset = "a60";
+  try {
+    EkfSettings::from_vehicle(v);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.issues()[0].to_string(), "sensors.dvl0.preset = a60: expected one of a50, dvl_0p2");
+  }
+}
+
+TEST(Ekf, ReportedHeadingBudgetIsNotCountedTwiceAndStartsCorrelatedWithTheBias) {
+  // An AHRS reporting σ = √(0.2² + 1²)° with a 1° bias state: the yaw update fuses 0.2°, so the
+  // innovation variance is P_ψψ + σ_bψ² + 0.2°², not + 1.02°² on top. Level, body = sensor axes.
+  EkfSettings s;
+  s.heading_bias_std_rad = 1.0 * kPi / 180.0;
+  const double white = 0.2 * kPi / 180.0, reported = std::hypot(white, s.heading_bias_std_rad);
+  Ekf ekf(s);
+  AttitudeMeasurement a;
+  a.rpy_rad = Vector3(0.0, 0.0, 0.7);
+  a.std_rad = Vector3(0.003, 0.003, reported);
+  GpsFix g;
+  g.lat_deg = 55.7;
+  g.lon_deg = 12.6;
+  ekf.initialise_from_gps(g, a);
+  // δθ_z = −b_ψ − n: its variance the whole budget, its covariance with δb_ψ minus the bias part.
+  const NavErrorMatrix& P = ekf.covariance();
+  EXPECT_NEAR(P(8, 8), reported * reported, 1e-12);
+  EXPECT_NEAR(P(8, 16), -s.heading_bias_std_rad * s.heading_bias_std_rad, 1e-12);
+  EXPECT_NEAR(P(16, 16), s.heading_bias_std_rad * s.heading_bias_std_rad, 1e-15);
+  // Innovation variance of a yaw: H P Hᵀ + R with H = (δθ_z: 1, δb_ψ: 1): P_θθ + 2 P_θb + P_bb = white²,
+  // then + R = white²: the NIS of a 1-white-σ residual is 1/2.
+  HeadingMeasurement h;
+  h.heading_rad = 0.7 + std::sqrt(2.0) * white;
+  h.std_rad = reported;
+  const UpdateResult r = ekf.update_heading(h);
+  ASSERT_EQ(r.status, Status::ok) << r.reason;
+  EXPECT_NEAR(r.mahalanobis_sq, 1.0, 1e-6);
+  s.heading_std_includes_bias = false;  // then R = reported²
+  Ekf plain(s);
+  plain.initialise_from_gps(g, a);
+  const UpdateResult r2 = plain.update_heading(h);
+  const double S2 = (white * white + s.heading_bias_std_rad * s.heading_bias_std_rad) + reported * reported;
+  EXPECT_NEAR(r2.mahalanobis_sq, 2.0 * white * white / S2, 1e-6);
 }
 
 }  // namespace

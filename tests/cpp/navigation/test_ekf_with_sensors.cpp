@@ -85,7 +85,7 @@ RunResult coast(std::uint64_t seed) {
     out.distance_m += (sim.state().position_m - last).head<2>().norm();
     last = sim.state().position_m;
   }
-  const Matrix15& p = ekf.covariance();
+  const NavErrorMatrix& p = ekf.covariance();
   const Vector3 ep = ekf.position() - sim.state().position_m;
   const Vector3 ev = ekf.velocity() - sim.state().orientation * sim.state().velocity.head<3>();
   out.position_nees = ep.dot(p.block<3, 3>(0, 0).ldlt().solve(ep));

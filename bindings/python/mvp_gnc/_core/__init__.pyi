@@ -2591,7 +2591,7 @@ class ClosedLoop:
         rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
         imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
         'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. unmodelled_sensor_errors=False
-        zeroes the DVL scale error, AHRS heading bias and depth bias (errors the EKF does not model).
+        zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
         """
     def reset(self, state: typing.Any) -> None:
         """

@@ -395,7 +395,7 @@ class EkfSettings:
     @staticmethod
     def from_vehicle(vehicle: mvp_gnc._core.Vehicle) -> EkfSettings:
         """
-        Mounts and IMU figures (its preset, then its specs, as the simulator reads them) from a vehicle's sensors list.
+        Mounts, IMU figures and the DVL scale / AHRS heading bias / depth offset 1-sigma (each sensor's preset, then its specs, as the simulator reads them) from a vehicle's sensors list.
         """
     @staticmethod
     def preset(name: str) -> EkfSettings:
@@ -445,6 +445,38 @@ class EkfSettings:
     def datum(self, arg1: typing.Any) -> None:
         ...
     @property
+    def depth_bias_std_m(self) -> float:
+        """
+        Initial 1-sigma of the depth sensor's offset, m (0: not estimated).
+        """
+    @depth_bias_std_m.setter
+    def depth_bias_std_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def depth_bias_walk_m_s_sqrtHz(self) -> float:
+        """
+        Random walk density of the depth offset, m/s/sqrt(Hz) (>= 0).
+        """
+    @depth_bias_walk_m_s_sqrtHz.setter
+    def depth_bias_walk_m_s_sqrtHz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dvl_scale_factor_std(self) -> float:
+        """
+        Initial 1-sigma of the DVL scale factor s (0.01 = 1 %; 0: not estimated).
+        """
+    @dvl_scale_factor_std.setter
+    def dvl_scale_factor_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dvl_scale_factor_walk_1_s_sqrtHz(self) -> float:
+        """
+        Random walk density of s, 1/sqrt(s) (>= 0).
+        """
+    @dvl_scale_factor_walk_1_s_sqrtHz.setter
+    def dvl_scale_factor_walk_1_s_sqrtHz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def gate_probability(self) -> float:
         """
         Chi-square quantile, (0, 1).
@@ -483,6 +515,30 @@ class EkfSettings:
         ...
     @gyro_noise_rad_s_sqrtHz.setter
     def gyro_noise_rad_s_sqrtHz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def heading_bias_std_rad(self) -> float:
+        """
+        Initial 1-sigma of the AHRS / compass heading bias, rad (0: not estimated).
+        """
+    @heading_bias_std_rad.setter
+    def heading_bias_std_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def heading_bias_walk_rad_s_sqrtHz(self) -> float:
+        """
+        Random walk density of the heading bias, rad/s/sqrt(Hz) (>= 0).
+        """
+    @heading_bias_walk_rad_s_sqrtHz.setter
+    def heading_bias_walk_rad_s_sqrtHz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def heading_std_includes_bias(self) -> bool:
+        """
+        The reported yaw sigma is the whole budget, bias included: the filter fuses sqrt(sigma^2 - heading_bias_std_rad^2) (floored at sigma/10).
+        """
+    @heading_std_includes_bias.setter
+    def heading_std_includes_bias(self, arg0: bool) -> None:
         ...
     @property
     def history_length(self) -> int:
@@ -544,12 +600,36 @@ class EkfInitialState:
     def attitude_std_rad(self, arg1: typing.Any) -> None:
         ...
     @property
+    def depth_bias_m(self) -> float:
+        """
+        Depth sensor offset, m.
+        """
+    @depth_bias_m.setter
+    def depth_bias_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dvl_scale_factor(self) -> float:
+        """
+        DVL scale factor s (1-sigma: EkfSettings.dvl_scale_factor_std).
+        """
+    @dvl_scale_factor.setter
+    def dvl_scale_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def gyro_bias_rad_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         (3,) body, rad/s.
         """
     @gyro_bias_rad_s.setter
     def gyro_bias_rad_s(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def heading_bias_rad(self) -> float:
+        """
+        Heading bias, rad.
+        """
+    @heading_bias_rad.setter
+    def heading_bias_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def position_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -664,8 +744,9 @@ class SensorHealth:
         ...
 class Ekf:
     """
-    Error-state EKF: nominal p, v (NED, CG), q (body → NED), gyro and accelerometer biases (body); 15-dim
-    error state (δp, δv, δθ local, δb_g, δb_a). predict() integrates an IMU sample; update_*() fuse DVL,
+    Error-state EKF: nominal p, v (NED, CG), q (body → NED), gyro and accelerometer biases (body), the
+    DVL scale factor, the AHRS heading bias and the depth offset; 18-dim error state (δp, δv, δθ local,
+    δb_g, δb_a, δs, δb_ψ, δb_d). predict() integrates an IMU sample; update_*() fuse DVL,
     depth (pressure), GPS, attitude, heading and position fixes with their mounts, masks, a chi-square
     gate and late-measurement replay. Every predict / update returns an UpdateResult (status, reason).
     The equations are in cpp/include/mvp/navigation/ekf.hpp.
@@ -723,9 +804,9 @@ class Ekf:
         (3,) bias-corrected body rate of the last IMU sample, rad/s.
         """
     @property
-    def covariance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[15, 15]"]:
+    def covariance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[18, 18]"]:
         """
-        (15, 15) error-state covariance, blocks δp δv δθ δb_g δb_a.
+        (18, 18) error-state covariance, blocks δp δv δθ δb_g δb_a (3 each), then δs (DVL scale), δb_ψ (heading bias, rad), δb_d (depth offset, m).
         """
     @property
     def datum(self) -> typing.Any:
@@ -733,9 +814,39 @@ class Ekf:
         None or (3,) lat_deg, lon_deg, h_m of the datum in use.
         """
     @property
+    def depth_bias(self) -> float:
+        """
+        Estimated depth sensor offset (added to its depth), m.
+        """
+    @property
+    def depth_bias_std(self) -> float:
+        """
+        1-sigma of the depth offset, m.
+        """
+    @property
+    def dvl_scale_factor(self) -> float:
+        """
+        Estimated DVL scale factor s (the DVL reads (1 + s) times the truth).
+        """
+    @property
+    def dvl_scale_factor_std(self) -> float:
+        """
+        1-sigma of s.
+        """
+    @property
     def gyro_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         (3,) body, rad/s.
+        """
+    @property
+    def heading_bias(self) -> float:
+        """
+        Estimated heading bias of the AHRS / compass (added to its yaw), rad.
+        """
+    @property
+    def heading_bias_std(self) -> float:
+        """
+        1-sigma of the heading bias, rad.
         """
     @property
     def initialised(self) -> bool:

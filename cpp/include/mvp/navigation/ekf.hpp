@@ -3,11 +3,19 @@
 // external position (USBL) updates, sensor mounting offsets, masks, gating, health and late-measurement
 // replay. Frames (DESIGN.md): world NED, body FRD at the CG, quaternions body → NED.
 //
-// Nominal state x = (p, v, q, b_g, b_a): CG position p (NED, m), CG velocity v (NED, m/s), attitude q
-// (body → NED, R = R(q)), gyro bias b_g (body axes, rad/s), accelerometer bias b_a (body axes, m/s²).
-// Error state (15): δx = (δp, δv, δθ, δb_g, δb_a), with the attitude error LOCAL (body axes):
-//   q_true = q ⊗ Exp(δθ),  p_true = p + δp, ... (Solà, "Quaternion kinematics for the error-state
-//   Kalman filter", 2017, §5 and §7 with local angular errors).
+// Nominal state x = (p, v, q, b_g, b_a, s, b_ψ, b_d): CG position p (NED, m), CG velocity v (NED, m/s),
+// attitude q (body → NED, R = R(q)), gyro bias b_g (body axes, rad/s), accelerometer bias b_a (body
+// axes, m/s²), and three constant errors of the aiding sensors: the DVL scale factor s (0.01 = the DVL
+// reads 1 % fast), the heading bias b_ψ of the AHRS / compass (rad) and the depth sensor's offset b_d
+// (m). Error state (kNavErrorStates = 18): δx = (δp, δv, δθ, δb_g, δb_a, δs, δb_ψ, δb_d), the
+// attitude error LOCAL (body axes): q_true = q ⊗ Exp(δθ),  p_true = p + δp, ... (Solà, "Quaternion
+// kinematics for the error-state Kalman filter", 2017, §5 and §7 with local angular errors).
+// The sensor errors are random constants with an optional random walk (ṡ = n_s, ḃ_ψ = n_ψ,
+// ḃ_d = n_d); an initial 1σ of 0 with no walk holds the state at 0 (its covariance rows stay 0: the
+// filter is then the plain 15-state one for that sensor). Observability: s from the DVL against an
+// absolute velocity (GPS or USBL positions while moving), b_ψ from the AHRS yaw against a heading the
+// filter gets otherwise (GPS track with DVL, gyro), b_d from depth against GPS height; submerged
+// with DVL + AHRS + depth alone none of them is observable and each stays at its prior σ.
 //
 // IMU (mount R_i, r_i in the body frame). Body rate and CG specific force from a sample (ω_m, f_m):
 //   ω = R_i ω_m − b_g,   f = R_i f_m − ω × (ω × r_i) − b_a
@@ -18,16 +26,21 @@
 // interval: q⁺ = q ⊗ Exp(ω dt), a = R(q ⊗ Exp(ω dt/2)) f + g_n, v⁺ = v + a dt, p⁺ = p + v dt + ½ a dt².
 // Error dynamics  δẋ = A δx + G n:
 //   δṗ = δv,  δv̇ = −R [f]× δθ − R δb_a − R n_a,  δθ̇ = −[ω]× δθ − δb_g − n_g,  δḃ_g = n_bg,  δḃ_a = n_ba,
+//   δṡ = n_s,  δḃ_ψ = n_ψ,  δḃ_d = n_d,
 // discretised as Φ = I + A dt (+ the dt² terms of δp in δθ and δb_a, and Φ_θθ = Exp(ω dt)ᵀ), and
-// Q_d = diag(0, σ_a² dt I, σ_g² dt I, σ_bg² dt I, σ_ba² dt I) from the noise densities (settings).
+// Q_d = diag(0, σ_a² dt I, σ_g² dt I, σ_bg² dt I, σ_ba² dt I, σ_s² dt, σ_ψ² dt, σ_d² dt) from the noise
+// densities (settings).
 //
 // Measurement models (sensor mount (R_m, r) in the body frame; ω the current body rate):
-//   DVL        z = R_mᵀ (Rᵀ v + ω × r)                         (sensor frame, m/s; 3 axes, masked)
-//   depth      z = p_z + (R r)_z, from z_meas = (P − P_atm) / (ρ g)                         (m; 1)
+//   DVL        z = (1 + s) R_mᵀ (Rᵀ v + ω × r)                 (sensor frame, m/s; 3 axes, masked)
+//   depth      z = p_z + (R r)_z + b_d, from z_meas = (P − P_atm) / (ρ g)                   (m; 1)
 //   GPS        z = p + R r, from (lat, lon, alt) → NED about the datum (geodesy.hpp)  (m; n, e, d)
 //   position   z = p + R r (USBL; NED or geodetic input, NED covariance)              (m; n, e, d)
-//   attitude   z = ZYX Euler angles of R R_m (rad; roll, pitch, yaw; residual wrapped)
-//   heading    z = yaw of R R_m (rad; residual wrapped)
+//   attitude   z = ZYX Euler angles of R R_m, yaw + b_ψ (rad; roll, pitch, yaw; residual wrapped)
+//   heading    z = yaw of R R_m + b_ψ (rad; residual wrapped)
+// An AHRS that reports its whole heading budget as the yaw σ (the simulator's does, as a datasheet
+// figure is): with heading_std_includes_bias the filter fuses the white part σ_w² = σ² − σ_bψ²
+// (floored at (σ/10)²), since b_ψ is already a state of σ_bψ: counted once, not twice.
 // Each update: residual r = z − h(x), H = ∂h/∂δx, S = H P Hᵀ + R_z, Mahalanobis d² = rᵀ S⁻¹ r gated
 // against the chi-square quantile of the masked dimension (gate_probability), K = P Hᵀ S⁻¹,
 // Joseph form P⁺ = (I − K H) P (I − K H)ᵀ + K R_z Kᵀ (then symmetrised), injection x ⊕ K r and the
@@ -44,7 +57,9 @@
 // return an UpdateResult (status + static reason). Construction and initialise*() throw
 // ConfigError / InputError (core/error.hpp).
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -60,11 +75,27 @@
 
 namespace mvp {
 
-using Vector15 = Eigen::Matrix<double, 15, 1>;
-using Matrix15 = Eigen::Matrix<double, 15, 15>;
+/// Dimension of the error state δx (header comment).
+constexpr int kNavErrorStates = 18;
+using NavErrorVector = Eigen::Matrix<double, kNavErrorStates, 1>;
+using NavErrorMatrix = Eigen::Matrix<double, kNavErrorStates, kNavErrorStates>;
+/// A measurement Jacobian ∂h/∂δx of up to 3 rows, and of one row.
+using NavJacobian = Eigen::Matrix<double, 3, kNavErrorStates>;
+using NavJacobianRow = Eigen::Matrix<double, 1, kNavErrorStates>;
 
-/// Indices of the error-state blocks (3 each).
-enum class NavBlock : int { position = 0, velocity = 3, attitude = 6, gyro_bias = 9, accel_bias = 12 };
+/// First index of each error-state block in δx: 3 each up to accel_bias, then 1 each.
+enum class NavBlock : int {
+  position = 0,
+  velocity = 3,
+  attitude = 6,
+  gyro_bias = 9,
+  accel_bias = 12,
+  dvl_scale_factor = 15,
+  heading_bias = 16,
+  depth_bias = 17,
+};
+/// Size of a block (3 or 1).
+constexpr int block_size(NavBlock b) noexcept { return static_cast<int>(b) < 15 ? 3 : 1; }
 
 /// The aiding sensors, one slot each in the filter.
 enum class NavSensor : int { dvl = 0, depth, gps, attitude, heading, position };
@@ -93,6 +124,22 @@ struct EkfSettings {
   double gyro_bias_std_rad_s = 1.0e-3;             ///< initial 1σ of b_g, rad/s (> 0)
   double accel_bias_std_m_s2 = 1.9613e-2;          ///< initial 1σ of b_a, m/s² (> 0)
   double imu_timeout_s = 0.5;                      ///< IMU silence beyond this: unhealthy, s (> 0)
+  // --- aiding sensors' constant errors (error states 15, 16, 17) ----------------------------------
+  // Defaults 0: a filter told nothing about its DVL, AHRS or depth sensor estimates no such error
+  // (the plain 15-state filter). from_vehicle() sets the σ from the vehicle's sensor presets / specs
+  // (navigation/aiding_spec.hpp: the a50's 1.01 %, the mems AHRS's 1°, the depth `bias_m`), the same
+  // figures the simulator draws its per-run constants from. The walks stay 0 (the simulated errors
+  // are constants); a real unit whose scale drifts with water properties may set one.
+  double dvl_scale_factor_std = 0.0;               ///< initial 1σ of s, fraction (0.01 = 1 %; ≥ 0)
+  double dvl_scale_factor_walk_1_s_sqrtHz = 0.0;   ///< random walk of s, 1/s/√Hz = 1/√s (≥ 0)
+  double heading_bias_std_rad = 0.0;               ///< initial 1σ of b_ψ, rad (≥ 0)
+  double heading_bias_walk_rad_s_sqrtHz = 0.0;     ///< random walk of b_ψ, rad/s/√Hz (≥ 0)
+  double depth_bias_std_m = 0.0;                   ///< initial 1σ of b_d, m (≥ 0)
+  double depth_bias_walk_m_s_sqrtHz = 0.0;         ///< random walk of b_d, m/s/√Hz (≥ 0)
+  /// The yaw σ an attitude / heading measurement reports is its whole error budget, b_ψ included
+  /// (as a datasheet's "heading 1°" is): fuse the white part √(σ² − heading_bias_std_rad²), floored
+  /// at σ/10. false: the reported σ is the white noise alone.
+  bool heading_std_includes_bias = true;
   double gravity_m_s2 = kGravity;                  ///< g, m/s² (> 0)
   // --- environment -----------------------------------------------------------------------------
   double water_density_kg_m3 = 1025.0;             ///< ρ for pressure → depth, kg/m³ (> 0)
@@ -118,9 +165,12 @@ struct EkfSettings {
   /// Settings from a vehicle: the mounts of its imu, dvl, depth, gps, ahrs (attitude and heading) and
   /// usbl (position) sensors, and its IMU's figures as the simulator reads the same entry: the
   /// `preset` (navigation/imu_spec.hpp) first, then the `specs` on top (apply_imu_spec); without a
-  /// preset only the figures the specs give replace the defaults. The first sensor of each type
-  /// counts; sensors the vehicle lacks keep their defaults. Throws ConfigError
-  /// (`sensors.<name>.preset`) for an unknown IMU preset.
+  /// preset only the figures the specs give replace the defaults. Likewise the sensor errors: the
+  /// DVL's `scale_error` → dvl_scale_factor_std, the AHRS's `heading_bias_rad` →
+  /// heading_bias_std_rad, the depth sensor's `bias_m` → depth_bias_std_m (presets in
+  /// navigation/aiding_spec.hpp, then specs). The first sensor of each type counts; sensors the
+  /// vehicle lacks keep their defaults. Throws ConfigError (`sensors.<name>.preset`) for an unknown
+  /// IMU, DVL or AHRS preset.
   static EkfSettings from_vehicle(const Vehicle& vehicle);
   /// The IMU noise model from a unit's figures: σ_g, σ_a the noise densities; the bias walks from the
   /// Gauss–Markov in-run bias as σ_β √(2/τ); the initial bias σ from the turn-on bias (kept when 0).
@@ -140,6 +190,9 @@ struct EkfInitialState {
   Quaternion orientation = Quaternion::Identity(); ///< body → NED (normalised on use)
   Vector3 gyro_bias_rad_s = Vector3::Zero();
   Vector3 accel_bias_m_s2 = Vector3::Zero();
+  double dvl_scale_factor = 0.0;    ///< s (its 1σ: EkfSettings::dvl_scale_factor_std)
+  double heading_bias_rad = 0.0;    ///< b_ψ, rad (1σ: heading_bias_std_rad)
+  double depth_bias_m = 0.0;        ///< b_d, m (1σ: depth_bias_std_m)
   Vector3 position_std_m = Vector3::Constant(1.0);  ///< 1σ, NED, m (> 0)
   Vector3 velocity_std_m_s = Vector3::Constant(0.1);
   Vector3 attitude_std_rad = Vector3::Constant(0.02);  ///< 1σ of δθ (body axes), rad
@@ -176,8 +229,10 @@ class Ekf {
   /// Start from a known state. Throws InputError naming the field for NaN or a non-positive std.
   void initialise(const EkfInitialState& initial);
   /// Start at the surface from a GPS fix and an AHRS attitude (their mounts from the settings), at
-  /// rest (velocity 1σ velocity_std_m_s). Sets the datum to the fix when none is set. Throws
-  /// InputError for invalid fixes.
+  /// rest (velocity 1σ velocity_std_m_s). The attitude covariance is the AHRS's Euler-angle σ turned
+  /// into δθ (body axes); its yaw error is the heading bias's (−b_ψ) plus the white part, so δθ and
+  /// δb_ψ start correlated. Sets the datum to the fix when none is set. Throws InputError for
+  /// invalid fixes.
   void initialise_from_gps(const GpsFix& fix, const AttitudeMeasurement& attitude,
                            double velocity_std_m_s = 0.2);
   bool initialised() const noexcept { return initialised_; }
@@ -198,10 +253,17 @@ class Ekf {
   Vector3 rpy() const noexcept { return euler_from_quaternion(x_.q); }
   const Vector3& gyro_bias() const noexcept { return x_.bg; }
   const Vector3& accel_bias() const noexcept { return x_.ba; }
+  /// The aiding sensors' constant errors (header comment) and their 1σ (√ of the diagonal of P).
+  double dvl_scale_factor() const noexcept { return x_.s; }
+  double dvl_scale_factor_std() const noexcept { return std_of(NavBlock::dvl_scale_factor); }
+  double heading_bias() const noexcept { return x_.bpsi; }
+  double heading_bias_std() const noexcept { return std_of(NavBlock::heading_bias); }
+  double depth_bias() const noexcept { return x_.bd; }
+  double depth_bias_std() const noexcept { return std_of(NavBlock::depth_bias); }
   /// Bias-corrected body rate of the last IMU sample, rad/s.
   const Vector3& angular_rate() const noexcept { return omega_; }
-  /// The 15 × 15 error-state covariance (block order NavBlock).
-  const Matrix15& covariance() const noexcept { return x_.P; }
+  /// The kNavErrorStates² error-state covariance (block order NavBlock).
+  const NavErrorMatrix& covariance() const noexcept { return x_.P; }
   /// The controller's 12-vector: x y z roll pitch yaw (NED, rad) and u v w p q r (body, m/s, rad/s).
   Vector12 state12() const noexcept;
   /// Health and counters of a sensor, against the current filter time.
@@ -217,15 +279,16 @@ class Ekf {
   const EkfSettings& settings() const noexcept { return settings_; }
   const std::optional<LocalNed>& local_ned() const noexcept { return ned_; }
 
-  /// Measurement prediction h(x) and Jacobian H (3 × 15; rows beyond the model's dimension zero) of
-  /// each model at the current state, for tests and tools (ω = angular_rate()).
-  void dvl_model(Vector3& h, Eigen::Matrix<double, 3, 15>& H) const noexcept;
-  void depth_model(double& h, Eigen::Matrix<double, 1, 15>& H) const noexcept;
-  void position_model(const Pose& mount, Vector3& h, Eigen::Matrix<double, 3, 15>& H) const noexcept;
-  /// ZYX Euler angles of the frame mounted at `mount` (the attitude or the heading sensor's).
-  void attitude_model(const Pose& mount, Vector3& h, Eigen::Matrix<double, 3, 15>& H) const noexcept;
+  /// Measurement prediction h(x) and Jacobian H (3 × kNavErrorStates; rows beyond the model's
+  /// dimension zero) of each model at the current state, for tests and tools (ω = angular_rate()).
+  void dvl_model(Vector3& h, NavJacobian& H) const noexcept;
+  void depth_model(double& h, NavJacobianRow& H) const noexcept;
+  void position_model(const Pose& mount, Vector3& h, NavJacobian& H) const noexcept;
+  /// ZYX Euler angles of the frame mounted at `mount` (the attitude or the heading sensor's), the
+  /// heading bias added to the yaw.
+  void attitude_model(const Pose& mount, Vector3& h, NavJacobian& H) const noexcept;
   /// The nominal state ⊕ δx (for numeric-Jacobian tests): the filter itself is unchanged.
-  Ekf perturbed(const Vector15& dx) const;
+  Ekf perturbed(const NavErrorVector& dx) const;
 
  private:
   struct Nominal {
@@ -234,7 +297,8 @@ class Ekf {
     Quaternion q = Quaternion::Identity();
     Vector3 bg = Vector3::Zero();
     Vector3 ba = Vector3::Zero();
-    Matrix15 P = Matrix15::Identity();
+    double s = 0.0, bpsi = 0.0, bd = 0.0;
+    NavErrorMatrix P = NavErrorMatrix::Identity();
   };
   /// One IMU sample with the state right after it was applied (before any measurement stamped
   /// at or after its time was fused): the restart points of replay.
@@ -277,7 +341,13 @@ class Ekf {
   UpdateResult fuse_position_ned(const Pose& mount, const Vector3& z, const Matrix3& cov,
                                  const std::array<bool, 3>& mask) noexcept;
   /// The common update over the selected rows of a 3-row model.
-  UpdateResult correct(const Vector3& residual, const Eigen::Matrix<double, 3, 15>& H,
+  double std_of(NavBlock b) const noexcept {
+    const int i = static_cast<int>(b);
+    return std::sqrt(std::max(0.0, x_.P(i, i)));
+  }
+  /// The yaw variance to fuse for a reported yaw σ (heading_std_includes_bias).
+  double yaw_variance(double reported_std_rad) const noexcept;
+  UpdateResult correct(const Vector3& residual, const NavJacobian& H,
                        const Matrix3& R, const std::array<bool, 3>& use) noexcept;
   void propagate(const ImuSample& imu) noexcept;
   void store(const StoredMeasurement& m) noexcept;
@@ -299,7 +369,7 @@ class Ekf {
   Nominal x_;
   double time_s_ = 0.0;
   Vector3 omega_ = Vector3::Zero();
-  Matrix15 Qc_ = Matrix15::Zero();  ///< noise densities squared, per block (dt applied in predict)
+  NavErrorMatrix Qc_ = NavErrorMatrix::Zero();  ///< noise densities squared, per block (dt applied in predict)
   std::array<SensorHealth, kNumNavSensors> health_{};
   // Ring buffers (capacity fixed in the constructor).
   std::vector<ImuEntry> imu_history_;

@@ -53,9 +53,10 @@ struct LoopNavigationSettings {
   /// Override the vehicle's sensor presets (empty: the vehicle file's): IMU `mems` / `tactical`,
   /// DVL `a50` / `dvl_0p2`, AHRS `mems` or `none` (drop the AHRS: heading from the gyro alone).
   std::string imu_preset, dvl_preset, ahrs_preset;
-  /// false: the sensor errors the EKF does not model are set to 0 (DVL scale error, AHRS heading
-  /// bias, depth bias), leaving white noise and the IMU biases the filter estimates: for checking
-  /// the filter's consistency apart from those unmodelled errors.
+  /// false: the sensors' per-run constant errors are set to 0 (DVL scale error, AHRS heading bias,
+  /// depth bias), in the simulated sensors and so in the filter (EkfSettings::from_vehicle reads the
+  /// same entries: those states then stay at 0), leaving white noise and the IMU biases. (The name
+  /// is from before the EKF estimated them.)
   bool unmodelled_sensor_errors = true;
   /// 1σ of the initial estimate (initialisation truth): NED position, m; NED velocity, m/s; attitude
   /// error (body axes), rad.
