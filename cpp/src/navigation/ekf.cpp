@@ -351,6 +351,7 @@ void Ekf::initialise(const EkfInitialState& init) {
   x_.P = d.array().square().matrix().asDiagonal();
   time_s_ = init.time_s;
   omega_.setZero();
+  have_rate_ = false;
   health_ = {};
   imu_head_ = imu_count_ = 0;
   meas_head_ = meas_count_ = 0;
@@ -418,7 +419,10 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   const Pose& mount = settings_.imu_mount;
   const Matrix3 Ri = mount.rotation();
   const Vector3 w = Ri * imu.angular_rate_rad_s - x_.bg;
-  const Vector3 f = Ri * imu.specific_force_m_s2 - w.cross(w.cross(mount.position_m)) - x_.ba;
+  // ω̇ by difference of the bias-corrected rates (the bias cancels), then both lever-arm terms.
+  const Vector3 w_dot = have_rate_ ? Vector3((w - omega_) / dt) : Vector3::Zero();
+  const Vector3& r_i = mount.position_m;
+  const Vector3 f = Ri * imu.specific_force_m_s2 - w.cross(w.cross(r_i)) - w_dot.cross(r_i) - x_.ba;
   const Matrix3 R = x_.q.toRotationMatrix();
   const Vector3 g(0.0, 0.0, settings_.gravity_m_s2);
   const Quaternion dq = exp_quaternion(w * dt);
@@ -452,6 +456,7 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   P.noalias() += Qc_ * dt;
   x_.P = 0.5 * (P + P.transpose());
   omega_ = w;
+  have_rate_ = true;
   time_s_ = imu.time_s;
 }
 
@@ -466,6 +471,7 @@ void Ekf::push_imu_entry(const ImuSample& sample) noexcept {
   e.sample = sample;
   e.after = x_;
   e.omega = omega_;
+  e.have_rate = have_rate_;
 }
 
 UpdateResult Ekf::predict(const ImuSample& imu) noexcept {
@@ -738,6 +744,7 @@ UpdateResult Ekf::replay_from(const StoredMeasurement& m) noexcept {
   x_ = start.after;
   time_s_ = start.sample.time_s;
   omega_ = start.omega;
+  have_rate_ = start.have_rate;
   int j = 0;
   while (j < meas_count_ && meas_entry(j).time_s < time_s_) ++j;
   UpdateResult result{Status::rejected, kTooOld};
@@ -749,6 +756,7 @@ UpdateResult Ekf::replay_from(const StoredMeasurement& m) noexcept {
       propagate(e.sample);
       e.after = x_;
       e.omega = omega_;
+      e.have_rate = have_rate_;
     }
     const double next = i + 1 < imu_count_ ? imu_entry(i + 1).sample.time_s : kInf;
     for (; j < meas_count_ && meas_entry(j).time_s < next; ++j) {

@@ -399,6 +399,36 @@ TEST(Ekf, ImuLeverArmAndMountRotationAreRemovedFromTheSpecificForce) {
   EXPECT_LT((ekf.angular_rate() - w).norm(), 1e-12);
 }
 
+TEST(Ekf, ImuAngularAccelerationLeverArmIsRemovedToo) {
+  // The CG at rest and level, the yaw rate spinning up at α = 1 rad/s² for 2 s (a servo-driven
+  // heading step); the IMU 5 cm ahead of the CG and turned 90°. Its accelerometers feel
+  // ω̇ × r + ω × (ω × r); left in, the tangential α r would put 0.1 m/s into the velocity in 2 s.
+  // Removed with ω̇ from consecutive samples (each the interval's mean rate, as an integrating IMU
+  // reports), the filter's velocity stays at the first interval's α r dt = 0.5 mm/s.
+  EkfSettings s;
+  s.imu_mount = Pose::from_rpy(Vector3(0.05, 0.0, 0.0), Vector3(0.0, 0.0, kPi / 2));
+  Ekf ekf(s);
+  ekf.initialise(EkfInitialState{});
+  const double alpha = 1.0, dt = 0.01;
+  const Vector3 r = s.imu_mount.position_m;
+  const Matrix3 Ri = s.imu_mount.rotation();
+  ImuSample imu;
+  for (int k = 1; k <= 200; ++k) {
+    const double t0 = dt * (k - 1), t1 = dt * k;
+    const Vector3 w_mean(0.0, 0.0, alpha * 0.5 * (t0 + t1));
+    // mean of ω × (ω × r) = −ω² r over the interval: −α² (t1³ − t0³) / (3 dt) r
+    const Vector3 centripetal = -alpha * alpha * (t1 * t1 * t1 - t0 * t0 * t0) / (3.0 * dt) * r;
+    const Vector3 tangential = Vector3(0.0, 0.0, alpha).cross(r);
+    imu.time_s = t1;
+    imu.angular_rate_rad_s = Ri.transpose() * w_mean;
+    imu.specific_force_m_s2 = Ri.transpose() * (Vector3(0, 0, -kGravity) + centripetal + tangential);
+    ASSERT_EQ(ekf.predict(imu).status, Status::ok);
+  }
+  EXPECT_LT(ekf.velocity().norm(), 1e-3);   // vs α r t = 0.1 m/s uncompensated
+  EXPECT_LT(ekf.position().norm(), 2e-3);   // vs ½ α r t² = 0.1 m
+  EXPECT_NEAR(ekf.rpy().z(), 0.5 * alpha * 4.0, 1e-9);
+}
+
 TEST(Ekf, HeadingThroughAMountedAhrsTurnsTheFilter) {
   EkfSettings s;
   s.sensor(NavSensor::heading).mount = Pose::from_rpy(Vector3(0.1, 0.0, -0.1), Vector3(0.0, 0.0, 0.2));

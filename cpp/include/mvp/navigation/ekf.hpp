@@ -18,9 +18,13 @@
 // with DVL + AHRS + depth alone none of them is observable and each stays at its prior σ.
 //
 // IMU (mount R_i, r_i in the body frame). Body rate and CG specific force from a sample (ω_m, f_m):
-//   ω = R_i ω_m − b_g,   f = R_i f_m − ω × (ω × r_i) − b_a
-// (the centripetal lever-arm term is removed; the ω̇ × r_i term is neglected: keep the IMU near the
-// CG or the manoeuvres gentle). Kinematics, gravity g_n = (0, 0, g) in NED:
+//   ω = R_i ω_m − b_g,   f = R_i f_m − ω × (ω × r_i) − ω̇ × r_i − b_a
+// with ω̇ = (ω_k − ω_{k−1}) / dt from consecutive samples (0 for the first after initialise). Both
+// lever-arm terms matter on a vehicle that spins up fast (the articulated AUV's servo-driven heading
+// steps: ω̇ ~ 1 rad/s² on a 5 cm offset is 5 cm/s², which the DVL then rejects as outliers). The
+// difference adds no velocity noise over time: its integral telescopes to (n_k − n_0) × r_i, so Q
+// is unchanged; the biases cancel in it, so it has no Jacobian. Kinematics, gravity g_n = (0, 0, g)
+// in NED:
 //   ṗ = v,   v̇ = R f + g_n,   q̇ = ½ q ⊗ (0, ω),   ḃ_g = n_bg,   ḃ_a = n_ba.
 // predict() integrates from the filter time to the sample's time_s (dt) with the sample held over the
 // interval: q⁺ = q ⊗ Exp(ω dt), a = R(q ⊗ Exp(ω dt/2)) f + g_n, v⁺ = v + a dt, p⁺ = p + v dt + ½ a dt².
@@ -306,6 +310,7 @@ class Ekf {
     ImuSample sample;
     Nominal after;
     Vector3 omega = Vector3::Zero();
+    bool have_rate = false;
   };
   enum class Kind : unsigned char { dvl, depth, gps, attitude, heading, position };
   /// A measurement kept for replay (every kind in its own field: plain copies, no allocation).
@@ -369,6 +374,7 @@ class Ekf {
   Nominal x_;
   double time_s_ = 0.0;
   Vector3 omega_ = Vector3::Zero();
+  bool have_rate_ = false;  ///< omega_ is a sample's rate (for ω̇ by difference), not the start's 0
   NavErrorMatrix Qc_ = NavErrorMatrix::Zero();  ///< noise densities squared, per block (dt applied in predict)
   std::array<SensorHealth, kNumNavSensors> health_{};
   // Ring buffers (capacity fixed in the constructor).
