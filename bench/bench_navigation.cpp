@@ -1,5 +1,5 @@
 // Navigation filter cost: ns per IMU predict, per DVL update (3 rows) and per depth update (1 row)
-// of our error-state EKF (fixed-size Eigen, allocation-free), beside the same 15-state maths written
+// of our error-state EKF (fixed-size Eigen, allocation-free), beside the same 18-state maths written
 // the textbook way with dynamic Eigen matrices (Eigen::MatrixXd, as robot_localization's filter
 // does), on the same inputs in the same run. Median over blocks of calls, ours and the peer's
 // blocks alternating so that both see the same machine load; each timed update follows an untimed
@@ -26,6 +26,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using bench::median;
 using mvp::Vector3;
+constexpr int kN = mvp::kNavErrorStates;
 
 Eigen::Matrix3d skew(const Vector3& w) {
   Eigen::Matrix3d m;
@@ -38,8 +39,9 @@ struct DenseEkf {
   Eigen::VectorXd p = Eigen::VectorXd::Zero(3), v = Eigen::VectorXd::Zero(3);
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Eigen::VectorXd bg = Eigen::VectorXd::Zero(3), ba = Eigen::VectorXd::Zero(3);
-  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(15, 15) * 0.01;
-  Eigen::MatrixXd Qc = Eigen::MatrixXd::Identity(15, 15) * 1e-6;
+  double s = 0.0, bd = 0.0;  // DVL scale factor, depth offset (the heading bias has no row here)
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(kN, kN) * 0.01;
+  Eigen::MatrixXd Qc = Eigen::MatrixXd::Identity(kN, kN) * 1e-6;
   Vector3 omega = Vector3::Zero();
   double t = 0.0;
 
@@ -53,7 +55,7 @@ struct DenseEkf {
     const double ang = (w * dt).norm();
     const Eigen::Quaterniond dq(Eigen::AngleAxisd(ang, ang > 0 ? Vector3((w * dt) / ang) : Vector3::UnitX()));
     q = (q * dq).normalized();
-    Eigen::MatrixXd F = Eigen::MatrixXd::Identity(15, 15);
+    Eigen::MatrixXd F = Eigen::MatrixXd::Identity(kN, kN);
     F.block(0, 3, 3, 3) = Eigen::Matrix3d::Identity() * dt;
     F.block(3, 6, 3, 3) = -R * skew(f) * dt;
     F.block(3, 12, 3, 3) = -R * dt;
@@ -68,7 +70,7 @@ struct DenseEkf {
     const Eigen::MatrixXd S = H * P * H.transpose() + Rz;
     const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
     const Eigen::VectorXd dx = K * r;
-    const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(15, 15) - K * H;
+    const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(kN, kN) - K * H;
     P = IKH * P * IKH.transpose() + K * Rz * K.transpose();
     p += dx.segment(0, 3);
     v += dx.segment(3, 3);
@@ -76,24 +78,30 @@ struct DenseEkf {
     q = (q * Eigen::Quaterniond(1, 0.5 * th.x(), 0.5 * th.y(), 0.5 * th.z())).normalized();
     bg += dx.segment(9, 3);
     ba += dx.segment(12, 3);
+    s += dx(15);
+    bd += dx(17);
   }
   void update_dvl(const Vector3& z, const Vector3& arm) {
     const Eigen::Matrix3d R = q.toRotationMatrix();
     const Vector3 vb = R.transpose() * Vector3(v);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, 15);
-    H.block(0, 3, 3, 3) = R.transpose();
-    H.block(0, 6, 3, 3) = skew(vb);
-    H.block(0, 9, 3, 3) = skew(arm);
-    const Eigen::VectorXd r = z - (vb + omega.cross(arm));
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, kN);
+    const double k = 1.0 + s;
+    const Vector3 h0 = vb + omega.cross(arm);
+    H.block(0, 3, 3, 3) = k * R.transpose();
+    H.block(0, 6, 3, 3) = k * skew(vb);
+    H.block(0, 9, 3, 3) = k * skew(arm);
+    H.col(15) = h0;
+    const Eigen::VectorXd r = z - k * h0;
     correct(r, H, Eigen::MatrixXd::Identity(3, 3) * 1e-4);
   }
   void update_depth(double z, const Vector3& arm) {
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, 15);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, kN);
     H(0, 2) = 1.0;
     H.block(0, 6, 1, 3) = -R.row(2) * skew(arm);
+    H(0, 17) = 1.0;
     Eigen::VectorXd r(1);
-    r(0) = z - (p(2) + R.row(2).dot(arm));
+    r(0) = z - (p(2) + R.row(2).dot(arm) + bd);
     correct(r, H, Eigen::MatrixXd::Identity(1, 1) * 1e-4);
   }
 };
@@ -216,7 +224,7 @@ int main(int argc, char** argv) {
       },
       dense_step, [&] { dense.update_depth(0.0, arm_depth); });
 
-  std::printf("navigation EKF, 15-state error state: median ns per call (%d blocks x %d calls)\n",
+  std::printf("navigation EKF, 18-state error state: median ns per call (%d blocks x %d calls)\n",
               blocks, per_block);
   std::printf("%-14s %12s %22s %8s\n", "call", "ours (ns)", "dense MatrixXd (ns)", "ratio");
   auto row = [](const char* name, double ours, double peer) {

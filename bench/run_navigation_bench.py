@@ -5,7 +5,8 @@
 * our error-state EKF in C++ (bench/bench_navigation, median over blocks of calls; it also prints the
   same maths with dynamic Eigen matrices as a C++ peer),
 * our EKF called from Python (mvp_gnc.navigation.Ekf, one call per sample: includes pybind11),
-* filterpy (PyPI, ``filterpy.kalman.KalmanFilter``) running the same 15-state error-state model: the
+* filterpy (PyPI, ``filterpy.kalman.KalmanFilter``) running the same 18-state error-state model (15
+  inertial states, the DVL scale factor, the heading bias and the depth offset): the
   nominal state integrated in numpy, F, Q, H built per call exactly as ours does, then filterpy's
   ``predict(F=..., Q=...)`` and Joseph-form ``update(z, R, H)`` on the error state (reset to 0, then
   injected).
@@ -29,6 +30,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 G = 9.80665
+N = 18  # error-state dimension: mvp_gnc.navigation (kNavErrorStates)
 
 
 def skew(w: np.ndarray) -> np.ndarray:
@@ -62,16 +64,19 @@ class FilterpyEsEkf:
 
     def __init__(self) -> None:
         from filterpy.kalman import KalmanFilter
-        self.kf = KalmanFilter(dim_x=15, dim_z=3)
-        self.kf.P = np.eye(15) * 0.01
+        self.kf = KalmanFilter(dim_x=N, dim_z=3)
+        self.kf.P = np.eye(N) * 0.01
         self.p = np.zeros(3)
         self.v = np.zeros(3)
         self.q = np.array([1.0, 0, 0, 0])
         self.bg = np.zeros(3)
         self.ba = np.zeros(3)
+        self.s = 0.0
+        self.bpsi = 0.0
+        self.bd = 0.0
         self.omega = np.zeros(3)
         self.t = 0.0
-        self.Qc = np.diag([0, 0, 0] + [1e-6] * 3 + [1e-8] * 3 + [1e-12] * 3 + [1e-10] * 3)
+        self.Qc = np.diag([0, 0, 0] + [1e-6] * 3 + [1e-8] * 3 + [1e-12] * 3 + [1e-10] * 3 + [0.0] * 3)
 
     def predict(self, t: float, wm: np.ndarray, fm: np.ndarray) -> None:
         dt = t - self.t
@@ -85,7 +90,7 @@ class FilterpyEsEkf:
         self.v = self.v + a * dt
         q = quat_mul(self.q, dq)
         self.q = q / np.linalg.norm(q)
-        F = np.eye(15)
+        F = np.eye(N)
         rf = R @ skew(f)
         F[0:3, 3:6] = np.eye(3) * dt
         F[0:3, 6:9] = -0.5 * dt * dt * rf
@@ -94,7 +99,7 @@ class FilterpyEsEkf:
         F[3:6, 12:15] = -dt * R
         F[6:9, 6:9] = quat_rot(dq).T
         F[6:9, 9:12] = -dt * np.eye(3)
-        self.kf.x = np.zeros((15, 1))
+        self.kf.x = np.zeros((N, 1))
         self.kf.predict(F=F, Q=self.Qc * dt)
         self.kf.P = 0.5 * (self.kf.P + self.kf.P.T)
         self.omega = w
@@ -108,7 +113,10 @@ class FilterpyEsEkf:
         self.q = q / np.linalg.norm(q)
         self.bg += dx[9:12]
         self.ba += dx[12:15]
-        G_ = np.eye(15)
+        self.s += dx[15]
+        self.bpsi += dx[16]
+        self.bd += dx[17]
+        G_ = np.eye(N)
         G_[6:9, 6:9] -= 0.5 * skew(dx[6:9])
         self.kf.P = G_ @ self.kf.P @ G_.T
         self.kf.P = 0.5 * (self.kf.P + self.kf.P.T)
@@ -116,22 +124,26 @@ class FilterpyEsEkf:
     def update_dvl(self, z: np.ndarray, arm: np.ndarray) -> None:
         R = quat_rot(self.q)
         vb = R.T @ self.v
-        H = np.zeros((3, 15))
-        H[:, 3:6] = R.T
-        H[:, 6:9] = skew(vb)
-        H[:, 9:12] = skew(arm)
-        r = z - (vb + np.cross(self.omega, arm))
-        self.kf.x = np.zeros((15, 1))
+        H = np.zeros((3, N))
+        k = 1.0 + self.s
+        h0 = vb + np.cross(self.omega, arm)
+        H[:, 3:6] = k * R.T
+        H[:, 6:9] = k * skew(vb)
+        H[:, 9:12] = k * skew(arm)
+        H[:, 15] = h0
+        r = z - k * h0
+        self.kf.x = np.zeros((N, 1))
         self.kf.update(r.reshape(3, 1), R=np.eye(3) * 1e-4, H=H)
         self._inject()
 
     def update_depth(self, z: float, arm: np.ndarray) -> None:
         R = quat_rot(self.q)
-        H = np.zeros((1, 15))
+        H = np.zeros((1, N))
         H[0, 2] = 1.0
         H[0, 6:9] = -R[2, :] @ skew(arm)
-        r = z - (self.p[2] + R[2, :] @ arm)
-        self.kf.x = np.zeros((15, 1))
+        H[0, 17] = 1.0
+        r = z - (self.p[2] + R[2, :] @ arm + self.bd)
+        self.kf.x = np.zeros((N, 1))
         self.kf.update(np.array([[r]]), R=np.array([[1e-4]]), H=H)
         self._inject()
 
@@ -234,7 +246,7 @@ def main() -> int:
     blocks, per_block = (3, 10) if args.smoke else (15, 300)
     py_ours, py_peer = run_python(blocks, per_block)
     print()
-    print(f"same 15-state error-state model, median ns per call ({blocks} blocks x {per_block} calls "
+    print(f"same 18-state error-state model, median ns per call ({blocks} blocks x {per_block} calls "
           "for the Python rows)")
     head = f"{'call':<14}{'ours C++':>12}{'ours via Python':>18}{'filterpy':>14}" \
            f"{'filterpy/ours C++':>20}{'filterpy/ours Py':>19}"
