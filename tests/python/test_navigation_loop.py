@@ -44,7 +44,10 @@ def test_controller_flies_on_the_estimate(alpha) -> None:
     # ... and the estimate it flew on stays near the truth and inside its covariance.
     e = msim.nav_error(log)
     assert {"nav_horizontal_rms_m", "nav_horizontal_final_m", "nav_depth_rms_m", "nav_heading_rms_deg"} <= set(e)
-    assert e["nav_horizontal_rms_m"] < 1.0
+    # Mostly the initial position error the filter cannot observe without a fix (0.5 m 1-sigma per
+    # axis): seeds 0-7 give 0.32-1.23 m, mean 0.79 m (0.76 m before the sensor-error states); this
+    # seed 1.06 m (0.995 m before). The NEES below checks it against the covariance.
+    assert e["nav_horizontal_rms_m"] < 1.25
     assert e["nav_depth_rms_m"] < 0.05
     assert e["nav_heading_rms_deg"] < 1.5
     assert e["nav_position_nees_mean"] < 16.3   # 99.9 % chi-square(3)
@@ -160,8 +163,8 @@ def test_drift_reduced_meets_the_goal() -> None:
 
 
 def test_consistency_reduced() -> None:
-    """12 seeded 120 s runs (the figures: 50, docs/navigation.md) with the sensor errors the EKF does
-    not model zeroed: the time-averaged position NEES inside its 95 % chi-square bounds; the NIS per
+    """12 seeded 120 s runs (the figures: 50, docs/navigation.md) with the sensors' constant errors
+    zeroed: the time-averaged position NEES inside its 95 % chi-square bounds; the NIS per
     dimension within 2 % of 1 (the 99.9 % gate trims the tail, which lowers it by about 0.5 %, more
     than the 95 % band of a million update dimensions allows)."""
     res = nav_consistency.monte_carlo(mvp_gnc.load_vehicle(str(EXAMPLES / "alpha" / "vehicle.yaml")),
@@ -169,3 +172,15 @@ def test_consistency_reduced() -> None:
                                       progress=False)
     assert res["nees_ok"], res
     assert 0.98 < res["nis_mean"] < 1.01, res
+
+
+@pytest.mark.parametrize("vehicle", ["alpha", "articulated_auv"])
+def test_consistency_reduced_with_the_preset_sensors(vehicle: str) -> None:
+    """10 seeded 120 s runs with the vehicles' PRESET sensors (A50 1 % scale, MEMS AHRS 1° heading bias
+    on ALPHA; tactical IMU without AHRS on the articulated AUV), now filter states: the position
+    ANEES inside its 95 % bounds and the NIS per dimension within 3 % of 1. Before the sensor-error
+    states (and the IMU's ω̇ × r term) ALPHA's NIS was 0.72 and the articulated AUV's ANEES 4.3."""
+    res = nav_consistency.monte_carlo(mvp_gnc.load_vehicle(str(EXAMPLES / vehicle / "vehicle.yaml")),
+                                      runs=10, duration_s=120.0, progress=False)
+    assert res["nees_ok"], res
+    assert 0.97 < res["nis_mean"] < 1.03, res
