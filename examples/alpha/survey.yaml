@@ -1,5 +1,6 @@
 # ALPHA (fixed thrusters) on a lawnmower survey at 3 m with periodic surfacing (for a GPS fix):
-# every 60 s of survey it comes up for 20 s, then dives back and carries on along the lines.
+# it starts awash and waits 30 s for GPS fixes (the EKF's start error, 0.5 m 1-sigma, shrinks to
+# ~0.1 m); then every 60 s of survey it comes up for 20 s, dives back and carries on along the lines.
 # Run it: mvp-gnc sim examples/alpha/survey.yaml --out out/   Schema: docs/missions.md.
 name: alpha_lawnmower
 vehicle: vehicle.yaml
@@ -43,8 +44,17 @@ behaviors:
   stop:
     type: timer
     duration_s: 10.0
+  wait_for_fixes:
+    type: timer
+    duration_s: 30.0
 
 states:
+  gps_fix:                    # awash (z 0.1 m, the GPS antenna above the water), at rest, heading north
+    mode: flight
+    hold: {pitch: 0.0, u: 0.0, z: 0.1, yaw: 0.0}
+    behaviors:
+      wait_for_fixes: {priority: 1, on_done: survey}
+    transitions: [survey]
   survey:
     mode: flight
     behaviors:
@@ -60,12 +70,12 @@ states:
   finished:
     mode: flight
     hold: {pitch: 0.0, u: 0.0, z: 0.0}
-initial: survey
+initial: gps_fix
 
 simulation:
   duration_s: 900.0
   control_rate_Hz: 20.0
   physics_rate_Hz: 500.0
-  initial_state: {z: 1.0}
+  initial_state: {z: 0.1}
   slew_limits: false
   end_state: finished

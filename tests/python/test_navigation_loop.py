@@ -88,48 +88,47 @@ def test_gps_initialisation_at_the_surface(alpha) -> None:
     assert e["nav_horizontal_max_m"] < 3.0     # the fix's own noise, no prior
 
 
-@pytest.fixture(scope="module")
-def alpha_survey() -> missions.MissionResult:
-    return missions.run_mission(EXAMPLES / "alpha" / "survey.yaml")   # navigation ekf, the default
+def _seeded(vehicle: str, seeds: int) -> list[dict]:
+    """The example survey of `vehicle` on the EKF (the default), one summary per sensor seed."""
+    mission = missions.load_mission(EXAMPLES / vehicle / "survey.yaml")
+    return [missions.run_mission(mission, nav_seed=seed).summary for seed in range(seeds)]
 
 
-def test_alpha_survey_completes_on_the_ekf(alpha_survey) -> None:
-    s = alpha_survey.summary
-    assert s["navigation"] == "ekf"
-    assert s["final_state"] == "finished"
-    assert s["waypoints_reached"] == s["waypoints_total"] == 5
-    # Tracking against the TRUE state, on the estimate: the helm's own error (0.14 m RMS on the
-    # truth) plus the navigation error (the start is 0.5 m 1σ off until the first surfacing, the
-    # AHRS heading 1° off): the issue's goals, cross-track RMS < 0.5 m and depth RMS < 0.1 m
-    # (seed 0: 0.46 m, 0.021 m; 8 seeds: mean 0.37 m, worst 0.50 m; docs/missions.md).
-    assert s["cross_track_rms_m"] < 0.5
-    assert s["depth_rms_m"] < 0.1
-    # Navigation error against the true state (MEMS IMU + AHRS, A50 DVL, GPS at each surfacing).
-    assert s["nav_horizontal_rms_m"] < 1.0
-    assert s["nav_horizontal_final_m"] < 2.0
+def _meets_the_goals(runs: list[dict], waypoints: int) -> None:
+    """The issue's goals against the TRUE state, flying on the estimate: every waypoint, depth RMS
+    < 0.1 m and the spike criterion (switch peak < 2 × tracking peak) on every seed; cross-track RMS
+    < 0.5 m on seed 0 (the README's run) and in the mean over the seeds (single seeds carry the
+    navigation's heading error: docs/missions.md)."""
+    for r in runs:
+        assert r["navigation"] == "ekf" and r["final_state"] == "finished"
+        assert r["waypoints_reached"] == r["waypoints_total"] == waypoints
+        assert r["depth_rms_m"] < 0.1 and r["thrust_change_ratio"] < 2.0
+        assert r["nav_sensors"]["gps"]["accepted"] > 100     # the fixes before the dive were fused
+    assert runs[0]["cross_track_rms_m"] < 0.5
+    assert np.mean([r["cross_track_rms_m"] for r in runs]) < 0.5
+
+
+def test_alpha_survey_meets_the_goals_on_the_ekf() -> None:
+    """ALPHA's lawnmower (MEMS IMU + AHRS, A50 DVL, GPS awash at the start and at each surfacing):
+    seed 0 0.21 m cross-track, 0.024 m depth; 8 seeds mean 0.26 m (worst 0.51 m, the AHRS heading
+    bias before the filter has learnt it at a surfacing)."""
+    runs = _seeded("alpha", 8)
+    _meets_the_goals(runs, 5)
+    s = runs[0]
+    assert s["nav_horizontal_rms_m"] < 0.5
+    assert s["nav_horizontal_final_m"] < 1.0
     assert s["nav_depth_rms_m"] < 0.05
-    assert s["nav_heading_rms_deg"] < 1.5
-    assert s["nav_sensors"]["gps"]["accepted"] > 10    # fixes at the surfacings were fused
+    assert s["nav_heading_rms_deg"] < 1.0
 
 
 def test_articulated_survey_meets_the_goals_on_the_ekf() -> None:
-    """The paper's survey as the README runs it (EKF, seed 0): 30 s of GPS fixes at the surface,
-    then 5 legs on the tactical IMU + A50 DVL; against the true state every waypoint is reached,
-    cross-track RMS < 0.5 m (seed 0: 0.36 m; mean of 12 seeds 0.48 m) and depth RMS < 0.1 m (every
-    seed) on the lines, and the spike criterion holds: switch peak < 2 × tracking peak."""
-    mission = missions.load_mission(EXAMPLES / "articulated_auv" / "survey.yaml")
-    runs = [missions.run_mission(mission, nav_seed=seed).summary for seed in range(12)]
-    s = runs[0]
-    assert s["navigation"] == "ekf" and s["final_state"] == "finished"
-    assert s["nav_sensors"]["gps"]["accepted"] > 100     # the fixes before the dive were fused
-    assert s["cross_track_rms_m"] < 0.5 and s["thrust_change_ratio"] < 2.0
-    assert s["nav_horizontal_rms_m"] < 0.75
-    for r in runs:
-        assert r["waypoints_reached"] == r["waypoints_total"] == 5
-        assert r["depth_rms_m"] < 0.1 and r["thrust_change_ratio"] < 2.0
-    # cross-track over the seeds: the navigation's heading error (0.57° 1σ at the start, then the
-    # gyro's) moves single seeds up to ~0.9 m; the mean stays within the goal
-    assert np.mean([r["cross_track_rms_m"] for r in runs]) < 0.5
+    """The paper's survey as the README runs it: 30 s of GPS fixes awash, then 5 legs on the
+    tactical IMU + A50 DVL (no magnetic heading): seed 0 0.43 m cross-track, 0.036 m depth; 12
+    seeds mean 0.44 m (0.22–0.71 m: the initial heading error, 0.57° 1σ, that the gyro keeps
+    underwater, about sin(0.57°) × 90 m at the far end)."""
+    runs = _seeded("articulated_auv", 12)
+    _meets_the_goals(runs, 5)
+    assert runs[0]["nav_horizontal_rms_m"] < 0.75
 
 
 def test_short_articulated_survey_on_the_ekf(tmp_path: Path) -> None:
