@@ -43,7 +43,7 @@ with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Pyth
                        const std::string& ahrs_preset, const py::object& initial_position_std_m,
                        const py::object& initial_velocity_std_m_s,
                        const py::object& initial_attitude_std_rad, double nav_seafloor_depth_m,
-                       bool unmodelled_sensor_errors) {
+                       bool sensor_constant_errors) {
              ClosedLoopSettings s;
              auto& n = s.navigation;
              if (navigation == "ekf") n.source = NavSource::ekf;
@@ -60,7 +60,7 @@ with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Pyth
              n.initial_velocity_std_m_s = py_args::vector<3>(initial_velocity_std_m_s, "initial_velocity_std_m_s");
              n.initial_attitude_std_rad = py_args::vector<3>(initial_attitude_std_rad, "initial_attitude_std_rad");
              n.seafloor_depth_m = nav_seafloor_depth_m;
-             n.unmodelled_sensor_errors = unmodelled_sensor_errors;
+             n.sensor_constant_errors = sensor_constant_errors;
              s.control_rate_Hz = control_rate_Hz;
              s.physics_rate_Hz = physics_rate_Hz;
              s.thruster_time_constant_s = thruster_time_constant_s;
@@ -79,13 +79,13 @@ with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Pyth
            py::arg("initial_position_std_m") = py::make_tuple(0.5, 0.5, 0.1),
            py::arg("initial_velocity_std_m_s") = py::make_tuple(0.05, 0.05, 0.05),
            py::arg("initial_attitude_std_rad") = py::make_tuple(0.005, 0.005, 0.01),
-           py::arg("nav_seafloor_depth_m") = 30.0, py::arg("unmodelled_sensor_errors") = true,
+           py::arg("nav_seafloor_depth_m") = 30.0, py::arg("sensor_constant_errors") = true,
            R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
 estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
 nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
 rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
 imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
-'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. unmodelled_sensor_errors=False
+'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
 zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).)doc")
       .def("reset",
            [](ClosedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
@@ -178,7 +178,7 @@ zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and
             return d;
           },
           "Navigation counters since it started: imu_samples, predict_failed, accepted, rejected, "
-          "nis_sum and nis_dimensions (sum of NIS and of the update dimensions over accepted updates), "
+          "nis_sum and nis_dimensions (sum of NIS and of the update dimensions over every computed innovation, gated ones too), "
           "nis_mean = their ratio (~1 when consistent) and per-sensor "
           "EKF health ('sensors'); empty counts without navigation.")
       .def_property_readonly("time_s", [](ClosedLoop& c) { return c.simulator().state().time_s; });

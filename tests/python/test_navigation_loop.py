@@ -185,23 +185,20 @@ def test_drift_reduced_meets_the_goal() -> None:
 
 def test_consistency_reduced() -> None:
     """12 seeded 120 s runs (the figures: 50, docs/navigation.md) with the sensors' constant errors
-    zeroed: the time-averaged position NEES inside its 95 % chi-square bounds; the NIS per
-    dimension within 2 % of 1 (the 99.9 % gate trims the tail, which lowers it by about 0.5 %, more
-    than the 95 % band of a million update dimensions allows)."""
+    zeroed: the time-averaged position NEES and the NIS per dimension (over every innovation, the
+    gated ones too) inside their 95 % chi-square bounds."""
     res = nav_consistency.monte_carlo(mvp_gnc.load_vehicle(str(EXAMPLES / "alpha" / "vehicle.yaml")),
-                                      runs=12, duration_s=120.0, unmodelled_sensor_errors=False,
+                                      runs=12, duration_s=120.0, sensor_constant_errors=False,
                                       progress=False)
-    assert res["nees_ok"], res
-    assert 0.98 < res["nis_mean"] < 1.01, res
+    assert res["nees_ok"] and res["nis_ok"], res
 
 
 @pytest.mark.parametrize("vehicle", ["alpha", "articulated_auv"])
 def test_consistency_reduced_with_the_preset_sensors(vehicle: str) -> None:
     """10 seeded 120 s runs with the vehicles' PRESET sensors (A50 1 % scale, MEMS AHRS 1° heading bias
     on ALPHA; tactical IMU without AHRS on the articulated AUV), now filter states: the position
-    ANEES inside its 95 % bounds and the NIS per dimension within 3 % of 1. Before the sensor-error
-    states (and the IMU's ω̇ × r term) ALPHA's NIS was 0.72 and the articulated AUV's ANEES 4.3."""
+    ANEES and the NIS per dimension inside their 95 % bounds. Before the sensor-error states (and
+    the IMU's ω̇ × r term) ALPHA's NIS was 0.72 and the articulated AUV's ANEES 4.3."""
     res = nav_consistency.monte_carlo(mvp_gnc.load_vehicle(str(EXAMPLES / vehicle / "vehicle.yaml")),
                                       runs=10, duration_s=120.0, progress=False)
-    assert res["nees_ok"], res
-    assert 0.97 < res["nis_mean"] < 1.03, res
+    assert res["nees_ok"] and res["nis_ok"], res

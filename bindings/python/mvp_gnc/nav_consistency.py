@@ -8,9 +8,9 @@ Each run flies ALPHA (or ``--vehicle``) on the EKF's estimate with the vehicle's
   sample (samples far apart in time are close to independent); its average over N runs and K
   times, ANEES, lies in [χ²₀.₀₂₅(3NK), χ²₀.₉₇₅(3NK)] / (NK) with 95 % probability when the
   covariance is honest;
-- NIS: Σ rᵀS⁻¹r over every accepted aiding update of every run divided by the sum of their
-  dimensions D, with the bounds χ²(D) / D at 2.5 % and 97.5 %. Updates beyond the 99.9 % gate are
-  rejected, which lowers the mean by about 1 %: the bounds are for an ungated filter.
+- NIS: Σ rᵀS⁻¹r over every aiding innovation of every run (the ones the 99.9 % gate rejected
+  too: leaving them out would cut the chi-square tail and lower the mean by ~1 %) divided by the
+  sum of their dimensions D, with the bounds χ²(D) / D at 2.5 % and 97.5 %.
 
 The presets' per-run constant errors, the DVL scale error (A50: 1 %), the MEMS AHRS's 1° heading
 bias and a depth offset, are states of the filter (EkfSettings from the same presets);
@@ -51,16 +51,16 @@ def _one(vehicle: Any, seed: int, duration_s: float, sample_s: float, presets: d
 
 
 def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, sample_s: float = 10.0,
-                imu_preset: str = "", dvl_preset: str = "", unmodelled_sensor_errors: bool = True,
+                imu_preset: str = "", dvl_preset: str = "", sensor_constant_errors: bool = True,
                 progress: bool = True) -> dict[str, Any]:
     """The runs and the figures: anees with its 95 % bounds, nis_mean with its bounds, and whether
-    each lies inside (``nees_ok``, ``nis_ok``). unmodelled_sensor_errors=False zeroes the sensors'
+    each lies inside (``nees_ok``, ``nis_ok``). sensor_constant_errors=False zeroes the sensors'
     constant errors (DVL scale error, AHRS heading bias, depth bias), and so the filter's states of them."""
     from scipy.stats import chi2
     from tqdm import tqdm
 
     presets: dict[str, Any] = {k: v for k, v in (("imu_preset", imu_preset), ("dvl_preset", dvl_preset)) if v}
-    presets["unmodelled_sensor_errors"] = bool(unmodelled_sensor_errors)
+    presets["sensor_constant_errors"] = bool(sensor_constant_errors)
     out = [_one(vehicle, s, duration_s, sample_s, presets)
            for s in tqdm(range(runs), disable=not progress, unit="run", desc="nav-consistency")]
     nees = np.concatenate([o["nees"] for o in out])
@@ -90,7 +90,7 @@ def _run(args: argparse.Namespace) -> int:
         raise ValueError(f"--vehicle = {path}: no such file")
     res = monte_carlo(load_vehicle(str(path)), runs=args.runs, duration_s=args.duration,
                       sample_s=args.sample, imu_preset=args.imu_preset or "",
-                      dvl_preset=args.dvl_preset or "", unmodelled_sensor_errors=not args.white_sensors,
+                      dvl_preset=args.dvl_preset or "", sensor_constant_errors=not args.white_sensors,
                       progress=not args.no_progress)
     if args.json:
         print(json.dumps(res, indent=2))

@@ -51,7 +51,7 @@ Vehicle vehicle_for_sensors(const Vehicle& vehicle, const LoopNavigationSettings
   } else {
     set(SensorType::ahrs, nav.ahrs_preset, "navigation.ahrs_preset");
   }
-  if (!nav.unmodelled_sensor_errors) {
+  if (!nav.sensor_constant_errors) {
     auto zero = [](SensorConfig& c, const char* name) {
       for (auto& [key, value] : c.specs)
         if (key == name) { value = 0.0; return; }
@@ -147,12 +147,16 @@ void ClosedLoop::start_navigation() {
 }
 
 void ClosedLoop::count(const UpdateResult& r) noexcept {
+  // Every innovation the filter computed counts in the NIS, the gated ones too: leaving them out
+  // truncates the chi-square tail (at the 99.9 % gate, ~1.3 % of a 1-D NIS's mean), and a filter
+  // that gates its way out of trouble would look consistent. Only a gated result carries a
+  // dimension among the rejected ones (ekf.cpp: every other rejection returns before S is formed).
+  if (r.dimension > 0) {
+    nav_counts_.nis_sum += r.mahalanobis_sq;
+    nav_counts_.nis_dimensions += r.dimension;
+  }
   if (r.status == Status::ok) {
     ++nav_counts_.accepted;
-    if (r.dimension > 0) {
-      nav_counts_.nis_sum += r.mahalanobis_sq;
-      nav_counts_.nis_dimensions += r.dimension;
-    }
   } else {
     ++nav_counts_.rejected;
     ++cycle_rejections_;

@@ -2583,14 +2583,14 @@ class ClosedLoop:
     The vehicle loop in C++: controller → allocator → thrust curves → simulator, at control_rate_Hz,
     with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Python face.
     """
-    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, unmodelled_sensor_errors: bool = True) -> None:
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True) -> None:
         """
         navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
         estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
         nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
         rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
         imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
-        'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. unmodelled_sensor_errors=False
+        'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
         zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
         """
     def reset(self, state: typing.Any) -> None:
@@ -2611,7 +2611,7 @@ class ClosedLoop:
     @property
     def navigation_counts(self) -> dict:
         """
-        Navigation counters since it started: imu_samples, predict_failed, accepted, rejected, nis_sum and nis_dimensions (sum of NIS and of the update dimensions over accepted updates), nis_mean = their ratio (~1 when consistent) and per-sensor EKF health ('sensors'); empty counts without navigation.
+        Navigation counters since it started: imu_samples, predict_failed, accepted, rejected, nis_sum and nis_dimensions (sum of NIS and of the update dimensions over every computed innovation, gated ones too), nis_mean = their ratio (~1 when consistent) and per-sensor EKF health ('sensors'); empty counts without navigation.
         """
     @property
     def time_s(self) -> float:

@@ -55,9 +55,8 @@ struct LoopNavigationSettings {
   std::string imu_preset, dvl_preset, ahrs_preset;
   /// false: the sensors' per-run constant errors are set to 0 (DVL scale error, AHRS heading bias,
   /// depth bias), in the simulated sensors and so in the filter (EkfSettings::from_vehicle reads the
-  /// same entries: those states then stay at 0), leaving white noise and the IMU biases. (The name
-  /// is from before the EKF estimated them.)
-  bool unmodelled_sensor_errors = true;
+  /// same entries: those states then stay at 0), leaving white noise and the IMU biases.
+  bool sensor_constant_errors = true;
   /// 1σ of the initial estimate (initialisation truth): NED position, m; NED velocity, m/s; attitude
   /// error (body axes), rad.
   Vector3 initial_position_std_m = Vector3(0.5, 0.5, 0.1);
@@ -134,7 +133,7 @@ struct LoopNavigationCounts {
   long accepted = 0;
   long rejected = 0;       ///< all reasons (gate, invalid such as no bottom lock, late, other)
   long rejected_gate = 0;  ///< Mahalanobis gate only
-  double nis_sum = 0.0;    ///< Σ NIS (rᵀ S⁻¹ r) over accepted updates
+  double nis_sum = 0.0;    ///< Σ NIS (rᵀ S⁻¹ r) over every computed innovation, gated ones too
   long nis_dimensions = 0; ///< Σ of their dimensions: nis_sum / nis_dimensions ≈ 1 when consistent
 };
 
