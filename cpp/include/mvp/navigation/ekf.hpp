@@ -345,13 +345,14 @@ class Ekf {
   UpdateResult fuse_position(const PositionFix& m) noexcept;
   UpdateResult fuse_position_ned(const Pose& mount, const Vector3& z, const Matrix3& cov,
                                  const std::array<bool, 3>& mask) noexcept;
-  /// The common update over the selected rows of a 3-row model.
+  /// 1σ of a one-state block (√ of its diagonal entry of P).
   double std_of(NavBlock b) const noexcept {
     const int i = static_cast<int>(b);
     return std::sqrt(std::max(0.0, x_.P(i, i)));
   }
   /// The yaw variance to fuse for a reported yaw σ (heading_std_includes_bias).
   double yaw_variance(double reported_std_rad) const noexcept;
+  /// The common update over the selected rows of a 3-row model.
   UpdateResult correct(const Vector3& residual, const NavJacobian& H,
                        const Matrix3& R, const std::array<bool, 3>& use) noexcept;
   void propagate(const ImuSample& imu) noexcept;
