@@ -102,6 +102,16 @@ const double* spec_value(const SensorConfig& c, const char* name) {
   return found;
 }
 
+// A sensor entry's preset (ImuSpec, DvlSpec, AhrsSpec), an unknown name as a ConfigError on its path.
+template <class Spec>
+Spec preset_of(const SensorConfig& c) {
+  try {
+    return Spec::preset(c.preset);
+  } catch (const InputError& e) {
+    throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
+  }
+}
+
 std::string vec_text(const Vector3& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
          "]";
@@ -216,13 +226,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
         // replace the filter's defaults.
         ImuSpec spec;
         const bool has_preset = !c.preset.empty();
-        if (has_preset) {
-          try {
-            spec = ImuSpec::preset(c.preset);
-          } catch (const InputError& e) {
-            throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
-          }
-        }
+        if (has_preset) spec = preset_of<ImuSpec>(c);
         bool noise_g = has_preset, noise_a = has_preset, walk_g = has_preset, walk_a = has_preset;
         bool turn_g = has_preset, turn_a = has_preset;
         for (const auto& [key, value] : c.specs) {
@@ -248,13 +252,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
         aiding(NavSensor::dvl, c);
         // The scale factor's 1σ as the simulator reads the same entry (simulation/sensors.cpp
         // dvl_settings): the preset's figure, then the `scale_error` spec on top.
-        if (!c.preset.empty()) {
-          try {
-            s.dvl_scale_factor_std = DvlSpec::preset(c.preset).scale_error;
-          } catch (const InputError& e) {
-            throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
-          }
-        }
+        if (!c.preset.empty()) s.dvl_scale_factor_std = preset_of<DvlSpec>(c).scale_error;
         if (const double* v = spec_value(c, "scale_error")) s.dvl_scale_factor_std = *v;
         break;
       }
@@ -266,13 +264,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
       case SensorType::ahrs:
         aiding(NavSensor::attitude, c);
         aiding(NavSensor::heading, c);
-        if (!c.preset.empty()) {
-          try {
-            s.heading_bias_std_rad = AhrsSpec::preset(c.preset).heading_bias_rad;
-          } catch (const InputError& e) {
-            throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
-          }
-        }
+        if (!c.preset.empty()) s.heading_bias_std_rad = preset_of<AhrsSpec>(c).heading_bias_rad;
         if (const double* v = spec_value(c, "heading_bias_rad")) s.heading_bias_std_rad = *v;
         break;
       case SensorType::usbl: aiding(NavSensor::position, c); break;
