@@ -110,40 +110,21 @@ void SensorClock::advance(double time_s) noexcept {
 
 ImuSettings ImuSettings::preset(const std::string& name) {
   // The datasheet figures live in navigation/imu_spec.hpp, shared with the EKF's presets.
-  const ImuSpec spec = ImuSpec::preset(name);
   ImuSettings s;
-  s.rate_Hz = spec.rate_Hz;
-  s.gyro_noise_rad_s_sqrtHz = spec.gyro_noise_rad_s_sqrtHz;
-  s.accel_noise_m_s2_sqrtHz = spec.accel_noise_m_s2_sqrtHz;
-  s.gyro_bias_instability_rad_s = spec.gyro_bias_instability_rad_s;
-  s.accel_bias_instability_m_s2 = spec.accel_bias_instability_m_s2;
-  s.gyro_turn_on_bias_rad_s = spec.gyro_turn_on_bias_rad_s;
-  s.accel_turn_on_bias_m_s2 = spec.accel_turn_on_bias_m_s2;
-  s.gyro_bias_time_constant_s = spec.gyro_bias_time_constant_s;
-  s.accel_bias_time_constant_s = spec.accel_bias_time_constant_s;
+  static_cast<ImuSpec&>(s) = ImuSpec::preset(name);
   return s;
 }
 
 DvlSettings DvlSettings::preset(const std::string& name) {
   // The datasheet figures live in navigation/aiding_spec.hpp, shared with the EKF's settings.
-  const DvlSpec spec = DvlSpec::preset(name);
   DvlSettings s;
-  s.rate_Hz = spec.rate_Hz;
-  s.velocity_noise_m_s = spec.velocity_noise_m_s;
-  s.scale_error = spec.scale_error;
-  s.max_altitude_m = spec.max_altitude_m;
-  s.min_altitude_m = spec.min_altitude_m;
-  s.dropout_probability = spec.dropout_probability;
+  static_cast<DvlSpec&>(s) = DvlSpec::preset(name);
   return s;
 }
 
 AhrsSettings AhrsSettings::preset(const std::string& name) {
-  const AhrsSpec spec = AhrsSpec::preset(name);
   AhrsSettings s;
-  s.rate_Hz = spec.rate_Hz;
-  s.heading_noise_rad = spec.heading_noise_rad;
-  s.attitude_noise_rad = spec.attitude_noise_rad;
-  s.heading_bias_rad = spec.heading_bias_rad;
+  static_cast<AhrsSpec&>(s) = AhrsSpec::preset(name);
   return s;
 }
 
@@ -239,18 +220,7 @@ ImuSettings imu_settings(const SensorConfig& c) {
   }
   s.rate_Hz = c.rate_Hz;
   s.mount = c.mount;
-  apply_specs(c, issues, [&s](const std::string& n, double v) {
-    if (n == "gyro_noise_rad_s_sqrtHz") s.gyro_noise_rad_s_sqrtHz = v;
-    else if (n == "accel_noise_m_s2_sqrtHz") s.accel_noise_m_s2_sqrtHz = v;
-    else if (n == "gyro_bias_instability_rad_s") s.gyro_bias_instability_rad_s = v;
-    else if (n == "accel_bias_instability_m_s2") s.accel_bias_instability_m_s2 = v;
-    else if (n == "gyro_turn_on_bias_rad_s") s.gyro_turn_on_bias_rad_s = v;
-    else if (n == "accel_turn_on_bias_m_s2") s.accel_turn_on_bias_m_s2 = v;
-    else if (n == "gyro_bias_time_constant_s") s.gyro_bias_time_constant_s = v;
-    else if (n == "accel_bias_time_constant_s") s.accel_bias_time_constant_s = v;
-    else return false;
-    return true;
-  });
+  apply_specs(c, issues, [&s](const std::string& n, double v) { return s.set(n, v); });
   for (auto& i : s.validate(prefix_of(c))) issues.push_back(std::move(i));
   throw_if_any(std::move(issues));
   return s;

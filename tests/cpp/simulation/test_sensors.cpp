@@ -626,7 +626,9 @@ TEST(SensorModels, BadSettingsThrowNamingEveryField) {
   env.seafloor_depth_m = 0.0;
   EXPECT_THROW(DvlModel(DvlSettings{}, env, 0), ConfigError);
   EXPECT_THROW(GpsModel(GpsSettings{0.0}, LocalNed(0.0, 0.0, 0.0), 0), ConfigError);
-  EXPECT_THROW(AhrsModel(AhrsSettings{std::nan("")}, 0), ConfigError);
+  AhrsSettings no_rate;
+  no_rate.rate_Hz = std::nan("");
+  EXPECT_THROW(AhrsModel(no_rate, 0), ConfigError);
 }
 
 TEST(SensorModels, NonFiniteTruthGivesFallbackAndLeavesTheOutputAlone) {

@@ -66,7 +66,9 @@
 #include "mvp/core/rotation.hpp"
 #include "mvp/core/status.hpp"
 #include "mvp/core/types.hpp"
+#include "mvp/navigation/aiding_spec.hpp"
 #include "mvp/navigation/geodesy.hpp"
+#include "mvp/navigation/imu_spec.hpp"
 #include "mvp/navigation/measurements.hpp"
 #include "mvp/simulation/random.hpp"
 
@@ -97,17 +99,9 @@ struct SensorEnvironment {
 
 // ---- settings (field names = the vehicle YAML's `specs` names, config/vehicle.hpp) ---------------
 
-struct ImuSettings {
-  double rate_Hz = 100.0;                      ///< sample rate, Hz (> 0)
+/// The unit's figures (navigation/imu_spec.hpp: rate_Hz > 0, the time constants > 0) and its mount.
+struct ImuSettings : ImuSpec {
   Pose mount;                                  ///< IMU frame in the body frame (lever arm, rotation)
-  double gyro_noise_rad_s_sqrtHz = 0.0;        ///< angle random walk density, rad/s/√Hz
-  double accel_noise_m_s2_sqrtHz = 0.0;        ///< velocity random walk density, m/s²/√Hz
-  double gyro_bias_instability_rad_s = 0.0;    ///< σ_β of the gyro Gauss–Markov bias, rad/s
-  double accel_bias_instability_m_s2 = 0.0;    ///< σ_β of the accelerometer bias, m/s²
-  double gyro_turn_on_bias_rad_s = 0.0;        ///< 1σ constant gyro bias per run, rad/s
-  double accel_turn_on_bias_m_s2 = 0.0;        ///< 1σ constant accelerometer bias per run, m/s²
-  double gyro_bias_time_constant_s = 3600.0;   ///< τ of the gyro bias process, s (> 0)
-  double accel_bias_time_constant_s = 3600.0;  ///< τ of the accelerometer bias process, s (> 0)
 
   /// `mems` or `tactical` (header comment); throws InputError on another name.
   static ImuSettings preset(const std::string& name);
@@ -115,14 +109,10 @@ struct ImuSettings {
   std::vector<ConfigIssue> validate(const std::string& prefix = "imu") const;
 };
 
-struct DvlSettings {
-  double rate_Hz = 8.0;               ///< ping rate, Hz (> 0)
+/// The unit's figures (navigation/aiding_spec.hpp: rate_Hz > 0, 0 ≤ min_altitude_m < max_altitude_m,
+/// dropout_probability in [0, 1)) and its mount.
+struct DvlSettings : DvlSpec {
   Pose mount;                         ///< DVL frame in the body frame
-  double velocity_noise_m_s = 0.0;    ///< per-axis white noise, 1σ, m/s
-  double scale_error = 0.0;           ///< 1σ of the constant scale-factor error (0.01 = 1 %)
-  double max_altitude_m = 50.0;       ///< bottom lock lost above this altitude, m (> min)
-  double min_altitude_m = 0.0;        ///< and below this one, m (≥ 0)
-  double dropout_probability = 0.0;   ///< chance a ping gives nothing, in [0, 1)
 
   /// `a50` or `dvl_0p2`; throws InputError on another name.
   static DvlSettings preset(const std::string& name);
@@ -146,12 +136,9 @@ struct GpsSettings {
   std::vector<ConfigIssue> validate(const std::string& prefix = "gps") const;
 };
 
-struct AhrsSettings {
-  double rate_Hz = 50.0;              ///< Hz (> 0)
+/// The unit's figures (navigation/aiding_spec.hpp: rate_Hz > 0) and its mount.
+struct AhrsSettings : AhrsSpec {
   Pose mount;                         ///< AHRS frame in the body frame
-  double heading_noise_rad = 0.0;     ///< white noise on yaw, 1σ, rad
-  double attitude_noise_rad = 0.0;    ///< white noise on roll and pitch, 1σ, rad
-  double heading_bias_rad = 0.0;      ///< 1σ constant heading error per run, rad
 
   /// `mems` (magnetic heading); throws InputError on another name.
   static AhrsSettings preset(const std::string& name);
