@@ -48,6 +48,22 @@ POLYGON_SIDES = 32
 # ----------------------------------------------------------------------------------------------
 # peers built at bench time
 
+def safe_extract(tf: tarfile.TarFile, dest: Path) -> None:
+    """Extracts a tarball refusing members that would land outside ``dest`` or are links/devices.
+
+    Python 3.11.4+ has this as ``filter="data"``; Debian 12's 3.11.2 does not.
+    """
+    if hasattr(tarfile, "data_filter"):
+        tf.extractall(dest, filter="data")
+        return
+    root = dest.resolve()
+    for m in tf.getmembers():
+        target = (dest / m.name).resolve()
+        if not (m.isfile() or m.isdir()) or (target != root and root not in target.parents):
+            raise RuntimeError(f"{tf.name}: refusing to extract {m.name!r}")
+    tf.extractall(dest)
+
+
 def build_daqp(peers: Path) -> Path:
     """Downloads DAQP's sdist (pinned) and compiles daqp_replay against its C sources."""
     peers.mkdir(parents=True, exist_ok=True)
@@ -62,7 +78,7 @@ def build_daqp(peers: Path) -> Path:
     src = peers / f"daqp-{DAQP_VERSION}"
     if not src.exists():
         with tarfile.open(tarball) as tf:
-            tf.extractall(peers, filter="data")
+            safe_extract(tf, peers)
     csrc = src / "csrc"
     sources = sorted(str(p) for p in (csrc / "src").glob("*.c"))
     cc = os.environ.get("CC", shutil.which("cc") or "gcc")

@@ -28,8 +28,12 @@ if [ "$MVP_NEED_VENV" = 1 ] && [ ! -x "$PY" ]; then
   "$SYSTEM_PY" -m venv .venv
 fi
 
-echo "== Python requirements ($("$PY" --version))"
+# A pinned pip first, whatever the environment: Debian 12's venv comes with pip 23.0.1, older than
+# what the build step below and the tests rely on.
+echo "== pip ($("$PY" --version))"
+"$PY" -m pip install -q --disable-pip-version-check -c requirements/constraints.txt pip
+echo "== Python requirements"
 "$PY" -m pip install -q -c requirements/constraints.txt -r requirements/build.txt -r requirements/test.txt
 
-echo "== building and installing mvp_gnc (build/py)"
+echo "== building and installing mvp_gnc ($MVP_BUILD_DIR)"
 "$PY" -m pip install -q "${MVP_PIP_BUILD_ARGS[@]}" .

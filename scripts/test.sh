@@ -7,7 +7,15 @@ bash scripts/setup.sh || exit 1
 export MPLBACKEND=Agg
 status=0
 echo "== C++ tests (ctest)"
-ctest --test-dir build/py --output-on-failure -j2 || status=1
+# The ctest of the CMake that configured the build: another CMake's ctest (Debian's 3.25 beside a
+# PyPI CMake 4) cannot read the generated GoogleTest discovery files and would run nothing.
+CTEST="$(sed -n 's/^CMAKE_CTEST_COMMAND:INTERNAL=//p' "$MVP_BUILD_DIR/CMakeCache.txt" 2>/dev/null)"
+if [ -z "$CTEST" ] || [ ! -x "$CTEST" ]; then
+  echo "test.sh: no ctest recorded in $MVP_BUILD_DIR/CMakeCache.txt (CMAKE_CTEST_COMMAND)" >&2
+  exit 1
+fi
+# --no-tests=error: a C++ stage that finds no test is a failure, not a pass.
+"$CTEST" --test-dir "$MVP_BUILD_DIR" --output-on-failure --no-tests=error -j2 || status=1
 echo "== Python tests (pytest)"
 "$PY" -m pytest tests/python -q -p no:cacheprovider
 rc=$?
