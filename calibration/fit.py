@@ -214,15 +214,29 @@ def branch_degrees(branch) -> str:
     return "+".join(str(len(p) - 1) for p in pieces)
 
 
-def fit_thrust_table(table: pd.DataFrame, **kwargs) -> ThrustTableFit:
+def fit_thrust_table(table: pd.DataFrame, *, progress: bool = False, **kwargs) -> ThrustTableFit:
     """The config's voltage table from data at several voltages: each voltage fitted alone
     (:func:`fit_thrust`, keywords as there), then refitted with the same degree and dead band but
     certified monotone from the lowest dead-band edge among it and its neighbouring voltages (a
-    no-op where the edges agree), so that the runtime's interpolation between entries is monotone."""
+    no-op where the edges agree), so that the runtime's interpolation between entries is monotone.
+    ``progress``: a tqdm bar (on stderr) over the voltages (each fit takes seconds to a minute)."""
     volts = sorted(set(table["voltage_V"].dropna().tolist()))
     if len(volts) < 2:
         raise ValueError(f"voltage_V = {volts}: expected data at two or more voltages for a table")
-    first = [fit_thrust(table, voltage_V=v, **kwargs) for v in volts]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(volts), desc="fitting", unit="voltage")
+    first = []
+    for v in volts:
+        if bar is not None:
+            bar.set_postfix_str(f"{v:g} V")
+        first.append(fit_thrust(table, voltage_V=v, **kwargs))
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
     edges = np.array([f.dead_band(v) for f, v in zip(first, volts)])  # (min <= 0, max >= 0)
     entries = []
     for i, (v, f) in enumerate(zip(volts, first)):

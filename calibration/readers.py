@@ -20,7 +20,7 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Optional, Sequence, Union
+from typing import Callable, Iterable, Optional, Sequence, Union
 
 import numpy as np
 import pandas as pd
@@ -85,17 +85,27 @@ def _header_unit(name: str) -> Optional[str]:
     return parts[-1] if len(parts) > 1 else None
 
 
-def _find_column(columns: Sequence[str], names: Iterable[str], given: Optional[str], what: str,
-                 where: str, required: bool = True) -> Optional[str]:
+#: A column named by its header or by its 0-based index.
+ColumnKey = Union[str, int]
+
+
+def _find_column(columns: Sequence[str], names: Iterable[str], given: Optional[ColumnKey], what: str,
+                 where: str, required: bool = True, key: str = "column",
+                 taken: Sequence[str] = ()) -> Optional[str]:
+    if isinstance(given, (int, np.integer)) and not isinstance(given, bool):
+        if not 0 <= int(given) < len(columns):
+            raise _issue(f"{where}: {key}", int(given),
+                         f"expected a column index in 0..{len(columns) - 1} (0-based)")
+        return columns[int(given)]
     if given is not None:
         for c in columns:
             if c == given or c.strip() == given.strip():
                 return c
-        raise _issue(f"{where}: column {given!r}", "(missing)",
+        raise _issue(f"{where}: {key} {given!r}", "(missing)",
                      f"expected a {what} column; the columns are {[c.strip() for c in columns]}")
     names = tuple(names)
-    hits = [c for c in columns if any(w in names for w in _words(c)) or
-            any(c.strip().lower().startswith(n) for n in names if len(n) > 2)]
+    hits = [c for c in columns if c not in taken and (any(w in names for w in _words(c)) or
+            any(c.strip().lower().startswith(n) for n in names if len(n) > 2))]
     if what == "force":  # 'Force (Kg f)' and 'thrust_kg' both name forces; prefer N, then kgf
         hits = sorted(hits, key=lambda c: {"N": 0, "kgf": 1, "lbf": 2, "gf": 3}.get(
             _safe_force_unit(_header_unit(c)) or "", 4))
@@ -103,8 +113,9 @@ def _find_column(columns: Sequence[str], names: Iterable[str], given: Optional[s
         return hits[0]
     if required:
         raise _issue(f"{where}: {what} column", "(missing)",
-                     f"expected a column named like {', '.join(repr(n) for n in names[:3])}; the "
-                     f"columns are {[c.strip() for c in columns]}")
+                     f"expected a column named like {', '.join(repr(n) for n in names[:3])}, or "
+                     f"named by {key} (a header or a 0-based index); the columns are "
+                     f"{[c.strip() for c in columns]}")
     return None
 
 
@@ -138,34 +149,61 @@ def _numbers(values: Sequence[object], column: str, where: str, first_row: int) 
 
 @dataclass
 class CommandMapping:
-    """How the vehicle's command relates to the data's PWM: u = (PWM - neutral_us) / half_range_us."""
+    """How the vehicle's command relates to the data's: u = (PWM - neutral_us) / half_range_us.
+
+    The data's command is PWM in µs by default; ``unit`` names another (``V`` for a command voltage
+    of another maker's table), the two numbers then being in that unit (see :meth:`from_range`).
+    """
 
     neutral_us: float = 1500.0
     half_range_us: float = 400.0
+    unit: str = "µs"
+
+    @classmethod
+    def from_range(cls, low: float, high: float, unit: str = "") -> "CommandMapping":
+        """The mapping that takes the data's command range [low, high] to u in [-1, 1]."""
+        low, high = float(low), float(high)
+        if not (math.isfinite(low) and math.isfinite(high) and high > low):
+            raise _issue("command_range", f"{low:g},{high:g}", "expected LOW,HIGH with HIGH > LOW")
+        return cls(0.5 * (low + high), 0.5 * (high - low), unit)
 
     def to_command(self, pwm_us: np.ndarray) -> np.ndarray:
-        """PWM in µs -> normalised command u."""
+        """The data's command (PWM µs, or ``unit``) -> normalised command u."""
         return (np.asarray(pwm_us, dtype=float) - self.neutral_us) / self.half_range_us
 
     def check(self, pwm_us: np.ndarray, where: str) -> None:
-        """Checks that the PWM data lie within neutral ± half_range and straddle the neutral."""
+        """Checks that the data lie within neutral ± half_range and straddle the neutral."""
+        unit = f" {self.unit}" if self.unit else ""
         if not (self.half_range_us > 0 and math.isfinite(self.half_range_us)):
-            raise _issue("half_range_us", self.half_range_us, "expected a PWM half-range > 0 µs")
+            raise _issue("half_range_us", self.half_range_us, f"expected a half-range > 0{unit}")
         lo, hi = float(np.min(pwm_us)), float(np.max(pwm_us))
         a, b = self.neutral_us - self.half_range_us, self.neutral_us + self.half_range_us
         if lo < a - 1e-9 or hi > b + 1e-9 or not (lo < self.neutral_us < hi):
-            raise _issue("neutral_us", f"{self.neutral_us:g}",
-                         f"{where}: the PWM data span {lo:g}..{hi:g} µs, which does not match the "
-                         f"stated neutral ± half-range ({a:g}..{b:g} µs, data on both sides of the "
-                         "neutral): give the ESC's neutral and half-range")
+            if self.unit == "µs":
+                raise _issue("neutral_us", f"{self.neutral_us:g}",
+                             f"{where}: the PWM data span {lo:g}..{hi:g} µs, which does not match "
+                             f"the stated neutral ± half-range ({a:g}..{b:g} µs, data on both sides "
+                             "of the neutral): give the ESC's neutral and half-range")
+            raise _issue("command_range", f"{a:g},{b:g}",
+                         f"{where}: the commands span {lo:g}..{hi:g}{unit}: expected them inside the "
+                         "stated range and on both sides of its middle")
 
 
 def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
                       voltage_V: Union[None, float, Sequence[float]] = None,
                       command_unit: str = "normalized", force_unit: str = "N",
-                      mapping: Optional[CommandMapping] = None, source: str = "arrays") -> pd.DataFrame:
-    """A thrust table from arrays: command (PWM µs or normalised), force (in ``force_unit``)."""
-    cu = normalize_command_unit(command_unit)
+                      mapping: Optional[CommandMapping] = None, source: str = "arrays",
+                      command_range: Optional[Sequence[float]] = None) -> pd.DataFrame:
+    """A thrust table from arrays: command (PWM µs or normalised), force (in ``force_unit``).
+
+    ``command_range`` ``(low, high)``: the data's command is in another unit (a command voltage
+    −5..+5 V, say), mapped linearly to u in [-1, 1]; ``command_unit`` is then only its label.
+    """
+    if command_range is not None:
+        mapping = CommandMapping.from_range(*command_range, unit=command_unit or "")
+        cu = "range"
+    else:
+        cu = normalize_command_unit(command_unit)
     fu = normalize_force_unit(force_unit)
     c = np.asarray(command, dtype=float).ravel()
     f = np.asarray(force, dtype=float).ravel() * FORCE_UNITS[fu]
@@ -173,7 +211,10 @@ def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
         raise _issue(source, "(no rows)", "expected thrust data")
     if f.size != c.size:
         raise _issue(f"{source}: force", f"{f.size} values", f"expected as many as command ({c.size})")
-    if cu == "us":
+    if cu == "range":
+        mapping.check(c, source)
+        u, pwm = mapping.to_command(c), np.full(c.size, np.nan)
+    elif cu == "us":
         mapping = mapping or CommandMapping()
         mapping.check(c, source)
         u, pwm = mapping.to_command(c), c
@@ -181,7 +222,8 @@ def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
         if np.any(np.abs(c) > 1.0 + 1e-9):
             bad = c[np.argmax(np.abs(c))]
             raise _issue(f"{source}: command", f"{bad:g}",
-                         "expected normalised commands in [-1, 1] (PWM data: command unit us)")
+                         "expected normalised commands in [-1, 1] (PWM data: command_unit us; "
+                         "another range: command_range LOW,HIGH)")
         u, pwm = c, np.full(c.size, np.nan)
     v = np.full(c.size, np.nan) if voltage_V is None else np.broadcast_to(
         np.asarray(voltage_V, dtype=float), c.shape).copy()
@@ -190,10 +232,12 @@ def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
 
 
 def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], where: str, *,
-                     first_row: int, command_column: Optional[str], force_column: Optional[str],
-                     voltage_column: Optional[str], command_unit: Optional[str],
-                     force_unit: Optional[str], voltage_V: Optional[float],
-                     mapping: Optional[CommandMapping]) -> pd.DataFrame:
+                     first_row: int, command_column: Optional[ColumnKey],
+                     force_column: Optional[ColumnKey], voltage_column: Optional[ColumnKey],
+                     command_unit: Optional[str], force_unit: Optional[str],
+                     voltage_V: Optional[float], mapping: Optional[CommandMapping],
+                     command_range: Optional[Sequence[float]] = None,
+                     headerless: bool = False) -> pd.DataFrame:
     header = [("" if h is None else str(h)) for h in header]
     # Trailing empty cells (spreadsheet exports) are not columns.
     while header and not header[-1].strip():
@@ -202,10 +246,15 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
         raise _issue(where, "(no header)", "expected a header line naming the columns")
     if not rows:
         raise _issue(where, "(no data rows)", "expected rows of numbers under the header")
-    cc = _find_column(header, _COMMAND_NAMES, command_column, "command (PWM or u)", where)
-    fc = _find_column(header, _FORCE_NAMES, force_column, "force", where)
+    if headerless and (command_column is None or force_column is None):
+        raise _issue(f"{where}: header", f"(none: {len(header)} columns of numbers)",
+                     "expected the columns named by index: command_column and force_column "
+                     "(0-based), with force_unit")
+    cc = _find_column(header, _COMMAND_NAMES, command_column, "command (PWM or u)", where,
+                      key="command_column")
+    fc = _find_column(header, _FORCE_NAMES, force_column, "force", where, key="force_column")
     vc = _find_column(header, _VOLTAGE_NAMES, voltage_column, "voltage", where,
-                      required=voltage_column is not None)
+                      required=voltage_column is not None, key="voltage_column", taken=(cc, fc))
     cols = {c: i for i, c in enumerate(header)}
     for r, row in enumerate(rows):
         if len([x for x in row if x not in (None, "")]) and len(row) < len(header):
@@ -217,7 +266,7 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
                         first_row)
 
     # Units: the header's, unless the user names one; both given must agree.
-    hdr_f = _header_unit(fc)
+    hdr_f = None if headerless else _header_unit(fc)
     hdr_force = _safe_force_unit(hdr_f)
     if force_unit is not None:
         fu = normalize_force_unit(force_unit)
@@ -230,7 +279,7 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
         raise _issue(f"{where}: column {fc.strip()!r}", "(no unit)",
                      "expected the force unit in the header (e.g. 'Force (N)') or given "
                      "(force_unit: N, kgf, gf or lbf)")
-    hdr_c = _header_unit(cc)
+    hdr_c = None if headerless else _header_unit(cc)
     hdr_cmd = None
     if hdr_c is not None:
         try:
@@ -239,7 +288,9 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
             hdr_cmd = None
     if hdr_cmd is None and any(w in ("pwm", "width") for w in _words(cc)):
         hdr_cmd = "us"
-    if command_unit is not None:
+    if command_range is not None:  # another maker's command (V, %...): the unit is a label
+        cu = command_unit if command_unit is not None else (hdr_c or "")
+    elif command_unit is not None:
         cu = normalize_command_unit(command_unit)
         if hdr_cmd is not None and hdr_cmd != cu and hdr_c is not None and hdr_c.strip():
             raise _issue("command_unit", cu, f"{where}: the header of column {cc.strip()!r} says "
@@ -256,20 +307,25 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
         raise _issue(f"{where}: column {(vc or 'voltage').strip()!r}", f"{volts.min():g}",
                      "expected supply voltages > 0 V")
     return table_from_arrays(command, force, voltage_V=volts, command_unit=cu, force_unit=fu,
-                             mapping=mapping, source=where)
+                             mapping=mapping, source=where, command_range=command_range)
 
 
-def read_thrust_csv(path: PathLike, *, command_column: Optional[str] = None,
-                    force_column: Optional[str] = None, voltage_column: Optional[str] = None,
+def read_thrust_csv(path: PathLike, *, command_column: Optional[ColumnKey] = None,
+                    force_column: Optional[ColumnKey] = None,
+                    voltage_column: Optional[ColumnKey] = None,
                     command_unit: Optional[str] = None, force_unit: Optional[str] = None,
                     voltage_V: Optional[float] = None,
-                    mapping: Optional[CommandMapping] = None) -> pd.DataFrame:
-    """Reads a CSV of bench data with a header row naming the columns.
+                    mapping: Optional[CommandMapping] = None,
+                    command_range: Optional[Sequence[float]] = None) -> pd.DataFrame:
+    """Reads a CSV of bench data, with a header row naming the columns or without one.
 
     The command column is found by name (``PWM (µs)``, ``pwm_width``, ``command``, ``u``) and the force
-    column too (``Force (Kg f)``, ``thrust_lbs``, ``force_N``...), unless named; the voltage column
-    (``Voltage (V)``) is optional. ``voltage_V`` gives (or overrides) the voltage of every row.
-    PWM is mapped to u with ``mapping`` (default: neutral 1500 µs, half-range 400 µs).
+    column too (``Force (Kg f)``, ``thrust_lbs``, ``force_N``...), unless named (by header or by
+    0-based index); the voltage column (``Voltage (V)``) is optional. A table without a header
+    (its first line is numbers) needs ``command_column`` and ``force_column`` as indices and
+    ``force_unit``. ``voltage_V`` gives (or overrides) the voltage of every row. PWM is mapped to u
+    with ``mapping`` (default: neutral 1500 µs, half-range 400 µs); ``command_range`` ``(low,
+    high)`` maps a command in another unit (``command_unit`` its label, e.g. ``V``) to u in [-1, 1].
     """
     p = Path(path)
     where = str(p)
@@ -281,16 +337,29 @@ def read_thrust_csv(path: PathLike, *, command_column: Optional[str] = None,
     if not lines:
         raise _issue(where, "(empty file)", "expected a header line and rows of numbers")
     reader = list(csv.reader(lines))
-    header, body = reader[0], reader[1:]
+    headerless = _all_numbers(reader[0])
+    if headerless:  # the columns are known by index only
+        header, body, first = [str(i) for i in range(len(reader[0]))], reader, 1
+    else:
+        header, body, first = reader[0], reader[1:], 2
     # Row numbers in messages count the file's lines (1 = the header).
     body = [[c for c in row] for row in body]
     for row in body:
         while row and row[-1].strip() == "" and len(row) > len(header):
             row.pop()
-    return _table_from_rows(header, body, where, first_row=2, command_column=command_column,
+    return _table_from_rows(header, body, where, first_row=first, command_column=command_column,
                             force_column=force_column, voltage_column=voltage_column,
                             command_unit=command_unit, force_unit=force_unit, voltage_V=voltage_V,
-                            mapping=mapping)
+                            mapping=mapping, command_range=command_range, headerless=headerless)
+
+
+def _all_numbers(cells: Sequence[str]) -> bool:
+    cells = [c for c in cells if c.strip()]
+    try:
+        [float(c) for c in cells]
+    except ValueError:
+        return False
+    return bool(cells)
 
 
 def _sheet_voltage(name: str) -> Optional[float]:
@@ -347,33 +416,92 @@ def read_thrust_xlsx(path: PathLike, *, sheets: Optional[Sequence[str]] = None,
     return pd.concat(tables, ignore_index=True)
 
 
-def read_thrust_data(paths: Union[PathLike, Sequence[PathLike]], **kwargs) -> pd.DataFrame:
-    """Reads one or several files (``.csv`` or ``.xlsx``; a directory means its ``*.csv``) into one
-    thrust table. Keyword arguments go to :func:`read_thrust_csv` / :func:`read_thrust_xlsx`."""
+class ThrustDataWarning(UserWarning):
+    """A data file left out of a fit (another thruster model, or no voltage where the others have one)."""
+
+
+def _model_tag(path: Path) -> Optional[str]:
+    """The thruster model a file name starts with (``T200`` of ``T200_12V.csv``), if any."""
+    m = re.match(r"([A-Za-z]+\d+)(?=[_\-\s.]|$)", path.stem)
+    return m.group(1).upper() if m else None
+
+
+def expand_data_paths(paths: Union[PathLike, Sequence[PathLike]]) -> list:
+    """``(file, named)`` for each data file: a directory stands for its ``*.csv``, a pattern with
+    ``*``, ``?`` or ``[`` for the files it matches (sorted); ``named`` is False for those found so."""
+    import glob as _glob
+
     if isinstance(paths, (str, Path)):
         paths = [paths]
-    files: list[Path] = []
-    for p in map(Path, paths):
-        if p.is_dir():
-            found = sorted(p.glob("*.csv"))
+    files: list = []
+    for p in paths:
+        text, path = str(p), Path(p)
+        if path.is_dir():
+            found = sorted(path.glob("*.csv"))
             if not found:
-                raise _issue(str(p), "(no .csv files)", "expected a directory of CSV tables")
-            files += found
-        elif not p.exists():
-            raise _issue(str(p), "(missing)", "expected a data file (.csv or .xlsx)")
+                raise _issue(text, "(no .csv files)", "expected a directory of CSV tables")
+            files += [(f, False) for f in found]
+        elif not path.exists() and any(ch in text for ch in "*?["):
+            found = sorted(Path(f) for f in _glob.glob(text) if Path(f).is_file())
+            if not found:
+                raise _issue(text, "(no match)", "expected a pattern matching data files")
+            files += [(f, False) for f in found]
+        elif not path.exists():
+            raise _issue(text, "(missing)", "expected a data file (.csv or .xlsx), a directory or "
+                         "a pattern such as 'DIR/T200_*.csv'")
         else:
-            files.append(p)
+            files.append((path, True))
+    return files
+
+
+def read_thrust_data(paths: Union[PathLike, Sequence[PathLike]], *,
+                     on_skip: Optional[Callable[[str], None]] = None, **kwargs) -> pd.DataFrame:
+    """Reads one or several files (``.csv`` or ``.xlsx``; a directory means its ``*.csv``; a pattern
+    such as ``DIR/T200_*.csv`` the files it matches) into one thrust table. Keyword arguments go to
+    :func:`read_thrust_csv` / :func:`read_thrust_xlsx`.
+
+    Files found in a directory or by a pattern that do not belong with the others are left out, each
+    with a message to ``on_skip`` (default: a :class:`ThrustDataWarning`): a file whose name starts
+    with another thruster model than most (``T100_...`` among ``T200_...``), and a file without a
+    voltage when the others have one. Files named one by one are never left out: a mix of files with
+    and without a voltage is an error naming them.
+    """
+    files = expand_data_paths(paths)
     tables = []
     xlsx_keys = {"command_unit", "force_unit", "mapping", "sheets"}
-    for f in files:
+    for f, _ in files:
         if f.suffix.lower() in (".xlsx", ".xlsm"):
             tables.append(read_thrust_xlsx(f, **{k: v for k, v in kwargs.items() if k in xlsx_keys}))
         else:
             tables.append(read_thrust_csv(f, **{k: v for k, v in kwargs.items() if k != "sheets"}))
-    table = pd.concat(tables, ignore_index=True)
-    known = table["voltage_V"].notna()
-    if known.any() and not known.all():
-        srcs = sorted(set(table.loc[~known, "source"]))
-        raise _issue("voltage_V", "(missing)", f"{srcs}: expected every file's voltage when some "
-                     "files have one (give voltage_V)")
-    return table
+    has_v = [bool(t["voltage_V"].notna().all()) for t in tables]
+    tags = [_model_tag(f) for f, _ in files]
+    # The model most files are of (those with a voltage, when some have one); none on a tie.
+    pool = [g for g, v in zip(tags, has_v) if g and (v or not any(has_v))]
+    counts = sorted(((pool.count(g), g) for g in set(pool)), reverse=True)
+    common = counts[0][1] if counts and (len(counts) == 1 or counts[0][0] > counts[1][0]) else None
+    keep, skipped = [], []
+    for (f, named), t, v, g in zip(files, tables, has_v, tags):
+        why = []
+        if not named and g and common and g != common:
+            why.append(f"another thruster model ({g}) than the other files ({common})")
+        if not named and not v and any(has_v):
+            why.append("no voltage, while the other files have one")
+        if why:
+            skipped.append(f"{f}: skipped: {'; '.join(why)} (to fit it, name it alone, with its "
+                           "voltage_V if it has none)")
+        else:
+            keep.append((f, t, v))
+    if not keep:
+        raise _issue(", ".join(str(f) for f, _ in files), "(every file left out)",
+                     "expected tables of one thruster: " + "; ".join(skipped))
+    report = on_skip if on_skip is not None else (
+        lambda msg: __import__("warnings").warn(msg, ThrustDataWarning, stacklevel=3))
+    for msg in skipped:
+        report(msg)
+    if any(v for _, _, v in keep) and not all(v for _, _, v in keep):
+        without = [str(f) for f, _, v in keep if not v]
+        raise _issue("voltage_V", "(missing)", f"{without}: expected every file's voltage when some "
+                     "files have one (a voltage column; or fit the files without one alone, stating "
+                     "voltage_V)")
+    return pd.concat([t for _, t, _ in keep], ignore_index=True)

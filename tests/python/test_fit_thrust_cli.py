@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -100,8 +102,112 @@ def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
     assert "empty file" in capsys.readouterr().err
     assert main(["fit-thrust", str(DATA / "T200_12V.csv"), "--out", str(tmp_path / "c.yaml"),
                  "--neutral-us", "1000"]) == 1
-    assert "neutral_us = 1000" in capsys.readouterr().err
+    assert "--neutral-us = 1000" in capsys.readouterr().err  # the flag, not the keyword
     assert main(["fit-thrust", str(DATA / "T200_12V.csv"), "--vehicle", str(VEHICLE),
                  "--thruster", "nope", "--out", str(tmp_path / "v.yaml")]) == 1
     assert "thruster = 'nope'" in capsys.readouterr().err
     assert main(["fit-thrust", str(DATA / "T200_12V.csv")]) == 2
+
+
+T100_HEAD = "pwm_width,thrust_lbs,rpm,thrust_kg,efficiency_out_of_100\n"
+
+
+def _t100(path):
+    """A T100-style table (pwm_width µs, thrust in lbs, no voltage), as in Blue Robotics' older data."""
+    pwm = np.arange(1100, 1901, 20)
+    u = (pwm - 1500) / 400.0
+    lbs = np.where(np.abs(u) < 0.08, 0.0, np.where(u > 0, 5.0 * u ** 2, -4.0 * u ** 2))
+    rows = "".join(f"{p},{f:.3f},{int(3000 * abs(x))},{f / 2.2:.4f},50\n" for p, f, x in zip(pwm, lbs, u))
+    path.write_text(T100_HEAD + rows)
+    return path
+
+
+def test_folder_with_another_model_skips_it_with_a_note(tmp_path, capsys):
+    folder = tmp_path / "thrusters"
+    folder.mkdir()
+    (folder / "T200_12V.csv").write_bytes((DATA / "T200_12V.csv").read_bytes())
+    _t100(folder / "T100_pwm_thrust_conversion.csv")
+    out = tmp_path / "curve.yaml"
+    assert main(["fit-thrust", str(folder), "--out", str(out), "--no-progress"]) == 0
+    cap = capsys.readouterr()
+    assert (f"note: {folder / 'T100_pwm_thrust_conversion.csv'}: skipped: another thruster model "
+            "(T100) than the other files (T200); no voltage, while the other files have one") in cap.err
+    assert "--voltage" in cap.err and "voltage_V" not in cap.err
+    lines = cap.out.splitlines()
+    assert lines[0] == ("thrust fit of T200_12V.csv: 201 rows, 12 V; 1 file(s) left out (see note)")
+    assert re.match(r"  worst error 0\.\d\d % of full thrust \(goal <= 1 %\), monotone yes; force "
+                    r"range -\d+\.\d \.\. \d+\.\d N", lines[1]), lines[1]
+    assert lines[2] == "  verdict: OK, the curve meets the goal"
+    assert "dead_band_err_us" in cap.out and "dead band in µs" in cap.out
+    assert yaml.safe_load(out.read_text())["thrust_curve"]["voltage_V"] == 12.0
+
+
+def test_glob_and_named_mix_without_voltage_names_the_flag(tmp_path, capsys):
+    folder = tmp_path / "d"
+    folder.mkdir()
+    for name in ("T200_12V.csv", "T200_16V.csv"):
+        (folder / name).write_bytes((DATA / name).read_bytes())
+    t100 = _t100(folder / "T100_table.csv")
+    out = tmp_path / "c.yaml"
+    assert main(["fit-thrust", str(folder / "T200_1[2]V.csv"), "--out", str(out), "--no-progress"]) == 0
+    assert "thrust fit of T200_12V.csv: 201 rows, 12 V" in capsys.readouterr().out
+    # named one by one, a file without a voltage among ones with one is an error naming it
+    assert main(["fit-thrust", str(folder / "T200_12V.csv"), str(t100), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert str(t100) in err and "--voltage" in err and "voltage_V" not in err
+    assert main(["fit-thrust", str(folder / "nothing_*.csv"), "--out", str(out)]) == 1
+    assert "(no match)" in capsys.readouterr().err
+    # the T100 alone, with its voltage stated, fits (its own model)
+    assert main(["fit-thrust", str(t100), "--voltage", "12", "--out", str(out), "--no-progress"]) == 0
+    assert capsys.readouterr().out.startswith("thrust fit of T100_table.csv: 41 rows, voltage not stated")
+
+
+def _volt_table(path, header=""):
+    """Another maker's table: command voltage -5..+5 V against thrust in N, no header."""
+    c = np.linspace(-5.0, 5.0, 101)
+    u = c / 5.0
+    f = np.where(np.abs(u) < 0.06, 0.0, np.where(u > 0, 30.0 * u * np.abs(u) + 2 * u,
+                                                 24.0 * u * np.abs(u) + 2 * u))
+    path.write_text(header + "".join(f"{a:.2f},{b:.4f}\n" for a, b in zip(c, f)))
+    return path
+
+
+def test_headerless_table_with_columns_range_and_unit(tmp_path, capsys):
+    data = _volt_table(tmp_path / "maker.csv")
+    out = tmp_path / "c.yaml"
+    assert main(["fit-thrust", str(data), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "--columns" in err and "--force-unit" in err and "command_column" not in err
+    assert main(["fit-thrust", str(data), "--out", str(out), "--columns", "0,1", "--force-unit", "N"]) == 1
+    assert "--command-range" in capsys.readouterr().err  # -5..5 is not in [-1, 1]
+    assert main(["fit-thrust", str(data), "--out", str(out), "--columns", "0,1", "--command-range",
+                 "-5,5", "--command-unit", "V", "--force-unit", "N", "--no-progress",
+                 "--plot", str(tmp_path / "fit.png")]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("thrust fit of maker.csv: 101 rows, voltage not stated")
+    assert "dead band in V" in text and "dead_band_err_V" in text and "dead_band_err_us" not in text
+    row = text.splitlines()[-1].split()
+    assert float(row[-2]) < 0.1  # the dead band within 0.1 V of the data's
+    assert "command (V) -> u = (command - 0) / 5" in out.read_text()
+    # by header name too, with a header
+    named = _volt_table(tmp_path / "named.csv", header="volts,newtons\n")
+    assert main(["fit-thrust", str(named), "--out", str(out), "--columns", "volts,newtons",
+                 "--command-range", "-5,5", "--force-unit", "N", "--no-progress", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["ok"] and doc["worst_error_pct"] < 1.0 and doc["command_unit"] == "cmd"
+
+
+def test_fit_figure_labels_units_and_data_axis(tmp_path):
+    from mvp_gnc import calibration as cal
+    from mvp_gnc.calibration.plot import fit_figure
+
+    table = cal.read_thrust_data(_volt_table(tmp_path / "m.csv"), command_column=0, force_column=1,
+                                 force_unit="N", command_range=(-5, 5), command_unit="V")
+    fit = cal.fit_thrust(table, degree=4)
+    fig = fit_figure(fit, mapping=cal.CommandMapping.from_range(-5, 5, "V"), command_unit="V")
+    ax, axr = fig.axes[:2]
+    assert ax.get_title() and ax.get_ylabel() == "force [N]" and axr.get_ylabel() == "residual [N]"
+    assert axr.get_xlabel().startswith("command u [-]")
+    assert ax.get_legend() is not None
+    top = [a for a in ax.child_axes]
+    assert top and top[0].get_xlabel() == "command [V]"
