@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 from typing import Callable, Sequence
 
 from . import __version__, _core
 from ._core import ConfigError, load_vehicle
-from .describe import format_vehicle, vehicle_summary
+from .describe import figure, format_vehicle, vehicle_headline, vehicle_summary, verdict
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -26,9 +27,8 @@ def _check(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(vehicle_summary(vehicle), indent=2))
     else:
+        print(vehicle_headline(vehicle, args.vehicle))
         print(format_vehicle(vehicle))
-        n = len(vehicle.warnings)
-        print(f"OK: {args.vehicle} is a valid vehicle" + (f" ({n} warning(s))" if n else ""))
     return 0
 
 
@@ -43,6 +43,29 @@ def _register_check(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_check)
 
 
+_STEP_UNITS = {"x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad",
+               "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s"}
+
+
+def step_summary_text(summary: dict, duration_s: float) -> str:
+    """The human summary of ``mvp-gnc step``: the step, its figures with units and bands, a verdict."""
+    unit = _STEP_UNITS[summary["dof"]]
+    step = summary["target"] - summary["initial"]
+    head = (f"step response of {summary['vehicle']}, {summary['mode']} mode: {summary['dof']} "
+            f"{figure(summary['initial'], unit)} -> {figure(summary['target'], unit)} at "
+            f"{figure(summary['step_time_s'], 's')}")
+    figs = (f"  rise time {figure(summary['rise_time_s'], 's')} (10-90 %), overshoot "
+            f"{figure(summary['overshoot_percent'], '%', 2)}, settling time "
+            f"{figure(summary['settling_time_s'], 's')} (2 % band: +-{figure(0.02 * abs(step), unit)}),"
+            f" steady-state error {figure(summary['steady_state_error'], unit, 2)}, max thrust "
+            f"{figure(summary['max_thrust_N'], 'N')}")
+    settled = summary["settling_time_s"] == summary["settling_time_s"]  # not NaN
+    hint = (f"run longer (--duration, now {duration_s:g} s) or look at step.png: a thruster held at "
+            "its limit, or gains too low for this step")
+    return "\n".join([head, figs, "  " + verdict(settled, f"settled within the {duration_s:g} s run",
+                                                  "did NOT settle in the 2 % band", hint)])
+
+
 def _step(args: argparse.Namespace) -> int:
     from . import sim
     from .plots import plot_response
@@ -54,28 +77,61 @@ def _step(args: argparse.Namespace) -> int:
     res = sim.step_response(vehicle, mode=args.mode, dof=args.dof, step=args.step,
                             duration_s=args.duration, control_rate_Hz=args.control_rate,
                             physics_rate_Hz=args.physics_rate, current_ned_m_s=current)
-    res.log.to_csv(out / "log.csv")
-    parquet = res.log.to_parquet(out / "log.parquet")
     mode_dofs = vehicle.mode(args.mode).dofs
-    plot_response(res.log, mode_dofs, out / "step.png",
-                  title=f"{vehicle.name}: {args.mode} mode, {res.dof} step {args.step:+g}")
     summary = {"vehicle": vehicle.name, "mode": args.mode, "dof": res.dof, "initial": res.initial,
                "target": res.target, "step_time_s": res.step_time_s, **res.metrics}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if not args.json:
+        print(step_summary_text(summary, args.duration))
+    title = (f"{vehicle.name}: {args.mode} mode, {res.dof} step "
+             f"{figure(args.step, _STEP_UNITS[res.dof])}")
+    files = write_outputs(out, [
+        ("log.csv", lambda p: res.log.to_csv(p)),
+        ("log.parquet", lambda p: res.log.to_parquet(p)),
+        ("step.png", lambda p: plot_response(res.log, mode_dofs, p, title=title)),
+        ("summary.json", lambda p: p.write_text(json.dumps(summary, indent=2) + "\n")),
+    ], progress=not args.json)
+    if args.json:
+        print(json.dumps({**summary, "files": [str(f) for f in files]}, indent=2))
+        return 0
+    print("  wrote " + ", ".join(_file_text(f) for f in files))
+    print("details:")
     for k, v in summary.items():
-        print(f"{k:>20}: {v}")
-    print(f"wrote {out / 'log.csv'}" + (f", {parquet}" if parquet else "") +
-          f", {out / 'step.png'}, {out / 'summary.json'}")
+        print(f"{k:>20}: {figure(v, digits=4) if isinstance(v, float) else v}")
     return 0
+
+
+def _file_text(path: Path) -> str:
+    size = path.stat().st_size
+    return f"{path} ({figure(size / 1e6, 'MB')})" if size >= 1e5 else f"{path}"
+
+
+def write_outputs(out: Path, steps: list, progress: bool = True) -> list[Path]:
+    """Runs ``(name, write(path))`` for each output file under ``out``, with a tqdm line on stderr
+    naming the file being written (the CSV of a long run takes seconds); returns the files written
+    (a writer that returns None, e.g. Parquet without pyarrow, wrote nothing)."""
+    from tqdm import tqdm
+
+    files = []
+    with tqdm(steps, desc="writing", unit="file", disable=not progress, leave=False,
+              file=sys.stderr) as bar:
+        for name, write in bar:
+            bar.set_postfix_str(str(out / name))
+            result = write(out / name)
+            if isinstance(result, list):
+                files += [Path(r) for r in result]
+            elif result is not None and (out / name).exists():
+                files.append(out / name)
+    return files
 
 
 def _register_step(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("step", help="closed-loop step response in simulation",
                        description="Simulate a step on one DOF in a control mode (controller, "
                        "allocator, thrust curves and the 6-DOF simulator) and write log.csv (and "
-                       "log.parquet), step.png and summary.json (rise_time_s 10-90 %%, "
-                       "overshoot_percent, settling_time_s 2 %% band, steady_state_error, "
-                       "max_thrust_N). VALUE in SI units: m, rad, m/s.")
+                       "log.parquet), step.png and summary.json (rise_time_s 10-90 %, "
+                       "overshoot_percent, settling_time_s 2 % band, steady_state_error, "
+                       "max_thrust_N). Prints a summary with a verdict first, then the details. "
+                       "VALUE in SI units: m, rad, m/s.")
     p.add_argument("vehicle", help="vehicle YAML file")
     p.add_argument("--mode", required=True, help="control mode of the vehicle")
     p.add_argument("--dof", required=True, help="DOF to step (canonical name or alias)")
@@ -85,6 +141,7 @@ def _register_step(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--control-rate", type=float, default=20.0, help="control rate, Hz (default 20)")
     p.add_argument("--physics-rate", type=float, default=1000.0, help="physics rate, Hz (default 1000)")
     p.add_argument("--current", default="", help="ocean current north,east,down in m/s")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_step)
 
 
@@ -106,15 +163,26 @@ def _sim(args: argparse.Namespace) -> int:
         nav_options["imu_preset"] = args.imu_preset
     if args.dvl_preset:
         nav_options["dvl_preset"] = args.dvl_preset
+    if not args.json:
+        print(f"simulating {args.mission} (navigation: {args.nav}) ...", file=sys.stderr, flush=True)
     res = missions.run_mission(args.mission, duration_s=args.duration, operator=operator,
                                navigation=args.nav, nav_seed=args.nav_seed, **nav_options)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    res.log.to_csv(out / "log.csv")
-    parquet = res.log.to_parquet(out / "log.parquet")
-    missions.write_summary(res.summary, out / "summary.json")
-    files = [] if args.no_plots else plot_mission(res, out)
     s = res.summary
+    if not args.json:
+        print(mission_summary_text(s))
+    steps = [("log.csv", lambda p: res.log.to_csv(p)),
+             ("log.parquet", lambda p: res.log.to_parquet(p)),
+             ("summary.json", lambda p: missions.write_summary(s, p))]
+    if not args.no_plots:
+        steps.append(("path3d.png, actuators.png, states.png", lambda p: plot_mission(res, out)))
+    files = write_outputs(out, steps, progress=not args.json)
+    if args.json:
+        print(json.dumps({**s, "files": [str(f) for f in files]}, indent=2, default=str))
+        return 0
+    print("  wrote " + ", ".join(_file_text(f) for f in files))
+    print("details:")
     for key in ("mission", "vehicle", "waypoints_reached", "waypoints_total", "cross_track_rms_m",
                 "cross_track_max_m", "depth_rms_m", "time_s", "max_thrust_N", "servo_angle_range_rad",
                 "real_time_factor", "thrust_change_switch_peak_N", "thrust_change_tracking_peak_N",
@@ -122,18 +190,43 @@ def _sim(args: argparse.Namespace) -> int:
                 "nav_depth_rms_m", "nav_heading_rms_deg", "nav_position_nees_mean", "nav_nis_mean",
                 "nav_updates_rejected"):
         if key in s:
-            print(f"{key:>30}: {s[key]}")
+            v = s[key]
+            text = (figure(v, digits=4) if isinstance(v, float) else
+                    "[" + ", ".join(figure(x, digits=4) for x in v) + "]" if isinstance(v, list)
+                    else str(v))
+            print(f"{key:>30}: {text}")
     for seg in s["segments"]:
         if "cross_track_rms_m" in seg:
-            depth = f"{seg['depth_rms_m']:.3f} m" if "depth_rms_m" in seg else "n/a (z not the path's)"
-            print(f"  segment {seg['segment']}: length {seg['length_m']:.1f} m, cross-track rms "
-                  f"{seg['cross_track_rms_m']:.3f} m (max {seg['cross_track_max_m']:.3f}), depth rms {depth}")
+            depth = figure(seg["depth_rms_m"], "m") if "depth_rms_m" in seg else "n/a (z not the path's)"
+            print(f"  segment {seg['segment']}: length {figure(seg['length_m'], 'm')}, cross-track rms "
+                  f"{figure(seg['cross_track_rms_m'], 'm')} (max {figure(seg['cross_track_max_m'], 'm')}),"
+                  f" depth rms {depth}")
     for a in s["operator"]:
         print(f"  operator at {a['time_s']:g} s -> {a['state']}: " +
               ("accepted" if a["accepted"] else f"refused ({a['reason']})"))
-    print(f"wrote {out / 'log.csv'}" + (f", {parquet}" if parquet else "") + f", {out / 'summary.json'}" +
-          "".join(f", {f}" for f in files))
     return 0
+
+
+def mission_summary_text(s: dict) -> str:
+    """The human summary of ``mvp-gnc sim``: what was reached, the tracking figures with units, and
+    a verdict (every waypoint reached, and the helm in its end state)."""
+    reached, total = s["waypoints_reached"], s["waypoints_total"]
+    lines = [f"mission {s['mission']} ({s['vehicle']}): {reached}/{total} waypoints reached, "
+             f"final state {s['final_state']} at {figure(s['time_s'], 's')}"]
+    lines.append(f"  cross-track rms {figure(s['cross_track_rms_m'], 'm')} (max "
+                 f"{figure(s['cross_track_max_m'], 'm')}), depth rms {figure(s['depth_rms_m'], 'm')}, "
+                 f"max thrust {figure(s['max_thrust_N'], 'N')}, "
+                 f"{figure(s['real_time_factor'], digits=2)}x real time")
+    if "nav_horizontal_rms_m" in s:
+        lines.append(f"  navigation (EKF vs truth): horizontal rms {figure(s['nav_horizontal_rms_m'], 'm')}"
+                     f" (final {figure(s['nav_horizontal_final_m'], 'm')}), depth rms "
+                     f"{figure(s['nav_depth_rms_m'], 'm')}, heading rms "
+                     f"{figure(s['nav_heading_rms_deg'], 'deg')}")
+    ok = reached == total
+    lines.append("  " + verdict(ok, "every waypoint reached", f"{total - reached} waypoint(s) NOT reached",
+                                "run longer (--duration) or look at states.png and path3d.png: a "
+                                "behavior that timed out, or a mode that cannot hold the path"))
+    return "\n".join(lines)
 
 
 def _register_sim(sub: argparse._SubParsersAction) -> None:
@@ -146,7 +239,8 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
                        "segment switches vs line tracking; with --nav ekf also the navigation error "
                        "against the true state: nav_horizontal_rms_m, nav_horizontal_final_m, "
                        "nav_depth_rms_m, nav_heading_rms_deg, nav_position_nees_mean, nav_nis_mean) "
-                       "and path3d.png, actuators.png, states.png.")
+                       "and path3d.png, actuators.png, states.png. Prints a summary with a verdict first, "
+                       "then the details.")
     p.add_argument("mission", help="mission YAML file")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--duration", type=float, default=None, help="simulated seconds (default: the mission's)")
@@ -162,6 +256,7 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
                    help="override the vehicle's IMU preset")
     p.add_argument("--dvl-preset", choices=("a50", "dvl_0p2"), default=None,
                    help="override the vehicle's DVL preset")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_sim)
 
 
@@ -197,9 +292,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_NEGATIVE_LIST = re.compile(r"^-\d[\d.eE+-]*(,[-+]?[\d.eE+-]+)+$")
+
+
+def _attach_negative_lists(argv: Sequence[str]) -> list[str]:
+    """``--flag -5,5`` -> ``--flag=-5,5``: argparse takes a value that starts with '-' for an option
+    unless it is one plain negative number; comma lists (--command-range, --current) need this."""
+    out: list[str] = []
+    for a in argv:
+        if out and out[-1].startswith("--") and "=" not in out[-1] and _NEGATIVE_LIST.match(a):
+            out[-1] = f"{out[-1]}={a}"
+        else:
+            out.append(a)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_attach_negative_lists(sys.argv[1:] if argv is None else list(argv)))
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,49 @@ def _vec(v: Any, digits: int = 3) -> str:
 
 def _num(x: float) -> str:
     return "inf" if np.isinf(x) else f"{x:g}"
+
+
+def figure(value: float, unit: str = "", digits: int = 3) -> str:
+    """``value`` rounded to ``digits`` significant digits, in plain notation, with its unit
+    (``figure(5.949999999999999, "s")`` -> ``"5.95 s"``); ``nan`` -> ``"n/a"``.
+
+    Parameters
+    ----------
+    value : float
+        The figure.
+    unit : str
+        Its unit (``m``, ``s``, ``%``...), appended after a space; empty: none.
+    digits : int
+        Significant digits (default 3).
+
+    Returns
+    -------
+    str
+    """
+    x = float(value)
+    if math.isnan(x):
+        return "n/a"
+    if math.isinf(x):
+        text = "inf" if x > 0 else "-inf"
+    elif x == 0.0:
+        text = "0"
+    elif abs(x) < 1e-4:  # numerical noise or a tiny figure: no run of zeros
+        text = f"{x:.{digits}g}"
+    else:
+        decimals = max(0, digits - 1 - int(math.floor(math.log10(abs(x)))))
+        text = f"{round(x, decimals):.{decimals}f}"
+        if text.lstrip("-").strip("0.") == "":  # rounded to zero
+            text = "0"
+    if not unit:
+        return text
+    return f"{text} {unit}"
+
+
+def verdict(ok: bool, good: str, bad: str, hint: str = "") -> str:
+    """The one-line verdict of a summary: ``verdict: <good>``, or ``verdict: <BAD>: <hint>``."""
+    if ok:
+        return f"verdict: {good}"
+    return f"verdict: {bad}" + (f" -> {hint}" if hint else "")
 
 
 def vehicle_summary(vehicle: Vehicle) -> dict[str, Any]:
@@ -74,6 +118,22 @@ def vehicle_summary(vehicle: Vehicle) -> dict[str, Any]:
     }
 
 
+def vehicle_headline(vehicle: Vehicle, path: str) -> str:
+    """The first line ``mvp-gnc check`` prints: valid, what it holds, how many warnings."""
+    n_art = sum(1 for t in vehicle.thrusters if t.kind == ThrusterKind.articulated)
+    kinds = f"{len(vehicle.thrusters)} thrusters" + (f" ({n_art} articulated)" if n_art else "")
+    n = len(vehicle.warnings)
+    return (f"OK: {path} is a valid vehicle ({vehicle.name}: {kinds}, "
+            f"{len(vehicle.control_modes)} control modes, {len(vehicle.sensors)} sensors)" +
+            (f"; {n} warning(s), listed at the end" if n else "; no warnings"))
+
+
+def _table(rows: list[list[str]], indent: str = "    ") -> list[str]:
+    """Rows of cells as aligned text: each column as wide as its widest cell, two spaces apart."""
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    return [indent + "  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+
+
 def format_vehicle(vehicle: Vehicle) -> str:
     """The summary as text for a person."""
     s = vehicle_summary(vehicle)
@@ -91,27 +151,30 @@ def format_vehicle(vehicle: Vehicle) -> str:
         f"articulated; {s['num_allocation_columns']} allocation columns), poses in the body frame "
         "(FRD, origin at the CG)"
     )
-    w = max([14] + [len(t["name"]) + 2 for t in s["thrusters"]])
-    header = (f"    {'name':<{w}}{'kind':<12}{'position_m':<27}{'direction':<27}"
-              f"{'limits_N':<16}{'curve range N (at u)':<34}{'effective N'}")
-    lines.append(header)
+    rows = [["name", "kind", "position_m", "direction", "limits_N", "curve range N (at u)",
+             "effective N"]]
+    extra: dict[int, list[str]] = {}
     for t in s["thrusters"]:
         lo, hi = t["curve_force_range_N"]
         ulo, uhi = t["curve_usable_command"]
-        curve = f"{lo:.2f} ({ulo:+.3f}) .. {hi:.2f} ({uhi:+.3f})"
-        lim = f"{_num(t['limits_N'][0])} .. {_num(t['limits_N'][1])}"
-        eff = f"{t['effective_limits_N'][0]:.2f} .. {t['effective_limits_N'][1]:.2f}"
-        lines.append(f"    {t['name']:<{w}}{t['kind']:<12}{_vec(t['position_m']):<27}"
-                     f"{_vec(t['direction']):<27}{lim:<16}{curve:<34}{eff}")
+        rows.append([t["name"], t["kind"], _vec(t["position_m"]), _vec(t["direction"]),
+                     f"{_num(t['limits_N'][0])} .. {_num(t['limits_N'][1])}",
+                     f"{lo:.2f} ({ulo:+.3f}) .. {hi:.2f} ({uhi:+.3f})",
+                     f"{t['effective_limits_N'][0]:.2f} .. {t['effective_limits_N'][1]:.2f}"])
+        notes = []
         if t["dead_band"] != [0.0, 0.0]:
-            lines.append(f"      dead band: commands {t['dead_band'][0]:+.4f} .. {t['dead_band'][1]:+.4f}")
+            notes.append(f"      dead band: commands {t['dead_band'][0]:+.4f} .. {t['dead_band'][1]:+.4f}")
         if "articulation" in t:
             a = t["articulation"]
-            lines.append(
+            notes.append(
                 f"      servo axis {_vec(a['axis_in_body_frame'])} (body), angles "
                 f"{a['angle_limits_rad'][0]:+.3f} .. {a['angle_limits_rad'][1]:+.3f} rad, "
                 f"{a['speed_rad_s']:g} rad/s, {'reversible' if a['reversible'] else 'forward thrust only'}"
             )
+        extra[len(rows) - 1] = notes
+    for i, line in enumerate(_table(rows)):
+        lines.append(line)
+        lines.extend(extra.get(i, []))
     if s["sensors"]:
         lines.append("  sensors: " + ", ".join(
             f"{x['name']} ({x['type']}, {x['rate_Hz']:g} Hz at {_vec(x['position_m'])} m)"

@@ -95,15 +95,47 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
-    lo, hi = res["nees_bounds"]
-    print(f"position NEES (3 DOF), {res['runs']} runs x {res['nees_samples'] // res['runs']} samples: "
-          f"ANEES {res['anees']:.3f}, 95 % bounds [{lo:.3f}, {hi:.3f}] -> "
-          f"{'inside' if res['nees_ok'] else 'OUTSIDE'}")
-    lo, hi = res["nis_bounds"]
-    print(f"NIS over {res['nis_dimensions']} update dimensions: mean per dimension {res['nis_mean']:.4f}, "
-          f"95 % bounds [{lo:.4f}, {hi:.4f}] -> {'inside' if res['nis_ok'] else 'OUTSIDE'}")
-    print(f"rejected updates (all runs, incl. no bottom lock and gated): {res['rejected']}")
+    print(format_summary(res))
     return 0
+
+
+def _side(value: float, bounds: list[float]) -> str:
+    return "inside" if bounds[0] <= value <= bounds[1] else (
+        "ABOVE" if value > bounds[1] else "BELOW")
+
+
+def format_summary(res: dict[str, Any]) -> str:
+    """What ``mvp-gnc nav-consistency`` prints: ANEES and NIS with their 95 % bounds, a verdict and,
+    when a figure is outside its bounds, what it means and what to try."""
+    from .describe import figure, verdict
+
+    nees, nis = _side(res["anees"], res["nees_bounds"]), _side(res["nis_mean"], res["nis_bounds"])
+    lo, hi = res["nees_bounds"]
+    nlo, nhi = res["nis_bounds"]
+    lines = [f"EKF consistency over {res['runs']} seeded closed-loop runs "
+             f"(1 = a covariance that matches the errors):",
+             f"  position NEES per DOF {figure(res['anees_per_dof'])} (ANEES {figure(res['anees'])} "
+             f"over 3 DOF, 95 % band {figure(lo)} .. {figure(hi)}) -> {nees}",
+             f"  NIS per dimension {figure(res['nis_mean'], digits=4)} (95 % band {figure(nlo, digits=4)}"
+             f" .. {figure(nhi, digits=4)}) -> {nis}"]
+    hints = []
+    if nees == "ABOVE":
+        hints.append("position errors are larger than the filter's covariance says (over-confident): "
+                     "an error the filter does not model (try --white-sensors to see whether the "
+                     "sensors' constant errors are the cause), or process noise too low")
+    elif nees == "BELOW":
+        hints.append("the covariance is larger than the errors (conservative): the process or "
+                     "sensor noise in the filter is set above the simulated one")
+    if nis == "ABOVE":
+        hints.append("innovations larger than predicted: measurement noise or process noise set "
+                     "too low for these sensors")
+    elif nis == "BELOW":
+        hints.append("innovations smaller than predicted: the sensors' noise in the filter is set "
+                     "higher than the simulated one")
+    lines.append("  " + verdict(not hints, "consistent: both inside their 95 % bands",
+                                "OUTSIDE a 95 % band", "; ".join(hints)))
+    lines.append(f"  rejected updates (all runs, incl. no bottom lock and gated): {res['rejected']}")
+    return "\n".join(lines)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -111,7 +143,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("nav-consistency", help="NEES / NIS of the EKF over seeded closed-loop runs",
                        description="Seeded Monte Carlo runs of the closed loop on the EKF's estimate "
                        "with the vehicle's simulated sensors: prints the time-averaged position NEES "
-                       "and the NIS per dimension with their 95 %% chi-square bounds.")
+                       "and the NIS per dimension with their 95 % chi-square bounds.")
     p.add_argument("--vehicle", default="examples/alpha/vehicle.yaml", help="vehicle YAML (default ALPHA)")
     p.add_argument("--runs", type=int, default=50, help="seeded runs (default 50)")
     p.add_argument("--duration", type=float, default=120.0, help="seconds per run (default 120)")

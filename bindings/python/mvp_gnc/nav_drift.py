@@ -163,13 +163,28 @@ def study(vehicle: str | Path, *, seeds: int = 20, distance_m: float = 1000.0,
 
 
 def plot(runs: list[dict[str, Any]], path: str | Path) -> Path:
-    """Error vs distance, one panel per path, one colour per preset pair (every seed drawn thin)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Saves :func:`drift_figure` to ``path`` (PNG) and returns the path."""
+    drift_figure(runs).savefig(path, dpi=110)
+    return Path(path)
+
+
+def drift_figure(runs: list[dict[str, Any]]):
+    """Error vs distance, one panel per path, one colour per preset pair (every seed drawn thin).
+
+    Parameters
+    ----------
+    runs : list of dict
+        Runs of :func:`fly` (the second result of :func:`study`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
 
     paths = sorted({r["path"] for r in runs}, key=PATHS.index)
-    fig, axes = plt.subplots(1, len(paths), figsize=(6 * len(paths), 4.5), squeeze=False)
+    fig = Figure(figsize=(6 * len(paths), 4.5), layout="constrained")
+    axes = fig.subplots(1, len(paths), squeeze=False)
     colours = dict(zip(PAIRS, ("tab:red", "tab:orange", "tab:blue", "tab:green")))
     for ax, p in zip(axes[0], paths):
         seen = set()
@@ -184,14 +199,11 @@ def plot(runs: list[dict[str, Any]], path: str | Path) -> Path:
         top = max(float(r["curve"][0][-1]) for r in runs if r["path"] == p)
         ax.plot([0, top], [0, 0.01 * top], "k--", lw=1, label="1 % of distance")
         ax.set_title(f"{p}: horizontal error of the estimate, no GPS")
-        ax.set_xlabel("distance travelled (m)")
-        ax.set_ylabel("horizontal error (m)")
+        ax.set_xlabel("distance travelled [m]")
+        ax.set_ylabel("horizontal error [m]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return fig
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -206,12 +218,24 @@ def _run(args: argparse.Namespace) -> int:
                           speed_m_s=args.speed, align_heading_deg=args.align_heading_deg,
                           progress=not args.no_progress)
     import pandas as pd
+
+    from .describe import figure, verdict
+    print(f"dead-reckoning drift without GPS: final horizontal error / distance travelled, mean of "
+          f"{args.seeds} seeded run(s) over {figure(args.distance, 'm')}")
+    goal = summary[(summary["imu"] == "tactical") & (summary["dvl"] == "dvl_0p2")]
+    for _, row in summary.iterrows():
+        marked = " (goal < 1 %)" if (row["imu"], row["dvl"]) == ("tactical", "dvl_0p2") else ""
+        print(f"  {row['path']:<10} {row['imu']} + {row['dvl']}: drift {figure(row['drift_pct'], '%')}"
+              f"{marked} (final error {figure(row['final_error_m'], 'm')})")
+    met = bool(len(goal)) and bool((goal["drift_pct"] < 1.0).all())
+    if len(goal):
+        print("  " + verdict(met, "goal met: the tactical IMU with the 0.2 % DVL drifts < 1 % of the distance",
+                             "goal NOT met (tactical + dvl_0p2 >= 1 %)",
+                             "compare drift with heading_explains in the details: a heading error "
+                             "explains most drift (--align-heading-deg)"))
+    print("details (drift and heading_explains in %, distances in m):")
     with pd.option_context("display.width", 160, "display.max_columns", 20):
         print(summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
-    goal = summary[(summary["imu"] == "tactical") & (summary["dvl"] == "dvl_0p2")]
-    for _, row in goal.iterrows():
-        print(f"goal (< 1 %): {row['path']} tactical + dvl_0p2: {row['drift_pct']:.3f} % "
-              f"{'met' if row['drift_pct'] < 1.0 else 'NOT met'}")
     if args.csv:
         summary.to_csv(args.csv, index=False)
     if args.plot:
@@ -225,7 +249,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Fly a straight transect and a lawnmower underwater without GPS "
                        "(DVL + IMU + depth, plus the magnetic AHRS with the MEMS IMU) on the EKF's "
                        "estimate, SEEDS seeded runs for each IMU (mems, tactical) x DVL (a50, dvl_0p2) "
-                       "preset pair; print the mean final horizontal error / distance travelled (%%) "
+                       "preset pair; print the mean final horizontal error / distance travelled (%) "
                        "and the part the mean heading error explains (sin x distance); plot error "
                        "vs distance.")
     p.add_argument("--vehicle", default="examples/alpha/vehicle.yaml", help="vehicle YAML (default ALPHA)")

@@ -229,20 +229,36 @@ def compare(table: FixTable, **fuse_kwargs) -> Comparison:
 
 
 def plot_tracks(table: FixTable, comparison: Comparison, path: str | Path) -> Path:
-    """Plan view of raw fixes, the vendor's track and ours; x and y against time; NIS against time."""
-    import matplotlib
+    """Saves :func:`tracks_figure` to ``path`` (PNG) and returns the path."""
+    out = Path(path)
+    tracks_figure(table, comparison).savefig(out, dpi=110)
+    return out
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+
+def tracks_figure(table: FixTable, comparison: Comparison):
+    """Plan view of raw fixes, the vendor's track and ours; x and y against time; NIS against time.
+
+    Parameters
+    ----------
+    table : FixTable
+        The log (:func:`load_waterlinked`).
+    comparison : Comparison
+        Its :func:`compare`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
 
     track, raw, ven = comparison.track, table.raw[~table.raw["repeat"]], table.vendor
-    fig = plt.figure(figsize=(12, 8))
+    fig = Figure(figsize=(12, 8), layout="constrained")
     ax = fig.add_subplot(2, 2, (1, 3))
     ax.plot(raw["y_m"], raw["x_m"], ".", ms=3, color="0.6", label="raw fixes")
     ax.plot(ven["y_m"], ven["x_m"], "-", lw=1.2, label="vendor filtered")
     ax.plot(track["y_m"], track["x_m"], "-", lw=1.2, label="constant-velocity KF (ours)")
-    ax.set_xlabel("y, m")
-    ax.set_ylabel("x, m")
+    ax.set_xlabel("y [m]")
+    ax.set_ylabel("x [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="best")
     ax.set_title("plan view")
@@ -251,8 +267,8 @@ def plot_tracks(table: FixTable, comparison: Comparison, path: str | Path) -> Pa
         ax2.plot(raw["t_s"], raw[col], ".", ms=2, color="0.6")
         ax2.plot(ven["t_s"], ven[col], "-", lw=1, label=f"vendor {name}")
         ax2.plot(track["t_s"], track[col], "-", lw=1, label=f"ours {name}")
-    ax2.set_xlabel("t, s")
-    ax2.set_ylabel("position, m")
+    ax2.set_xlabel("time [s]")
+    ax2.set_ylabel("position [m]")
     ax2.legend(loc="best", fontsize=7)
     f = comparison.figures
     ax2.set_title(f"calm {f['calm_start_s']:.0f}–{f['calm_end_s']:.0f} s: vendor lag "
@@ -262,22 +278,65 @@ def plot_tracks(table: FixTable, comparison: Comparison, path: str | Path) -> Pa
     ax3.semilogy(track["t_s"], np.maximum(track["nis"], 1e-3), ".", ms=3)
     ax3.axhline(3.0, color="k", lw=1, label="E[NIS] = 3")
     ax3.axhline(f["gate_nis"], color="r", lw=1, label="gate")
-    ax3.set_xlabel("t, s")
-    ax3.set_ylabel("NIS")
+    ax3.set_xlabel("time [s]")
+    ax3.set_ylabel("NIS [-]")
     ax3.set_title(f"mean NIS {f['nis_mean_all']:.2f} "
                   f"(calm: {f['calm_nis_mean']:.2f}, 95 % if consistent: "
                   f"{f['calm_nis_mean_95_low']:.2f}–{f['calm_nis_mean_95_high']:.2f})")
     ax3.legend(loc="best", fontsize=7)
-    fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    fig.suptitle(f"acoustic fixes of {Path(table.source).name or 'the log'}: raw, vendor-filtered "
+                 "and our constant-velocity Kalman filter")
+    return fig
 
 
 def format_figures(figures: dict) -> str:
-    return "\n".join(f"{k:>36}: {v:.4g}" if isinstance(v, float) else f"{k:>36}: {v}"
+    """Every figure, one per line (the details under :func:`format_summary`)."""
+    return "\n".join(f"{k:>40}: {v:.4g}" if isinstance(v, float) else f"{k:>40}: {v}"
                      for k, v in figures.items())
+
+
+def nis_verdict(figures: dict) -> tuple[bool, str]:
+    """(consistent, hint): whether the calm stretch's mean NIS lies in its 95 % interval, and what
+    to change when not."""
+    f = figures
+    ok = f["calm_nis_mean_95_low"] <= f["calm_nis_mean"] <= f["calm_nis_mean_95_high"]
+    if ok:
+        return True, ""
+    scale = f["calm_std_scale"]
+    if f["calm_nis_mean"] > f["calm_nis_mean_95_high"]:
+        return False, (f"the innovations are larger than the fixes' std_m and the motion model "
+                       f"allow: raise --acceleration-noise (now {f['acceleration_noise_m2_s3']:g} "
+                       f"m^2/s^3), or the fixes' noise is about {scale:.2f} x their std_m")
+    return False, (f"the innovations are smaller than predicted: the fixes' std_m overstates their "
+                   f"noise (about {scale:.2f} x would fit the calm fixes' median NIS), or "
+                   f"--acceleration-noise (now {f['acceleration_noise_m2_s3']:g} m^2/s^3) is too high")
+
+
+def format_summary(figures: dict) -> str:
+    """The human summary ``mvp-gnc nav-fixes`` prints first: counts, the vendor's lag and the RMS
+    differences, the calm stretch, and a verdict on the filter's consistency (NIS)."""
+    from .describe import figure, verdict
+
+    f = figures
+    ok, hint = nis_verdict(f)
+    lines = [
+        f"acoustic fixes over {figure(f['duration_s'], 's')}: {f['fixes_raw']} raw rows, "
+        f"{f['fixes_new']} new fixes, {f['fixes_fused']} fused, {f['fixes_rejected']} rejected by "
+        f"the gate (NIS > {figure(f['gate_nis'])})",
+        f"  vendor track vs ours: lags by {figure(f['lag_vendor_behind_track_s'], 's')} "
+        f"(behind the raw fixes {figure(f['lag_vendor_behind_raw_s'], 's')}), RMS difference "
+        f"{figure(f['rms_track_vs_vendor_m'], 'm')}",
+        f"  calm stretch = the longest run of fixes without a gate rejection: "
+        f"{figure(f['calm_start_s'], 's')} .. {figure(f['calm_end_s'], 's')}; there the vendor "
+        f"lags by {figure(f['calm_lag_vendor_behind_track_s'], 's')}, RMS difference "
+        f"{figure(f['calm_rms_track_vs_vendor_m'], 'm')} "
+        f"({figure(f['calm_rms_track_vs_vendor_lag_removed_m'], 'm')} with the lag removed)",
+        f"  calm mean NIS {figure(f['calm_nis_mean'])} (expected {figure(f['nis_expected'])}, "
+        f"95 % interval {figure(f['calm_nis_mean_95_low'])} .. {figure(f['calm_nis_mean_95_high'])})",
+        "  " + verdict(ok, "consistent: the filter's covariance matches its innovations",
+                       "NIS OUTSIDE its 95 % interval", hint),
+    ]
+    return "\n".join(lines)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -286,10 +345,14 @@ def _run(args: argparse.Namespace) -> int:
                   depth_std_m=args.depth_std, gate_probability=args.gate_probability)
     if args.json:
         print(json.dumps(cmp.figures, indent=2))
-    else:
-        print(format_figures(cmp.figures))
+        if args.plot:
+            plot_tracks(table, cmp, args.plot)
+        return 0
+    print(format_summary(cmp.figures))
     if args.plot:
-        print(f"wrote {plot_tracks(table, cmp, args.plot)}")
+        print(f"  wrote {plot_tracks(table, cmp, args.plot)}")
+    print("details (s, m, m^2/s^3; NIS dimensionless):")
+    print(format_figures(cmp.figures))
     return 0
 
 
@@ -297,10 +360,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     """The ``mvp-gnc nav-fixes`` subcommand."""
     p = sub.add_parser("nav-fixes", help="fuse acoustic position fixes, compare with the vendor's track",
                        description="Run the constant-velocity Kalman filter over the raw fixes of a "
-                       "Water Linked raw-and-filtered CSV and print: the vendor track's lag behind "
+                       "Water Linked raw-and-filtered CSV and print a summary with a verdict, then "
+                       "the details: the vendor track's lag behind "
                        "ours and behind the raw fixes (cross-correlation), RMS horizontal "
-                       "differences, and the innovation statistics (mean NIS against its chi-square "
-                       "expectation and 95 %% interval, gate rejections).")
+                       "differences, over the whole log and its calm stretch (the longest run of "
+                       "fixes without a gate rejection), and the innovation statistics (mean NIS against its chi-square "
+                       "expectation and 95 % interval, gate rejections).")
     p.add_argument("log", help="waterlinked_raw_and_filtered.csv")
     p.add_argument("--acceleration-noise", type=float, default=DEFAULT_ACCELERATION_NOISE_M2_S3,
                    help="white-acceleration spectral density q, m^2/s^3 "
