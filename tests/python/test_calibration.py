@@ -305,14 +305,14 @@ def test_piecewise_fit_writes_a_block_the_loader_reads(tmp_path):
         assert not c.saturated and back.force(c.command) == pytest.approx(target, abs=1e-9)
 
 
-def test_notebook_runs():
+def test_notebook_runs(tmp_path):
     need_shared()
     nbformat = pytest.importorskip("nbformat")
-    nbclient = pytest.importorskip("nbclient")
+    pytest.importorskip("nbclient")
+    from conftest import notebook_images, run_notebook
+
     path = REPO / "notebooks" / "fit_t200_thrust_curve.ipynb"
-    nb = nbformat.read(path, as_version=4)
-    assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code"), \
-        "store the notebook without outputs"
-    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
-                                     resources={"metadata": {"path": str(path.parent)}})
-    client.execute()
+    stored = nbformat.read(path, as_version=4)
+    assert len(notebook_images(stored)) >= 2, "store the notebook with its figures (GitHub shows them)"
+    nb = run_notebook(path, cwd=tmp_path)  # from another working directory than notebooks/
+    assert len(notebook_images(nb)) >= 2  # figures inline, not swallowed by a non-GUI backend
