@@ -1,6 +1,6 @@
 # The paper's simulated survey: the articulated-thruster AUV follows 5 waypoints (5 line segments
 # from where it starts, each ramping between its own end depths: 0-2, 2-4, 4-3, 3-5, 5-3 m) in the 5-DOF mode flight5 (u, z, roll, pitch, yaw),
-# then comes up to the surface. It starts awash and waits 30 s there for GPS fixes (5 Hz,
+# then comes up to the surface (awash, 0.08 m, when the run ends). It starts awash and waits 30 s there for GPS fixes (5 Hz,
 # 1.5 m): the EKF's start position error (0.5 m 1-sigma) shrinks to ~0.12 m before the dive; the
 # tactical IMU (no magnetic heading) then holds heading by gyro alone underwater. Run it: mvp-gnc sim examples/articulated_auv/survey.yaml --out out/
 # Schema: docs/missions.md. NED metres about the datum; depths in m below the surface.
@@ -76,4 +76,4 @@ simulation:
   initial_state: {z: 0.1}
   slew_limits: false          # the switch-spike criterion is measured without slew limits
   end_state: finished
-  end_after_s: 0.0
+  end_after_s: 20.0            # hold the surface 20 s: the run ends awash (0.08 m), not on the way up
