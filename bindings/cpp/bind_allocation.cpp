@@ -2,8 +2,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdio>
+#include <string>
+
 #include "mvp/allocation/allocator.hpp"
 #include "mvp/allocation/qp_solver.hpp"
+#include "mvp/runtime/closed_loop.hpp"
 #include "dof_args.hpp"
 #include "numpy_args.hpp"
 
@@ -16,6 +20,38 @@ py::list dof_names(DofSet s) {
   py::list out;
   for (Dof d : s.to_vector()) out.append(to_string(d));
   return out;
+}
+
+// allocate()'s DOF selection: `mode_or_dofs`, or `dofs=` (its former name, still taken).
+py::object mode_or_dofs_arg(const py::object& given, const py::kwargs& kwargs, const char* method) {
+  py::object selection = given;
+  for (const auto& item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (key != "dofs" || !selection.is_none()) {
+      throw py::type_error(std::string(method) + "() got an unexpected keyword argument '" + key + "'");
+    }
+    selection = py::reinterpret_borrow<py::object>(item.second);
+  }
+  if (selection.is_none()) {
+    throw InputError("mode_or_dofs", "(missing)", "expected a control mode name or DOF names");
+  }
+  return selection;
+}
+
+// The control period allocate() assumes when none is given: the closed loop's default rate, taken
+// from its settings (the one place that default lives).
+double control_period(const py::object& dt) {
+  return dt.is_none() ? 1.0 / ClosedLoopSettings{}.control_rate_Hz : dt.cast<double>();
+}
+
+std::string vector_text(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  char buf[32];
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", v[i]);
+    out += buf;
+  }
+  return out + "]";
 }
 
 // A Python-owned Allocator that remembers its vehicle (for mode names).
@@ -125,7 +161,17 @@ H must be symmetric positive definite. Sized once at construction; solve() alloc
       .def_readonly("status", &AllocationResult::status)
       .def_property_readonly("reason", [](const AllocationResult& r) { return std::string(r.reason); })
       .def_readonly("qp_status", &AllocationResult::qp_status)
-      .def_readonly("qp_iterations", &AllocationResult::qp_iterations);
+      .def_readonly("qp_iterations", &AllocationResult::qp_iterations)
+      .def("__repr__", [](const AllocationResult& r) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.4g", r.residual.norm());
+        const std::string status = to_string(r.status);
+        const std::string reason = r.reason;
+        return "AllocationResult(status=" + status +
+               (reason.empty() || reason == status ? "" : " (" + reason + ")") + ", dofs=" + r.dofs.to_string() +
+               ", forces_N=" + vector_text(r.forces_N) + ", commands=" + vector_text(r.commands) +
+               ", |residual|=" + buf + ")";
+      });
 
   py::class_<PyAllocator>(m, "Allocator", R"doc(
 Thruster allocator for a vehicle (paper Eqs. 1-8): allocation matrix 12 × (N + 2M) from the thruster
@@ -141,23 +187,41 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
            py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
            "(12, N + 2M) matrix at attitude (roll, pitch, yaw) rad and the current servo angles.")
       .def("allocate",
-           [](PyAllocator& a, const py::object& tau, const py::object& dofs,
-              const py::object& attitude, double dt) {
+           [](PyAllocator& a, const py::object& tau, const py::object& mode_or_dofs,
+              const py::object& attitude, const py::object& dt, const py::kwargs& kwargs) {
+             const py::object sel = mode_or_dofs_arg(mode_or_dofs, kwargs, "allocate");
              const Vector12 t = py_args::vector<12>(tau, "tau_desired");
              const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
-             return a.allocator.allocate(t, py_args::dofs(dofs, &a.vehicle), rpy, dt);
+             return a.allocator.allocate(t, py_args::dofs(sel, &a.vehicle, "mode_or_dofs"), rpy, control_period(dt));
            },
-           py::arg("tau_desired"), py::arg("dofs"), py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("dt") = 0.1,
-           "One cycle. tau_desired: (12,) desired wrench in DOF order (world rows x..yaw, body rows "
-           "u..r; N, N·m); dofs: a control mode name or DOF names; attitude: (3,) rad; dt: control "
-           "period, s. Returns an AllocationResult (a copy).")
+           py::arg("tau_desired"), py::arg("mode_or_dofs") = py::none(),
+           py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0), py::arg("dt") = py::none(),
+           R"doc(One allocation cycle: thruster forces, servo angles and commands for a desired wrench.
+
+Parameters
+----------
+tau_desired : array_like, shape (12,)
+    Desired wrench in DOF order: world rows x..yaw and body rows u..r, N and N·m.
+mode_or_dofs : str or sequence of str
+    A control mode of the vehicle ("flight") or DOF names (["u", "yaw"]); aliases accepted. The
+    former keyword ``dofs=`` is still taken.
+attitude : array_like, shape (3,)
+    Roll, pitch, yaw, rad (the world rows are rotated into the body with it).
+dt : float, optional
+    Control period, s (servo rate and slew limits). Default: the closed loop's, 1/20 Hz = 0.05 s.
+
+Returns
+-------
+AllocationResult
+    A copy: forces_N, commands, servo_angles_rad (N,), wrench_achieved, residual (12,), status.
+)doc")
       .def("qp_problem",
-           [](PyAllocator& a, const py::object& tau, const py::object& dofs,
-              const py::object& attitude, double dt) {
+           [](PyAllocator& a, const py::object& tau, const py::object& mode_or_dofs,
+              const py::object& attitude, const py::object& dt, const py::kwargs& kwargs) {
+             const py::object sel = mode_or_dofs_arg(mode_or_dofs, kwargs, "qp_problem");
              const Vector12 t = py_args::vector<12>(tau, "tau_desired");
              const Vector3 rpy = py_args::vector<3>(attitude, "attitude");
-             if (!a.allocator.build_problem(t, py_args::dofs(dofs, &a.vehicle), rpy, dt)) {
+             if (!a.allocator.build_problem(t, py_args::dofs(sel, &a.vehicle, "mode_or_dofs"), rpy, control_period(dt))) {
                throw InputError("tau_desired", "(this cycle)",
                                 std::string("no problem to build: ") + a.allocator.last().reason);
              }
@@ -171,11 +235,21 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
              d["b"] = Eigen::VectorXd(p.b);
              return d;
            },
-           py::arg("tau_desired"), py::arg("dofs"), py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("dt") = 0.1,
-           "The QP that allocate() would solve this cycle, without solving it: dict of H (n, n), "
-           "f (n,), lb, ub (n,), A (m, n), b (m,) for min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. "
-           "Does not change the allocator's state (servo angles, slew reference).")
+           py::arg("tau_desired"), py::arg("mode_or_dofs") = py::none(),
+           py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0), py::arg("dt") = py::none(),
+           R"doc(The QP that allocate() would solve this cycle, without solving it.
+
+Parameters
+----------
+tau_desired, mode_or_dofs, attitude, dt
+    As for allocate().
+
+Returns
+-------
+dict
+    H (n, n), f (n,), lb, ub (n,), A (m, n), b (m,) of min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. The
+    allocator's state (servo angles, slew reference) is not changed.
+)doc")
       .def("set_failed", [](PyAllocator& a, const py::object& which, bool failed) {
              int k = -1;
              if (py::isinstance<py::str>(which)) {
@@ -192,6 +266,24 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
              a.allocator.set_servo_angles(
                  py_args::dynamic_vector(angles, "servo_angles_rad", a.allocator.num_thrusters()));
            }, py::arg("servo_angles_rad"))
+      .def("failed", [](const PyAllocator& a, const py::object& which) {
+             int k = -1;
+             if (py::isinstance<py::str>(which)) {
+               const std::string name = which.cast<std::string>();
+               for (std::size_t i = 0; i < a.vehicle.thrusters.size(); ++i)
+                 if (a.vehicle.thrusters[i].name == name) k = static_cast<int>(i);
+               if (k < 0) throw InputError("thruster", name, "unknown thruster");
+             } else {
+               k = which.cast<int>();
+               if (k < 0 || k >= a.allocator.num_thrusters()) {
+                 throw InputError("thruster", std::to_string(k),
+                                  "expected an index in 0.." + std::to_string(a.allocator.num_thrusters() - 1));
+               }
+             }
+             return a.allocator.failed(k);
+           }, py::arg("thruster"), "Whether a thruster (name or index) is marked failed.")
+      .def_property_readonly("num_thrusters", [](const PyAllocator& a) { return a.allocator.num_thrusters(); },
+                             "Number of thrusters N.")
       .def("reset", [](PyAllocator& a) { a.allocator.reset(); })
       .def_property_readonly("num_columns", [](const PyAllocator& a) { return a.allocator.num_columns(); })
       .def_property_readonly("dof_weights", [](const PyAllocator& a) { return a.allocator.dof_weights(); })

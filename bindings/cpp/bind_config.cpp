@@ -1,4 +1,5 @@
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -57,8 +58,16 @@ void bind_config(py::module_& m) {
       .def_readonly("kind", &ThrusterConfig::kind)
       .def_readonly("pose", &ThrusterConfig::pose,
                     "Pose in the body frame; thrust along its +x (base frame at servo angle 0).")
-      .def_property_readonly("direction", &ThrusterConfig::direction,
-                             "Unit thrust direction in the body frame, shape (3,).")
+      .def_property_readonly("direction",
+                             [](const ThrusterConfig& t) {
+                               // A read-only array: the direction follows from the pose, so a
+                               // write to it would silently change nothing.
+                               py::array a = py::cast(Vector3(t.direction()));
+                               a.attr("setflags")(py::arg("write") = false);
+                               return a;
+                             },
+                             "Unit thrust direction in the body frame, shape (3,), read-only "
+                             "(it follows from the pose).")
       .def_readonly("thrust_curve", &ThrusterConfig::thrust_curve, "The thrust-curve block.")
       .def("curve", [](const ThrusterConfig& t) { return ThrustCurve(t.thrust_curve); },
            "A ThrustCurve built from this thruster's block.")

@@ -52,7 +52,8 @@ def test_allocate_by_dof_names_and_aliases(alpha: mvp_gnc.Vehicle) -> None:
 @pytest.mark.parametrize("kwargs,message", [
     ({"tau_desired": np.zeros(6)}, "tau_desired = shape (6,): expected shape (12,)"),
     ({"attitude": [0.0, 0.0]}, "attitude = shape (2,): expected shape (3,)"),
-    ({"dofs": ["altitude"]}, "dofs = altitude: expected a DOF"),
+    ({"dofs": ["altitude"]}, "mode_or_dofs = altitude: expected a DOF"),
+    ({"dofs": "hover"}, "mode_or_dofs = hover: expected a control mode of the vehicle (flight, "),
 ])
 def test_bad_arguments_raise_value_error(alpha: mvp_gnc.Vehicle, kwargs: dict, message: str) -> None:
     a = mvp_gnc.Allocator(alpha)
@@ -94,3 +95,39 @@ def test_qp_problem_is_what_allocate_solves(alpha: mvp_gnc.Vehicle) -> None:
     assert status == mvp_gnc.QpStatus.optimal
     r = a.allocate(tau, "flight", [0.0, 0.1, 0.2], 0.1)
     np.testing.assert_allclose(r.variables, x, atol=1e-9)
+
+
+def test_allocate_api_names_defaults_and_reprs(alpha: mvp_gnc.Vehicle) -> None:
+    a = mvp_gnc.Allocator(alpha)
+    tau = np.zeros(12)
+    tau[mvp_gnc.DOF_NAMES.index("u")] = 10.0
+    by_name = a.allocate(tau, mode_or_dofs="flight")
+    a.reset()
+    by_old_keyword = a.allocate(tau, dofs="flight")
+    np.testing.assert_array_equal(by_name.forces_N, by_old_keyword.forces_N)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'modes'"):
+        a.allocate(tau, modes="flight")
+    # the default period is the closed loop's (20 Hz), not 0.1 s: the servo rate limits show it
+    art = mvp_gnc.Allocator(mvp_gnc.load_vehicle(str(EXAMPLES / "articulated_auv" / "vehicle.yaml")))
+    big = np.zeros(12)
+    big[mvp_gnc.DOF_NAMES.index("u")] = 30.0
+    default = art.qp_problem(big, "flight5")
+    at_20_Hz, at_10_Hz = art.qp_problem(big, "flight5", dt=0.05), art.qp_problem(big, "flight5", dt=0.1)
+    for key in ("A", "b", "lb", "ub"):
+        np.testing.assert_array_equal(default[key], at_20_Hz[key])
+    assert not all(np.array_equal(default[k], at_10_Hz[k]) for k in ("A", "b", "lb", "ub"))
+    text = repr(by_name)
+    assert text.startswith("AllocationResult(status=") and "forces_N=[" in text and "|residual|=" in text
+    assert a.num_thrusters == len(alpha.thrusters) == 4
+    assert a.failed("surge") is False
+    a.set_failed("surge")
+    assert a.failed("surge") is True and a.failed(0) is True and a.failed(1) is False
+    with pytest.raises(ValueError, match="thruster = bogus: unknown thruster"):
+        a.failed("bogus")
+
+
+def test_thruster_direction_is_read_only(alpha: mvp_gnc.Vehicle) -> None:
+    d = alpha.thruster("surge").direction
+    assert d.shape == (3,) and not d.flags.writeable
+    with pytest.raises(ValueError):
+        d[0] = 5.0

@@ -315,3 +315,15 @@ def test_nav_fixes_tracks_figure_labelled(tmp_path) -> None:
     for ax in fig.axes:
         assert UNIT_RE.search(ax.get_xlabel()) and UNIT_RE.search(ax.get_ylabel())
         assert ax.get_legend() is not None and ax.get_title()
+
+
+def test_package_help_is_a_short_map_with_detail_one_level_down() -> None:
+    doc = mvp_gnc.__doc__
+    lines = doc.strip().splitlines()
+    assert len(lines) <= 25
+    assert "help(mvp_gnc.<name>)" in doc
+    for entry in ("load_vehicle", "Allocator", "mode_or_dofs", "step_response", "run_mission",
+                  "mvp_gnc.plots", "mvp_gnc.calibration"):
+        assert entry in doc, entry
+    params = mvp_gnc.Allocator.allocate.__doc__
+    assert "Parameters\n----------" in params and "Returns\n-------" in params

@@ -1,8 +1,16 @@
 """mvp-gnc: guidance, navigation and control for autonomous underwater vehicles.
 
-The C++ core (``mvp_gnc._core``) re-exported with a Python face. Conventions (docs/conventions.md):
-world frame NED, body frame FRD with its origin at the CG, DOFs in the order
-``x y z roll pitch yaw u v w p q r``, SI units, angles in radians, quaternions (w, x, y, z).
+World frame NED, body frame FRD about the CG, DOFs ``x y z roll pitch yaw u v w p q r``, SI units,
+radians, quaternions (w, x, y, z) (docs/conventions.md). Start here, then ``help(mvp_gnc.<name>)``:
+
+vehicle      load_vehicle(path) -> Vehicle (thrusters, body, sensors, control_modes, warnings)
+thrust       Vehicle.thruster(name).curve() -> ThrustCurve (command(force_N), force(command))
+allocation   Allocator(vehicle).allocate(tau_desired, mode_or_dofs) -> AllocationResult
+control      Controller, Pid (PID per DOF with anti-windup), ControllerSettings
+simulation   mvp_gnc.sim.step_response / run (closed loop in C++) -> log; mvp_gnc.plots figures
+missions     run_mission(path) -> result with summary, log and helm (docs/missions.md)
+navigation   mvp_gnc.navigation (error-state EKF), ConstantVelocityFilter, mvp_gnc.navigation_data
+tools        mvp_gnc.calibration (thrust-curve fits), the ``mvp-gnc`` command line
 
 >>> import mvp_gnc
 >>> vehicle = mvp_gnc.load_vehicle("examples/alpha/vehicle.yaml")   # doctest: +SKIP

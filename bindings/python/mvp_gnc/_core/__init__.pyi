@@ -570,9 +570,9 @@ class Thruster:
         Servo, or None when fixed.
         """
     @property
-    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def direction(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
         """
-        Unit thrust direction in the body frame, shape (3,).
+        Unit thrust direction in the body frame, shape (3,), read-only (it follows from the pose).
         """
     @property
     def effective_limits_N(self) -> Limits:
@@ -1028,6 +1028,8 @@ class AllocationResult:
     """
     Outputs of one allocation cycle.
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def achieved_forces_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
@@ -1089,9 +1091,26 @@ class Allocator:
     """
     def __init__(self, vehicle: Vehicle, settings: AllocatorSettings = ...) -> None:
         ...
-    def allocate(self, tau_desired: typing.Any, dofs: typing.Any, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> AllocationResult:
+    def allocate(self, tau_desired: typing.Any, mode_or_dofs: typing.Any = None, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> AllocationResult:
         """
-        One cycle. tau_desired: (12,) desired wrench in DOF order (world rows x..yaw, body rows u..r; N, N·m); dofs: a control mode name or DOF names; attitude: (3,) rad; dt: control period, s. Returns an AllocationResult (a copy).
+        One allocation cycle: thruster forces, servo angles and commands for a desired wrench.
+        
+        Parameters
+        ----------
+        tau_desired : array_like, shape (12,)
+            Desired wrench in DOF order: world rows x..yaw and body rows u..r, N and N·m.
+        mode_or_dofs : str or sequence of str
+            A control mode of the vehicle ("flight") or DOF names (["u", "yaw"]); aliases accepted. The
+            former keyword ``dofs=`` is still taken.
+        attitude : array_like, shape (3,)
+            Roll, pitch, yaw, rad (the world rows are rotated into the body with it).
+        dt : float, optional
+            Control period, s (servo rate and slew limits). Default: the closed loop's, 1/20 Hz = 0.05 s.
+        
+        Returns
+        -------
+        AllocationResult
+            A copy: forces_N, commands, servo_angles_rad (N,), wrench_achieved, residual (12,), status.
         """
     def allocation_matrix(self, attitude: typing.Any = (0.0, 0.0, 0.0)) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
@@ -1099,9 +1118,24 @@ class Allocator:
         """
     def column(self, thruster: typing.SupportsInt | typing.SupportsIndex) -> int:
         ...
-    def qp_problem(self, tau_desired: typing.Any, dofs: typing.Any, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> dict:
+    def failed(self, thruster: typing.Any) -> bool:
         """
-        The QP that allocate() would solve this cycle, without solving it: dict of H (n, n), f (n,), lb, ub (n,), A (m, n), b (m,) for min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. Does not change the allocator's state (servo angles, slew reference).
+        Whether a thruster (name or index) is marked failed.
+        """
+    def qp_problem(self, tau_desired: typing.Any, mode_or_dofs: typing.Any = None, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> dict:
+        """
+        The QP that allocate() would solve this cycle, without solving it.
+        
+        Parameters
+        ----------
+        tau_desired, mode_or_dofs, attitude, dt
+            As for allocate().
+        
+        Returns
+        -------
+        dict
+            H (n, n), f (n,), lb, ub (n,), A (m, n), b (m,) of min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b. The
+            allocator's state (servo angles, slew reference) is not changed.
         """
     def reset(self) -> None:
         ...
@@ -1120,6 +1154,11 @@ class Allocator:
     @property
     def num_columns(self) -> int:
         ...
+    @property
+    def num_thrusters(self) -> int:
+        """
+        Number of thrusters N.
+        """
     @property
     def polygon_loss(self) -> float:
         """
