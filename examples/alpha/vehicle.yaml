@@ -138,7 +138,8 @@ sensors:
     rate_Hz: 5.0
 
 # PID gains: MVP's ALPHA values (p / i / d, integral limit = +/- value); output = force (N) or moment (N m).
-# A later issue may retune them (e.g. log-driven auto-tuning with mvp_gnc.tuning).
+# Retuning them: step responses in the simulator (`mvp-gnc step`, notebooks/step_response.ipynb);
+# log-driven identification and auto-tuning are not in mvp-gnc yet.
 control_modes:
   # flight: retuned (issue #4) in the simulator with restoring feed-forward on; MVP's gains were
   #   z 10/0.1/20/20, u 10/5/5/30, pitch 10/0/10/20, yaw 15/1/10/20 (p/i/d/integral limit) and gave
