@@ -35,3 +35,14 @@ add_test(NAME install_and_consume
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
+
+# Module layering: every include in cpp/ goes to a module below the includer (scripts/check_layering.py).
+# The second runs the check on a fixture with one upward include and expects it reported.
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layering.py
+                               ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_reports_an_upward_include
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layering.py
+          ${PROJECT_SOURCE_DIR}/tests/data/layering_upward)
+set_tests_properties(layering_reports_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "cpp/src/config/upward.cpp:3: module config includes module guidance \\(not below it\\)")
