@@ -28,6 +28,7 @@ file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/core/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/config/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/actuators/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/sensors/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/allocation/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/control/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/guidance/*.cpp"

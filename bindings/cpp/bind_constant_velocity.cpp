@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "mvp/core/numerics.hpp"
 #include "mvp/navigation/constant_velocity.hpp"
 #include "numpy_args.hpp"
 

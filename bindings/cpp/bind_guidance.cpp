@@ -12,6 +12,7 @@
 #include "dof_args.hpp"
 #include "mvp/config/mission.hpp"
 #include "mvp/config/mission_yaml.hpp"
+#include "mvp/guidance/mission_helm.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/guidance/behaviors.hpp"
 #include "mvp/guidance/helm.hpp"
@@ -339,10 +340,12 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
            }, "(lat_deg, lon_deg, h_m) or None.")
       .def_property_readonly("waypoints", [](const Mission& ms) {
              py::dict d;
-             for (const auto& w : ms.waypoints) {
-               Eigen::MatrixXd p(static_cast<Eigen::Index>(w.ned_m.size()), 3);
-               for (std::size_t i = 0; i < w.ned_m.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = w.ned_m[i].transpose();
-               d[py::str(w.name)] = p;
+             const auto lists = waypoints_ned(ms);
+             for (std::size_t k = 0; k < lists.size(); ++k) {
+               const auto& w = lists[k];
+               Eigen::MatrixXd p(static_cast<Eigen::Index>(w.size()), 3);
+               for (std::size_t i = 0; i < w.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = w[i].transpose();
+               d[py::str(ms.waypoints[k].name)] = p;
              }
              return d;
            }, "{list name: (n, 3) NED m about the datum}.")
@@ -376,8 +379,17 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
            "The mission's vehicle (its file), thruster slew limits removed when simulation.slew_limits is false.")
       .def("build_helm", [](const Mission& ms, const Vehicle& v) { return build_helm(ms, v, default_registry()); },
            py::arg("vehicle"), "A new helm for this mission on `vehicle` (behaviors from the registry).");
-  m.def("load_mission", &load_mission, py::arg("path"),
+  // Loading from Python also converts the waypoint lists once, so that a bad datum or geodetic
+  // point is reported when the mission is loaded rather than when its helm is built.
+  m.def("load_mission", [](const std::string& path) {
+          Mission ms = load_mission(path);
+          waypoints_ned(ms);
+          return ms;
+        }, py::arg("path"),
         "Loads a mission YAML strictly (raises ConfigError listing every violation).");
-  m.def("load_mission_from_string", &load_mission_from_string, py::arg("yaml"),
-        py::arg("source") = "<string>", py::arg("base_dir") = ".");
+  m.def("load_mission_from_string", [](const std::string& yaml, const std::string& source, const std::string& base_dir) {
+          Mission ms = load_mission_from_string(yaml, source, base_dir);
+          waypoints_ned(ms);
+          return ms;
+        }, py::arg("yaml"), py::arg("source") = "<string>", py::arg("base_dir") = ".");
 }

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "mvp/navigation/ekf.hpp"
-#include "mvp/navigation/geodesy.hpp"
-#include "mvp/navigation/measurements.hpp"
+#include "mvp/sensors/geodesy.hpp"
+#include "mvp/sensors/measurements.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;

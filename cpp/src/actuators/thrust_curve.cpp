@@ -8,7 +8,6 @@
 namespace mvp {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kScanSteps = 512;        // grid for locating the first extremum of a branch
 constexpr double kForceTolerance = 1e-11;  // N; command() promises 1e-9
 

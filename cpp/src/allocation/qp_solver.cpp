@@ -11,8 +11,6 @@
 namespace mvp {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A new normal whose component outside the span of the working set is below this fraction of its
 // norm is treated as dependent: adding it would put a rounding-noise pivot into R.
 constexpr double kDependencyTolerance = 1e-10;

@@ -14,7 +14,6 @@
 namespace mvp {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMinBranchPoints = 4;  // a branch (and each voltage of it) needs this many samples
 constexpr double kProfileLimit = 0.2;  // dead-band candidates only below 20 % of full thrust
 constexpr int kProfileDegree = 8;

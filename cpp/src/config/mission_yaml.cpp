@@ -7,7 +7,6 @@
 #include <map>
 #include <sstream>
 
-#include "mvp/navigation/geodesy.hpp"
 #include "strict_yaml.hpp"
 
 namespace mvp {
@@ -99,41 +98,6 @@ void read_waypoints(Map& top, Mission& m, Issues& issues) {
   }
 }
 
-void convert_waypoints(Mission& m, Issues& issues) {
-  std::optional<LocalNed> local;
-  if (m.datum) {
-    try {
-      local.emplace(m.datum->lat_deg, m.datum->lon_deg, m.datum->h_m);
-    } catch (const InputError& e) {
-      issues.error("datum", e.issue().value, e.issue().expected);
-    }
-  }
-  for (auto& list : m.waypoints) {
-    const std::string path = "waypoints." + list.name + ".points";
-    if (list.frame == WaypointFrame::ned) {
-      list.ned_m = list.given;
-      continue;
-    }
-    if (!m.datum) {
-      issues.error("datum", "(missing)", "required: geodetic waypoints (" + list.name + ") need a datum");
-      continue;
-    }
-    if (!local) continue;
-    for (std::size_t i = 0; i < list.given.size(); ++i) {
-      const Vector3& g = list.given[i];
-      Vector3 ned;
-      if (!local->try_to_ned(g.x(), g.y(), m.datum->h_m, ned)) {
-        issues.error(indexed(path, i), vec_text({g.x(), g.y(), g.z()}),
-                     "expected lat_deg in [-90, 90], lon_deg in [-180, 180]");
-        continue;
-      }
-      // Depth is measured from the sea surface, not from the datum's tangent plane.
-      ned.z() = g.z();
-      list.ned_m.push_back(ned);
-    }
-  }
-}
-
 void read_behaviors(Map& top, Mission& m, Issues& issues) {
   if (top.missing("behaviors", true, "behavior instances: name: {type: ..., parameters...}")) return;
   Map all(top.get("behaviors"), "behaviors", issues);
@@ -161,18 +125,13 @@ void read_behaviors(Map& top, Mission& m, Issues& issues) {
                      "expected a number, true/false, text, a list of numbers or names, or a table");
         continue;
       }
-      // A path's waypoints may name a list of the mission.
-      if (key == "waypoints" && v->kind == ParamValue::Kind::text) {
-        const WaypointList* list = m.find_waypoints(v->text);
-        if (!list) {
-          std::string names;
-          for (const auto& w : m.waypoints) names += (names.empty() ? "" : ", ") + w.name;
-          issues.error(path + ".waypoints", v->text, "unknown waypoint list (defined: " + (names.empty() ? "none" : names) + ")");
-          continue;
-        }
-        std::vector<std::vector<double>> table;
-        for (const auto& q : list->ned_m) table.push_back({q.x(), q.y(), q.z()});
-        v = ParamValue::of(std::move(table));
+      // A path's waypoints may name a list of the mission (kept as the name; build_behaviors,
+      // guidance/mission_helm.hpp, gives the behavior its local NED points).
+      if (key == "waypoints" && v->kind == ParamValue::Kind::text && !m.find_waypoints(v->text)) {
+        std::string names;
+        for (const auto& w : m.waypoints) names += (names.empty() ? "" : ", ") + w.name;
+        issues.error(path + ".waypoints", v->text, "unknown waypoint list (defined: " + (names.empty() ? "none" : names) + ")");
+        continue;
       }
       spec.params.set(key, std::move(*v));
     }
@@ -307,7 +266,6 @@ Mission parse_mission(const YAML::Node& root, const std::string& source, const s
       }
     }
     read_waypoints(top, m, issues);
-    convert_waypoints(m, issues);
     read_behaviors(top, m, issues);
     read_states(top, m, issues);
     m.helm.initial = top.string("initial", true, "the initial state").value_or("");

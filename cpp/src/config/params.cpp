@@ -1,4 +1,4 @@
-#include "mvp/guidance/params.hpp"
+#include "mvp/config/params.hpp"
 
 #include <cmath>
 

@@ -5,6 +5,33 @@
 
 namespace mvp {
 
+Matrix3 skew(const Vector3& w) noexcept {
+  Matrix3 m;
+  m << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
+  return m;
+}
+
+Quaternion quaternion_exp(const Vector3& theta) noexcept {
+  const double angle = theta.norm();
+  if (angle < 1e-12) {
+    Quaternion q(1.0, 0.5 * theta.x(), 0.5 * theta.y(), 0.5 * theta.z());
+    return q.normalized();
+  }
+  const Vector3 axis = theta / angle;
+  const double s = std::sin(0.5 * angle);
+  return Quaternion(std::cos(0.5 * angle), axis.x() * s, axis.y() * s, axis.z() * s);
+}
+
+Matrix3 euler_rate_to_world(const Vector3& rpy) noexcept {
+  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
+  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
+  Matrix3 e;
+  e.col(0) << cy * cp, sy * cp, -sp;  // Rz Ry x̂
+  e.col(1) << -sy, cy, 0.0;          // Rz ŷ
+  e.col(2) << 0.0, 0.0, 1.0;         // ẑ
+  return e;
+}
+
 Matrix3 rotation_from_euler(const Vector3& rpy) noexcept {
   const double cr = std::cos(rpy.x()), sr = std::sin(rpy.x());
   const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());

@@ -6,36 +6,9 @@
 #include <Eigen/Cholesky>
 
 #include "mvp/core/error.hpp"
+#include "mvp/core/numerics.hpp"
 
 namespace mvp {
-namespace {
-
-double chi_square_cdf(int dof, double x) {
-  if (x <= 0.0) return 0.0;
-  switch (dof) {
-    case 1: return std::erf(std::sqrt(x / 2.0));
-    case 2: return 1.0 - std::exp(-x / 2.0);
-    default:
-      return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / kPi) * std::exp(-x / 2.0);
-  }
-}
-
-}  // namespace
-
-double chi_square_quantile(int dof, double probability) {
-  if (dof < 1 || dof > 3) throw InputError("dof", std::to_string(dof), "must be 1, 2 or 3");
-  if (!(probability > 0.0 && probability < 1.0)) {
-    throw InputError("probability", format_number(probability), "must be in (0, 1)");
-  }
-  double lo = 0.0, hi = 1.0;
-  while (chi_square_cdf(dof, hi) < probability) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (chi_square_cdf(dof, mid) < probability ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 ConstantVelocityFilter::ConstantVelocityFilter(const ConstantVelocitySettings& s) : settings_(s) {
   std::vector<ConfigIssue> issues;
   if (!(std::isfinite(s.acceleration_noise_m2_s3) && s.acceleration_noise_m2_s3 > 0.0)) {

@@ -6,7 +6,8 @@
 #include <string>
 
 #include "mvp/core/error.hpp"
-#include "mvp/navigation/aiding_spec.hpp"
+#include "mvp/core/numerics.hpp"
+#include "mvp/sensors/sensor_settings.hpp"
 
 namespace mvp {
 namespace {
@@ -42,74 +43,17 @@ constexpr const char* kLateNoReplay = "late measurement (stamped before the filt
 constexpr const char* kImuNotFinite = "IMU sample has NaN or Inf";
 constexpr const char* kImuNotAfter = "IMU sample not after the filter time";
 
-Matrix3 skew(const Vector3& w) noexcept {
-  Matrix3 m;
-  m << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
-  return m;
-}
-
-Quaternion exp_quaternion(const Vector3& theta) noexcept {
-  const double angle = theta.norm();
-  if (angle < 1e-12) {
-    Quaternion q(1.0, 0.5 * theta.x(), 0.5 * theta.y(), 0.5 * theta.z());
-    return q.normalized();
-  }
-  const Vector3 axis = theta / angle;
-  const double s = std::sin(0.5 * angle);
-  return Quaternion(std::cos(0.5 * angle), axis.x() * s, axis.y() * s, axis.z() * s);
-}
-
-// Regularised lower incomplete gamma P(a, x) by its series (x moderate, as for the gates here).
-double lower_gamma_p(double a, double x) noexcept {
-  if (x <= 0.0) return 0.0;
-  double term = 1.0 / a, sum = term;
-  for (int n = 1; n < 1000; ++n) {
-    term *= x / (a + n);
-    sum += term;
-    if (term < sum * 1e-16) break;
-  }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-}
-
-double chi_square_quantile(int dof, double probability) noexcept {
-  double lo = 0.0, hi = 200.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (lower_gamma_p(0.5 * dof, 0.5 * mid) < probability ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-// E(Θ) with ω_world = E Θ̇ for ZYX Euler angles Θ = (roll, pitch, yaw).
-Matrix3 euler_rate_to_world(const Vector3& rpy) noexcept {
-  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
-  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
-  Matrix3 e;
-  e.col(0) << cy * cp, sy * cp, -sp;  // Rz Ry x̂
-  e.col(1) << -sy, cy, 0.0;          // Rz ŷ
-  e.col(2) << 0.0, 0.0, 1.0;         // ẑ
-  return e;
-}
-
 bool positive_finite(double v) noexcept { return std::isfinite(v) && v > 0.0; }
 bool positive_finite(const Vector3& v) noexcept { return v.allFinite() && (v.array() > 0.0).all(); }
 
-// The last value a sensor entry's `specs` give a name (the simulator's reading wins likewise), or null.
-const double* spec_value(const SensorConfig& c, const char* name) {
-  const double* found = nullptr;
-  for (const auto& [key, value] : c.specs)
-    if (key == name) found = &value;
-  return found;
-}
-
-// A sensor entry's preset (ImuSpec, DvlSpec, AhrsSpec), an unknown name as a ConfigError on its path.
-template <class Spec>
-Spec preset_of(const SensorConfig& c) {
-  try {
-    return Spec::preset(c.preset);
-  } catch (const InputError& e) {
-    throw ConfigError("sensors." + c.name + ".preset", c.preset, e.issue().expected);
-  }
+// A resolved entry's unknown preset as a ConfigError (its path `sensors.<name>.preset`); other
+// problems (unknown spec names, ranges) are the sensor models' to report.
+template <class Settings>
+ResolvedSensor<Settings> known_preset(ResolvedSensor<Settings> r, const SensorConfig& c) {
+  const std::string path = "sensors." + c.name + ".preset";
+  for (const auto& i : r.issues)
+    if (i.path == path) throw ConfigError(i.path, i.value, i.expected);
+  return r;
 }
 
 std::string vec_text(const Vector3& v) {
@@ -221,23 +165,14 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
       case SensorType::imu: {
         s.imu_mount = c.mount;
         if (c.rate_Hz > 0.0) s.imu_timeout_s = std::max(0.1, 10.0 / c.rate_Hz);
-        // The unit the simulator builds from the same entry (simulation/sensors.cpp imu_settings):
-        // its preset, then its specs on top. Without a preset, only the figures the specs give
-        // replace the filter's defaults.
-        ImuSpec spec;
-        const bool has_preset = !c.preset.empty();
-        if (has_preset) spec = preset_of<ImuSpec>(c);
-        bool noise_g = has_preset, noise_a = has_preset, walk_g = has_preset, walk_a = has_preset;
-        bool turn_g = has_preset, turn_a = has_preset;
-        for (const auto& [key, value] : c.specs) {
-          if (!spec.set(key, value)) continue;  // unknown names: the sensor model reports them
-          if (key == "gyro_noise_rad_s_sqrtHz") noise_g = true;
-          else if (key == "accel_noise_m_s2_sqrtHz") noise_a = true;
-          else if (key == "gyro_bias_instability_rad_s") walk_g = true;
-          else if (key == "accel_bias_instability_m_s2") walk_a = true;
-          else if (key == "gyro_turn_on_bias_rad_s") turn_g = true;
-          else if (key == "accel_turn_on_bias_m_s2") turn_a = true;
-        }
+        // The unit the simulator builds from the same entry (sensors/sensor_settings.hpp): its
+        // preset, then its specs on top. Without a preset, only the figures the specs give replace
+        // the filter's defaults.
+        const auto r = known_preset(resolve_imu(c), c);
+        const ImuSpec& spec = r.settings;
+        const bool noise_g = r.gives("gyro_noise_rad_s_sqrtHz"), noise_a = r.gives("accel_noise_m_s2_sqrtHz");
+        const bool walk_g = r.gives("gyro_bias_instability_rad_s"), walk_a = r.gives("accel_bias_instability_m_s2");
+        const bool turn_g = r.gives("gyro_turn_on_bias_rad_s"), turn_a = r.gives("accel_turn_on_bias_m_s2");
         EkfSettings from_spec = s;
         from_spec.apply_imu_spec(spec);
         if (noise_g) s.gyro_noise_rad_s_sqrtHz = from_spec.gyro_noise_rad_s_sqrtHz;
@@ -250,23 +185,24 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
       }
       case SensorType::dvl: {
         aiding(NavSensor::dvl, c);
-        // The scale factor's 1σ as the simulator reads the same entry (simulation/sensors.cpp
-        // dvl_settings): the preset's figure, then the `scale_error` spec on top.
-        if (!c.preset.empty()) s.dvl_scale_factor_std = preset_of<DvlSpec>(c).scale_error;
-        if (const double* v = spec_value(c, "scale_error")) s.dvl_scale_factor_std = *v;
+        // The scale factor's 1σ as the simulator reads the same entry (sensors/sensor_settings.hpp):
+        // the preset's figure, then the `scale_error` spec on top.
+        const auto r = known_preset(resolve_dvl(c), c);
+        if (r.gives("scale_error")) s.dvl_scale_factor_std = r.settings.scale_error;
         break;
       }
       case SensorType::depth:
         aiding(NavSensor::depth, c);
-        if (const double* v = spec_value(c, "bias_m")) s.depth_bias_std_m = *v;
+        if (const auto r = resolve_depth(c); r.gives("bias_m")) s.depth_bias_std_m = r.settings.bias_m;
         break;
       case SensorType::gps: aiding(NavSensor::gps, c); break;
-      case SensorType::ahrs:
+      case SensorType::ahrs: {
         aiding(NavSensor::attitude, c);
         aiding(NavSensor::heading, c);
-        if (!c.preset.empty()) s.heading_bias_std_rad = preset_of<AhrsSpec>(c).heading_bias_rad;
-        if (const double* v = spec_value(c, "heading_bias_rad")) s.heading_bias_std_rad = *v;
+        const auto r = known_preset(resolve_ahrs(c), c);
+        if (r.gives("heading_bias_rad")) s.heading_bias_std_rad = r.settings.heading_bias_rad;
         break;
+      }
       case SensorType::usbl: aiding(NavSensor::position, c); break;
     }
   }
@@ -417,8 +353,8 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   const Vector3 f = Ri * imu.specific_force_m_s2 - w.cross(w.cross(r_i)) - w_dot.cross(r_i) - x_.ba;
   const Matrix3 R = x_.q.toRotationMatrix();
   const Vector3 g(0.0, 0.0, settings_.gravity_m_s2);
-  const Quaternion dq = exp_quaternion(w * dt);
-  const Matrix3 R_half = (x_.q * exp_quaternion(0.5 * dt * w)).toRotationMatrix();
+  const Quaternion dq = quaternion_exp(w * dt);
+  const Matrix3 R_half = (x_.q * quaternion_exp(0.5 * dt * w)).toRotationMatrix();
   const Vector3 a = R_half * f + g;
   x_.p += x_.v * dt + 0.5 * a * dt * dt;
   x_.v += a * dt;
@@ -528,7 +464,7 @@ UpdateResult Ekf::correct(const Vector3& residual, const NavJacobian& H, const M
   const Vector3 dth = dx.segment<3>(kTh);
   x_.p += dx.segment<3>(kP);
   x_.v += dx.segment<3>(kV);
-  x_.q = (x_.q * exp_quaternion(dth)).normalized();
+  x_.q = (x_.q * quaternion_exp(dth)).normalized();
   x_.bg += dx.segment<3>(kBg);
   x_.ba += dx.segment<3>(kBa);
   x_.s += dx(kS);
@@ -594,7 +530,7 @@ Ekf Ekf::perturbed(const NavErrorVector& dx) const {
   Ekf e(*this);
   e.x_.p += dx.segment<3>(kP);
   e.x_.v += dx.segment<3>(kV);
-  e.x_.q = (e.x_.q * exp_quaternion(dx.segment<3>(kTh))).normalized();
+  e.x_.q = (e.x_.q * quaternion_exp(dx.segment<3>(kTh))).normalized();
   e.x_.bg += dx.segment<3>(kBg);
   e.omega_ -= dx.segment<3>(kBg);  // ω = ω_m − b_g
   e.x_.ba += dx.segment<3>(kBa);

@@ -1,4 +1,4 @@
-#include "mvp/navigation/aiding_spec.hpp"
+#include "mvp/sensors/aiding_spec.hpp"
 
 #include "mvp/core/error.hpp"
 #include "mvp/core/types.hpp"

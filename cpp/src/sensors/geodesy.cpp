@@ -1,4 +1,4 @@
-#include "mvp/navigation/geodesy.hpp"
+#include "mvp/sensors/geodesy.hpp"
 
 #include <GeographicLib/Geocentric.hpp>
 

@@ -1,4 +1,4 @@
-#include "mvp/navigation/imu_spec.hpp"
+#include "mvp/sensors/imu_spec.hpp"
 
 #include "mvp/core/error.hpp"
 #include "mvp/core/types.hpp"

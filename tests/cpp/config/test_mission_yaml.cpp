@@ -7,6 +7,7 @@
 #include "mvp/config/mission_yaml.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/guidance/behaviors.hpp"
+#include "mvp/guidance/mission_helm.hpp"
 #include "mvp/runtime/closed_loop.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -27,7 +28,7 @@ TEST(Mission, ExamplesLoadAndBuildTheirHelms) {
     auto path = std::dynamic_pointer_cast<PathFollowingBehavior>(helm->behavior("lines"));
     ASSERT_TRUE(path);
     EXPECT_EQ(path->settings().waypoints.size(), 5u);
-    EXPECT_EQ(path->settings().waypoints[1], m.waypoints[0].ned_m[1]);
+    EXPECT_EQ(path->settings().waypoints[1], waypoints_ned(m)[0][1]);
   }
 }
 
@@ -73,7 +74,8 @@ states:
 initial: s
 )";
   const Mission m = load_mission_from_string(yaml, "geo.yaml", MVP_SOURCE_DIR "/tests");
-  const auto& w = m.waypoints[0].ned_m;
+  const auto lists = waypoints_ned(m);
+  const auto& w = lists[0];
   ASSERT_EQ(w.size(), 3u);
   EXPECT_NEAR(w[0].norm() - 2.5, 0.0, 1e-6);
   // 0.01° of latitude at 41.49° N: M·π/180·0.01 with the WGS84 meridian radius M ≈ 6.3630e6 m.
@@ -83,9 +85,16 @@ initial: s
   // 0.01° of longitude: N·cos φ·π/180·0.01 with N ≈ 6.3877e6 m → ≈ 835.1 m east.
   EXPECT_NEAR(w[2].y(), 835.08, 0.5);
   EXPECT_NEAR(w[2].x(), 0.0, 0.1);
+  // The path's behavior gets the converted points.
+  auto path = std::dynamic_pointer_cast<PathFollowingBehavior>(build_behaviors(m)[0]);
+  ASSERT_TRUE(path);
+  EXPECT_EQ(path->settings().waypoints[2], w[2]);
+  // Without a datum the mission loads (plain data) and the conversion names what is missing.
+  const Mission no_datum = load_mission_from_string(
+      yaml.substr(0, yaml.find("datum")) + yaml.substr(yaml.find("waypoints")), "geo.yaml",
+      MVP_SOURCE_DIR "/tests");
   try {
-    load_mission_from_string(yaml.substr(0, yaml.find("datum")) + yaml.substr(yaml.find("waypoints")),
-                             "geo.yaml", MVP_SOURCE_DIR "/tests");
+    waypoints_ned(no_datum);
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("datum = (missing): required: geodetic waypoints (g)"),

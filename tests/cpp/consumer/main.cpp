@@ -4,7 +4,7 @@
 
 #include "mvp/actuators/thrust_curve.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
-#include "mvp/navigation/geodesy.hpp"
+#include "mvp/sensors/geodesy.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

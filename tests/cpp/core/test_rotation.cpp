@@ -65,6 +65,27 @@ TEST(Rotation, QuaternionFromEulerMatchesEigenAngleAxisProduct) {
 }
 
 // Θ̇ = T(Θ) ω: check T against a finite difference of the attitude driven by body rates ω.
+TEST(Rotation, SkewIsTheCrossProductAndQuaternionExpIsTheAxisAngle) {
+  const Vector3 w(0.3, -1.2, 2.5), v(-0.7, 0.4, 1.1);
+  EXPECT_LT((skew(w) * v - w.cross(v)).norm(), 1e-15);
+  const Vector3 theta(0.2, -0.5, 0.9);
+  const Quaternion q = quaternion_exp(theta);
+  const Quaternion ref(Eigen::AngleAxisd(theta.norm(), theta.normalized()));
+  EXPECT_LT(q.angularDistance(ref), 1e-14);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  // Below 1e-12 rad the first-order form: still unit, rotation vector ≈ 2·vec.
+  const Quaternion small = quaternion_exp(Vector3(1e-13, 0.0, -2e-13));
+  EXPECT_NEAR(small.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(2.0 * small.z(), -2e-13, 1e-25);
+}
+
+TEST(EulerRateToWorld, MapsEulerRatesToWorldAngularVelocity) {
+  // ω_world = E Θ̇ and ω_body = T⁻¹ Θ̇, so E = R T⁻¹ away from the singularity.
+  const Vector3 rpy(0.3, -0.4, 1.1);
+  const Matrix3 e = euler_rate_to_world(rpy);
+  EXPECT_LT((e - rotation_from_euler(rpy) * euler_rate_matrix(rpy).inverse()).norm(), 1e-12);
+}
+
 TEST(EulerRateMatrix, MatchesKinematicsByFiniteDifference) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> angle(-kPi, kPi);

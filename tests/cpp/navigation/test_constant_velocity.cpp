@@ -1,4 +1,4 @@
-// Constant-velocity Kalman filter: χ² quantiles, consistency (NIS and NEES over many seeded runs of
+// Constant-velocity Kalman filter: consistency (NIS and NEES over many seeded runs of
 // the filter's own model), convergence, gating with counted rejections, bad input, time order,
 // covariance kept symmetric positive definite, no allocation.
 #include <gtest/gtest.h>
@@ -15,16 +15,6 @@
 
 namespace mvp {
 namespace {
-
-TEST(ChiSquare, QuantilesMatchTables) {
-  EXPECT_NEAR(chi_square_quantile(1, 0.95), 3.841459, 1e-5);
-  EXPECT_NEAR(chi_square_quantile(2, 0.95), 5.991465, 1e-5);
-  EXPECT_NEAR(chi_square_quantile(3, 0.95), 7.814728, 1e-5);
-  EXPECT_NEAR(chi_square_quantile(3, 0.999), 16.266236, 1e-5);
-  EXPECT_NEAR(chi_square_quantile(3, 0.025), 0.2157953, 1e-6);
-  EXPECT_THROW(chi_square_quantile(4, 0.9), InputError);
-  EXPECT_THROW(chi_square_quantile(3, 1.0), InputError);
-}
 
 // One run of the filter's own model: truth from the exact discretisation, fixes with noise σ.
 struct RunStats {

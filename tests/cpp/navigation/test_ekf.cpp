@@ -1120,7 +1120,7 @@ TEST(Ekf, SettingsFromVehicleTakeMountsAndImuSpecs) {
 }
 
 TEST(Ekf, SettingsFromVehicleTakeTheSensorErrorFiguresTheSimulatorDraws) {
-  // The DVL's and AHRS's presets (navigation/aiding_spec.hpp) and the specs on top, as the
+  // The DVL's and AHRS's presets (sensors/aiding_spec.hpp) and the specs on top, as the
   // simulated sensors read the same entries.
   Vehicle v;
   SensorConfig dvl;

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "mvp/core/error.hpp"
-#include "mvp/navigation/geodesy.hpp"
+#include "mvp/sensors/geodesy.hpp"
 
 namespace mvp {
 namespace {

@@ -1,8 +1,8 @@
 // Simulated sensors: the measurement equations (specific force at rest, lever arms, mounting
 // rotations), noise and bias statistics over many seeded samples (white-noise std, Allan deviation of
 // the white noise, turn-on bias spread, Gauss–Markov variance growth and saturation), DVL lock and
-// dropouts, GPS only at the surface, timing on the simulation clock, determinism, presets, config,
-// errors and no allocation.
+// dropouts, GPS only at the surface, timing on the simulation clock, determinism, errors and no
+// allocation. The presets and the settings from the vehicle config: tests/cpp/sensors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -539,62 +539,6 @@ TEST(SensorModels, DeterministicPerSeed) {
   };
   EXPECT_EQ(run(42), run(42));
   EXPECT_NE(run(42), run(43));
-}
-
-TEST(SensorModels, PresetsCarryTheirDatasheetFigures) {
-  const ImuSettings tac = ImuSettings::preset("tactical");
-  EXPECT_NEAR(tac.gyro_bias_instability_rad_s * 3600.0 / kDeg, 1.0, 1e-12);  // 1 °/h
-  const ImuSettings mems = ImuSettings::preset("mems");
-  EXPECT_NEAR(mems.gyro_noise_rad_s_sqrtHz / kDeg, 0.007, 1e-12);
-  EXPECT_GE(mems.rate_Hz, 100.0);
-  EXPECT_LE(mems.rate_Hz, 200.0);
-  EXPECT_GE(tac.rate_Hz, 100.0);
-  EXPECT_NEAR(DvlSettings::preset("a50").scale_error, 0.0101, 1e-12);
-  EXPECT_NEAR(DvlSettings::preset("dvl_0p2").scale_error, 0.002, 1e-12);
-  for (const char* name : {"a50", "dvl_0p2"}) {
-    const double r = DvlSettings::preset(name).rate_Hz;
-    EXPECT_TRUE(r >= 5.0 && r <= 10.0) << name;
-  }
-  EXPECT_NEAR(AhrsSettings::preset("mems").heading_bias_rad / kDeg, 1.0, 1e-12);
-  EXPECT_THROW(ImuSettings::preset("navigation"), InputError);
-  EXPECT_THROW(DvlSettings::preset("A50"), InputError);
-}
-
-TEST(SensorModels, SettingsFromTheVehicleConfigPresetThenSpecs) {
-  SensorConfig c;
-  c.name = "imu0";
-  c.type = SensorType::imu;
-  c.rate_Hz = 150.0;
-  c.preset = "tactical";
-  c.mount.position_m = Vector3(0.1, 0.0, 0.0);
-  c.specs = {{"gyro_noise_rad_s_sqrtHz", 2e-5}};
-  const ImuSettings s = imu_settings(c);
-  EXPECT_EQ(s.rate_Hz, 150.0);
-  EXPECT_EQ(s.gyro_noise_rad_s_sqrtHz, 2e-5);
-  EXPECT_EQ(s.gyro_bias_instability_rad_s, ImuSettings::preset("tactical").gyro_bias_instability_rad_s);
-  EXPECT_EQ(s.mount.position_m, c.mount.position_m);
-
-  c.preset = "fog";
-  c.rate_Hz = 0.0;
-  c.specs = {{"velocity_noise_m_s", 0.1}};
-  try {
-    imu_settings(c);
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
-    ASSERT_EQ(e.issues().size(), 3u) << e.what();
-    EXPECT_EQ(e.issues()[0].path, "sensors.imu0.preset");
-    EXPECT_EQ(e.issues()[1].path, "sensors.imu0.specs.velocity_noise_m_s");
-    EXPECT_EQ(e.issues()[2].to_string(), "sensors.imu0.rate_Hz = 0: must be > 0 and finite");
-  }
-  EXPECT_THROW(dvl_settings(c), ConfigError);  // an IMU is not a DVL
-  SensorConfig d;
-  d.name = "dvl";
-  d.type = SensorType::dvl;
-  d.rate_Hz = 6.0;
-  d.preset = "a50";
-  d.specs = {{"max_altitude_m", 30.0}};
-  EXPECT_EQ(dvl_settings(d).max_altitude_m, 30.0);
-  EXPECT_EQ(dvl_settings(d).scale_error, 0.0101);
 }
 
 TEST(SensorModels, BadSettingsThrowNamingEveryField) {

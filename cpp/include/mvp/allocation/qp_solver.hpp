@@ -84,6 +84,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "mvp/core/types.hpp"
+
 namespace mvp {
 
 /// Solver settings, validated by the DenseQpSolver constructor.

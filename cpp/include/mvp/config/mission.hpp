@@ -1,19 +1,17 @@
 #pragma once
 // A mission: the vehicle it runs on, a geodetic datum, named waypoint lists, behavior instances
-// (type + parameters), the helm's states, and how `mvp-gnc sim` simulates it. Loaded strictly from
-// YAML by mission_yaml.hpp (schema: docs/missions.md). Waypoints are kept as given and converted to
-// local NED metres about the datum (geodetic lists: lat_deg, lon_deg, depth_m → x north, y east from
-// LocalNed, z = depth_m).
+// (type + parameters), the helm's states, and how `mvp-gnc sim` simulates it. Plain data, loaded
+// strictly from YAML by mission_yaml.hpp (schema: docs/missions.md). Waypoints are kept as given; the
+// guidance module converts them to local NED metres about the datum and builds the helm
+// (guidance/mission_helm.hpp: waypoints_ned, build_behaviors, build_helm).
 
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mvp/config/helm_config.hpp"
+#include "mvp/config/params.hpp"
 #include "mvp/config/vehicle.hpp"
-#include "mvp/guidance/helm.hpp"
-#include "mvp/guidance/params.hpp"
-#include "mvp/guidance/registry.hpp"
 
 namespace mvp {
 
@@ -30,7 +28,6 @@ struct WaypointList {
   std::string name;
   WaypointFrame frame = WaypointFrame::ned;
   std::vector<Vector3> given;  ///< as written: x y z (m) or lat_deg lon_deg depth_m
-  std::vector<Vector3> ned_m;  ///< local NED about the datum, m
 };
 
 /// How the simulator runs the mission (`simulation:` block; every key optional).
@@ -59,6 +56,8 @@ struct Mission {
   std::string vehicle_path;  ///< absolute (resolved against the mission file's folder)
   std::optional<MissionDatum> datum;
   std::vector<WaypointList> waypoints;
+  /// A `waypoints` parameter that names a list of the mission stays that name (text) here;
+  /// build_behaviors gives the behavior the list's local NED points.
   std::vector<BehaviorSpec> behaviors;
   HelmConfig helm;
   MissionSimulation simulation;
@@ -69,13 +68,5 @@ struct Mission {
 /// Loads the mission's vehicle file; with simulation.slew_limits false, every thruster's
 /// slew_N_per_s is set to inf.
 Vehicle load_mission_vehicle(const Mission& mission);
-
-/// Builds every behavior of the mission with `registry`; throws one ConfigError listing the
-/// violations of all of them.
-std::vector<std::shared_ptr<Behavior>> build_behaviors(
-    const Mission& mission, const BehaviorRegistry& registry = default_registry());
-/// The mission's helm on `vehicle` (behaviors from `registry`).
-std::shared_ptr<Helm> build_helm(const Mission& mission, const Vehicle& vehicle,
-                                 const BehaviorRegistry& registry = default_registry());
 
 }  // namespace mvp

@@ -1,8 +1,8 @@
 #pragma once
 // Strict YAML loading of missions (schema: docs/missions.md). Unknown and missing keys, wrong
-// types, unknown waypoint lists and bad geodetic values are errors, all reported at once in a
-// ConfigError (`path = value: expected`). Behavior parameters are checked when the behaviors are
-// built (build_behaviors / build_helm, mission.hpp), against the registry.
+// types and unknown waypoint lists are errors, all reported at once in a ConfigError
+// (`path = value: expected`). Geodetic waypoints (against the datum) and the behavior parameters
+// (against the registry) are checked when the behaviors are built (guidance/mission_helm.hpp).
 
 #include <string>
 

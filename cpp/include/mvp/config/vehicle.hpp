@@ -18,8 +18,6 @@
 
 namespace mvp {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 /// A closed interval [min, max].
 struct Limits {
   double min = -kInf;

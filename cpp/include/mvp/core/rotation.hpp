@@ -33,6 +33,15 @@ constexpr double kMinCosPitch = 0.0087265354983739347;  // sin(0.5°)
 Matrix3 euler_rate_matrix(const Vector3& rpy, double min_cos_pitch = kMinCosPitch,
                           bool* clamped = nullptr) noexcept;
 
+/// E(Θ) with ω_world = E(Θ)·Θ̇ for ZYX Euler angles Θ = (roll, pitch, yaw): the columns are the
+/// world-frame axes of the three Euler rotations (Rz Ry x̂, Rz ŷ, ẑ). Not singular-guarded.
+Matrix3 euler_rate_to_world(const Vector3& rpy) noexcept;
+
+/// The cross-product matrix [w]×, with [w]× v = w × v.
+Matrix3 skew(const Vector3& w) noexcept;
+/// The unit quaternion of the rotation vector θ (axis θ/|θ|, angle |θ|, rad); first order near 0.
+Quaternion quaternion_exp(const Vector3& theta) noexcept;
+
 /// Angle wrapped to (−π, π].
 double wrap_angle(double angle) noexcept;
 

@@ -1,8 +1,11 @@
 #pragma once
-// Fixed-size Eigen types used across modules, and the capacities that size real-time workspaces.
+// Fixed-size Eigen types used across modules, the capacities that size real-time workspaces, and the
+// shared constants.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include <limits>
 
 namespace mvp {
 
@@ -24,5 +27,7 @@ constexpr int kMaxCurveVoltages = 16;
 
 constexpr double kGravity = 9.80665;  ///< standard gravity, m/s²
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace mvp

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mvp/guidance/behavior.hpp"
-#include "mvp/guidance/params.hpp"
+#include "mvp/config/params.hpp"
 
 namespace mvp {
 

@@ -39,10 +39,6 @@ struct ConstantVelocityUpdate {
   Matrix3 innovation_covariance_m2 = Matrix3::Zero();  ///< S, m²
 };
 
-/// Upper quantile of the χ² distribution with k ∈ {1, 2, 3} degrees of freedom: x with
-/// P(χ²_k ≤ x) = probability (bisection on the closed-form CDF). Throws InputError otherwise.
-double chi_square_quantile(int dof, double probability);
-
 class ConstantVelocityFilter {
  public:
   using Vector6d = Eigen::Matrix<double, 6, 1>;

@@ -73,9 +73,9 @@
 #include "mvp/core/rotation.hpp"
 #include "mvp/core/status.hpp"
 #include "mvp/core/types.hpp"
-#include "mvp/navigation/geodesy.hpp"
-#include "mvp/navigation/imu_spec.hpp"
-#include "mvp/navigation/measurements.hpp"
+#include "mvp/sensors/geodesy.hpp"
+#include "mvp/sensors/imu_spec.hpp"
+#include "mvp/sensors/measurements.hpp"
 
 namespace mvp {
 
@@ -117,7 +117,7 @@ struct NavSensorSettings {
 };
 
 /// Filter settings. The IMU defaults are those of the `mems` preset (EkfSettings::preset("mems"),
-/// the Xsens MTi-630 class unit of navigation/imu_spec.hpp, a test holds them equal).
+/// the Xsens MTi-630 class unit of sensors/imu_spec.hpp, a test holds them equal).
 struct EkfSettings {
   // --- IMU -------------------------------------------------------------------------------------
   Pose imu_mount;                                  ///< IMU frame in the body frame
@@ -131,7 +131,7 @@ struct EkfSettings {
   // --- aiding sensors' constant errors (error states 15, 16, 17) ----------------------------------
   // Defaults 0: a filter told nothing about its DVL, AHRS or depth sensor estimates no such error
   // (the plain 15-state filter). from_vehicle() sets the σ from the vehicle's sensor presets / specs
-  // (navigation/aiding_spec.hpp: the a50's 1.01 %, the mems AHRS's 1°, the depth `bias_m`), the same
+  // (sensors/aiding_spec.hpp: the a50's 1.01 %, the mems AHRS's 1°, the depth `bias_m`), the same
   // figures the simulator draws its per-run constants from. The walks stay 0 (the simulated errors
   // are constants); a real unit whose scale drifts with water properties may set one.
   double dvl_scale_factor_std = 0.0;               ///< initial 1σ of s, fraction (0.01 = 1 %; ≥ 0)
@@ -168,18 +168,18 @@ struct EkfSettings {
   void validate() const;
   /// Settings from a vehicle: the mounts of its imu, dvl, depth, gps, ahrs (attitude and heading) and
   /// usbl (position) sensors, and its IMU's figures as the simulator reads the same entry: the
-  /// `preset` (navigation/imu_spec.hpp) first, then the `specs` on top (apply_imu_spec); without a
+  /// `preset` (sensors/imu_spec.hpp) first, then the `specs` on top (apply_imu_spec); without a
   /// preset only the figures the specs give replace the defaults. Likewise the sensor errors: the
   /// DVL's `scale_error` → dvl_scale_factor_std, the AHRS's `heading_bias_rad` →
   /// heading_bias_std_rad, the depth sensor's `bias_m` → depth_bias_std_m (presets in
-  /// navigation/aiding_spec.hpp, then specs). The first sensor of each type counts; sensors the
+  /// sensors/aiding_spec.hpp, then specs). The first sensor of each type counts; sensors the
   /// vehicle lacks keep their defaults. Throws ConfigError (`sensors.<name>.preset`) for an unknown
   /// IMU, DVL or AHRS preset.
   static EkfSettings from_vehicle(const Vehicle& vehicle);
   /// The IMU noise model from a unit's figures: σ_g, σ_a the noise densities; the bias walks from the
   /// Gauss–Markov in-run bias as σ_β √(2/τ); the initial bias σ from the turn-on bias (kept when 0).
   void apply_imu_spec(const ImuSpec& spec);
-  /// IMU presets (navigation/imu_spec.hpp, the same units as the simulator's ImuSettings::preset):
+  /// IMU presets (sensors/imu_spec.hpp, the same units as the simulator's ImuSettings::preset):
   /// `mems` (Xsens MTi-630 class: gyro 1.22e-4 rad/s/√Hz, accel 60 µg/√Hz) and `tactical`
   /// (Honeywell HG1700 class: angle random walk 0.125°/√h = 3.64e-5 rad/s/√Hz, gyro bias 1°/h,
   /// accel bias 1 mg); the rest at defaults. Throws ConfigError otherwise.

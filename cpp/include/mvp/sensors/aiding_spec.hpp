@@ -2,7 +2,7 @@
 // Datasheet figures of the aiding sensors' presets, in one place for the simulated sensors
 // (simulation/sensors.hpp DvlSettings::preset, AhrsSettings::preset) and for the navigation filter
 // (EkfSettings::from_vehicle: the DVL scale factor's and the AHRS heading bias's 1σ), as
-// navigation/imu_spec.hpp does for the IMU: a preset means the same unit in both. All figures 1σ; SI
+// sensors/imu_spec.hpp does for the IMU: a preset means the same unit in both. All figures 1σ; SI
 // units, radians. Sources and the figures a datasheet does not give (marked "assumed") are in
 // docs/navigation_sensors.md.
 //

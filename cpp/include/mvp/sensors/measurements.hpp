@@ -42,7 +42,7 @@ struct DepthMeasurement {
 };
 
 /// A GNSS fix of the antenna (the GPS sensor's mount origin). alt_m is the height in the same
-/// reference as the navigation datum's h_m (WGS84 ellipsoid, see navigation/geodesy.hpp).
+/// reference as the navigation datum's h_m (WGS84 ellipsoid, see sensors/geodesy.hpp).
 struct GpsFix {
   double time_s = 0.0;
   double lat_deg = 0.0;             ///< WGS84 latitude, degrees

@@ -17,7 +17,7 @@
 // σ_β √(2/τ)); for Δ ≫ τ its variance saturates at σ_β² (the bias-instability floor).
 // Other "bias" and "scale" figures are likewise 1σ constants drawn per model at construction.
 //
-// Outputs are the navigation filter's measurement structs (navigation/measurements.hpp), each with
+// Outputs are the navigation filter's measurement structs (sensors/measurements.hpp), each with
 // the 1σ the sensor itself would report (its white noise; biases and scale errors are not in it).
 //
 // Models (the sensor at r, turned by R_m):
@@ -32,7 +32,7 @@
 //   depth  d = (p + R r)_z + b + n (sensor depth, m, + down), reported as the absolute pressure
 //          p_atm + ρ g d (Pa; σ_Pa = ρ g noise_m).
 //   GPS    antenna position p + R r (NED about the datum) + n (horizontal, vertical), converted to
-//          WGS84 latitude, longitude and height with the datum (navigation/geodesy.hpp), only while
+//          WGS84 latitude, longitude and height with the datum (sensors/geodesy.hpp), only while
 //          the antenna depth (p + R r)_z ≤ max_depth_m (it must be at, or above, the surface).
 //   USBL   transponder position p + R r (NED) + n, σ = √(σ₀² + (k ρ)²) with ρ the slant range from the
 //          topside transceiver, delivered latency_s after its stamp (UsblModel below).
@@ -66,10 +66,9 @@
 #include "mvp/core/rotation.hpp"
 #include "mvp/core/status.hpp"
 #include "mvp/core/types.hpp"
-#include "mvp/navigation/aiding_spec.hpp"
-#include "mvp/navigation/geodesy.hpp"
-#include "mvp/navigation/imu_spec.hpp"
-#include "mvp/navigation/measurements.hpp"
+#include "mvp/sensors/geodesy.hpp"
+#include "mvp/sensors/measurements.hpp"
+#include "mvp/sensors/sensor_settings.hpp"
 #include "mvp/simulation/random.hpp"
 
 namespace mvp {
@@ -96,73 +95,6 @@ struct SensorEnvironment {
   double atmospheric_pressure_Pa = 101325.0;  ///< at the surface, Pa (≥ 0)
   Vector3 usbl_transceiver_ned_m = Vector3::Zero();  ///< topside USBL head, NED, m
 };
-
-// ---- settings (field names = the vehicle YAML's `specs` names, config/vehicle.hpp) ---------------
-
-/// The unit's figures (navigation/imu_spec.hpp: rate_Hz > 0, the time constants > 0) and its mount.
-struct ImuSettings : ImuSpec {
-  Pose mount;                                  ///< IMU frame in the body frame (lever arm, rotation)
-
-  /// `mems` or `tactical` (header comment); throws InputError on another name.
-  static ImuSettings preset(const std::string& name);
-  /// Every violation, paths prefixed with `prefix` (`imu.rate_Hz`).
-  std::vector<ConfigIssue> validate(const std::string& prefix = "imu") const;
-};
-
-/// The unit's figures (navigation/aiding_spec.hpp: rate_Hz > 0, 0 ≤ min_altitude_m < max_altitude_m,
-/// dropout_probability in [0, 1)) and its mount.
-struct DvlSettings : DvlSpec {
-  Pose mount;                         ///< DVL frame in the body frame
-
-  /// `a50` or `dvl_0p2`; throws InputError on another name.
-  static DvlSettings preset(const std::string& name);
-  std::vector<ConfigIssue> validate(const std::string& prefix = "dvl") const;
-};
-
-struct DepthSettings {
-  double rate_Hz = 10.0;   ///< Hz (> 0)
-  Pose mount;              ///< pressure port in the body frame (its position matters)
-  double noise_m = 0.0;    ///< white noise, 1σ, m
-  double bias_m = 0.0;     ///< 1σ constant offset per run, m
-  std::vector<ConfigIssue> validate(const std::string& prefix = "depth") const;
-};
-
-struct GpsSettings {
-  double rate_Hz = 1.0;               ///< Hz (> 0)
-  Pose mount;                         ///< antenna in the body frame
-  double horizontal_noise_m = 0.0;    ///< per horizontal axis, 1σ, m
-  double vertical_noise_m = 0.0;      ///< 1σ, m
-  double max_depth_m = 0.0;           ///< fix only while the antenna's NED z ≤ this, m
-  std::vector<ConfigIssue> validate(const std::string& prefix = "gps") const;
-};
-
-/// The unit's figures (navigation/aiding_spec.hpp: rate_Hz > 0) and its mount.
-struct AhrsSettings : AhrsSpec {
-  Pose mount;                         ///< AHRS frame in the body frame
-
-  /// `mems` (magnetic heading); throws InputError on another name.
-  static AhrsSettings preset(const std::string& name);
-  std::vector<ConfigIssue> validate(const std::string& prefix = "ahrs") const;
-};
-
-struct UsblSettings {
-  double rate_Hz = 0.5;                ///< fix rate, Hz (> 0)
-  Pose mount;                          ///< transponder in the body frame
-  double position_noise_m = 0.0;       ///< 1σ per NED axis at zero range, m
-  double range_noise_fraction = 0.0;   ///< plus this fraction of the slant range (1σ, per axis)
-  double latency_s = 0.0;              ///< delivery delay after the fix's stamp, s (≥ 0)
-  std::vector<ConfigIssue> validate(const std::string& prefix = "usbl") const;
-};
-
-/// Settings from a vehicle's `sensors[i]` entry: its preset (if any), then its `specs` on top, its
-/// mount and rate. Throws ConfigError (every violation, paths `sensors.<name>...`) when the type does
-/// not match or a value is out of range.
-ImuSettings imu_settings(const SensorConfig& config);
-DvlSettings dvl_settings(const SensorConfig& config);
-DepthSettings depth_settings(const SensorConfig& config);
-GpsSettings gps_settings(const SensorConfig& config);
-AhrsSettings ahrs_settings(const SensorConfig& config);
-UsblSettings usbl_settings(const SensorConfig& config);
 
 // ---- models ----------------------------------------------------------------------------------
 
