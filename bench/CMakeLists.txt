@@ -1,7 +1,7 @@
 # Benchmarks: each prints our figure beside a named peer's, measured in the same run. They are not
 # part of the test command; a smoke run of each (--smoke) is. bench/run_allocation_bench.py drives the
-# allocation benches (bench_qp_replay, bench_allocate) together with the peers (DAQP built from its
-# pinned PyPI source distribution into build/bench-peers/, OSQP, quadprog).
+# allocation benches (bench_qp_replay, bench_allocate) together with the peers (DAQP compiled once by
+# the set-up, bench/setup_peers.py, from its pinned PyPI sdist into build/bench-peers/; OSQP, quadprog).
 file(GLOB MVP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src ${MVP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)

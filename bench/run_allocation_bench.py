@@ -6,12 +6,15 @@ at 20 Hz run through Allocator.allocate, every cycle's QP recorded before alloca
 
 * QP solve time alone, identical H, f, bounds and rows for every solver, in the recorded order:
   - mvp DenseQpSolver, warm (C++, bench_qp_replay)              batched blocks, median / p99
-  - DAQP, C API, workspace kept, warm (bench/daqp/daqp_replay.c, built here from DAQP's pinned PyPI
-    source distribution into build/bench-peers/, -O2, no -march=native)   same batched blocks
+  - DAQP, C API, workspace kept, warm (bench/daqp/daqp_replay.c, compiled once by the set-up,
+    bench/setup_peers.py, from DAQP's pinned PyPI source distribution into build/bench-peers/, -O2,
+    no -march=native)   same batched blocks
   - OSQP warm (one solver, update() each cycle) and OSQP set up every cycle (MVP's way), with MVP's
     settings (eps_abs = eps_rel = 1e-3, eps_prim_inf = eps_dual_inf = 1e-4, scaling off, no polish),
     timed by OSQP's own C-side timers (setup_time + solve_time, update_time + solve_time) per solve
-  - quadprog (Python), timed around the Python call: includes the call overhead (no internal timer)
+  - quadprog (Python, cold: no warm start): quadprog.solve_qp alone, timed around the call on its
+    matrices prebuilt in numpy (the call and its input checks are inside the timed region, the
+    assembly of C = [-Aᵀ, I, -I] and b is not); one solve per sample, not batched
 * the full Allocator::allocate() per cycle (C++, bench_allocate, same τ* sequence)
 * agreement: objective gap of ours vs quadprog and vs DAQP, relative to max(1, |f*|) (target 1e-7),
   our max bound / row violation, OSQP at eps 1e-9 + polish as a sanity check
@@ -27,10 +30,8 @@ import argparse
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
-import tarfile
 import time
 from pathlib import Path
 
@@ -39,52 +40,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import qp_problems as qpp  # noqa: E402
+import setup_peers  # noqa: E402
 
 REPO = HERE.parent
-DAQP_VERSION = "0.11.0"   # pinned: the C sources come from this sdist
 POLYGON_SIDES = 32
-
-
-# ----------------------------------------------------------------------------------------------
-# peers built at bench time
-
-def safe_extract(tf: tarfile.TarFile, dest: Path) -> None:
-    """Extracts a tarball refusing members that would land outside ``dest`` or are links/devices.
-
-    Python 3.11.4+ has this as ``filter="data"``; Debian 12's 3.11.2 does not.
-    """
-    if hasattr(tarfile, "data_filter"):
-        tf.extractall(dest, filter="data")
-        return
-    root = dest.resolve()
-    for m in tf.getmembers():
-        target = (dest / m.name).resolve()
-        if not (m.isfile() or m.isdir()) or (target != root and root not in target.parents):
-            raise RuntimeError(f"{tf.name}: refusing to extract {m.name!r}")
-    tf.extractall(dest)
-
-
-def build_daqp(peers: Path) -> Path:
-    """Downloads DAQP's sdist (pinned) and compiles daqp_replay against its C sources."""
-    peers.mkdir(parents=True, exist_ok=True)
-    exe = peers / f"daqp_replay-{DAQP_VERSION}"
-    driver = HERE / "daqp" / "daqp_replay.c"
-    if exe.exists() and exe.stat().st_mtime > driver.stat().st_mtime:
-        return exe
-    tarball = peers / f"daqp-{DAQP_VERSION}.tar.gz"
-    if not tarball.exists():
-        subprocess.run([sys.executable, "-m", "pip", "download", "--no-binary", ":all:", "--no-deps",
-                        "--quiet", f"daqp=={DAQP_VERSION}", "-d", str(peers)], check=True)
-    src = peers / f"daqp-{DAQP_VERSION}"
-    if not src.exists():
-        with tarfile.open(tarball) as tf:
-            safe_extract(tf, peers)
-    csrc = src / "csrc"
-    sources = sorted(str(p) for p in (csrc / "src").glob("*.c"))
-    cc = os.environ.get("CC", shutil.which("cc") or "gcc")
-    subprocess.run([cc, "-O2", "-std=c99", "-o", str(exe), str(driver), *sources,
-                    f"-I{csrc / 'include'}", "-lm"], check=True)
-    return exe
 
 
 def run_json(cmd: list[str]) -> tuple[dict, str]:
@@ -201,9 +160,9 @@ def osqp_exact(p):
         return s.solve(raise_error=False).x
 
 
-def quadprog_solve(p):
-    """min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b with quadprog (Cᵀx ≥ b form); finite bounds only."""
-    import quadprog
+def quadprog_matrices(p):
+    """quadprog's form of min ½xᵀHx + fᵀx, lb ≤ x ≤ ub, Ax ≤ b: (G, a, C, b) with Cᵀx ≥ b
+    (finite bounds only). Built in numpy before the timed region."""
     n = p["H"].shape[0]
     cols, rhs = [], []
     if p["A"].shape[0]:
@@ -214,16 +173,29 @@ def quadprog_solve(p):
     hi = np.isfinite(p["ub"])
     cols += [eye[:, lo], -eye[:, hi]]
     rhs += [p["lb"][lo], -p["ub"][hi]]
-    C = np.hstack(cols)
-    b = np.concatenate(rhs)
-    return quadprog.solve_qp(p["H"], -p["f"], C, b, 0)[0]
+    G = np.ascontiguousarray(p["H"], dtype=float)
+    a = np.ascontiguousarray(-p["f"], dtype=float)
+    C = np.ascontiguousarray(np.hstack(cols), dtype=float)
+    b = np.ascontiguousarray(np.concatenate(rhs), dtype=float)
+    return G, a, C, b
+
+
+def quadprog_solve(p):
+    """Builds quadprog's matrices and solves (the whole step, as bench/numpy_loop.py uses it)."""
+    import quadprog
+    return quadprog.solve_qp(*quadprog_matrices(p), 0)[0]
 
 
 def quadprog_times(problems):
+    """Per problem: the time of one ``quadprog.solve_qp(G, a, C, b, 0)`` call on matrices prebuilt in
+    quadprog's form (its cold solve: it has no warm start; the Python call and quadprog's own input
+    conversion are inside, the numpy assembly of C and b is not), and its solution."""
+    import quadprog
     out, xs = [], []
     for p in problems:
+        G, a, C, b = quadprog_matrices(p)
         t0 = time.perf_counter()
-        x = quadprog_solve(p)
+        x = quadprog.solve_qp(G, a, C, b, 0)[0]
         out.append(1e6 * (time.perf_counter() - t0))
         xs.append(x)
     return np.array(out), xs
@@ -280,6 +252,14 @@ def radial_loss(problems, xs):
     return worst, active
 
 
+def median_run(runs: list[dict]) -> dict:
+    """The first run's record with median_us / p99_us replaced by their medians over the runs."""
+    out = dict(runs[0])
+    for key in ("median_us", "p99_us"):
+        out[key] = float(np.median([r[key] for r in runs]))
+    return out
+
+
 def pct(v, q):
     return float(np.percentile(v, q)) if len(v) else float("nan")
 
@@ -291,18 +271,21 @@ def main(argv=None) -> int:
     ap.add_argument("--smoke", action="store_true", help="tiny run (< 30 s)")
     ap.add_argument("--build-dir", default=str(REPO / "build" / "py"),
                     help="CMake build dir holding bench/bench_qp_replay (default build/py)")
+    ap.add_argument("--peers-dir", default=str(setup_peers.DEFAULT_PEERS_DIR),
+                    help="where the set-up built the DAQP peer (default build/bench-peers)")
     ap.add_argument("--work-dir", default=str(REPO / "build" / "bench-peers"),
-                    help="where DAQP is built and problem files are written (default build/bench-peers)")
+                    help="where problem files are written (default build/bench-peers)")
     ap.add_argument("--cycles", type=int, default=None, help="cycles per case (default 3000; smoke 60)")
     ap.add_argument("--passes", type=int, default=None, help="timed passes (default 31; smoke 3)")
     ap.add_argument("--block", type=int, default=10, help="solves per timed block (default 10)")
     ap.add_argument("--repeats", type=int, default=None,
-                    help="interleaved runs of each C bench, best median kept (default 3; smoke 1)")
+                    help="interleaved process runs of each C bench, medians over runs reported "
+                         "(default 10; smoke 1)")
     args = ap.parse_args(argv)
     cycles = args.cycles or (60 if args.smoke else 3000)
     passes = args.passes or (3 if args.smoke else 31)
     block = args.block
-    repeats = args.repeats or (1 if args.smoke else 3)
+    repeats = args.repeats or (1 if args.smoke else 10)
     bench_dir = Path(args.build_dir) / "bench"
     replay = bench_dir / "bench_qp_replay"
     allocate = bench_dir / "bench_allocate"
@@ -311,22 +294,32 @@ def main(argv=None) -> int:
             print(f"{exe}: not built (pip install . -C build-dir=build/py -C "
                   "cmake.define.MVP_BUILD_TESTS=ON builds the benches)", file=sys.stderr)
             return 2
+    peers = Path(args.peers_dir)
+    problem = setup_peers.peer_problem(peers)
+    if problem is not None:
+        print(problem, file=sys.stderr)
+        return 2
+    daqp_exe = setup_peers.peer_path(peers)
+    daqp_version = setup_peers.daqp_version()
     work = Path(args.work_dir)
-    daqp_exe = build_daqp(work)
     data = work / ("smoke" if args.smoke else "data")
     data.mkdir(parents=True, exist_ok=True)
-    import daqp as daqp_py  # noqa: F401  (version check below)
-    import osqp
+    import osqp  # noqa: F401
     import quadprog  # noqa: F401
     from importlib.metadata import version
+    if version("daqp") != daqp_version:
+        print(f"daqp Python package {version('daqp')} != the C peer's pin {daqp_version} "
+              "(requirements/constraints.txt): re-run bash scripts/setup.sh", file=sys.stderr)
+        return 2
 
     print("Thruster allocation QP benchmark (issue #3)" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
     print(f"  {cycles} cycles per case at {qpp.CONTROL_RATE_HZ:.0f} Hz, level attitude; timed blocks of "
           f"{block} consecutive solves, {passes} passes; median / p99 over blocks of the per-solve time;\n"
-          f"  C benches run {repeats}x interleaved (ours, DAQP, allocate), the lowest-median run of each kept")
-    print(f"  peers: DAQP {DAQP_VERSION} (C, from its sdist, -O2), OSQP {version('osqp')} (Python package, "
-          f"its C-side timers), quadprog {version('quadprog')} (Python, timed around the call: "
-          "includes Python call overhead)")
+          f"  C benches run {repeats}x as separate processes, interleaved (ours, DAQP, allocate); each figure is\n"
+          f"  the median over those runs of a run's median (p99: of its p99)")
+    print(f"  peers: DAQP {daqp_version} (C, from its sdist, -O2), OSQP {version('osqp')} (Python package, "
+          f"its C-side timers), quadprog {version('quadprog')} (Python, solve_qp alone on prebuilt "
+          "matrices: includes the Python call)")
     print(f"  OSQP timing settings = MVP's: {MVP_OSQP}; sanity check: {EXACT_OSQP}")
     rows = []
     for case in qpp.CASES:
@@ -337,17 +330,21 @@ def main(argv=None) -> int:
         qpp.write_tau(tfile, tau, dofs, dt)
         ours_sol, daqp_sol = data / f"{slug}.ours.txt", data / f"{slug}.daqp.txt"
         common = ["--passes", str(passes), "--block", str(block)]
-        # Interleaved repeats, the best (lowest-median) run of each kept: the machine is shared.
-        ours = dq = alloc = None
+        # Interleaved process runs (ours, DAQP, allocate, ours, ...): the machine is shared, so each
+        # figure is the median over runs of a run's median (p99: of its p99), and the pairwise
+        # ratio DAQP / ours of each run is kept for the worst-run figure.
+        runs_o, runs_d, runs_a = [], [], []
         for rep in range(repeats):
             sol = ["--solutions", str(ours_sol)] if rep == 0 else []
             o, _ = run_json([str(replay), str(pfile), *common, *sol])
             sol = ["--solutions", str(daqp_sol)] if rep == 0 else []
             d, _ = run_json([str(daqp_exe), str(pfile), *common, *sol])
             a, _ = run_json([str(allocate), str(REPO / case.vehicle), str(tfile), *common])
-            ours = o if ours is None or o["median_us"] < ours["median_us"] else ours
-            dq = d if dq is None or d["median_us"] < dq["median_us"] else dq
-            alloc = a if alloc is None or a["median_us"] < alloc["median_us"] else alloc
+            runs_o.append(o)
+            runs_d.append(d)
+            runs_a.append(a)
+        ours, dq, alloc = (median_run(runs) for runs in (runs_o, runs_d, runs_a))
+        run_ratios = [d["median_us"] / o["median_us"] for o, d in zip(runs_o, runs_d)]
         osqp_cold, osqp_warm = osqp_times(problems)
         qp_t, qp_x = quadprog_times(problems)
         ours_status, ours_x = read_solutions(ours_sol)
@@ -373,7 +370,7 @@ def main(argv=None) -> int:
         ms = sorted({p["A"].shape[0] for p in problems})
         active = np.mean([np.sum((np.abs(x - p["lb"]) < 1e-12) | (np.abs(x - p["ub"]) < 1e-12))
                           for p, x in zip(problems, ours_x)])
-        rows.append(dict(case=case.name, n=n, m=ms, ours=ours, daqp=dq, alloc=alloc,
+        rows.append(dict(case=case.name, n=n, m=ms, ours=ours, daqp=dq, alloc=alloc, run_ratios=run_ratios,
                          osqp_cold=(np.median(osqp_cold), pct(osqp_cold, 99)),
                          osqp_warm=(np.median(osqp_warm), pct(osqp_warm, 99)),
                          quadprog=(np.median(qp_t), pct(qp_t, 99)),
@@ -395,26 +392,34 @@ def main(argv=None) -> int:
         print(f"  {r['case']:22} {r['n']:>3} {m:>6}  {f2(r['ours']['median_us'], r['ours']['p99_us']):>13}  "
               f"{f2(r['daqp']['median_us'], r['daqp']['p99_us']):>13}  {f2(*r['osqp_warm']):>13}  "
               f"{f2(*r['osqp_cold']):>13}  {f2(*r['quadprog']):>13}")
-    print("  * quadprog: Python call, includes its call overhead; OSQP: its C-side timers "
-          "(update+solve warm, setup+solve cold), one solve per sample (not batched)")
+    print("  * quadprog: quadprog.solve_qp(G, a, C, b) alone, cold (no warm start), on matrices prebuilt in\n"
+          "    numpy outside the timed region (the Python call and quadprog's input conversion are inside);\n"
+          "    OSQP: its C-side timers (update+solve warm, setup+solve cold); both one solve per sample\n"
+          "    (not batched)")
     print()
-    print("Ratios (peer / ours, median; p99 in brackets) and the DAQP goal (ours faster) / floor (<= 1.5x DAQP)")
+    print("Ratios (peer / ours, median; p99 in brackets) and the DAQP goals: ours faster (median over runs),")
+    print(f"never slower than 1.2x in any single run (worst of the {repeats} runs' DAQP/ours), p99 below DAQP's")
     print(f"  {'case':22} {'DAQP/ours':>16} {'OSQP warm/ours':>16} {'OSQP setup/ours':>17} "
-          f"{'quadprog/ours':>15}  goal  floor")
-    ok_floor = True
+          f"{'quadprog/ours':>15} {'worst run':>9}  faster  <=1.2x  p99")
+    goals = {"faster": [], "1.2x": [], "p99": []}
     for r in rows:
         o = r["ours"]
         d = r["daqp"]
         ratio = d["median_us"] / o["median_us"]
         ratio99 = d["p99_us"] / o["p99_us"]
-        goal = ratio > 1.0
-        floor = ratio >= 1.0 / 1.5
-        ok_floor = ok_floor and floor
+        worst = min(r["run_ratios"])
+        met = {"faster": ratio > 1.0, "1.2x": worst >= 1.0 / 1.2, "p99": o["p99_us"] < d["p99_us"]}
+        for key, ok in met.items():
+            if not ok:
+                goals[key].append(r["case"])
+        yn = lambda ok: "yes" if ok else "NO"
         print(f"  {r['case']:22} {ratio:7.2f} [{ratio99:5.2f}] "
               f"{r['osqp_warm'][0] / o['median_us']:8.1f} [{r['osqp_warm'][1] / o['p99_us']:5.1f}] "
               f"{r['osqp_cold'][0] / o['median_us']:9.1f} [{r['osqp_cold'][1] / o['p99_us']:5.1f}] "
-              f"{r['quadprog'][0] / o['median_us']:7.1f} [{r['quadprog'][1] / o['p99_us']:5.1f}]  "
-              f"{'yes' if goal else 'NO':>4}  {'yes' if floor else 'NO':>5}")
+              f"{r['quadprog'][0] / o['median_us']:7.1f} [{r['quadprog'][1] / o['p99_us']:5.1f}] "
+              f"{worst:9.2f}  {yn(met['faster']):>6}  {yn(met['1.2x']):>6}  {yn(met['p99']):>3}")
+    if repeats < 10:
+        print(f"  (the goals are stated over 10 process runs; this run made {repeats}: --repeats 10)")
     print()
     print("Full Allocator::allocate() per cycle (rows, problem build, solve, curve inversions), µs")
     for r in rows:
@@ -454,8 +459,12 @@ def main(argv=None) -> int:
         if r["daqp_bad_flags"]:
             print(f"  DAQP exit flags other than optimal on {r['case']}: {', '.join(r['daqp_bad_flags'])} "
                   f"({r['daqp_not_optimal']} problems)")
-    print(f"summary: oracle agreement {'OK' if ok_gap else 'FAILED'}; "
-          f"DAQP floor {'OK' if ok_floor else 'MISSED'}")
+    def goal_text(label: str, missed: list[str]) -> str:
+        met = len(rows) - len(missed)
+        return (f"{label} {met}/{len(rows)} cases" + ("" if not missed else f" (MISSED: {', '.join(missed)})"))
+    print(f"summary: oracle agreement {'OK' if ok_gap else 'FAILED'}; DAQP goals over {repeats} run(s): "
+          f"{goal_text('faster', goals['faster'])}; {goal_text('within 1.2x in every run', goals['1.2x'])}; "
+          f"{goal_text('p99 below', goals['p99'])}")
     return 0 if ok_gap else 1
 
 

@@ -37,3 +37,9 @@ echo "== Python requirements"
 
 echo "== building and installing mvp_gnc ($MVP_BUILD_DIR)"
 "$PY" -m pip install -q "${MVP_PIP_BUILD_ARGS[@]}" .
+
+# The bench peers, once: DAQP's C replay driver against the sources of its pinned sdist (only DAQP
+# is taken as source; the tools pip reads its metadata with come as wheels). A later run finds it
+# built and does nothing; the benches and their smoke tests only use what this step built.
+echo "== bench peers (build/bench-peers)"
+"$PY" bench/setup_peers.py

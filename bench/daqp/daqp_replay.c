@@ -3,8 +3,8 @@
  * the same way (blocks of B consecutive solves; a block's per-solve time is its median over the passes
  * divided by B; median and p99 over the blocks).
  *
- * Not vendored: bench/run_allocation_bench.py downloads DAQP's pinned PyPI source distribution, and
- * compiles this file against its csrc/ into build/bench-peers/ (-O2, no -march=native).
+ * Not vendored: bench/setup_peers.py (run once by scripts/setup.sh) downloads DAQP's pinned PyPI source
+ * distribution and compiles this file against its csrc/ into build/bench-peers/ (-O2, no -march=native).
  *
  * Per problem, the timed region is daqp_update_ldp (with the mask of what changed since the previous
  * problem: Rinv+M when H changed, M when A changed, v and d always) and daqp_solve. The masks are

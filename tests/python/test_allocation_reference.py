@@ -88,7 +88,7 @@ def test_manoeuvres_and_compare_records(vehicle) -> None:
 def test_bench_smoke_numbers(tmp_path) -> None:
     out_json = tmp_path / "records.json"
     out = subprocess.run([sys.executable, str(REPO / "bench" / "allocation_reference.py"), "--smoke",
-                          "--json", str(out_json)], capture_output=True, text=True, timeout=120)
+                          "--json", str(out_json)], capture_output=True, text=True, timeout=600)  # hang guard only
     assert out.returncode == 0, out.stdout + out.stderr
     text = out.stdout
     for name in ("steady_surge", "heave_step", "pitch_up", "roll_step", "yaw_reversal", "combined_sine",

@@ -1,6 +1,8 @@
 """The benchmark harnesses run end to end, tiny: bench/run_allocation_bench.py (the C++ replay
-benches from the build tree, DAQP built from its pinned sdist, OSQP and quadprog) and
-bench/run_control_bench.py (the C++ closed loop and controller beside the numpy reference)."""
+benches from the build tree, the DAQP peer the set-up built into build/bench-peers, OSQP and
+quadprog) and bench/run_control_bench.py (the C++ closed loop and controller beside the numpy
+reference). Nothing here builds or downloads a peer; the timeouts are only a guard against a hung
+run (generous: a busy 2-core machine must never hit them), never a speed check."""
 
 from __future__ import annotations
 
@@ -10,10 +12,13 @@ import sys
 
 from conftest import REPO
 
+# A stuck run becomes a failure rather than a hung suite; far above any real run's time.
+SAFETY_TIMEOUT_S = 600
+
 
 def test_allocation_bench_smoke() -> None:
     out = subprocess.run([sys.executable, str(REPO / "bench" / "run_allocation_bench.py"), "--smoke"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
     assert out.returncode == 0, out.stdout + out.stderr
     text = out.stdout
     for case in ("alpha/flight", "articulated/flight5", "bluerov2/hold6", "azimuth4+vert2/dp5",
@@ -22,11 +27,34 @@ def test_allocation_bench_smoke() -> None:
     assert "DAQP/ours" in text and "Full Allocator::allocate()" in text
     assert "1 - cos(pi/32) = 0.00482" in text
     assert "summary: oracle agreement OK" in text, text
+    # The summary reports each goal as the table does: as many cases met as rows saying "yes".
+    table = text[text.index("Ratios (peer / ours"):text.index("Full Allocator::allocate()")]
+    cases = ("alpha/flight", "articulated/flight5", "bluerov2/hold6", "azimuth4+vert2/dp5",
+             "overactuated16/hold6")
+    rows = [line.split() for line in table.splitlines() if line.split()[:1] and line.split()[0] in cases]
+    assert len(rows) == 5, table
+    summary = [l for l in text.splitlines() if l.startswith("summary: ")][-1]
+    for col, label in ((-3, "faster"), (-2, "within 1.2x in every run"), (-1, "p99 below")):
+        met = sum(r[col] == "yes" for r in rows)
+        assert f"{label} {met}/5 cases" in summary, (label, met, summary)
+    # quadprog's timed region is solve_qp alone, and the note says so.
+    assert "quadprog.solve_qp(G, a, C, b) alone" in text
+
+
+def test_allocation_bench_names_the_setup_step_without_its_peer(tmp_path) -> None:
+    """Without the prebuilt DAQP peer the bench stops at once, naming the set-up step; it builds
+    and downloads nothing."""
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "run_allocation_bench.py"), "--smoke",
+                          "--peers-dir", str(tmp_path / "none"), "--work-dir", str(tmp_path / "work")],
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
+    assert out.returncode == 2, out.stdout + out.stderr
+    assert "DAQP replay peer is not built" in out.stderr and "bash scripts/setup.sh" in out.stderr, out.stderr
+    assert not (tmp_path / "none").exists() and not (tmp_path / "work").exists()
 
 
 def test_control_bench_smoke() -> None:
     out = subprocess.run([sys.executable, str(REPO / "bench" / "run_control_bench.py"), "--smoke"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
     assert out.returncode == 0, out.stdout + out.stderr
     text = out.stdout
     assert "Real-time factor" in text and "Controller step, ns per call" in text, text

@@ -166,7 +166,7 @@ def test_initialise_from_gps_and_fuse_gps() -> None:
 
 def test_navigation_bench_smoke() -> None:
     out = subprocess.run([sys.executable, str(REPO / "bench" / "run_navigation_bench.py"), "--smoke"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=600)  # hang guard only
     assert out.returncode == 0, out.stdout + out.stderr
     for call in ("predict", "update_dvl", "update_depth"):
         assert out.stdout.count(call) >= 3, out.stdout
