@@ -1,0 +1,521 @@
+// The whole GNC cycle, plant excluded: what the vehicle's computer does every control period — the
+// EKF's predicts and aiding updates for the sensor samples that arrived since the last cycle
+// (gating on), Ekf::state12, Helm::step, Controller::step, Allocator::allocate and
+// Controller::feedback — on each example's mission, timed per cycle and reported per cycle type
+// (which EKF calls the cycle made) as median and p99, beside the goal (p99 ≤ 10 µs on every cycle
+// type at 100 Hz control on the articulated AUV), with the per-stage medians that say where the time
+// goes.
+//
+// How. 1. Record: the mission flies once in the loop of mvp::ClosedLoop::run, mirrored here on the
+// public stage objects (its order, runtime/closed_loop.hpp: state → helm → controller → allocator →
+// feedback → commands to the plant → RK4 steps, each followed by a sensor poll and the EKF's fusion
+// of what it delivered); every delivered sensor reading is kept with the cycle it belongs to. The
+// mirror is checked against ClosedLoop::run itself (the true state and the commands of every row
+// equal bit for bit). 2. Replay, timed: fresh stage objects (built and initialised as the loop builds
+// them) are fed the recorded readings cycle by cycle, without the plant and the sensor models; the GNC
+// stages depend on nothing else, so each replay computes exactly the recorded run (checked: the
+// commands equal bit for bit). Passes alternate between plain ones (a clock read at the start and end
+// of each cycle: the cycle figures) and instrumented ones (a read between stages: the breakdown).
+// A cycle's time is its median over the passes; median and p99 are then taken over the cycles of a
+// type. The loop's logging (truth, NEES) is not the vehicle's work and is left out.
+//
+//   bench_gnc_cycle [MISSION.yaml ...] [--passes P] [--duration S] [--control-hz F]
+//   bench_gnc_cycle --smoke     both example missions, 20 s, 2 passes (part of the test command)
+// Each mission runs twice: at --control-hz (default 100 Hz; physics at the mission's rate) and at
+// the mission's own control rate. Without missions: examples/articulated_auv and examples/alpha
+// survey.yaml. One `json: {...}` line per run for a harness.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mvp/config/mission.hpp"
+#include "mvp/config/mission_yaml.hpp"
+#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/simulation/random.hpp"
+
+#include "bench_stats.hpp"
+
+#ifndef MVP_SOURCE_DIR
+#define MVP_SOURCE_DIR "."
+#endif
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using bench::median;
+using bench::percentile;
+
+double us(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+// The loop's settings for a mission, as mvp_gnc.run_mission makes them (navigation on the EKF, its
+// default initialisation from the truth, seed 0).
+mvp::ClosedLoopSettings loop_settings(const mvp::Mission& mission, double control_hz) {
+  const mvp::MissionSimulation& sim = mission.simulation;
+  mvp::ClosedLoopSettings s;
+  s.control_rate_Hz = control_hz;
+  s.physics_rate_Hz = sim.physics_rate_Hz;
+  s.thruster_time_constant_s = sim.thruster_time_constant_s;
+  s.current_ned_m_s = sim.current_ned_m_s;
+  s.seabed_depth_m = sim.seabed_depth_m;
+  s.navigation.source = mvp::NavSource::ekf;
+  return s;
+}
+
+// Which EKF calls a cycle made (bit per update kind) and how many predicts.
+enum Update : unsigned { kDvl = 1, kDepth = 2, kGps = 4, kAttitude = 8, kPosition = 16 };
+
+std::string cycle_type(int predicts, unsigned updates) {
+  std::string s = std::to_string(predicts) + (predicts == 1 ? " predict" : " predicts");
+  if (updates & kDvl) s += " + DVL";
+  if (updates & kDepth) s += " + depth";
+  if (updates & kGps) s += " + GPS";
+  if (updates & kAttitude) s += " + AHRS";
+  if (updates & kPosition) s += " + USBL";
+  return s;
+}
+
+// The GNC side of the loop: the stage objects ClosedLoop holds, built the way it builds them.
+struct Gnc {
+  mvp::Controller controller;
+  mvp::Allocator allocator;
+  mvp::Ekf ekf;
+  std::shared_ptr<mvp::Helm> helm;
+  mvp::Vector12 setpoint = mvp::Vector12::Zero();
+  mvp::BehaviorInput guidance;
+
+  Gnc(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::ClosedLoopSettings& s,
+      const mvp::EkfSettings& es)
+      : controller(vehicle, s.controller), allocator(vehicle, s.allocator), ekf(es),
+        helm(mvp::build_helm(mission, vehicle)) {}
+
+  // ClosedLoop::reset: servos where the plant's are, setpoint = the state, velocities held at 0.
+  void reset(const mvp::Vector12& initial, const Eigen::VectorXd& servo_angles) {
+    controller.reset();
+    allocator.reset();
+    allocator.set_servo_angles(servo_angles);
+    setpoint = initial;
+    for (int i = 6; i < 12; ++i) setpoint[i] = 0.0;
+    controller.set_setpoint(setpoint);
+  }
+
+  // The EKF calls of one poll, in ClosedLoop::navigate's order: the predict, then the updates
+  // (returns their bits).
+  void predict(const mvp::SensorReadings& r) noexcept {
+    if (r.has_imu) ekf.predict(r.imu);
+  }
+  unsigned update(const mvp::SensorReadings& r) noexcept {
+    unsigned kinds = 0;
+    if (r.has_dvl) { ekf.update_dvl(r.dvl); kinds |= kDvl; }
+    if (r.has_depth) { ekf.update_depth(r.depth); kinds |= kDepth; }
+    if (r.has_gps && r.gps_status == mvp::Status::ok) { ekf.update_gps(r.gps); kinds |= kGps; }
+    if (r.has_attitude) { ekf.update_attitude(r.attitude); kinds |= kAttitude; }
+    if (r.has_position) { ekf.update_position(r.position); kinds |= kPosition; }
+    return kinds;
+  }
+  unsigned fuse(const mvp::SensorReadings& r) noexcept {
+    predict(r);
+    return update(r);
+  }
+
+  // Guidance and control of one cycle on the estimate (ClosedLoop::run, steps 2–4).
+  const mvp::AllocationResult& helm_step(const mvp::Vector12& state, double time_s, double dt,
+                                         double seabed) noexcept {
+    guidance.state = state;
+    guidance.time_s = time_s;
+    guidance.dt_s = dt;
+    guidance.altitude_m = std::isfinite(seabed) ? seabed - state[mvp::index(mvp::Dof::z)]
+                                                : std::numeric_limits<double>::quiet_NaN();
+    const mvp::HelmOutput& h = helm->step(guidance);
+    if (h.mode != controller.mode_index()) controller.set_mode(h.mode);
+    for (mvp::Dof d : mvp::kAllDofs)
+      if (h.dofs.contains(d)) setpoint[mvp::index(d)] = h.setpoint[mvp::index(d)];
+    controller.set_setpoint(setpoint);
+    return allocator.last();
+  }
+};
+
+// One delivered poll of the record, and where each cycle's polls start.
+struct Record {
+  std::vector<mvp::SensorReadings> polls;
+  std::vector<std::size_t> first_poll;  // cycles + 1 entries: cycle k fuses [first[k], first[k + 1])
+  std::vector<double> commands;         // cycles × thrusters, the allocator's commands
+  std::vector<double> truth;            // cycles × 12, the true state at each cycle
+  std::vector<int> predicts;
+  std::vector<unsigned> updates;
+  mvp::EkfInitialState init;
+  Eigen::VectorXd servo0;
+  double t0 = 0.0;
+  int cycles = 0;
+};
+
+bool delivered(const mvp::SensorReadings& r) {
+  return r.has_imu || r.has_dvl || r.has_depth || r.has_gps || r.has_attitude || r.has_position;
+}
+
+// 1. The mission flown in the mirrored loop, every delivered reading kept.
+Record record(const mvp::Vehicle& vehicle, const mvp::Mission& mission, mvp::ClosedLoop& loop,
+              double duration_s) {
+  const mvp::ClosedLoopSettings& s = loop.settings();
+  const mvp::LoopNavigationSettings& nav = s.navigation;
+  const mvp::Vehicle& sv = loop.sensor_vehicle();
+  mvp::SensorSuiteSettings suite;  // ClosedLoop::start_navigation_models
+  suite.environment.seafloor_depth_m = std::isfinite(s.seabed_depth_m) ? s.seabed_depth_m
+                                                                         : nav.seafloor_depth_m;
+  suite.environment.water_density_kg_m3 = vehicle.body.water_density_kg_m3;
+  suite.datum = nav.datum;
+  suite.seed = nav.seed;
+  mvp::SensorSuite sensors(sv, suite);
+  mvp::EkfSettings es = mvp::EkfSettings::from_vehicle(sv);
+  es.datum = nav.datum;
+  Gnc gnc(vehicle, mission, s, es);
+
+  mvp::Simulator& sim = loop.simulator();  // the loop's plant, driven by hand
+  loop.reset(mission.simulation.initial_state);
+  Record rec;
+  rec.servo0 = sim.state().servo_angles_rad;
+  gnc.reset(mission.simulation.initial_state, rec.servo0);
+
+  // ClosedLoop::start_navigation, initialisation from the truth.
+  const mvp::SimState& truth = sim.state();
+  mvp::Random rng(mvp::splitmix64(nav.seed ^ 0x6e61766c6f6f70ULL));
+  mvp::EkfInitialState init;
+  init.time_s = truth.time_s;
+  init.position_std_m = nav.initial_position_std_m;
+  init.velocity_std_m_s = nav.initial_velocity_std_m_s;
+  init.attitude_std_rad = nav.initial_attitude_std_rad;
+  mvp::Vector3 dp, dv, dth;
+  for (int i = 0; i < 3; ++i) {
+    dp[i] = nav.initial_position_std_m[i] * rng.normal();
+    dv[i] = nav.initial_velocity_std_m_s[i] * rng.normal();
+    dth[i] = nav.initial_attitude_std_rad[i] * rng.normal();
+  }
+  init.position_m = truth.position_m + dp;
+  init.velocity_m_s = truth.orientation * truth.velocity.head<3>() + dv;
+  const double angle = dth.norm();
+  const mvp::Quaternion dq = angle > 0.0 ? mvp::Quaternion(Eigen::AngleAxisd(angle, dth / angle))
+                                         : mvp::Quaternion::Identity();
+  init.orientation = (truth.orientation * dq).normalized();
+  rec.init = init;
+  gnc.ekf.initialise(init);
+
+  const double dt = 1.0 / s.control_rate_Hz;
+  const double physics_dt = sim.settings().dt_s;
+  const int steps = std::max(1, static_cast<int>(std::lround(dt / physics_dt)));
+  const int rows = static_cast<int>(std::floor(duration_s / dt + 1e-9));
+  const int nt = static_cast<int>(vehicle.thrusters.size());
+  rec.t0 = sim.state().time_s;
+  int predicts = 0;
+  unsigned updates = 0;
+  auto poll = [&]() {
+    mvp::SensorReadings r;
+    sensors.poll(sim, r);
+    if (!delivered(r)) return;
+    predicts += r.has_imu ? 1 : 0;
+    updates |= gnc.fuse(r);
+    rec.polls.push_back(r);
+  };
+  poll();  // start_navigation's first navigate()
+  const std::string& end_state = mission.simulation.end_state;
+  double entered_end = -1.0;
+  for (int k = 0; k < rows; ++k) {
+    rec.first_poll.push_back(rec.polls.size());
+    rec.predicts.push_back(predicts);
+    rec.updates.push_back(updates);
+    predicts = 0;
+    updates = 0;
+    const mvp::Vector12 state = gnc.ekf.state12();
+    const mvp::Vector12 tr = sim.dof_state();
+    rec.truth.insert(rec.truth.end(), tr.data(), tr.data() + 12);
+    gnc.helm_step(state, rec.t0 + k * dt, dt, s.seabed_depth_m);
+    const mvp::ControlOutput& out = gnc.controller.step(state, dt);
+    const mvp::AllocationResult& a = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
+    gnc.controller.feedback(a.wrench_achieved);
+    sim.set_commands(a.commands, a.servo_angles_rad);
+    rec.commands.insert(rec.commands.end(), a.commands.data(), a.commands.data() + nt);
+    ++rec.cycles;
+    if (!end_state.empty() && gnc.helm->state_name() == end_state) {
+      if (entered_end < 0.0) entered_end = k * dt;
+      if (k * dt - entered_end >= mission.simulation.end_after_s) break;
+    }
+    for (int j = 0; j < steps; ++j) {
+      sim.step(physics_dt);
+      poll();
+    }
+  }
+  // Pushed at each cycle's state read: the polls fused before it. Cycle k's EKF work is then
+  // [first_poll[k], first_poll[k + 1]) once a 0 leads the list.
+  rec.first_poll.insert(rec.first_poll.begin(), 0);
+  return rec;
+}
+
+// The same run through ClosedLoop::run: the mirror must fly it identically.
+double mirror_difference(const mvp::Vehicle& vehicle, const mvp::Mission& mission,
+                         const mvp::ClosedLoopSettings& s, const Record& rec) {
+  mvp::ClosedLoop ref(vehicle, s);
+  ref.reset(mission.simulation.initial_state);
+  ref.set_helm(mvp::build_helm(mission, vehicle));
+  const double dt = 1.0 / s.control_rate_Hz;
+  const mvp::LoopLog& log = ref.run(rec.cycles * dt, {});
+  if (log.rows != rec.cycles) return mvp::kInf;
+  const int nt = log.thrusters;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < rec.truth.size(); ++i)
+    worst = std::max(worst, std::abs(log.state[i] - rec.truth[i]));
+  for (std::size_t i = 0; i < static_cast<std::size_t>(rec.cycles) * static_cast<std::size_t>(nt); ++i)
+    worst = std::max(worst, std::abs(log.command[i] - rec.commands[i]));
+  return worst;
+}
+
+constexpr int kStages = 5;  // EKF predicts, EKF updates + state12, helm, controller, allocator
+const char* kStageNames[kStages] = {"EKF predict", "EKF updates", "helm", "controller", "allocator"};
+
+struct Timings {
+  std::vector<std::vector<double>> cycle;                 // [pass][cycle], µs
+  std::vector<std::vector<std::array<double, kStages>>> stage;  // [pass][cycle][stage], µs
+  bool identical = true;
+};
+
+// 2. The recorded readings through fresh stage objects, timed.
+Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::ClosedLoop& loop,
+               const Record& rec, int passes) {
+  const mvp::ClosedLoopSettings& s = loop.settings();
+  mvp::EkfSettings es = mvp::EkfSettings::from_vehicle(loop.sensor_vehicle());
+  es.datum = s.navigation.datum;
+  const double dt = 1.0 / s.control_rate_Hz;
+  const int nt = static_cast<int>(vehicle.thrusters.size());
+  const auto cycles = static_cast<std::size_t>(rec.cycles);
+  Timings t;
+  for (int pass = -1; pass < 2 * passes; ++pass) {  // -1: warm-up
+    Gnc gnc(vehicle, mission, s, es);
+    gnc.reset(mission.simulation.initial_state, rec.servo0);
+    gnc.ekf.initialise(rec.init);
+    const bool instrumented = pass >= 0 && pass % 2 == 1;
+    std::vector<double> cyc(cycles);
+    std::vector<std::array<double, kStages>> st(instrumented ? cycles : 0);
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < cycles; ++k) {
+      const std::size_t end = rec.first_poll[k + 1];
+      const auto a = Clock::now();
+      Clock::time_point b = a, c, d, e, f;
+      if (instrumented) {
+        // predicts and updates timed apart: one read around each call group
+        double predict_us = 0.0, update_us = 0.0;
+        for (; next < end; ++next) {
+          const mvp::SensorReadings& r = rec.polls[next];
+          const auto p0 = Clock::now();
+          gnc.predict(r);
+          const auto p1 = Clock::now();
+          gnc.update(r);
+          const auto p2 = Clock::now();
+          predict_us += us(p0, p1);
+          update_us += us(p1, p2);
+        }
+        const auto s0 = Clock::now();
+        const mvp::Vector12 state = gnc.ekf.state12();
+        c = Clock::now();
+        gnc.helm_step(state, rec.t0 + static_cast<double>(k) * dt, dt, s.seabed_depth_m);
+        d = Clock::now();
+        const mvp::ControlOutput& out = gnc.controller.step(state, dt);
+        e = Clock::now();
+        const mvp::AllocationResult& al = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
+        f = Clock::now();
+        gnc.controller.feedback(al.wrench_achieved);
+        const auto g = Clock::now();
+        st[k] = {predict_us, update_us + us(s0, c), us(c, d), us(d, e) + us(f, g), us(e, f)};
+        cyc[k] = us(a, g);
+        for (int j = 0; j < nt; ++j)
+          t.identical = t.identical && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+        continue;
+      }
+      for (; next < end; ++next) gnc.fuse(rec.polls[next]);
+      const mvp::Vector12 state = gnc.ekf.state12();
+      gnc.helm_step(state, rec.t0 + static_cast<double>(k) * dt, dt, s.seabed_depth_m);
+      const mvp::ControlOutput& out = gnc.controller.step(state, dt);
+      const mvp::AllocationResult& al = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
+      gnc.controller.feedback(al.wrench_achieved);
+      const auto z = Clock::now();
+      cyc[k] = us(a, z);
+      for (int j = 0; j < nt; ++j)
+        t.identical = t.identical && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+    }
+    if (pass < 0) continue;
+    if (instrumented) t.stage.push_back(std::move(st));
+    else t.cycle.push_back(std::move(cyc));
+  }
+  return t;
+}
+
+struct Row {
+  std::string type;
+  std::size_t count = 0;
+  double median_us = 0.0, p99_us = 0.0, max_us = 0.0;
+  std::array<double, kStages> stage{};
+};
+
+const char* kUsage =
+    "usage: bench_gnc_cycle [MISSION.yaml ...] [--passes P] [--duration S] [--control-hz F] | --smoke\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool smoke = false;
+  int passes = 5;
+  double duration = -1.0, control_hz = 100.0;
+  std::vector<std::string> paths;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> double {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s", kUsage);
+        std::exit(2);
+      }
+      return std::atof(argv[++i]);
+    };
+    if (a == "--smoke") smoke = true;
+    else if (a == "--passes") passes = static_cast<int>(value());
+    else if (a == "--duration") duration = value();
+    else if (a == "--control-hz") control_hz = value();
+    else if (!a.empty() && a[0] != '-') paths.push_back(a);
+    else {
+      std::fprintf(stderr, "%s", kUsage);
+      return 2;
+    }
+  }
+  if (smoke) {
+    passes = 2;
+    duration = 20.0;
+  }
+  if (passes < 1 || !(control_hz > 0.0)) {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+  }
+  if (paths.empty()) {
+    for (const char* name : {"articulated_auv", "alpha"})
+      paths.push_back(std::string(MVP_SOURCE_DIR) + "/examples/" + name + "/survey.yaml");
+  }
+  std::printf("GNC cycle, plant excluded: EKF (predicts + the cycle's updates, gating on) + helm + "
+              "controller + allocator%s\n", smoke ? "  -- SMOKE RUN, figures not meaningful" : "");
+  std::printf("  per cycle type (the EKF calls the cycle made); a cycle's time is its median over %d "
+              "passes, median / p99 / max over the cycles of the type; µs\n", passes);
+  const double goal_us = 10.0;
+  bool ok = true;
+  try {
+    for (const std::string& path : paths) {
+      const mvp::Mission mission = mvp::load_mission(path);
+      const mvp::Vehicle vehicle = mvp::load_mission_vehicle(mission);
+      std::vector<double> rates{control_hz};
+      if (mission.simulation.control_rate_Hz != control_hz) rates.push_back(mission.simulation.control_rate_Hz);
+      for (const double hz : rates) {
+        const mvp::ClosedLoopSettings s = loop_settings(mission, hz);
+        mvp::ClosedLoop loop(vehicle, s);
+        const double dur = duration > 0.0 ? duration : mission.simulation.duration_s;
+        const Record rec = record(vehicle, mission, loop, dur);
+        const double diff = mirror_difference(vehicle, mission, s, rec);
+        const Timings t = replay(vehicle, mission, loop, rec, passes);
+        const bool same = diff == 0.0 && t.identical;
+        ok = ok && same;
+
+        // Per cycle: median over passes; group by type.
+        std::map<std::string, std::vector<std::size_t>> groups;
+        std::vector<std::string> order;
+        for (std::size_t k = 0; k < static_cast<std::size_t>(rec.cycles); ++k) {
+          const std::string type = cycle_type(rec.predicts[k], rec.updates[k]);
+          if (!groups.count(type)) order.push_back(type);
+          groups[type].push_back(k);
+        }
+        std::sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
+          return groups[a].size() > groups[b].size();
+        });
+        std::vector<double> per_cycle(static_cast<std::size_t>(rec.cycles));
+        std::vector<std::array<double, kStages>> per_stage(static_cast<std::size_t>(rec.cycles));
+        for (std::size_t k = 0; k < per_cycle.size(); ++k) {
+          std::vector<double> v;
+          for (const auto& p : t.cycle) v.push_back(p[k]);
+          per_cycle[k] = median(v);
+          for (int j = 0; j < kStages; ++j) {
+            std::vector<double> w;
+            for (const auto& p : t.stage) w.push_back(p[k][static_cast<std::size_t>(j)]);
+            per_stage[k][static_cast<std::size_t>(j)] = median(w);
+          }
+        }
+        auto summarise = [&](const std::string& type, const std::vector<std::size_t>& ks) {
+          Row r;
+          r.type = type;
+          r.count = ks.size();
+          std::vector<double> v;
+          for (std::size_t k : ks) v.push_back(per_cycle[k]);
+          r.median_us = median(v);
+          r.p99_us = percentile(v, 0.99);
+          r.max_us = *std::max_element(v.begin(), v.end());
+          for (int j = 0; j < kStages; ++j) {
+            std::vector<double> w;
+            for (std::size_t k : ks) w.push_back(per_stage[k][static_cast<std::size_t>(j)]);
+            r.stage[static_cast<std::size_t>(j)] = median(w);
+          }
+          return r;
+        };
+        std::vector<Row> table;
+        for (const std::string& type : order) table.push_back(summarise(type, groups[type]));
+        std::vector<std::size_t> all(per_cycle.size());
+        for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+        const Row total = summarise("all cycles", all);
+
+        const bool goal_case = vehicle.name.find("rticulated") != std::string::npos && hz == 100.0;
+        double worst_p99 = 0.0;
+        for (const Row& r : table) worst_p99 = std::max(worst_p99, r.p99_us);
+        std::printf("\n%s (%s), %.0f Hz control, physics %.0f Hz, %d cycles (%.0f s)%s\n",
+                    mission.name.c_str(), vehicle.name.c_str(), hz, mission.simulation.physics_rate_Hz,
+                    rec.cycles, rec.cycles / hz, hz == mission.simulation.control_rate_Hz ? ", the mission's own rates" : "");
+        std::printf("  mirror of ClosedLoop::run: max |difference| of true state and commands %.1e; "
+                    "replay = record: %s\n", diff, t.identical ? "yes" : "NO");
+        std::printf("  %-34s %6s %8s %8s %8s  |", "cycle type", "cycles", "median", "p99", "max");
+        for (const char* n : kStageNames) std::printf(" %11s", n);
+        std::printf("   %s\n", goal_case ? "goal p99 <= 10" : "");
+        auto print_row = [&](const Row& r, bool with_goal) {
+          std::printf("  %-34s %6zu %8.2f %8.2f %8.2f  |", r.type.c_str(), r.count, r.median_us, r.p99_us,
+                      r.max_us);
+          for (double v : r.stage) std::printf(" %11.2f", v);
+          if (with_goal) std::printf("   %s", r.p99_us <= goal_us ? "yes" : "NO");
+          std::printf("\n");
+        };
+        for (const Row& r : table) print_row(r, goal_case);
+        print_row(total, false);
+        if (goal_case) {
+          std::printf("  goal (p99 <= %.0f us on every cycle type at 100 Hz, articulated AUV): %s "
+                      "(worst p99 %.2f us)\n", goal_us, worst_p99 <= goal_us ? "MET" : "MISSED", worst_p99);
+        }
+        std::printf("json: {\"bench\": \"gnc_cycle\", \"mission\": \"%s\", \"control_hz\": %.1f, "
+                    "\"cycles\": %d, \"median_us\": %.4f, \"p99_us\": %.4f, \"worst_type_p99_us\": %.4f, "
+                    "\"identical\": %s, \"types\": [",
+                    mission.name.c_str(), hz, rec.cycles, total.median_us, total.p99_us, worst_p99,
+                    same ? "true" : "false");
+        for (std::size_t i = 0; i < table.size(); ++i) {
+          const Row& r = table[i];
+          std::printf("%s{\"type\": \"%s\", \"cycles\": %zu, \"median_us\": %.4f, \"p99_us\": %.4f, "
+                      "\"stages_us\": [%.4f, %.4f, %.4f, %.4f, %.4f]}", i ? ", " : "", r.type.c_str(),
+                      r.count, r.median_us, r.p99_us, r.stage[0], r.stage[1], r.stage[2], r.stage[3],
+                      r.stage[4]);
+        }
+        std::printf("]}\n");
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_gnc_cycle: %s\n", e.what());
+    return 2;
+  }
+  std::printf("\n  stages: EKF predict = Ekf::predict of the cycle's IMU samples; EKF updates = the aiding\n"
+              "  updates + Ekf::state12; controller = step + feedback; the instrumented passes' clock reads\n"
+              "  (about 2 per EKF call + 6) are in their stage figures, not in the cycle figures\n");
+  return ok ? 0 : 1;
+}
