@@ -424,28 +424,29 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   x_.v += a * dt;
   x_.q = (x_.q * dq).normalized();
 
-  // P ← Φ P Φᵀ + Q dt with Φ = I + (a few 3 × 3 blocks): apply Φ to block rows twice,
-  // P' = Φ (Φ P)ᵀ (P symmetric), about a fifth of the flops of two dense N × N products.
+  // P ← Φ P Φᵀ + Q dt with Φ = I + (a few 3 × 3 blocks): apply Φᵀ to block columns twice,
+  // P' = (P Φᵀ)ᵀ Φᵀ = Φ P Φᵀ (P symmetric), about a fifth of the flops of two dense N × N products.
+  // Column blocks of the column-major P are contiguous (they vectorise; row blocks are strided).
   const Matrix3 Rf = R * skew(f);
   const Matrix3 phi_p_th = -0.5 * dt * dt * Rf, phi_p_ba = -0.5 * dt * dt * R;
   const Matrix3 phi_v_th = -dt * Rf, phi_v_ba = -dt * R;
   const Matrix3 phi_th_th = dq.toRotationMatrix().transpose();
-  auto apply_phi = [&](const NavErrorMatrix& M, NavErrorMatrix& out) {
-    out.middleRows<3>(kP) = M.middleRows<3>(kP) + dt * M.middleRows<3>(kV);
-    out.middleRows<3>(kP).noalias() += phi_p_th * M.middleRows<3>(kTh);
-    out.middleRows<3>(kP).noalias() += phi_p_ba * M.middleRows<3>(kBa);
-    out.middleRows<3>(kV) = M.middleRows<3>(kV);
-    out.middleRows<3>(kV).noalias() += phi_v_th * M.middleRows<3>(kTh);
-    out.middleRows<3>(kV).noalias() += phi_v_ba * M.middleRows<3>(kBa);
-    out.middleRows<3>(kTh) = -dt * M.middleRows<3>(kBg);
-    out.middleRows<3>(kTh).noalias() += phi_th_th * M.middleRows<3>(kTh);
-    out.middleRows<kN - kBg>(kBg) = M.middleRows<kN - kBg>(kBg);  // biases, sensor errors: constant
+  auto apply_phi_t = [&](const NavErrorMatrix& M, NavErrorMatrix& out) {  // out = M Φᵀ
+    out.middleCols<3>(kP) = M.middleCols<3>(kP) + dt * M.middleCols<3>(kV);
+    out.middleCols<3>(kP).noalias() += M.middleCols<3>(kTh) * phi_p_th.transpose();
+    out.middleCols<3>(kP).noalias() += M.middleCols<3>(kBa) * phi_p_ba.transpose();
+    out.middleCols<3>(kV) = M.middleCols<3>(kV);
+    out.middleCols<3>(kV).noalias() += M.middleCols<3>(kTh) * phi_v_th.transpose();
+    out.middleCols<3>(kV).noalias() += M.middleCols<3>(kBa) * phi_v_ba.transpose();
+    out.middleCols<3>(kTh) = -dt * M.middleCols<3>(kBg);
+    out.middleCols<3>(kTh).noalias() += M.middleCols<3>(kTh) * phi_th_th.transpose();
+    out.middleCols<kN - kBg>(kBg) = M.middleCols<kN - kBg>(kBg);  // biases, sensor errors: constant
   };
   NavErrorMatrix A, P;
-  apply_phi(x_.P, A);
+  apply_phi_t(x_.P, A);
   const NavErrorMatrix At = A.transpose();
-  apply_phi(At, P);
-  P.noalias() += Qc_ * dt;
+  apply_phi_t(At, P);
+  P.diagonal().noalias() += Qc_.diagonal() * dt;  // Q is diagonal (constructor)
   x_.P = 0.5 * (P + P.transpose());
   omega_ = w;
   have_rate_ = true;
