@@ -15,8 +15,9 @@ from conftest import EXAMPLES
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
+    # A hang guard only: a busy 2-core machine may take minutes for what an idle one does in seconds.
     return subprocess.run([sys.executable, "-m", "mvp_gnc", *args], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=900)
 
 
 def test_help_lists_check() -> None:
