@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,6 +15,9 @@ namespace mvp {
 namespace {
 
 using namespace strict_yaml;
+
+/// Priorities are small integers; the bound keeps every one exactly representable and comparable.
+constexpr int kMaxPriority = 1000000;
 
 /// A behavior parameter as the YAML gives it.
 std::optional<ParamValue> param_value(const YAML::Node& n) {
@@ -224,14 +228,17 @@ void read_states(Map& top, Mission& m, Issues& issues) {
           att.behavior = bname;
           if (a.second.IsScalar()) {  // `name: priority`
             auto v = parse_number(a.second);
-            if (!v || *v != std::floor(*v)) issues.error(b.at(bname), render(a.second), "expected an integer priority or {priority, on_done, on_failed}");
-            att.priority = v ? static_cast<int>(*v) : 0;
+            if (!v) {
+              issues.error(b.at(bname), render(a.second), "expected an integer priority or {priority, on_done, on_failed}");
+            } else {
+              att.priority = Map::integer_in(*v, b.at(bname), -kMaxPriority, kMaxPriority,
+                                             "priority, higher wins", issues).value_or(0);
+            }
           } else {
             Map am(a.second, b.at(bname), issues);
             if (!am.ok()) continue;
-            auto v = am.number("priority", true, "integer, higher wins");
-            if (v && *v != std::floor(*v)) issues.error(am.at("priority"), render(am.get("priority")), "expected an integer");
-            att.priority = v ? static_cast<int>(*v) : 0;
+            att.priority = am.integer("priority", true, -kMaxPriority, kMaxPriority,
+                                      "priority, higher wins").value_or(0);
             att.on_done = am.string("on_done", false, "state entered when the behavior is done").value_or("");
             att.on_failed = am.string("on_failed", false, "state entered when the behavior fails").value_or("");
             am.finish();
@@ -266,7 +273,17 @@ void read_simulation(Map& top, Mission& m, Issues& issues) {
   }
   sim.slew_limits = s.boolean("slew_limits", false, "keep the thrusters' slew limits").value_or(true);
   sim.end_state = s.string("end_state", false, "stop once in this state for end_after_s").value_or("");
-  sim.end_after_s = s.number_or("end_after_s", 0.0, "time in end_state before stopping, s");
+  if (auto v = s.number("end_after_s", false, "time in end_state before stopping, s")) {
+    if (*v >= 0.0 && std::isfinite(*v)) sim.end_after_s = *v;
+    else issues.error(s.at("end_after_s"), format_number(*v), "must be >= 0 and finite: time in end_state before stopping, s");
+  }
+  if (!sim.end_state.empty() && !m.helm.states.empty() &&
+      std::none_of(m.helm.states.begin(), m.helm.states.end(),
+                   [&](const HelmStateConfig& st) { return st.name == sim.end_state; })) {
+    std::string names;
+    for (const auto& st : m.helm.states) names += (names.empty() ? "" : ", ") + st.name;
+    issues.error(s.at("end_state"), sim.end_state, "expected a state of the mission (" + names + ")");
+  }
   if (s.has("initial_state")) {
     Map init(s.get("initial_state"), s.at("initial_state"), issues);
     if (init.ok()) {
@@ -322,22 +339,13 @@ Mission parse_mission(const YAML::Node& root, const std::string& source, const s
 
 Mission load_mission_from_string(const std::string& yaml, const std::string& source,
                                  const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source, "(unreadable)", std::string("expected valid YAML: ") + e.what());
-  }
-  return parse_mission(root, source, base_dir);
+  return parse_mission(parse_document(yaml, source, "a mission"), source, base_dir);
 }
 
 Mission load_mission(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("file", path, "cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = read_config_file(path);
   const std::string dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
-  return load_mission_from_string(text.str(), path, dir);
+  return load_mission_from_string(text, path, dir);
 }
 
 }  // namespace mvp

@@ -50,6 +50,25 @@ const std::vector<std::string>& sensor_spec_names(SensorType type) {
   return imu;
 }
 
+const std::vector<std::string>& sensor_preset_names(SensorType type) {
+  static const std::vector<std::string> imu = {"mems", "tactical"};
+  static const std::vector<std::string> dvl = {"a50", "dvl_0p2"};
+  static const std::vector<std::string> ahrs = {"mems"};
+  static const std::vector<std::string> none;
+  switch (type) {
+    case SensorType::imu: return imu;
+    case SensorType::dvl: return dvl;
+    case SensorType::ahrs: return ahrs;
+    default: return none;
+  }
+}
+
+double sensor_spec_max(SensorType type, const std::string& name) {
+  if (type == SensorType::dvl && name == "dropout_probability") return 1.0;  // a chance per ping
+  if (type == SensorType::dvl && name == "scale_error") return 0.5;  // beyond: not a DVL
+  return kInf;
+}
+
 bool ThrusterConfig::operator==(const ThrusterConfig& o) const {
   return name == o.name && kind == o.kind && pose == o.pose && thrust_curve == o.thrust_curve &&
          limits_N == o.limits_N && effective_limits_N == o.effective_limits_N &&

@@ -639,14 +639,29 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
     } else {
       ok = false;
     }
-    if (auto preset = m.string("preset", false, "a named specification")) s.preset = *preset;
+    if (auto preset = m.string("preset", false, "a named specification")) {
+      const auto& names = sensor_preset_names(s.type);
+      if (std::find(names.begin(), names.end(), *preset) == names.end()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        issues.error(m.at("preset"), *preset,
+                     names.empty() ? std::string("no presets for a ") + to_string(s.type) + " sensor"
+                                   : "expected one of " + list);
+        ok = false;
+      }
+      s.preset = *preset;
+    }
     if (m.has("specs") && ok) {
       Map sp(m.get("specs"), m.at("specs"), issues);
       if (sp.ok()) {
         for (const auto& name : sensor_spec_names(s.type)) {
           if (auto x = sp.number(name, false, "see docs/vehicle_config.md")) {
+            const double hi = sensor_spec_max(s.type, name);
             if (!(*x >= 0.0 && std::isfinite(*x))) {
               issues.error(sp.at(name), format_number(*x), "must be >= 0 and finite");
+              ok = false;
+            } else if (!(*x < hi)) {
+              issues.error(sp.at(name), format_number(*x), "must be in [0, " + format_number(hi) + ")");
               ok = false;
             }
             s.specs.emplace_back(name, *x);
@@ -855,25 +870,12 @@ void emit_curve(YAML::Emitter& out, const ThrustCurveSpec& c) {
 }  // namespace
 
 Vehicle load_vehicle_from_string(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source, "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                  std::to_string(e.mark.column + 1),
-                      "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = parse_document(yaml, source, "a vehicle");
   Issues issues;
   return parse_vehicle(root, issues);
 }
 
-Vehicle load_vehicle(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("file", path, "cannot be opened for reading");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_vehicle_from_string(text.str(), path);
-}
+Vehicle load_vehicle(const std::string& path) { return load_vehicle_from_string(read_config_file(path), path); }
 
 std::string vehicle_to_yaml(const Vehicle& v) {
   YAML::Emitter out;

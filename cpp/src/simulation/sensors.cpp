@@ -11,7 +11,7 @@ namespace mvp {
 namespace {
 
 void need(std::vector<ConfigIssue>& issues, const std::string& path, double value, bool ok,
-          const char* expected) {
+          const std::string& expected) {
   if (!ok) issues.push_back({path, format_number(value), expected});
 }
 void need_positive(std::vector<ConfigIssue>& out, const std::string& path, double v) {
@@ -150,15 +150,18 @@ std::vector<ConfigIssue> DvlSettings::validate(const std::string& p) const {
   need_positive(out, p + ".rate_Hz", rate_Hz);
   need_pose(out, p, mount);
   need_nonnegative(out, p + ".velocity_noise_m_s", velocity_noise_m_s);
+  const double scale_max = sensor_spec_max(SensorType::dvl, "scale_error");
+  const double dropout_max = sensor_spec_max(SensorType::dvl, "dropout_probability");
   need(out, p + ".scale_error", scale_error, std::isfinite(scale_error) && scale_error >= 0.0 &&
-       scale_error < 0.5, "must be in [0, 0.5)");
+       scale_error < scale_max, "must be in [0, " + format_number(scale_max) + ")");
   need_nonnegative(out, p + ".min_altitude_m", min_altitude_m);
   if (!(std::isfinite(max_altitude_m) && max_altitude_m > min_altitude_m)) {
     out.push_back({p + ".max_altitude_m", format_number(max_altitude_m),
                    "must be finite and > min_altitude_m (" + format_number(min_altitude_m) + ")"});
   }
   need(out, p + ".dropout_probability", dropout_probability,
-       dropout_probability >= 0.0 && dropout_probability < 1.0, "must be in [0, 1)");
+       dropout_probability >= 0.0 && dropout_probability < dropout_max,
+       "must be in [0, " + format_number(dropout_max) + ")");
   return out;
 }
 

@@ -129,6 +129,12 @@ struct SensorConfig {
 };
 /// Specification names a sensor type accepts.
 const std::vector<std::string>& sensor_spec_names(SensorType type);
+/// Preset names a sensor type accepts (their datasheet figures: navigation/imu_spec.hpp,
+/// aiding_spec.hpp; a test holds the lists equal). Empty: the type has no presets.
+const std::vector<std::string>& sensor_preset_names(SensorType type);
+/// Exclusive upper bound of a spec value (every spec is >= 0 and finite; a fraction such as
+/// dvl dropout_probability is also < its bound); kInf when only finiteness bounds it.
+double sensor_spec_max(SensorType type, const std::string& name);
 
 struct PidGains {
   double p = 0.0;
