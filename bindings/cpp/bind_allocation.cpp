@@ -184,7 +184,7 @@ rate limits (the fan), slew limits and failed thrusters, then thrust-curve comma
                  if (a.vehicle.thrusters[i].name == name) k = static_cast<int>(i);
                if (k < 0) throw InputError("thruster", name, "unknown thruster");
              } else {
-               k = which.cast<int>();
+               k = py_args::integer(which, "thruster");
              }
              a.allocator.set_failed(k, failed);
            }, py::arg("thruster"), py::arg("failed") = true, "Mark a thruster (name or index) failed.")

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "mvp/config/vehicle.hpp"
+#include "mvp/config/config_file.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
 
 namespace py = pybind11;
@@ -171,6 +172,12 @@ at the CG, SI units. `warnings` lists suspicious but legal values (`path = value
         [](const std::filesystem::path& path) { return load_vehicle(path.string()); },
         py::arg("path"),
         "Load and validate a vehicle YAML file. Raises ConfigError listing every violation.");
+  m.def("read_config_file",
+        [](const std::filesystem::path& path) { return py::bytes(read_config_file(path.string())); },
+        py::arg("path"),
+        "The bytes of a config file: only a regular file (not a device, pipe or folder) of at most "
+        "MAX_CONFIG_FILE_BYTES. Raises ConfigError (path `file`) otherwise, never echoing content.");
+  m.attr("MAX_CONFIG_FILE_BYTES") = kMaxConfigFileBytes;
   m.def("load_vehicle_string", &load_vehicle_from_string, py::arg("text"),
         py::arg("source") = "<string>", "Load a vehicle from YAML text.");
   m.def("save_vehicle",

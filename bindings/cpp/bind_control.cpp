@@ -36,7 +36,7 @@ Vector12 dof_vector(const py::object& obj, const std::string& name, const Vector
       } else {
         d = dof_from_string(py::str(key).cast<std::string>(), name + " key");
       }
-      v[index(d)] = value.cast<double>();
+      v[index(d)] = py_args::number(value, name + "." + to_string(d));
     }
     return v;
   }
@@ -128,7 +128,7 @@ Pid(gains, settings) or Pid(p=..., i=..., d=..., integral_limit=inf, output_limi
            [](Pid& pid, double setpoint, double measurement, double dt_s, double feedforward,
               const py::object& rate) {
              if (rate.is_none()) return pid.step(setpoint, measurement, dt_s, feedforward);
-             return pid.step_with_rate(setpoint, measurement, rate.cast<double>(), dt_s, feedforward);
+             return pid.step_with_rate(setpoint, measurement, py_args::number(rate, "rate"), dt_s, feedforward);
            },
            py::arg("setpoint"), py::arg("measurement"), py::arg("dt_s"), py::arg("feedforward") = 0.0,
            py::arg("rate") = py::none(),
@@ -204,7 +204,7 @@ bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
                c.set_mode(mode.cast<std::string>());
                return;
              }
-             const int i = mode.cast<int>();
+             const int i = py_args::integer(mode, "mode");
              if (c.set_mode(i) != Status::ok) {
                throw InputError("mode", std::to_string(i),
                                 "expected a mode index in [0, " + std::to_string(c.modes().size()) + ")");

@@ -206,7 +206,7 @@ request() becomes a failed status with the exception text as reason.
                  throw InputError("values." + std::string(to_string(d)), py::str(kv.second).cast<std::string>(),
                                   "not a DOF of this teleoperation behavior " + b.dofs().to_string());
                }
-               v[index(d)] = kv.second.cast<double>();
+               v[index(d)] = py_args::number(kv.second, "values." + std::string(to_string(d)));
              }
              return b.command(v, time_s);
            }, py::arg("values"), py::arg("time_s"),

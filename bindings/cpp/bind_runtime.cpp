@@ -94,17 +94,19 @@ zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and
            [](ClosedLoop& c, double duration_s, const py::list& events) {
              std::vector<LoopEvent> ev;
              for (const py::handle& item : events) {
-               auto t = item.cast<py::tuple>();
-               if (t.size() != 3)
+               if (!py::isinstance<py::tuple>(item) || py::len(item) != 3)
                  throw InputError("events", py::repr(item).cast<std::string>(),
                                   "expected (time_s, mode_index, {dof: value})");
+               const auto t = py::reinterpret_borrow<py::tuple>(item);
                LoopEvent e;
-               e.time_s = t[0].cast<double>();
-               e.mode = t[1].cast<int>();
-               for (auto kv : t[2].cast<py::dict>()) {
+               e.time_s = py_args::number(t[0], "events.time_s");
+               e.mode = py_args::integer(t[1], "events.mode_index");
+               if (!py::isinstance<py::dict>(t[2]))
+                 throw InputError("events.setpoint", py_args::repr_short(t[2]), "expected a dict {dof: value}");
+               for (auto kv : py::reinterpret_borrow<py::dict>(t[2])) {
                  const Dof d = dof_from_string(py::str(kv.first).cast<std::string>(), "events.setpoint");
                  e.dofs.insert(d);
-                 e.setpoint[index(d)] = kv.second.cast<double>();
+                 e.setpoint[index(d)] = py_args::number(kv.second, "events.setpoint");
                }
                ev.push_back(e);
              }

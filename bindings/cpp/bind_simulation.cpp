@@ -30,7 +30,7 @@ struct PySimulator {
       }
       throw InputError("thruster", name, "unknown thruster");
     }
-    return which.cast<int>();
+    return py_args::integer(which, "thruster");
   }
 };
 

@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <limits>
 #include <string>
 
 #include "mvp/core/error.hpp"
@@ -23,13 +24,67 @@ inline std::string shape_text(const py::array& a) {
   return s + ")";
 }
 
+inline std::string repr_short(const py::handle& obj) {
+  std::string r;
+  try {
+    r = py::repr(obj).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    r = "<unprintable " + std::string(Py_TYPE(obj.ptr())->tp_name) + ">";
+  }
+  return r.size() > 80 ? r.substr(0, 77) + "..." : r;
+}
+
+/// `obj` as a C-ordered float64 array, never null: anything numpy cannot convert to numbers (text,
+/// bytes, dicts, complex numbers, objects) raises InputError (ValueError) naming the argument.
 inline py::array_t<double, py::array::c_style | py::array::forcecast> as_array(
     const py::handle& obj, const std::string& name) {
-  try {
-    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  } catch (const py::error_already_set&) {
+  // Complex values would be cast with their imaginary part dropped (and a warning): refuse them.
+  if (PyComplex_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) || PyUnicode_Check(obj.ptr())) {
+    throw InputError(name, repr_short(obj), "expected an array of real numbers");
   }
-  throw InputError(name, py::repr(obj).cast<std::string>(), "expected an array of numbers");
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    if (py::isinstance<py::array>(obj) &&
+        py::array::ensure(obj).dtype().kind() == 'c') {
+      throw InputError(name, repr_short(obj), "expected an array of real numbers");
+    }
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  } catch (const py::error_already_set&) {
+    a = {};
+  }
+  if (!a) {
+    PyErr_Clear();  // ensure() leaves numpy's own conversion error set
+    throw InputError(name, repr_short(obj), "expected an array of real numbers");
+  }
+  return a;
+}
+
+/// A Python number as a double (bool, int, float, numpy scalars); anything else raises InputError
+/// (ValueError) naming the argument, never pybind11's untyped cast error.
+inline double number(const py::handle& obj, const std::string& name) {
+  if (!PyComplex_Check(obj.ptr()) && (PyFloat_Check(obj.ptr()) || PyLong_Check(obj.ptr()) ||
+                                      PyNumber_Check(obj.ptr()))) {
+    const double x = PyFloat_AsDouble(obj.ptr());
+    if (!(x == -1.0 && PyErr_Occurred())) return x;
+    PyErr_Clear();
+  }
+  throw InputError(name, repr_short(obj), "expected a real number");
+}
+
+/// A Python integer (not a float) within int range, else InputError naming the argument.
+inline int integer(const py::handle& obj, const std::string& name) {
+  if (PyLong_Check(obj.ptr()) || PyIndex_Check(obj.ptr())) {
+    int overflow = 0;
+    py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(obj.ptr()));
+    if (index) {
+      const long v = PyLong_AsLongAndOverflow(index.ptr(), &overflow);
+      if (!overflow && !(v == -1 && PyErr_Occurred()) && v >= std::numeric_limits<int>::min() &&
+          v <= std::numeric_limits<int>::max())
+        return static_cast<int>(v);
+    }
+    PyErr_Clear();
+  }
+  throw InputError(name, repr_short(obj), "expected an integer");
 }
 
 /// A fixed-size vector from any 1-D array-like of length N.
@@ -37,7 +92,7 @@ template <int N>
 Eigen::Matrix<double, N, 1> vector(const py::handle& obj, const std::string& name) {
   auto a = as_array(obj, name);
   if (!a || a.ndim() != 1 || a.shape(0) != N) {
-    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+    throw InputError(name, a ? "shape " + shape_text(a) : repr_short(obj),
                      "expected shape (" + std::to_string(N) + ",)");
   }
   Eigen::Matrix<double, N, 1> v;
@@ -50,7 +105,7 @@ template <int R, int C>
 Eigen::Matrix<double, R, C> matrix(const py::handle& obj, const std::string& name) {
   auto a = as_array(obj, name);
   if (!a || a.ndim() != 2 || a.shape(0) != R || a.shape(1) != C) {
-    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+    throw InputError(name, a ? "shape " + shape_text(a) : repr_short(obj),
                      "expected shape (" + std::to_string(R) + ", " + std::to_string(C) + ")");
   }
   Eigen::Matrix<double, R, C> m;
@@ -63,7 +118,7 @@ Eigen::Matrix<double, R, C> matrix(const py::handle& obj, const std::string& nam
 inline Eigen::VectorXd dynamic_vector(const py::handle& obj, const std::string& name, long n = -1) {
   auto a = as_array(obj, name);
   if (!a || a.ndim() != 1 || (n >= 0 && a.shape(0) != n)) {
-    throw InputError(name, a ? "shape " + shape_text(a) : py::repr(obj).cast<std::string>(),
+    throw InputError(name, a ? "shape " + shape_text(a) : repr_short(obj),
                      n >= 0 ? "expected shape (" + std::to_string(n) + ",)"
                             : std::string("expected a 1-D array"));
   }
@@ -76,7 +131,12 @@ inline Eigen::VectorXd dynamic_vector(const py::handle& obj, const std::string& 
 template <typename F>
 py::object map_scalar_or_array(const py::object& obj, const std::string& name, F&& f) {
   if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
-    return py::float_(f(obj.cast<double>()));
+    const double x = PyFloat_AsDouble(obj.ptr());  // an int beyond double raises OverflowError
+    if (x == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      throw InputError(name, repr_short(obj), "expected a number within double range");
+    }
+    return py::float_(f(x));
   }
   auto in = as_array(obj, name);
   py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));

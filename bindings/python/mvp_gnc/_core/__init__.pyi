@@ -10,7 +10,7 @@ import typing
 from . import navigation
 from . import calibration
 from . import reference
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ClosedLoop', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_REFERENCE', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ClosedLoop', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_REFERENCE', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -2779,6 +2779,10 @@ def quaternion_from_euler(rpy: typing.Any) -> typing.Annotated[numpy.typing.NDAr
     """
     Unit quaternion (w, x, y, z), shape (4,), of R(rpy).
     """
+def read_config_file(path: os.PathLike | str | bytes) -> bytes:
+    """
+    The bytes of a config file: only a regular file (not a device, pipe or folder) of at most MAX_CONFIG_FILE_BYTES. Raises ConfigError (path `file`) otherwise, never echoing content.
+    """
 def register_behavior(type: str, factory: typing.Any, description: str = '', replace: bool = False) -> None:
     """
     Registers a behavior type for missions: factory(name, params: BehaviorParams) -> Behavior.
@@ -2807,6 +2811,7 @@ def wrap_angle(angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -
 DOF_NAMES: tuple = ('x', 'y', 'z', 'roll', 'pitch', 'yaw', 'u', 'v', 'w', 'p', 'q', 'r')
 HAVE_CALIBRATION: bool = True
 HAVE_REFERENCE: bool = True
+MAX_CONFIG_FILE_BYTES: int = 4194304
 MAX_CURVE_PIECES: int = 4
 MIN_COS_PITCH: float = 0.008726535498373935
 __version__: str = '0.1.0'
