@@ -13,6 +13,12 @@ from .metrics import curve_figures, figures_frame, runtime_usable
 from .readers import CommandMapping, read_thrust_data
 from .yaml_io import update_vehicle_thruster, write_curve_yaml
 
+#: Above this a supply voltage is a typo (AUV packs are 12-60 V).
+MAX_SUPPLY_VOLTAGE_V = 100.0
+#: Above this a bench force is a unit mistake (kgf read as gf, say): the largest AUV thrusters
+#: give a few hundred N.
+MAX_PLAUSIBLE_THRUST_N = 5000.0
+
 
 def _fit_thrust(args: argparse.Namespace) -> int:
     if args.report is not None:
@@ -32,9 +38,23 @@ def _fit_thrust(args: argparse.Namespace) -> int:
     if (args.vehicle is None) != (args.thruster is None):
         print("error: --vehicle/--thruster: expected both or neither", file=sys.stderr)
         return 2
+    for flag, v in (("--voltage", args.voltage), ("--nominal-voltage", args.nominal_voltage)):
+        if v is not None and not (math.isfinite(v) and 0.0 < v <= MAX_SUPPLY_VOLTAGE_V):
+            print(f"error: {flag} = {v:g}: expected a supply voltage in (0, "
+                  f"{MAX_SUPPLY_VOLTAGE_V:g}] V", file=sys.stderr)
+            return 2
+    if args.vehicle is not None:
+        from .. import load_vehicle
+
+        load_vehicle(args.vehicle)  # a broken file fails here, as a ConfigError, before any fit
     mapping = CommandMapping(args.neutral_us, args.half_range_us)
     table = read_thrust_data(args.data, command_unit=args.command_unit,
                              force_unit=args.force_unit, mapping=mapping)
+    peak = float(table["force_N"].abs().max()) if len(table) else 0.0
+    if peak > MAX_PLAUSIBLE_THRUST_N:
+        print(f"warning: force_N = {peak:.0f} N at most: beyond any AUV thruster "
+              f"(<= {MAX_PLAUSIBLE_THRUST_N:g} N); check the force unit (--force-unit)",
+              file=sys.stderr)
     has_v = bool(table["voltage_V"].notna().any())
     volts = sorted(set(table["voltage_V"].dropna().tolist()))
     fit_kw = dict(degree=args.degree, loss=args.loss, objective=args.objective,

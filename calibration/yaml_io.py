@@ -84,7 +84,12 @@ def write_curve_yaml(path: PathLike, spec: ThrustCurveSpec, comments: Sequence[s
 
 def _thruster_curve_span(text: str, thruster: str, where: str):
     """(start, end, key column) offsets of `thrust_curve: <value>` of that thruster in `text`."""
-    root = yaml.compose(text)
+    try:
+        root = yaml.compose(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f"line {mark.line + 1}" if mark is not None else "(unreadable)"
+        raise ValueError(f"{where} = {at}: expected valid YAML ({getattr(err, 'problem', err)})") from None
     if not isinstance(root, yaml.MappingNode):
         raise ValueError(f"{where} = (not a mapping): expected a vehicle YAML")
     thrusters = next((v for k, v in root.value if k.value == "thrusters"), None)

@@ -105,3 +105,44 @@ def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
                  "--thruster", "nope", "--out", str(tmp_path / "v.yaml")]) == 1
     assert "thruster = 'nope'" in capsys.readouterr().err
     assert main(["fit-thrust", str(DATA / "T200_12V.csv")]) == 2
+
+
+@pytest.mark.parametrize("flag,value", [("--voltage", "nan"), ("--voltage", "1000"),
+                                        ("--voltage", "-12"), ("--nominal-voltage", "inf")])
+def test_implausible_voltages_are_one_line_errors(tmp_path, capsys, flag, value):
+    rc = main(["fit-thrust", str(DATA / "T200_12V.csv"), "--out", str(tmp_path / "c.yaml"),
+               flag, value])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.startswith(f"error: {flag} = ") and "expected a supply voltage in (0, 100] V" in err
+    assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "c.yaml").exists()
+
+
+def test_broken_vehicle_yaml_is_an_error_before_any_fit(tmp_path, capsys):
+    for body in ("name: [unclosed\n", "zz: &r [1, *r]\n", "thrusters: !!python/object:x 1\n"):
+        broken = tmp_path / "v.yaml"
+        broken.write_text(VEHICLE.read_text() + body)
+        rc = main(["fit-thrust", str(DATA / "T200_12V.csv"), "--vehicle", str(broken),
+                   "--thruster", "t1_front_stbd"])
+        err = capsys.readouterr().err
+        assert rc == 1, body
+        assert err.startswith("error: "), err
+        assert any(k in err for k in (str(broken), "zz", "thrusters")), err
+        assert "Traceback" not in err
+
+
+def test_forces_beyond_any_thruster_warn_of_the_unit(tmp_path, capsys):
+    lines = (DATA / "T200_12V.csv").read_text().splitlines()
+    scaled = [lines[0]]
+    for line in lines[1:]:
+        cells = line.split(",")
+        cells[5] = str(float(cells[5]) * 1000.0)  # a kgf column in gf-sized numbers
+        scaled.append(",".join(cells))
+    bad = tmp_path / "x1000.csv"
+    bad.write_text("\n".join(scaled) + "\n")
+    main(["fit-thrust", str(bad), "--out", str(tmp_path / "c.yaml")])
+    err = capsys.readouterr().err
+    assert "warning: force_N = " in err and "check the force unit" in err
+    main(["fit-thrust", str(DATA / "T200_12V.csv"), "--out", str(tmp_path / "c.yaml")])
+    assert "warning: force_N" not in capsys.readouterr().err

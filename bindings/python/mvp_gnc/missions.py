@@ -135,12 +135,19 @@ def load_mission(path: str | Path) -> Mission:
     import yaml
 
     path = Path(path)
-    text = path.read_text()
-    doc = yaml.safe_load(text)
+    # The C++ loader is the one validator (UTF-8, YAML syntax, aliases, keys); PyYAML only looks for
+    # KML imports first, and whatever it cannot read is left for the C++ loader to report.
+    text = _core.read_config_file(path)
     base = path.resolve().parent
+    doc = None
+    if b"kml" in text:
+        try:
+            doc = yaml.safe_load(text.decode("utf-8"))
+        except (yaml.YAMLError, UnicodeDecodeError, RecursionError):
+            doc = None
     if isinstance(doc, dict) and isinstance(doc.get("waypoints"), dict) and any(
             isinstance(v, dict) and "kml" in v for v in doc["waypoints"].values()):
-        text = yaml.safe_dump(_expand_kml(doc, base), sort_keys=False)
+        text = yaml.safe_dump(_expand_kml(doc, base), sort_keys=False).encode("utf-8")
     return _core.load_mission_from_string(text, str(path), str(base))
 
 
