@@ -1,0 +1,5 @@
+name: m
+vehicle: vehicle.yaml
+behaviors: &b {x: *b}
+states: {}
+initial: a

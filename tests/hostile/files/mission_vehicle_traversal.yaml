@@ -1,0 +1,5 @@
+name: m
+vehicle: ../../../../../../etc/passwd
+behaviors: {}
+states: {}
+initial: a

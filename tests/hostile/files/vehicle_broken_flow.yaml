@@ -1,0 +1,2 @@
+name: [unclosed
+body: {mass_kg: 1
