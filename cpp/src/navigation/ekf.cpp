@@ -41,6 +41,8 @@ constexpr const char* kTooOld = "late measurement older than the replay history"
 constexpr const char* kLateNoReplay = "late measurement (stamped before the filter time), replay off";
 constexpr const char* kImuNotFinite = "IMU sample has NaN or Inf";
 constexpr const char* kImuNotAfter = "IMU sample not after the filter time";
+constexpr const char* kImuBeyondRange = "IMU sample beyond the unit's full-scale range";
+constexpr const char* kStateNotFinite = "state or covariance would become NaN or Inf: sample dropped";
 
 Matrix3 skew(const Vector3& w) noexcept {
   Matrix3 m;
@@ -149,6 +151,8 @@ void EkfSettings::validate() const {
   positive("gyro_bias_std_rad_s", gyro_bias_std_rad_s);
   positive("accel_bias_std_m_s2", accel_bias_std_m_s2);
   positive("imu_timeout_s", imu_timeout_s);
+  positive("gyro_range_rad_s", gyro_range_rad_s);
+  positive("accel_range_m_s2", accel_range_m_s2);
   non_negative("dvl_scale_factor_std", dvl_scale_factor_std);
   non_negative("dvl_scale_factor_walk_1_s_sqrtHz", dvl_scale_factor_walk_1_s_sqrtHz);
   non_negative("heading_bias_std_rad", heading_bias_std_rad);
@@ -202,6 +206,8 @@ void EkfSettings::apply_imu_spec(const ImuSpec& spec) {
   // A unit without a turn-on figure keeps the filter's initial bias σ (it must stay > 0).
   if (spec.gyro_turn_on_bias_rad_s > 0.0) gyro_bias_std_rad_s = spec.gyro_turn_on_bias_rad_s;
   if (spec.accel_turn_on_bias_m_s2 > 0.0) accel_bias_std_m_s2 = spec.accel_turn_on_bias_m_s2;
+  if (std::isfinite(spec.gyro_range_rad_s)) gyro_range_rad_s = spec.gyro_range_rad_s;
+  if (std::isfinite(spec.accel_range_m_s2)) accel_range_m_s2 = spec.accel_range_m_s2;
 }
 
 EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
@@ -246,6 +252,8 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
         if (walk_a) s.accel_bias_walk_m_s3_sqrtHz = from_spec.accel_bias_walk_m_s3_sqrtHz;
         if (turn_g) s.gyro_bias_std_rad_s = from_spec.gyro_bias_std_rad_s;
         if (turn_a) s.accel_bias_std_m_s2 = from_spec.accel_bias_std_m_s2;
+        s.gyro_range_rad_s = from_spec.gyro_range_rad_s;
+        s.accel_range_m_s2 = from_spec.accel_range_m_s2;
         break;
       }
       case SensorType::dvl: {
@@ -473,7 +481,23 @@ UpdateResult Ekf::predict(const ImuSample& imu) noexcept {
       !imu.specific_force_m_s2.allFinite())
     return {Status::rejected, kImuNotFinite};
   if (!(imu.time_s > time_s_)) return {Status::rejected, kImuNotAfter};
+  if (!(imu.angular_rate_rad_s.cwiseAbs().maxCoeff() <= settings_.gyro_range_rad_s) ||
+      !(imu.specific_force_m_s2.cwiseAbs().maxCoeff() <= settings_.accel_range_m_s2))
+    return {Status::rejected, kImuBeyondRange};
+  // Within range a sample cannot overflow, but a long gap or a state already near the limits could:
+  // keep the last finite state rather than let NaN or Inf spread to every later estimate.
+  const Nominal before = x_;
+  const Vector3 omega_before = omega_;
+  const bool had_rate = have_rate_;
+  const double time_before = time_s_;
   propagate(imu);
+  if (!x_.finite()) {
+    x_ = before;
+    omega_ = omega_before;
+    have_rate_ = had_rate;
+    time_s_ = time_before;
+    return {Status::rejected, kStateNotFinite};
+  }
   push_imu_entry(imu);
   return r;
 }
@@ -523,6 +547,11 @@ UpdateResult Ekf::correct(const Vector3& residual, const NavJacobian& H, const M
   P.noalias() -= MHt * Kt;
   const MatrixMxN RKt = Rs * Kt;
   P.noalias() += K * RKt;
+  if (!dx.allFinite() || !P.allFinite()) {
+    out.status = Status::rejected;
+    out.reason = kStateNotFinite;
+    return out;
+  }
   // Inject the error and reset it (the attitude-reset Jacobian G = I − ½[δθ]×, which touches only
   // the attitude rows and columns: P ← G P Gᵀ).
   const Vector3 dth = dx.segment<3>(kTh);

@@ -23,6 +23,8 @@ ImuSpec ImuSpec::preset(const std::string& name) {
     s.accel_bias_instability_m_s2 = 10.0 * kMicroG;      // in-run bias stability 10 µg
     s.accel_turn_on_bias_m_s2 = 2e-3 * kGravity;         // assumed, 2 mg
     s.accel_bias_time_constant_s = 300.0;                // assumed
+    s.gyro_range_rad_s = 2000.0 * kDeg;                  // ±2000 °/s
+    s.accel_range_m_s2 = 10.0 * kGravity;                // ±10 g
     return s;
   }
   if (name == "tactical") {  // Honeywell HG1700-AG58 class
@@ -35,6 +37,8 @@ ImuSpec ImuSpec::preset(const std::string& name) {
     s.accel_bias_instability_m_s2 = 0.1e-3 * kGravity;   // assumed, 0.1 mg
     s.accel_turn_on_bias_m_s2 = 1.0e-3 * kGravity;       // bias 1 mg
     s.accel_bias_time_constant_s = 3600.0;               // assumed
+    s.gyro_range_rad_s = 1074.0 * kDeg;                  // ±1074 °/s
+    s.accel_range_m_s2 = 50.0 * kGravity;                // ±50 g
     return s;
   }
   throw InputError("imu.preset", name, "expected one of mems, tactical");

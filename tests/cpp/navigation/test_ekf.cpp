@@ -538,6 +538,58 @@ TEST(Ekf, NanAndBadMeasurementsAreRejectedWithAReason) {
   EXPECT_STREQ(fresh.update_depth(DepthMeasurement{}).reason, "filter not initialised");
 }
 
+TEST(Ekf, ImpossibleImuSamplesAreRejectedAndNeverPoisonTheState) {
+  Ekf ekf{EkfSettings{}};
+  ekf.initialise(EkfInitialState{});
+  const Vector3 p0 = ekf.position();
+  const NavErrorVector d0 = ekf.covariance().diagonal();
+  ImuSample imu;
+  imu.time_s = 0.02;
+  imu.specific_force_m_s2 = Vector3(1e308, 0, 0);
+  UpdateResult r = ekf.predict(imu);
+  EXPECT_EQ(r.status, Status::rejected);
+  EXPECT_STREQ(r.reason, "IMU sample beyond the unit's full-scale range");
+  imu.specific_force_m_s2 = Vector3(0, 0, -kGravity);
+  imu.angular_rate_rad_s = Vector3(0, 0, 1e308);
+  EXPECT_EQ(ekf.predict(imu).status, Status::rejected);
+  EXPECT_EQ(ekf.position(), p0);
+  EXPECT_EQ(ekf.covariance().diagonal(), d0);
+  // Just beyond and just within the default (MEMS class) range: 2000 °/s, 10 g.
+  const EkfSettings s;
+  imu.angular_rate_rad_s = Vector3(0, 0, 1.001 * s.gyro_range_rad_s);
+  EXPECT_EQ(ekf.predict(imu).status, Status::rejected);
+  imu.angular_rate_rad_s = Vector3(0, 0, 0.5);
+  imu.specific_force_m_s2 = Vector3(0.99 * s.accel_range_m_s2, 0, -kGravity);
+  EXPECT_EQ(ekf.predict(imu).status, Status::ok);
+  EXPECT_TRUE(ekf.position().allFinite());
+  EXPECT_TRUE(ekf.covariance().allFinite());
+  // Every later sample still works.
+  imu.time_s = 0.04;
+  imu.specific_force_m_s2 = Vector3(0, 0, -kGravity);
+  EXPECT_EQ(ekf.predict(imu).status, Status::ok);
+  // A sample within range but after a gap so long that the state overflows: dropped, state kept.
+  imu.time_s = 1e200;
+  imu.specific_force_m_s2 = Vector3(90.0, 0, -kGravity);
+  const Vector3 p1 = ekf.position();
+  r = ekf.predict(imu);
+  EXPECT_EQ(r.status, Status::rejected);
+  EXPECT_STREQ(r.reason, "state or covariance would become NaN or Inf: sample dropped");
+  EXPECT_EQ(ekf.position(), p1);
+  EXPECT_TRUE(ekf.covariance().allFinite());
+}
+
+TEST(Ekf, ImuPresetsCarryTheirDatasheetFullScaleRange) {
+  const double deg = kPi / 180.0;
+  EXPECT_NEAR(ImuSpec::preset("mems").gyro_range_rad_s, 2000.0 * deg, 1e-9);
+  EXPECT_NEAR(ImuSpec::preset("mems").accel_range_m_s2, 10.0 * kGravity, 1e-9);
+  EXPECT_NEAR(ImuSpec::preset("tactical").gyro_range_rad_s, 1074.0 * deg, 1e-9);
+  EXPECT_NEAR(ImuSpec::preset("tactical").accel_range_m_s2, 50.0 * kGravity, 1e-9);
+  EXPECT_NEAR(EkfSettings::preset("tactical").accel_range_m_s2, 50.0 * kGravity, 1e-9);
+  // The default settings are the MEMS unit's.
+  EXPECT_NEAR(EkfSettings{}.gyro_range_rad_s, ImuSpec::preset("mems").gyro_range_rad_s, 1e-6);
+  EXPECT_NEAR(EkfSettings{}.accel_range_m_s2, ImuSpec::preset("mems").accel_range_m_s2, 1e-9);
+}
+
 TEST(Ekf, MaskFusesOnlyTheChosenAxes) {
   std::mt19937 rng(9);
   EkfSettings s;

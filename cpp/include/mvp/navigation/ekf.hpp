@@ -128,6 +128,9 @@ struct EkfSettings {
   double gyro_bias_std_rad_s = 1.0e-3;             ///< initial 1σ of b_g, rad/s (> 0)
   double accel_bias_std_m_s2 = 1.9613e-2;          ///< initial 1σ of b_a, m/s² (> 0)
   double imu_timeout_s = 0.5;                      ///< IMU silence beyond this: unhealthy, s (> 0)
+  /// Full-scale ranges: a sample beyond them is physically impossible for the unit and rejected.
+  double gyro_range_rad_s = 34.906585;             ///< per-axis angular rate, rad/s (> 0; 2000 °/s)
+  double accel_range_m_s2 = 98.0665;               ///< per-axis specific force, m/s² (> 0; 10 g)
   // --- aiding sensors' constant errors (error states 15, 16, 17) ----------------------------------
   // Defaults 0: a filter told nothing about its DVL, AHRS or depth sensor estimates no such error
   // (the plain 15-state filter). from_vehicle() sets the σ from the vehicle's sensor presets / specs
@@ -303,6 +306,10 @@ class Ekf {
     Vector3 ba = Vector3::Zero();
     double s = 0.0, bpsi = 0.0, bd = 0.0;
     NavErrorMatrix P = NavErrorMatrix::Identity();
+    bool finite() const noexcept {
+      return p.allFinite() && v.allFinite() && q.coeffs().allFinite() && bg.allFinite() &&
+             ba.allFinite() && std::isfinite(s + bpsi + bd) && P.allFinite();
+    }
   };
   /// One IMU sample with the state right after it was applied (before any measurement stamped
   /// at or after its time was fused): the restart points of replay.

@@ -10,10 +10,13 @@
 //
 // Presets:
 //   `mems`      Xsens MTi-630 class MEMS IMU (datasheet: gyro noise 0.007 °/s/√Hz, in-run bias
-//               stability 8 °/h; accelerometer noise 60 µg/√Hz, in-run bias stability 10 µg).
+//               stability 8 °/h, range ±2000 °/s; accelerometer noise 60 µg/√Hz, in-run bias
+//               stability 10 µg, range ±10 g).
 //   `tactical`  Honeywell HG1700-AG58 class tactical IMU (published: gyro bias 1 °/h, angle random
-//               walk 0.125 °/√h = 3.64e-5 rad/s/√Hz; accelerometer bias 1 mg).
+//               walk 0.125 °/√h = 3.64e-5 rad/s/√Hz, range ±1074 °/s; accelerometer bias 1 mg,
+//               range ±50 g).
 
+#include <limits>
 #include <string>
 
 namespace mvp {
@@ -28,6 +31,9 @@ struct ImuSpec {
   double accel_turn_on_bias_m_s2 = 0.0;        ///< 1σ constant accelerometer bias per run, m/s²
   double gyro_bias_time_constant_s = 3600.0;   ///< τ of the gyro bias process, s
   double accel_bias_time_constant_s = 3600.0;  ///< τ of the accelerometer bias process, s
+  /// Full-scale range per axis (infinity: not given).
+  double gyro_range_rad_s = std::numeric_limits<double>::infinity();  ///< angular rate, rad/s
+  double accel_range_m_s2 = std::numeric_limits<double>::infinity();  ///< specific force, m/s²
 
   /// `mems` or `tactical` (above); throws InputError (`imu.preset`) on another name.
   static ImuSpec preset(const std::string& name);
