@@ -180,7 +180,8 @@ void read_behaviors(Map& top, Mission& m, Issues& issues) {
       }
       spec.params.set(key, std::move(*v));
     }
-    if (spec.type.empty() && !kv.second["type"]) issues.error(path + ".type", "(missing)", "required: the behavior type");
+    const YAML::Node& body = kv.second;  // const: a lookup must not add the key
+    if (spec.type.empty() && !body["type"]) issues.error(path + ".type", "(missing)", "required: the behavior type");
     m.behaviors.push_back(std::move(spec));
   }
 }

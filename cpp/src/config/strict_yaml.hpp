@@ -233,12 +233,12 @@ class Map {
   bool has(const std::string& key) {
     if (!ok_) return false;
     used_.insert(key);
-    const YAML::Node n = node_[key];
+    const YAML::Node n = lookup(key);
     return n.IsDefined() && !n.IsNull();
   }
   YAML::Node get(const std::string& key) {
     used_.insert(key);
-    return ok_ ? node_[key] : YAML::Node();
+    return ok_ ? lookup(key) : YAML::Node();
   }
   bool missing(const std::string& key, bool required, const std::string& what) {
     if (has(key)) return false;
@@ -346,6 +346,14 @@ class Map {
   Issues* issues_;
   bool ok_ = false;
   std::set<std::string> used_;
+
+  /// The value of `key` without changing the mapping: yaml-cpp's non-const operator[] adds a
+  /// missing key, which reallocates the mapping under any iteration in progress (a use after free
+  /// that fuzzing found with a non-scalar key in `hold`).
+  YAML::Node lookup(const std::string& key) const {
+    const YAML::Node& node = node_;
+    return node[key];
+  }
 };
 
 inline std::string indexed(const std::string& path, std::size_t i) {

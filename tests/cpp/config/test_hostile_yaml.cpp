@@ -87,6 +87,18 @@ TEST(HostileYaml, DeepNestingIsRejected) {
   EXPECT_NE(e.find("zz"), std::string::npos) << e;
 }
 
+TEST(HostileYaml, NonScalarKeysInsideABlockAreReportedNotLookedUpIntoTheMapping) {
+  // A lookup of a key the mapping lacks used to add it while the loader iterated that mapping
+  // (a use after free under ASan, found by fuzzing the mission loader).
+  std::string text = survey_text();
+  const auto at = text.find("\nstates:\n");
+  ASSERT_NE(at, std::string::npos);
+  const auto eol = text.find('\n', at + 9);
+  text.insert(eol + 1, "  odd:\n    mode: flight\n    hold:\n      ? [a, b]\n      : 1\n      ? {c: d}\n      : 2\n      z: 3\n");
+  const std::string e = mission_error(text);
+  EXPECT_NE(e.find("states.odd.hold"), std::string::npos) << e;
+}
+
 TEST(HostileYaml, DuplicateKeysAreRejected) {
   const std::string body_twice = alpha_text() + "body:\n  mass_kg: 1\n";
   const std::string e = vehicle_error(body_twice);
