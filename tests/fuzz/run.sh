@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (needs clang and its runtime: apt-get install clang libclang-rt-dev,
+# or clang-14 libclang-rt-14-dev on Debian 12) and runs each for a bounded number of inputs (or
+# time), seeded with the examples and the hostile corpus. Prints, per target, the inputs executed
+# and the findings (crash-*, timeout-*, oom-* files); exits 1 if any. Not part of CI.
+#   bash tests/fuzz/run.sh [RUNS=1000000] [MAX_SECONDS=1800]
+set -uo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+RUNS="${1:-1000000}"
+MAX_S="${2:-1800}"
+CLANG="${CXX_FUZZ:-$(command -v clang++ || command -v clang++-14)}"
+[ -n "$CLANG" ] || { echo "run.sh: no clang++ (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
+BUILD=build/fuzz
+cmake -S tests/fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CLANG" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || exit 2
+cmake --build "$BUILD" -j"${MVP_JOBS:-2}" || exit 2
+WORK="$BUILD/work"
+mkdir -p "$WORK"
+python3 tests/hostile/generate.py "$WORK/hostile" >/dev/null
+findings=0
+for target in vehicle_yaml mission_yaml thrust_curve; do
+  corpus="$WORK/corpus_$target"
+  rm -rf "$WORK/findings_$target"
+  mkdir -p "$corpus" "$WORK/findings_$target"
+  case $target in
+    vehicle_yaml) cp examples/*/vehicle.yaml "$corpus/" 2>/dev/null; cp "$WORK"/hostile/vehicle_*.yaml "$corpus/" ;;
+    mission_yaml) cp examples/*/survey.yaml "$corpus/" 2>/dev/null; cp "$WORK"/hostile/mission_*.yaml "$corpus/" ;;
+  esac
+  start=$(date +%s)
+  "$BUILD/fuzz_$target" "$corpus" -runs="$RUNS" -max_total_time="$MAX_S" -max_len=65536 \
+    -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$WORK/findings_$target/" -print_final_stats=1 \
+    >"$WORK/$target.log" 2>&1
+  rc=$?
+  secs=$(( $(date +%s) - start ))
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$WORK/$target.log" | tail -1)
+  found=$(find "$WORK/findings_$target" -type f | wc -l)
+  findings=$((findings + found))
+  echo "fuzz $target: ${execs:-?} inputs in ${secs} s, exit $rc, findings $found ($WORK/findings_$target)"
+done
+[ "$findings" -eq 0 ]
