@@ -39,6 +39,7 @@
 
 #include "mvp/config/mission.hpp"
 #include "mvp/config/mission_yaml.hpp"
+#include "mvp/guidance/mission_helm.hpp"
 #include "mvp/runtime/closed_loop.hpp"
 #include "mvp/simulation/random.hpp"
 

@@ -61,6 +61,23 @@ struct PyAllocator {
   PyAllocator(const Vehicle& v, const AllocatorSettings& s) : vehicle(v), allocator(v, s) {}
 };
 
+/// A thruster given by name or by index, as the vehicle lists them; InputError naming `thruster`.
+int thruster_index(const PyAllocator& a, const py::object& which) {
+  const int n = a.allocator.num_thrusters();
+  if (py::isinstance<py::str>(which)) {
+    const std::string name = which.cast<std::string>();
+    for (int i = 0; i < n; ++i)
+      if (a.vehicle.thrusters[static_cast<std::size_t>(i)].name == name) return i;
+    throw InputError("thruster", name, "unknown thruster");
+  }
+  const int k = py_args::integer(which, "thruster");
+  if (k < 0 || k >= n) {
+    throw InputError("thruster", std::to_string(k),
+                     "expected a name or an index in 0.." + std::to_string(n - 1));
+  }
+  return k;
+}
+
 }  // namespace
 
 void bind_allocation(py::module_& m) {
@@ -251,36 +268,14 @@ dict
     allocator's state (servo angles, slew reference) is not changed.
 )doc")
       .def("set_failed", [](PyAllocator& a, const py::object& which, bool failed) {
-             int k = -1;
-             if (py::isinstance<py::str>(which)) {
-               const std::string name = which.cast<std::string>();
-               for (std::size_t i = 0; i < a.vehicle.thrusters.size(); ++i)
-                 if (a.vehicle.thrusters[i].name == name) k = static_cast<int>(i);
-               if (k < 0) throw InputError("thruster", name, "unknown thruster");
-             } else {
-               k = py_args::integer(which, "thruster");
-             }
-             a.allocator.set_failed(k, failed);
+             a.allocator.set_failed(thruster_index(a, which), failed);
            }, py::arg("thruster"), py::arg("failed") = true, "Mark a thruster (name or index) failed.")
       .def("set_servo_angles", [](PyAllocator& a, const py::object& angles) {
              a.allocator.set_servo_angles(
                  py_args::dynamic_vector(angles, "servo_angles_rad", a.allocator.num_thrusters()));
            }, py::arg("servo_angles_rad"))
       .def("failed", [](const PyAllocator& a, const py::object& which) {
-             int k = -1;
-             if (py::isinstance<py::str>(which)) {
-               const std::string name = which.cast<std::string>();
-               for (std::size_t i = 0; i < a.vehicle.thrusters.size(); ++i)
-                 if (a.vehicle.thrusters[i].name == name) k = static_cast<int>(i);
-               if (k < 0) throw InputError("thruster", name, "unknown thruster");
-             } else {
-               k = which.cast<int>();
-               if (k < 0 || k >= a.allocator.num_thrusters()) {
-                 throw InputError("thruster", std::to_string(k),
-                                  "expected an index in 0.." + std::to_string(a.allocator.num_thrusters() - 1));
-               }
-             }
-             return a.allocator.failed(k);
+             return a.allocator.failed(thruster_index(a, which));
            }, py::arg("thruster"), "Whether a thruster (name or index) is marked failed.")
       .def_property_readonly("num_thrusters", [](const PyAllocator& a) { return a.allocator.num_thrusters(); },
                              "Number of thrusters N.")

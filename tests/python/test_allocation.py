@@ -124,6 +124,10 @@ def test_allocate_api_names_defaults_and_reprs(alpha: mvp_gnc.Vehicle) -> None:
     assert a.failed("surge") is True and a.failed(0) is True and a.failed(1) is False
     with pytest.raises(ValueError, match="thruster = bogus: unknown thruster"):
         a.failed("bogus")
+    with pytest.raises(ValueError, match=r"thruster = 4: expected a name or an index in 0..3"):
+        a.failed(4)
+    with pytest.raises(ValueError, match="thruster = 1.5: expected an integer"):
+        a.set_failed(1.5)
 
 
 def test_thruster_direction_is_read_only(alpha: mvp_gnc.Vehicle) -> None:

@@ -95,6 +95,7 @@ MUTATIONS: list[tuple[str, Callable[[dict[str, Any]], None], str]] = [
     ("zero integral limit", setter("control_modes.flight.u.integral_limit", 0), "control_modes.flight.u.integral_limit = 0: must be > 0"),
     ("frame with both poses", setter("frames.base_link.frame_in_body", {"position_m": [0, 0, 0], "rpy_rad": [0, 0, 0]}), "frames.base_link.body_in_frame = given with frame_in_body"),
     ("name with space", setter("name", "my auv"), "name = my auv: letters, digits, _ and - only"),
+    ("missing pose", deleter("thrusters[0].pose"), "thrusters[0].pose = (missing): required: {position_m, rpy_rad | quaternion_wxyz; optional frame}"),
 ]
 
 

@@ -370,7 +370,7 @@ void read_thrusters(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues
     } else {
       ok = false;
     }
-    if (!m.missing("pose", true, "{frame, position_m, rpy_rad | quaternion_wxyz}")) {
+    if (!m.missing("pose", true, "{position_m, rpy_rad | quaternion_wxyz; optional frame}")) {
       if (auto pose = read_pose(m.get("pose"), m.at("pose"), issues, frames, true)) {
         t.pose = *pose;
       } else {
@@ -621,7 +621,7 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
     } else {
       ok = false;
     }
-    if (!m.missing("mount", true, "{frame, position_m, rpy_rad | quaternion_wxyz}")) {
+    if (!m.missing("mount", true, "{position_m, rpy_rad | quaternion_wxyz; optional frame}")) {
       if (auto pose = read_pose(m.get("mount"), m.at("mount"), issues, frames, false)) {
         s.mount = *pose;
       } else {
