@@ -154,6 +154,8 @@ def cases() -> list[Case]:
             out.append(Case(f"{kind}_{tag}_{name}.yaml", kind, body))
     for f in sorted(HAND_WRITTEN.iterdir()):
         out.append(Case(f.name, "mission" if f.name.startswith("mission") else "vehicle", f.read_bytes()))
+    # A binary file handed over as a vehicle: the first bytes of a PNG (signature + IHDR length/type).
+    out.append(Case("vehicle_binary.png", "vehicle", b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR"))
     return out
 
 
