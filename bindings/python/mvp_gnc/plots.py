@@ -59,6 +59,15 @@ def _thruster_lines(ax: "Any", t: np.ndarray, values: np.ndarray, names: Sequenc
                 ms=4, lw=lw, label=name, color=f"C{j % 10}")
 
 
+def _servo_lines(ax: "Any", t: np.ndarray, servo_rad: np.ndarray, names: Sequence[str],
+                 lw: float = 1.0) -> None:
+    """One line per thruster whose servo moves, in that thruster's colour and style (no markers)."""
+    for j, name in enumerate(names):
+        if np.any(servo_rad[:, j] != 0.0):
+            style, _ = _STYLES[j % len(_STYLES)]
+            ax.plot(t, servo_rad[:, j], linestyle=style, lw=lw, label=name, color=f"C{j % 10}")
+
+
 def response_figure(log: "Any", dofs: Sequence[str], title: str = "") -> "Any":
     """Desired (setpoint) vs actual for each DOF in ``dofs``, then thruster commands and servo
     angles, stacked.
@@ -98,11 +107,7 @@ def response_figure(log: "Any", dofs: Sequence[str], title: str = "") -> "Any":
     floor_span(ax, "command")
     if has_servo:
         ax = axes[-1]
-        for j, name in enumerate(log.thrusters):
-            if np.any(raw["servo_rad"][:, j] != 0.0):
-                style, marker = _STYLES[j % len(_STYLES)]
-                ax.plot(t, raw["servo_rad"][:, j], linestyle=style, lw=1.0, label=name,
-                        color=f"C{j % 10}")
+        _servo_lines(ax, t, raw["servo_rad"], log.thrusters, lw=1.0)
         ax.set_ylabel("servo [rad]")
         ax.legend(loc="best", fontsize=7)
         ax.grid(alpha=0.3)
@@ -160,11 +165,7 @@ def _actuators_figure(result: "Any") -> "Any":
     floor_span(axes[0], "N")
     floor_span(axes[1], "command")
     if has_servo:
-        for j, name in enumerate(log.thrusters):
-            if np.any(raw["servo_rad"][:, j] != 0.0):
-                style, _ = _STYLES[j % len(_STYLES)]
-                axes[2].plot(t, raw["servo_rad"][:, j], linestyle=style, lw=0.9, label=name,
-                             color=f"C{j % 10}")
+        _servo_lines(axes[2], t, raw["servo_rad"], log.thrusters, lw=0.9)
         axes[2].set_ylabel("servo [rad]")
         axes[2].legend(fontsize=7)
         floor_span(axes[2], "rad")
