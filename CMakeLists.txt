@@ -23,7 +23,7 @@ include(GNUInstallDirs)
 
 set(MVP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-# ---- the vehicle core: everything up to runtime; Eigen, yaml-cpp and GeographicLib only ------------------------------
+# ---- the vehicle core: everything the vehicle runs, up to runtime's VehicleLoop; Eigen, yaml-cpp and GeographicLib only
 file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/core/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/config/*.cpp"
@@ -33,8 +33,10 @@ file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/control/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/guidance/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/navigation/*.cpp"
-     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/simulation/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/*.cpp")
+# The simulated loop is runtime too, but it sits above the simulator: it goes with mvp::simulation.
+set(MVP_SIMULATED_RUNTIME_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_loop.cpp")
+list(REMOVE_ITEM MVP_CORE_SOURCES ${MVP_SIMULATED_RUNTIME_SOURCES})
 add_library(mvp_core STATIC ${MVP_CORE_SOURCES})
 add_library(mvp::core ALIAS mvp_core)
 set_target_properties(mvp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mvp_core)
@@ -43,6 +45,15 @@ target_include_directories(mvp_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mvp_core PUBLIC Eigen3::Eigen PRIVATE ${MVP_YAML_TARGET} mvp::geographiclib)
 target_compile_options(mvp_core PRIVATE ${MVP_WARNINGS})
+
+# ---- the simulator: the plant, the simulated sensors and the simulated loop (SimulatedLoop) ----------
+file(GLOB_RECURSE MVP_SIMULATION_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/simulation/*.cpp")
+add_library(mvp_simulation STATIC ${MVP_SIMULATION_SOURCES} ${MVP_SIMULATED_RUNTIME_SOURCES})
+add_library(mvp::simulation ALIAS mvp_simulation)
+set_target_properties(mvp_simulation PROPERTIES EXPORT_NAME simulation OUTPUT_NAME mvp_simulation)
+target_link_libraries(mvp_simulation PUBLIC mvp_core)
+target_compile_options(mvp_simulation PRIVATE ${MVP_WARNINGS})
 
 # ---- offline tools (optional components) ---------------------------------------------------------
 if(MVP_HAVE_CERES)
@@ -68,9 +79,9 @@ if(MVP_HAVE_IPOPT)
   endif()
 endif()
 
-# ---- C++ install for the vehicle: find_package(mvp_gnc) + mvp::core --------------------------------
+# ---- C++ install: find_package(mvp_gnc) + mvp::core (the vehicle), mvp::simulation (the simulator) -----
 include(CMakePackageConfigHelpers)
-install(TARGETS mvp_core EXPORT mvp_gncTargets
+install(TARGETS mvp_core mvp_simulation EXPORT mvp_gncTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(DIRECTORY cpp/include/mvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT mvp_gncTargets NAMESPACE mvp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc
@@ -91,7 +102,7 @@ if(MVP_BUILD_PYTHON)
   mvp_find_pybind11()
   file(GLOB MVP_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/cpp/*.cpp")
   pybind11_add_module(_core MODULE ${MVP_BINDING_SOURCES})
-  target_link_libraries(_core PRIVATE mvp_core)
+  target_link_libraries(_core PRIVATE mvp_core mvp_simulation)
   if(TARGET mvp_calibration)
     target_link_libraries(_core PRIVATE mvp_calibration)
     target_compile_definitions(_core PRIVATE MVP_HAVE_CALIBRATION=1)

@@ -6,7 +6,7 @@ file(GLOB MVP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench
 foreach(src ${MVP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mvp_core)
+  target_link_libraries(${name} PRIVATE mvp_core mvp_simulation)
   # bench_allocate --smoke reads an example vehicle from the source tree.
   target_compile_definitions(${name} PRIVATE MVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(MVP_BUILD_TESTS)

@@ -1,5 +1,5 @@
 // Closed-loop speed (issue #4, "Figures"): simulated seconds per wall-clock second of the whole loop
-// in C++ — mvp::ClosedLoop::run: Controller::step → Allocator::allocate → thrust curves →
+// in C++ — mvp::SimulatedLoop::run: Controller::step → Allocator::allocate → thrust curves →
 // Simulator::step (RK4) — at 100 Hz control / 1 kHz physics, logging every control cycle, on one core.
 //
 // The manoeuvre (the same one bench/run_control_bench.py flies with the numpy reference): the vehicle
@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "mvp/config/vehicle_yaml.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 
 #include "bench_stats.hpp"
 
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
       paths.push_back(std::string(MVP_SOURCE_DIR) + "/examples/" + name + "/vehicle.yaml");
   }
 
-  std::printf("closed loop in C++ (mvp::ClosedLoop::run), %.0f Hz control / %.0f Hz physics (RK4), "
+  std::printf("closed loop in C++ (mvp::SimulatedLoop::run), %.0f Hz control / %.0f Hz physics (RK4), "
               "log every cycle, one thread\n", control_hz, physics_hz);
   std::printf("  manoeuvre: hold 2 m depth, at 1 s step +1 m depth and +90 deg heading; %.0f s "
               "simulated, median of %d repeats%s\n", duration, repeats,
@@ -146,10 +146,10 @@ int main(int argc, char** argv) {
     for (const std::string& path : paths) {
       const mvp::Vehicle vehicle = mvp::load_vehicle(path);
       const Manoeuvre man = depth_heading_step(vehicle);
-      mvp::ClosedLoopSettings settings;
-      settings.control_rate_Hz = control_hz;
+      mvp::SimulatedLoopSettings settings;
+      settings.loop.control_rate_Hz = control_hz;
       settings.physics_rate_Hz = physics_hz;
-      mvp::ClosedLoop loop(vehicle, settings);
+      mvp::SimulatedLoop loop(vehicle, settings);
 
       std::vector<double> factor, factor_cpu;
       const mvp::LoopLog* log = nullptr;

@@ -1,5 +1,5 @@
 // Controller step time (issue #4, "Figures"): ns per mvp::Controller::step call (the PIDs of the
-// active mode with world-frame derivatives and the restoring feed-forward, as ClosedLoop sets it
+// active mode with world-frame derivatives and the restoring feed-forward, as the vehicle loop sets it
 // up), median over timed blocks, on the states of a real closed-loop run: the depth + heading step
 // of bench_closed_loop (100 Hz, 20 s). Also step + feedback (the anti-windup input) per cycle.
 // bench/run_control_bench.py times the numpy reference (bench/numpy_pid.py) on the same states in
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "mvp/config/vehicle_yaml.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 
 #include "bench_stats.hpp"
 
@@ -81,9 +81,9 @@ int main(int argc, char** argv) {
         }
       }
       const mvp::ControlMode& cm = vehicle.control_modes[static_cast<std::size_t>(mode)];
-      mvp::ClosedLoopSettings settings;
-      settings.control_rate_Hz = control_hz;
-      mvp::ClosedLoop loop(vehicle, settings);
+      mvp::SimulatedLoopSettings settings;
+      settings.loop.control_rate_Hz = control_hz;
+      mvp::SimulatedLoop loop(vehicle, settings);
       mvp::Vector12 initial = mvp::Vector12::Zero();
       initial[mvp::index(mvp::Dof::z)] = 2.0;
       mvp::LoopEvent hold;
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       }
       // A fresh controller replays the run's states with the step's target set throughout (the
       // errors are those of the manoeuvre, large at first, then settling).
-      mvp::Controller ctl(vehicle, settings.controller);
+      mvp::Controller ctl(vehicle, settings.loop.controller);
       ctl.set_mode(mode);
       const int blocks = rows / block;
       std::vector<double> step_ns, cycle_ns;

@@ -6,18 +6,18 @@
 // type at 100 Hz control on the articulated AUV), with the per-stage medians that say where the time
 // goes.
 //
-// How. 1. Record: the mission flies once in the loop of mvp::ClosedLoop::run, mirrored here on the
-// public stage objects (its order, runtime/closed_loop.hpp: state → helm → controller → allocator →
-// feedback → commands to the plant → RK4 steps, each followed by a sensor poll and the EKF's fusion
-// of what it delivered); every delivered sensor reading is kept with the cycle it belongs to. The
-// mirror is checked against ClosedLoop::run itself (the true state and the commands of every row
-// equal bit for bit). 2. Replay, timed: fresh stage objects (built and initialised as the loop builds
-// them) are fed the recorded readings cycle by cycle, without the plant and the sensor models; the GNC
-// stages depend on nothing else, so each replay computes exactly the recorded run (checked: the
-// commands equal bit for bit). Passes alternate between plain ones (a clock read at the start and end
-// of each cycle: the cycle figures) and instrumented ones (a read between stages: the breakdown).
-// A cycle's time is its median over the passes; median and p99 are then taken over the cycles of a
-// type. The loop's logging (truth, NEES) is not the vehicle's work and is left out.
+// How. 1. Record: the mission flies once in mvp::SimulatedLoop::run_mission (the vehicle's loop,
+// VehicleLoop, fed by the simulator), which keeps every sensor reading it fed the filter
+// (SimulatedLoopSettings::record_readings) with the cycle it belongs to. 2. Replay, timed: a fresh
+// VehicleLoop, built and started as the simulated loop built and started its own, is fed the
+// recorded readings cycle by cycle (VehicleLoop::fuse, then VehicleLoop::step), without the plant and
+// the sensor models; the loop depends on nothing else, so each replay computes exactly the recorded
+// run (checked: the commands equal the log's bit for bit). Passes alternate between plain ones (a
+// clock read at the start and end of each cycle: the cycle figures, on VehicleLoop itself) and
+// instrumented ones (a read between stages: the breakdown, on the loop's stage objects driven in
+// VehicleLoop's order, checked against the log the same way). A cycle's time is its median over the
+// passes; median and p99 are then taken over the cycles of a type. The simulated loop's logging
+// (truth, NEES) is not the vehicle's work and is left out.
 //
 //   bench_gnc_cycle [MISSION.yaml ...] [--passes P] [--duration S] [--control-hz F]
 //   bench_gnc_cycle --smoke     both example missions, 20 s, 2 passes (part of the test command)
@@ -40,8 +40,8 @@
 #include "mvp/config/mission.hpp"
 #include "mvp/config/mission_yaml.hpp"
 #include "mvp/guidance/mission_helm.hpp"
-#include "mvp/runtime/closed_loop.hpp"
-#include "mvp/simulation/random.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
+#include "mvp/runtime/vehicle_loop.hpp"
 
 #include "bench_stats.hpp"
 
@@ -61,15 +61,16 @@ double us(Clock::time_point a, Clock::time_point b) {
 
 // The loop's settings for a mission, as mvp_gnc.run_mission makes them (navigation on the EKF, its
 // default initialisation from the truth, seed 0).
-mvp::ClosedLoopSettings loop_settings(const mvp::Mission& mission, double control_hz) {
+mvp::SimulatedLoopSettings loop_settings(const mvp::Mission& mission, double control_hz) {
   const mvp::MissionSimulation& sim = mission.simulation;
-  mvp::ClosedLoopSettings s;
-  s.control_rate_Hz = control_hz;
+  mvp::SimulatedLoopSettings s;
+  s.loop.control_rate_Hz = control_hz;
   s.physics_rate_Hz = sim.physics_rate_Hz;
   s.thruster_time_constant_s = sim.thruster_time_constant_s;
   s.current_ned_m_s = sim.current_ned_m_s;
-  s.seabed_depth_m = sim.seabed_depth_m;
-  s.navigation.source = mvp::NavSource::ekf;
+  s.loop.seabed_depth_m = sim.seabed_depth_m;
+  s.loop.navigation = true;
+  s.record_readings = true;
   return s;
 }
 
@@ -86,7 +87,8 @@ std::string cycle_type(int predicts, unsigned updates) {
   return s;
 }
 
-// The GNC side of the loop: the stage objects ClosedLoop holds, built the way it builds them.
+// The vehicle loop's stage objects, built the way VehicleLoop builds them and driven in its order
+// (the instrumented passes time each stage).
 struct Gnc {
   mvp::Controller controller;
   mvp::Allocator allocator;
@@ -95,12 +97,12 @@ struct Gnc {
   mvp::Vector12 setpoint = mvp::Vector12::Zero();
   mvp::BehaviorInput guidance;
 
-  Gnc(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::ClosedLoopSettings& s,
+  Gnc(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::SimulatedLoopSettings& s,
       const mvp::EkfSettings& es)
-      : controller(vehicle, s.controller), allocator(vehicle, s.allocator), ekf(es),
+      : controller(vehicle, s.loop.controller), allocator(vehicle, s.loop.allocator), ekf(es),
         helm(mvp::build_helm(mission, vehicle)) {}
 
-  // ClosedLoop::reset: servos where the plant's are, setpoint = the state, velocities held at 0.
+  // VehicleLoop::reset: servos where the plant's are, setpoint = the state, velocities held at 0.
   void reset(const mvp::Vector12& initial, const Eigen::VectorXd& servo_angles) {
     controller.reset();
     allocator.reset();
@@ -110,7 +112,7 @@ struct Gnc {
     controller.set_setpoint(setpoint);
   }
 
-  // The EKF calls of one poll, in ClosedLoop::navigate's order: the predict, then the updates
+  // The EKF calls of one poll, in VehicleLoop::fuse's order: the predict, then the updates
   // (returns their bits).
   void predict(const mvp::SensorReadings& r) noexcept {
     if (r.has_imu) ekf.predict(r.imu);
@@ -129,7 +131,7 @@ struct Gnc {
     return update(r);
   }
 
-  // Guidance and control of one cycle on the estimate (ClosedLoop::run, steps 2–4).
+  // Guidance and control of one cycle on the estimate (VehicleLoop::step, steps 2–4).
   const mvp::AllocationResult& helm_step(const mvp::Vector12& state, double time_s, double dt,
                                          double seabed) noexcept {
     guidance.state = state;
@@ -151,131 +153,51 @@ struct Record {
   std::vector<mvp::SensorReadings> polls;
   std::vector<std::size_t> first_poll;  // cycles + 1 entries: cycle k fuses [first[k], first[k + 1])
   std::vector<double> commands;         // cycles × thrusters, the allocator's commands
-  std::vector<double> truth;            // cycles × 12, the true state at each cycle
+  std::vector<double> time_s;           // cycles, the cycle's time
   std::vector<int> predicts;
   std::vector<unsigned> updates;
   mvp::EkfInitialState init;
   Eigen::VectorXd servo0;
-  double t0 = 0.0;
   int cycles = 0;
 };
 
-bool delivered(const mvp::SensorReadings& r) {
-  return r.has_imu || r.has_dvl || r.has_depth || r.has_gps || r.has_attitude || r.has_position;
+// The EKF calls a poll makes (VehicleLoop::fuse: GPS only with a fix).
+unsigned update_kinds(const mvp::SensorReadings& r) {
+  return (r.has_dvl ? kDvl : 0u) | (r.has_depth ? kDepth : 0u) |
+         (r.has_gps && r.gps_status == mvp::Status::ok ? kGps : 0u) | (r.has_attitude ? kAttitude : 0u) |
+         (r.has_position ? kPosition : 0u);
 }
 
-// 1. The mission flown in the mirrored loop, every delivered reading kept.
-Record record(const mvp::Vehicle& vehicle, const mvp::Mission& mission, mvp::ClosedLoop& loop,
+// 1. The mission flown in the simulated loop, every fused reading kept.
+Record record(const mvp::Vehicle& vehicle, const mvp::Mission& mission, mvp::SimulatedLoop& loop,
               double duration_s) {
-  const mvp::ClosedLoopSettings& s = loop.settings();
-  const mvp::LoopNavigationSettings& nav = s.navigation;
-  const mvp::Vehicle& sv = loop.sensor_vehicle();
-  mvp::SensorSuiteSettings suite;  // ClosedLoop::start_navigation_models
-  suite.environment.seafloor_depth_m = std::isfinite(s.seabed_depth_m) ? s.seabed_depth_m
-                                                                         : nav.seafloor_depth_m;
-  suite.environment.water_density_kg_m3 = vehicle.body.water_density_kg_m3;
-  suite.datum = nav.datum;
-  suite.seed = nav.seed;
-  mvp::SensorSuite sensors(sv, suite);
-  mvp::EkfSettings es = mvp::EkfSettings::from_vehicle(sv);
-  es.datum = nav.datum;
-  Gnc gnc(vehicle, mission, s, es);
-
-  mvp::Simulator& sim = loop.simulator();  // the loop's plant, driven by hand
+  loop.set_helm(mvp::build_helm(mission, vehicle));
   loop.reset(mission.simulation.initial_state);
+  loop.vehicle_loop().set_mission_end(mission.simulation.end_state, mission.simulation.end_after_s);
   Record rec;
-  rec.servo0 = sim.state().servo_angles_rad;
-  gnc.reset(mission.simulation.initial_state, rec.servo0);
-
-  // ClosedLoop::start_navigation, initialisation from the truth.
-  const mvp::SimState& truth = sim.state();
-  mvp::Random rng(mvp::splitmix64(nav.seed ^ 0x6e61766c6f6f70ULL));
-  mvp::EkfInitialState init;
-  init.time_s = truth.time_s;
-  init.position_std_m = nav.initial_position_std_m;
-  init.velocity_std_m_s = nav.initial_velocity_std_m_s;
-  init.attitude_std_rad = nav.initial_attitude_std_rad;
-  mvp::Vector3 dp, dv, dth;
-  for (int i = 0; i < 3; ++i) {
-    dp[i] = nav.initial_position_std_m[i] * rng.normal();
-    dv[i] = nav.initial_velocity_std_m_s[i] * rng.normal();
-    dth[i] = nav.initial_attitude_std_rad[i] * rng.normal();
-  }
-  init.position_m = truth.position_m + dp;
-  init.velocity_m_s = truth.orientation * truth.velocity.head<3>() + dv;
-  const double angle = dth.norm();
-  const mvp::Quaternion dq = angle > 0.0 ? mvp::Quaternion(Eigen::AngleAxisd(angle, dth / angle))
-                                         : mvp::Quaternion::Identity();
-  init.orientation = (truth.orientation * dq).normalized();
-  rec.init = init;
-  gnc.ekf.initialise(init);
-
-  const double dt = 1.0 / s.control_rate_Hz;
-  const double physics_dt = sim.settings().dt_s;
-  const int steps = std::max(1, static_cast<int>(std::lround(dt / physics_dt)));
-  const int rows = static_cast<int>(std::floor(duration_s / dt + 1e-9));
-  const int nt = static_cast<int>(vehicle.thrusters.size());
-  rec.t0 = sim.state().time_s;
-  int predicts = 0;
-  unsigned updates = 0;
-  auto poll = [&]() {
-    mvp::SensorReadings r;
-    sensors.poll(sim, r);
-    if (!delivered(r)) return;
-    predicts += r.has_imu ? 1 : 0;
-    updates |= gnc.fuse(r);
-    rec.polls.push_back(r);
-  };
-  poll();  // start_navigation's first navigate()
-  const std::string& end_state = mission.simulation.end_state;
-  double entered_end = -1.0;
-  for (int k = 0; k < rows; ++k) {
-    rec.first_poll.push_back(rec.polls.size());
-    rec.predicts.push_back(predicts);
-    rec.updates.push_back(updates);
-    predicts = 0;
-    updates = 0;
-    const mvp::Vector12 state = gnc.ekf.state12();
-    const mvp::Vector12 tr = sim.dof_state();
-    rec.truth.insert(rec.truth.end(), tr.data(), tr.data() + 12);
-    gnc.helm_step(state, rec.t0 + k * dt, dt, s.seabed_depth_m);
-    const mvp::ControlOutput& out = gnc.controller.step(state, dt);
-    const mvp::AllocationResult& a = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
-    gnc.controller.feedback(a.wrench_achieved);
-    sim.set_commands(a.commands, a.servo_angles_rad);
-    rec.commands.insert(rec.commands.end(), a.commands.data(), a.commands.data() + nt);
-    ++rec.cycles;
-    if (!end_state.empty() && gnc.helm->state_name() == end_state) {
-      if (entered_end < 0.0) entered_end = k * dt;
-      if (k * dt - entered_end >= mission.simulation.end_after_s) break;
+  rec.servo0 = loop.simulator().state().servo_angles_rad;
+  rec.init = loop.navigation_start();
+  const mvp::LoopLog& log = loop.run_mission(duration_s);
+  rec.cycles = log.rows;
+  rec.commands = log.command;
+  rec.time_s = log.time_s;
+  rec.polls = loop.recorded_readings();
+  const std::vector<int>& cycle_of = loop.recorded_cycles();
+  std::size_t i = 0;
+  for (int k = 0; k <= rec.cycles; ++k) {
+    rec.first_poll.push_back(i);
+    int predicts = 0;
+    unsigned updates = 0;
+    for (; i < cycle_of.size() && cycle_of[i] == k; ++i) {
+      predicts += rec.polls[i].has_imu ? 1 : 0;
+      updates |= update_kinds(rec.polls[i]);
     }
-    for (int j = 0; j < steps; ++j) {
-      sim.step(physics_dt);
-      poll();
+    if (k < rec.cycles) {
+      rec.predicts.push_back(predicts);
+      rec.updates.push_back(updates);
     }
   }
-  // Pushed at each cycle's state read: the polls fused before it. Cycle k's EKF work is then
-  // [first_poll[k], first_poll[k + 1]) once a 0 leads the list.
-  rec.first_poll.insert(rec.first_poll.begin(), 0);
   return rec;
-}
-
-// The same run through ClosedLoop::run: the mirror must fly it identically.
-double mirror_difference(const mvp::Vehicle& vehicle, const mvp::Mission& mission,
-                         const mvp::ClosedLoopSettings& s, const Record& rec) {
-  mvp::ClosedLoop ref(vehicle, s);
-  ref.reset(mission.simulation.initial_state);
-  ref.set_helm(mvp::build_helm(mission, vehicle));
-  const double dt = 1.0 / s.control_rate_Hz;
-  const mvp::LoopLog& log = ref.run(rec.cycles * dt, {});
-  if (log.rows != rec.cycles) return mvp::kInf;
-  const int nt = log.thrusters;
-  double worst = 0.0;
-  for (std::size_t i = 0; i < rec.truth.size(); ++i)
-    worst = std::max(worst, std::abs(log.state[i] - rec.truth[i]));
-  for (std::size_t i = 0; i < static_cast<std::size_t>(rec.cycles) * static_cast<std::size_t>(nt); ++i)
-    worst = std::max(worst, std::abs(log.command[i] - rec.commands[i]));
-  return worst;
 }
 
 constexpr int kStages = 5;  // EKF predicts, EKF updates + state12, helm, controller, allocator
@@ -287,13 +209,14 @@ struct Timings {
   bool identical = true;
 };
 
-// 2. The recorded readings through fresh stage objects, timed.
-Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::ClosedLoop& loop,
+// 2. The recorded readings through a fresh VehicleLoop (plain passes) or fresh stage objects
+// (instrumented passes), timed.
+Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const mvp::SimulatedLoop& loop,
                const Record& rec, int passes) {
-  const mvp::ClosedLoopSettings& s = loop.settings();
+  const mvp::SimulatedLoopSettings& s = loop.settings();
   mvp::EkfSettings es = mvp::EkfSettings::from_vehicle(loop.sensor_vehicle());
-  es.datum = s.navigation.datum;
-  const double dt = 1.0 / s.control_rate_Hz;
+  es.datum = s.loop.datum;
+  const double dt = 1.0 / s.loop.control_rate_Hz;
   const int nt = static_cast<int>(vehicle.thrusters.size());
   const auto cycles = static_cast<std::size_t>(rec.cycles);
   Timings t;
@@ -301,6 +224,10 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
     Gnc gnc(vehicle, mission, s, es);
     gnc.reset(mission.simulation.initial_state, rec.servo0);
     gnc.ekf.initialise(rec.init);
+    mvp::VehicleLoop vl(loop.sensor_vehicle(), s.loop);
+    vl.set_helm(mvp::build_helm(mission, vehicle));
+    vl.reset(mission.simulation.initial_state, rec.servo0);
+    vl.initialise_navigation(rec.init);
     const bool instrumented = pass >= 0 && pass % 2 == 1;
     std::vector<double> cyc(cycles);
     std::vector<std::array<double, kStages>> st(instrumented ? cycles : 0);
@@ -325,7 +252,7 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
         const auto s0 = Clock::now();
         const mvp::Vector12 state = gnc.ekf.state12();
         c = Clock::now();
-        gnc.helm_step(state, rec.t0 + static_cast<double>(k) * dt, dt, s.seabed_depth_m);
+        gnc.helm_step(state, rec.time_s[k], dt, s.loop.seabed_depth_m);
         d = Clock::now();
         const mvp::ControlOutput& out = gnc.controller.step(state, dt);
         e = Clock::now();
@@ -339,12 +266,8 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
           t.identical = t.identical && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
         continue;
       }
-      for (; next < end; ++next) gnc.fuse(rec.polls[next]);
-      const mvp::Vector12 state = gnc.ekf.state12();
-      gnc.helm_step(state, rec.t0 + static_cast<double>(k) * dt, dt, s.seabed_depth_m);
-      const mvp::ControlOutput& out = gnc.controller.step(state, dt);
-      const mvp::AllocationResult& al = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
-      gnc.controller.feedback(al.wrench_achieved);
+      for (; next < end; ++next) vl.fuse(rec.polls[next]);
+      const mvp::AllocationResult& al = *vl.step(rec.time_s[k]).allocation;
       const auto z = Clock::now();
       cyc[k] = us(a, z);
       for (int j = 0; j < nt; ++j)
@@ -418,13 +341,12 @@ int main(int argc, char** argv) {
       std::vector<double> rates{control_hz};
       if (mission.simulation.control_rate_Hz != control_hz) rates.push_back(mission.simulation.control_rate_Hz);
       for (const double hz : rates) {
-        const mvp::ClosedLoopSettings s = loop_settings(mission, hz);
-        mvp::ClosedLoop loop(vehicle, s);
+        const mvp::SimulatedLoopSettings s = loop_settings(mission, hz);
+        mvp::SimulatedLoop loop(vehicle, s);
         const double dur = duration > 0.0 ? duration : mission.simulation.duration_s;
         const Record rec = record(vehicle, mission, loop, dur);
-        const double diff = mirror_difference(vehicle, mission, s, rec);
         const Timings t = replay(vehicle, mission, loop, rec, passes);
-        const bool same = diff == 0.0 && t.identical;
+        const bool same = t.identical;
         ok = ok && same;
 
         // Per cycle: median over passes; group by type.
@@ -478,8 +400,8 @@ int main(int argc, char** argv) {
         std::printf("\n%s (%s), %.0f Hz control, physics %.0f Hz, %d cycles (%.0f s)%s\n",
                     mission.name.c_str(), vehicle.name.c_str(), hz, mission.simulation.physics_rate_Hz,
                     rec.cycles, rec.cycles / hz, hz == mission.simulation.control_rate_Hz ? ", the mission's own rates" : "");
-        std::printf("  mirror of ClosedLoop::run: max |difference| of true state and commands %.1e; "
-                    "replay = record: %s\n", diff, t.identical ? "yes" : "NO");
+        std::printf("  replays (VehicleLoop; the stage objects) = the simulated loop's commands, bit for bit: %s\n",
+                    t.identical ? "yes" : "NO");
         std::printf("  %-34s %6s %8s %8s %8s  |", "cycle type", "cycles", "median", "p99", "max");
         for (const char* n : kStageNames) std::printf(" %11s", n);
         std::printf("   %s\n", goal_case ? "goal p99 <= 10" : "");

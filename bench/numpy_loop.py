@@ -1,6 +1,6 @@
-"""The closed loop in plain numpy: the peer of mvp::ClosedLoop in bench/run_control_bench.py.
+"""The closed loop in plain numpy: the peer of mvp::SimulatedLoop in bench/run_control_bench.py.
 
-One control cycle, as cpp/include/mvp/runtime/closed_loop.hpp orders it, built from the numpy pieces
+One control cycle, as cpp/include/mvp/runtime/simulated_loop.hpp orders it, built from the numpy pieces
 that exist for comparison:
 
     state = sim.dof_state                                  bench/numpy_sim.py   (NumpySim, RK4 plant)

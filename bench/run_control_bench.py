@@ -4,7 +4,7 @@
 1. Simulated seconds per second of plant + controller + allocator at 100 Hz control / 1 kHz
    physics (RK4), logging every control cycle, one core (per CPU second of the running thread, and
    per wall-clock second beside it):
-   - ours:  mvp::ClosedLoop::run, the whole loop in C++ (build/py/bench/bench_closed_loop);
+   - ours:  mvp::SimulatedLoop::run, the whole loop in C++ (build/py/bench/bench_closed_loop);
    - peer:  the same loop in numpy (bench/numpy_loop.py: numpy_sim.py plant, numpy_pid.py controller,
             the allocation QP built with numpy and solved by quadprog, curve inversion by numpy.roots).
    The manoeuvre: at rest 2 m deep, hold (surge 0.5 m/s where the mode has u), at 1 s step depth
@@ -65,7 +65,7 @@ def cpp_loop(vehicle, duration: float, control_hz: float = 100.0):
     and the controller states)."""
     name, initial, hold, step = manoeuvre(vehicle)
     modes = [m.name for m in vehicle.control_modes]
-    loop = mvp_gnc.ClosedLoop(vehicle, control_rate_Hz=control_hz, physics_rate_Hz=1000.0)
+    loop = mvp_gnc.SimulatedLoop(vehicle, control_rate_Hz=control_hz, physics_rate_Hz=1000.0)
     loop.reset(initial)
     return loop.run(duration, [(0.0, modes.index(name), hold), (1.0, -1, step)])
 

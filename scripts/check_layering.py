@@ -7,7 +7,9 @@ modules on one row may not include each other):
     core < actuators < config < sensors < {allocation, control, navigation, guidance, simulation} < runtime
 
 The offline tools (calibration, reference) may include any vehicle module, and no vehicle module may
-include them. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
+include them. Runtime holds both loops: the vehicle's (VehicleLoop, in the vehicle library mvp::core)
+and the simulated one (SimulatedLoop, in mvp::simulation, above simulation); only the simulated
+loop's files (SIMULATED_RUNTIME) may include simulation, or the simulated loop's header. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
 (tests and bindings may include anything). Prints one line per violation,
 ``file:line: module A includes module B (not below it)``, and exits 1 if there is any.
 
@@ -37,7 +39,10 @@ RANKS = {
 TOOLS = {"calibration", "reference"}
 TOOL_RANK = max(RANKS.values()) + 1
 
-INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/')
+# The runtime files that belong to the simulation library rather than the vehicle's.
+SIMULATED_RUNTIME = {"simulated_loop.hpp", "simulated_loop.cpp"}
+
+INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/([^"]*)"')
 
 
 def rank(module: str) -> int | None:
@@ -64,7 +69,15 @@ def violations(root: Path) -> list[str]:
                 continue
             for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
                 m = INCLUDE.match(line)
-                if not m or m.group(1) == module:
+                if not m:
+                    continue
+                vehicle_runtime = module == "runtime" and path.name not in SIMULATED_RUNTIME
+                if vehicle_runtime and (m.group(1) == "simulation" or
+                                        (m.group(1) == "runtime" and Path(m.group(2)).name in SIMULATED_RUNTIME)):
+                    out.append(f"{rel}:{number}: vehicle runtime file includes {m.group(1)}/{m.group(2)} "
+                               "(only the simulated loop may)")
+                    continue
+                if m.group(1) == module:
                     continue
                 other = m.group(1)
                 theirs = rank(other)

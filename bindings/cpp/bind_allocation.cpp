@@ -7,7 +7,7 @@
 
 #include "mvp/allocation/allocator.hpp"
 #include "mvp/allocation/qp_solver.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/vehicle_loop.hpp"
 #include "dof_args.hpp"
 #include "numpy_args.hpp"
 
@@ -41,7 +41,7 @@ py::object mode_or_dofs_arg(const py::object& given, const py::kwargs& kwargs, c
 // The control period allocate() assumes when none is given: the closed loop's default rate, taken
 // from its settings (the one place that default lives).
 double control_period(const py::object& dt) {
-  return dt.is_none() ? 1.0 / ClosedLoopSettings{}.control_rate_Hz : dt.cast<double>();
+  return dt.is_none() ? 1.0 / VehicleLoopSettings{}.control_rate_Hz : dt.cast<double>();
 }
 
 std::string vector_text(const Eigen::VectorXd& v) {

@@ -259,7 +259,7 @@ Read every parameter through params (strict: unknown or missing ones are named i
 The helm FSM: states (each a control mode + behaviors at priorities), per-DOF priority arbitration,
 unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by behaviors
 (on_done / on_failed), by the operator (request_transition) and by timeouts. Build it from a mission
-(Mission.build_helm) and give it to ClosedLoop.set_helm, or step it yourself.
+(Mission.build_helm) and give it to SimulatedLoop.set_helm, or step it yourself.
 )doc")
       .def("start", [](Helm& h, const py::object& state, double time_s) { h.start(py_args::vector<12>(state, "state"), time_s); },
            py::arg("state"), py::arg("time_s"))

@@ -3,7 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 #include <limits>
 
 #include "numpy_args.hpp"
@@ -28,12 +28,44 @@ py::array_t<T> as_numpy1(const std::vector<T>& v) {
   return out;
 }
 
+/// The log as a dict of numpy arrays, one row per control cycle (docs/log_format.md).
+py::dict log_dict(const LoopLog& log) {
+  py::dict d;
+  const int n = log.rows, nt = log.thrusters;
+  d["time_s"] = as_numpy1(log.time_s);
+  d["state"] = as_numpy(log.state, n, 12);
+  d["setpoint"] = as_numpy(log.setpoint, n, 12);
+  d["mode"] = as_numpy1(log.mode);
+  d["tau_desired"] = as_numpy(log.tau_desired, n, 12);
+  d["tau_achieved"] = as_numpy(log.tau_achieved, n, 12);
+  d["force_N"] = as_numpy(log.force_N, n, nt);
+  d["command"] = as_numpy(log.command, n, nt);
+  d["servo_rad"] = as_numpy(log.servo_rad, n, nt);
+  d["thrust_actual_N"] = as_numpy(log.thrust_actual_N, n, nt);
+  d["control_status"] = as_numpy1(log.control_status);
+  d["allocation_status"] = as_numpy1(log.allocation_status);
+  d["helm_state"] = as_numpy1(log.helm_state);
+  d["helm_progress"] = as_numpy1(log.helm_progress);
+  d["helm_owner"] = as_numpy(log.helm_owner, n, 12);
+  if (log.navigation) {
+    d["nav_state"] = as_numpy(log.nav_state, n, 12);
+    d["nav_position_std_m"] = as_numpy(log.nav_position_std_m, n, 3);
+    d["nav_position_nees"] = as_numpy1(log.nav_position_nees);
+    d["nav_status"] = as_numpy1(log.nav_status);
+    d["nav_rejected"] = as_numpy1(log.nav_rejected);
+    d["nav_accepted"] = as_numpy1(log.nav_accepted);
+  }
+  return d;
+}
+
 }  // namespace
 
 void bind_runtime(py::module_& m) {
-  py::class_<ClosedLoop>(m, "ClosedLoop", R"doc(
-The vehicle loop in C++: controller → allocator → thrust curves → simulator, at control_rate_Hz,
-with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Python face.
+  py::class_<SimulatedLoop>(m, "SimulatedLoop", R"doc(
+The vehicle loop against the simulator, in C++: the vehicle's GNC loop (navigation → helm →
+controller → allocator, runtime/vehicle_loop.hpp) fed by the simulated plant and sensors, at
+control_rate_Hz, with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim and
+mvp_gnc.missions for the Python face.
 )doc")
       .def(py::init([](const Vehicle& v, double control_rate_Hz, double physics_rate_Hz,
                        double thruster_time_constant_s, const py::object& current,
@@ -44,12 +76,12 @@ with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Pyth
                        const py::object& initial_velocity_std_m_s,
                        const py::object& initial_attitude_std_rad, double nav_seafloor_depth_m,
                        bool sensor_constant_errors) {
-             ClosedLoopSettings s;
+             SimulatedLoopSettings s;
              auto& n = s.navigation;
-             if (navigation == "ekf") n.source = NavSource::ekf;
+             if (navigation == "ekf") s.loop.navigation = true;
              else if (navigation != "truth")
                throw InputError("navigation", navigation, "expected ekf or truth");
-             if (nav_initialisation == "gps") n.initialisation = NavInitialisation::gps;
+             if (nav_initialisation == "gps") n.initialisation = SimulatedNavigationSettings::Initialisation::gps;
              else if (nav_initialisation != "truth")
                throw InputError("nav_initialisation", nav_initialisation, "expected truth or gps");
              n.seed = nav_seed;
@@ -61,13 +93,13 @@ with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Pyth
              n.initial_attitude_std_rad = py_args::vector<3>(initial_attitude_std_rad, "initial_attitude_std_rad");
              n.seafloor_depth_m = nav_seafloor_depth_m;
              n.sensor_constant_errors = sensor_constant_errors;
-             s.control_rate_Hz = control_rate_Hz;
+             s.loop.control_rate_Hz = control_rate_Hz;
              s.physics_rate_Hz = physics_rate_Hz;
              s.thruster_time_constant_s = thruster_time_constant_s;
              s.current_ned_m_s = py_args::vector<3>(current, "current_ned_m_s");
-             s.controller.restoring_feedforward = restoring_feedforward;
-             s.seabed_depth_m = seabed_depth_m;
-             return std::make_unique<ClosedLoop>(v, s);
+             s.loop.controller.restoring_feedforward = restoring_feedforward;
+             s.loop.seabed_depth_m = seabed_depth_m;
+             return std::make_unique<SimulatedLoop>(v, s);
            }),
            py::arg("vehicle"), py::arg("control_rate_Hz") = 20.0, py::arg("physics_rate_Hz") = 1000.0,
            py::arg("thruster_time_constant_s") = 0.05,
@@ -88,10 +120,10 @@ imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' 
 'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
 zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).)doc")
       .def("reset",
-           [](ClosedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
+           [](SimulatedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
            py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")
       .def("run",
-           [](ClosedLoop& c, double duration_s, const py::list& events) {
+           [](SimulatedLoop& c, double duration_s, const py::list& events) {
              std::vector<LoopEvent> ev;
              for (const py::handle& item : events) {
                if (!py::isinstance<py::tuple>(item) || py::len(item) != 3)
@@ -115,42 +147,52 @@ zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and
                py::gil_scoped_release release;
                log = &c.run(duration_s, ev);
              }
-             py::dict d;
-             const int n = log->rows, nt = log->thrusters;
-             d["time_s"] = as_numpy1(log->time_s);
-             d["state"] = as_numpy(log->state, n, 12);
-             d["setpoint"] = as_numpy(log->setpoint, n, 12);
-             d["mode"] = as_numpy1(log->mode);
-             d["tau_desired"] = as_numpy(log->tau_desired, n, 12);
-             d["tau_achieved"] = as_numpy(log->tau_achieved, n, 12);
-             d["force_N"] = as_numpy(log->force_N, n, nt);
-             d["command"] = as_numpy(log->command, n, nt);
-             d["servo_rad"] = as_numpy(log->servo_rad, n, nt);
-             d["thrust_actual_N"] = as_numpy(log->thrust_actual_N, n, nt);
-             d["control_status"] = as_numpy1(log->control_status);
-             d["allocation_status"] = as_numpy1(log->allocation_status);
-             d["helm_state"] = as_numpy1(log->helm_state);
-             d["helm_progress"] = as_numpy1(log->helm_progress);
-             d["helm_owner"] = as_numpy(log->helm_owner, n, 12);
-             if (log->navigation) {
-               d["nav_state"] = as_numpy(log->nav_state, n, 12);
-               d["nav_position_std_m"] = as_numpy(log->nav_position_std_m, n, 3);
-               d["nav_position_nees"] = as_numpy1(log->nav_position_nees);
-               d["nav_status"] = as_numpy1(log->nav_status);
-               d["nav_rejected"] = as_numpy1(log->nav_rejected);
-               d["nav_accepted"] = as_numpy1(log->nav_accepted);
-             }
-             return d;
+             return log_dict(*log);
            },
            py::arg("duration_s"), py::arg("events") = py::list(),
            "Run for duration_s; events: list of (time_s from the run's start, mode index or -1, "
            "{dof: setpoint}). Returns a dict of numpy arrays, one row per control cycle.")
-      .def("set_helm", &ClosedLoop::set_helm, py::arg("helm").none(true),
+      .def("run_mission",
+           [](SimulatedLoop& c, double duration_s, const py::object& requests, double chunk_s,
+              const std::string& end_state, double end_after_s) {
+             std::vector<OperatorRequest> req;
+             for (const py::handle& item : requests) {
+               if (!py::isinstance<py::tuple>(item) || py::len(item) != 2)
+                 throw InputError("operator", py_args::repr_short(item), "expected (time_s, state)");
+               const auto t = py::reinterpret_borrow<py::tuple>(item);
+               if (!py::isinstance<py::str>(t[1]))
+                 throw InputError("operator.state", py_args::repr_short(t[1]), "expected a helm state name");
+               req.push_back(OperatorRequest{py_args::number(t[0], "operator.time_s"), t[1].cast<std::string>()});
+             }
+             c.vehicle_loop().set_mission_end(end_state, end_after_s);
+             const LoopLog* log = nullptr;
+             {
+               py::gil_scoped_release release;
+               log = &c.run_mission(duration_s, std::move(req), chunk_s);
+             }
+             py::list answers;
+             for (const OperatorAnswer& a : c.operator_answers()) {
+               py::dict one;
+               one["time_s"] = a.time_s;
+               one["state"] = a.state;
+               one["accepted"] = a.accepted;
+               one["reason"] = a.reason;
+               answers.append(one);
+             }
+             return py::make_tuple(log_dict(*log), answers);
+           },
+           py::arg("duration_s"), py::arg("operator") = py::list(), py::arg("chunk_s") = 10.0,
+           py::arg("end_state") = "", py::arg("end_after_s") = 0.0,
+           R"doc(Runs the helm's mission for up to duration_s (s). operator: (time_s, state) requests,
+made at the first chunk boundary at or after their time (a chunk ends at the cycle nearest a pending
+request). The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
+end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, state, accepted, reason}]).)doc")
+      .def("set_helm", &SimulatedLoop::set_helm, py::arg("helm").none(true),
            "Let a Helm drive mode and setpoints each cycle (None: the event schedule only).")
-      .def_property_readonly("helm", &ClosedLoop::helm)
+      .def_property_readonly("helm", &SimulatedLoop::helm)
       .def_property_readonly(
           "navigation_counts",
-          [](const ClosedLoop& c) {
+          [](const SimulatedLoop& c) {
             const LoopNavigationCounts& k = c.navigation_counts();
             py::dict d;
             d["imu_samples"] = k.imu_samples;
@@ -183,5 +225,5 @@ zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and
           "nis_sum and nis_dimensions (sum of NIS and of the update dimensions over every computed innovation, gated ones too), "
           "nis_mean = their ratio (~1 when consistent) and per-sensor "
           "EKF health ('sensors'); empty counts without navigation.")
-      .def_property_readonly("time_s", [](ClosedLoop& c) { return c.simulator().state().time_s; });
+      .def_property_readonly("time_s", [](SimulatedLoop& c) { return c.simulator().state().time_s; });
 }

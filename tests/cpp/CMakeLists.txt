@@ -6,7 +6,7 @@ file(GLOB_RECURSE MVP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
 file(GLOB MVP_TEST_SUPPORT CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
 add_executable(mvp_tests ${MVP_TEST_SOURCES} ${MVP_TEST_SUPPORT})
 target_include_directories(mvp_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mvp_tests PRIVATE mvp_core mvp::geographiclib GTest::gtest_main)
+target_link_libraries(mvp_tests PRIVATE mvp_core mvp_simulation mvp::geographiclib GTest::gtest_main)
 if(TARGET mvp_calibration)
   target_link_libraries(mvp_tests PRIVATE mvp_calibration)
   target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_CALIBRATION=1)
@@ -32,6 +32,7 @@ add_test(NAME install_and_consume
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test
     -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/alpha/vehicle.yaml
+    -DMISSION=${PROJECT_SOURCE_DIR}/examples/alpha/survey.yaml
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
@@ -46,3 +47,9 @@ add_test(NAME layering_reports_an_upward_include
           ${PROJECT_SOURCE_DIR}/tests/data/layering_upward)
 set_tests_properties(layering_reports_an_upward_include PROPERTIES
   PASS_REGULAR_EXPRESSION "cpp/src/config/upward.cpp:3: module config includes module guidance \\(not below it\\)")
+# ... and a vehicle runtime file that includes the simulator (only the simulated loop may).
+add_test(NAME layering_keeps_the_simulator_out_of_the_vehicle_loop
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layering.py
+          ${PROJECT_SOURCE_DIR}/tests/data/layering_upward)
+set_tests_properties(layering_keeps_the_simulator_out_of_the_vehicle_loop PROPERTIES
+  PASS_REGULAR_EXPRESSION "cpp/src/runtime/vehicle_loop.cpp:3: vehicle runtime file includes simulation/simulator.hpp")

@@ -67,7 +67,7 @@ def instances(vehicle_path: str) -> dict[str, object]:
         "Pid": lambda: _core.Pid(p=1.0),
         "Simulator": lambda: _core.Simulator(v),
         "DenseQpSolver": lambda: _core.DenseQpSolver(4, 4),
-        "ClosedLoop": lambda: _core.ClosedLoop(v),
+        "SimulatedLoop": lambda: _core.SimulatedLoop(v),
         "ConstantVelocityFilter": lambda: _core.ConstantVelocityFilter(),
         "ImuModel": lambda: _core.ImuModel(_core.ImuSettings.preset("mems")),
         "DvlModel": lambda: _core.DvlModel(_core.DvlSettings.preset("a50")),

@@ -78,7 +78,7 @@ def test_python_behavior_drives_the_vehicle_and_survives_its_python_reference() 
     assert ref() is not None  # the helm owns it
     res = missions.run_mission(mission, duration_s=40.0)
     # The mission's helm is a new one; run with this one explicitly too: the vehicle heads east.
-    loop = mvp_gnc.ClosedLoop(vehicle, 20.0, 200.0)
+    loop = mvp_gnc.SimulatedLoop(vehicle, 20.0, 200.0)
     loop.reset(np.r_[0, 0, 1.0, np.zeros(9)])
     loop.set_helm(helm)
     raw = loop.run(40.0, [])

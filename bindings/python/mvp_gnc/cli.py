@@ -262,7 +262,7 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
 
 def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
     registrars: list[Callable[[argparse._SubParsersAction], None]] = [_register_check]
-    if hasattr(_core, "ClosedLoop"):
+    if hasattr(_core, "SimulatedLoop"):
         registrars.append(_register_step)
     if hasattr(_core, "load_mission"):
         registrars.append(_register_sim)

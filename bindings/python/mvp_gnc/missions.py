@@ -25,7 +25,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import _core
-from ._core import ClosedLoop, Mission, PathFollowingBehavior
+from ._core import Mission, PathFollowingBehavior, SimulatedLoop
 
 _KEEPS_ALTITUDE = {"absolute", "relativeToGround", "relativeToSeaFloor"}
 
@@ -166,17 +166,15 @@ class MissionResult:
         return pd.DataFrame(self.summary["segments"])
 
 
-def _concat(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
-    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-
-
 def run_mission(mission: str | Path | Mission, *, duration_s: float | None = None,
                 chunk_s: float = 10.0, operator: Sequence[tuple[float, str]] = (),
                 navigation: str = "ekf", nav_seed: int = 0, **nav_options: Any) -> MissionResult:
-    """Runs a mission in the closed loop (controller, allocator, simulator in C++) with its helm
-    driving mode and setpoints. Stops at simulation.duration_s (or ``duration_s``), or once the helm
-    has been in simulation.end_state for end_after_s. ``operator``: (time_s, state) requests made at
-    those times (s from the start); the summary's ``operator`` lists each with accepted / reason.
+    """Runs a mission in the simulated loop (``SimulatedLoop.run_mission``: the vehicle's loop in
+    C++ against the simulator) with its helm driving mode and setpoints. Stops at
+    simulation.duration_s (or ``duration_s``), or at the first ``chunk_s`` boundary (s) at which the
+    helm has been in simulation.end_state for end_after_s. ``operator``: (time_s, state) requests
+    made at those times (s from the start, to the nearest control cycle); the summary's
+    ``operator`` lists each with accepted / reason.
     navigation: 'ekf' (default: the helm and the controller act on the EKF's estimate, fed by the
     vehicle's simulated sensors seeded by ``nav_seed``; nav_options as for ``mvp_gnc.sim.run``) or
     'truth'. The summary's tracking figures are against the true state; with the EKF it adds the
@@ -189,40 +187,18 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     sim = mission.simulation
     vehicle = mission.vehicle()
     helm = mission.build_helm(vehicle)
-    loop = ClosedLoop(vehicle, sim["control_rate_Hz"], sim["physics_rate_Hz"],
-                      sim["thruster_time_constant_s"], sim["current_ned_m_s"], True,
-                      sim["seabed_depth_m"], navigation=navigation, nav_seed=int(nav_seed),
-                      **nav_options)
+    loop = SimulatedLoop(vehicle, sim["control_rate_Hz"], sim["physics_rate_Hz"],
+                         sim["thruster_time_constant_s"], sim["current_ned_m_s"], True,
+                         sim["seabed_depth_m"], navigation=navigation, nav_seed=int(nav_seed),
+                         **nav_options)
     loop.reset(sim["initial_state"])
     loop.set_helm(helm)
     total = float(duration_s if duration_s is not None else sim["duration_s"])
-    end_state, end_after = sim["end_state"], sim["end_after_s"]
-    parts: list[dict[str, np.ndarray]] = []
-    done = 0.0
-    entered_end: float | None = None
-    requests = sorted((float(t), str(st)) for t, st in operator)
-    answers: list[dict[str, Any]] = []
-    dt = 1.0 / sim["control_rate_Hz"]
     wall = time.perf_counter()
-    while done < total - 1e-9:
-        while requests and requests[0][0] <= done + 1e-9:
-            t_req, target = requests.pop(0)
-            ok, why = helm.request_transition(target)
-            answers.append({"time_s": t_req, "state": target, "accepted": bool(ok), "reason": why})
-        step = min(chunk_s, total - done)
-        if requests:
-            step = min(step, max(dt, round((requests[0][0] - done) / dt) * dt))
-        if step * sim["control_rate_Hz"] < 1.0 - 1e-9:
-            break
-        parts.append(loop.run(step, []))
-        done += step
-        if end_state and helm.state == end_state:
-            if entered_end is None:
-                entered_end = next((t for (t, _f, to, _c, _r) in reversed(helm.history) if to == end_state), done)
-            if loop.time_s - entered_end >= end_after:
-                break
+    raw, answers = loop.run_mission(total, [(float(t), str(st)) for t, st in operator], chunk_s=chunk_s,
+                                    end_state=sim["end_state"], end_after_s=sim["end_after_s"])
     wall = time.perf_counter() - wall
-    log = SimLog(_concat(parts), vehicle, helm=helm)
+    log = SimLog(raw, vehicle, helm=helm)
     summary = survey_summary(mission, vehicle, helm, log, wall)
     summary["operator"] = answers
     summary["navigation"] = navigation

@@ -1,5 +1,5 @@
 """Closed-loop simulation from Python: controller + allocator + thrust curves + simulator, run in
-C++ (``mvp_gnc.ClosedLoop``) at a control rate of 10–100 Hz and a physics rate ≥ 200 Hz.
+C++ (``mvp_gnc.SimulatedLoop``) at a control rate of 10–100 Hz and a physics rate ≥ 200 Hz.
 
 >>> import mvp_gnc, mvp_gnc.sim as sim
 >>> v = mvp_gnc.load_vehicle("examples/alpha/vehicle.yaml")              # doctest: +SKIP
@@ -20,7 +20,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ._core import DOF_NAMES, ClosedLoop, Status, Vehicle, parse_dof
+from ._core import DOF_NAMES, SimulatedLoop, Status, Vehicle, parse_dof
 from .metrics import step_metrics
 
 _STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
@@ -46,7 +46,7 @@ class SimLog:
         # With a helm: its state names and the owner names by code (docs/log_format.md).
         self.helm_states = list(helm.states) if helm is not None else []
         self.owner_names = list(helm.owner_names) if helm is not None else []
-        self.loop: Any = None  # the ClosedLoop that ran (mvp_gnc.sim.run sets it)
+        self.loop: Any = None  # the SimulatedLoop that ran (mvp_gnc.sim.run sets it)
 
     @property
     def time_s(self) -> np.ndarray:
@@ -150,7 +150,7 @@ def run(vehicle: Vehicle, duration_s: float, *, events: Sequence[Event] = (),
 
     navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's estimate,
     fed by the vehicle's simulated sensors seeded by ``nav_seed``; the log then has ``est.*``
-    columns). nav_options go to ``ClosedLoop`` (nav_initialisation, imu_preset, dvl_preset,
+    columns). nav_options go to ``SimulatedLoop`` (nav_initialisation, imu_preset, dvl_preset,
     ahrs_preset, initial_position_std_m, ..., nav_seafloor_depth_m).
 
     initial_state: (12,) true state in DOF order (default: at rest, 2 m deep); the setpoints start
@@ -173,7 +173,7 @@ def run(vehicle: Vehicle, duration_s: float, *, events: Sequence[Event] = (),
         state[2] = 2.0
     if state.shape != (12,):
         raise ValueError(f"initial_state = shape {state.shape}: expected shape (12,)")
-    loop = ClosedLoop(vehicle, control_rate_Hz, physics_rate_Hz, thruster_time_constant_s,
+    loop = SimulatedLoop(vehicle, control_rate_Hz, physics_rate_Hz, thruster_time_constant_s,
                       np.asarray(current_ned_m_s, dtype=float), restoring_feedforward,
                       float(seabed_depth_m), navigation=navigation, nav_seed=int(nav_seed),
                       **nav_options)

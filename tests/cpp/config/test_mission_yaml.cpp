@@ -8,7 +8,7 @@
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/guidance/behaviors.hpp"
 #include "mvp/guidance/mission_helm.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mvp {
@@ -126,7 +126,7 @@ initial: s
   }
 }
 
-TEST(Mission, ClosedLoopWithAHelmDivesToTheDepthAndHoldsUnownedDofs) {
+TEST(Mission, SimulatedLoopWithAHelmDivesToTheDepthAndHoldsUnownedDofs) {
   const std::string yaml = R"(
 name: dive
 vehicle: ../examples/alpha/vehicle.yaml
@@ -146,7 +146,7 @@ initial: down
   const Mission m = load_mission_from_string(yaml, "dive.yaml", MVP_SOURCE_DIR "/tests");
   const Vehicle v = load_mission_vehicle(m);
   auto helm = build_helm(m, v);
-  ClosedLoop loop(v);
+  SimulatedLoop loop(v);
   Vector12 x0 = Vector12::Zero();
   x0[index(Dof::z)] = 1.0;
   x0[index(Dof::yaw)] = 0.6;

@@ -25,3 +25,14 @@ endif()
 if(NOT out MATCHES "vehicle alpha: 4 thrusters" OR NOT out MATCHES "100 m up is down = -100.000 m")
   message(FATAL_ERROR "unexpected consumer output")
 endif()
+
+# The vehicle program: a mission flown by VehicleLoop against readings the program makes up.
+execute_process(COMMAND "${WORK_DIR}/build/vehicle_program" "${MISSION}" RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the vehicle program failed (${rc})")
+endif()
+if(NOT out MATCHES "0 failure\\(s\\)")
+  message(FATAL_ERROR "unexpected vehicle program output")
+endif()

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "mvp/config/vehicle_yaml.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 
 namespace mvp {
 namespace {
@@ -33,9 +33,9 @@ Rise articulated_rise(AntiWindup mode, double ki) {
     m.gains[static_cast<std::size_t>(index(Dof::z))].i = ki;
     m.gains[static_cast<std::size_t>(index(Dof::pitch))].i = ki;
   }
-  ClosedLoopSettings s;  // the CLI's defaults: 20 Hz control, 1 kHz physics, feed-forward on
-  s.controller.anti_windup = mode;
-  ClosedLoop loop(v, s);
+  SimulatedLoopSettings s;  // the CLI's defaults: 20 Hz control, 1 kHz physics, feed-forward on
+  s.loop.controller.anti_windup = mode;
+  SimulatedLoop loop(v, s);
   Vector12 start = Vector12::Zero();
   start[index(Dof::z)] = 2.0;
   loop.reset(start);

@@ -86,6 +86,8 @@ class Helm {
 
   const HelmOutput& output() const noexcept { return out_; }
   int state() const noexcept { return state_; }
+  /// When the current state was entered (the time_s of the step that entered it), s.
+  double state_entered_s() const noexcept { return entered_s_; }
   const std::string& state_name() const noexcept { return config_.states[state_].name; }
   const std::string& state_name(int index) const { return config_.states.at(index).name; }
   int find_state(const std::string& name) const noexcept;

@@ -8,6 +8,7 @@
 
 #include <array>
 
+#include "mvp/core/status.hpp"
 #include "mvp/core/types.hpp"
 
 namespace mvp {
@@ -82,6 +83,27 @@ struct PositionFix {
   Vector3 position = Vector3::Zero();                       ///< see frame
   PositionFrame frame = PositionFrame::ned;
   Matrix3 covariance_m2 = Matrix3::Identity();              ///< NED, m² (symmetric positive definite)
+};
+
+/// What one poll of the vehicle's sensors produced (the simulated SensorSuite or the drivers): a flag
+/// per sensor type (a sample arrived since the last poll) and its outcome. The vehicle loop fuses it
+/// (runtime/vehicle_loop.hpp VehicleLoop::fuse).
+struct SensorReadings {
+  bool has_imu = false, has_dvl = false, has_depth = false, has_gps = false, has_attitude = false;
+  bool has_position = false;  ///< a USBL fix was delivered (stamped latency_s earlier)
+  ImuSample imu;
+  DvlMeasurement dvl;
+  DepthMeasurement depth;
+  GpsFix gps;
+  AttitudeMeasurement attitude;
+  PositionFix position;
+  Status dvl_status = Status::ok, gps_status = Status::ok;  ///< rejected: no lock / no fix
+  const char* dvl_reason = "";
+  const char* gps_reason = "";
+  /// Whether any sensor delivered a sample.
+  bool any() const noexcept {
+    return has_imu || has_dvl || has_depth || has_gps || has_attitude || has_position;
+  }
 };
 
 }  // namespace mvp

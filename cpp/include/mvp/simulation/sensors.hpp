@@ -270,21 +270,6 @@ struct SensorSuiteSettings {
   std::uint64_t seed = 0;                   ///< each sensor draws from its own stream of this seed
 };
 
-/// What one poll produced: a flag per sensor type (a sample was due this time) and its outcome.
-struct SensorReadings {
-  bool has_imu = false, has_dvl = false, has_depth = false, has_gps = false, has_attitude = false;
-  bool has_position = false;  ///< a USBL fix was delivered (stamped latency_s earlier)
-  ImuSample imu;
-  DvlMeasurement dvl;
-  DepthMeasurement depth;
-  GpsFix gps;
-  AttitudeMeasurement attitude;
-  PositionFix position;
-  Status dvl_status = Status::ok, gps_status = Status::ok;  ///< rejected: no lock / no fix
-  const char* dvl_reason = "";
-  const char* gps_reason = "";
-};
-
 /// The first imu, dvl, depth, gps, ahrs and usbl sensor of a vehicle (as EkfSettings::from_vehicle takes
 /// them), each built from its `preset` and `specs` (imu_settings(), ...), sampled together from the
 /// simulator. Sensors the vehicle lacks are absent (has_x stays false). Sensor k of the vehicle

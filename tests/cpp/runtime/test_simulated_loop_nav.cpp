@@ -1,5 +1,5 @@
-// ClosedLoop with navigation in the loop (settings.navigation.source = ekf): the controller flies
-// the depth + heading step of test_closed_loop_repeat on the EKF's estimate, fed by the vehicle's
+// SimulatedLoop with navigation in the loop (settings.loop.navigation on): the controller flies
+// the depth + heading step of test_simulated_loop_repeat on the EKF's estimate, fed by the vehicle's
 // simulated sensors. Checks: a rerun after reset() is the same run and allocates nothing; the true
 // state reaches the setpoints; the estimate stays near the truth and inside its covariance; the
 // log holds the estimate; bad navigation settings throw naming the field.
@@ -12,7 +12,7 @@
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/core/error.hpp"
 #include "mvp/core/rotation.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mvp {
@@ -28,19 +28,19 @@ int mode_with(const Vehicle& v, Dof a, Dof b) {
   return mode;
 }
 
-class ClosedLoopNav : public ::testing::TestWithParam<const char*> {};
+class SimulatedLoopNav : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(ClosedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
+TEST_P(SimulatedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
   const Vehicle v = load_vehicle(kSource + "/examples/" + GetParam() + "/vehicle.yaml");
-  ClosedLoopSettings settings;
-  settings.control_rate_Hz = 50.0;
+  SimulatedLoopSettings settings;
+  settings.loop.control_rate_Hz = 50.0;
   settings.physics_rate_Hz = 500.0;
-  settings.seabed_depth_m = 30.0;
-  settings.navigation.source = NavSource::ekf;
+  settings.loop.seabed_depth_m = 30.0;
+  settings.loop.navigation = true;
   settings.navigation.seed = 7;
   settings.navigation.imu_preset = "tactical";
   settings.navigation.dvl_preset = "a50";
-  ClosedLoop loop(v, settings);
+  SimulatedLoop loop(v, settings);
 
   Vector12 initial = Vector12::Zero();
   initial[index(Dof::z)] = 2.0;
@@ -88,7 +88,7 @@ TEST_P(ClosedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
     const double* t = &log.state[k * 12];
     const double* e = &log.nav_state[k * 12];
     worst_h = std::max(worst_h, std::hypot(e[0] - t[0], e[1] - t[1]));
-    if (k * 1.0 / settings.control_rate_Hz > 5.0) worst_z = std::max(worst_z, std::abs(e[2] - t[2]));
+    if (k * 1.0 / settings.loop.control_rate_Hz > 5.0) worst_z = std::max(worst_z, std::abs(e[2] - t[2]));
     worst_yaw = std::max(worst_yaw, std::abs(wrap_angle(e[5] - t[5])));
   }
   EXPECT_LT(worst_h, 1.0);
@@ -110,27 +110,27 @@ TEST_P(ClosedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
               dh.rejected_gate, dh.rejected_invalid, vh.accepted, vh.rejected_gate, vh.rejected_invalid);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, ClosedLoopNav,
+INSTANTIATE_TEST_SUITE_P(Examples, SimulatedLoopNav,
                          ::testing::Values("alpha", "articulated_auv", "bluerov2_heavy"));
 
-TEST(ClosedLoopNavSettings, BadSettingsNameTheField) {
+TEST(SimulatedLoopNavSettings, BadSettingsNameTheField) {
   const Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
-  ClosedLoopSettings s;
-  s.navigation.source = NavSource::ekf;
+  SimulatedLoopSettings s;
+  s.loop.navigation = true;
   s.navigation.imu_preset = "navy";
   try {
-    ClosedLoop loop(v, s);
+    SimulatedLoop loop(v, s);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("sensors.imu.preset = navy"), std::string::npos) << e.what();
   }
   s.navigation.imu_preset = "";
   s.navigation.seafloor_depth_m = -1.0;
-  EXPECT_THROW(ClosedLoop loop(v, s), InputError);
+  EXPECT_THROW(SimulatedLoop loop(v, s), InputError);
   // gps initialisation needs the antenna at the surface
   s.navigation.seafloor_depth_m = 100.0;
-  s.navigation.initialisation = NavInitialisation::gps;
-  ClosedLoop deep(v, s);
+  s.navigation.initialisation = SimulatedNavigationSettings::Initialisation::gps;
+  SimulatedLoop deep(v, s);
   Vector12 x = Vector12::Zero();
   x[index(Dof::z)] = 5.0;
   try {

@@ -1,4 +1,4 @@
-// ClosedLoop::run: every run after reset() is the same run (bit for bit, articulated servos
+// SimulatedLoop::run: every run after reset() is the same run (bit for bit, articulated servos
 // included), the second run of a loop allocates nothing, and the depth + heading step of the bench
 // (bench_closed_loop) reaches its setpoints on each example vehicle.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/core/rotation.hpp"
-#include "mvp/runtime/closed_loop.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mvp {
@@ -44,13 +44,13 @@ Manoeuvre depth_heading_step(const Vehicle& v) {
   return m;
 }
 
-class ClosedLoopRepeat : public ::testing::TestWithParam<const char*> {};
+class SimulatedLoopRepeat : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(ClosedLoopRepeat, ResetGivesTheSameRunAllocationFreeAndReachesTheStep) {
+TEST_P(SimulatedLoopRepeat, ResetGivesTheSameRunAllocationFreeAndReachesTheStep) {
   const Vehicle v = load_vehicle(kSource + "/examples/" + GetParam() + "/vehicle.yaml");
-  ClosedLoopSettings settings;
-  settings.control_rate_Hz = 100.0;
-  ClosedLoop loop(v, settings);
+  SimulatedLoopSettings settings;
+  settings.loop.control_rate_Hz = 100.0;
+  SimulatedLoop loop(v, settings);
   const Manoeuvre m = depth_heading_step(v);
 
   loop.reset(m.initial);
@@ -77,7 +77,7 @@ TEST_P(ClosedLoopRepeat, ResetGivesTheSameRunAllocationFreeAndReachesTheStep) {
     ASSERT_NE(second.allocation_status[static_cast<std::size_t>(k)], static_cast<int>(Status::fallback));
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, ClosedLoopRepeat,
+INSTANTIATE_TEST_SUITE_P(Examples, SimulatedLoopRepeat,
                          ::testing::Values("alpha", "articulated_auv", "bluerov2_heavy"));
 
 }  // namespace

@@ -1,0 +1,172 @@
+#pragma once
+// The vehicle's GNC loop, plant-agnostic: sensor readings in, thruster commands and servo angles out.
+// What runs on the vehicle's computer every control period, and what the simulated loop
+// (runtime/simulated_loop.hpp) feeds from its simulator and sensor models. Nothing here knows where
+// the readings come from or where the commands go.
+//
+// Between cycles, fuse() takes what the sensors delivered (SensorReadings, stamped on the IMU's
+// clock): an IMU sample predicts, then the aiding measurements update (DVL, depth, GPS at the
+// surface, AHRS attitude, USBL position), in that order; a rejected update is counted, never fatal.
+// One control cycle, step(time_s) at period δt = 1 / control_rate_Hz:
+//   1. state = the EKF's estimate (step(time_s)), or a state the caller gives (step(time_s, state):
+//      navigation done elsewhere, or the true state of a simulation);
+//   2. with a helm (set_helm): helm.step(state, time_s, δt) selects the mode and sets the setpoints
+//      of the mode's DOFs (guidance/helm.hpp); without, the setpoints are those of apply();
+//   3. τ* = controller.step(state, δt);  result = allocator.allocate(τ*, mode DOFs, attitude, δt);
+//   4. controller.feedback(result.wrench_achieved)  (anti-windup from what was achieved);
+//   5. the output (CycleOutput) holds the commands and servo angles to send, and what led to them.
+// The mission's end (set_mission_end, mission_complete) and operator requests (request) are here too,
+// so a program on the vehicle has them without the simulator.
+//
+// Real time: step(), fuse() and apply() are noexcept and allocate nothing after construction; the
+// constructor, reset() and initialise_navigation() are setup calls that throw typed errors.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "mvp/allocation/allocator.hpp"
+#include "mvp/config/vehicle.hpp"
+#include "mvp/control/controller.hpp"
+#include "mvp/guidance/helm.hpp"
+#include "mvp/navigation/ekf.hpp"
+#include "mvp/sensors/geodesy.hpp"
+#include "mvp/sensors/measurements.hpp"
+
+namespace mvp {
+
+struct VehicleLoopSettings {
+  double control_rate_Hz = 20.0;  ///< 10 … 100 Hz typical
+  /// Controller settings; the loop turns the restoring feed-forward on (buoyancy offsets are known
+  /// from the vehicle file, so the integrators need not learn them).
+  ControllerSettings controller = [] {
+    ControllerSettings c;
+    c.restoring_feedforward = true;
+    return c;
+  }();
+  AllocatorSettings allocator{};
+  /// Depth of a flat seabed, m (NED z): the helm's behaviors see altitude = seabed − z; inf = no
+  /// seabed (altitude unknown, NaN).
+  double seabed_depth_m = kInf;
+  /// true: the loop owns an EKF (built from the vehicle's sensors, EkfSettings::from_vehicle) fed by
+  /// fuse(), and step(time_s) acts on its estimate. false: no filter; call step(time_s, state).
+  bool navigation = false;
+  GeodeticPosition datum{55.7, 12.6, 0.0};  ///< WGS84 origin of the local NED frame
+};
+
+/// A change at a given time: switch to a mode (index into vehicle.control_modes, −1 keeps it) and
+/// set the setpoint of some DOFs (the others keep theirs).
+struct LoopEvent {
+  double time_s = 0.0;
+  int mode = -1;
+  DofSet dofs;                          ///< which entries of `setpoint` to apply
+  Vector12 setpoint = Vector12::Zero();
+};
+
+/// Navigation counters of a loop since navigation started.
+struct LoopNavigationCounts {
+  long imu_samples = 0;
+  long predict_failed = 0;
+  long accepted = 0;
+  long rejected = 0;       ///< all reasons (gate, invalid such as no bottom lock, late, other)
+  long rejected_gate = 0;  ///< Mahalanobis gate only
+  double nis_sum = 0.0;    ///< Σ NIS (rᵀ S⁻¹ r) over every computed innovation, gated ones too
+  long nis_dimensions = 0; ///< Σ of their dimensions: nis_sum / nis_dimensions ≈ 1 when consistent
+};
+
+/// What one cycle decided (VehicleLoop::step). The references stay valid until the next step.
+struct CycleOutput {
+  double time_s = 0.0;
+  Vector12 state = Vector12::Zero();     ///< the state guidance and control acted on
+  Vector12 setpoint = Vector12::Zero();  ///< the controller's setpoints this cycle
+  int mode = 0;                          ///< index into vehicle.control_modes
+  /// ok; rejected if an aiding update was rejected since the last cycle; fallback if the IMU is
+  /// not healthy (ok without navigation).
+  Status nav_status = Status::ok;
+  const ControlOutput* control = nullptr;
+  const AllocationResult* allocation = nullptr;  ///< commands, servo angles, forces, wrench achieved
+  const HelmOutput* helm = nullptr;              ///< nullptr without a helm
+};
+
+class VehicleLoop {
+ public:
+  /// Throws InputError for a bad control rate, ConfigError for bad sensor specs (navigation on),
+  /// and whatever the controller and allocator reject.
+  VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings = {});
+
+  /// Holds `state` (x y z roll pitch yaw u v w p q r; velocity setpoints 0), resets the controller
+  /// and the allocator, starts the allocator's servo angles at `servo_angles_rad` (one per thruster;
+  /// empty: where they are), and forgets navigation (a fresh filter, uninitialised). Setup call.
+  void reset(const Vector12& state, const Eigen::VectorXd& servo_angles_rad = Eigen::VectorXd());
+
+  /// Lets a helm drive mode and setpoints each cycle (nullptr: apply() only). The helm starts at
+  /// the first cycle unless it has started already.
+  void set_helm(std::shared_ptr<Helm> helm) noexcept { helm_ = std::move(helm); }
+  const std::shared_ptr<Helm>& helm() const noexcept { return helm_; }
+
+  // ---- navigation (settings.navigation) ----
+  /// Starts the filter at a known pose and velocity with its 1σ (Ekf::initialise).
+  void initialise_navigation(const EkfInitialState& initial);
+  /// Starts the filter from a GPS fix and an AHRS attitude in `readings` (at the surface), then
+  /// fuses the readings' IMU sample, depth and DVL. Throws InputError when either is missing.
+  void initialise_navigation(const SensorReadings& readings);
+  bool navigation_initialised() const noexcept { return ekf_ && ekf_->initialised(); }
+  /// Fuses one poll's readings (predict on the IMU sample, then the aiding updates). Does nothing
+  /// before navigation is initialised. noexcept, no allocation.
+  void fuse(const SensorReadings& readings) noexcept;
+
+  // ---- commands from outside the loop ----
+  /// Switches mode and sets setpoints now (without a helm these are what the controller tracks).
+  /// An out-of-range mode is ignored (validate schedules at setup: check_events).
+  void apply(const LoopEvent& event) noexcept;
+  /// Operator request to move the helm to `state` (applied at the start of the next cycle).
+  /// Refused without a helm.
+  TransitionResult request(const std::string& state);
+  /// The mission ends once the helm has been in `state` for `after_s` ("" : never).
+  void set_mission_end(const std::string& state, double after_s);
+  /// True once the helm has been in the end state for end_after_s at `time_s`.
+  bool mission_complete(double time_s) const noexcept;
+
+  // ---- the cycle ----
+  /// One cycle on the EKF's estimate (navigation on and initialised; otherwise on the last state).
+  const CycleOutput& step(double time_s) noexcept;
+  /// One cycle on a state given by the caller (DOF order).
+  const CycleOutput& step(double time_s, const Vector12& state) noexcept;
+
+  const CycleOutput& output() const noexcept { return out_; }
+  Controller& controller() noexcept { return controller_; }
+  const Controller& controller() const noexcept { return controller_; }
+  Allocator& allocator() noexcept { return allocator_; }
+  const Vehicle& vehicle() const noexcept { return vehicle_; }
+  const VehicleLoopSettings& settings() const noexcept { return settings_; }
+  double period_s() const noexcept { return dt_; }
+  const Vector12& setpoint() const noexcept { return setpoint_; }
+  /// The navigation filter (nullptr without navigation).
+  const Ekf* ekf() const noexcept { return ekf_ ? &*ekf_ : nullptr; }
+  const LoopNavigationCounts& navigation_counts() const noexcept { return nav_counts_; }
+
+ private:
+  void count(const UpdateResult& r) noexcept;
+  void start_filter();
+
+  Vehicle vehicle_;
+  VehicleLoopSettings settings_;
+  double dt_ = 0.05;
+  Controller controller_;
+  Allocator allocator_;
+  std::shared_ptr<Helm> helm_;
+  std::optional<Ekf> ekf_;
+  Vector12 setpoint_ = Vector12::Zero();
+  BehaviorInput guidance_;
+  CycleOutput out_;
+  LoopNavigationCounts nav_counts_;
+  int cycle_rejections_ = 0;
+  std::string end_state_;
+  double end_after_s_ = 0.0;
+};
+
+/// Checks a schedule against the vehicle: modes index vehicle.control_modes (or −1), times sorted.
+/// Throws InputError naming the event.
+void check_events(const Vehicle& vehicle, const std::vector<LoopEvent>& events);
+
+}  // namespace mvp

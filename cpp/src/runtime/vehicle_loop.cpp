@@ -1,0 +1,183 @@
+#include "mvp/runtime/vehicle_loop.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "mvp/core/error.hpp"
+
+namespace mvp {
+namespace {
+
+double checked_period(const VehicleLoopSettings& s) {
+  if (!(s.control_rate_Hz > 0.0 && std::isfinite(s.control_rate_Hz))) {
+    throw InputError("control_rate_Hz", format_number(s.control_rate_Hz), "must be > 0");
+  }
+  return 1.0 / s.control_rate_Hz;
+}
+
+}  // namespace
+
+void check_events(const Vehicle& vehicle, const std::vector<LoopEvent>& events) {
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const LoopEvent& e = events[i];
+    if (e.mode >= static_cast<int>(vehicle.control_modes.size()) || e.mode < -1) {
+      throw InputError("events[" + std::to_string(i) + "].mode", std::to_string(e.mode),
+                       "must index vehicle.control_modes (or -1 to keep the mode)");
+    }
+    if (i > 0 && e.time_s < events[i - 1].time_s) {
+      throw InputError("events[" + std::to_string(i) + "].time_s", format_number(e.time_s),
+                       "events must be sorted by time");
+    }
+  }
+}
+
+VehicleLoop::VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings)
+    : vehicle_(vehicle),
+      settings_(settings),
+      dt_(checked_period(settings)),
+      controller_(vehicle, settings.controller),
+      allocator_(vehicle, settings.allocator) {
+  // Builds the filter once here, so that bad sensor specs fail at construction.
+  if (settings_.navigation) start_filter();
+}
+
+void VehicleLoop::start_filter() {
+  EkfSettings es = EkfSettings::from_vehicle(vehicle_);
+  es.datum = settings_.datum;
+  ekf_.reset();
+  ekf_.emplace(es);
+  nav_counts_ = LoopNavigationCounts{};
+  cycle_rejections_ = 0;
+}
+
+void VehicleLoop::reset(const Vector12& state, const Eigen::VectorXd& servo_angles_rad) {
+  controller_.reset();
+  allocator_.reset();
+  // The allocator's servo angles are where the last run left them: start them where the servos now
+  // are, so that every run after reset() is the same run.
+  if (servo_angles_rad.size() > 0) allocator_.set_servo_angles(servo_angles_rad);
+  setpoint_ = state;
+  for (int i = 6; i < 12; ++i) setpoint_[i] = 0.0;  // velocities: hold still
+  controller_.set_setpoint(setpoint_);
+  out_ = CycleOutput{};
+  out_.state = state;
+  if (settings_.navigation) start_filter();  // a fresh, uninitialised filter
+}
+
+void VehicleLoop::initialise_navigation(const EkfInitialState& initial) {
+  if (!ekf_) throw InputError("navigation", "off", "initialise_navigation needs settings.navigation = true");
+  ekf_->initialise(initial);
+}
+
+void VehicleLoop::initialise_navigation(const SensorReadings& r) {
+  if (!ekf_) throw InputError("navigation", "off", "initialise_navigation needs settings.navigation = true");
+  if (!(r.has_gps && r.gps_status == Status::ok && r.has_attitude)) {
+    throw InputError("navigation.initialisation", "gps",
+                     "needs a GPS fix and an AHRS attitude at the start (gps and ahrs sensors, "
+                     "the antenna at the surface); use truth otherwise");
+  }
+  ekf_->initialise_from_gps(r.gps, r.attitude);
+  if (r.has_imu) ekf_->predict(r.imu);
+  if (r.has_depth) count(ekf_->update_depth(r.depth));
+  if (r.has_dvl) count(ekf_->update_dvl(r.dvl));
+}
+
+void VehicleLoop::count(const UpdateResult& r) noexcept {
+  // Every innovation the filter computed counts in the NIS, the gated ones too: leaving them out
+  // truncates the chi-square tail (at the 99.9 % gate, ~1.3 % of a 1-D NIS's mean), and a filter
+  // that gates its way out of trouble would look consistent. Only a gated result carries a
+  // dimension among the rejected ones (ekf.cpp: every other rejection returns before S is formed).
+  if (r.dimension > 0) {
+    nav_counts_.nis_sum += r.mahalanobis_sq;
+    nav_counts_.nis_dimensions += r.dimension;
+  }
+  if (r.status == Status::ok) {
+    ++nav_counts_.accepted;
+  } else {
+    ++nav_counts_.rejected;
+    ++cycle_rejections_;
+  }
+}
+
+void VehicleLoop::fuse(const SensorReadings& r) noexcept {
+  if (!navigation_initialised()) return;
+  Ekf& ekf = *ekf_;
+  if (r.has_imu) {
+    ++nav_counts_.imu_samples;
+    if (ekf.predict(r.imu).status != Status::ok) ++nav_counts_.predict_failed;
+  }
+  if (r.has_dvl) count(ekf.update_dvl(r.dvl));
+  if (r.has_depth) count(ekf.update_depth(r.depth));
+  if (r.has_gps && r.gps_status == Status::ok) count(ekf.update_gps(r.gps));  // at the surface only
+  if (r.has_attitude) count(ekf.update_attitude(r.attitude));
+  if (r.has_position) count(ekf.update_position(r.position));
+}
+
+void VehicleLoop::apply(const LoopEvent& e) noexcept {
+  if (e.mode >= 0 && e.mode < static_cast<int>(vehicle_.control_modes.size())) controller_.set_mode(e.mode);
+  for (Dof d : kAllDofs) {
+    if (e.dofs.contains(d)) setpoint_[index(d)] = e.setpoint[index(d)];
+  }
+  controller_.set_setpoint(setpoint_);
+}
+
+TransitionResult VehicleLoop::request(const std::string& state) {
+  if (!helm_) return TransitionResult{false, "no helm"};
+  return helm_->request_transition(state);
+}
+
+void VehicleLoop::set_mission_end(const std::string& state, double after_s) {
+  if (!(after_s >= 0.0 && std::isfinite(after_s)))
+    throw InputError("end_after_s", format_number(after_s), "must be >= 0 and finite");
+  if (!state.empty() && helm_ && helm_->find_state(state) < 0)
+    throw InputError("end_state", state, "not a state of the helm");
+  end_state_ = state;
+  end_after_s_ = after_s;
+}
+
+bool VehicleLoop::mission_complete(double time_s) const noexcept {
+  if (end_state_.empty() || !helm_ || !helm_->started()) return false;
+  if (helm_->state_name() != end_state_) return false;
+  return time_s - helm_->state_entered_s() >= end_after_s_;
+}
+
+const CycleOutput& VehicleLoop::step(double time_s) noexcept {
+  return step(time_s, navigation_initialised() ? ekf_->state12() : out_.state);
+}
+
+const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexcept {
+  CycleOutput& out = out_;
+  out.time_s = time_s;
+  out.state = state;
+  out.nav_status = !navigation_initialised()     ? Status::ok
+                   : !ekf_->imu_healthy(time_s) ? Status::fallback
+                   : cycle_rejections_ > 0      ? Status::rejected
+                                                : Status::ok;
+  cycle_rejections_ = 0;
+  out.helm = nullptr;
+  if (helm_) {
+    guidance_.state = state;
+    guidance_.time_s = time_s;
+    guidance_.dt_s = dt_;
+    guidance_.altitude_m = std::isfinite(settings_.seabed_depth_m)
+                               ? settings_.seabed_depth_m - state[index(Dof::z)]
+                               : std::numeric_limits<double>::quiet_NaN();
+    const HelmOutput& h = helm_->step(guidance_);
+    if (h.mode != controller_.mode_index()) controller_.set_mode(h.mode);
+    for (Dof d : kAllDofs) {
+      if (h.dofs.contains(d)) setpoint_[index(d)] = h.setpoint[index(d)];
+    }
+    controller_.set_setpoint(setpoint_);
+    out.helm = &h;
+  }
+  const ControlOutput& control = controller_.step(state, dt_);
+  const AllocationResult& alloc = allocator_.allocate(control.tau, control.dofs, state.segment<3>(3), dt_);
+  controller_.feedback(alloc.wrench_achieved);
+  out.setpoint = setpoint_;
+  out.mode = controller_.mode_index();
+  out.control = &control;
+  out.allocation = &alloc;
+  return out;
+}
+
+}  // namespace mvp

@@ -1,0 +1,128 @@
+// VehicleLoop is the whole of the vehicle's side of the simulated loop: driven by hand from a
+// Simulator (the true state in, the commands out) it flies a mission exactly as SimulatedLoop does,
+// bit for bit; its cycle and its fusion allocate nothing; operator requests and the mission's end
+// behave as documented.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "mvp/config/mission_yaml.hpp"
+#include "mvp/guidance/mission_helm.hpp"
+#include "mvp/runtime/simulated_loop.hpp"
+#include "mvp/runtime/vehicle_loop.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace mvp {
+namespace {
+
+const std::string kSource = MVP_SOURCE_DIR;
+
+TEST(VehicleLoop, DrivenByHandFliesTheMissionAsTheSimulatedLoopDoes) {
+  const Mission mission = load_mission(kSource + "/examples/articulated_auv/survey.yaml");
+  const Vehicle vehicle = load_mission_vehicle(mission);
+  SimulatedLoopSettings s = simulated_loop_settings(mission.simulation);
+  s.loop.navigation = false;  // on the true state: the hand-driven loop below needs no sensors
+  SimulatedLoop reference(vehicle, s);
+  reference.reset(mission.simulation.initial_state);
+  reference.set_helm(build_helm(mission, vehicle));
+  const double duration_s = 60.0;
+  const LoopLog& log = reference.run(duration_s, {});
+
+  Simulator plant(vehicle, reference.simulator().settings());
+  VehicleLoop loop(vehicle, s.loop);
+  plant.reset(mission.simulation.initial_state);
+  loop.reset(mission.simulation.initial_state, plant.state().servo_angles_rad);
+  loop.set_helm(build_helm(mission, vehicle));
+  const double dt = loop.period_s();
+  const int nt = static_cast<int>(vehicle.thrusters.size());
+  double worst = 0.0;
+  ASSERT_GT(log.rows, 1000);
+  for (int k = 0; k < log.rows; ++k) {
+    const Vector12 truth = plant.dof_state();
+    const CycleOutput& out = loop.step(k * dt, truth);
+    plant.set_commands(out.allocation->commands, out.allocation->servo_angles_rad);
+    for (int i = 0; i < 12; ++i)
+      worst = std::max(worst, std::abs(truth[i] - log.state[static_cast<std::size_t>(k) * 12 + static_cast<std::size_t>(i)]));
+    for (int j = 0; j < nt; ++j) {
+      const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j);
+      worst = std::max(worst, std::abs(out.allocation->commands[j] - log.command[c]));
+      worst = std::max(worst, std::abs(out.allocation->servo_angles_rad[j] - log.servo_rad[c]));
+    }
+    ASSERT_EQ(out.helm->state, log.helm_state[static_cast<std::size_t>(k)]) << "row " << k;
+    plant.step(dt);
+  }
+  EXPECT_EQ(worst, 0.0);
+  // The mission got somewhere: the helm left its first state and the vehicle moved.
+  EXPECT_GT(reference.helm()->history().size(), 1u);
+}
+
+TEST(VehicleLoop, FuseAndStepAllocateNothing) {
+  const Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
+  const Vehicle vehicle = load_mission_vehicle(mission);
+  VehicleLoopSettings s;
+  s.navigation = true;
+  VehicleLoop loop(vehicle, s);
+  loop.set_helm(build_helm(mission, vehicle));
+  loop.reset(mission.simulation.initial_state);
+  EkfInitialState init;
+  init.position_m = mission.simulation.initial_state.head<3>();
+  loop.initialise_navigation(init);
+  SensorReadings r;
+  r.has_imu = r.has_depth = true;
+  for (const auto& c : vehicle.sensors)  // at rest, level: f = −g turned into the IMU's frame
+    if (c.type == SensorType::imu) r.imu.specific_force_m_s2 = c.mount.orientation.conjugate() * Vector3(0.0, 0.0, -kGravity);
+  r.depth.pressure_Pa = 101325.0 + 1025.0 * kGravity * 0.1;
+  auto cycle = [&](int k) {
+    r.imu.time_s = r.depth.time_s = k * loop.period_s();
+    loop.fuse(r);
+    return loop.step(k * loop.period_s());
+  };
+  cycle(1);  // the helm starts (its first step) outside the counted region
+  long allocations = 0;
+  double commands = 0.0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 2; k < 400; ++k) commands += cycle(k).allocation->commands.cwiseAbs().sum();
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(std::isfinite(commands));
+  EXPECT_GT(loop.navigation_counts().accepted, 300);
+  EXPECT_EQ(loop.navigation_counts().imu_samples, 399);
+}
+
+TEST(VehicleLoop, RequestsAndMissionEnd) {
+  const Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
+  const Vehicle vehicle = load_mission_vehicle(mission);
+  VehicleLoop loop(vehicle);
+  loop.reset(mission.simulation.initial_state);
+  const TransitionResult none = loop.request("survey");
+  EXPECT_FALSE(none.accepted);
+  EXPECT_EQ(none.reason, "no helm");
+  EXPECT_FALSE(loop.mission_complete(1e9));  // no helm, no end
+
+  loop.set_helm(build_helm(mission, vehicle));
+  EXPECT_THROW(loop.set_mission_end("nowhere", 1.0), InputError);
+  EXPECT_THROW(loop.set_mission_end("survey", -1.0), InputError);
+  loop.set_mission_end("survey", 5.0);
+  loop.step(0.0, mission.simulation.initial_state);
+  EXPECT_EQ(loop.helm()->state_name(), "gps_fix");
+  EXPECT_FALSE(loop.mission_complete(100.0));  // not in the end state
+  EXPECT_TRUE(loop.request("survey").accepted);
+  loop.step(0.05, mission.simulation.initial_state);
+  EXPECT_EQ(loop.helm()->state_name(), "survey");
+  EXPECT_FALSE(loop.mission_complete(0.05 + 4.9));
+  EXPECT_TRUE(loop.mission_complete(0.05 + 5.0));
+
+  // An out-of-range mode in an event is ignored (the schedule is checked at setup by check_events).
+  LoopEvent bad;
+  bad.mode = 99;
+  const int mode = loop.controller().mode_index();
+  loop.apply(bad);
+  EXPECT_EQ(loop.controller().mode_index(), mode);
+  EXPECT_THROW(check_events(vehicle, {bad}), InputError);
+}
+
+}  // namespace
+}  // namespace mvp
