@@ -330,6 +330,66 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
              });
            }, py::arg("state"), py::arg("hook"), "hook(from_state, to_state, cause) on leaving `state`.");
 
+  py::class_<ThrusterFault>(m, "ThrusterFault",
+                            "A thruster that gives no thrust from from_s until to_s (s from the start; simulation only).")
+      .def(py::init([](const std::string& thruster, const py::object& from_s, const py::object& to_s) {
+             ThrusterFault f;
+             f.thruster = thruster;
+             f.from_s = py_args::number(from_s, "from_s");
+             f.to_s = py_args::number(to_s, "to_s");
+             check_fault_window("ThrusterFault", f.from_s, f.to_s);
+             return f;
+           }),
+           py::arg("thruster"), py::arg("from_s") = 0.0, py::arg("to_s") = kInf)
+      .def_readonly("thruster", &ThrusterFault::thruster)
+      .def_readonly("from_s", &ThrusterFault::from_s)
+      .def_readonly("to_s", &ThrusterFault::to_s)
+      .def("__repr__", [](const ThrusterFault& f) {
+        return "ThrusterFault('" + f.thruster + "', from_s=" + format_number(f.from_s) + ", to_s=" + format_number(f.to_s) + ")";
+      });
+  py::class_<SensorFault>(m, "SensorFault",
+                          "A sensor's outage (offset None) or offset (depth m; DVL m/s in its frame; AHRS rpy rad; "
+                          "USBL NED m) from from_s until to_s (s from the start; simulation only).")
+      .def(py::init([](const std::string& sensor, const py::object& from_s, const py::object& to_s,
+                       const py::object& offset) {
+             SensorFault f;
+             const auto type = sensor_type_from_string(sensor);
+             if (!type) throw InputError("sensor", sensor, std::string("expected ") + kSensorTypeNames);
+             f.sensor = *type;
+             f.from_s = py_args::number(from_s, "from_s");
+             f.to_s = py_args::number(to_s, "to_s");
+             check_fault_window("SensorFault", f.from_s, f.to_s);
+             if (!offset.is_none()) {
+               f.kind = SensorFaultKind::offset;
+               if (!sensor_fault_offset_allowed(f.sensor))
+                 throw InputError("offset", sensor, "an offset applies to depth, dvl, ahrs or usbl");
+               if (f.sensor == SensorType::depth) f.offset.x() = py_args::number(offset, "offset");
+               else f.offset = py_args::vector<3>(offset, "offset");
+             }
+             return f;
+           }),
+           py::arg("sensor"), py::arg("from_s") = 0.0, py::arg("to_s") = kInf, py::arg("offset") = py::none())
+      .def_property_readonly("sensor", [](const SensorFault& f) { return std::string(to_string(f.sensor)); })
+      .def_property_readonly("kind", [](const SensorFault& f) { return std::string(to_string(f.kind)); })
+      .def_readonly("from_s", &SensorFault::from_s)
+      .def_readonly("to_s", &SensorFault::to_s)
+      .def_property_readonly("offset", [](const SensorFault& f) { return Vector3(f.offset); })
+      .def("__repr__", [](const SensorFault& f) {
+        return std::string("SensorFault('") + to_string(f.sensor) + "', " + to_string(f.kind) +
+               ", from_s=" + format_number(f.from_s) + ", to_s=" + format_number(f.to_s) + ")";
+      });
+  py::class_<MissionFaults>(m, "MissionFaults", "The faults a simulated mission injects (simulation.faults).")
+      .def(py::init([](std::vector<ThrusterFault> thrusters, std::vector<SensorFault> sensors) {
+             return MissionFaults{std::move(thrusters), std::move(sensors)};
+           }),
+           py::arg("thrusters") = std::vector<ThrusterFault>{}, py::arg("sensors") = std::vector<SensorFault>{})
+      .def_readonly("thrusters", &MissionFaults::thrusters)
+      .def_readonly("sensors", &MissionFaults::sensors)
+      .def("__repr__", [](const MissionFaults& f) {
+        return "MissionFaults(" + std::to_string(f.thrusters.size()) + " thruster, " +
+               std::to_string(f.sensors.size()) + " sensor faults)";
+      });
+
   py::class_<Mission>(m, "Mission", "A mission file (docs/missions.md), loaded strictly.")
       .def_readonly("name", &Mission::name)
       .def_readonly("source", &Mission::source)
@@ -373,8 +433,22 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
              d["slew_limits"] = s.slew_limits;
              d["end_state"] = s.end_state;
              d["end_after_s"] = s.end_after_s;
+             d["faults"] = s.faults;
              return d;
            }, "How `mvp-gnc sim` runs it (docs/missions.md, simulation).")
+      .def_property_readonly("health", [](const Mission& ms) {
+             const HealthConfig& h = ms.helm.health;
+             py::dict d;
+             d["fail_state"] = h.fail_state;
+             d["max_roll_pitch_deg"] = h.max_roll_pitch_rad * 180.0 / kPi;
+             d["attitude_for_s"] = h.attitude_for_s;
+             d["max_depth_m"] = h.max_depth_m;
+             d["stall_s"] = h.stall_s;
+             d["stall_distance_m"] = h.stall_distance_m;
+             d["max_position_std_m"] = h.max_position_std_m;
+             d["thruster_failure"] = h.thruster_failure;
+             return d;
+           }, "The vehicle-health watchdog (docs/missions.md, health); fail_state '' = off.")
       .def("vehicle", &load_mission_vehicle,
            "The mission's vehicle (its file), thruster slew limits removed when simulation.slew_limits is false.")
       .def("build_helm", [](const Mission& ms, const Vehicle& v) { return build_helm(ms, v, default_registry()); },

@@ -75,7 +75,7 @@ mvp_gnc.missions for the Python face.
                        const std::string& ahrs_preset, const py::object& initial_position_std_m,
                        const py::object& initial_velocity_std_m_s,
                        const py::object& initial_attitude_std_rad, double nav_seafloor_depth_m,
-                       bool sensor_constant_errors) {
+                       bool sensor_constant_errors, const MissionFaults& faults) {
              SimulatedLoopSettings s;
              auto& n = s.navigation;
              if (navigation == "ekf") s.loop.navigation = true;
@@ -93,6 +93,7 @@ mvp_gnc.missions for the Python face.
              n.initial_attitude_std_rad = py_args::vector<3>(initial_attitude_std_rad, "initial_attitude_std_rad");
              n.seafloor_depth_m = nav_seafloor_depth_m;
              n.sensor_constant_errors = sensor_constant_errors;
+             s.faults = faults;
              s.loop.control_rate_Hz = control_rate_Hz;
              s.physics_rate_Hz = physics_rate_Hz;
              s.thruster_time_constant_s = thruster_time_constant_s;
@@ -112,13 +113,16 @@ mvp_gnc.missions for the Python face.
            py::arg("initial_velocity_std_m_s") = py::make_tuple(0.05, 0.05, 0.05),
            py::arg("initial_attitude_std_rad") = py::make_tuple(0.005, 0.005, 0.01),
            py::arg("nav_seafloor_depth_m") = 30.0, py::arg("sensor_constant_errors") = true,
+           py::arg("faults") = MissionFaults{},
            R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
 estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
 nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
 rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
 imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
 'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
-zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).)doc")
+zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
+faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
+vehicle loop detects a failed thruster from its telemetry (see health).)doc")
       .def("reset",
            [](SimulatedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
            py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")
@@ -225,5 +229,28 @@ end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, st
           "nis_sum and nis_dimensions (sum of NIS and of the update dimensions over every computed innovation, gated ones too), "
           "nis_mean = their ratio (~1 when consistent) and per-sensor "
           "EKF health ('sensors'); empty counts without navigation.")
-      .def_property_readonly("time_s", [](SimulatedLoop& c) { return c.simulator().state().time_s; });
+      .def_property_readonly("time_s", [](SimulatedLoop& c) { return c.simulator().state().time_s; })
+      .def_property_readonly(
+          "health",
+          [](const SimulatedLoop& c) {
+            const VehicleLoop& l = c.vehicle_loop();
+            py::dict d;
+            d["trip"] = l.health_trip() ? py::object(py::str(l.health_trip())) : py::object(py::none());
+            d["trip_time_s"] = l.health_trip() ? py::object(py::float_(l.health_trip_time_s())) : py::object(py::none());
+            py::list failed;
+            for (const ThrusterFailure& f : l.thruster_failures()) {
+              py::dict one;
+              one["thruster"] = c.vehicle().thrusters[static_cast<std::size_t>(f.thruster)].name;
+              one["time_s"] = f.time_s;
+              one["how"] = f.reported ? "reported" : "detected";
+              failed.append(one);
+            }
+            d["thruster_failures"] = failed;
+            d["thrust_stopped"] = l.thrust_stopped() ? py::object(py::str(l.thrust_stopped())) : py::object(py::none());
+            d["thrust_stopped_time_s"] = l.thrust_stopped() ? py::object(py::float_(l.thrust_stopped_time_s())) : py::object(py::none());
+            return d;
+          },
+          "The vehicle loop's health: trip (the watchdog check that moved the helm to its fail state, "
+          "or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported}], and "
+          "thrust_stopped (why all thrust was stopped after a failure, or None) with its time.");
 }

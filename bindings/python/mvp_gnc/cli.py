@@ -158,6 +158,9 @@ def _sim(args: argparse.Namespace) -> int:
             sep = ""
         if not sep or not state:
             raise ValueError(f"--operator = {item}: expected TIME_S:STATE")
+    faults = None
+    if args.fault:
+        faults = parse_faults(args.fault, missions.load_mission(args.mission).simulation["faults"])
     nav_options = {}
     if args.imu_preset:
         nav_options["imu_preset"] = args.imu_preset
@@ -166,7 +169,8 @@ def _sim(args: argparse.Namespace) -> int:
     if not args.json:
         print(f"simulating {args.mission} (navigation: {args.nav}) ...", file=sys.stderr, flush=True)
     res = missions.run_mission(args.mission, duration_s=args.duration, operator=operator,
-                               navigation=args.nav, nav_seed=args.nav_seed, **nav_options)
+                               navigation=args.nav, nav_seed=args.nav_seed, faults=faults,
+                               **nav_options)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     s = res.summary
@@ -183,7 +187,7 @@ def _sim(args: argparse.Namespace) -> int:
         return 0
     print("  wrote " + ", ".join(_file_text(f) for f in files))
     print("details:")
-    for key in ("mission", "vehicle", "waypoints_reached", "waypoints_total", "cross_track_rms_m",
+    for key in ("mission", "vehicle", "waypoints_reached", "waypoints_reached_belief", "waypoints_total", "cross_track_rms_m",
                 "cross_track_max_m", "depth_rms_m", "time_s", "max_thrust_N", "servo_angle_range_rad",
                 "real_time_factor", "thrust_change_switch_peak_N", "thrust_change_tracking_peak_N",
                 "final_state", "navigation", "nav_horizontal_rms_m", "nav_horizontal_final_m",
@@ -207,6 +211,39 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
+_SENSOR_TYPES = ("imu", "dvl", "depth", "gps", "ahrs", "usbl")
+
+
+def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.MissionFaults":
+    """``--fault`` values added to the mission's own faults: ``TARGET@FROM[-TO][+OFFSET]`` where
+    TARGET is a thruster's name or a sensor type (imu, dvl, depth, gps, ahrs, usbl), FROM and TO
+    are s from the start (TO omitted: until the end), and OFFSET (sensors only) makes it a
+    corruption instead of an outage: ``depth@200-260+0.5``, ``dvl@100+0.1,0,0``."""
+    thrusters, sensors = list(base.thrusters), list(base.sensors)
+    for spec in specs:
+        target, at, window = spec.partition("@")
+        window, plus, offset = window.partition("+")
+        start, dash, end = window.partition("-")
+        try:
+            t0 = float(start)
+            t1 = float(end) if dash else float("inf")
+            off = [float(v) for v in offset.split(",")] if plus else None
+        except ValueError:
+            at = ""
+        if not at or not target:
+            raise ValueError(f"--fault = {spec}: expected TARGET@FROM[-TO][+OFFSET] (e.g. sway_bow@100, "
+                             "dvl@100-160, depth@200-260+0.5)")
+        if target in _SENSOR_TYPES:
+            value = None if off is None else (off[0] if len(off) == 1 else off)
+            sensors.append(_core.SensorFault(target, from_s=t0, to_s=t1, offset=value))
+        elif off is not None:
+            raise ValueError(f"--fault = {spec}: an offset applies to a sensor ({', '.join(_SENSOR_TYPES)}), "
+                             f"not to thruster {target}")
+        else:
+            thrusters.append(_core.ThrusterFault(target, from_s=t0, to_s=t1))
+    return _core.MissionFaults(thrusters=thrusters, sensors=sensors)
+
+
 def mission_summary_text(s: dict) -> str:
     """The human summary of ``mvp-gnc sim``: what was reached, the tracking figures with units, and
     a verdict (every waypoint reached, and the helm in its end state)."""
@@ -217,13 +254,24 @@ def mission_summary_text(s: dict) -> str:
                  f"{figure(s['cross_track_max_m'], 'm')}), depth rms {figure(s['depth_rms_m'], 'm')}, "
                  f"max thrust {figure(s['max_thrust_N'], 'N')}, "
                  f"{figure(s['real_time_factor'], digits=2)}x real time")
+    health = s.get("health") or {}
+    for f in health.get("thruster_failures", []):
+        lines.append(f"  thruster {f['thruster']} failed ({f['how']} at {figure(f['time_s'], 's')})")
+    if health.get("trip"):
+        lines.append(f"  health watchdog: {health['trip']} at {figure(health['trip_time_s'], 's')} "
+                     f"-> fail state")
+    if s.get("waypoints_reached_belief", reached) != reached:
+        lines.append(f"  the vehicle believed {s['waypoints_reached_belief']}/{total} reached "
+                     "(on its navigation estimate)")
     if "nav_horizontal_rms_m" in s:
         lines.append(f"  navigation (EKF vs truth): horizontal rms {figure(s['nav_horizontal_rms_m'], 'm')}"
                      f" (final {figure(s['nav_horizontal_final_m'], 'm')}), depth rms "
                      f"{figure(s['nav_depth_rms_m'], 'm')}, heading rms "
                      f"{figure(s['nav_heading_rms_deg'], 'deg')}")
-    ok = reached == total
-    lines.append("  " + verdict(ok, "every waypoint reached", f"{total - reached} waypoint(s) NOT reached",
+    ok = reached == total and not health.get("trip")
+    bad = (f"{total - reached} waypoint(s) NOT reached" if reached != total else
+           f"ended in the fail state ({health['trip']})")
+    lines.append("  " + verdict(ok, "every waypoint reached", bad,
                                 "run longer (--duration) or look at states.png and path3d.png: a "
                                 "behavior that timed out, or a mode that cannot hold the path"))
     return "\n".join(lines)
@@ -256,6 +304,10 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
                    help="override the vehicle's IMU preset")
     p.add_argument("--dvl-preset", choices=("a50", "dvl_0p2"), default=None,
                    help="override the vehicle's DVL preset")
+    p.add_argument("--fault", action="append", default=[], metavar="TARGET@FROM[-TO][+OFFSET]",
+                   help="inject a fault besides the mission's simulation.faults (repeatable): a thruster "
+                   "by name gives no thrust (sway_bow@100), a sensor type drops out (dvl@100-160) or, with "
+                   "+OFFSET, is corrupted (depth@200-260+0.5; docs/missions.md)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_sim)
 

@@ -25,7 +25,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import _core
-from ._core import Mission, PathFollowingBehavior, SimulatedLoop
+from ._core import Mission, MissionFaults, PathFollowingBehavior, SimulatedLoop
 
 _KEEPS_ALTITUDE = {"absolute", "relativeToGround", "relativeToSeaFloor"}
 
@@ -168,7 +168,8 @@ class MissionResult:
 
 def run_mission(mission: str | Path | Mission, *, duration_s: float | None = None,
                 chunk_s: float = 10.0, operator: Sequence[tuple[float, str]] = (),
-                navigation: str = "ekf", nav_seed: int = 0, **nav_options: Any) -> MissionResult:
+                navigation: str = "ekf", nav_seed: int = 0, faults: MissionFaults | None = None,
+                **nav_options: Any) -> MissionResult:
     """Runs a mission in the simulated loop (``SimulatedLoop.run_mission``: the vehicle's loop in
     C++ against the simulator) with its helm driving mode and setpoints. Stops at
     simulation.duration_s (or ``duration_s``), or at the first ``chunk_s`` boundary (s) at which the
@@ -179,6 +180,8 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     vehicle's simulated sensors seeded by ``nav_seed``; nav_options as for ``mvp_gnc.sim.run``) or
     'truth'. The summary's tracking figures are against the true state; with the EKF it adds the
     navigation error against the true state (``nav_*`` keys, ``mvp_gnc.sim.nav_error``).
+    faults: the ``MissionFaults`` to inject (default: the mission's ``simulation.faults``); the
+    summary's ``health`` says what the vehicle detected (failed thrusters, the watchdog's trip).
     Returns the log and the survey summary."""
     from .sim import SimLog, nav_error
 
@@ -190,7 +193,7 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     loop = SimulatedLoop(vehicle, sim["control_rate_Hz"], sim["physics_rate_Hz"],
                          sim["thruster_time_constant_s"], sim["current_ned_m_s"], True,
                          sim["seabed_depth_m"], navigation=navigation, nav_seed=int(nav_seed),
-                         **nav_options)
+                         faults=sim["faults"] if faults is None else faults, **nav_options)
     loop.reset(sim["initial_state"])
     loop.set_helm(helm)
     total = float(duration_s if duration_s is not None else sim["duration_s"])
@@ -201,6 +204,14 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     log = SimLog(raw, vehicle, helm=helm)
     summary = survey_summary(mission, vehicle, helm, log, wall)
     summary["operator"] = answers
+    summary["health"] = loop.health
+    # What the run amounts to, against the truth: the helm's own end is not enough (a vehicle lost
+    # in its navigation may believe it finished).
+    trip = summary["health"]["trip"]
+    all_reached = summary["waypoints_reached"] == summary["waypoints_total"]
+    summary["outcome"] = (f"failed: {trip}" if trip else
+                          "completed" if all_reached and summary["final_state"] == (sim["end_state"] or summary["final_state"])
+                          else "incomplete")
     summary["navigation"] = navigation
     if navigation == "ekf":
         summary.update(nav_error(log))
@@ -217,6 +228,10 @@ def _path_behaviors(helm: Any) -> list[tuple[int, Any]]:
 def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_time_s: float,
                    recover_s: float = 20.0) -> dict[str, Any]:
     """The survey's figures, measured against the true simulated state.
+
+    ``waypoints_reached`` counts the waypoints the true track came within the acceptance radius
+    of; ``waypoints_reached_belief`` the ones the path behavior counted (on the navigation
+    estimate): they differ when navigation is off.
 
     Per segment of each path-following behavior: rows where it owns yaw and the segment is active;
     "on the line" = those with along-track position in [25 % of the leg, leg − acceptance radius]
@@ -239,12 +254,16 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
     segments = []
     online_all = np.zeros(n, dtype=bool)
     switch_rows = np.zeros(n, dtype=bool)
-    reached = total = missed = 0
+    reached = total = missed = reached_true = 0
     cte_all, dep_all = [], []
     dt = float(np.median(np.diff(t))) if n > 1 else 0.05
     for bi, b in _path_behaviors(helm):
         pts = np.asarray(b.points)
         reached += b.waypoints_reached
+        # Against the truth: a waypoint counts when the true track came within the acceptance radius.
+        for w in pts[1:]:
+            if n and np.min(np.hypot(x[:, 0] - w[0], x[:, 1] - w[1])) <= b.acceptance_radius_m:
+                reached_true += 1
         missed += b.waypoints_missed
         total += len(pts) - 1
         mine = owner_yaw == bi
@@ -305,7 +324,8 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
     return {
         "mission": mission.name,
         "vehicle": vehicle.name,
-        "waypoints_reached": int(reached),
+        "waypoints_reached": int(reached_true),
+        "waypoints_reached_belief": int(reached),
         "waypoints_total": int(total),
         "waypoints_missed": int(missed),
         "cross_track_rms_m": float(np.sqrt(np.mean(cte ** 2))) if cte.size else float("nan"),

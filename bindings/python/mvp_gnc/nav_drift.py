@@ -133,7 +133,8 @@ def fly(vehicle: str | Path, path: str, imu: str, dvl: str, seed: int, *, distan
         "heading_error_mean_deg": math.degrees(mean_yaw),
         "heading_explains_pct": (100.0 * abs(math.sin(mean_yaw)) * displacement / dist
                                  if dist > 0 else float("nan")),
-        "reached": bool(res.summary["waypoints_reached"] == res.summary["waypoints_total"]),
+        # The vehicle flew its whole path on its own navigation (the drift is then what it measures).
+        "reached": bool(res.summary["waypoints_reached_belief"] == res.summary["waypoints_total"]),
         "curve": (travelled, err),
     }
 

@@ -212,6 +212,98 @@ void read_states(Map& top, Mission& m, Issues& issues) {
   }
 }
 
+/// A fault's window: from_s (default 0) ≤ t < to_s (default inf), from_s ≥ 0, to_s > from_s.
+void read_window(Map& f, double& from_s, double& to_s, Issues& issues) {
+  from_s = f.number_or("from_s", 0.0, "start of the fault, s from the start");
+  to_s = f.number_or("to_s", kInf, "end of the fault, s from the start (inf: never)");
+  if (!(from_s >= 0.0 && std::isfinite(from_s))) {
+    issues.error(f.at("from_s"), format_number(from_s), "must be >= 0 and finite: start of the fault, s");
+  } else if (!(to_s > from_s)) {
+    issues.error(f.at("to_s"), format_number(to_s), "must be > from_s (" + format_number(from_s) + "): end of the fault, s");
+  }
+}
+
+void read_faults(Map& sim, MissionFaults& faults, Issues& issues) {
+  if (!sim.has("faults")) return;
+  Map all(sim.get("faults"), sim.at("faults"), issues);
+  if (!all.ok()) return;
+  auto each = [&](const char* key, auto&& read_one) {
+    if (!all.has(key)) return;
+    const YAML::Node list = all.get(key);
+    if (!list.IsSequence()) {
+      issues.error(all.at(key), render(list), "expected a list of faults");
+      return;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Map f(list[i], all.at(key) + "[" + std::to_string(i) + "]", issues);
+      if (f.ok()) read_one(f);
+    }
+  };
+  each("thrusters", [&](Map& f) {
+    ThrusterFault t;
+    t.thruster = f.string("thruster", true, "a thruster of the vehicle, by name").value_or("");
+    read_window(f, t.from_s, t.to_s, issues);
+    f.finish();
+    faults.thrusters.push_back(t);
+  });
+  each("sensors", [&](Map& f) {
+    SensorFault s;
+    const std::string type = f.string("sensor", true, std::string("a sensor type: ") + kSensorTypeNames).value_or("");
+    const auto parsed = sensor_type_from_string(type);
+    const bool known = parsed.has_value();
+    if (known) s.sensor = *parsed;
+    else if (!type.empty())
+      issues.error(f.at("sensor"), type, std::string("expected a sensor type: ") + kSensorTypeNames);
+    read_window(f, s.from_s, s.to_s, issues);
+    if (f.has("offset")) {
+      s.kind = SensorFaultKind::offset;
+      if (known && s.sensor == SensorType::depth) {
+        if (auto v = f.number("offset", true, "depth offset, m")) s.offset.x() = *v;
+      } else if (known && sensor_fault_offset_allowed(s.sensor)) {
+        const char* what = s.sensor == SensorType::dvl    ? "DVL velocity offset in its frame, m/s"
+                           : s.sensor == SensorType::ahrs ? "AHRS roll, pitch, yaw offset, rad"
+                                                          : "USBL position offset, NED m";
+        if (auto v = f.numbers("offset", true, 3, what)) s.offset = Vector3((*v)[0], (*v)[1], (*v)[2]);
+      } else if (known) {
+        f.get("offset");
+        issues.error(f.at("offset"), type, "an offset applies to depth, dvl, ahrs or usbl; use an outage (no offset) for " + type);
+      }
+    }
+    f.finish();
+    faults.sensors.push_back(s);
+  });
+  all.finish();
+}
+
+void read_health(Map& top, Mission& m, Issues& issues) {
+  if (!top.has("health")) return;
+  Map h(top.get("health"), "health", issues);
+  if (!h.ok()) return;
+  HealthConfig& c = m.helm.health;
+  c.fail_state = h.string("fail_state", true, "the state a tripped check moves the helm to").value_or("");
+  auto positive = [&](const char* key, double& field, double scale, const char* what) {
+    if (auto v = h.number(key, false, what)) {
+      if (*v > 0.0 && !std::isnan(*v)) field = *v * scale;
+      else issues.error(h.at(key), format_number(*v), std::string("must be > 0: ") + what);
+    }
+  };
+  positive("max_roll_pitch_deg", c.max_roll_pitch_rad, kPi / 180.0, "attitude envelope, |roll| or |pitch|, degrees");
+  positive("attitude_for_s", c.attitude_for_s, 1.0, "time beyond the attitude envelope before tripping, s");
+  positive("max_depth_m", c.max_depth_m, 1.0, "depth envelope, m");
+  positive("stall_s", c.stall_s, 1.0, "progress stall time, s");
+  positive("stall_distance_m", c.stall_distance_m, 1.0, "distance that counts as progress, m");
+  positive("max_position_std_m", c.max_position_std_m, 1.0, "navigation horizontal position 1-sigma bound, m");
+  c.thruster_failure = h.boolean("thruster_failure", false, "a detected thruster failure trips the watchdog").value_or(true);
+  if (!c.fail_state.empty() && !m.helm.states.empty() &&
+      std::none_of(m.helm.states.begin(), m.helm.states.end(),
+                   [&](const HelmStateConfig& st) { return st.name == c.fail_state; })) {
+    std::string names;
+    for (const auto& st : m.helm.states) names += (names.empty() ? "" : ", ") + st.name;
+    issues.error(h.at("fail_state"), c.fail_state, "expected a state of the mission (" + names + ")");
+  }
+  h.finish();
+}
+
 void read_simulation(Map& top, Mission& m, Issues& issues) {
   if (!top.has("simulation")) return;
   Map s(top.get("simulation"), "simulation", issues);
@@ -255,6 +347,7 @@ void read_simulation(Map& top, Mission& m, Issues& issues) {
       }
     }
   }
+  read_faults(s, sim.faults, issues);
   s.finish();
 }
 
@@ -288,6 +381,7 @@ Mission parse_mission(const YAML::Node& root, const std::string& source, const s
     read_states(top, m, issues);
     m.helm.initial = top.string("initial", true, "the initial state").value_or("");
     read_simulation(top, m, issues);
+    read_health(top, m, issues);
     top.finish();
   }
   if (!issues.errors.empty()) throw ConfigError(std::move(issues.errors));

@@ -24,6 +24,14 @@ const char* to_string(SensorType type) noexcept {
   return "?";
 }
 
+std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept {
+  for (SensorType t : {SensorType::imu, SensorType::dvl, SensorType::depth, SensorType::gps,
+                       SensorType::ahrs, SensorType::usbl}) {
+    if (name == to_string(t)) return t;
+  }
+  return std::nullopt;
+}
+
 const std::vector<std::string>& sensor_spec_names(SensorType type) {
   static const std::vector<std::string> imu = {
       "gyro_noise_rad_s_sqrtHz",   "accel_noise_m_s2_sqrtHz",     "gyro_bias_instability_rad_s",

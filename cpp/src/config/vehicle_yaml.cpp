@@ -605,17 +605,11 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
     } else {
       ok = false;
     }
-    if (auto type = m.string("type", true, "imu, dvl, depth, gps, ahrs or usbl")) {
-      bool found = false;
-      for (SensorType t : {SensorType::imu, SensorType::dvl, SensorType::depth, SensorType::gps,
-                           SensorType::ahrs, SensorType::usbl}) {
-        if (*type == to_string(t)) {
-          s.type = t;
-          found = true;
-        }
-      }
-      if (!found) {
-        issues.error(m.at("type"), *type, "expected imu, dvl, depth, gps, ahrs or usbl");
+    if (auto type = m.string("type", true, kSensorTypeNames)) {
+      if (auto t = sensor_type_from_string(*type)) {
+        s.type = *t;
+      } else {
+        issues.error(m.at("type"), *type, std::string("expected ") + kSensorTypeNames);
         ok = false;
       }
     } else {
@@ -640,13 +634,13 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
       ok = false;
     }
     if (auto preset = m.string("preset", false, "a named specification")) {
-      const auto& names = sensor_preset_names(s.type);
-      if (std::find(names.begin(), names.end(), *preset) == names.end()) {
-        std::string list;
-        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      const auto& presets = sensor_preset_names(s.type);
+      if (std::find(presets.begin(), presets.end(), *preset) == presets.end()) {
+        std::string known;
+        for (const auto& n : presets) known += (known.empty() ? "" : ", ") + n;
         issues.error(m.at("preset"), *preset,
-                     names.empty() ? std::string("no presets for a ") + to_string(s.type) + " sensor"
-                                   : "expected one of " + list);
+                     presets.empty() ? std::string("no presets for a ") + to_string(s.type) + " sensor"
+                                     : "expected one of " + known);
         ok = false;
       }
       s.preset = *preset;

@@ -14,6 +14,7 @@ const char* to_string(TransitionCause cause) noexcept {
     case TransitionCause::behavior: return "behavior";
     case TransitionCause::operator_request: return "operator";
     case TransitionCause::timeout: return "timeout";
+    case TransitionCause::watchdog: return "watchdog";
   }
   return "?";
 }
@@ -63,6 +64,8 @@ Helm::Helm(const Vehicle& vehicle, HelmConfig config,
   } else {
     initial_ = std::max(0, find_state_named("initial", config_.initial));
   }
+  if (!config_.health.fail_state.empty())
+    fail_state_ = find_state_named("health.fail_state", config_.health.fail_state);
 
   states_.resize(config_.states.size());
   for (std::size_t s = 0; s < config_.states.size(); ++s) {
@@ -229,6 +232,15 @@ TransitionResult Helm::request_transition(const std::string& target) {
   return {true, ""};
 }
 
+bool Helm::fail(const char* reason) noexcept {
+  if (fail_state_ < 0) return false;
+  if (!fail_pending_ && state_ != fail_state_) {
+    fail_pending_ = true;
+    fail_reason_ = reason;
+  }
+  return true;
+}
+
 void Helm::sensor_update(const std::string& sensor, double time_s) noexcept {
   for (auto& b : behaviors_) b->on_sensor(sensor, time_s);
 }
@@ -261,6 +273,7 @@ void Helm::start(const Vector12& state, double time_s) noexcept {
   last_ = state;
   started_ = false;
   pending_ = -1;
+  fail_pending_ = false;
   history_.clear();
   BehaviorInput in;
   in.state = state;
@@ -271,7 +284,11 @@ void Helm::start(const Vector12& state, double time_s) noexcept {
 const HelmOutput& Helm::step(const BehaviorInput& input) noexcept {
   out_.transitioned = false;
   if (!started_) start(input.state, input.time_s);
-  if (pending_ >= 0) {
+  if (fail_pending_) {
+    fail_pending_ = false;
+    pending_ = -1;  // the watchdog overrides an operator request
+    if (state_ != fail_state_) enter(fail_state_, input, TransitionCause::watchdog, fail_reason_);
+  } else if (pending_ >= 0) {
     const int t = pending_;
     pending_ = -1;
     enter(t, input, TransitionCause::operator_request, "operator");

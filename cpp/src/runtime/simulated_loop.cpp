@@ -91,6 +91,7 @@ SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& sim) {
   s.physics_rate_Hz = sim.physics_rate_Hz;
   s.thruster_time_constant_s = sim.thruster_time_constant_s;
   s.current_ned_m_s = sim.current_ned_m_s;
+  s.faults = sim.faults;
   return s;
 }
 
@@ -105,6 +106,74 @@ SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings setti
   physics_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.loop.control_rate_Hz * physics_dt_s_))));
   // Builds the sensors once here, so that bad specs fail at construction.
   if (navigation()) start_sensors();
+  water_density_kg_m3_ = vehicle.body.water_density_kg_m3;
+  thruster_down_.assign(vehicle.thrusters.size(), 0);
+  const MissionFaults& f = settings_.faults;
+  for (std::size_t i = 0; i < f.thrusters.size(); ++i) {
+    const std::string path = "simulation.faults.thrusters[" + std::to_string(i) + "]";
+    int found = -1;
+    std::string names;
+    for (std::size_t j = 0; j < vehicle.thrusters.size(); ++j) {
+      if (vehicle.thrusters[j].name == f.thrusters[i].thruster) found = static_cast<int>(j);
+      names += (names.empty() ? "" : ", ") + vehicle.thrusters[j].name;
+    }
+    if (found < 0)
+      throw InputError(path + ".thruster", f.thrusters[i].thruster, "expected a thruster of " + vehicle.name + " (" + names + ")");
+    check_fault_window(path, f.thrusters[i].from_s, f.thrusters[i].to_s);
+    fault_thruster_.push_back(found);
+  }
+  for (std::size_t i = 0; i < f.sensors.size(); ++i) {
+    const SensorFault& sf = f.sensors[i];
+    const std::string path = "simulation.faults.sensors[" + std::to_string(i) + "]";
+    check_fault_window(path, sf.from_s, sf.to_s);
+    if (!sf.offset.allFinite()) throw InputError(path + ".offset", "non-finite", "must be finite");
+    if (sf.kind == SensorFaultKind::offset && !sensor_fault_offset_allowed(sf.sensor))
+      throw InputError(path + ".offset", to_string(sf.sensor), "an offset applies to depth, dvl, ahrs or usbl");
+    if (navigation() && std::none_of(sensor_vehicle_.sensors.begin(), sensor_vehicle_.sensors.end(),
+                                     [&](const SensorConfig& c) { return c.type == sf.sensor; }))
+      throw InputError(path + ".sensor", to_string(sf.sensor), "the vehicle has no such sensor");
+  }
+}
+
+void SimulatedLoop::apply_thruster_faults() noexcept {
+  const double t = simulator_.state().time_s;
+  std::fill(thruster_down_.begin(), thruster_down_.end(), 0);
+  for (std::size_t i = 0; i < fault_thruster_.size(); ++i) {
+    const ThrusterFault& f = settings_.faults.thrusters[i];
+    if (t >= f.from_s - 1e-9 && t < f.to_s - 1e-9) thruster_down_[static_cast<std::size_t>(fault_thruster_[i])] = 1;
+  }
+  for (std::size_t j = 0; j < thruster_down_.size(); ++j) {
+    const bool down = thruster_down_[j] != 0;
+    if (simulator_.thruster_failed(static_cast<int>(j)) != down) simulator_.set_thruster_failed(static_cast<int>(j), down);
+  }
+}
+
+void SimulatedLoop::apply_sensor_faults(SensorReadings& r) const noexcept {
+  const double t = simulator_.state().time_s;
+  for (const SensorFault& f : settings_.faults.sensors) {
+    if (!(t >= f.from_s - 1e-9 && t < f.to_s - 1e-9)) continue;
+    const bool outage = f.kind == SensorFaultKind::outage;
+    switch (f.sensor) {
+      case SensorType::imu: r.has_imu = false; break;
+      case SensorType::gps: r.has_gps = false; break;
+      case SensorType::dvl:
+        if (outage) r.has_dvl = false;
+        else r.dvl.velocity_m_s += f.offset;
+        break;
+      case SensorType::depth:
+        if (outage) r.has_depth = false;
+        else r.depth.pressure_Pa += water_density_kg_m3_ * kGravity * f.offset.x();
+        break;
+      case SensorType::ahrs:
+        if (outage) r.has_attitude = false;
+        else r.attitude.rpy_rad += f.offset;
+        break;
+      case SensorType::usbl:
+        if (outage) r.has_position = false;
+        else r.position.position += f.offset;
+        break;
+    }
+  }
 }
 
 void SimulatedLoop::start_sensors() {
@@ -125,6 +194,7 @@ void SimulatedLoop::start_navigation() {
   const SimState& truth = simulator_.state();
   if (nav.initialisation == SimulatedNavigationSettings::Initialisation::gps) {
     sensors_->poll(simulator_, readings_);
+    apply_sensor_faults(readings_);
     loop_.initialise_navigation(readings_);
     nav_start_ = EkfInitialState{};
     nav_start_.time_s = truth.time_s;
@@ -155,6 +225,7 @@ void SimulatedLoop::start_navigation() {
 
 void SimulatedLoop::navigate() noexcept {
   sensors_->poll(simulator_, readings_);
+  apply_sensor_faults(readings_);
   loop_.fuse(readings_);
   if (settings_.record_readings && readings_.any()) {
     try {  // the recording may allocate (it grows with the run); a full memory ends it, not the run
@@ -171,6 +242,7 @@ void SimulatedLoop::reset(const Vector12& state) {
   recorded_cycle_.clear();
   cycles_since_reset_ = 0;
   simulator_.reset(state);
+  apply_thruster_faults();  // the simulator keeps failed thrusters failed across reset()
   loop_.reset(state, simulator_.state().servo_angles_rad);
   if (navigation()) start_navigation();
 }
@@ -310,6 +382,9 @@ void SimulatedLoop::run_rows(int rows, const std::vector<LoopEvent>& events) noe
     while (next_event < events.size() && events[next_event].time_s <= t + 1e-12) {
       loop_.apply(events[next_event++]);
     }
+    apply_thruster_faults();
+    // The thrusters' telemetry: the force each gives now (what an ESC's RPM report tells).
+    loop_.report_thrust(simulator_.state().thruster_forces_N, t0 + t);
     const Vector12 truth = simulator_.dof_state();
     const CycleOutput& c = nav ? loop_.step(t0 + t) : loop_.step(t0 + t, truth);
     const AllocationResult& alloc = *c.allocation;

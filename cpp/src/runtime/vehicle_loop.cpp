@@ -39,6 +39,66 @@ VehicleLoop::VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings)
       allocator_(vehicle, settings.allocator) {
   // Builds the filter once here, so that bad sensor specs fail at construction.
   if (settings_.navigation) start_filter();
+  const auto n = static_cast<std::size_t>(vehicle.thrusters.size());
+  suspect_since_s_ = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), kNaN);
+  declared_failed_.assign(n, 0);
+  failures_.reserve(n);
+  stopped_ = allocator_.last();  // sizes its vectors once
+  if (!(settings_.thruster_fault_min_force_N > 0.0) || !(settings_.thruster_fault_ratio > 0.0 && settings_.thruster_fault_ratio < 1.0) ||
+      !(settings_.thruster_fault_s >= 0.0 && std::isfinite(settings_.thruster_fault_s))) {
+    throw InputError("thruster_fault_*",
+                     format_number(settings_.thruster_fault_min_force_N) + ", " + format_number(settings_.thruster_fault_ratio) +
+                         ", " + format_number(settings_.thruster_fault_s),
+                     "min_force_N > 0, 0 < ratio < 1, time >= 0 and finite");
+  }
+}
+
+void VehicleLoop::set_helm(std::shared_ptr<Helm> helm) noexcept {
+  helm_ = std::move(helm);
+  watchdog_ = HealthWatchdog(helm_ ? helm_->config().health : HealthConfig{});
+  health_trip_ = nullptr;
+  health_trip_time_s_ = kNaN;
+}
+
+void VehicleLoop::set_thruster_health(int j, bool healthy, double time_s) noexcept {
+  if (j < 0 || j >= static_cast<int>(declared_failed_.size())) return;
+  const auto k = static_cast<std::size_t>(j);
+  if (healthy) {
+    if (declared_failed_[k]) {
+      declared_failed_[k] = 0;
+      allocator_.set_failed(j, false);
+      for (std::size_t i = 0; i < failures_.size(); ++i)
+        if (failures_[i].thruster == j) { failures_.erase(failures_.begin() + static_cast<std::ptrdiff_t>(i)); break; }
+    }
+    suspect_since_s_[j] = kNaN;
+    return;
+  }
+  if (declared_failed_[k]) return;
+  declared_failed_[k] = 1;
+  allocator_.set_failed(j, true);
+  if (failures_.size() < failures_.capacity()) failures_.push_back(ThrusterFailure{j, time_s, true});
+}
+
+void VehicleLoop::report_thrust(const Eigen::VectorXd& forces_N, double time_s) noexcept {
+  if (forces_N.size() != suspect_since_s_.size() || !out_.allocation) return;
+  const Eigen::VectorXd& asked = out_.allocation->forces_N;
+  for (Eigen::Index j = 0; j < forces_N.size(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (declared_failed_[k]) continue;
+    const double want = std::abs(asked[j]);
+    const bool short_of_it = want >= settings_.thruster_fault_min_force_N &&
+                             !(std::abs(forces_N[j]) >= settings_.thruster_fault_ratio * want);
+    if (!short_of_it) {
+      suspect_since_s_[j] = kNaN;
+    } else if (std::isnan(suspect_since_s_[j])) {
+      suspect_since_s_[j] = time_s;
+    } else if (time_s - suspect_since_s_[j] >= settings_.thruster_fault_s) {
+      declared_failed_[k] = 1;
+      allocator_.set_failed(static_cast<int>(j), true);
+      if (failures_.size() < failures_.capacity())
+        failures_.push_back(ThrusterFailure{static_cast<int>(j), time_s, false});
+    }
+  }
 }
 
 void VehicleLoop::start_filter() {
@@ -61,6 +121,19 @@ void VehicleLoop::reset(const Vector12& state, const Eigen::VectorXd& servo_angl
   controller_.set_setpoint(setpoint_);
   out_ = CycleOutput{};
   out_.state = state;
+  watchdog_.reset();
+  health_trip_ = nullptr;
+  health_trip_time_s_ = kNaN;
+  // Thrusters start healthy; a failure reported or detected before stays known to the allocator
+  // only until reset.
+  for (std::size_t j = 0; j < declared_failed_.size(); ++j) {
+    if (declared_failed_[j]) allocator_.set_failed(static_cast<int>(j), false);
+    declared_failed_[j] = 0;
+  }
+  suspect_since_s_.setConstant(kNaN);
+  failures_.clear();
+  stopped_reason_ = nullptr;
+  stopped_time_s_ = kNaN;
   if (settings_.navigation) start_filter();  // a fresh, uninitialised filter
 }
 
@@ -155,6 +228,28 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
                                                 : Status::ok;
   cycle_rejections_ = 0;
   out.helm = nullptr;
+  out.health = nullptr;
+  if (helm_ && watchdog_.enabled() && !health_trip_) {  // one trip per run: the fail state's own
+                                                        // transitions (e.g. surfaced → done) stand
+    HealthInput in;
+    in.time_s = time_s;
+    in.state = state;
+    if (navigation_initialised()) {
+      const Eigen::Matrix2d p = ekf_->covariance().block<2, 2>(0, 0);
+      // Larger eigenvalue of the symmetric 2×2 horizontal position covariance.
+      const double mean = 0.5 * (p(0, 0) + p(1, 1));
+      const double diff = 0.5 * (p(0, 0) - p(1, 1));
+      in.position_std_m = std::sqrt(std::max(0.0, mean + std::hypot(diff, p(0, 1))));
+    }
+    in.has_progress = helm_->started() && helm_->output().progress >= 0;
+    in.thruster_failed = !failures_.empty();
+    if (const char* why = watchdog_.check(in)) {
+      health_trip_ = why;
+      health_trip_time_s_ = time_s;
+      helm_->fail(why);
+      out.health = why;
+    }
+  }
   if (helm_) {
     guidance_.state = state;
     guidance_.time_s = time_s;
@@ -170,8 +265,26 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
     controller_.set_setpoint(setpoint_);
     out.helm = &h;
   }
+  if (!stopped_reason_ && !failures_.empty() && watchdog_.enabled() &&
+      (std::abs(state[index(Dof::roll)]) > watchdog_.config().max_roll_pitch_rad ||
+       std::abs(state[index(Dof::pitch)]) > watchdog_.config().max_roll_pitch_rad)) {
+    stopped_reason_ = "attitude not held without the failed thruster: thrust stopped";
+    stopped_time_s_ = time_s;
+  }
   const ControlOutput& control = controller_.step(state, dt_);
-  const AllocationResult& alloc = allocator_.allocate(control.tau, control.dofs, state.segment<3>(3), dt_);
+  const AllocationResult* result = &allocator_.allocate(control.tau, control.dofs, state.segment<3>(3), dt_);
+  if (stopped_reason_) {
+    stopped_ = *result;  // same sizes: no allocation
+    stopped_.forces_N.setZero();
+    stopped_.commands.setZero();
+    stopped_.achieved_forces_N.setZero();
+    stopped_.wrench_achieved.setZero();
+    stopped_.residual = stopped_.wrench_desired;
+    stopped_.status = Status::fallback;
+    stopped_.reason = stopped_reason_;
+    result = &stopped_;
+  }
+  const AllocationResult& alloc = *result;
   controller_.feedback(alloc.wrench_achieved);
   out.setpoint = setpoint_;
   out.mode = controller_.mode_index();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mvp/config/mission_yaml.hpp"
+#include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/guidance/mission_helm.hpp"
 #include "mvp/runtime/simulated_loop.hpp"
 #include "mvp/runtime/vehicle_loop.hpp"
@@ -122,6 +123,82 @@ TEST(VehicleLoop, RequestsAndMissionEnd) {
   loop.apply(bad);
   EXPECT_EQ(loop.controller().mode_index(), mode);
   EXPECT_THROW(check_events(vehicle, {bad}), InputError);
+}
+
+TEST(VehicleLoop, ThrusterTelemetryDeclaresAFailureAfterItsTimeAndTheAllocatorDropsIt) {
+  const Vehicle vehicle = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  VehicleLoop loop(vehicle);  // 20 Hz, fault time 0.5 s
+  Vector12 state = Vector12::Zero();
+  state[index(Dof::z)] = 2.0;
+  loop.reset(state);
+  LoopEvent hold;  // hold 3 m while at 2 m: the heave thrusters push down
+  hold.mode = 0;
+  hold.dofs = vehicle.control_modes[0].dofs;
+  hold.setpoint = state;
+  hold.setpoint[index(Dof::z)] = 3.0;
+  loop.apply(hold);
+  const double dt = loop.period_s();
+  int strongest = -1;
+  int k = 0;
+  for (; k < 40; ++k) {  // 2 s healthy: the telemetry gives what was asked
+    const CycleOutput& out = loop.step(k * dt, state);
+    out.allocation->forces_N.cwiseAbs().maxCoeff(&strongest);
+    loop.report_thrust(out.allocation->forces_N, (k + 1) * dt);
+  }
+  ASSERT_TRUE(loop.thruster_failures().empty());
+  ASSERT_GE(std::abs(loop.output().allocation->forces_N[strongest]), 1.0);
+  // From now on the strongest thruster gives nothing.
+  const double failed_at = (k + 1) * dt;
+  double declared = -1.0;
+  for (; k < 80 && declared < 0.0; ++k) {
+    const CycleOutput& out = loop.step(k * dt, state);
+    Eigen::VectorXd telemetry = out.allocation->forces_N;
+    telemetry[strongest] = 0.0;
+    loop.report_thrust(telemetry, (k + 1) * dt);
+    if (!loop.thruster_failures().empty()) declared = (k + 1) * dt;
+  }
+  ASSERT_EQ(loop.thruster_failures().size(), 1u);
+  EXPECT_EQ(loop.thruster_failures()[0].thruster, strongest);
+  EXPECT_FALSE(loop.thruster_failures()[0].reported);
+  EXPECT_NEAR(declared - failed_at, 0.5, dt + 1e-9);  // after the fault time, within a cycle
+  EXPECT_TRUE(loop.allocator().failed(strongest));
+  const CycleOutput& after = loop.step(k * dt, state);
+  EXPECT_EQ(after.allocation->forces_N[strongest], 0.0);
+  // A reported failure of another thruster is taken at once; reset forgets both.
+  loop.set_thruster_health((strongest + 1) % 4, false, k * dt);
+  EXPECT_EQ(loop.thruster_failures().size(), 2u);
+  EXPECT_TRUE(loop.thruster_failures()[1].reported);
+  loop.reset(state);
+  EXPECT_TRUE(loop.thruster_failures().empty());
+  EXPECT_FALSE(loop.allocator().failed(strongest));
+}
+
+TEST(VehicleLoop, WatchdogMovesTheHelmToItsFailStateOnceAllocationFree) {
+  Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
+  mission.helm.health.fail_state = "surface";
+  const Vehicle vehicle = load_mission_vehicle(mission);
+  VehicleLoop loop(vehicle);
+  loop.set_helm(build_helm(mission, vehicle));
+  Vector12 state = mission.simulation.initial_state;
+  loop.reset(state);
+  const double dt = loop.period_s();
+  loop.step(0.0, state);  // the helm starts
+  ASSERT_EQ(loop.helm()->state_name(), "gps_fix");
+  state[index(Dof::roll)] = 40.0 * kPi / 180.0;  // beyond the default 30° envelope
+  long allocations = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 1; k <= 60; ++k) loop.step(k * dt, state);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(loop.helm()->state_name(), "surface");
+  ASSERT_NE(loop.health_trip(), nullptr);
+  EXPECT_STREQ(loop.health_trip(), "attitude envelope");
+  EXPECT_NEAR(loop.health_trip_time_s(), 1.0 * dt + 2.0, dt + 1e-9);  // 2 s after it left the envelope
+  const HelmTransition& last = loop.helm()->history().back();
+  EXPECT_EQ(last.cause, TransitionCause::watchdog);
+  EXPECT_STREQ(last.reason, "attitude envelope");
 }
 
 }  // namespace

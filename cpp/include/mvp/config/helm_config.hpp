@@ -30,9 +30,23 @@ struct HelmStateConfig {
   std::vector<std::pair<Dof, double>> hold;  ///< declared hold values of unowned mode DOFs
 };
 
+/// The vehicle-health watchdog (guidance/health.hpp), a mission's `health:` block: when a check
+/// trips, the helm moves to fail_state with the check's reason. Off unless fail_state is set.
+struct HealthConfig {
+  std::string fail_state;              ///< state entered when a check trips ("": watchdog off)
+  double max_roll_pitch_rad = 30.0 * kPi / 180.0;  ///< attitude envelope: |roll| or |pitch| beyond …
+  double attitude_for_s = 2.0;         ///< … for this long, s
+  double max_depth_m = kInf;           ///< depth envelope (NED z), m
+  double stall_s = 60.0;               ///< progress stall: moved less than stall_distance_m …
+  double stall_distance_m = 1.0;       ///< … in stall_s while a behavior reports progress, m
+  double max_position_std_m = 5.0;     ///< navigation: horizontal position 1σ bound, m
+  bool thruster_failure = true;        ///< a thruster detected failed trips the watchdog
+};
+
 struct HelmConfig {
   std::vector<HelmStateConfig> states;
   std::string initial;  ///< initial state name
+  HealthConfig health;
 };
 
 }  // namespace mvp

@@ -30,6 +30,41 @@ struct WaypointList {
   std::vector<Vector3> given;  ///< as written: x y z (m) or lat_deg lon_deg depth_m
 };
 
+/// A thruster that gives no thrust from from_s until to_s (s from the start; simulation only).
+struct ThrusterFault {
+  std::string thruster;  ///< a thruster of the vehicle, by name
+  double from_s = 0.0;
+  double to_s = kInf;
+};
+
+enum class SensorFaultKind : unsigned char {
+  outage,  ///< the sensor delivers nothing
+  offset,  ///< its values are shifted (depth m; DVL m/s in its frame; AHRS rpy rad; USBL NED m)
+};
+const char* to_string(SensorFaultKind kind) noexcept;
+
+/// A sensor's outage or corruption from from_s until to_s (s from the start; simulation only).
+struct SensorFault {
+  SensorType sensor = SensorType::dvl;  ///< the vehicle's first sensor of this type
+  SensorFaultKind kind = SensorFaultKind::outage;
+  double from_s = 0.0;
+  double to_s = kInf;
+  Vector3 offset = Vector3::Zero();  ///< kind offset: depth uses offset.x()
+};
+
+/// Whether a sensor type takes an offset fault (depth, dvl, ahrs, usbl; the imu and gps take outages).
+bool sensor_fault_offset_allowed(SensorType type) noexcept;
+/// Checks a fault's window (0 <= from_s, finite; to_s > from_s): throws InputError naming
+/// `path`.from_s or `path`.to_s.
+void check_fault_window(const std::string& path, double from_s, double to_s);
+
+/// The faults a simulated mission injects (`simulation.faults:`; the vehicle program ignores them).
+struct MissionFaults {
+  std::vector<ThrusterFault> thrusters;
+  std::vector<SensorFault> sensors;
+  bool empty() const noexcept { return thrusters.empty() && sensors.empty(); }
+};
+
 /// How the simulator runs the mission (`simulation:` block; every key optional).
 struct MissionSimulation {
   double duration_s = 600.0;      ///< simulated time, s (the run stops early when the helm ends)
@@ -42,6 +77,7 @@ struct MissionSimulation {
   bool slew_limits = true;        ///< false: thruster slew limits off (the switch-spike criterion)
   std::string end_state;          ///< stop when the helm has been in this state for end_after_s
   double end_after_s = 0.0;
+  MissionFaults faults;
 };
 
 struct BehaviorSpec {

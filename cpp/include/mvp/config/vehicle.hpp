@@ -110,6 +110,9 @@ struct Hydrodynamics {
 
 enum class SensorType { imu, dvl, depth, gps, ahrs, usbl };
 const char* to_string(SensorType type) noexcept;
+/// The type a name (imu, dvl, depth, gps, ahrs, usbl) stands for; nullopt for any other name.
+std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept;
+constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs or usbl";
 
 struct SensorConfig {
   std::string name;

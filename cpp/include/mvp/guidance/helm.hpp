@@ -30,7 +30,7 @@
 
 namespace mvp {
 
-enum class TransitionCause : std::uint8_t { start, behavior, operator_request, timeout };
+enum class TransitionCause : std::uint8_t { start, behavior, operator_request, timeout, watchdog };
 const char* to_string(TransitionCause cause) noexcept;
 
 struct HelmTransition {
@@ -38,7 +38,7 @@ struct HelmTransition {
   int from = -1;  ///< state index (−1 at start)
   int to = -1;
   TransitionCause cause = TransitionCause::start;
-  const char* reason = "";  ///< the behavior's reason, "timeout", "operator"
+  const char* reason = "";  ///< the behavior's reason, "timeout", "operator", the watchdog's check
 };
 
 /// Owner codes of HelmOutput::owner besides behavior indices (≥ 0).
@@ -78,6 +78,12 @@ class Helm {
   /// Operator request: accepted if `state` is in the current state's transitions (or is the
   /// current state's route target); applied at the start of the next step.
   TransitionResult request_transition(const std::string& state);
+  /// The vehicle-health watchdog tripped: move to the fail state (config health.fail_state) at the
+  /// start of the next step, overriding a pending operator request, with `reason` (a string that
+  /// outlives the helm: a literal) in the history. False without a fail state. noexcept.
+  bool fail(const char* reason) noexcept;
+  /// Index of the fail state (−1: none).
+  int fail_state() const noexcept { return fail_state_; }
   /// Forwards a sensor measurement time to every behavior (sensor-timeout behaviors).
   void sensor_update(const std::string& sensor, double time_s) noexcept;
 
@@ -137,6 +143,9 @@ class Helm {
   int initial_ = 0;
   int state_ = 0;
   int pending_ = -1;
+  int fail_state_ = -1;
+  bool fail_pending_ = false;
+  const char* fail_reason_ = "";
   bool started_ = false;
   double entered_s_ = 0.0;
   Vector12 last_ = Vector12::Zero();

@@ -73,10 +73,15 @@ struct SimulatedLoopSettings {
   /// simulated streams, for replay and calibration. Off by default: the recording grows with the
   /// run (amortised allocation), the loop otherwise allocates nothing per cycle.
   bool record_readings = false;
+  /// Faults injected into the plant and the sensors (a mission's simulation.faults): failed
+  /// thrusters give no thrust over their window; a sensor's outage drops its samples, an offset
+  /// shifts them, before the vehicle loop sees them. The vehicle loop is not told: it finds out
+  /// from the thrusters' telemetry (VehicleLoop::report_thrust, every cycle) and the filter's checks.
+  MissionFaults faults{};
 };
 
-/// The loop settings a mission's `simulation:` block asks for, navigation on (as `mvp-gnc sim`
-/// runs it). The mission's end state is set on the loop by SimulatedLoop::run_mission's caller
+/// The loop settings a mission's `simulation:` block asks for (its faults too), navigation on (as
+/// `mvp-gnc sim` runs it). The mission's end state is set on the loop by SimulatedLoop::run_mission's caller
 /// (VehicleLoop::set_mission_end).
 SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& simulation);
 
@@ -182,6 +187,9 @@ class SimulatedLoop {
   std::vector<int> recorded_cycle_;
   int cycles_since_reset_ = 0;
   EkfInitialState nav_start_;
+  std::vector<int> fault_thruster_;   ///< per thruster fault: the thruster's index
+  std::vector<char> thruster_down_;   ///< per thruster: failed by a fault now
+  double water_density_kg_m3_ = 1025.0;
   int physics_steps_ = 1;       ///< RK4 steps per control cycle
   double physics_dt_s_ = 0.001;
 
@@ -190,6 +198,10 @@ class SimulatedLoop {
   void start_navigation();
   /// Samples the sensors at the simulator's time and fuses them (noexcept, no allocation).
   void navigate() noexcept;
+  /// Fails and restores thrusters as the faults' windows say at the simulator's time.
+  void apply_thruster_faults() noexcept;
+  /// Drops or shifts the readings of sensors in a fault window.
+  void apply_sensor_faults(SensorReadings& r) const noexcept;
   void begin_log(int capacity_rows);
   void end_log();
   /// Appends `rows` control cycles to the log (noexcept, no allocation within the capacity).

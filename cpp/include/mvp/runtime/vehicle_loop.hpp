@@ -18,6 +18,18 @@
 // The mission's end (set_mission_end, mission_complete) and operator requests (request) are here too,
 // so a program on the vehicle has them without the simulator.
 //
+// Vehicle health. The thrusters' telemetry (report_thrust: the force each one gives, as its ESC
+// reports it) is compared with what the allocator asked for: a thruster asked for at least
+// thruster_fault_min_force_N that gives less than thruster_fault_ratio of it for thruster_fault_s is
+// declared failed, and the allocator stops using it (Allocator::set_failed); a failure reported
+// directly (set_thruster_health) does the same at once. With the helm's watchdog on (a mission's
+// `health:` block, guidance/health.hpp), each cycle checks the vehicle's health before the helm
+// steps, and a tripped check moves the helm to its fail state with the check as the reason. When a
+// thruster has failed and the attitude then leaves the envelope anyway (|roll| or |pitch| beyond
+// health.max_roll_pitch_rad: the remaining thrusters cannot hold it), the loop stops all thrust for
+// the rest of the run and says so (thrust_stopped): a positively buoyant vehicle then floats up
+// with its hydrostatic righting moment, instead of being rolled over by thrusters that fight.
+//
 // Real time: step(), fuse() and apply() are noexcept and allocate nothing after construction; the
 // constructor, reset() and initialise_navigation() are setup calls that throw typed errors.
 
@@ -28,6 +40,7 @@
 #include "mvp/allocation/allocator.hpp"
 #include "mvp/config/vehicle.hpp"
 #include "mvp/control/controller.hpp"
+#include "mvp/guidance/health.hpp"
 #include "mvp/guidance/helm.hpp"
 #include "mvp/navigation/ekf.hpp"
 #include "mvp/sensors/geodesy.hpp"
@@ -52,6 +65,12 @@ struct VehicleLoopSettings {
   /// fuse(), and step(time_s) acts on its estimate. false: no filter; call step(time_s, state).
   bool navigation = false;
   GeodeticPosition datum{55.7, 12.6, 0.0};  ///< WGS84 origin of the local NED frame
+  /// Thruster failure detection from telemetry (report_thrust): a thruster asked for at least
+  /// thruster_fault_min_force_N that gives less than thruster_fault_ratio of it for
+  /// thruster_fault_s is declared failed.
+  double thruster_fault_min_force_N = 1.0;
+  double thruster_fault_ratio = 0.1;
+  double thruster_fault_s = 0.5;
 };
 
 /// A change at a given time: switch to a mode (index into vehicle.control_modes, −1 keeps it) and
@@ -86,6 +105,15 @@ struct CycleOutput {
   const ControlOutput* control = nullptr;
   const AllocationResult* allocation = nullptr;  ///< commands, servo angles, forces, wrench achieved
   const HelmOutput* helm = nullptr;              ///< nullptr without a helm
+  /// The watchdog check that tripped this cycle (a string literal; nullptr: healthy or off).
+  const char* health = nullptr;
+};
+
+/// A thruster declared failed by the loop (telemetry or set_thruster_health).
+struct ThrusterFailure {
+  int thruster = -1;
+  double time_s = 0.0;  ///< when it was declared failed
+  bool reported = false;  ///< set_thruster_health (true) or detected from telemetry (false)
 };
 
 class VehicleLoop {
@@ -101,7 +129,7 @@ class VehicleLoop {
 
   /// Lets a helm drive mode and setpoints each cycle (nullptr: apply() only). The helm starts at
   /// the first cycle unless it has started already.
-  void set_helm(std::shared_ptr<Helm> helm) noexcept { helm_ = std::move(helm); }
+  void set_helm(std::shared_ptr<Helm> helm) noexcept;
   const std::shared_ptr<Helm>& helm() const noexcept { return helm_; }
 
   // ---- navigation (settings.navigation) ----
@@ -114,6 +142,23 @@ class VehicleLoop {
   /// Fuses one poll's readings (predict on the IMU sample, then the aiding updates). Does nothing
   /// before navigation is initialised. noexcept, no allocation.
   void fuse(const SensorReadings& readings) noexcept;
+
+  // ---- vehicle health ----
+  /// Thruster telemetry: the force each thruster gives now, N (one per thruster, signed along its
+  /// thrust direction). noexcept, no allocation; a wrong size is ignored.
+  void report_thrust(const Eigen::VectorXd& forces_N, double time_s) noexcept;
+  /// A thruster's health as the vehicle reports it (an ESC fault flag): false stops its use at once.
+  /// noexcept; an index out of range is ignored.
+  void set_thruster_health(int thruster, bool healthy, double time_s) noexcept;
+  /// Thrusters declared failed, in order (at most one entry per thruster while it stays failed).
+  const std::vector<ThrusterFailure>& thruster_failures() const noexcept { return failures_; }
+  /// The watchdog's trip since reset() or set_helm (the check's reason, or nullptr) and its time.
+  /// It trips once: the fail state's own transitions then run their course.
+  const char* health_trip() const noexcept { return health_trip_; }
+  double health_trip_time_s() const noexcept { return health_trip_time_s_; }
+  /// Why all thrust was stopped (nullptr: it was not) and when.
+  const char* thrust_stopped() const noexcept { return stopped_reason_; }
+  double thrust_stopped_time_s() const noexcept { return stopped_time_s_; }
 
   // ---- commands from outside the loop ----
   /// Switches mode and sets setpoints now (without a helm these are what the controller tracks).
@@ -161,6 +206,15 @@ class VehicleLoop {
   CycleOutput out_;
   LoopNavigationCounts nav_counts_;
   int cycle_rejections_ = 0;
+  HealthWatchdog watchdog_;
+  const char* health_trip_ = nullptr;
+  double health_trip_time_s_ = kNaN;
+  Eigen::VectorXd suspect_since_s_;        ///< per thruster: since when it under-delivers (NaN: not)
+  std::vector<char> declared_failed_;
+  std::vector<ThrusterFailure> failures_;  ///< capacity: one per thruster
+  AllocationResult stopped_;               ///< the output while thrust is stopped (sized at construction)
+  const char* stopped_reason_ = nullptr;
+  double stopped_time_s_ = kNaN;
   std::string end_state_;
   double end_after_s_ = 0.0;
 };
