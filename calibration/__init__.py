@@ -20,8 +20,8 @@ from .metrics import curve_figures, data_dead_band, figures_frame, polyfit_curve
 from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataError,
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
                       read_thrust_data, read_thrust_xlsx, table_from_arrays)
-from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_thruster,
-                      write_curve_yaml)
+from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_section,
+                      update_vehicle_thruster, write_curve_yaml)
 
 __all__ = [
     "COMMAND_UNITS", "FORCE_UNITS", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
@@ -30,5 +30,5 @@ __all__ = [
     "fit_thrust", "fit_thrust_table",
     "format_curve_block", "make_options", "normalize_command_unit", "normalize_force_unit",
     "polyfit_curve", "polynomial_force", "read_thrust_csv", "read_thrust_data", "read_thrust_xlsx",
-    "table_from_arrays", "table_voltages", "update_vehicle_thruster", "write_curve_yaml",
+    "table_from_arrays", "table_voltages", "update_vehicle_section", "update_vehicle_thruster", "write_curve_yaml",
 ]

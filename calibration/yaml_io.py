@@ -1,5 +1,6 @@
-"""Writing thrust-curve blocks: a stand-alone ``curve.yaml`` and an in-place update of one thruster
-of a vehicle YAML that keeps every other byte of the file (comments and formatting included).
+"""Writing vehicle YAML in place: a thrust-curve block (a stand-alone ``curve.yaml``, or one
+thruster's block in a vehicle file) and the values of a top-level section (``hydrodynamics``, as
+identified from logs), keeping every other byte of the file (comments and formatting included).
 
 The in-place edit is textual: PyYAML's composer locates the thruster's ``thrust_curve`` key and
 value in the text; only that span is replaced, and the result is verified by loading it with
@@ -84,14 +85,7 @@ def write_curve_yaml(path: PathLike, spec: ThrustCurveSpec, comments: Sequence[s
 
 def _thruster_curve_span(text: str, thruster: str, where: str):
     """(start, end, key column) offsets of `thrust_curve: <value>` of that thruster in `text`."""
-    try:
-        root = yaml.compose(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f"line {mark.line + 1}" if mark is not None else "(unreadable)"
-        raise ValueError(f"{where} = {at}: expected valid YAML ({getattr(err, 'problem', err)})") from None
-    if not isinstance(root, yaml.MappingNode):
-        raise ValueError(f"{where} = (not a mapping): expected a vehicle YAML")
+    root = _compose_root(text, where)
     thrusters = next((v for k, v in root.value if k.value == "thrusters"), None)
     if not isinstance(thrusters, yaml.SequenceNode):
         raise ValueError(f"{where}: thrusters = (missing): expected a list of thrusters")
@@ -135,21 +129,99 @@ def update_vehicle_thruster(vehicle: PathLike, thruster: str, spec: ThrustCurveS
     if "\r\n" in text:
         block = block.replace("\n", "\r\n")
     new = text[:start] + block + text[end:]
-    target = Path(out) if out is not None else path
-    fd, tmp = tempfile.mkstemp(prefix=".fit-thrust-", suffix=".yaml", dir=str(target.parent))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(new)
-        vehicle_obj = load_vehicle(tmp)
+
+    def check(vehicle_obj) -> None:
         got = next(t for t in vehicle_obj.thrusters if t.name == thruster).thrust_curve
         if not _same_spec(got, spec):
             raise ValueError(f"{path}: thrusters[{thruster}].thrust_curve = (written block): "
                              "expected it to load back as the fitted curve")
+
+    _write_checked(new, Path(out) if out is not None else path, check)
+    return new
+
+
+def _write_checked(text: str, target: Path, check) -> None:
+    """Writes ``text`` to ``target`` atomically after ``check(load_vehicle(text))`` passes."""
+    fd, tmp = tempfile.mkstemp(prefix=".mvp-gnc-", suffix=".yaml", dir=str(target.parent))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+        check(load_vehicle(tmp))
         os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _compose_root(text: str, where: str):
+    try:
+        root = yaml.compose(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f"line {mark.line + 1}" if mark is not None else "(unreadable)"
+        raise ValueError(f"{where} = {at}: expected valid YAML ({getattr(err, 'problem', err)})") from None
+    if not isinstance(root, yaml.MappingNode):
+        raise ValueError(f"{where} = (not a mapping): expected a vehicle YAML")
+    return root
+
+
+#: First line of the comment block ``update_vehicle_section`` writes above the section it changed.
+MARK = "# --- written by mvp-gnc"
+
+
+def update_vehicle_section(vehicle: PathLike, section: str, values: dict, comments: Sequence[str] = (),
+                           out: Optional[PathLike] = None, check=None) -> str:
+    """Replaces the values of keys of a top-level mapping ``section`` of a vehicle YAML (e.g.
+    ``hydrodynamics``: ``{"added_mass": [...], ...}``, each a list or a list of lists written in flow
+    style), keeping every other byte of the file; a comment block (``comments``, below a
+    ``# --- written by mvp-gnc`` line, replacing an earlier such block) goes just above the section
+    key. Writes ``out`` (default: in place) after the result loads with ``mvp_gnc.load_vehicle``
+    and passes ``check(vehicle)``. Returns the text."""
+    path = Path(vehicle)
+    text = path.read_bytes().decode("utf-8")
+    root = _compose_root(text, str(path))
+    node = next(((k, v) for k, v in root.value if k.value == section), None)
+    if node is None or not isinstance(node[1], yaml.MappingNode):
+        raise ValueError(f"{path}: {section} = (missing): expected a mapping to update")
+    spans = []
+    entries = {k.value: (k, v) for k, v in node[1].value}
+    for key, value in values.items():
+        if key not in entries:
+            raise ValueError(f"{path}: {section}.{key} = (missing): expected the key to replace")
+        k, v = entries[key]
+        body = text[v.start_mark.index:v.end_mark.index]
+        lines = body.splitlines(keepends=True)  # a block value's end runs to the next token
+        while len(lines) > 1 and (not lines[-1].strip() or lines[-1].lstrip().startswith("#")):
+            lines.pop()
+        end = v.start_mark.index + len("".join(lines).rstrip("\r\n"))
+        if value and isinstance(value[0], (list, tuple)):
+            flow = "[" + ", ".join(_list(row) for row in value) + "]"
+        else:
+            flow = _list(value)
+        spans.append((v.start_mark.index, end, flow))
+    new = text
+    for start, end, flow in sorted(spans, reverse=True):
+        new = new[:start] + flow + new[end:]
+    # The comment block above the section key (an earlier one replaced).
+    key_start = node[0].start_mark.index
+    line_start = new.rfind("\n", 0, key_start) + 1
+    before = new[:line_start].splitlines(keepends=True)
+    old_block = 0
+    for i in range(len(before) - 1, -1, -1):
+        if before[i].startswith(MARK):
+            old_block = len(before) - i
+            break
+        if not before[i].startswith("#"):
+            break
+    if old_block:
+        before = before[:len(before) - old_block]
+    nl = "\r\n" if "\r\n" in text else "\n"
+    block = "".join(f"# {c}{nl}" if c else f"#{nl}" for c in comments)
+    if comments:
+        block = f"{MARK} ({section}){nl}" + block
+    new = "".join(before) + block + new[line_start:]
+    _write_checked(new, Path(out) if out is not None else path, check or (lambda v: None))
     return new
 
 

@@ -6,8 +6,9 @@ modules on one row may not include each other):
 
     core < actuators < config < sensors < {allocation, control, navigation, guidance, simulation} < runtime
 
-The offline tools (calibration, reference) may include any vehicle module, and no vehicle module may
-include them. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
+The offline tools (calibration, reference, tuning) may include any vehicle module, and no vehicle
+module may include them; tuning sits above calibration (it shares calibration's robust-loss choice),
+the other tools do not include each other. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
 (tests and bindings may include anything). Prints one line per violation,
 ``file:line: module A includes module B (not below it)``, and exits 1 if there is any.
 
@@ -34,8 +35,10 @@ RANKS = {
     "runtime": 5,
 }
 # Offline tools: above every vehicle module; nothing in the vehicle build includes them.
-TOOLS = {"calibration", "reference"}
+TOOLS = {"calibration", "reference", "tuning"}
 TOOL_RANK = max(RANKS.values()) + 1
+# Tools that may include other tools: tool -> the tools below it.
+TOOLS_BELOW = {"tuning": {"calibration"}}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/')
 
@@ -68,7 +71,8 @@ def violations(root: Path) -> list[str]:
                     continue
                 other = m.group(1)
                 theirs = rank(other)
-                if theirs is None or theirs >= own or (other in TOOLS and module in TOOLS):
+                tool_ok = other in TOOLS_BELOW.get(module, set())
+                if theirs is None or (not tool_ok and (theirs >= own or (other in TOOLS and module in TOOLS))):
                     out.append(f"{rel}:{number}: module {module} includes module {other} (not below it)")
     return out
 

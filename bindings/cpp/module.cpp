@@ -16,6 +16,9 @@ void bind_navigation(py::module_& m);
 #ifdef MVP_HAVE_CALIBRATION
 void bind_calibration(py::module_& m);
 #endif
+#ifdef MVP_HAVE_TUNING
+void bind_tuning(py::module_& m);
+#endif
 #ifdef MVP_HAVE_REFERENCE
 void bind_reference(py::module_& m);
 #endif
@@ -38,6 +41,12 @@ PYBIND11_MODULE(_core, m) {
   m.attr("HAVE_CALIBRATION") = true;
 #else
   m.attr("HAVE_CALIBRATION") = false;
+#endif
+#ifdef MVP_HAVE_TUNING
+  bind_tuning(m);
+  m.attr("HAVE_TUNING") = true;
+#else
+  m.attr("HAVE_TUNING") = false;
 #endif
 #ifdef MVP_HAVE_REFERENCE
   bind_reference(m);

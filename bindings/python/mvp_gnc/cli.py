@@ -277,6 +277,12 @@ def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
         pass
     else:
         registrars.append(calibration_cli.register)
+    try:
+        from .tuning import cli as tuning_cli
+    except ImportError:
+        pass
+    else:
+        registrars.append(tuning_cli.register)
     return registrars
 
 

@@ -1,0 +1,466 @@
+"""Log readers: the project's own logs (CSV/Parquet of ``mvp-gnc sim``, docs/log_format.md) and
+``rostopic echo -p`` CSV files described by a small mapping YAML, aligned onto one uniform time base.
+
+>>> from mvp_gnc.analysis import logs
+>>> sig = logs.read_project_log("log.csv", vehicle)                            # doctest: +SKIP
+>>> sig = logs.read_mapped("navigation_state_0.csv", logs.load_mapping("map.yaml"))  # doctest: +SKIP
+
+Every reader returns :class:`Signals`: on a uniform grid, the pose (x y z NED, m; roll pitch yaw ZYX,
+rad), the body velocities (u v w p q r, FRD; m/s, rad/s) and the commanded body wrench (X Y Z K M N;
+N, N m), a validity mask and the gaps found. Alignment rules (docs/log_readers.md):
+
+- the grid runs over the time every stream covers, at ``rate_Hz`` (a project log keeps its own
+  control period);
+- continuous signals (pose, velocity, rates) are interpolated linearly (angles unwrapped first);
+- commands are held by their sender until the next one (zero-order hold): a grid sample is the
+  command's mean over the grid cell [t - dt/2, t + dt/2), so a model that interpolates the samples
+  linearly sees no extra half-cell delay;
+- a stream interval longer than ``gap_factor`` times the larger of its median period and the grid
+  period is a gap: the grid samples inside it are invalid and the gap is reported.
+
+Bad input (missing file, unknown stream or field, non-monotone time, a constant signal) raises
+:class:`LogError` whose message names it, in the form ``where = value: what was expected``.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import yaml
+
+PathLike = Union[str, Path]
+
+#: Pose and velocity column names, DOF order (DESIGN.md).
+POSE = ("x", "y", "z", "roll", "pitch", "yaw")
+VELOCITY = ("u", "v", "w", "p", "q", "r")
+#: Below this standard deviation (SI units: m, rad, m/s, rad/s, N, N m) a signal is constant.
+CONSTANT_STD = 1e-5
+#: A stream interval longer than this many median periods is a gap.
+GAP_FACTOR = 3.0
+
+
+class LogError(ValueError):
+    """A log or mapping that cannot be read as asked; the message names the file and field."""
+
+
+@dataclasses.dataclass
+class Signals:
+    """Aligned log signals on one uniform time base (N samples, period ``dt_s``).
+
+    time_s: (N,) s from the log's time origin; pose: (N, 6) x y z (NED, m), roll pitch yaw (ZYX,
+    rad); velocity: (N, 6) body u v w (m/s) p q r (rad/s); wrench: (N, 6) commanded body wrench
+    (N, N m); valid: (N,) False inside gaps; mode: (N,) control-mode names or None; gaps: (start,
+    end) s of each gap; source: where it came from; notes: what the reader assumed.
+    """
+
+    time_s: np.ndarray
+    pose: np.ndarray
+    velocity: np.ndarray
+    wrench: np.ndarray
+    valid: np.ndarray
+    source: str
+    mode: Optional[np.ndarray] = None
+    gaps: list = dataclasses.field(default_factory=list)
+    notes: list = dataclasses.field(default_factory=list)
+
+    @property
+    def dt_s(self) -> float:
+        return float(self.time_s[1] - self.time_s[0])
+
+    def __len__(self) -> int:
+        return int(self.time_s.shape[0])
+
+    def check(self, dofs: Sequence[str]) -> None:
+        """Raises LogError when a signal identification of ``dofs`` needs is constant."""
+        for d in dofs:
+            j = VELOCITY.index(d)
+            for name, arr in ((f"velocity.{d}", self.velocity[:, j]), (f"wrench.{d}", self.wrench[:, j])):
+                x = arr[self.valid]
+                if x.size == 0 or float(np.std(x)) < CONSTANT_STD:
+                    raise LogError(f"{self.source}: {name} = constant {float(np.mean(x)) if x.size else 'empty'}"
+                                   f": expected a signal that varies (std >= {CONSTANT_STD}) to identify {d}")
+
+
+# ---- tables -----------------------------------------------------------------------------------
+
+def read_table(path: PathLike) -> dict:
+    """A CSV (header row) or Parquet file as ``{column: array}``; numeric columns as float64,
+    others as object arrays. Raises LogError naming the file when it cannot be read."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"file = {path}: expected an existing log file")
+    if path.suffix == ".parquet":
+        try:
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise LogError(f"file = {path}: reading Parquet needs pyarrow (pip install pyarrow)") from None
+        table = pq.read_table(str(path))
+        out = {}
+        for name in table.column_names:
+            col = table.column(name).to_numpy(zero_copy_only=False)
+            out[name] = col.astype(float) if col.dtype.kind in "biuf" else col.astype(object)
+        return out
+    with path.open(newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise LogError(f"file = {path}: expected a header row")
+    header, body = rows[0], rows[1:]
+    out = {}
+    for j, name in enumerate(header):
+        col = [r[j] if j < len(r) else "" for r in body]
+        try:
+            out[name] = np.array([float(x) if x != "" else math.nan for x in col], dtype=float)
+        except ValueError:
+            out[name] = np.array(col, dtype=object)
+    return out
+
+
+def _column(table: Mapping[str, np.ndarray], name: str, where: str) -> np.ndarray:
+    if name not in table:
+        known = ", ".join(list(table)[:12]) + (", ..." if len(table) > 12 else "")
+        raise LogError(f"{where} = {name}: no such column (columns: {known})")
+    col = table[name]
+    if col.dtype == object:
+        raise LogError(f"{where} = {name}: expected a numeric column")
+    return col
+
+
+def _time(table: Mapping[str, np.ndarray], name: str, scale: float, where: str) -> np.ndarray:
+    t = _column(table, name, where) * scale
+    if not np.all(np.isfinite(t)):
+        k = int(np.argmin(np.isfinite(t)))
+        raise LogError(f"{where}: {name}[{k}] = {t[k]}: expected a finite time")
+    d = np.diff(t)
+    if np.any(d <= 0):
+        k = int(np.argmax(d <= 0)) + 1
+        raise LogError(f"{where}: {name}[{k}] = {t[k]!r}: time must increase (previous {t[k - 1]!r})")
+    return t
+
+
+# ---- resampling -------------------------------------------------------------------------------
+
+def _interp(t_grid: np.ndarray, t: np.ndarray, y: np.ndarray, angle: bool = False) -> np.ndarray:
+    if angle:
+        out = np.interp(t_grid, t, np.unwrap(y))
+        return (out + np.pi) % (2 * np.pi) - np.pi
+    return np.interp(t_grid, t, y)
+
+
+def _cell_mean(t_grid: np.ndarray, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Mean over [t_k - dt/2, t_k + dt/2) of the zero-order hold of (t, y) (held before t[0] too)."""
+    dt = t_grid[1] - t_grid[0]
+    # Cumulative integral of the held signal at the sample times, then at any time by linearity.
+    seg = np.diff(t) * y[:-1]
+    cum = np.concatenate(([0.0], np.cumsum(seg)))
+
+    def integral(s: np.ndarray) -> np.ndarray:
+        k = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 1)
+        return cum[k] + (s - t[k]) * y[k]
+
+    return (integral(t_grid + dt / 2) - integral(t_grid - dt / 2)) / dt
+
+
+def _gaps(t: np.ndarray, factor: float, grid_dt: float = 0.0) -> list:
+    """Intervals longer than factor x max(the stream's median period, the grid period)."""
+    d = np.diff(t)
+    if d.size == 0:
+        return []
+    limit = factor * max(float(np.median(d)), grid_dt)
+    return [(float(t[k]), float(t[k + 1])) for k in np.nonzero(d > limit)[0]]
+
+
+def _euler_rates_to_body(rpy: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """ω = T(η)⁻¹ η̇ (Fossen's ZYX Euler-rate map inverted), rows of (roll, pitch, yaw)."""
+    phi, theta = rpy[:, 0], rpy[:, 1]
+    dphi, dtheta, dpsi = rates.T
+    p = dphi - np.sin(theta) * dpsi
+    q = np.cos(phi) * dtheta + np.sin(phi) * np.cos(theta) * dpsi
+    r = -np.sin(phi) * dtheta + np.cos(phi) * np.cos(theta) * dpsi
+    return np.column_stack([p, q, r])
+
+
+def _world_to_body(rpy: np.ndarray, v_world: np.ndarray) -> np.ndarray:
+    """v_b = R(η)ᵀ v_n with R the ZYX rotation body → NED."""
+    cf, sf = np.cos(rpy[:, 0]), np.sin(rpy[:, 0])
+    ct, st = np.cos(rpy[:, 1]), np.sin(rpy[:, 1])
+    cp, sp = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
+    r = np.empty((len(rpy), 3, 3))
+    r[:, 0, 0] = cp * ct
+    r[:, 0, 1] = cp * st * sf - sp * cf
+    r[:, 0, 2] = cp * st * cf + sp * sf
+    r[:, 1, 0] = sp * ct
+    r[:, 1, 1] = sp * st * sf + cp * cf
+    r[:, 1, 2] = sp * st * cf - cp * sf
+    r[:, 2, 0] = -st
+    r[:, 2, 1] = ct * sf
+    r[:, 2, 2] = ct * cf
+    return np.einsum("nji,nj->ni", r, v_world)
+
+
+# ---- the project's own logs -------------------------------------------------------------------
+
+def read_project_log(path: PathLike, vehicle: Any, *, state: str = "est", wrench: str = "commands") -> Signals:
+    """A log written by ``mvp-gnc sim`` / ``SimLog.to_csv`` / ``to_parquet`` (docs/log_format.md).
+
+    state: ``"est"`` (what a real vehicle logs: the navigation estimate, the default) or ``"true"``
+    (the simulator's truth; only when told). wrench: ``"commands"`` (the logged thruster commands
+    through each thruster's thrust curve and the thruster geometry, fixed thrusters) or
+    ``"achieved"`` (the ``tau_achieved`` body rows). The commands are held over each control cycle
+    (module docstring: cell means). vehicle: the ``mvp_gnc.Vehicle`` that flew the log.
+    """
+    from .. import ThrustCurve
+
+    where = str(path)
+    if state not in ("est", "true"):
+        raise LogError(f"state = {state}: expected 'est' or 'true'")
+    if wrench not in ("commands", "achieved"):
+        raise LogError(f"wrench = {wrench}: expected 'commands' or 'achieved'")
+    table = read_table(path)
+    t = _time(table, "time_s", 1.0, where)
+    if len(t) < 4:
+        raise LogError(f"{where}: time_s = {len(t)} rows: expected at least 4")
+    if f"{state}.u" not in table:
+        hint = " (the run had no navigation: use mvp-gnc sim --nav ekf, or state='true')" if state == "est" else ""
+        raise LogError(f"{where}: {state}.u = (missing): expected the {state}.* columns{hint}")
+    pose = np.column_stack([_column(table, f"{state}.{d}", where) for d in POSE])
+    vel = np.column_stack([_column(table, f"{state}.{d}", where) for d in VELOCITY])
+    if wrench == "achieved":
+        tau = np.column_stack([_column(table, f"tau_achieved.{d}", where) for d in VELOCITY])
+    else:
+        tau = np.zeros((len(t), 6))
+        for k, th in enumerate(vehicle.thrusters):
+            if th.kind.name != "fixed":
+                raise LogError(f"{where}: thrusters[{k}] = {th.name} (articulated): wrench='commands' "
+                               "handles fixed thrusters; use wrench='achieved'")
+            u = _column(table, f"command.{th.name}", where)
+            force = np.asarray(ThrustCurve(th.thrust_curve).force(u), dtype=float)
+            d = np.asarray(th.direction, dtype=float)
+            r = np.asarray(th.pose.position_m, dtype=float)
+            tau += np.outer(force, np.concatenate([d, np.cross(r, d)]))
+    dt = float(np.median(np.diff(t)))
+    grid = t[0] + dt * np.arange(len(t))
+    if np.max(np.abs(grid - t)) > 1e-6 * max(1.0, dt):  # not uniform: resample
+        grid = np.arange(t[0], t[-1] + 1e-9, dt)
+        pose = np.column_stack([_interp(grid, t, pose[:, j], angle=j >= 3) for j in range(6)])
+        vel = np.column_stack([np.interp(grid, t, vel[:, j]) for j in range(6)])
+    tau = np.column_stack([_cell_mean(grid, t, tau[:, j]) for j in range(6)])
+    gaps = _gaps(t, GAP_FACTOR)
+    mode = None
+    if "mode" in table and table["mode"].dtype == object and len(grid) == len(t):
+        mode = table["mode"]
+    notes = [f"state from {state}.* columns", f"wrench from {wrench}"]
+    return Signals(grid - t[0], pose, vel, tau, _valid(grid, gaps), where, mode, gaps, notes)
+
+
+def _valid(grid: np.ndarray, gaps: Sequence) -> np.ndarray:
+    ok = np.ones(len(grid), dtype=bool)
+    for a, b in gaps:
+        ok &= ~((grid > a) & (grid < b))
+    return ok
+
+
+# ---- rostopic echo -p CSV with a mapping --------------------------------------------------------
+
+_SIGNALS = {"position": 3, "attitude": 3, "velocity": 3, "rates": 3, "wrench": 6}
+_FRAMES = {"position": ("ned",), "attitude": ("euler_zyx",), "velocity": ("world", "body"),
+           "rates": ("body", "euler"), "wrench": ("body",)}
+_TOP_KEYS = {"format", "time", "time_unit", "rate_Hz", "gap_factor", "streams", "signals"}
+_TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+@dataclasses.dataclass
+class Mapping_:
+    """A parsed mapping YAML (load_mapping)."""
+
+    streams: dict          # name -> {"file": pattern, "time": column}
+    signals: dict          # name -> {"stream", "fields", "frame"} or {"derive": "attitude"}
+    time_unit: float = 1e-9
+    rate_Hz: float = 20.0
+    gap_factor: float = GAP_FACTOR
+    source: str = "<mapping>"
+
+
+def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
+    """Reads and checks a mapping (YAML file or dict), strictly: unknown keys are errors.
+
+    Keys: ``format: rostopic_csv``; ``time_unit`` (ns, us, ms, s; default ns); ``rate_Hz`` of the
+    grid (default 20); ``gap_factor`` (default 3); ``streams``: name -> ``{file: PATTERN, time:
+    COLUMN[, retime: uniform]}`` (``retime: uniform``: the sender publishes at a fixed rate but
+    the times are receipts that come in bursts; they are replaced by a uniform spacing over the
+    same span, which assumes no message was lost) (PATTERN with ``{suffix}``: the part of the given file's name after the first stream's
+    prefix, so ``navigation_state{suffix}`` and ``wrench{suffix}`` pair ``navigation_state_3.csv``
+    with ``wrench_3.csv``); ``signals``: position, attitude, velocity, wrench (required) and rates,
+    each ``{stream, fields: [...], frame}`` (frames: position ned; attitude euler_zyx; velocity world
+    or body; rates body or euler; wrench body), or rates ``{derive: attitude}`` (differentiated).
+    """
+    where = "mapping"
+    if not isinstance(spec, Mapping):
+        where = str(spec)
+        try:
+            spec = yaml.safe_load(Path(spec).read_text(encoding="utf-8"))
+        except OSError as err:
+            raise LogError(f"mapping = {where}: cannot read ({err.strerror})") from None
+    if not isinstance(spec, Mapping):
+        raise LogError(f"{where} = {type(spec).__name__}: expected a mapping")
+    unknown = set(spec) - _TOP_KEYS
+    if unknown:
+        raise LogError(f"{where}.{sorted(unknown)[0]} = {spec[sorted(unknown)[0]]!r}: unknown key "
+                       f"(expected {', '.join(sorted(_TOP_KEYS))})")
+    if spec.get("format", "rostopic_csv") != "rostopic_csv":
+        raise LogError(f"{where}.format = {spec['format']}: expected rostopic_csv")
+    unit = spec.get("time_unit", "ns")
+    if unit not in _TIME_UNITS:
+        raise LogError(f"{where}.time_unit = {unit}: expected one of {', '.join(_TIME_UNITS)}")
+    rate = float(spec.get("rate_Hz", 20.0))
+    if not rate > 0:
+        raise LogError(f"{where}.rate_Hz = {rate}: must be > 0")
+    streams = spec.get("streams")
+    if not isinstance(streams, Mapping) or not streams:
+        raise LogError(f"{where}.streams = {streams!r}: expected name: {{file, time}} entries")
+    parsed_streams = {}
+    for name, s in streams.items():
+        if not isinstance(s, Mapping) or set(s) - {"file", "time", "retime"} or "file" not in s:
+            raise LogError(f"{where}.streams.{name} = {s!r}: expected {{file: PATTERN, time: COLUMN"
+                           "[, retime: uniform]}")
+        retime = s.get("retime", "none")
+        if retime not in ("none", "uniform"):
+            raise LogError(f"{where}.streams.{name}.retime = {retime}: expected none or uniform")
+        parsed_streams[str(name)] = {"file": str(s["file"]), "time": str(s.get("time", "%time")),
+                                     "retime": retime}
+    signals = spec.get("signals")
+    if not isinstance(signals, Mapping):
+        raise LogError(f"{where}.signals = {signals!r}: expected the signal entries")
+    parsed = {}
+    for name, s in signals.items():
+        path = f"{where}.signals.{name}"
+        if name not in _SIGNALS:
+            raise LogError(f"{path} = {s!r}: unknown signal (expected {', '.join(_SIGNALS)})")
+        if not isinstance(s, Mapping):
+            raise LogError(f"{path} = {s!r}: expected {{stream, fields, frame}}")
+        if name == "rates" and "derive" in s:
+            if s["derive"] != "attitude" or set(s) != {"derive"}:
+                raise LogError(f"{path}.derive = {s.get('derive')!r}: expected 'attitude' (alone)")
+            parsed[name] = {"derive": "attitude"}
+            continue
+        extra = set(s) - {"stream", "fields", "frame"}
+        if extra:
+            raise LogError(f"{path}.{sorted(extra)[0]} = {s[sorted(extra)[0]]!r}: unknown key")
+        if s.get("stream") not in parsed_streams:
+            raise LogError(f"{path}.stream = {s.get('stream')!r}: unknown stream "
+                           f"(streams: {', '.join(parsed_streams)})")
+        fields = s.get("fields")
+        if not isinstance(fields, Sequence) or isinstance(fields, str) or len(fields) != _SIGNALS[name]:
+            raise LogError(f"{path}.fields = {fields!r}: expected {_SIGNALS[name]} field names")
+        frame = s.get("frame", _FRAMES[name][0])
+        if frame not in _FRAMES[name]:
+            raise LogError(f"{path}.frame = {frame}: expected one of {', '.join(_FRAMES[name])}")
+        parsed[name] = {"stream": s["stream"], "fields": [str(f) for f in fields], "frame": frame}
+    for name in ("position", "attitude", "velocity", "wrench"):
+        if name not in parsed:
+            raise LogError(f"{where}.signals.{name} = (missing): required")
+    if "rates" not in parsed:
+        parsed["rates"] = {"derive": "attitude"}
+    return Mapping_(parsed_streams, parsed, _TIME_UNITS[unit], rate,
+                    float(spec.get("gap_factor", GAP_FACTOR)), where)
+
+
+def stream_files(path: PathLike, mapping: Mapping_) -> dict:
+    """The file of each stream for a log given by its first stream's file (mapping ``{suffix}``)."""
+    path = Path(path)
+    first = next(iter(mapping.streams.values()))["file"]
+    prefix, _, rest = first.partition("{suffix}")
+    name = path.name
+    if not name.startswith(prefix) or (rest and not name.endswith(rest)):
+        raise LogError(f"file = {path}: expected a name matching the first stream's pattern {first!r}")
+    suffix = name[len(prefix):len(name) - len(rest) if rest else None]
+    return {s: path.parent / spec["file"].format(suffix=suffix) for s, spec in mapping.streams.items()}
+
+
+def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
+    """A ``rostopic echo -p`` CSV log (one file per topic) as Signals, per ``mapping``."""
+    files = stream_files(path, mapping)
+    tables, times = {}, {}
+    for s, f in files.items():
+        tables[s] = read_table(f)
+        times[s] = _time(tables[s], mapping.streams[s]["time"], mapping.time_unit, str(f))
+        if mapping.streams[s]["retime"] == "uniform":  # a fixed-rate sender, received in bursts
+            times[s] = np.linspace(times[s][0], times[s][-1], len(times[s]))
+    origin = max(t[0] for t in times.values())
+    end = min(t[-1] for t in times.values())
+    if not end - origin > 4.0 / mapping.rate_Hz:
+        raise LogError(f"{path}: streams = {', '.join(files)}: expected overlapping times "
+                       f"(common span {end - origin:.3g} s)")
+    dt = 1.0 / mapping.rate_Hz
+    grid = origin + dt * np.arange(int(math.floor((end - origin) / dt + 1e-9)) + 1)
+    gaps = sorted(g for t in times.values() for g in _gaps(t, mapping.gap_factor, dt))
+
+    def fields(name: str) -> tuple:
+        spec = mapping.signals[name]
+        s = spec["stream"]
+        cols = []
+        for k, f in enumerate(spec["fields"]):
+            col = _column(tables[s], f, f"{files[s]}: {mapping.source}.signals.{name}.fields[{k}]")
+            ok = np.isfinite(col)
+            # A measured velocity or rate that never changes is a dead or empty field (the
+            # identification checks the wrench rows it uses itself: an unused row may be 0).
+            if name in ("velocity", "rates") and (not np.any(ok) or float(np.std(col[ok])) < CONSTANT_STD):
+                raise LogError(f"{files[s]}: {mapping.source}.signals.{name}.fields[{k}] = {f}: constant "
+                               f"(std < {CONSTANT_STD}): expected a measured signal")
+            cols.append(col)
+        return times[s], np.column_stack(cols), spec["frame"]
+
+    t, pos, _ = fields("position")
+    position = np.column_stack([np.interp(grid, t, pos[:, j]) for j in range(3)])
+    t, att, _ = fields("attitude")
+    attitude = np.column_stack([_interp(grid, t, att[:, j], angle=True) for j in range(3)])
+    t, vel, frame = fields("velocity")
+    velocity = np.column_stack([np.interp(grid, t, vel[:, j]) for j in range(3)])
+    notes = []
+    if frame == "world":
+        velocity = _world_to_body(attitude, velocity)
+        notes.append("velocity rotated from the world (NED) frame to the body frame")
+    if "derive" in mapping.signals["rates"]:
+        unwrapped = np.unwrap(attitude, axis=0)
+        rates = _euler_rates_to_body(attitude, np.gradient(unwrapped, dt, axis=0))
+        notes.append("body rates differentiated from the attitude (central differences)")
+    else:
+        t, w, frame = fields("rates")
+        rates = np.column_stack([np.interp(grid, t, w[:, j]) for j in range(3)])
+        if frame == "euler":
+            rates = _euler_rates_to_body(attitude, rates)
+    t, tau, _ = fields("wrench")
+    wrench = np.column_stack([_cell_mean(grid, t, tau[:, j]) for j in range(6)])
+    notes.append("wrench: commanded, held between messages (cell means)")
+    pose = np.column_stack([position, attitude])
+    return Signals(grid - origin, pose, np.column_stack([velocity, rates]), wrench,
+                   _valid(grid, gaps), str(path), None, [(a - origin, b - origin) for a, b in gaps], notes)
+
+
+def read_log(path: PathLike, vehicle: Any, mapping: Optional[Mapping_] = None, **kwargs: Any) -> Signals:
+    """read_mapped when a mapping is given, else read_project_log (kwargs: state, wrench)."""
+    if mapping is not None:
+        return read_mapped(path, mapping)
+    return read_project_log(path, vehicle, **kwargs)
+
+
+def best_lag(time_s: np.ndarray, x: np.ndarray, y: np.ndarray, max_lag_s: float) -> tuple:
+    """(lag_s, correlation): the shift of y behind x (y(t) ~ x(t - lag)) that maximises their
+    normalised cross-correlation, over |lag| <= max_lag_s, on a uniform time base."""
+    dt = float(time_s[1] - time_s[0])
+    x = (x - x.mean()) / (x.std() or 1.0)
+    y = (y - y.mean()) / (y.std() or 1.0)
+    n = len(x)
+    best = (0.0, -np.inf)
+    for k in range(-int(max_lag_s / dt), int(max_lag_s / dt) + 1):
+        if k >= 0:
+            c = float(np.dot(x[:n - k], y[k:]) / (n - k))
+        else:
+            c = float(np.dot(x[-k:], y[:n + k]) / (n + k))
+        if c > best[1]:
+            best = (k * dt, c)
+    return best

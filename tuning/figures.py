@@ -1,0 +1,121 @@
+"""Sim-to-sim figures of the identification: logs made by the project's simulator (closed loop,
+sensor noise and the EKF on, random setpoint steps), identified from the estimated state and the
+thruster commands, compared with the simulator's own parameters.
+
+``python -m mvp_gnc.tuning.figures [--seeds 10]`` prints, per vehicle and DOF, the worst relative
+error over the seeds of the inertia and of the damping force at two speeds, and the time per fit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from .. import load_vehicle
+from ..analysis.logs import VELOCITY, read_project_log
+from .identify import damping_force, identify
+
+#: Per vehicle: the velocity-capable control mode, the DOFs stepped (setpoint ranges, SI) and the
+#: two speeds at which the damping force is compared.
+CASES = {
+    "alpha": {"mode": "flight", "hold": {"z": 3.0, "pitch": 0.0},
+              "steps": {"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}, "groups": [["u"], ["r"]],
+              "speeds": {"u": (0.5, 1.2), "r": (0.1, 0.3)}},
+    "bluerov2_heavy": {"mode": "velocity", "hold": {"roll": 0.0, "pitch": 0.0},
+                       "steps": {"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3), "r": (-0.5, 0.5)},
+                       "groups": [["u"], ["v"], ["w"], ["r"]],
+                       "speeds": {"u": (0.2, 0.5), "v": (0.15, 0.3), "w": (0.1, 0.25), "r": (0.15, 0.4)}},
+}
+
+
+def excitation_log(vehicle, case: dict, seed: int, duration_s: float = 240.0, hold_s: float = 6.0):
+    """A closed-loop log with random setpoint steps every ``hold_s`` (uniform levels in each DOF's
+    range, independent between DOFs), EKF navigation with the vehicle's sensors (seed ``seed``)."""
+    from .. import sim
+
+    rng = np.random.default_rng(seed)
+    events = [sim.Event(0.0, case["mode"], dict(case["hold"]))]
+    t = 2.0
+    while t < duration_s:
+        h = float(rng.uniform(0.6, 1.4) * hold_s)
+        events.append(sim.Event(t, None, {d: float(rng.uniform(*r)) for d, r in case["steps"].items()}))
+        t += h
+    state = np.zeros(12)
+    state[2] = case["hold"].get("z", 3.0)
+    return sim.run(vehicle, duration_s, events=events, mode=case["mode"], initial_state=state,
+                   navigation="ekf", nav_seed=seed)
+
+
+def truth(vehicle, dof: str) -> dict:
+    i = VELOCITY.index(dof)
+    rb = [vehicle.body.mass_kg] * 3 + list(np.diag(np.asarray(vehicle.body.inertia_kg_m2)))
+    h = vehicle.hydrodynamics
+    return {"inertia": rb[i] + float(np.asarray(h.added_mass)[i, i]),
+            "linear_damping": float(np.asarray(h.linear_damping)[i, i]),
+            "quadratic_damping": float(np.asarray(h.quadratic_damping)[i, i])}
+
+
+def sim_to_sim(name: str, seeds: Sequence[int], examples: Path, duration_s: float = 240.0) -> list:
+    """Rows (seed, dof, inertia error, damping errors at the two speeds, sigmas, seconds)."""
+    vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
+    case = CASES[name]
+    rows = []
+    for seed in seeds:
+        log = excitation_log(vehicle, case, seed, duration_s)
+        with tempfile.TemporaryDirectory() as d:
+            sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
+        ident = identify([sig], vehicle, case["groups"])
+        for g in ident.groups:
+            m = g.result.model
+            for k, dof in enumerate(g.dofs):
+                t = truth(vehicle, dof)
+                errs = [abs(m.inertia[k] - t["inertia"]) / t["inertia"]]
+                for s in case["speeds"][dof]:
+                    want = damping_force(t["linear_damping"], t["quadratic_damping"], s)
+                    got = damping_force(m.linear_damping[k], m.quadratic_damping[k], s)
+                    errs.append(abs(got - want) / abs(want))
+                names = list(g.result.names)
+                sig_l = float(g.result.sigma[names.index(f"Dl_{dof}")])
+                corr = float(np.asarray(g.result.correlation)[names.index(f"Dl_{dof}"), names.index(f"Dq_{dof}")])
+                rows.append({"seed": seed, "dof": dof, "inertia_err": errs[0], "damping_err": errs[1:],
+                             "Dl": float(m.linear_damping[k]), "Dl_sigma": sig_l, "Dl_Dq_corr": corr,
+                             "nrmse": g.nrmse_validation.get(dof), "seconds": g.seconds})
+    return rows
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--vehicles", default="alpha,bluerov2_heavy")
+    p.add_argument("--duration", type=float, default=240.0)
+    p.add_argument("--examples", default=str(Path(__file__).resolve().parents[3] / "examples"))
+    a = p.parse_args(argv)
+    examples = Path(a.examples)
+    if not (examples / "alpha").is_dir():
+        examples = Path.cwd() / "examples"
+    for name in a.vehicles.split(","):
+        t0 = time.perf_counter()
+        rows = sim_to_sim(name, range(a.seeds), examples, a.duration)
+        print(f"{name}: {a.seeds} seeds, {a.duration:.0f} s logs ({time.perf_counter() - t0:.0f} s)")
+        v = load_vehicle(str(examples / name / "vehicle.yaml"))
+        for dof in dict.fromkeys(r["dof"] for r in rows):
+            rr = [r for r in rows if r["dof"] == dof]
+            t = truth(v, dof)
+            sp = CASES[name]["speeds"][dof]
+            print(f"  {dof}: worst |err| inertia {100 * max(r['inertia_err'] for r in rr):.2f} %, damping force "
+                  f"at {sp[0]:g} {100 * max(r['damping_err'][0] for r in rr):.2f} %, at {sp[1]:g} "
+                  f"{100 * max(r['damping_err'][1] for r in rr):.2f} %; Dl true {t['linear_damping']:g}, "
+                  f"fitted {np.mean([r['Dl'] for r in rr]):.3g} +- {np.mean([r['Dl_sigma'] for r in rr]):.2g} "
+                  f"(corr Dl/Dq {np.mean([r['Dl_Dq_corr'] for r in rr]):+.2f}); held-out NRMSE "
+                  f"{np.mean([r['nrmse'] for r in rr if r['nrmse'] is not None]):.3f}; fit "
+                  f"{max(r['seconds'] for r in rr):.2f} s max")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
