@@ -25,7 +25,7 @@ from .identify import damping_force, identify
 CASES = {
     "alpha": {"mode": "flight", "hold": {"z": 3.0, "pitch": 0.0},
               "steps": {"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}, "groups": [["u"], ["r"]],
-              "speeds": {"u": (0.5, 1.2), "r": (0.1, 0.3)}},
+              "speeds": {"u": (0.5, 1.2), "r": (0.2, 0.4)}},
     "bluerov2_heavy": {"mode": "velocity", "hold": {"roll": 0.0, "pitch": 0.0},
                        "steps": {"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3), "r": (-0.5, 0.5)},
                        "groups": [["u"], ["v"], ["w"], ["r"]],

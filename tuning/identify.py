@@ -11,7 +11,8 @@ centred on it, every DOF's commanded wrench has a standard deviation of at least
 ``min_input_fraction`` of its largest |value| in the log and its velocity one of at least 5x its
 noise level; excited runs of at least ``min_segment_s`` (gaps excluded, ``pad_s`` kept clear of a
 log's start and of gaps for the input delay) are cut into chunks of ``chunk_s``; every k-th chunk
-(k = round(1 / holdout)) is held back for validation and never seen by the fit.
+(k = round(1 / holdout)) is held back for validation and never seen by the fit (with fewer than k
+chunks the last one; with a single chunk its last ``holdout`` fraction).
 
 NRMSE per DOF on the held-back chunks: RMS(predicted - measured) / std(measured), the prediction an
 open-loop simulation of the identified model over each chunk from its measured initial velocity
@@ -49,7 +50,7 @@ model_acceleration = _tn.model_acceleration
 class SegmentRules:
     """Automatic segment selection (module docstring); times in s."""
 
-    window_s: float = 5.0
+    window_s: float = 10.0
     min_input_fraction: float = 0.05
     min_segment_s: float = 10.0
     chunk_s: float = 20.0
@@ -185,6 +186,8 @@ def split_chunks(segments: Sequence, dt: float, rules: SegmentRules) -> tuple:
     k = max(2, int(round(1.0 / rules.holdout)))
     fit = [c for i, c in enumerate(chunks) if i % k != k - 1]
     val = [c for i, c in enumerate(chunks) if i % k == k - 1]
+    if not val and len(chunks) > 1:  # fewer than k chunks: hold back the last one
+        fit, val = chunks[:-1], chunks[-1:]
     if not val and len(chunks) == 1:  # one chunk: hold back its last part
         b, e = chunks[0]
         cut = int(round(e - (e - b) * rules.holdout))
@@ -260,6 +263,12 @@ def identify(signals: Sequence[Signals], vehicle: Any, groups: Sequence[Sequence
     prepared = []
     for group in groups:
         dofs = canonical_dofs(group)
+        opts = IdentificationOptions()
+        opts.dofs = dofs
+        for key, value in (options or {}).items():
+            if not hasattr(opts, key):
+                raise ValueError(f"options.{key} = {value!r}: unknown option")
+            setattr(opts, key, value)
         for s in signals:
             s.check(dofs)
         segs = []
@@ -274,12 +283,6 @@ def identify(signals: Sequence[Signals], vehicle: Any, groups: Sequence[Sequence
                            f"{rules.min_input_fraction:g} x its max over {rules.window_s:g} s windows, runs "
                            f">= {rules.min_segment_s:g} s): excite these DOFs (mvp-gnc sim with steps) or give "
                            "segments")
-        opts = IdentificationOptions()
-        opts.dofs = dofs
-        for key, value in (options or {}).items():
-            if not hasattr(opts, key):
-                raise ValueError(f"options.{key} = {value!r}: unknown option")
-            setattr(opts, key, value)
         prepared.append((dofs, split_chunks(segs, data.dt_s, rules), opts))
     # Groups in turn, each on the vehicle as the groups before it left it (their Coriolis and
     # damping terms enter the others'); with several groups a second pass uses every group's values.
@@ -319,11 +322,11 @@ def write_vehicle(ident: Identification, vehicle_path: PathLike, out: Optional[P
     h = vehicle.hydrodynamics
     mats = {k: np.array(getattr(h, k), dtype=float) for k in ("added_mass", "linear_damping", "quadratic_damping")}
     values = ident.model_values()
-    for d, v in values.items():
+    for d, v in values.items():  # 6 significant digits: far below the fit's own uncertainty
         i = VELOCITY.index(d)
-        mats["added_mass"][i, i] = v["added_mass"]
-        mats["linear_damping"][i, i] = v["linear_damping"]
-        mats["quadratic_damping"][i, i] = v["quadratic_damping"]
+        for key in ("added_mass", "linear_damping", "quadratic_damping"):
+            v[key] = float(f"{v[key]:.6g}")
+            mats[key][i, i] = v[key]
 
     def as_written(m: np.ndarray) -> list:
         return list(np.diag(m)) if np.count_nonzero(m - np.diag(np.diag(m))) == 0 else [list(r) for r in m]

@@ -41,7 +41,7 @@ def plot_group(group: Any, path: Union[str, Path], title: str = "") -> Path:
         ax.set_ylabel(f"{d} ({_UNITS[d]})")
         ax.set_title(f"{d}: {which} chunks, NRMSE {nr:.3f}", fontsize=10)
         ax.legend(loc="upper right", fontsize=8)
-        axr.set_ylabel("residual")
+        axr.set_ylabel(f"model - measured ({_UNITS[d]})")
         axr.axhline(0, color="0.6", lw=0.6)
         axr.set_xlabel("time within chunks, s (chunks side by side)")
     ax = fig.add_subplot(grid[:, 2])

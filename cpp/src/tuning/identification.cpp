@@ -18,6 +18,7 @@ namespace {
 constexpr int kMaxDofs = 3;
 constexpr int kParamsPerDof = 4;  // M_ii, D_l,ii, D_q,ii, b_i
 constexpr int kMinSegment = 4;
+constexpr double kDivergence = 1e6;  // |state| above this (m/s, rad/s, N): the integration diverged
 
 using std::abs;
 using std::log;
@@ -183,8 +184,10 @@ T robustify(const Context& c, const T& r) {
 
 // One shooting interval [s, e]: residuals at samples s..e−1 (and e when last), then (not last) the
 // continuity residual between the state reached at e and the next interval's initial state.
+// Returns false when the integration diverged (a trial step far outside the physical range): Ceres
+// then rejects the step instead of receiving non-finite residuals.
 template <typename T>
-void shoot_residuals(const Context& c, int s, int e, bool last, const T* theta, const T* act,
+bool shoot_residuals(const Context& c, int s, int e, bool last, const T* theta, const T* act,
                      const T* x0, const T* next, T* res) {
   T x[2 * kMaxDofs];
   for (int i = 0; i < 2 * c.k; ++i) x[i] = x0[i];
@@ -197,12 +200,15 @@ void shoot_residuals(const Context& c, int s, int e, bool last, const T* theta, 
     }
     if (sample == e) break;
     for (int j = 0; j < n_sub; ++j) rk4(c, theta, act, x, sample + double(j) / n_sub, 1.0 / n_sub);
+    for (int q = 0; q < 2 * c.k; ++q)
+      if (!std::isfinite(scalar(x[q])) || std::abs(scalar(x[q])) > kDivergence) return false;
   }
   if (!last) {
     for (int q = 0; q < c.k; ++q) res[out++] = c.continuity * (x[q] - next[q]) / c.sigma[q];
     for (int q = 0; q < c.k; ++q)
       res[out++] = c.continuity * (x[c.k + q] - next[c.k + q]) / c.tau_scale[q];
   }
+  return true;
 }
 
 struct ShootCost {
@@ -210,8 +216,7 @@ struct ShootCost {
   int s, e;
   template <typename T>
   bool operator()(const T* theta, const T* act, const T* x0, const T* next, T* res) const {
-    shoot_residuals(*c, s, e, false, theta, act, x0, next, res);
-    return true;
+    return shoot_residuals(*c, s, e, false, theta, act, x0, next, res);
   }
 };
 
@@ -220,8 +225,7 @@ struct LastShootCost {
   int s, e;
   template <typename T>
   bool operator()(const T* theta, const T* act, const T* x0, T* res) const {
-    shoot_residuals<T>(*c, s, e, true, theta, act, x0, nullptr, res);
-    return true;
+    return shoot_residuals<T>(*c, s, e, true, theta, act, x0, nullptr, res);
   }
 };
 
