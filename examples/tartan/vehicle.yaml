@@ -112,19 +112,4 @@ sensors:
     mount: {position_m: [-0.20, 0.05, -0.12], rpy_rad: [0.0, 0.0, 0.0]}
     rate_Hz: 2.0
 
-# Gains: the BlueROV2 Heavy's, unchanged (placeholders until the identified model is tuned).
-control_modes:
-  hold6:                                    # full 6-DOF station keeping
-    x:     {p: 100.0, i: 60.0,  d: 90.0,  integral_limit: 10.0}
-    y:     {p: 100.0, i: 60.0,  d: 90.0,  integral_limit: 10.0}
-    z:     {p: 150.0, i: 100.0, d: 200.0, integral_limit: 20.0}
-    roll:  {p: 5.0,   i: 0.1,   d: 2.0,   integral_limit: 5.0}
-    pitch: {p: 5.0,   i: 0.1,   d: 2.0,   integral_limit: 5.0}
-    yaw:   {p: 20.0,  i: 1.0,   d: 5.0,   integral_limit: 5.0}
-  velocity:                                 # body velocities + yaw rate, roll and pitch held level
-    u:     {p: 40.0, i: 100.0, d: 0.0, integral_limit: 80.0}
-    v:     {p: 40.0, i: 100.0, d: 0.0, integral_limit: 80.0}
-    w:     {p: 40.0, i: 100.0, d: 0.0, integral_limit: 80.0}
-    roll:  {p: 5.0,  i: 0.1,   d: 2.0, integral_limit: 5.0}
-    pitch: {p: 5.0,  i: 0.1,   d: 2.0, integral_limit: 5.0}
-    r:     {p: 2.0,  i: 1.0,   d: 0.0, integral_limit: 5.0}
+# No control modes: this file serves identification from the logs (gains come with part 2, tuning).
