@@ -12,7 +12,7 @@ import numpy as np
 _UNITS = {"u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s"}
 
 
-def plot_group(group: Any, path: Union[str, Path], title: str = "") -> Path:
+def plot_group(group: Any, path: Union[str, Path], title: str = "", dpi: int = 110) -> Path:
     """One PNG per group of DOFs: for each DOF, measured and predicted (open loop from each
     held-back chunk's start) and the residual; on the right the parameters with sigma."""
     import matplotlib
@@ -67,6 +67,6 @@ def plot_group(group: Any, path: Union[str, Path], title: str = "") -> Path:
     fig.suptitle(title or f"identified {', '.join(group.dofs)}", fontsize=12)
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path

@@ -18,6 +18,7 @@ NOTEBOOKS = {  # notebook: needs the shared data folder
     "mission.ipynb": False,
     "navigation_drift.ipynb": False,
     "navigation_dtu_fixes.ipynb": True,
+    "identify_tartan.ipynb": True,
 }
 
 
