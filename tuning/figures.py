@@ -3,7 +3,8 @@ sensor noise and the EKF on, random setpoint steps), identified from the estimat
 thruster commands, compared with the simulator's own parameters.
 
 ``python -m mvp_gnc.tuning.figures [--seeds 10]`` prints, per vehicle and DOF, the worst relative
-error over the seeds of the inertia and of the damping force at two speeds, and the time per fit.
+error over the seeds of the inertia and of the damping force at two speeds, and the time per fit;
+``--timing`` the time to identify one DOF from a 10 min log.
 """
 
 from __future__ import annotations
@@ -88,9 +89,23 @@ def sim_to_sim(name: str, seeds: Sequence[int], examples: Path, duration_s: floa
     return rows
 
 
+def timing(examples: Path, duration_s: float = 600.0) -> None:
+    """Prints the time of one DOF's fit (one sweep) from a ``duration_s`` log of each vehicle."""
+    for name, dof in (("alpha", "u"), ("bluerov2_heavy", "w")):
+        vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
+        log = excitation_log(vehicle, CASES[name], 7, duration_s)
+        with tempfile.TemporaryDirectory() as d:
+            sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
+        g = identify([sig], vehicle, [[dof]], passes=1).groups[0]
+        fitted = sum(e - b for b, e in g.fit_segments) * sig.dt_s
+        print(f"{name} {dof}: {g.seconds:.2f} s to fit {fitted:.0f} s of a {duration_s:.0f} s log "
+              f"({g.result.iterations} iterations), held-out NRMSE {g.nrmse_validation[dof]:.4f}")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--timing", action="store_true", help="only the time of one DOF from a 10 min log")
     p.add_argument("--vehicles", default="alpha,bluerov2_heavy")
     p.add_argument("--duration", type=float, default=240.0)
     p.add_argument("--examples", default=str(Path(__file__).resolve().parents[3] / "examples"))
@@ -98,6 +113,9 @@ def main(argv=None) -> int:
     examples = Path(a.examples)
     if not (examples / "alpha").is_dir():
         examples = Path.cwd() / "examples"
+    if a.timing:
+        timing(examples)
+        return 0
     for name in a.vehicles.split(","):
         t0 = time.perf_counter()
         rows = sim_to_sim(name, range(a.seeds), examples, a.duration)
