@@ -15,6 +15,7 @@ option(MVP_BUILD_TESTS "Build the GoogleTest suite and the install/consumer test
 option(MVP_BUILD_BENCH "Build the benchmarks under bench/" OFF)
 option(MVP_WITH_CERES "Build the Ceres-based calibration tools" ON)
 option(MVP_WITH_IPOPT "Build the Ipopt-based offline allocation reference" ON)
+option(MVP_WITH_OPENCV "Build the OpenCV-based imaging tools (underwater colour correction)" ON)
 option(MVP_REQUIRE_ALL "Fail (instead of switching a component off) when an optional dependency is missing" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -68,6 +69,20 @@ if(MVP_HAVE_IPOPT)
   endif()
 endif()
 
+if(MVP_HAVE_OPENCV)
+  file(GLOB_RECURSE MVP_IMAGING_SOURCES CONFIGURE_DEPENDS
+       "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/imaging/*.cpp")
+  if(MVP_IMAGING_SOURCES)
+    add_library(mvp_imaging STATIC ${MVP_IMAGING_SOURCES})
+    add_library(mvp::imaging ALIAS mvp_imaging)
+    set_target_properties(mvp_imaging PROPERTIES EXPORT_NAME imaging)
+    # OpenCV's headers are in the imaging interface (cv::Mat), so its target is public here; the
+    # vehicle core never links this library.
+    target_link_libraries(mvp_imaging PUBLIC mvp_core mvp::opencv)
+    target_compile_options(mvp_imaging PRIVATE ${MVP_WARNINGS})
+  endif()
+endif()
+
 # ---- C++ install for the vehicle: find_package(mvp_gnc) + mvp::core --------------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS mvp_core EXPORT mvp_gncTargets
@@ -99,6 +114,10 @@ if(MVP_BUILD_PYTHON)
   if(TARGET mvp_reference)
     target_link_libraries(_core PRIVATE mvp_reference)
     target_compile_definitions(_core PRIVATE MVP_HAVE_REFERENCE=1)
+  endif()
+  if(TARGET mvp_imaging)
+    target_link_libraries(_core PRIVATE mvp_imaging)
+    target_compile_definitions(_core PRIVATE MVP_HAVE_IMAGING=1)
   endif()
   target_compile_definitions(_core PRIVATE MVP_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION mvp_gnc COMPONENT python)

@@ -45,6 +45,18 @@ if(MVP_WITH_IPOPT)
   endif()
 endif()
 
+set(MVP_HAVE_OPENCV OFF)
+if(MVP_WITH_OPENCV)
+  find_package(MvpOpenCV QUIET)
+  if(MvpOpenCV_FOUND)
+    set(MVP_HAVE_OPENCV ON)
+    message(STATUS "mvp-gnc: OpenCV ${MvpOpenCV_VERSION} (core, imgproc, imgcodecs): imaging tools ON")
+  else()
+    mvp_optional_missing(MVP_WITH_OPENCV "OpenCV (core, imgproc, imgcodecs)"
+      "apt-get install libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev")
+  endif()
+endif()
+
 # pybind11 >= 3.0 comes from the Python build requirements (Debian 12's 2.10 cannot handle numpy 2):
 # point CMake at the pip-installed one explicitly, never at /usr/lib/cmake/pybind11.
 macro(mvp_find_pybind11)

@@ -6,7 +6,7 @@ modules on one row may not include each other):
 
     core < actuators < config < sensors < {allocation, control, navigation, guidance, simulation} < runtime
 
-The offline tools (calibration, reference) may include any vehicle module, and no vehicle module may
+The offline tools (calibration, reference, imaging) may include any vehicle module, and no vehicle module may
 include them. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
 (tests and bindings may include anything). Prints one line per violation,
 ``file:line: module A includes module B (not below it)``, and exits 1 if there is any.
@@ -34,7 +34,7 @@ RANKS = {
     "runtime": 5,
 }
 # Offline tools: above every vehicle module; nothing in the vehicle build includes them.
-TOOLS = {"calibration", "reference"}
+TOOLS = {"calibration", "reference", "imaging"}
 TOOL_RANK = max(RANKS.values()) + 1
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/')

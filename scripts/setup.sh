@@ -10,6 +10,7 @@ APT_PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libgeographiclib-dev   # the vehicle build
   libceres-dev                         # calibration and tuning tools
   coinor-libipopt-dev                  # offline allocation reference
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev   # imaging tools (colour correction)
   libgtest-dev libgmock-dev            # C++ tests
   python3-venv
 )

@@ -19,6 +19,9 @@ void bind_calibration(py::module_& m);
 #ifdef MVP_HAVE_REFERENCE
 void bind_reference(py::module_& m);
 #endif
+#ifdef MVP_HAVE_IMAGING
+void bind_imaging(py::module_& m);
+#endif
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mvp-gnc C++ core (use the mvp_gnc package, which re-exports it).";
@@ -44,5 +47,11 @@ PYBIND11_MODULE(_core, m) {
   m.attr("HAVE_REFERENCE") = true;
 #else
   m.attr("HAVE_REFERENCE") = false;
+#endif
+#ifdef MVP_HAVE_IMAGING
+  bind_imaging(m);
+  m.attr("HAVE_IMAGING") = true;
+#else
+  m.attr("HAVE_IMAGING") = false;
 #endif
 }

@@ -15,6 +15,10 @@ if(TARGET mvp_reference)
   target_link_libraries(mvp_tests PRIVATE mvp_reference)
   target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_REFERENCE=1)
 endif()
+if(TARGET mvp_imaging)
+  target_link_libraries(mvp_tests PRIVATE mvp_imaging)
+  target_compile_definitions(mvp_tests PRIVATE MVP_HAVE_IMAGING=1)
+endif()
 target_compile_definitions(mvp_tests PRIVATE
   MVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MVP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # Every heap allocation in the test binary (the static core included) goes through the counters of

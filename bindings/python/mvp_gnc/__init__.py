@@ -10,7 +10,8 @@ control      Controller, Pid (PID per DOF with anti-windup), ControllerSettings
 simulation   mvp_gnc.sim.step_response / run (closed loop in C++) -> log; mvp_gnc.plots figures
 missions     run_mission(path) -> result with summary, log and helm (docs/missions.md)
 navigation   mvp_gnc.navigation (error-state EKF), ConstantVelocityFilter, mvp_gnc.navigation_data
-tools        mvp_gnc.calibration (thrust-curve fits), the ``mvp-gnc`` command line
+tools        mvp_gnc.calibration (thrust-curve fits), mvp_gnc.analysis (underwater colour
+             correction, image metrics), the ``mvp-gnc`` command line
 
 >>> import mvp_gnc
 >>> vehicle = mvp_gnc.load_vehicle("examples/alpha/vehicle.yaml")   # doctest: +SKIP
@@ -62,6 +63,7 @@ from ._core import (
     QpStatus,
     DOF_NAMES,
     HAVE_CALIBRATION,
+    HAVE_IMAGING,
     MIN_COS_PITCH,
     Articulation,
     ConfigError,
@@ -142,6 +144,7 @@ __all__ = [
     "QpStatus",
     "DOF_NAMES",
     "HAVE_CALIBRATION",
+    "HAVE_IMAGING",
     "MIN_COS_PITCH",
     "Articulation",
     "ConfigError",

@@ -277,6 +277,9 @@ def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
         pass
     else:
         registrars.append(calibration_cli.register)
+    if getattr(_core, "HAVE_IMAGING", False):
+        from .analysis import colour_cli
+        registrars.append(colour_cli.register)
     return registrars
 
 

@@ -1,0 +1,15 @@
+"""Analysis tools of mvp-gnc (offline, after a dive).
+
+colour   underwater colour correction after Ancuti et al. (IEEE TIP 27(1), 2018): C++ on OpenCV,
+         numpy arrays in and out (``mvp_gnc.analysis.colour``); CLI ``mvp-gnc color-correct``
+image_metrics   UCIQE, UIQM, CIEDE2000 and sRGB -> CIELAB (numpy)
+chart    the 24-patch colour chart: patch location and colour differences
+
+>>> from mvp_gnc import analysis
+>>> out = analysis.correct_colour(image)          # doctest: +SKIP   (height, width, 3) uint8 RGB
+"""
+
+from .._core import HAVE_IMAGING
+
+if HAVE_IMAGING:  # built with OpenCV (MVP_WITH_OPENCV)
+    from .colour import ColourCorrectionSettings, correct_colour, read_image, write_image
