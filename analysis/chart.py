@@ -50,7 +50,7 @@ def _candidates(unit: np.ndarray) -> np.ndarray:
     scale = np.maximum(np.percentile(flat, 99.5, axis=0), 1e-6)
     g = ndimage.gaussian_filter(unit / scale, sigma=(1, 1, 0))
     grad = np.sqrt((ndimage.sobel(g, 0) ** 2 + ndimage.sobel(g, 1) ** 2).sum(axis=2))
-    mask = grad < np.percentile(grad, 60)
+    mask = grad <= np.percentile(grad, 60)  # <=: a synthetic image can be flat almost everywhere
     labels, _ = ndimage.label(mask)
     rows = []
     min_area = max(16, unit.shape[0] * unit.shape[1] // 20000)

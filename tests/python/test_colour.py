@@ -290,7 +290,7 @@ def test_real_images_are_balanced_and_gain_uiqm(shared_data):
         out = analysis.correct_colour(raw)
         raw_m, m = channel_means(raw), channel_means(out)
         assert raw_m.max() / raw_m.min() > 1.6, (name, raw_m)  # a strong cast before
-        assert m.max() / m.min() < 1.25, (name, m)             # near grey-world after
+        assert m.max() / m.min() < 1.05, (name, m)             # grey-world after
         raw_uiqm.append(image_metrics.uiqm(raw))
         out_uiqm.append(image_metrics.uiqm(out))
     # UIQM rises on average. (UCIQE does not: it rewards chroma spread, which a cast has plenty of;
@@ -312,3 +312,50 @@ def test_chart_is_located_in_air_and_under_water_and_the_correction_lowers_delta
     raw_de = chart.chart_delta_e(ca.rgb, cu.rgb).mean()
     ours_de = chart.chart_delta_e(ca.rgb, chart.sample_patches(analysis.correct_colour(under), cu)).mean()
     assert ours_de < raw_de - 5.0, (raw_de, ours_de)
+
+
+def synthetic_chart(pitch: int = 40, margin: int = 50, rotation_deg: float = 3.0) -> tuple:
+    """A 6 x 4 chart of known colours (greys on the bottom row, white to black) on a dark board,
+    slightly rotated; returns the image and the true patch centres (4, 6, 2) as (x, y)."""
+    rng = np.random.default_rng(5)
+    colours = rng.uniform(0.15, 0.95, (4, 6, 3))
+    colours[3] = np.linspace(0.95, 0.05, 6)[:, None]
+    h, w = 2 * margin + 4 * pitch, 2 * margin + 6 * pitch
+    yy, xx = np.mgrid[0:h, 0:w].astype(float)
+    c, s = np.cos(np.radians(rotation_deg)), np.sin(np.radians(rotation_deg))
+    cx, cy = w / 2, h / 2
+    u = c * (xx - cx) + s * (yy - cy) + 3 * pitch   # chart coordinates, origin top-left corner
+    v = -s * (xx - cx) + c * (yy - cy) + 2 * pitch
+    img = np.full((h, w, 3), 0.08)
+    col, row = np.floor(u / pitch), np.floor(v / pitch)
+    inside = (col >= 0) & (col < 6) & (row >= 0) & (row < 4)
+    fu, fv = u / pitch - col, v / pitch - row
+    patch = inside & (fu > 0.12) & (fu < 0.88) & (fv > 0.12) & (fv < 0.88)
+    img[patch] = colours[row[patch].astype(int), col[patch].astype(int)]
+    centres = np.zeros((4, 6, 2))
+    for r in range(4):
+        for k in range(6):
+            pu, pv = (k + 0.5) * pitch - 3 * pitch, (r + 0.5) * pitch - 2 * pitch
+            centres[r, k] = (cx + c * pu - s * pv, cy + s * pu + c * pv)
+    return np.round(img * 255).astype(np.uint8), centres, colours
+
+
+def test_chart_location_on_a_synthetic_chart_under_a_cast():
+    img, centres, colours = synthetic_chart()
+    cast = np.round(img * TRANSMITTANCE + 255 * BACKSCATTER * (1 - TRANSMITTANCE)).astype(np.uint8)
+    for shot in (img, cast):
+        found = chart.locate_chart(shot)
+        assert np.abs(found.centres_px - centres).max() < 1.5, np.abs(found.centres_px - centres).max()
+        assert found.pitch_px == pytest.approx(40, abs=1)
+    np.testing.assert_allclose(chart.locate_chart(img).rgb, np.round(colours * 255) / 255, atol=0.01)
+    with pytest.raises(ValueError, match="patch-like regions: expected at least 6"):
+        chart.locate_chart(np.zeros((50, 50, 3), np.uint8))
+
+
+def test_the_speed_study_compares_the_same_output():
+    from mvp_gnc.analysis import colour_study
+
+    s = colour_study.speed(underwater(scene(60, 80)), repeats=1)
+    assert s["megapixels"] == pytest.approx(60 * 80 / 1e6)
+    assert s["max_diff"] <= 2 and s["mean_diff"] < 0.1
+    assert s["ours_mp_s"] > 0 and s["numpy_mp_s"] > 0
