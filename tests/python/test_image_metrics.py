@@ -103,6 +103,10 @@ def _strided_con_l(image: np.ndarray) -> float:
 
 @pytest.mark.parametrize("name", sorted(REFERENCE))
 def test_uiqm_and_uciqe_match_the_reference_implementations(shared_data, name):
+    import mvp_gnc
+
+    if not mvp_gnc.HAVE_IMAGING:  # pragma: no cover
+        pytest.skip("mvp_gnc built without OpenCV (no image reader)")
     from mvp_gnc.analysis import read_image
 
     x = np.ascontiguousarray(read_image(shared_data / "images" / name)[:256, :256])
