@@ -1,6 +1,8 @@
 // mvp_gnc._core.imaging: underwater colour correction on OpenCV (mvp/imaging/*.hpp), numpy in and
 // out. Images are (height, width, 3) RGB arrays of uint8, uint16 or float32 (in [0, 1]); weight maps
 // are (height, width) float32.
+// Compiled only with the imaging component: its header needs OpenCV, which the vehicle build lacks.
+#ifdef MVP_HAVE_IMAGING
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -250,3 +252,4 @@ shape and dtype. Releases the GIL (threads may correct several images at once).
       },
       py::arg("path"), py::arg("image"), "Writes a (height, width, 3) RGB uint8 or uint16 image.");
 }
+#endif  // MVP_HAVE_IMAGING
