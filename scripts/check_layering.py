@@ -6,7 +6,7 @@ modules on one row may not include each other):
 
     core < actuators < config < sensors < {allocation, control, navigation, guidance, simulation} < runtime
 
-The offline tools (calibration, reference, tuning) may include any vehicle module, and no vehicle
+The offline tools (calibration, reference, tuning, imaging) may include any vehicle module, and no vehicle
 module may include them; tuning sits above calibration (it shares calibration's robust-loss choice),
 the other tools do not include each other. Runtime holds both loops: the vehicle's (VehicleLoop, in
 the vehicle library mvp::core) and the simulated one (SimulatedLoop, in mvp::simulation, above
@@ -38,7 +38,7 @@ RANKS = {
     "runtime": 5,
 }
 # Offline tools: above every vehicle module; nothing in the vehicle build includes them.
-TOOLS = {"calibration", "reference", "tuning"}
+TOOLS = {"calibration", "reference", "tuning", "imaging"}
 TOOL_RANK = max(RANKS.values()) + 1
 # Tools that may include other tools: tool -> the tools below it.
 TOOLS_BELOW = {"tuning": {"calibration"}}
