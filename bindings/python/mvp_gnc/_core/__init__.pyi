@@ -9,9 +9,10 @@ import os
 import typing
 from . import navigation
 from . import calibration
+from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ClosedLoop', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -2518,7 +2519,7 @@ class Helm:
     The helm FSM: states (each a control mode + behaviors at priorities), per-DOF priority arbitration,
     unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by behaviors
     (on_done / on_failed), by the operator (request_transition) and by timeouts. Build it from a mission
-    (Mission.build_helm) and give it to ClosedLoop.set_helm, or step it yourself.
+    (Mission.build_helm) and give it to SimulatedLoop.set_helm, or step it yourself.
     """
     def behavior(self, name: str) -> Behavior:
         ...
@@ -2571,6 +2572,60 @@ class Helm:
     @property
     def states(self) -> list:
         ...
+class ThrusterFault:
+    """
+    A thruster that gives no thrust from from_s until to_s (s from the start; simulation only).
+    """
+    def __init__(self, thruster: str, from_s: typing.Any = 0.0, to_s: typing.Any = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def from_s(self) -> float:
+        ...
+    @property
+    def thruster(self) -> str:
+        ...
+    @property
+    def to_s(self) -> float:
+        ...
+class SensorFault:
+    """
+    A sensor's outage (offset None) or offset (depth m; DVL m/s in its frame; AHRS rpy rad; USBL NED m) from from_s until to_s (s from the start; simulation only).
+    """
+    def __init__(self, sensor: str, from_s: typing.Any = 0.0, to_s: typing.Any = ..., offset: typing.Any = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def from_s(self) -> float:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+    @property
+    def offset(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def sensor(self) -> str:
+        ...
+    @property
+    def to_s(self) -> float:
+        ...
+class MissionFaults:
+    """
+    The faults a simulated mission injects (simulation.faults).
+    """
+    def __init__(self, thrusters: collections.abc.Sequence[ThrusterFault] = [], sensors: collections.abc.Sequence[SensorFault] = []) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def sensors(self) -> list[SensorFault]:
+        ...
+    @property
+    def thrusters(self) -> list[ThrusterFault]:
+        ...
 class Mission:
     """
     A mission file (docs/missions.md), loaded strictly.
@@ -2592,6 +2647,11 @@ class Mission:
     def datum(self) -> typing.Any:
         """
         (lat_deg, lon_deg, h_m) or None.
+        """
+    @property
+    def health(self) -> dict:
+        """
+        The vehicle-health watchdog (docs/missions.md, health); fail_state '' = off.
         """
     @property
     def initial(self) -> str:
@@ -2618,12 +2678,14 @@ class Mission:
         """
         {list name: (n, 3) NED m about the datum}.
         """
-class ClosedLoop:
+class SimulatedLoop:
     """
-    The vehicle loop in C++: controller → allocator → thrust curves → simulator, at control_rate_Hz,
-    with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim for the Python face.
+    The vehicle loop against the simulator, in C++: the vehicle's GNC loop (navigation → helm →
+    controller → allocator, runtime/vehicle_loop.hpp) fed by the simulated plant and sensors, at
+    control_rate_Hz, with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim and
+    mvp_gnc.missions for the Python face.
     """
-    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True) -> None:
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ...) -> None:
         """
         navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
         estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
@@ -2632,6 +2694,8 @@ class ClosedLoop:
         imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
         'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
         zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
+        faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
+        vehicle loop detects a failed thruster from its telemetry (see health).
         """
     def reset(self, state: typing.Any) -> None:
         """
@@ -2641,9 +2705,21 @@ class ClosedLoop:
         """
         Run for duration_s; events: list of (time_s from the run's start, mode index or -1, {dof: setpoint}). Returns a dict of numpy arrays, one row per control cycle.
         """
+    def run_mission(self, duration_s: typing.SupportsFloat | typing.SupportsIndex, operator: typing.Any = [], chunk_s: typing.SupportsFloat | typing.SupportsIndex = 10.0, end_state: str = '', end_after_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[dict, list]:
+        """
+        Runs the helm's mission for up to duration_s (s). operator: (time_s, state) requests,
+        made at the first chunk boundary at or after their time (a chunk ends at the cycle nearest a pending
+        request). The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
+        end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, state, accepted, reason}]).
+        """
     def set_helm(self, helm: Helm) -> None:
         """
         Let a Helm drive mode and setpoints each cycle (None: the event schedule only).
+        """
+    @property
+    def health(self) -> dict:
+        """
+        The vehicle loop's health: trip (the watchdog check that moved the helm to its fail state, or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported}], and thrust_stopped (why all thrust was stopped after a failure, or None) with its time.
         """
     @property
     def helm(self) -> Helm:
@@ -2852,6 +2928,7 @@ DOF_NAMES: tuple = ('x', 'y', 'z', 'roll', 'pitch', 'yaw', 'u', 'v', 'w', 'p', '
 HAVE_CALIBRATION: bool = True
 HAVE_IMAGING: bool = True
 HAVE_REFERENCE: bool = True
+HAVE_TUNING: bool = True
 MAX_CONFIG_FILE_BYTES: int = 4194304
 MAX_CURVE_PIECES: int = 4
 MIN_COS_PITCH: float = 0.008726535498373935
