@@ -35,11 +35,12 @@ inline std::string repr_short(const py::handle& obj) {
 }
 
 /// `obj` as a C-ordered float64 array, never null: anything numpy cannot convert to numbers (text,
-/// bytes, dicts, complex numbers, objects) raises InputError (ValueError) naming the argument.
+/// bytes, dicts, complex numbers, objects) raises InputError (ValueError) naming the argument. None
+/// too: numpy would turn it into NaN, and a NaN command is a missing one, not a number.
 inline py::array_t<double, py::array::c_style | py::array::forcecast> as_array(
     const py::handle& obj, const std::string& name) {
   // Complex values would be cast with their imaginary part dropped (and a warning): refuse them.
-  if (PyComplex_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) || PyUnicode_Check(obj.ptr())) {
+  if (obj.is_none() || PyComplex_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) || PyUnicode_Check(obj.ptr())) {
     throw InputError(name, repr_short(obj), "expected an array of real numbers");
   }
   py::array_t<double, py::array::c_style | py::array::forcecast> a;

@@ -20,7 +20,7 @@ REPO = Path(__file__).resolve().parents[2]
 VEHICLE = REPO / "examples" / "alpha" / "vehicle.yaml"
 
 
-@pytest.mark.parametrize("bad", ["x", 1j, {}, b"x", object(), [[1.0], [1.0, 2.0]],
+@pytest.mark.parametrize("bad", ["x", 1j, {}, b"x", object(), None, [[1.0], [1.0, 2.0]],
                                  np.array([1j]), np.array(["a"]), 10**400])
 @pytest.mark.parametrize("method", ["force", "slope"])
 def test_thrust_curve_bad_commands_raise_naming_the_argument(bad, method) -> None:
