@@ -36,7 +36,8 @@ file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/navigation/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/*.cpp")
 # The simulated loop is runtime too, but it sits above the simulator: it goes with mvp::simulation.
-set(MVP_SIMULATED_RUNTIME_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_loop.cpp")
+set(MVP_SIMULATED_RUNTIME_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_loop.cpp"
+                                  "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_board.cpp")
 list(REMOVE_ITEM MVP_CORE_SOURCES ${MVP_SIMULATED_RUNTIME_SOURCES})
 add_library(mvp_core STATIC ${MVP_CORE_SOURCES})
 add_library(mvp::core ALIAS mvp_core)
@@ -44,7 +45,8 @@ set_target_properties(mvp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mvp_core)
 target_include_directories(mvp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mvp_core PUBLIC Eigen3::Eigen PRIVATE ${MVP_YAML_TARGET} mvp::geographiclib)
+find_package(Threads REQUIRED)
+target_link_libraries(mvp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${MVP_YAML_TARGET} mvp::geographiclib)
 target_compile_options(mvp_core PRIVATE ${MVP_WARNINGS})
 
 # ---- the simulator: the plant, the simulated sensors and the simulated loop (SimulatedLoop) ----------
@@ -105,9 +107,22 @@ if(MVP_HAVE_OPENCV)
 endif()
 
 # ---- C++ install: find_package(mvp_gnc) + mvp::core (the vehicle), mvp::simulation (the simulator) -----
+# The program that runs on the vehicle (docs/vehicle_program.md): the vehicle library plus the
+# simulated board it can stand in front of (links.yaml transport: simulated).
+add_executable(mvp_vehicle cpp/apps/mvp_vehicle.cpp)
+set_target_properties(mvp_vehicle PROPERTIES OUTPUT_NAME mvp-vehicle)
+target_link_libraries(mvp_vehicle PRIVATE mvp_core mvp_simulation)
+target_compile_options(mvp_vehicle PRIVATE ${MVP_WARNINGS})
+target_compile_definitions(mvp_vehicle PRIVATE MVP_VERSION="${PROJECT_VERSION}")
+
 include(CMakePackageConfigHelpers)
 install(TARGETS mvp_core mvp_simulation EXPORT mvp_gncTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(TARGETS mvp_vehicle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT dev)
+if(SKBUILD_SCRIPTS_DIR)
+  # pip install . puts mvp-vehicle on the environment's PATH beside mvp-gnc.
+  install(TARGETS mvp_vehicle RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
+endif()
 install(DIRECTORY cpp/include/mvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT mvp_gncTargets NAMESPACE mvp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc
         COMPONENT dev)

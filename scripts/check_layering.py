@@ -8,10 +8,10 @@ modules on one row may not include each other):
 
 The offline tools (calibration, reference, tuning, imaging) may include any vehicle module, and no vehicle
 module may include them; tuning sits above calibration (it shares calibration's robust-loss choice),
-the other tools do not include each other. Runtime holds both loops: the vehicle's (VehicleLoop, in
-the vehicle library mvp::core) and the simulated one (SimulatedLoop, in mvp::simulation, above
-simulation); only the simulated loop's files (SIMULATED_RUNTIME) may include simulation, or the
-simulated loop's header. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
+the other tools do not include each other. Runtime holds both loops: the vehicle's (VehicleLoop and
+the vehicle program, in the vehicle library mvp::core) and the simulated ones (SimulatedLoop and the
+simulated motor board, in mvp::simulation, above simulation); only their files (SIMULATED_RUNTIME)
+may include simulation, or their headers. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
 (tests and bindings may include anything). Prints one line per violation,
 ``file:line: module A includes module B (not below it)``, and exits 1 if there is any.
 
@@ -44,7 +44,7 @@ TOOL_RANK = max(RANKS.values()) + 1
 TOOLS_BELOW = {"tuning": {"calibration"}}
 
 # The runtime files that belong to the simulation library rather than the vehicle's.
-SIMULATED_RUNTIME = {"simulated_loop.hpp", "simulated_loop.cpp"}
+SIMULATED_RUNTIME = {"simulated_loop.hpp", "simulated_loop.cpp", "simulated_board.hpp", "simulated_board.cpp"}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/([^"]*)"')
 

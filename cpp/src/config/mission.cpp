@@ -36,12 +36,15 @@ const WaypointList* Mission::find_waypoints(const std::string& list) const {
   return nullptr;
 }
 
-Vehicle load_mission_vehicle(const Mission& mission) {
-  Vehicle v = load_vehicle(mission.vehicle_path);
+Vehicle simulated_mission_vehicle(Vehicle vehicle, const Mission& mission) {
   if (!mission.simulation.slew_limits) {
-    for (auto& t : v.thrusters) t.slew_N_per_s = kInf;
+    for (auto& t : vehicle.thrusters) t.slew_N_per_s = kInf;
   }
-  return v;
+  return vehicle;
+}
+
+Vehicle load_mission_vehicle(const Mission& mission) {
+  return simulated_mission_vehicle(load_vehicle(mission.vehicle_path), mission);
 }
 
 }  // namespace mvp

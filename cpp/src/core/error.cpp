@@ -32,6 +32,10 @@ InputError::InputError(std::string path, std::string value, std::string expected
     : std::invalid_argument(ConfigIssue{path, value, expected}.to_string()),
       issue_{std::move(path), std::move(value), std::move(expected)} {}
 
+IoError::IoError(std::string path, std::string value, std::string expected)
+    : std::runtime_error(ConfigIssue{path, value, expected}.to_string()),
+      issue_{std::move(path), std::move(value), std::move(expected)} {}
+
 std::string format_number(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

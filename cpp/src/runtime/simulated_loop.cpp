@@ -9,9 +9,8 @@
 #include "mvp/simulation/random.hpp"
 
 namespace mvp {
-namespace {
 
-SimulatorSettings simulator_settings(const SimulatedLoopSettings& s) {
+SimulatorSettings simulated_plant_settings(const SimulatedLoopSettings& s) {
   const double rate = s.loop.control_rate_Hz;
   if (!(rate > 0.0 && std::isfinite(rate))) {
     throw InputError("control_rate_Hz", format_number(rate), "must be > 0");
@@ -29,9 +28,7 @@ SimulatorSettings simulator_settings(const SimulatedLoopSettings& s) {
   return sim;
 }
 
-/// The vehicle whose sensors the loop samples and whose filter it runs: the presets overridden as
-/// the settings say.
-Vehicle vehicle_for_sensors(const Vehicle& vehicle, const SimulatedLoopSettings& settings) {
+Vehicle simulated_sensor_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& settings) {
   Vehicle v = vehicle;
   if (!settings.loop.navigation) return v;
   const SimulatedNavigationSettings& nav = settings.navigation;
@@ -76,6 +73,8 @@ Vehicle vehicle_for_sensors(const Vehicle& vehicle, const SimulatedLoopSettings&
   return v;
 }
 
+namespace {
+
 template <typename T>
 void fit(std::vector<T>& v, std::size_t size, T value) {
   v.assign(size, value);
@@ -83,32 +82,11 @@ void fit(std::vector<T>& v, std::size_t size, T value) {
 
 }  // namespace
 
-SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& sim) {
-  SimulatedLoopSettings s;
-  s.loop.control_rate_Hz = sim.control_rate_Hz;
-  s.loop.seabed_depth_m = sim.seabed_depth_m;
-  s.loop.navigation = true;
-  s.physics_rate_Hz = sim.physics_rate_Hz;
-  s.thruster_time_constant_s = sim.thruster_time_constant_s;
-  s.current_ned_m_s = sim.current_ned_m_s;
-  s.faults = sim.faults;
-  return s;
-}
-
-SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings settings)
-    : vehicle_(vehicle),
-      settings_(std::move(settings)),
-      sensor_vehicle_(vehicle_for_sensors(vehicle, settings_)),
-      simulator_(vehicle, simulator_settings(settings_)),
-      loop_(sensor_vehicle_, settings_.loop) {
-  log_.thrusters = static_cast<int>(vehicle.thrusters.size());
-  physics_dt_s_ = simulator_settings(settings_).dt_s;
-  physics_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.loop.control_rate_Hz * physics_dt_s_))));
-  // Builds the sensors once here, so that bad specs fail at construction.
-  if (navigation()) start_sensors();
-  water_density_kg_m3_ = vehicle.body.water_density_kg_m3;
+FaultInjector::FaultInjector(const Vehicle& vehicle, const MissionFaults& faults,
+                             const Vehicle* sensor_vehicle)
+    : faults_(faults), water_density_kg_m3_(vehicle.body.water_density_kg_m3) {
   thruster_down_.assign(vehicle.thrusters.size(), 0);
-  const MissionFaults& f = settings_.faults;
+  const MissionFaults& f = faults_;
   for (std::size_t i = 0; i < f.thrusters.size(); ++i) {
     const std::string path = "simulation.faults.thrusters[" + std::to_string(i) + "]";
     int found = -1;
@@ -129,28 +107,27 @@ SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings setti
     if (!sf.offset.allFinite()) throw InputError(path + ".offset", "non-finite", "must be finite");
     if (sf.kind == SensorFaultKind::offset && !sensor_fault_offset_allowed(sf.sensor))
       throw InputError(path + ".offset", to_string(sf.sensor), "an offset applies to depth, dvl, ahrs or usbl");
-    if (navigation() && std::none_of(sensor_vehicle_.sensors.begin(), sensor_vehicle_.sensors.end(),
-                                     [&](const SensorConfig& c) { return c.type == sf.sensor; }))
+    if (sensor_vehicle && std::none_of(sensor_vehicle->sensors.begin(), sensor_vehicle->sensors.end(),
+                                       [&](const SensorConfig& c) { return c.type == sf.sensor; }))
       throw InputError(path + ".sensor", to_string(sf.sensor), "the vehicle has no such sensor");
   }
 }
 
-void SimulatedLoop::apply_thruster_faults() noexcept {
-  const double t = simulator_.state().time_s;
+void FaultInjector::apply_thrusters(Simulator& simulator) noexcept {
+  const double t = simulator.state().time_s;
   std::fill(thruster_down_.begin(), thruster_down_.end(), 0);
   for (std::size_t i = 0; i < fault_thruster_.size(); ++i) {
-    const ThrusterFault& f = settings_.faults.thrusters[i];
+    const ThrusterFault& f = faults_.thrusters[i];
     if (t >= f.from_s - 1e-9 && t < f.to_s - 1e-9) thruster_down_[static_cast<std::size_t>(fault_thruster_[i])] = 1;
   }
   for (std::size_t j = 0; j < thruster_down_.size(); ++j) {
     const bool down = thruster_down_[j] != 0;
-    if (simulator_.thruster_failed(static_cast<int>(j)) != down) simulator_.set_thruster_failed(static_cast<int>(j), down);
+    if (simulator.thruster_failed(static_cast<int>(j)) != down) simulator.set_thruster_failed(static_cast<int>(j), down);
   }
 }
 
-void SimulatedLoop::apply_sensor_faults(SensorReadings& r) const noexcept {
-  const double t = simulator_.state().time_s;
-  for (const SensorFault& f : settings_.faults.sensors) {
+void FaultInjector::apply_sensors(double t, SensorReadings& r) const noexcept {
+  for (const SensorFault& f : faults_.sensors) {
     if (!(t >= f.from_s - 1e-9 && t < f.to_s - 1e-9)) continue;
     const bool outage = f.kind == SensorFaultKind::outage;
     switch (f.sensor) {
@@ -176,30 +153,18 @@ void SimulatedLoop::apply_sensor_faults(SensorReadings& r) const noexcept {
   }
 }
 
-void SimulatedLoop::start_sensors() {
+SensorSuiteSettings simulated_sensor_settings(const Vehicle& vehicle, const SimulatedLoopSettings& settings) {
   SensorSuiteSettings suite;
-  suite.environment.seafloor_depth_m = std::isfinite(settings_.loop.seabed_depth_m)
-                                           ? settings_.loop.seabed_depth_m
-                                           : settings_.navigation.seafloor_depth_m;
-  suite.environment.water_density_kg_m3 = vehicle_.body.water_density_kg_m3;
-  suite.datum = settings_.loop.datum;
-  suite.seed = settings_.navigation.seed;
-  sensors_.reset();
-  sensors_.emplace(sensor_vehicle_, suite);
+  suite.environment.seafloor_depth_m = std::isfinite(settings.loop.seabed_depth_m)
+                                           ? settings.loop.seabed_depth_m
+                                           : settings.navigation.seafloor_depth_m;
+  suite.environment.water_density_kg_m3 = vehicle.body.water_density_kg_m3;
+  suite.datum = settings.loop.datum;
+  suite.seed = settings.navigation.seed;
+  return suite;
 }
 
-void SimulatedLoop::start_navigation() {
-  const SimulatedNavigationSettings& nav = settings_.navigation;
-  start_sensors();  // fresh sensor streams: every reset() is the same run
-  const SimState& truth = simulator_.state();
-  if (nav.initialisation == SimulatedNavigationSettings::Initialisation::gps) {
-    sensors_->poll(simulator_, readings_);
-    apply_sensor_faults(readings_);
-    loop_.initialise_navigation(readings_);
-    nav_start_ = EkfInitialState{};
-    nav_start_.time_s = truth.time_s;
-    return;
-  }
+EkfInitialState draw_navigation_start(const SimState& truth, const SimulatedNavigationSettings& nav) {
   Random rng(splitmix64(nav.seed ^ 0x6e61766c6f6f70ULL));  // "navloop": not a sensor's stream
   EkfInitialState init;
   init.time_s = truth.time_s;
@@ -218,14 +183,59 @@ void SimulatedLoop::start_navigation() {
   const Quaternion dq = angle > 0.0 ? Quaternion(Eigen::AngleAxisd(angle, dth / angle))
                                     : Quaternion::Identity();
   init.orientation = (truth.orientation * dq).normalized();
-  nav_start_ = init;
-  loop_.initialise_navigation(init);
+  return init;
+}
+
+SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& sim) {
+  SimulatedLoopSettings s;
+  s.loop.control_rate_Hz = sim.control_rate_Hz;
+  s.loop.seabed_depth_m = sim.seabed_depth_m;
+  s.loop.navigation = true;
+  s.physics_rate_Hz = sim.physics_rate_Hz;
+  s.thruster_time_constant_s = sim.thruster_time_constant_s;
+  s.current_ned_m_s = sim.current_ned_m_s;
+  s.faults = sim.faults;
+  return s;
+}
+
+SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings settings)
+    : vehicle_(vehicle),
+      settings_(std::move(settings)),
+      sensor_vehicle_(simulated_sensor_vehicle(vehicle, settings_)),
+      simulator_(vehicle, simulated_plant_settings(settings_)),
+      loop_(sensor_vehicle_, settings_.loop),
+      faults_(vehicle, settings_.faults, settings_.loop.navigation ? &sensor_vehicle_ : nullptr) {
+  log_.thrusters = static_cast<int>(vehicle.thrusters.size());
+  physics_dt_s_ = simulated_plant_settings(settings_).dt_s;
+  physics_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.loop.control_rate_Hz * physics_dt_s_))));
+  // Builds the sensors once here, so that bad specs fail at construction.
+  if (navigation()) start_sensors();
+}
+
+void SimulatedLoop::start_sensors() {
+  sensors_.reset();
+  sensors_.emplace(sensor_vehicle_, simulated_sensor_settings(vehicle_, settings_));
+}
+
+void SimulatedLoop::start_navigation() {
+  start_sensors();  // fresh sensor streams: every reset() is the same run
+  const SimState& truth = simulator_.state();
+  if (settings_.navigation.initialisation == SimulatedNavigationSettings::Initialisation::gps) {
+    sensors_->poll(simulator_, readings_);
+    faults_.apply_sensors(simulator_.state().time_s, readings_);
+    loop_.initialise_navigation(readings_);
+    nav_start_ = EkfInitialState{};
+    nav_start_.time_s = truth.time_s;
+    return;
+  }
+  nav_start_ = draw_navigation_start(truth, settings_.navigation);
+  loop_.initialise_navigation(nav_start_);
   navigate();
 }
 
 void SimulatedLoop::navigate() noexcept {
   sensors_->poll(simulator_, readings_);
-  apply_sensor_faults(readings_);
+  faults_.apply_sensors(simulator_.state().time_s, readings_);
   loop_.fuse(readings_);
   if (settings_.record_readings && readings_.any()) {
     try {  // the recording may allocate (it grows with the run); a full memory ends it, not the run
@@ -242,7 +252,7 @@ void SimulatedLoop::reset(const Vector12& state) {
   recorded_cycle_.clear();
   cycles_since_reset_ = 0;
   simulator_.reset(state);
-  apply_thruster_faults();  // the simulator keeps failed thrusters failed across reset()
+  faults_.apply_thrusters(simulator_);  // the simulator keeps failed thrusters failed across reset()
   loop_.reset(state, simulator_.state().servo_angles_rad);
   if (navigation()) start_navigation();
 }
@@ -382,7 +392,7 @@ void SimulatedLoop::run_rows(int rows, const std::vector<LoopEvent>& events) noe
     while (next_event < events.size() && events[next_event].time_s <= t + 1e-12) {
       loop_.apply(events[next_event++]);
     }
-    apply_thruster_faults();
+    faults_.apply_thrusters(simulator_);
     // The thrusters' telemetry: the force each gives now (what an ESC's RPM report tells).
     loop_.report_thrust(simulator_.state().thruster_forces_N, t0 + t);
     const Vector12 truth = simulator_.dof_state();

@@ -104,5 +104,7 @@ struct Mission {
 /// Loads the mission's vehicle file; with simulation.slew_limits false, every thruster's
 /// slew_N_per_s is set to inf.
 Vehicle load_mission_vehicle(const Mission& mission);
+/// The vehicle as the mission's simulation runs it (simulation.slew_limits false: slew limits off).
+Vehicle simulated_mission_vehicle(Vehicle vehicle, const Mission& mission);
 
 }  // namespace mvp

@@ -45,6 +45,17 @@ class InputError : public std::invalid_argument {
   ConfigIssue issue_;
 };
 
+/// A device or file that cannot be opened or used (a serial port, a socket, a log folder): path =
+/// what was opened, value = the system's reason, expected = what was needed.
+class IoError : public std::runtime_error {
+ public:
+  IoError(std::string path, std::string value, std::string expected);
+  const ConfigIssue& issue() const noexcept { return issue_; }
+
+ private:
+  ConfigIssue issue_;
+};
+
 /// Shortest text that reads back as the same double (`0.1`, `-36.41`, `1e-09`, `inf`, `nan`).
 std::string format_number(double value);
 /// A derived number for messages, to 6 significant digits (`-36.4051`).

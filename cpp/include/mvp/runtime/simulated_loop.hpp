@@ -115,17 +115,35 @@ struct LoopLog {
   std::vector<int> nav_accepted;      ///< rows: accepted updates since navigation started
 };
 
-/// An operator's request to move the helm to `state` at `time_s` (s from the start of the run).
-struct OperatorRequest {
-  double time_s = 0.0;
-  std::string state;
-};
-/// What the helm answered (TransitionResult) to an OperatorRequest.
-struct OperatorAnswer {
-  double time_s = 0.0;
-  std::string state;
-  bool accepted = false;
-  std::string reason;  ///< why refused ("" when accepted)
+/// The simulator's settings for a loop's settings: the physics step divides the control period
+/// exactly. Throws InputError for a bad control or physics rate.
+SimulatorSettings simulated_plant_settings(const SimulatedLoopSettings& settings);
+/// The vehicle whose sensors are simulated and whose filter runs: the presets overridden as the
+/// navigation settings say (navigation on; the vehicle as it is otherwise).
+Vehicle simulated_sensor_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& settings);
+/// The sensor models' environment, datum and seed for a loop's settings.
+SensorSuiteSettings simulated_sensor_settings(const Vehicle& vehicle, const SimulatedLoopSettings& settings);
+/// The filter's start for initialisation truth: the true pose and velocity plus an error drawn
+/// from the stated 1σ with the navigation seed (the same draw for the same seed).
+EkfInitialState draw_navigation_start(const SimState& truth, const SimulatedNavigationSettings& navigation);
+
+/// Injects a mission's faults (MissionFaults) into a simulated plant and its sensors: a failed
+/// thruster gives no thrust over its window, a sensor's outage drops its samples, an offset shifts
+/// them. The constructor checks the faults against the vehicle (and, given, the sensor vehicle)
+/// and throws InputError naming the fault; the apply calls are noexcept and allocate nothing.
+class FaultInjector {
+ public:
+  FaultInjector(const Vehicle& vehicle, const MissionFaults& faults, const Vehicle* sensor_vehicle);
+  /// Fails and restores thrusters as the windows say at the simulator's time.
+  void apply_thrusters(Simulator& simulator) noexcept;
+  /// Drops or shifts the readings of sensors in a fault window at time_s.
+  void apply_sensors(double time_s, SensorReadings& readings) const noexcept;
+
+ private:
+  MissionFaults faults_;
+  double water_density_kg_m3_ = 1025.0;
+  std::vector<int> fault_thruster_;  ///< per thruster fault: the thruster's index
+  std::vector<char> thruster_down_;  ///< per thruster: failed by a fault now
 };
 
 class SimulatedLoop {
@@ -178,6 +196,7 @@ class SimulatedLoop {
   Vehicle sensor_vehicle_;
   Simulator simulator_;
   VehicleLoop loop_;
+  FaultInjector faults_;
   std::optional<SensorSuite> sensors_;
   SensorReadings readings_;
   LoopLog log_;
@@ -187,9 +206,6 @@ class SimulatedLoop {
   std::vector<int> recorded_cycle_;
   int cycles_since_reset_ = 0;
   EkfInitialState nav_start_;
-  std::vector<int> fault_thruster_;   ///< per thruster fault: the thruster's index
-  std::vector<char> thruster_down_;   ///< per thruster: failed by a fault now
-  double water_density_kg_m3_ = 1025.0;
   int physics_steps_ = 1;       ///< RK4 steps per control cycle
   double physics_dt_s_ = 0.001;
 
@@ -198,10 +214,6 @@ class SimulatedLoop {
   void start_navigation();
   /// Samples the sensors at the simulator's time and fuses them (noexcept, no allocation).
   void navigate() noexcept;
-  /// Fails and restores thrusters as the faults' windows say at the simulator's time.
-  void apply_thruster_faults() noexcept;
-  /// Drops or shifts the readings of sensors in a fault window.
-  void apply_sensor_faults(SensorReadings& r) const noexcept;
   void begin_log(int capacity_rows);
   void end_log();
   /// Appends `rows` control cycles to the log (noexcept, no allocation within the capacity).

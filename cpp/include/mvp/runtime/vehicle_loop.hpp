@@ -93,6 +93,19 @@ struct LoopNavigationCounts {
   long nis_dimensions = 0; ///< Σ of their dimensions: nis_sum / nis_dimensions ≈ 1 when consistent
 };
 
+/// An operator's request to move the helm to `state` at `time_s` (s from the start of the run).
+struct OperatorRequest {
+  double time_s = 0.0;
+  std::string state;
+};
+/// What the helm answered (TransitionResult) to an OperatorRequest.
+struct OperatorAnswer {
+  double time_s = 0.0;
+  std::string state;
+  bool accepted = false;
+  std::string reason;  ///< why refused ("" when accepted)
+};
+
 /// What one cycle decided (VehicleLoop::step). The references stay valid until the next step.
 struct CycleOutput {
   double time_s = 0.0;

@@ -1,0 +1,107 @@
+#pragma once
+// The vehicle program's hardware links (links.yaml, docs/vehicle_program.md): which transport
+// reaches the motor-controller board, which board channel drives which thruster and servo (with
+// direction and neutral), the loop's clock and watchdogs, real-time options, and, for the
+// simulated board, the hardware faults it injects. Loaded strictly (every violation listed, as
+// `path = value: expected`), against the vehicle so that thruster names are checked.
+
+#include <string>
+#include <vector>
+
+#include "mvp/config/vehicle.hpp"
+
+namespace mvp {
+
+/// The motor-controller board's channels (0 … 15) and serial rate (docs/mcu_protocol.md).
+constexpr int kMotorBoardChannels = 16;
+constexpr int kMotorBoardBaud = 115200;
+
+/// A thruster's ESC on a board channel (thruster mode: signal −1 … 1).
+struct ThrusterChannel {
+  std::string thruster;  ///< the vehicle's thruster name
+  int thruster_index = -1;
+  int channel = 0;
+  double direction = 1.0;  ///< +1 or −1: the sign from command to signal (a reversed propeller)
+  double neutral = 0.0;    ///< the signal at zero thrust (an ESC's dead-band centre), −0.2 … 0.2
+};
+
+/// An articulated thruster's servo on a board channel (pure mode: signal 0 … 1).
+/// signal = neutral + direction · angle / (2 · range_rad), so ±range_rad spans the full 0 … 1.
+struct ServoChannel {
+  std::string thruster;
+  int thruster_index = -1;
+  int channel = 0;
+  double direction = 1.0;
+  double neutral = 0.5;    ///< the signal at servo angle 0
+  double range_rad = 2.356;  ///< the angle at signal neutral ± 0.5 (full travel), rad
+};
+
+enum class LinkTransport : unsigned char { serial, tcp, simulated };
+const char* to_string(LinkTransport transport) noexcept;
+
+/// Faults the simulated board injects (transport simulated only): times are s from the start.
+struct SimulatedBoardFaults {
+  struct Window {
+    double from_s = 0.0;
+    double to_s = 0.0;
+  };
+  std::vector<Window> link_loss;     ///< the cable pulled: nothing crosses either way
+  std::vector<double> board_resets;  ///< the board restarts: channels off, 1 s silent, then reports
+  struct Stuck {
+    int channel = 0;
+    double from_s = 0.0;  ///< the channel's output freezes at its value then
+  };
+  std::vector<Stuck> stuck_channels;
+  /// Corrupt bytes in the board's output: every `every_s` inside the window one of each kind in
+  /// turn (a bad checksum, a truncated line, binary noise, an oversize line).
+  struct Corrupt {
+    double from_s = 0.0;
+    double to_s = 0.0;
+    double every_s = 0.5;
+  };
+  std::vector<Corrupt> corrupt;
+};
+
+struct MotorLinkConfig {
+  LinkTransport transport = LinkTransport::simulated;
+  std::string device;   ///< serial
+  int baud = 115200;    ///< serial
+  std::string host;     ///< tcp
+  int port = 0;         ///< tcp
+  std::vector<ThrusterChannel> thrusters;  ///< one per vehicle thruster
+  std::vector<ServoChannel> servos;        ///< one per articulated thruster
+  /// No well-formed line from the board for this long: the link is lost, s.
+  double link_timeout_s = 0.5;
+  /// How often a lost serial or TCP link is reopened, s.
+  double reconnect_interval_s = 1.0;
+  /// ESC current per thrust for the thrusters' telemetry: |F| ≈ ((I − idle) / per_N15)^(2/3)
+  /// from PWMR's current (a propeller's power goes as thrust^1.5); 0 turns the telemetry off.
+  double current_A_per_N15 = 0.065;
+  double idle_current_A = 0.1;
+  SimulatedBoardFaults faults;  ///< transport simulated only
+};
+
+struct LinksConfig {
+  std::string source;
+  MotorLinkConfig motor;
+  /// Control rate, Hz (0: the mission's simulation.control_rate_Hz).
+  double control_rate_Hz = 0.0;
+  /// "wall" (the monotonic clock, on the vehicle) or "lockstep" (simulated time; transport simulated).
+  std::string clock = "wall";
+  /// Cycles without a freshly computed command before the host watchdog zeroes thrust.
+  int watchdog_cycles = 3;
+  /// Ask for SCHED_FIFO at this priority (1 … 99) and mlockall; 0: do not ask.
+  int realtime_priority = 0;
+  /// Start a new log file once the current one holds this many bytes.
+  double log_rotate_bytes = 64.0 * 1024 * 1024;
+};
+
+/// Every thruster on channels 0 … N−1 in the vehicle's order, servos on the next channels;
+/// transport simulated, wall clock.
+LinksConfig default_links(const Vehicle& vehicle);
+/// Throws ConfigError listing every violation.
+LinksConfig load_links(const std::string& path, const Vehicle& vehicle);
+LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehicle,
+                                   const std::string& source = "<string>");
+
+}  // namespace mvp

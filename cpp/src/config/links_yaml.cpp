@@ -1,0 +1,258 @@
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "mvp/config/config_file.hpp"
+#include "mvp/config/links.hpp"
+#include "strict_yaml.hpp"
+
+namespace mvp {
+namespace {
+
+using namespace strict_yaml;
+
+std::string thruster_names(const Vehicle& v) {
+  std::string names;
+  for (const auto& t : v.thrusters) names += (names.empty() ? "" : ", ") + t.name;
+  return names;
+}
+
+int find_thruster(const Vehicle& v, const std::string& name) {
+  for (std::size_t i = 0; i < v.thrusters.size(); ++i)
+    if (v.thrusters[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+/// Reads a list under `key` of `top`, calling read_one(Map&, index) for each entry.
+template <typename ReadOne>
+void each(Map& top, const char* key, Issues& issues, ReadOne&& read_one) {
+  if (!top.has(key)) return;
+  const YAML::Node list = top.get(key);
+  if (!list.IsSequence()) {
+    issues.error(top.at(key), render(list), "expected a list");
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Map m(list[i], top.at(key) + "[" + std::to_string(i) + "]", issues);
+    if (m.ok()) {
+      read_one(m, i);
+      m.finish();
+    }
+  }
+}
+
+void read_channel_common(Map& m, const Vehicle& v, std::string& thruster, int& index, int& channel,
+                         double& direction, Issues& issues) {
+  if (auto name = m.string("thruster", true, "the vehicle's thruster")) {
+    thruster = *name;
+    index = find_thruster(v, *name);
+    if (index < 0)
+      issues.error(m.at("thruster"), *name, "expected a thruster of " + v.name + " (" + thruster_names(v) + ")");
+  }
+  channel = m.integer("channel", true, 0, kMotorBoardChannels - 1, "board channel").value_or(0);
+  direction = m.number_or("direction", 1.0, "+1 or -1");
+  if (direction != 1.0 && direction != -1.0)
+    issues.error(m.at("direction"), format_number(direction), "expected +1 or -1");
+}
+
+void read_faults(Map& motor, SimulatedBoardFaults& f, Issues& issues) {
+  if (!motor.has("faults")) return;
+  Map all(motor.get("faults"), motor.at("faults"), issues);
+  if (!all.ok()) return;
+  auto window = [&](Map& m, double& from, double& to) {
+    from = m.number("from_s", true, "start, s from the start").value_or(0.0);
+    to = m.number("to_s", true, "end, s from the start").value_or(0.0);
+    if (!(from >= 0.0)) issues.error(m.at("from_s"), format_number(from), "must be >= 0");
+    else if (!(to > from)) issues.error(m.at("to_s"), format_number(to), "must be > from_s (" + format_number(from) + ")");
+  };
+  each(all, "link_loss", issues, [&](Map& m, std::size_t) {
+    SimulatedBoardFaults::Window w;
+    window(m, w.from_s, w.to_s);
+    f.link_loss.push_back(w);
+  });
+  if (auto r = all.has("board_resets") ? all.numbers("board_resets", false, -1, "reset times, s") : std::nullopt) {
+    for (double t : *r) {
+      if (!(t >= 0.0)) issues.error(all.at("board_resets"), format_number(t), "expected times >= 0 s");
+      f.board_resets.push_back(t);
+    }
+  }
+  each(all, "stuck_channels", issues, [&](Map& m, std::size_t) {
+    SimulatedBoardFaults::Stuck s;
+    s.channel = m.integer("channel", true, 0, kMotorBoardChannels - 1, "board channel").value_or(0);
+    s.from_s = m.number("from_s", true, "when the output freezes, s").value_or(0.0);
+    if (!(s.from_s >= 0.0)) issues.error(m.at("from_s"), format_number(s.from_s), "must be >= 0");
+    f.stuck_channels.push_back(s);
+  });
+  each(all, "corrupt", issues, [&](Map& m, std::size_t) {
+    SimulatedBoardFaults::Corrupt c;
+    window(m, c.from_s, c.to_s);
+    c.every_s = m.number_or("every_s", 0.5, "period of the corrupt bytes, s");
+    if (!(c.every_s >= 0.01 && std::isfinite(c.every_s)))
+      issues.error(m.at("every_s"), format_number(c.every_s), "must be >= 0.01 s and finite");
+    f.corrupt.push_back(c);
+  });
+  all.finish();
+}
+
+void read_motor(Map& top, const Vehicle& v, MotorLinkConfig& mc, Issues& issues) {
+  Map m(top.get("motor_controller"), "motor_controller", issues);
+  if (!m.ok()) return;
+  const std::string transport = m.string("transport", true, "serial, tcp or simulated").value_or("simulated");
+  if (transport == "serial") {
+    mc.transport = LinkTransport::serial;
+    mc.device = m.string("device", true, "the serial device (e.g. /dev/ttyACM0)").value_or("");
+    mc.baud = m.integer("baud", false, 9600, 921600, "baud rate").value_or(kMotorBoardBaud);
+  } else if (transport == "tcp") {
+    mc.transport = LinkTransport::tcp;
+    mc.host = m.string("host", true, "host name or address").value_or("");
+    mc.port = m.integer("port", true, 1, 65535, "TCP port").value_or(0);
+  } else if (transport == "simulated") {
+    mc.transport = LinkTransport::simulated;
+  } else {
+    issues.error(m.at("transport"), transport, "expected serial, tcp or simulated");
+  }
+  mc.link_timeout_s = m.number_or("link_timeout_s", 0.5, "no line for this long: link lost, s");
+  if (!(mc.link_timeout_s >= 0.05 && mc.link_timeout_s <= 10.0))
+    issues.error(m.at("link_timeout_s"), format_number(mc.link_timeout_s), "expected 0.05 … 10 s");
+  mc.reconnect_interval_s = m.number_or("reconnect_interval_s", 1.0, "retry period of a lost link, s");
+  if (!(mc.reconnect_interval_s >= 0.05 && mc.reconnect_interval_s <= 60.0))
+    issues.error(m.at("reconnect_interval_s"), format_number(mc.reconnect_interval_s), "expected 0.05 … 60 s");
+  mc.current_A_per_N15 = m.number_or("current_A_per_N15", 0.065, "ESC current per thrust^1.5, A/N^1.5 (0: off)");
+  mc.idle_current_A = m.number_or("idle_current_A", 0.1, "ESC current at zero thrust, A");
+  if (!(mc.current_A_per_N15 >= 0.0)) issues.error(m.at("current_A_per_N15"), format_number(mc.current_A_per_N15), "must be >= 0");
+  if (!(mc.idle_current_A >= 0.0)) issues.error(m.at("idle_current_A"), format_number(mc.idle_current_A), "must be >= 0");
+  mc.thrusters.clear();
+  mc.servos.clear();
+  each(m, "thrusters", issues, [&](Map& e, std::size_t) {
+    ThrusterChannel c;
+    read_channel_common(e, v, c.thruster, c.thruster_index, c.channel, c.direction, issues);
+    c.neutral = e.number_or("neutral", 0.0, "signal at zero thrust");
+    if (!(std::abs(c.neutral) <= 0.2)) issues.error(e.at("neutral"), format_number(c.neutral), "expected -0.2 … 0.2");
+    mc.thrusters.push_back(c);
+  });
+  each(m, "servos", issues, [&](Map& e, std::size_t) {
+    ServoChannel c;
+    read_channel_common(e, v, c.thruster, c.thruster_index, c.channel, c.direction, issues);
+    c.neutral = e.number_or("neutral", 0.5, "signal at servo angle 0");
+    c.range_rad = e.number_or("range_rad", 2.356, "angle at neutral ± 0.5, rad");
+    if (!(c.neutral >= 0.2 && c.neutral <= 0.8)) issues.error(e.at("neutral"), format_number(c.neutral), "expected 0.2 … 0.8");
+    if (!(c.range_rad > 0.0 && c.range_rad <= 2 * kPi)) issues.error(e.at("range_rad"), format_number(c.range_rad), "expected 0 < range_rad <= 2 pi");
+    if (c.thruster_index >= 0 && v.thrusters[static_cast<std::size_t>(c.thruster_index)].kind != ThrusterKind::articulated)
+      issues.error(e.at("thruster"), c.thruster, "expected an articulated thruster (only those have servos)");
+    mc.servos.push_back(c);
+  });
+  read_faults(m, mc.faults, issues);
+  if (mc.transport != LinkTransport::simulated &&
+      (!mc.faults.link_loss.empty() || !mc.faults.board_resets.empty() || !mc.faults.stuck_channels.empty() ||
+       !mc.faults.corrupt.empty()))
+    issues.error(m.at("faults"), transport, "faults are injected by the simulated board only (transport: simulated)");
+  m.finish();
+}
+
+/// Every thruster once, every articulated thruster's servo once, no channel twice.
+void check_map(const Vehicle& v, const MotorLinkConfig& mc, const std::string& path, Issues& issues) {
+  std::set<int> used;
+  std::vector<int> thr(v.thrusters.size(), 0), servo(v.thrusters.size(), 0);
+  auto channel = [&](int ch, const std::string& where) {
+    if (!used.insert(ch).second) issues.error(where, std::to_string(ch), "channel already used");
+  };
+  for (std::size_t i = 0; i < mc.thrusters.size(); ++i) {
+    channel(mc.thrusters[i].channel, path + ".thrusters[" + std::to_string(i) + "].channel");
+    if (mc.thrusters[i].thruster_index >= 0) ++thr[static_cast<std::size_t>(mc.thrusters[i].thruster_index)];
+  }
+  for (std::size_t i = 0; i < mc.servos.size(); ++i) {
+    channel(mc.servos[i].channel, path + ".servos[" + std::to_string(i) + "].channel");
+    if (mc.servos[i].thruster_index >= 0) ++servo[static_cast<std::size_t>(mc.servos[i].thruster_index)];
+  }
+  for (std::size_t j = 0; j < v.thrusters.size(); ++j) {
+    if (thr[j] != 1)
+      issues.error(path + ".thrusters", v.thrusters[j].name + " mapped " + std::to_string(thr[j]) + " times",
+                   "expected every thruster of the vehicle on exactly one channel");
+    const bool articulated = v.thrusters[j].kind == ThrusterKind::articulated;
+    if (articulated && servo[j] != 1)
+      issues.error(path + ".servos", v.thrusters[j].name + " mapped " + std::to_string(servo[j]) + " times",
+                   "expected every articulated thruster's servo on exactly one channel");
+  }
+}
+
+}  // namespace
+
+const char* to_string(LinkTransport transport) noexcept {
+  switch (transport) {
+    case LinkTransport::serial: return "serial";
+    case LinkTransport::tcp: return "tcp";
+    case LinkTransport::simulated: return "simulated";
+  }
+  return "?";
+}
+
+LinksConfig default_links(const Vehicle& vehicle) {
+  LinksConfig c;
+  c.source = "(default)";
+  int ch = 0;
+  for (std::size_t j = 0; j < vehicle.thrusters.size(); ++j) {
+    ThrusterChannel t;
+    t.thruster = vehicle.thrusters[j].name;
+    t.thruster_index = static_cast<int>(j);
+    t.channel = ch++;
+    c.motor.thrusters.push_back(t);
+  }
+  for (std::size_t j = 0; j < vehicle.thrusters.size(); ++j) {
+    if (vehicle.thrusters[j].kind != ThrusterKind::articulated) continue;
+    ServoChannel s;
+    s.thruster = vehicle.thrusters[j].name;
+    s.thruster_index = static_cast<int>(j);
+    s.channel = ch++;
+    const Articulation& a = *vehicle.thrusters[j].articulation;
+    s.range_rad = std::max(std::abs(a.angle_limits_rad.min), std::abs(a.angle_limits_rad.max));
+    c.motor.servos.push_back(s);
+  }
+  if (ch > kMotorBoardChannels)
+    throw ConfigError("motor_controller", std::to_string(ch) + " channels",
+                      "the board has " + std::to_string(kMotorBoardChannels) + " channels");
+  return c;
+}
+
+LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehicle, const std::string& source) {
+  const YAML::Node root = parse_document(yaml, source, "a links file");
+  Issues issues;
+  LinksConfig c = default_links(vehicle);
+  c.source = source;
+  Map top(root, "", issues);
+  if (top.ok()) {
+    if (top.has("motor_controller")) {
+      const bool mapped = Map(top.get("motor_controller"), "motor_controller", issues).has("thrusters");
+      MotorLinkConfig defaults = c.motor;
+      read_motor(top, vehicle, c.motor, issues);
+      if (!mapped) {  // no channel map given: the default one
+        c.motor.thrusters = defaults.thrusters;
+        c.motor.servos = defaults.servos;
+      }
+      check_map(vehicle, c.motor, "motor_controller", issues);
+    }
+    c.control_rate_Hz = top.number_or("control_rate_Hz", 0.0, "control rate, Hz (0: the mission's)");
+    if (!(c.control_rate_Hz == 0.0 || (c.control_rate_Hz >= 1.0 && c.control_rate_Hz <= 2000.0)))
+      issues.error(top.at("control_rate_Hz"), format_number(c.control_rate_Hz), "expected 0 (the mission's) or 1 … 2000 Hz");
+    c.clock = top.string("clock", false, "wall or lockstep").value_or("wall");
+    if (c.clock != "wall" && c.clock != "lockstep")
+      issues.error(top.at("clock"), c.clock, "expected wall or lockstep");
+    else if (c.clock == "lockstep" && c.motor.transport != LinkTransport::simulated)
+      issues.error(top.at("clock"), c.clock, "lockstep needs motor_controller.transport: simulated");
+    c.watchdog_cycles = top.integer("watchdog_cycles", false, 1, 1000, "cycles without a fresh command").value_or(3);
+    c.realtime_priority = top.integer("realtime_priority", false, 0, 99, "SCHED_FIFO priority (0: off)").value_or(0);
+    c.log_rotate_bytes = top.number_or("log_rotate_bytes", c.log_rotate_bytes, "log file size before rotation, bytes");
+    if (!(c.log_rotate_bytes >= 4096.0 && c.log_rotate_bytes <= 1e12))
+      issues.error(top.at("log_rotate_bytes"), format_number(c.log_rotate_bytes), "expected 4096 … 1e12 bytes");
+    top.finish();
+  }
+  if (!issues.errors.empty()) throw ConfigError(std::move(issues.errors));
+  return c;
+}
+
+LinksConfig load_links(const std::string& path, const Vehicle& vehicle) {
+  return load_links_from_string(read_config_file(path), vehicle, path);
+}
+
+}  // namespace mvp
