@@ -20,6 +20,8 @@
 #include "mvp/runtime/byte_link.hpp"
 #include "mvp/runtime/clock.hpp"
 #include "mvp/runtime/cycle_log.hpp"
+#include "mvp/runtime/mcu_protocol.hpp"
+#include "mvp/runtime/motor_link.hpp"
 #include "mvp/runtime/simulated_board.hpp"
 #include "mvp/runtime/vehicle_program.hpp"
 #include "support/alloc_counter.hpp"
@@ -257,6 +259,42 @@ TEST(VehicleProgram, AReplayOfTheRawInputGivesTheSameLog) {
   EXPECT_EQ(a.link.bad_checksum, b.link.bad_checksum);
   EXPECT_GT(a.link.bad_checksum, 0);
   fs::remove_all(dir);
+}
+
+TEST(MotorLink, ADeviceErrorIsALossAtOnceAndTheDeviceIsReopenedLater) {
+  const Vehicle v = load_vehicle(kDir + "/vehicle.yaml");
+  LinksConfig links = default_links(v);
+  int opens = 0;
+  // A device that can be reopened (a serial port that comes back): each open gives a fresh pair.
+  std::unique_ptr<FdLink> peer;
+  FdLink reopenable([&]() -> int {
+    auto [h, d] = socket_link_pair();
+    peer = std::move(d);
+    ++opens;
+    return ::dup(h->fd());
+  }, "test device");
+  MotorLink motor(v, links.motor, &reopenable);
+  char out[96];
+  const std::size_t n = mcu::write_mulr(16.0, 1.0, 16.0, out, sizeof(out));
+  ASSERT_TRUE(peer->write_all(out, n));
+  motor.poll(0.0);
+  EXPECT_EQ(motor.state(), LinkState::up);
+  peer.reset();  // the board's USB cable pulled: the host reads end-of-file
+  motor.poll(0.05);
+  EXPECT_TRUE(motor.failed_in_poll());
+  EXPECT_EQ(motor.state(), LinkState::lost);  // at once, not after the timeout
+  EXPECT_TRUE(motor.became_lost());
+  EXPECT_FALSE(motor.send_zero_thrust());     // nothing can go out
+  EXPECT_GT(motor.tx_failures(), 0);
+  motor.poll(0.5);                             // before reconnect_interval_s: no retry
+  EXPECT_EQ(opens, 1);
+  motor.poll(1.1);                             // after it: reopened
+  EXPECT_EQ(opens, 2);
+  EXPECT_EQ(motor.reopens(), 1);
+  ASSERT_TRUE(peer->write_all(out, n));
+  motor.poll(1.15);
+  EXPECT_EQ(motor.state(), LinkState::up);
+  EXPECT_TRUE(motor.became_up());
 }
 
 TEST(Links, TheLoaderIsStrictAndNamesTheField) {
