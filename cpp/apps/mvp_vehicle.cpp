@@ -369,6 +369,10 @@ int run(const Args& a) {
     std::printf("mvp-vehicle: %s on %s, %s clock, %.0f Hz%s%s\n", vehicle.name.c_str(), transport.c_str(),
                 lockstep ? "lockstep" : "wall", program->loop().settings().control_rate_Hz,
                 log_dir.empty() ? "" : ", log ", log_dir.c_str());
+  if (!board && !replay)
+    std::printf("mvp-vehicle: the navigation sensors' drivers are not in this build yet (only the motor board's "
+                "barometer): navigation starts when a reading source gives a GPS fix and an AHRS attitude; until "
+                "then thrust stays at zero\n");
   std::fflush(stdout);
   const ProgramSummary s = program->run(options);
   g_program.store(nullptr);

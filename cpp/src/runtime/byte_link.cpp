@@ -7,6 +7,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -59,16 +60,23 @@ bool make_raw(int fd, speed_t speed) noexcept {
 
 std::string reason() { return std::strerror(errno); }
 
+bool is_socket(int fd) noexcept {
+  struct stat st {};
+  return ::fstat(fd, &st) == 0 && S_ISSOCK(st.st_mode);
+}
+
 }  // namespace
 
 FdLink::FdLink(std::function<int()> opener, std::string what)
     : opener_(std::move(opener)), what_(std::move(what)) {
   fd_ = opener_();
   if (fd_ < 0) throw IoError(what_, reason(), "a device or peer that can be opened");
+  socket_ = is_socket(fd_);
 }
 
 FdLink::FdLink(int fd, std::string what) : what_(std::move(what)), fd_(fd) {
   if (fd_ < 0 || !set_nonblocking(fd_)) throw IoError(what_, reason(), "an open descriptor");
+  socket_ = is_socket(fd_);
 }
 
 FdLink::~FdLink() { close(); }
@@ -86,6 +94,7 @@ bool FdLink::reopen() noexcept {
   } catch (...) {
     fd_ = -1;
   }
+  socket_ = fd_ >= 0 && is_socket(fd_);
   return fd_ >= 0;
 }
 
@@ -109,21 +118,14 @@ bool FdLink::write_all(const char* data, std::size_t n) noexcept {
   int waits = 0;
   while (done < n) {
     if (fd_ < 0) return false;
-    const ssize_t w = ::send(fd_, data + done, n - done, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (w < 0 && errno == ENOTSOCK) {
-      const ssize_t v = ::write(fd_, data + done, n - done);
-      if (v > 0) {
-        done += static_cast<std::size_t>(v);
-        continue;
-      }
-      if (v < 0 && errno != EAGAIN && errno != EINTR) {
-        close();
-        return false;
-      }
-    } else if (w > 0) {
+    // send() on a socket (no SIGPIPE when the peer is gone), write() on a tty.
+    const ssize_t w = socket_ ? ::send(fd_, data + done, n - done, MSG_NOSIGNAL | MSG_DONTWAIT)
+                              : ::write(fd_, data + done, n - done);
+    if (w > 0) {
       done += static_cast<std::size_t>(w);
       continue;
-    } else if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+    }
+    if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
       close();
       return false;
     }

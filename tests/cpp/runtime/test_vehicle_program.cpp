@@ -99,6 +99,7 @@ TEST(VehicleProgram, FliesTheSurveyThroughTheSimulatedBoard) {
   EXPECT_EQ(s.link.noise_bytes, 0);
   EXPECT_TRUE(s.link_losses.empty());
   EXPECT_TRUE(s.watchdog_trips.empty());
+  EXPECT_TRUE(s.thruster_failures.empty());  // the ESC telemetry agrees with what was asked
   EXPECT_LE(s.zero_thrust_cycles, 1);  // the first cycle, before the board's first line
   // Every cycle's commands went over the wire: PWMC for 4 thrusters and 2 servos each cycle.
   EXPECT_GT(s.tx_bytes, s.cycles * 6 * 17);

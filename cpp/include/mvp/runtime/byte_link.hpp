@@ -54,6 +54,7 @@ class FdLink final : public ByteLink {
   std::function<int()> opener_;
   std::string what_;
   int fd_ = -1;
+  bool socket_ = false;  ///< send() (no SIGPIPE) rather than write()
 };
 
 /// A serial device in raw mode (8N1, no flow control, no echo) at `baud` (9600 … 921600).
