@@ -75,7 +75,8 @@ mvp_gnc.missions for the Python face.
                        const std::string& ahrs_preset, const py::object& initial_position_std_m,
                        const py::object& initial_velocity_std_m_s,
                        const py::object& initial_attitude_std_rad, double nav_seafloor_depth_m,
-                       bool sensor_constant_errors, const MissionFaults& faults) {
+                       bool sensor_constant_errors, const MissionFaults& faults,
+                       double plant_mass_scale, double plant_damping_scale) {
              SimulatedLoopSettings s;
              auto& n = s.navigation;
              if (navigation == "ekf") s.loop.navigation = true;
@@ -94,6 +95,8 @@ mvp_gnc.missions for the Python face.
              n.seafloor_depth_m = nav_seafloor_depth_m;
              n.sensor_constant_errors = sensor_constant_errors;
              s.faults = faults;
+             s.plant_mass_scale = plant_mass_scale;
+             s.plant_damping_scale = plant_damping_scale;
              s.loop.control_rate_Hz = control_rate_Hz;
              s.physics_rate_Hz = physics_rate_Hz;
              s.thruster_time_constant_s = thruster_time_constant_s;
@@ -113,7 +116,8 @@ mvp_gnc.missions for the Python face.
            py::arg("initial_velocity_std_m_s") = py::make_tuple(0.05, 0.05, 0.05),
            py::arg("initial_attitude_std_rad") = py::make_tuple(0.005, 0.005, 0.01),
            py::arg("nav_seafloor_depth_m") = 30.0, py::arg("sensor_constant_errors") = true,
-           py::arg("faults") = MissionFaults{},
+           py::arg("faults") = MissionFaults{}, py::arg("plant_mass_scale") = 1.0,
+           py::arg("plant_damping_scale") = 1.0,
            R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
 estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
 nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
@@ -122,7 +126,10 @@ imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' 
 'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
 zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
 faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
-vehicle loop detects a failed thruster from its telemetry (see health).)doc")
+vehicle loop detects a failed thruster from its telemetry (see health).
+plant_mass_scale / plant_damping_scale: the plant's model error (> 0): the simulated body's mass,
+inertia and displaced volume (trim kept) / its linear and quadratic damping times these; the
+vehicle loop keeps the nominal model.)doc")
       .def("reset",
            [](SimulatedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
            py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")

@@ -101,3 +101,30 @@ def test_step_cli_writes_log_plot_and_summary(tmp_path: Path, capsys) -> None:
     assert (out / "log.csv").stat().st_size > 0 and (out / "log.parquet").exists()
     assert (out / "step.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "settling_time_s" in capsys.readouterr().out
+
+
+def test_plant_model_error_changes_the_plant_only():
+    v = mvp_gnc.load_vehicle(str(EXAMPLES / "alpha" / "vehicle.yaml"))
+    events = [sim.Event(0.0, "flight", {"z": 2.0, "u": 0.5, "yaw": 0.0, "pitch": 0.0})]
+    x0 = np.zeros(12)
+    x0[2] = 2.0
+
+    def run(**kw):
+        return sim.run(v, 20.0, events=events, initial_state=x0, mode="flight", control_rate_Hz=10.0,
+                       physics_rate_Hz=200.0, **kw).raw
+
+    nominal = run()
+    same = run(plant_mass_scale=1.0, plant_damping_scale=1.0)
+    assert np.array_equal(nominal["state"], same["state"])
+    # Twice the damping: the same controller needs more thrust for the speed it holds.
+    draggy = run(plant_damping_scale=2.0)
+    late = nominal["time_s"] >= 15.0
+    assert np.abs(draggy["force_N"][late]).sum() > 1.2 * np.abs(nominal["force_N"][late]).sum()
+    heavy = run(plant_mass_scale=1.1)   # trim kept: the depth holds as nominal
+    assert abs(heavy["state"][-1, 2] - nominal["state"][-1, 2]) < 0.05
+    assert not np.array_equal(heavy["state"], nominal["state"])
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="plant_mass_scale = "):
+            run(plant_mass_scale=bad)
+    with pytest.raises(ValueError, match="plant_damping_scale = 0: must be > 0"):
+        run(plant_damping_scale=0.0)

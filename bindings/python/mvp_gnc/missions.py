@@ -169,7 +169,7 @@ class MissionResult:
 def run_mission(mission: str | Path | Mission, *, duration_s: float | None = None,
                 chunk_s: float = 10.0, operator: Sequence[tuple[float, str]] = (),
                 navigation: str = "ekf", nav_seed: int = 0, faults: MissionFaults | None = None,
-                **nav_options: Any) -> MissionResult:
+                current_ned_m_s: Sequence[float] | None = None, **nav_options: Any) -> MissionResult:
     """Runs a mission in the simulated loop (``SimulatedLoop.run_mission``: the vehicle's loop in
     C++ against the simulator) with its helm driving mode and setpoints. Stops at
     simulation.duration_s (or ``duration_s``), or at the first ``chunk_s`` boundary (s) at which the
@@ -182,6 +182,8 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     navigation error against the true state (``nav_*`` keys, ``mvp_gnc.sim.nav_error``).
     faults: the ``MissionFaults`` to inject (default: the mission's ``simulation.faults``); the
     summary's ``health`` says what the vehicle detected (failed thrusters, the watchdog's trip).
+    current_ned_m_s: the ocean current (3,), NED m/s (default: the mission's). nav_options may also
+    carry the plant's model error (``plant_mass_scale``, ``plant_damping_scale``: SimulatedLoop).
     Returns the log and the survey summary."""
     from .sim import SimLog, nav_error
 
@@ -191,7 +193,8 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     vehicle = mission.vehicle()
     helm = mission.build_helm(vehicle)
     loop = SimulatedLoop(vehicle, sim["control_rate_Hz"], sim["physics_rate_Hz"],
-                         sim["thruster_time_constant_s"], sim["current_ned_m_s"], True,
+                         sim["thruster_time_constant_s"],
+                         sim["current_ned_m_s"] if current_ned_m_s is None else current_ned_m_s, True,
                          sim["seabed_depth_m"], navigation=navigation, nav_seed=int(nav_seed),
                          faults=sim["faults"] if faults is None else faults, **nav_options)
     loop.reset(sim["initial_state"])

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <new>
+#include <utility>
 
 #include "mvp/core/error.hpp"
 #include "mvp/simulation/random.hpp"
@@ -27,6 +28,21 @@ SimulatorSettings simulator_settings(const SimulatedLoopSettings& s) {
   sim.thruster_time_constant_s = s.thruster_time_constant_s;
   sim.current_ned_m_s = s.current_ned_m_s;
   return sim;
+}
+
+/// The simulated plant: the vehicle with the settings' model error applied.
+Vehicle plant_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& s) {
+  for (const auto& [name, value] : {std::pair{"plant_mass_scale", s.plant_mass_scale},
+                                    std::pair{"plant_damping_scale", s.plant_damping_scale}}) {
+    if (!(value > 0.0 && std::isfinite(value))) throw InputError(name, format_number(value), "must be > 0 and finite");
+  }
+  Vehicle plant = vehicle;
+  plant.body.mass_kg *= s.plant_mass_scale;
+  plant.body.inertia_kg_m2 *= s.plant_mass_scale;
+  plant.body.volume_m3 *= s.plant_mass_scale;
+  plant.hydrodynamics.linear_damping *= s.plant_damping_scale;
+  plant.hydrodynamics.quadratic_damping *= s.plant_damping_scale;
+  return plant;
 }
 
 /// The vehicle whose sensors the loop samples and whose filter it runs: the presets overridden as
@@ -99,7 +115,7 @@ SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings setti
     : vehicle_(vehicle),
       settings_(std::move(settings)),
       sensor_vehicle_(vehicle_for_sensors(vehicle, settings_)),
-      simulator_(vehicle, simulator_settings(settings_)),
+      simulator_(plant_vehicle(vehicle, settings_), simulator_settings(settings_)),
       loop_(sensor_vehicle_, settings_.loop) {
   log_.thrusters = static_cast<int>(vehicle.thrusters.size());
   physics_dt_s_ = simulator_settings(settings_).dt_s;

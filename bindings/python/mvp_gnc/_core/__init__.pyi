@@ -2685,7 +2685,7 @@ class SimulatedLoop:
     control_rate_Hz, with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim and
     mvp_gnc.missions for the Python face.
     """
-    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ...) -> None:
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ..., plant_mass_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, plant_damping_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         """
         navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
         estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
@@ -2696,6 +2696,9 @@ class SimulatedLoop:
         zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
         faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
         vehicle loop detects a failed thruster from its telemetry (see health).
+        plant_mass_scale / plant_damping_scale: the plant's model error (> 0): the simulated body's mass,
+        inertia and displaced volume (trim kept) / its linear and quadratic damping times these; the
+        vehicle loop keeps the nominal model.
         """
     def reset(self, state: typing.Any) -> None:
         """

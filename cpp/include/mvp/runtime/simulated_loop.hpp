@@ -78,6 +78,12 @@ struct SimulatedLoopSettings {
   /// shifts them, before the vehicle loop sees them. The vehicle loop is not told: it finds out
   /// from the thrusters' telemetry (VehicleLoop::report_thrust, every cycle) and the filter's checks.
   MissionFaults faults{};
+  /// Plant model error (Monte Carlo campaigns): the simulated body's mass, inertia and displaced
+  /// volume (so its trim is kept) are the vehicle's times plant_mass_scale, its linear and quadratic
+  /// damping times plant_damping_scale; the vehicle loop (feed-forward, allocator, filter) keeps the
+  /// vehicle's nominal model. Each > 0 and finite (an InputError names the field otherwise).
+  double plant_mass_scale = 1.0;
+  double plant_damping_scale = 1.0;
 };
 
 /// The loop settings a mission's `simulation:` block asks for (its faults too), navigation on (as
