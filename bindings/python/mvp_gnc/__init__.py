@@ -9,6 +9,8 @@ allocation   Allocator(vehicle).allocate(tau_desired, mode_or_dofs) -> Allocatio
 control      Controller, Pid (PID per DOF with anti-windup), ControllerSettings
 simulation   mvp_gnc.sim.step_response / run (closed loop in C++) -> log; mvp_gnc.plots figures
 missions     run_mission(path) -> result with summary, log and helm (docs/missions.md)
+campaigns    mvp_gnc.campaign: Monte Carlo runs of a mission with dispersions and faults, local
+             or on Dask (docs/campaigns.md)
 navigation   mvp_gnc.navigation (error-state EKF), ConstantVelocityFilter, mvp_gnc.navigation_data
 tools        mvp_gnc.calibration (thrust-curve fits), mvp_gnc.analysis (underwater colour
              correction, image metrics), the ``mvp-gnc`` command line

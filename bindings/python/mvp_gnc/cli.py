@@ -323,6 +323,9 @@ def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
     if hasattr(_core, "load_mission"):
         registrars.append(nav_drift.register)
     registrars.append(nav_consistency.register)
+    if hasattr(_core, "load_mission"):
+        from . import campaign
+        registrars.append(campaign.register)
     try:  # offline tools that need optional components
         from .calibration import cli as calibration_cli
     except ImportError:

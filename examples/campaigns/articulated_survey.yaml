@@ -1,0 +1,23 @@
+# The articulated survey (examples/articulated_auv/survey.yaml) under a 0.2-0.5 m/s current from any
+# direction, a drawn sensor-noise seed per run, and a 10 % chance that one of the two stern
+# thrusters fails for good somewhere in the survey (60-300 s: the survey runs from 30 s to about
+# 380 s). The survey gets a health block, so a failure the vehicle detects sends it to the surface.
+# Run it: mvp-gnc campaign examples/campaigns/articulated_survey.yaml --out out/campaign
+# Schema: docs/campaigns.md.
+name: articulated_survey_current_stern_failure
+mission: ../articulated_auv/survey.yaml
+mission_overrides:
+  health: {fail_state: surface}
+runs: 200
+seed: 2026
+navigation: ekf
+goals:
+  cross_track_rms_m: 1.0          # the survey's goal is 0.5 m in still water; in 0.5 m/s of current, 1 m
+dispersions:
+  sensor_seed: random
+  current_speed_m_s: {uniform: [0.2, 0.5]}
+  current_direction_deg: {uniform: [0.0, 360.0]}
+faults:
+  thrusters:
+    - {thruster: [stern_port, stern_starboard], probability: 0.1, at_s: {uniform: [60.0, 300.0]}}
+figures: [cross_track_rms_m, depth_rms_m, nav_horizontal_rms_m, max_thrust_N]
