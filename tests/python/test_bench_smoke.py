@@ -66,3 +66,14 @@ def test_control_bench_smoke() -> None:
         assert r["dz"] < 1e-3 and r["dyaw"] < 1e-2, r
         for key in ("ours", "peer", "ours_wall", "peer_wall", "step_ns", "np_ns", "plant", "alloc"):
             assert r[key] > 0.0, (key, r)
+
+
+def test_campaign_bench_smoke() -> None:
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "run_campaign_bench.py"), "--smoke"],
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
+    assert out.returncode == 0, out.stdout + out.stderr
+    text = out.stdout
+    assert "local, 1 process" in text and "local pool, 2 processes" in text, text
+    # Every other setting computed the same table as the one process did.
+    assert text.count("table equal bit for bit") == text.count("runs/s,"), text
+    assert "estimate, 10 000 runs on 64 cores" in text, text
