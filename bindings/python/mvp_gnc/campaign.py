@@ -36,7 +36,7 @@ import time
 import traceback
 import zlib
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -215,9 +215,24 @@ def _merge(base: Any, over: Any) -> Any:
 
 
 def load_campaign(path: str | Path) -> Campaign:
-    """Loads a campaign file strictly: unknown keys, missing required keys, wrong types and
-    out-of-range values raise ConfigError ``path = value: expected ...``; the mission is loaded
-    (with ``mission_overrides``) to check it and the fault targets against its vehicle."""
+    """Loads a campaign file strictly (docs/campaigns.md).
+
+    Parameters
+    ----------
+    path : str or Path
+        The campaign YAML; its ``mission`` is relative to it.
+
+    Returns
+    -------
+    Campaign
+
+    Raises
+    ------
+    ConfigError
+        ``path = value: expected ...`` for an unknown key, a missing required key, a wrong type or
+        an out-of-range value; the mission (with ``mission_overrides``) is loaded to check it, and
+        the fault targets against its vehicle.
+    """
     import yaml
 
     from . import missions
@@ -362,8 +377,21 @@ def parameter_columns(campaign: Campaign) -> list[tuple[str, str]]:
 
 
 def draw(campaign: Campaign, index: int) -> dict[str, Any]:
-    """The drawn parameters of run ``index`` (``p_*`` keys): deterministic per (seed, index). A
-    fault not drawn has an empty thruster name and NaN times."""
+    """The drawn parameters of one run, deterministic per (campaign seed, run index).
+
+    Parameters
+    ----------
+    campaign : Campaign
+    index : int
+        The run, 0 <= index < campaign.runs.
+
+    Returns
+    -------
+    dict
+        ``p_*`` keys (parameter_columns): the sensor seed, each dispersion (SI units as named:
+        m/s, deg, m, %) and per fault whether and when (s from the start) it happens; a fault not
+        drawn has an empty thruster name and NaN times.
+    """
     if not 0 <= index < campaign.runs:
         raise ValueError(f"run = {index}: expected 0 <= run < {campaign.runs}")
     p: dict[str, Any] = {}
@@ -471,8 +499,23 @@ def classify(summary: dict[str, Any], raw: dict[str, np.ndarray], campaign: Camp
 
 
 def run_one(campaign: Campaign, index: int) -> dict[str, Any]:
-    """One row of the table: the run's drawn parameters, figures, outcome and track. A run that
-    raises gives outcome ``error`` with the error's text (and never raises itself)."""
+    """Runs one run and returns its row of the table.
+
+    Parameters
+    ----------
+    campaign : Campaign
+    index : int
+        The run.
+
+    Returns
+    -------
+    dict
+        ``run``, the draws ``p_*``, the figures (FIGURES: truth-based, m / N / deg / s), ``outcome``
+        and ``reason`` (classify), the health watchdog's ``trip`` and ``trip_time_s``,
+        ``detected_failures``, the true track ``track_x_m`` / ``track_y_m`` (NED, m, every
+        track_every_s) and ``wall_s``. A run that raises gives outcome ``error`` with its text and
+        traceback in ``reason`` and ``error``: this function never raises.
+    """
     wall = time.perf_counter()
     row: dict[str, Any] = {"run": int(index)}
     try:
@@ -650,10 +693,29 @@ def _dask(campaign: Campaign, todo: list[int], scheduler: str, emit: Callable[[d
 def run_campaign(campaign: Campaign, out: str | Path, *, workers: int | None = None,
                  scheduler: str | None = None, resume: bool = False, progress: bool = True,
                  on_row: Callable[[dict[str, Any]], None] | None = None) -> "Any":
-    """Runs every run not yet in ``out`` (all of them unless ``resume``), locally in ``workers``
-    processes (default: one per core; 1: in this process) or on the Dask cluster at ``scheduler``
-    (``tcp://HOST:PORT``), writing rows as they finish. ``on_row`` is called with each row.
-    Returns the table (:func:`read_results`)."""
+    """Runs the campaign's runs, writing each row to ``out/runs`` as it finishes.
+
+    Parameters
+    ----------
+    campaign : Campaign
+    out : str or Path
+        The output directory; one holding another campaign's results is refused.
+    workers : int, optional
+        Local processes (default: one per core; 1: in this process).
+    scheduler : str, optional
+        A Dask scheduler's address, ``tcp://HOST:PORT``: run there instead.
+    resume : bool
+        Run only the runs not yet in ``out``.
+    progress : bool
+        A progress bar on stderr (runs/s, ETA).
+    on_row : callable, optional
+        Called with each row (dict) as it is written.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table (:func:`read_results`).
+    """
     import os
 
     from tqdm import tqdm
