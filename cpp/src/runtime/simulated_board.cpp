@@ -27,7 +27,7 @@ SimulatedBoard::SimulatedBoard(const Vehicle& vehicle, const SimulatedLoopSettin
       wiring_(wiring),
       device_(device),
       sensor_vehicle_(simulated_sensor_vehicle(vehicle, plant)),
-      simulator_(vehicle, simulated_plant_settings(plant)),
+      simulator_(simulated_plant_vehicle(vehicle, plant), simulated_plant_settings(plant)),
       faults_(vehicle, plant.faults, plant.loop.navigation ? &sensor_vehicle_ : nullptr) {
   dt_ = simulated_plant_settings(plant).dt_s;
   thruster_of_.fill(-1);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <new>
+#include <utility>
 
 #include "mvp/core/error.hpp"
 #include "mvp/simulation/random.hpp"
@@ -26,6 +27,20 @@ SimulatorSettings simulated_plant_settings(const SimulatedLoopSettings& s) {
   sim.thruster_time_constant_s = s.thruster_time_constant_s;
   sim.current_ned_m_s = s.current_ned_m_s;
   return sim;
+}
+
+Vehicle simulated_plant_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& s) {
+  for (const auto& [name, value] : {std::pair{"plant_mass_scale", s.plant_mass_scale},
+                                    std::pair{"plant_damping_scale", s.plant_damping_scale}}) {
+    if (!(value > 0.0 && std::isfinite(value))) throw InputError(name, format_number(value), "must be > 0 and finite");
+  }
+  Vehicle plant = vehicle;
+  plant.body.mass_kg *= s.plant_mass_scale;
+  plant.body.inertia_kg_m2 *= s.plant_mass_scale;
+  plant.body.volume_m3 *= s.plant_mass_scale;
+  plant.hydrodynamics.linear_damping *= s.plant_damping_scale;
+  plant.hydrodynamics.quadratic_damping *= s.plant_damping_scale;
+  return plant;
 }
 
 Vehicle simulated_sensor_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& settings) {
@@ -202,7 +217,7 @@ SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings setti
     : vehicle_(vehicle),
       settings_(std::move(settings)),
       sensor_vehicle_(simulated_sensor_vehicle(vehicle, settings_)),
-      simulator_(vehicle, simulated_plant_settings(settings_)),
+      simulator_(simulated_plant_vehicle(vehicle, settings_), simulated_plant_settings(settings_)),
       loop_(sensor_vehicle_, settings_.loop),
       faults_(vehicle, settings_.faults, settings_.loop.navigation ? &sensor_vehicle_ : nullptr) {
   log_.thrusters = static_cast<int>(vehicle.thrusters.size());
