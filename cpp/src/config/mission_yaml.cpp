@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -275,6 +276,55 @@ void read_faults(Map& sim, MissionFaults& faults, Issues& issues) {
   all.finish();
 }
 
+/// `mount_errors: {dvl: {rpy_deg, scale, time_offset_s}, gps: {lever_arm_m}, depth: {offset_m}}`.
+void read_mount_errors(Map& sim, MountErrors& e, Issues& issues) {
+  if (!sim.has("mount_errors")) return;
+  Map all(sim.get("mount_errors"), sim.at("mount_errors"), issues);
+  if (!all.ok()) return;
+  auto finite = [&](Map& m, const char* key, double v, const char* what) {
+    if (!std::isfinite(v)) issues.error(m.at(key), format_number(v), std::string("must be finite: ") + what);
+  };
+  if (all.has("dvl")) {
+    Map d(all.get("dvl"), all.at("dvl"), issues);
+    if (d.ok()) {
+      if (auto v = d.numbers("rpy_deg", false, 3, "roll, pitch, yaw of the true mount after the file's, degrees")) {
+        for (int i = 0; i < 3; ++i) e.dvl_rpy_rad[i] = (*v)[static_cast<std::size_t>(i)] * kPi / 180.0;
+        if (!e.dvl_rpy_rad.allFinite()) issues.error(d.at("rpy_deg"), "non-finite", "expected 3 finite angles, degrees");
+      }
+      if (auto v = d.number("scale", false, "scale-factor error added to the DVL's (0.01 = +1 %)")) {
+        e.dvl_scale = *v;
+        if (!(*v > -0.5 && *v < 0.5)) issues.error(d.at("scale"), format_number(*v), "must be in (-0.5, 0.5): scale-factor error");
+      }
+      if (auto v = d.number("time_offset_s", false, "stamp minus true time of each velocity, s")) {
+        e.dvl_time_offset_s = *v;
+        if (!(std::fabs(*v) <= 5.0)) issues.error(d.at("time_offset_s"), format_number(*v), "must be in [-5, 5]: DVL time offset, s");
+      }
+      d.finish();
+    }
+  }
+  if (all.has("gps")) {
+    Map g(all.get("gps"), all.at("gps"), issues);
+    if (g.ok()) {
+      if (auto v = g.numbers("lever_arm_m", false, 3, "true antenna minus the file's, body frame, m")) {
+        e.gps_lever_arm_m = Vector3((*v)[0], (*v)[1], (*v)[2]);
+        if (!e.gps_lever_arm_m.allFinite()) issues.error(g.at("lever_arm_m"), "non-finite", "expected 3 finite numbers, m");
+      }
+      g.finish();
+    }
+  }
+  if (all.has("depth")) {
+    Map d(all.get("depth"), all.at("depth"), issues);
+    if (d.ok()) {
+      if (auto v = d.number("offset_m", false, "zero offset of the pressure sensor's depth, m")) {
+        e.depth_offset_m = *v;
+        finite(d, "offset_m", *v, "depth zero offset, m");
+      }
+      d.finish();
+    }
+  }
+  all.finish();
+}
+
 void read_health(Map& top, Mission& m, Issues& issues) {
   if (!top.has("health")) return;
   Map h(top.get("health"), "health", issues);
@@ -348,6 +398,7 @@ void read_simulation(Map& top, Mission& m, Issues& issues) {
     }
   }
   read_faults(s, sim.faults, issues);
+  read_mount_errors(s, sim.mount_errors, issues);
   s.finish();
 }
 

@@ -92,6 +92,7 @@ SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& sim) {
   s.thruster_time_constant_s = sim.thruster_time_constant_s;
   s.current_ned_m_s = sim.current_ned_m_s;
   s.faults = sim.faults;
+  s.mount_errors = sim.mount_errors;
   return s;
 }
 
@@ -184,6 +185,7 @@ void SimulatedLoop::start_sensors() {
   suite.environment.water_density_kg_m3 = vehicle_.body.water_density_kg_m3;
   suite.datum = settings_.loop.datum;
   suite.seed = settings_.navigation.seed;
+  suite.mount_errors = settings_.mount_errors;
   sensors_.reset();
   sensors_.emplace(sensor_vehicle_, suite);
 }

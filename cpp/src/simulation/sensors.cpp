@@ -140,16 +140,22 @@ bool ImuModel::poll(const SensorTruth& t, ImuSample& out) noexcept {
 }
 
 DvlModel::DvlModel(const DvlSettings& settings, const SensorEnvironment& environment,
-                   std::uint64_t seed)
+                   std::uint64_t seed, double extra_scale, double time_offset_s)
     : settings_(settings),
       environment_(environment),
       rt_(settings.mount.rotation().transpose()),
       rng_(seed),
-      clock_((throw_if_any(settings.validate()), settings.rate_Hz)) {
+      clock_((throw_if_any(settings.validate()), settings.rate_Hz)),
+      time_offset_s_(time_offset_s) {
   std::vector<ConfigIssue> issues;
   need_positive(issues, "environment.seafloor_depth_m", environment.seafloor_depth_m);
+  need(issues, "mount_errors.dvl.time_offset_s", time_offset_s, std::fabs(time_offset_s) <= 5.0,
+       "must be in [-5, 5] s");
+  need(issues, "mount_errors.dvl.scale", extra_scale, std::fabs(extra_scale) < 0.5, "must be in (-0.5, 0.5)");
   throw_if_any(std::move(issues));
-  scale_ = settings_.scale_error * rng_.normal();
+  scale_ = settings_.scale_error * rng_.normal() + extra_scale;
+  if (time_offset_s_ > 0.0)
+    pending_.resize(static_cast<std::size_t>(std::ceil(time_offset_s_ * settings_.rate_Hz)) + 2);
 }
 
 Status DvlModel::sample(const SensorTruth& t, DvlMeasurement& out, const char** reason) noexcept {
@@ -195,13 +201,40 @@ Status DvlModel::sample(const SensorTruth& t, DvlMeasurement& out, const char** 
 
 bool DvlModel::poll(const SensorTruth& t, DvlMeasurement& out, Status& status,
                     const char** reason) noexcept {
-  if (!clock_.due(t.time_s)) return false;
-  status = sample(t, out, reason);
-  return true;
+  if (pending_.empty()) {  // no hold-back: stamped now (+ a negative offset)
+    if (!clock_.due(t.time_s)) return false;
+    status = sample(t, out, reason);
+    out.time_s += time_offset_s_;
+    return true;
+  }
+  const int capacity = static_cast<int>(pending_.size());
+  if (clock_.due(t.time_s)) {
+    Pending p;
+    p.status = sample(t, p.measurement, &p.reason);
+    p.measurement.time_s = t.time_s + time_offset_s_;
+    if (count_ == capacity) {  // full (only if time jumps far ahead): drop the oldest
+      head_ = (head_ + 1) % capacity;
+      --count_;
+    }
+    pending_[static_cast<std::size_t>((head_ + count_) % capacity)] = p;
+    ++count_;
+  }
+  if (count_ > 0) {
+    const Pending& oldest = pending_[static_cast<std::size_t>(head_)];
+    if (t.time_s >= oldest.measurement.time_s - 1e-9) {
+      out = oldest.measurement;
+      status = oldest.status;
+      if (reason) *reason = oldest.reason;
+      head_ = (head_ + 1) % capacity;
+      --count_;
+      return true;
+    }
+  }
+  return false;
 }
 
 DepthModel::DepthModel(const DepthSettings& settings, const SensorEnvironment& environment,
-                       std::uint64_t seed)
+                       std::uint64_t seed, double offset_m)
     : settings_(settings),
       environment_(environment),
       rng_(seed),
@@ -209,8 +242,9 @@ DepthModel::DepthModel(const DepthSettings& settings, const SensorEnvironment& e
   std::vector<ConfigIssue> issues;
   need_positive(issues, "environment.water_density_kg_m3", environment.water_density_kg_m3);
   need_nonnegative(issues, "environment.atmospheric_pressure_Pa", environment.atmospheric_pressure_Pa);
+  need(issues, "mount_errors.depth.offset_m", offset_m, std::isfinite(offset_m), "must be finite");
   throw_if_any(std::move(issues));
-  bias_ = settings_.bias_m * rng_.normal();
+  bias_ = settings_.bias_m * rng_.normal() + offset_m;
 }
 
 Status DepthModel::sample(const SensorTruth& t, DepthMeasurement& out) noexcept {
@@ -354,7 +388,12 @@ HeadingMeasurement heading_of(const AttitudeMeasurement& a) noexcept {
 
 SensorSuite::SensorSuite(const Vehicle& vehicle, const SensorSuiteSettings& settings) {
   const LocalNed datum(settings.datum);
+  const MountErrors& errors = settings.mount_errors;
   std::vector<ConfigIssue> issues;
+  if (!errors.dvl_rpy_rad.allFinite())
+    issues.push_back({"mount_errors.dvl.rpy_deg", "(not finite)", "expected 3 finite angles"});
+  if (!errors.gps_lever_arm_m.allFinite())
+    issues.push_back({"mount_errors.gps.lever_arm_m", "(not finite)", "expected 3 finite numbers, m"});
   for (std::size_t k = 0; k < vehicle.sensors.size(); ++k) {
     const SensorConfig& c = vehicle.sensors[k];
     const std::uint64_t seed = splitmix64(settings.seed + k);
@@ -364,13 +403,22 @@ SensorSuite::SensorSuite(const Vehicle& vehicle, const SensorSuiteSettings& sett
           if (imu_.empty()) imu_.emplace_back(imu_settings(c), seed);
           break;
         case SensorType::dvl:
-          if (dvl_.empty()) dvl_.emplace_back(dvl_settings(c), settings.environment, seed);
+          if (dvl_.empty()) {
+            DvlSettings d = dvl_settings(c);
+            d.mount.orientation = (d.mount.orientation * quaternion_from_euler(errors.dvl_rpy_rad)).normalized();
+            dvl_.emplace_back(d, settings.environment, seed, errors.dvl_scale, errors.dvl_time_offset_s);
+          }
           break;
         case SensorType::depth:
-          if (depth_.empty()) depth_.emplace_back(depth_settings(c), settings.environment, seed);
+          if (depth_.empty())
+            depth_.emplace_back(depth_settings(c), settings.environment, seed, errors.depth_offset_m);
           break;
         case SensorType::gps:
-          if (gps_.empty()) gps_.emplace_back(gps_settings(c), datum, seed);
+          if (gps_.empty()) {
+            GpsSettings g = gps_settings(c);
+            g.mount.position_m += errors.gps_lever_arm_m;
+            gps_.emplace_back(g, datum, seed);
+          }
           break;
         case SensorType::ahrs:
           if (ahrs_.empty()) ahrs_.emplace_back(ahrs_settings(c), seed);

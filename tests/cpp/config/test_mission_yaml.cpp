@@ -60,6 +60,49 @@ simulation: {duration_s: -1}
   }
 }
 
+TEST(Mission, MountErrorsLoadStrictlyAndReachTheLoopSettings) {
+  const std::string head = R"(
+name: cal
+vehicle: ../examples/alpha/vehicle.yaml
+behaviors:
+  t: {type: timer, duration_s: 1}
+states:
+  s1: {mode: flight, behaviors: {t: 1}}
+initial: s1
+)";
+  const Mission m = load_mission_from_string(head + R"(simulation:
+  mount_errors:
+    dvl: {rpy_deg: [0.5, 1.0, 2.0], scale: 0.01, time_offset_s: 0.15}
+    gps: {lever_arm_m: [0.15, 0.0, -0.02]}
+    depth: {offset_m: 0.2}
+)", "cal.yaml", MVP_SOURCE_DIR "/tests");
+  const MountErrors& e = m.simulation.mount_errors;
+  EXPECT_NEAR(e.dvl_rpy_rad.z(), 2.0 * kPi / 180.0, 1e-15);
+  EXPECT_NEAR(e.dvl_rpy_rad.x(), 0.5 * kPi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(e.dvl_scale, 0.01);
+  EXPECT_DOUBLE_EQ(e.dvl_time_offset_s, 0.15);
+  EXPECT_DOUBLE_EQ(e.gps_lever_arm_m.z(), -0.02);
+  EXPECT_DOUBLE_EQ(e.depth_offset_m, 0.2);
+  EXPECT_TRUE(e.any());
+  EXPECT_DOUBLE_EQ(simulated_loop_settings(m.simulation).mount_errors.dvl_time_offset_s, 0.15);
+  try {
+    load_mission_from_string(head + R"(simulation:
+  mount_errors:
+    dvl: {rpy_deg: [1, 2], scale: 0.9, time_offset_s: 9, roll: 1}
+    gps: {lever_arm: [0, 0, 0]}
+    compass: {}
+)", "cal.yaml", MVP_SOURCE_DIR "/tests");
+    FAIL();
+  } catch (const ConfigError& err) {
+    const std::string all = err.what();
+    for (const char* path : {"simulation.mount_errors.dvl.rpy_deg = ", "simulation.mount_errors.dvl.scale = 0.9",
+                             "simulation.mount_errors.dvl.time_offset_s = 9", "simulation.mount_errors.dvl.roll",
+                             "simulation.mount_errors.gps.lever_arm", "simulation.mount_errors.compass"}) {
+      EXPECT_NE(all.find(path), std::string::npos) << path << " in\n" << all;
+    }
+  }
+}
+
 TEST(Mission, GeodeticWaypointsBecomeLocalNedAboutTheDatum) {
   const std::string yaml = R"(
 name: geo

@@ -683,6 +683,63 @@ TEST(SensorSuite, SamplesEveryVehicleSensorAtItsRateAllocationFree) {
   EXPECT_EQ(n_pos, suite.usbl() ? 1 : 0);  // alpha has no usbl unless one is added
 }
 
+TEST(SensorSuite, MountErrorsMoveTheTrueMountsAndDelayTheDvlAllocationFree) {
+  // The true mountings differ from the file's by the mount errors: the DVL reads through R_f · R_e
+  // with the scale added, stamped time_offset_s after the truth it measured; the GPS antenna sits
+  // at the file's lever arm + the error; the depth reads the offset more.
+  Vehicle v = load_vehicle(std::string(MVP_SOURCE_DIR) + "/examples/alpha/vehicle.yaml");
+  for (SensorConfig& c : v.sensors) {  // constant errors of the presets off: the injected ones alone
+    if (c.type == SensorType::dvl) c.specs.emplace_back("scale_error", 0.0);
+    if (c.type == SensorType::dvl) c.specs.emplace_back("velocity_noise_m_s", 0.0);
+    if (c.type == SensorType::depth) c.specs = {{"noise_m", 0.0}, {"bias_m", 0.0}};
+    if (c.type == SensorType::gps) c.specs = {{"horizontal_noise_m", 0.0}, {"vertical_noise_m", 0.0}};
+  }
+  SensorSuiteSettings clean, wrong;
+  clean.environment.seafloor_depth_m = wrong.environment.seafloor_depth_m = 40.0;
+  wrong.mount_errors.dvl_rpy_rad = Vector3(0.5, 1.0, 2.0) * kDeg;
+  wrong.mount_errors.dvl_scale = 0.01;
+  wrong.mount_errors.dvl_time_offset_s = 0.15;
+  wrong.mount_errors.gps_lever_arm_m = Vector3(0.15, -0.05, 0.0);
+  wrong.mount_errors.depth_offset_m = 0.2;
+  SensorSuite a(v, clean), b(v, wrong);
+  const Pose file_dvl = a.dvl()->settings().mount;
+  const Quaternion q_true = file_dvl.orientation * quaternion_from_euler(wrong.mount_errors.dvl_rpy_rad);
+  EXPECT_NEAR(b.dvl()->settings().mount.orientation.angularDistance(q_true), 0.0, 1e-12);
+  EXPECT_NEAR(b.dvl()->scale_factor_error(), 0.01, 1e-15);
+  expect_near3(b.gps()->settings().mount.position_m - a.gps()->settings().mount.position_m,
+               wrong.mount_errors.gps_lever_arm_m, 1e-15);
+  EXPECT_NEAR(b.depth()->bias_m() - a.depth()->bias_m(), 0.2, 1e-15);
+
+  // A turn at 1 m/s: the velocity changes, so a delayed ping differs from a prompt one.
+  std::vector<DvlMeasurement> got_a, got_b;
+  got_a.reserve(64);
+  got_b.reserve(64);
+  SensorReadings ra, rb;
+  long allocations = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k <= 2000; ++k) {
+      SensorTruth t = at_rest(0.001 * k, Vector3(0.0, 0.0, 0.2 * 0.001 * k));
+      t.position_m = Vector3(0.0, 0.0, 0.0);
+      t.velocity << 1.0, 0.0, 0.0, 0.0, 0.0, 0.2;
+      a.poll(t, ra);
+      b.poll(t, rb);
+      if (ra.has_dvl && got_a.size() < got_a.capacity()) got_a.push_back(ra.dvl);
+      if (rb.has_dvl && got_b.size() < got_b.capacity()) got_b.push_back(rb.dvl);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  ASSERT_GE(got_b.size(), 8u);
+  // b's k-th ping is a's k-th ping, stamped 0.15 s later, read through R_e and the scale.
+  const Matrix3 re_t = rotation_from_euler(wrong.mount_errors.dvl_rpy_rad).transpose();
+  for (std::size_t k = 0; k + 1 < got_b.size(); ++k) {
+    EXPECT_NEAR(got_b[k].time_s, got_a[k].time_s + 0.15, 1e-9);
+    expect_near3(got_b[k].velocity_m_s, 1.01 * (re_t * got_a[k].velocity_m_s), 1e-9);
+  }
+  EXPECT_NEAR(rb.depth.pressure_Pa - ra.depth.pressure_Pa, 0.2 * 1025.0 * kGravity, 1e-6);
+}
+
 TEST(SensorSuite, EachSensorKeepsItsStreamAndBadSpecsAreAllReported) {
   Vehicle v = load_vehicle(std::string(MVP_SOURCE_DIR) + "/examples/alpha/vehicle.yaml");
   for (SensorConfig& c : v.sensors) {

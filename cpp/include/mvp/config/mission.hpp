@@ -65,6 +65,24 @@ struct MissionFaults {
   bool empty() const noexcept { return thrusters.empty() && sensors.empty(); }
 };
 
+/// Mounting errors of the simulated sensors (`simulation.mount_errors:`; simulation only): the true
+/// mounting differs from the vehicle file's, which the navigation filter keeps using, so that a
+/// calibration can be checked against a known truth. All zero: the file's mounting is the truth.
+struct MountErrors {
+  /// The DVL's true mount rotation is the file's followed by Rz(yaw) Ry(pitch) Rx(roll) of these
+  /// (roll, pitch, yaw, rad): R_true = R_file · R_err, so the DVL reads v_dvl = R_errᵀ R_fileᵀ v_b.
+  Vector3 dvl_rpy_rad = Vector3::Zero();
+  double dvl_scale = 0.0;          ///< added to the DVL's scale-factor error (0.01 = +1 %)
+  /// Stamp minus true time of each DVL velocity, s (> 0: stamped late, e.g. on receipt).
+  double dvl_time_offset_s = 0.0;
+  Vector3 gps_lever_arm_m = Vector3::Zero();  ///< true antenna = the file's + this (body frame), m
+  double depth_offset_m = 0.0;     ///< zero offset added to the pressure sensor's depth, m
+  bool any() const noexcept {
+    return !dvl_rpy_rad.isZero(0.0) || dvl_scale != 0.0 || dvl_time_offset_s != 0.0 ||
+           !gps_lever_arm_m.isZero(0.0) || depth_offset_m != 0.0;
+  }
+};
+
 /// How the simulator runs the mission (`simulation:` block; every key optional).
 struct MissionSimulation {
   double duration_s = 600.0;      ///< simulated time, s (the run stops early when the helm ends)
@@ -78,6 +96,7 @@ struct MissionSimulation {
   std::string end_state;          ///< stop when the helm has been in this state for end_after_s
   double end_after_s = 0.0;
   MissionFaults faults;
+  MountErrors mount_errors;
 };
 
 struct BehaviorSpec {

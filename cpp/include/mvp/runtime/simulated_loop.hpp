@@ -78,6 +78,9 @@ struct SimulatedLoopSettings {
   /// shifts them, before the vehicle loop sees them. The vehicle loop is not told: it finds out
   /// from the thrusters' telemetry (VehicleLoop::report_thrust, every cycle) and the filter's checks.
   MissionFaults faults{};
+  /// The simulated sensors' true mountings' departure from the vehicle file's (a mission's
+  /// simulation.mount_errors); the filter keeps the file's mountings.
+  MountErrors mount_errors{};
 };
 
 /// The loop settings a mission's `simulation:` block asks for (its faults too), navigation on (as

@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "mvp/config/mission.hpp"
 #include "mvp/config/vehicle.hpp"
 #include "mvp/core/error.hpp"
 #include "mvp/core/rotation.hpp"
@@ -152,7 +153,12 @@ class ImuModel {
 
 class DvlModel {
  public:
-  DvlModel(const DvlSettings& settings, const SensorEnvironment& environment, std::uint64_t seed);
+  /// extra_scale: added to the drawn scale-factor error s (a known mounting/scale error, simulation
+  /// only). time_offset_s: poll() stamps each velocity this much after the truth it measures
+  /// (> 0: held back and delivered at its stamp, as a DVL stamped on receipt; < 0: stamped early);
+  /// sample() ignores it. Throws ConfigError for |time_offset_s| > 5 s or a non-finite value.
+  DvlModel(const DvlSettings& settings, const SensorEnvironment& environment, std::uint64_t seed,
+           double extra_scale = 0.0, double time_offset_s = 0.0);
   /// `ok`: a bottom-track velocity (std_m_s = the ping noise, at least 1 mm/s); `rejected` with
   /// velocity 0 and bottom_lock = false when the altitude is out of [min, max], or with every axis
   /// invalid after a dropout; `fallback` when the truth is not finite (out untouched). `reason`
@@ -160,8 +166,10 @@ class DvlModel {
   Status sample(const SensorTruth& truth, DvlMeasurement& out,
                 const char** reason = nullptr) noexcept;
   /// sample() if due; returns whether a sample was due (then `status` tells whether it is valid).
+  /// With a time offset, returns whether a sample was delivered (stamped truth time + offset).
   bool poll(const SensorTruth& truth, DvlMeasurement& out, Status& status,
             const char** reason = nullptr) noexcept;
+  double time_offset_s() const noexcept { return time_offset_s_; }
   /// The DVL's true height above the seafloor at the last sample, m.
   double altitude_m() const noexcept { return altitude_m_; }
   const SensorClock& clock() const noexcept { return clock_; }
@@ -178,12 +186,21 @@ class DvlModel {
   SensorClock clock_;
   double scale_ = 0.0;
   double altitude_m_ = 0.0;
+  double time_offset_s_ = 0.0;
+  struct Pending {
+    DvlMeasurement measurement;
+    Status status = Status::ok;
+    const char* reason = "";
+  };
+  std::vector<Pending> pending_;  // ring buffer of held-back pings (time offset > 0), sized at construction
+  int head_ = 0, count_ = 0;
 };
 
 class DepthModel {
  public:
+  /// offset_m: a known zero offset added to the drawn bias (simulation of a mis-zeroed sensor).
   DepthModel(const DepthSettings& settings, const SensorEnvironment& environment,
-             std::uint64_t seed);
+             std::uint64_t seed, double offset_m = 0.0);
   /// The absolute pressure at the port (std_Pa = ρ g noise_m, at least 1 Pa).
   Status sample(const SensorTruth& truth, DepthMeasurement& out) noexcept;
   bool poll(const SensorTruth& truth, DepthMeasurement& out) noexcept;
@@ -268,6 +285,9 @@ struct SensorSuiteSettings {
   SensorEnvironment environment;
   GeodeticPosition datum{55.7, 12.6, 0.0};  ///< WGS84 origin of the simulator's NED frame
   std::uint64_t seed = 0;                   ///< each sensor draws from its own stream of this seed
+  /// The true mountings' departure from the vehicle file's (config/mission.hpp MountErrors): the
+  /// DVL rotation, scale and time offset, the GPS antenna lever arm, the depth zero offset.
+  MountErrors mount_errors{};
 };
 
 /// The first imu, dvl, depth, gps, ahrs and usbl sensor of a vehicle (as EkfSettings::from_vehicle takes
