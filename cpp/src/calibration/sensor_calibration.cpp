@@ -1,0 +1,728 @@
+#include "mvp/calibration/sensor_calibration.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "mvp/core/error.hpp"
+
+namespace mvp {
+namespace {
+
+using Mat39 = Eigen::Matrix<double, 3, 9>;
+using Mat3x21 = Eigen::Matrix<double, 3, 21>;  // [f (3×9) | g (3×9) | h (3×3)]
+
+// ---- input checks ------------------------------------------------------------------------------
+
+void need_increasing(const Eigen::VectorXd& t, const std::string& path) {
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]))
+      throw InputError(path + "[" + std::to_string(i) + "]", format_number(t[i]), "expected finite times, s");
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw InputError(path + "[" + std::to_string(i) + "]", format_number(t[i]),
+                       "expected strictly increasing times (previous " + format_number(t[i - 1]) + " s)");
+  }
+}
+
+void need_rows(Eigen::Index rows, Eigen::Index expected, Eigen::Index cols, Eigen::Index expected_cols,
+               const std::string& path) {
+  if (rows != expected || cols != expected_cols)
+    throw InputError(path, "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")",
+                     "expected shape (" + std::to_string(expected) + ", " + std::to_string(expected_cols) + ")");
+}
+
+// ---- the attitude source at any time ---------------------------------------------------------------
+
+class AttitudeInterpolator {
+ public:
+  explicit AttitudeInterpolator(const AttitudeTrack& a) : a_(a) {
+    q_.reserve(static_cast<std::size_t>(a.time_s.size()));
+    for (Eigen::Index i = 0; i < a.time_s.size(); ++i)
+      q_.push_back(quaternion_from_euler(a.rpy_rad.row(i).transpose()));
+    for (std::size_t i = 1; i < q_.size(); ++i)  // same hemisphere for slerp
+      if (q_[i].dot(q_[i - 1]) < 0.0) q_[i].coeffs() = -q_[i].coeffs();
+  }
+  /// R (body → NED) and ω at t; false outside the track.
+  bool at(double t, Matrix3& R, Vector3& w) const {
+    const Eigen::VectorXd& ts = a_.time_s;
+    if (!(t >= ts[0] && t <= ts[ts.size() - 1])) return false;
+    const auto it = std::upper_bound(ts.data(), ts.data() + ts.size(), t);
+    Eigen::Index k = std::max<Eigen::Index>(0, (it - ts.data()) - 1);
+    if (k >= ts.size() - 1) k = ts.size() - 2;
+    const double h = ts[k + 1] - ts[k];
+    const double a = std::clamp((t - ts[k]) / h, 0.0, 1.0);
+    if (h > 1.0) return false;  // a gap in the attitude source
+    R = q_[static_cast<std::size_t>(k)].slerp(a, q_[static_cast<std::size_t>(k + 1)]).toRotationMatrix();
+    w = (1.0 - a) * a_.rate_rad_s.row(k).transpose() + a * a_.rate_rad_s.row(k + 1).transpose();
+    return true;
+  }
+
+ private:
+  const AttitudeTrack& a_;
+  std::vector<Quaternion> q_;
+};
+
+// ---- the dead-reckoning integrals, linear in vec(R_m), r_d and δ − δ₀ ------------------------------
+
+Mat39 outer(const Matrix3& A, const Vector3& v) {
+  Mat39 f;
+  for (int i = 0; i < 3; ++i)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) f(i, 3 * a + b) = A(i, a) * v[b];
+  return f;
+}
+
+/// Cumulative integrals over each segment of DVL data, in stamp time u, with the attitude taken at
+/// the true time u − δ₀:  f = R ⊗ v_d,  g = R[ω]× ⊗ v_d,  h = R[ω]×.
+class DeadReckoning {
+ public:
+  DeadReckoning(const DvlTrack& dvl, const AttitudeInterpolator& att, double delta0, double max_gap_s) {
+    Matrix3 R;
+    Vector3 w;
+    for (Eigen::Index k = 0; k < dvl.time_s.size(); ++k) {
+      const double u = dvl.time_s[k];
+      if (!att.at(u - delta0, R, w)) continue;
+      const Vector3 v = dvl.velocity_m_s.row(k).transpose();
+      Mat3x21 s;
+      s.block<3, 9>(0, 0) = outer(R, v);
+      const Matrix3 Rw = R * skew(w);
+      s.block<3, 9>(0, 9) = outer(Rw, v);
+      s.block<3, 3>(0, 18) = Rw;
+      const bool start = u_.empty() || u - u_.back() > max_gap_s;
+      if (start) {
+        segment_start_.push_back(static_cast<int>(u_.size()));
+        cum_.push_back(Mat3x21::Zero());
+      } else {
+        const double dt = u - u_.back();
+        cum_.push_back(cum_.back() + 0.5 * dt * (f_.back() + s));
+      }
+      u_.push_back(u);
+      f_.push_back(s);
+      seg_.push_back(static_cast<int>(segment_start_.size()) - 1);
+    }
+  }
+  int segments() const { return static_cast<int>(segment_start_.size()); }
+  /// The integrals C(x) and integrand F(x) at stamp time x; the segment, or −1 outside the data.
+  int at(double x, Mat3x21& C, Mat3x21& F) const {
+    if (u_.empty() || x < u_.front() || x > u_.back()) return -1;
+    auto it = std::upper_bound(u_.begin(), u_.end(), x);
+    std::size_t k = static_cast<std::size_t>(std::max<long>(0, (it - u_.begin()) - 1));
+    if (k + 1 >= u_.size()) k = u_.size() - 2;
+    if (seg_[k] != seg_[k + 1]) {  // in a gap between segments (or at a segment's last sample)
+      if (x == u_[k]) {
+        C = cum_[k];
+        F = f_[k];
+        return seg_[k];
+      }
+      return -1;
+    }
+    const double h = u_[k + 1] - u_[k];
+    const double d = x - u_[k];
+    const Mat3x21 slope = (f_[k + 1] - f_[k]) / h;
+    C = cum_[k] + d * f_[k] + 0.5 * d * d * slope;
+    F = f_[k] + d * slope;
+    return seg_[k];
+  }
+  /// Median DVL sample interval, s.
+  double median_dt() const {
+    std::vector<double> d;
+    for (std::size_t k = 1; k < u_.size(); ++k)
+      if (seg_[k] == seg_[k - 1]) d.push_back(u_[k] - u_[k - 1]);
+    if (d.empty()) return 0.2;
+    std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+  }
+
+ private:
+  std::vector<double> u_;
+  std::vector<Mat3x21> f_, cum_;
+  std::vector<int> seg_, segment_start_;
+};
+
+/// The dead-reckoned displacement (integral of the CG velocity) as a function of the parameters.
+template <typename T>
+Eigen::Matrix<T, 3, 1> displacement(const Mat3x21& C, const Mat3x21& F, const Matrix3& Rf, const T* qe,
+                                    const T* s, const T* rd, const T* delta, double delta0) {
+  const Eigen::Map<const Eigen::Quaternion<T>> q(qe);
+  const Eigen::Matrix<T, 3, 3> Rm = Rf.cast<T>() * q.toRotationMatrix();
+  Eigen::Matrix<T, 9, 1> m;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) m[3 * a + b] = Rm(a, b);
+  const T eps = delta[0] - T(delta0);
+  const Eigen::Matrix<T, 3, 9> Cf = C.block<3, 9>(0, 0).cast<T>();
+  const Eigen::Matrix<T, 3, 9> Cg = C.block<3, 9>(0, 9).cast<T>();
+  const Eigen::Matrix<T, 3, 9> Ff = F.block<3, 9>(0, 0).cast<T>();
+  const Eigen::Matrix<T, 3, 3> Ch = C.block<3, 3>(0, 18).cast<T>();
+  const Eigen::Matrix<T, 3, 1> r(rd[0], rd[1], rd[2]);
+  return (Cf * m - eps * (Cg * m) + eps * (Ff * m)) / (T(1.0) + s[0]) - Ch * r;
+}
+
+struct FixResidual {
+  Mat3x21 C, F;
+  Matrix3 Rf, R;   // the DVL's file mount; the attitude at the fix
+  Vector3 ref;
+  double sigma, delta0;
+  template <typename T>
+  bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* ra, const T* p0, T* r) const {
+    const Eigen::Matrix<T, 3, 1> P = displacement(C, F, Rf, qe, s, rd, delta, delta0);
+    const Eigen::Matrix<T, 3, 1> arm(ra[0], ra[1], ra[2]);
+    const Eigen::Matrix<T, 3, 1> lever = R.cast<T>() * arm;
+    r[0] = (p0[0] + P[0] + lever[0] - T(ref[0])) / T(sigma);
+    r[1] = (p0[1] + P[1] + lever[1] - T(ref[1])) / T(sigma);
+    return true;
+  }
+};
+
+struct DepthWindowResidual {
+  Mat3x21 Ca, Fa, Cb, Fb;
+  Matrix3 Rf, Ra, Rb;
+  Vector3 port;
+  double dd, sigma, delta0;
+  template <typename T>
+  bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* k, T* r) const {
+    const Eigen::Matrix<T, 3, 1> Pa = displacement(Ca, Fa, Rf, qe, s, rd, delta, delta0);
+    const Eigen::Matrix<T, 3, 1> Pb = displacement(Cb, Fb, Rf, qe, s, rd, delta, delta0);
+    const double lever = (Rb * port - Ra * port).z();
+    r[0] = (T(dd) - (T(1.0) + k[0]) * (Pb[2] - Pa[2] + T(lever))) / T(sigma);
+    return true;
+  }
+};
+
+struct DepthZeroResidual {
+  Matrix3 R;
+  Vector3 port;
+  double z_ref, depth, sigma_d, sigma_h;
+  template <typename T>
+  bool operator()(const T* ra, const T* b, const T* k, T* r) const {
+    const Eigen::Matrix<T, 3, 1> d = port.cast<T>() - Eigen::Matrix<T, 3, 1>(ra[0], ra[1], ra[2]);
+    const T z_port = T(z_ref) + (R.cast<T>() * d)[2];
+    const T sigma = ceres::sqrt(T(sigma_d * sigma_d) + (T(1.0) + k[0]) * (T(1.0) + k[0]) * T(sigma_h * sigma_h));
+    r[0] = (T(depth) - (T(1.0) + k[0]) * z_port - b[0]) / sigma;
+    return true;
+  }
+};
+
+struct RotationPrior {
+  double sigma;
+  template <typename T>
+  bool operator()(const T* qe, T* r) const {
+    const T sign = qe[3] < T(0.0) ? T(-1.0) : T(1.0);
+    for (int i = 0; i < 3; ++i) r[i] = T(2.0) * sign * qe[i] / T(sigma);
+    return true;
+  }
+};
+
+template <int N>
+struct VectorPrior {
+  Eigen::Matrix<double, N, 1> centre;
+  double sigma;
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    for (int i = 0; i < N; ++i) r[i] = (x[i] - T(centre[i])) / T(sigma);
+    return true;
+  }
+};
+
+std::unique_ptr<ceres::LossFunction> loss_of(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::huber: return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::cauchy: return std::make_unique<ceres::CauchyLoss>(scale);
+    case RobustLoss::soft_l1: return std::make_unique<ceres::SoftLOneLoss>(scale);
+    case RobustLoss::none: break;
+  }
+  return nullptr;
+}
+
+/// The parameter blocks.
+struct Unknowns {
+  double qe[4] = {0.0, 0.0, 0.0, 1.0};  // Eigen order x y z w
+  double s = 0.0;
+  Vector3 rd = Vector3::Zero();
+  double delta = 0.0;
+  std::vector<Vector3> ra;
+  double b = 0.0, k = 0.0;
+  std::vector<Eigen::Vector2d> p0;
+};
+
+/// The fixes, depth windows and depth zeros, linearised about δ₀.
+struct Data {
+  std::vector<FixResidual> fixes;
+  std::vector<int> fix_source, fix_segment, fix_index;
+  std::vector<DepthWindowResidual> windows;
+  std::vector<double> window_time;
+  std::vector<DepthZeroResidual> zeros;
+  std::vector<int> zero_source;
+  std::vector<double> zero_time;
+  int segments = 0;
+};
+
+double interp(const Eigen::VectorXd& t, const Eigen::VectorXd& y, double x, double max_gap, bool& ok) {
+  ok = false;
+  if (t.size() < 2 || x < t[0] || x > t[t.size() - 1]) return 0.0;
+  auto it = std::upper_bound(t.data(), t.data() + t.size(), x);
+  Eigen::Index k = std::max<Eigen::Index>(0, (it - t.data()) - 1);
+  if (k >= t.size() - 1) k = t.size() - 2;
+  if (t[k + 1] - t[k] > max_gap) return 0.0;
+  ok = true;
+  const double a = (x - t[k]) / (t[k + 1] - t[k]);
+  return (1.0 - a) * y[k] + a * y[k + 1];
+}
+
+Data linearise(const AttitudeTrack& attitude, const AttitudeInterpolator& att, const DvlTrack& dvl,
+               const std::vector<PositionFixes>& refs, const DepthTrack* depth,
+               const SensorCalibrationOptions& o, double delta0) {
+  Data d;
+  const DeadReckoning dr(dvl, att, delta0, o.max_dvl_gap_s);
+  d.segments = dr.segments();
+  const Matrix3 Rf = dvl.mount.rotation();
+  Mat3x21 C, F;
+  Matrix3 R;
+  Vector3 w;
+  for (std::size_t s = 0; s < refs.size(); ++s) {
+    const PositionFixes& ref = refs[s];
+    for (Eigen::Index j = 0; j < ref.time_s.size(); ++j) {
+      const double t = ref.time_s[j];
+      const int seg = dr.at(t + delta0, C, F);
+      if (seg < 0 || !att.at(t, R, w)) continue;
+      FixResidual fr{C, F, Rf, R, ref.position_ned_m.row(j).transpose(), ref.horizontal_std_m[j], delta0};
+      d.fixes.push_back(fr);
+      d.fix_source.push_back(static_cast<int>(s));
+      d.fix_segment.push_back(seg);
+      d.fix_index.push_back(static_cast<int>(j));
+      if (depth && ref.height_std_m.size() == ref.time_s.size() && std::isfinite(ref.height_std_m[j]) &&
+          ref.height_std_m[j] > 0.0) {
+        bool ok = false;
+        const double dm = interp(depth->time_s, depth->depth_m, t, 1.0, ok);
+        if (ok) {
+          d.zeros.push_back(DepthZeroResidual{R, depth->lever_arm_m, ref.position_ned_m(j, 2) - o.surface_z_m, dm,
+                                              depth->noise_m, ref.height_std_m[j]});
+          d.zero_source.push_back(static_cast<int>(s));
+          d.zero_time.push_back(t);
+        }
+      }
+    }
+  }
+  (void)attitude;
+  if (depth) {
+    const double dt = dr.median_dt();
+    const Eigen::VectorXd& td = depth->time_s;
+    Eigen::Index i = 0;
+    Mat3x21 Ca, Fa, Cb, Fb;
+    Matrix3 Ra, Rb;
+    while (i < td.size()) {
+      Eigen::Index j = i + 1;
+      while (j < td.size() && td[j] < td[i] + o.depth_window_s) ++j;
+      if (j >= td.size()) break;
+      const int sa = dr.at(td[i] + delta0, Ca, Fa);
+      const int sb = dr.at(td[j] + delta0, Cb, Fb);
+      if (sa >= 0 && sa == sb && td[j] - td[i] < 3.0 * o.depth_window_s && att.at(td[i], Ra, w) && att.at(td[j], Rb, w)) {
+        // Speed over the window for the attitude-noise term: |ΔP| / Δt with the file mount.
+        const double T = td[j] - td[i];
+        const Vector3 dp = ((Cb - Ca).block<3, 9>(0, 0)) * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(
+                                                               Matrix3(Rf.transpose()).data());
+        const double speed = dp.norm() / T;
+        const double var = 2.0 * depth->noise_m * depth->noise_m +
+                           (dvl.noise_m_s * dvl.noise_m_s +
+                            std::pow(speed * attitude.roll_pitch_noise_rad, 2)) * dt * T;
+        d.windows.push_back(DepthWindowResidual{Ca, Fa, Cb, Fb, Rf, Ra, Rb, depth->lever_arm_m,
+                                                depth->depth_m[j] - depth->depth_m[i], std::sqrt(var), delta0});
+        d.window_time.push_back(td[j]);
+      }
+      i = j + 1;
+    }
+  }
+  return d;
+}
+
+struct Built {
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<ceres::ResidualBlockId> fix_ids, window_ids, zero_ids;
+};
+
+Built build(Data& data, Unknowns& x, const DvlTrack& dvl, const std::vector<PositionFixes>& refs,
+            const SensorCalibrationOptions& o, bool calibrate) {
+  Built b;
+  ceres::Problem::Options po;
+  b.problem = std::make_unique<ceres::Problem>(po);
+  ceres::Problem& p = *b.problem;
+  auto loss = [&]() { return loss_of(o.loss, o.loss_scale).release(); };
+  for (std::size_t i = 0; i < data.fixes.size(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<FixResidual, 2, 4, 1, 3, 1, 3, 2>(new FixResidual(data.fixes[i]));
+    b.fix_ids.push_back(p.AddResidualBlock(cost, loss(), x.qe, &x.s, x.rd.data(), &x.delta,
+                                           x.ra[static_cast<std::size_t>(data.fix_source[i])].data(),
+                                           x.p0[static_cast<std::size_t>(data.fix_segment[i])].data()));
+  }
+  for (auto& w : data.windows) {
+    auto* cost = new ceres::AutoDiffCostFunction<DepthWindowResidual, 1, 4, 1, 3, 1, 1>(new DepthWindowResidual(w));
+    b.window_ids.push_back(p.AddResidualBlock(cost, loss(), x.qe, &x.s, x.rd.data(), &x.delta, &x.k));
+  }
+  for (std::size_t i = 0; i < data.zeros.size(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<DepthZeroResidual, 1, 3, 1, 1>(new DepthZeroResidual(data.zeros[i]));
+    b.zero_ids.push_back(p.AddResidualBlock(cost, loss(), x.ra[static_cast<std::size_t>(data.zero_source[i])].data(),
+                                            &x.b, &x.k));
+  }
+  if (p.HasParameterBlock(x.qe)) p.SetManifold(x.qe, new ceres::EigenQuaternionManifold);
+  auto fixed = [&](double* block, bool estimate) {
+    if (!p.HasParameterBlock(block)) return;
+    if (!(calibrate && estimate)) p.SetParameterBlockConstant(block);
+  };
+  fixed(x.qe, o.dvl_rotation);
+  fixed(&x.s, o.dvl_scale);
+  fixed(x.rd.data(), o.dvl_lever_arm);
+  fixed(&x.delta, o.dvl_time_offset);
+  for (auto& r : x.ra) fixed(r.data(), o.reference_lever_arm);
+  if (calibrate && !o.vertical_lever_arms) {  // z held: only x, y move
+    auto horizontal = [&](double* v) {
+      if (p.HasParameterBlock(v) && !p.IsParameterBlockConstant(v)) p.SetManifold(v, new ceres::SubsetManifold(3, {2}));
+    };
+    horizontal(x.rd.data());
+    for (auto& r : x.ra) horizontal(r.data());
+  }
+  fixed(&x.b, o.depth_offset);
+  fixed(&x.k, o.depth_scale);
+  if (calibrate) {
+    auto bound = [&](double* v, double lim) {
+      if (!p.HasParameterBlock(v) || p.IsParameterBlockConstant(v)) return;
+      p.SetParameterLowerBound(v, 0, -lim);
+      p.SetParameterUpperBound(v, 0, lim);
+    };
+    bound(&x.s, o.max_scale);
+    bound(&x.k, o.max_scale);
+    bound(&x.delta, o.max_time_offset_s);
+    auto active = [&](double* v) { return p.HasParameterBlock(v) && !p.IsParameterBlockConstant(v); };
+    if (active(x.qe))
+      p.AddResidualBlock(new ceres::AutoDiffCostFunction<RotationPrior, 3, 4>(new RotationPrior{o.prior_rotation_rad}),
+                         nullptr, x.qe);
+    auto prior1 = [&](double* v, double sigma) {
+      if (!active(v)) return;
+      p.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<1>, 1, 1>(
+                             new VectorPrior<1>{Eigen::Matrix<double, 1, 1>::Zero(), sigma}), nullptr, v);
+    };
+    prior1(&x.s, o.prior_scale);
+    prior1(&x.delta, o.prior_time_offset_s);
+    prior1(&x.b, o.prior_depth_offset_m);
+    prior1(&x.k, o.prior_depth_scale);
+    if (active(x.rd.data()))
+      p.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<3>, 3, 3>(
+                             new VectorPrior<3>{dvl.mount.position_m, o.prior_lever_arm_m}), nullptr, x.rd.data());
+    for (std::size_t i = 0; i < x.ra.size(); ++i)
+      if (active(x.ra[i].data()))
+        p.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<3>, 3, 3>(
+                               new VectorPrior<3>{refs[i].lever_arm_m, o.prior_lever_arm_m}), nullptr, x.ra[i].data());
+  }
+  return b;
+}
+
+ceres::Solver::Summary solve(ceres::Problem& p, int max_iterations = 100) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-10;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &p, &summary);
+  return summary;
+}
+
+/// Raw (not robustified) whitened residuals of one block.
+Eigen::VectorXd block_residual(ceres::Problem& p, ceres::ResidualBlockId id) {
+  const ceres::CostFunction* c = p.GetCostFunctionForResidualBlock(id);
+  std::vector<double*> blocks;
+  p.GetParameterBlocksForResidualBlock(id, &blocks);
+  Eigen::VectorXd r(c->num_residuals());
+  c->Evaluate(blocks.data(), r.data(), nullptr);
+  return r;
+}
+
+}  // namespace
+
+SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const DvlTrack& dvl,
+                                          const std::vector<PositionFixes>& refs, const DepthTrack* depth,
+                                          const SensorCalibrationOptions& o) {
+  // ---- checks
+  const Eigen::Index na = attitude.time_s.size();
+  if (na < 2) throw InputError("attitude.time_s", std::to_string(na) + " samples", "expected an attitude source (AHRS) with at least 2 samples");
+  need_rows(attitude.rpy_rad.rows(), na, attitude.rpy_rad.cols(), 3, "attitude.rpy_rad");
+  need_rows(attitude.rate_rad_s.rows(), na, attitude.rate_rad_s.cols(), 3, "attitude.rate_rad_s");
+  need_increasing(attitude.time_s, "attitude.time_s");
+  if (!attitude.rpy_rad.allFinite() || !attitude.rate_rad_s.allFinite())
+    throw InputError("attitude", "(not finite)", "expected finite attitude and rates");
+  const Eigen::Index nd = dvl.time_s.size();
+  if (nd < 10) throw InputError("dvl.time_s", std::to_string(nd) + " samples", "expected at least 10 valid DVL bottom-track velocities");
+  need_rows(dvl.velocity_m_s.rows(), nd, dvl.velocity_m_s.cols(), 3, "dvl.velocity_m_s");
+  need_increasing(dvl.time_s, "dvl.time_s");
+  if (!dvl.velocity_m_s.allFinite()) throw InputError("dvl.velocity_m_s", "(not finite)", "expected finite velocities, m/s");
+  if (!(dvl.noise_m_s > 0.0 && std::isfinite(dvl.noise_m_s)))
+    throw InputError("dvl.noise_m_s", format_number(dvl.noise_m_s), "must be > 0");
+  if (refs.empty()) throw InputError("references", "(none)", "expected position fixes (GNSS at the surface or USBL)");
+  for (std::size_t s = 0; s < refs.size(); ++s) {
+    const PositionFixes& r = refs[s];
+    const std::string path = r.name;
+    const Eigen::Index n = r.time_s.size();
+    need_rows(r.position_ned_m.rows(), n, r.position_ned_m.cols(), 3, path + ".position_ned_m");
+    need_rows(r.horizontal_std_m.rows(), n, 1, 1, path + ".horizontal_std_m");
+    if (r.height_std_m.size() != 0) need_rows(r.height_std_m.rows(), n, 1, 1, path + ".height_std_m");
+    need_increasing(r.time_s, path + ".time_s");
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!(r.horizontal_std_m[j] > 0.0 && std::isfinite(r.horizontal_std_m[j])))
+        throw InputError(path + ".horizontal_std_m[" + std::to_string(j) + "]", format_number(r.horizontal_std_m[j]), "must be > 0");
+  }
+  const bool want_depth = o.depth_offset || o.depth_scale;
+  if (depth) {
+    need_rows(depth->depth_m.rows(), depth->time_s.size(), 1, 1, "depth.depth_m");
+    need_increasing(depth->time_s, "depth.time_s");
+    if (!(depth->noise_m > 0.0)) throw InputError("depth.noise_m", format_number(depth->noise_m), "must be > 0");
+  } else if (want_depth) {
+    throw InputError("depth", "(none)", "the depth offset and scale need the pressure sensor's stream; leave depth out (--only dvl,gnss)");
+  }
+  const AttitudeInterpolator att(attitude);
+
+  Unknowns x;
+  x.rd = dvl.mount.position_m;
+  for (const auto& r : refs) x.ra.push_back(r.lever_arm_m);
+  SensorCalibrationOptions opt = o;
+  if (!depth) opt.depth_offset = opt.depth_scale = false;
+
+  Data data = linearise(attitude, att, dvl, refs, depth, opt, 0.0);
+  if (static_cast<double>(data.fixes.size()) < o.min_fixes)
+    throw InputError("fixes", std::to_string(data.fixes.size()) + " inside the DVL data",
+                     "expected at least " + format_number(o.min_fixes) +
+                         " position fixes while the DVL has bottom lock (GNSS at the surface, USBL)");
+  {
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+    for (const auto& f : data.fixes) {
+      lo = lo.cwiseMin(f.ref.head<2>());
+      hi = hi.cwiseMax(f.ref.head<2>());
+    }
+    const double span = (hi - lo).norm();
+    if (span < 5.0)
+      throw InputError("fixes", "span " + format_number(span) + " m",
+                       "no motion: the fixes must span at least 5 m (drive a box or figure-eight, mvp-gnc calibration-mission)");
+  }
+  x.p0.assign(static_cast<std::size_t>(data.segments), Eigen::Vector2d::Zero());
+  // p₀ per segment: the mean offset of its fixes at the file's mountings.
+  {
+    std::vector<Eigen::Vector2d> sum(x.p0.size(), Eigen::Vector2d::Zero());
+    std::vector<int> count(x.p0.size(), 0);
+    for (std::size_t i = 0; i < data.fixes.size(); ++i) {
+      const FixResidual& f = data.fixes[i];
+      double r[2];
+      const double zero_p0[2] = {0.0, 0.0};
+      f(x.qe, &x.s, x.rd.data(), &x.delta, x.ra[static_cast<std::size_t>(data.fix_source[i])].data(), zero_p0, r);
+      const auto seg = static_cast<std::size_t>(data.fix_segment[i]);
+      sum[seg] -= Eigen::Vector2d(r[0], r[1]) * f.sigma;
+      ++count[seg];
+    }
+    for (std::size_t s = 0; s < sum.size(); ++s)
+      if (count[s] > 0) x.p0[s] = sum[s] / count[s];
+  }
+
+  SensorCalibrationResult out;
+  out.segments = data.segments;
+  const std::size_t nf = data.fixes.size();
+  out.fix_time_s.resize(static_cast<Eigen::Index>(nf));
+  out.fix_reference_ne.resize(static_cast<Eigen::Index>(nf), 2);
+  out.fix_before_ne.resize(static_cast<Eigen::Index>(nf), 2);
+  out.fix_after_ne.resize(static_cast<Eigen::Index>(nf), 2);
+  out.fix_segment.resize(static_cast<Eigen::Index>(nf));
+  out.fix_source.resize(static_cast<Eigen::Index>(nf));
+  auto record_fixes = [&](Built& b, Data& dd, Eigen::MatrixXd& where) {
+    for (std::size_t i = 0; i < dd.fixes.size(); ++i) {
+      const Eigen::VectorXd r = block_residual(*b.problem, b.fix_ids[i]);
+      const auto row = static_cast<Eigen::Index>(i);
+      where.row(row) = dd.fixes[i].ref.head<2>().transpose() + r.transpose() * dd.fixes[i].sigma;
+    }
+  };
+  auto record_depth = [&](Built& b, Data& dd, Eigen::VectorXd& win, Eigen::VectorXd& zero) {
+    win.resize(static_cast<Eigen::Index>(dd.windows.size()));
+    for (std::size_t i = 0; i < dd.windows.size(); ++i)
+      win[static_cast<Eigen::Index>(i)] = block_residual(*b.problem, b.window_ids[i])[0] * dd.windows[i].sigma;
+    zero.resize(static_cast<Eigen::Index>(dd.zeros.size()));
+    for (std::size_t i = 0; i < dd.zeros.size(); ++i) {
+      const auto& z = dd.zeros[i];
+      const double sigma = std::hypot(z.sigma_d, (1.0 + x.k) * z.sigma_h);
+      zero[static_cast<Eigen::Index>(i)] = block_residual(*b.problem, b.zero_ids[i])[0] * sigma;
+    }
+  };
+  // ---- before: the file's mountings, only the segments' starts fitted
+  {
+    Built b = build(data, x, dvl, refs, opt, false);
+    solve(*b.problem, 20);
+    record_fixes(b, data, out.fix_before_ne);
+    record_depth(b, data, out.depth_window_before_m, out.depth_zero_before_m);
+    for (std::size_t i = 0; i < nf; ++i) {
+      const auto row = static_cast<Eigen::Index>(i);
+      out.fix_time_s[row] = refs[static_cast<std::size_t>(data.fix_source[i])].time_s[data.fix_index[i]];
+      out.fix_reference_ne.row(row) = data.fixes[i].ref.head<2>().transpose();
+      out.fix_segment[row] = data.fix_segment[i];
+      out.fix_source[row] = data.fix_source[i];
+    }
+  }
+  // ---- the calibration, re-linearised about the last time offset
+  Built b;
+  ceres::Solver::Summary summary;
+  for (int it = 0; it < std::max(1, o.time_offset_iterations); ++it) {
+    const double delta0 = x.delta;
+    if (it > 0) data = linearise(attitude, att, dvl, refs, depth, opt, delta0);
+    if (static_cast<int>(x.p0.size()) != data.segments) x.p0.resize(static_cast<std::size_t>(data.segments), Eigen::Vector2d::Zero());
+    b = build(data, x, dvl, refs, opt, true);
+    summary = solve(*b.problem);
+    out.iterations += static_cast<int>(summary.iterations.size());
+    if (it > 0 && std::fabs(x.delta - delta0) < 1e-4) break;
+    if (!opt.dvl_time_offset) break;
+  }
+  out.converged = summary.IsSolutionUsable();
+  out.message = summary.BriefReport();
+  if (data.fixes.size() == nf) record_fixes(b, data, out.fix_after_ne);
+  else out.fix_after_ne = out.fix_before_ne;  // (a fix fell out of the shifted DVL data: keep shapes)
+  record_depth(b, data, out.depth_window_after_m, out.depth_zero_after_m);
+  out.depth_window_time_s = Eigen::Map<Eigen::VectorXd>(data.window_time.data(), static_cast<Eigen::Index>(data.window_time.size()));
+  out.depth_zero_time_s = Eigen::Map<Eigen::VectorXd>(data.zero_time.data(), static_cast<Eigen::Index>(data.zero_time.size()));
+
+  // ---- variance factor: the data residuals' reduced χ²
+  ceres::Problem& p = *b.problem;
+  double chi2 = 0.0;
+  int m = 0;
+  for (auto* ids : {&b.fix_ids, &b.window_ids, &b.zero_ids})
+    for (auto id : *ids) {
+      const Eigen::VectorXd r = block_residual(p, id);
+      chi2 += r.squaredNorm();
+      m += static_cast<int>(r.size());
+    }
+  int n_free = 0;
+  std::vector<double*> blocks;
+  p.GetParameterBlocks(&blocks);
+  for (double* blk : blocks)
+    if (!p.IsParameterBlockConstant(blk)) n_free += p.ParameterBlockTangentSize(blk);
+  out.variance_factor = m > n_free ? chi2 / (m - n_free) : 1.0;
+  const double inflate = std::max(1.0, out.variance_factor);
+
+  // ---- covariance of the calibration blocks (tangent space), the p₀ marginalised
+  struct Block { double* ptr; int size; };
+  std::vector<Block> cov_blocks;
+  auto add_block = [&](double* ptr) {
+    if (p.HasParameterBlock(ptr) && !p.IsParameterBlockConstant(ptr))
+      cov_blocks.push_back({ptr, p.ParameterBlockTangentSize(ptr)});
+  };
+  add_block(x.qe);
+  add_block(&x.s);
+  add_block(x.rd.data());
+  add_block(&x.delta);
+  for (auto& r : x.ra) add_block(r.data());
+  add_block(&x.b);
+  add_block(&x.k);
+  int nt = 0;
+  for (const auto& bl : cov_blocks) nt += bl.size;
+  Eigen::MatrixXd cov_t = Eigen::MatrixXd::Zero(nt, nt);
+  if (nt > 0) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance covariance(co);
+    std::vector<const double*> ptrs;
+    for (const auto& bl : cov_blocks) ptrs.push_back(bl.ptr);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (std::size_t i = 0; i < ptrs.size(); ++i)
+      for (std::size_t j = i; j < ptrs.size(); ++j) pairs.emplace_back(ptrs[i], ptrs[j]);
+    if (covariance.Compute(pairs, &p)) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(nt, nt);
+      covariance.GetCovarianceMatrixInTangentSpace(ptrs, full.data());
+      cov_t = full * inflate;
+    } else {
+      out.message += " | covariance failed (rank deficient)";
+      cov_t.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+
+  // ---- the reported parameters and their covariance (rotation as roll, pitch, yaw of R_e)
+  const Quaternion qhat(x.qe[3], x.qe[0], x.qe[1], x.qe[2]);
+  out.dvl_error_rpy_rad = euler_from_quaternion(qhat.normalized());
+  out.dvl_mount_orientation = (dvl.mount.orientation * qhat).normalized();
+  out.dvl_scale = x.s;
+  out.dvl_lever_arm_m = x.rd;
+  out.dvl_time_offset_s = x.delta;
+  out.reference_lever_arm_m = x.ra;
+  out.depth_offset_m = x.b;
+  out.depth_scale = x.k;
+
+  std::vector<CalibrationParameter> params;
+  auto add = [&](const std::string& name, const std::string& unit, double nominal, double est, double prior, bool est_flag) {
+    params.push_back({name, unit, nominal, est, 0.0, prior, est_flag});
+  };
+  const bool rot = p.HasParameterBlock(x.qe) && !p.IsParameterBlockConstant(x.qe);
+  add("dvl.roll", "rad", 0.0, out.dvl_error_rpy_rad.x(), o.prior_rotation_rad, rot);
+  add("dvl.pitch", "rad", 0.0, out.dvl_error_rpy_rad.y(), o.prior_rotation_rad, rot);
+  add("dvl.yaw", "rad", 0.0, out.dvl_error_rpy_rad.z(), o.prior_rotation_rad, rot);
+  auto free_block = [&](double* ptr) { return p.HasParameterBlock(ptr) && !p.IsParameterBlockConstant(ptr); };
+  add("dvl.scale", "1", 0.0, x.s, o.prior_scale, free_block(&x.s));
+  const char* axis[3] = {"x", "y", "z"};
+  auto axis_free = [&](double* ptr, int i) { return free_block(ptr) && (i < p.ParameterBlockTangentSize(ptr)); };
+  for (int i = 0; i < 3; ++i)
+    add(std::string("dvl.lever_arm_") + axis[i], "m", dvl.mount.position_m[i], x.rd[i], o.prior_lever_arm_m, axis_free(x.rd.data(), i));
+  add("dvl.time_offset", "s", 0.0, x.delta, o.prior_time_offset_s, free_block(&x.delta));
+  for (std::size_t r = 0; r < refs.size(); ++r)
+    for (int i = 0; i < 3; ++i)
+      add(refs[r].name + ".lever_arm_" + axis[i], "m", refs[r].lever_arm_m[i], x.ra[r][i], o.prior_lever_arm_m,
+          axis_free(x.ra[r].data(), i));
+  add("depth.offset", "m", 0.0, x.b, o.prior_depth_offset_m, free_block(&x.b));
+  add("depth.scale", "1", 0.0, x.k, o.prior_depth_scale, free_block(&x.k));
+
+  // J: reported parameters × tangent coordinates.
+  const auto np = static_cast<Eigen::Index>(params.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(np, nt);
+  {
+    int col = 0;
+    Eigen::Index row = 0;
+    auto block_rows = [&](double* ptr, int size, Eigen::Index first_row) {
+      if (!free_block(ptr)) return;
+      const int tangent = p.ParameterBlockTangentSize(ptr);
+      for (int i = 0; i < tangent; ++i) J(first_row + i, col + i) = 1.0;  // a held z is the last axis
+      col += tangent;
+      (void)size;
+    };
+    if (rot) {
+      // rpy(exp(δ) q̂) by central differences (the manifold's tangent: q ⊕ δ = [cos|δ|, sin|δ| δ/|δ|] q).
+      const double h = 1e-6;
+      for (int j = 0; j < 3; ++j) {
+        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+        d[j] = h;
+        const Quaternion dp(std::cos(h), std::sin(h) * d.x() / h, std::sin(h) * d.y() / h, std::sin(h) * d.z() / h);
+        const Quaternion dm(std::cos(h), -std::sin(h) * d.x() / h, -std::sin(h) * d.y() / h, -std::sin(h) * d.z() / h);
+        const Vector3 a = euler_from_quaternion((dp * qhat).normalized());
+        const Vector3 c = euler_from_quaternion((dm * qhat).normalized());
+        Vector3 diff = a - c;
+        for (int i = 0; i < 3; ++i) diff[i] = wrap_angle(diff[i]);
+        J.block(0, col + j, 3, 1) = diff / (2.0 * h);
+      }
+      col += 3;
+    }
+    row = 3;
+    block_rows(&x.s, 1, row); row += 1;
+    block_rows(x.rd.data(), 3, row); row += 3;
+    block_rows(&x.delta, 1, row); row += 1;
+    for (auto& r : x.ra) { block_rows(r.data(), 3, row); row += 3; }
+    block_rows(&x.b, 1, row); row += 1;
+    block_rows(&x.k, 1, row); row += 1;
+  }
+  const Eigen::MatrixXd cov = J * cov_t * J.transpose();
+  out.correlation = Eigen::MatrixXd::Identity(np, np);
+  for (Eigen::Index i = 0; i < np; ++i) {
+    params[static_cast<std::size_t>(i)].std = params[static_cast<std::size_t>(i)].estimated ? std::sqrt(std::max(0.0, cov(i, i))) : 0.0;
+  }
+  for (Eigen::Index i = 0; i < np; ++i)
+    for (Eigen::Index j = 0; j < np; ++j) {
+      const double si = params[static_cast<std::size_t>(i)].std, sj = params[static_cast<std::size_t>(j)].std;
+      if (i != j && si > 0.0 && sj > 0.0) out.correlation(i, j) = cov(i, j) / (si * sj);
+    }
+  out.parameters = std::move(params);
+  return out;
+}
+
+}  // namespace mvp
