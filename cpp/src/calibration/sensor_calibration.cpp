@@ -166,13 +166,28 @@ struct FixResidual {
   Matrix3 Rf, R;   // the DVL's file mount; the attitude at the fix
   Vector3 ref;
   double sigma, delta0;
+  double a = 0.0;  // weight of the later knot of the dead-reckoning error (linear between knots)
   template <typename T>
-  bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* ra, const T* p0, T* r) const {
+  bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* ra, const T* p0,
+                  const T* b0, const T* b1, T* r) const {
     const Eigen::Matrix<T, 3, 1> P = displacement(C, F, Rf, qe, s, rd, delta, delta0);
     const Eigen::Matrix<T, 3, 1> arm(ra[0], ra[1], ra[2]);
     const Eigen::Matrix<T, 3, 1> lever = R.cast<T>() * arm;
-    r[0] = (p0[0] + P[0] + lever[0] - T(ref[0])) / T(sigma);
-    r[1] = (p0[1] + P[1] + lever[1] - T(ref[1])) / T(sigma);
+    for (int i = 0; i < 2; ++i) {
+      const T walk = T(1.0 - a) * b0[i] + T(a) * b1[i];
+      r[i] = (p0[i] + P[i] + lever[i] + walk - T(ref[i])) / T(sigma);
+    }
+    return true;
+  }
+};
+
+/// The dead-reckoning error's random walk between knots: b_k − b_{k−1} ~ N(0, q Δt) per axis.
+struct WalkPrior {
+  double sigma;
+  template <typename T>
+  bool operator()(const T* b0, const T* b1, T* r) const {
+    r[0] = (b1[0] - b0[0]) / T(sigma);
+    r[1] = (b1[1] - b0[1]) / T(sigma);
     return true;
   }
 };
@@ -246,12 +261,16 @@ struct Unknowns {
   std::vector<Vector3> ra;
   double b = 0.0, k = 0.0;
   std::vector<Eigen::Vector2d> p0;
+  std::vector<Eigen::Vector2d> knots;  // the dead-reckoning error at the knots (Data::knot_*)
 };
 
 /// The fixes, depth windows and depth zeros, linearised about δ₀.
 struct Data {
   std::vector<FixResidual> fixes;
   std::vector<int> fix_source, fix_segment, fix_index;
+  std::vector<int> fix_knot;           // the earlier knot of each fix (global index)
+  std::vector<int> knot_segment;       // per knot; the first knot of each segment is held at 0
+  double walk_sigma = 0.0;             // 1σ per axis of a knot-to-knot step, m
   std::vector<DepthWindowResidual> windows;
   std::vector<double> window_time;
   std::vector<DepthZeroResidual> zeros;
@@ -307,6 +326,50 @@ Data linearise(const AttitudeTrack& attitude, const AttitudeInterpolator& att, c
     }
   }
   (void)attitude;
+  // Knots of the dead-reckoning error's random walk, every knot_spacing_s over each segment's
+  // fixes: the DVL's and the attitude's white noise integrate into a walk the fixes would
+  // otherwise take for a mounting error (and their σ for independent evidence).
+  {
+    const double spacing = o.knot_spacing_s;
+    std::vector<double> first(static_cast<std::size_t>(d.segments), kInf), last(first.size(), -kInf);
+    for (std::size_t i = 0; i < d.fixes.size(); ++i) {
+      const auto seg = static_cast<std::size_t>(d.fix_segment[i]);
+      const double t = refs[static_cast<std::size_t>(d.fix_source[i])].time_s[d.fix_index[i]];
+      first[seg] = std::min(first[seg], t);
+      last[seg] = std::max(last[seg], t);
+    }
+    std::vector<int> base(first.size(), 0);
+    for (std::size_t seg = 0; seg < first.size(); ++seg) {
+      base[seg] = static_cast<int>(d.knot_segment.size());
+      const int n = std::isfinite(first[seg]) && spacing > 0.0
+                        ? static_cast<int>(std::ceil((last[seg] - first[seg]) / spacing)) + 1 : 1;
+      for (int k = 0; k < std::max(1, n); ++k) d.knot_segment.push_back(static_cast<int>(seg));
+    }
+    for (std::size_t i = 0; i < d.fixes.size(); ++i) {
+      const auto seg = static_cast<std::size_t>(d.fix_segment[i]);
+      const double t = refs[static_cast<std::size_t>(d.fix_source[i])].time_s[d.fix_index[i]];
+      const int n_seg = (seg + 1 < base.size() ? base[seg + 1] : static_cast<int>(d.knot_segment.size())) - base[seg];
+      if (n_seg <= 1 || spacing <= 0.0) {
+        d.fix_knot.push_back(base[seg]);
+        d.fixes[i].a = 0.0;
+        continue;
+      }
+      const double u = (t - first[seg]) / spacing;
+      const int k = std::min(n_seg - 2, static_cast<int>(std::floor(u)));
+      d.fix_knot.push_back(base[seg] + k);
+      d.fixes[i].a = std::clamp(u - k, 0.0, 1.0);
+    }
+    double speed = 0.0;
+    {
+      std::vector<double> v;
+      for (Eigen::Index k = 0; k < dvl.velocity_m_s.rows(); ++k) v.push_back(dvl.velocity_m_s.row(k).norm());
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      speed = v[v.size() / 2];
+    }
+    const double dt = dr.median_dt();
+    const double q = (dvl.noise_m_s * dvl.noise_m_s + std::pow(speed * attitude.heading_noise_rad, 2)) * dt;
+    d.walk_sigma = std::max(1e-6, o.walk_scale * std::sqrt(q * spacing));
+  }
   if (depth) {
     const double dt = dr.median_dt();
     const Eigen::VectorXd& td = depth->time_s;
@@ -350,11 +413,25 @@ Built build(Data& data, Unknowns& x, const DvlTrack& dvl, const std::vector<Posi
   b.problem = std::make_unique<ceres::Problem>(po);
   ceres::Problem& p = *b.problem;
   auto loss = [&]() { return loss_of(o.loss, o.loss_scale).release(); };
+  if (x.knots.size() != data.knot_segment.size()) x.knots.assign(data.knot_segment.size(), Eigen::Vector2d::Zero());
   for (std::size_t i = 0; i < data.fixes.size(); ++i) {
-    auto* cost = new ceres::AutoDiffCostFunction<FixResidual, 2, 4, 1, 3, 1, 3, 2>(new FixResidual(data.fixes[i]));
+    auto* cost = new ceres::AutoDiffCostFunction<FixResidual, 2, 4, 1, 3, 1, 3, 2, 2, 2>(new FixResidual(data.fixes[i]));
+    const auto k = static_cast<std::size_t>(data.fix_knot[i]);
+    const std::size_t k1 = k + 1 < x.knots.size() && data.knot_segment[k + 1] == data.knot_segment[k] ? k + 1 : k;
     b.fix_ids.push_back(p.AddResidualBlock(cost, loss(), x.qe, &x.s, x.rd.data(), &x.delta,
                                            x.ra[static_cast<std::size_t>(data.fix_source[i])].data(),
-                                           x.p0[static_cast<std::size_t>(data.fix_segment[i])].data()));
+                                           x.p0[static_cast<std::size_t>(data.fix_segment[i])].data(),
+                                           x.knots[k].data(), x.knots[k1].data()));
+  }
+  for (std::size_t k = 0; k < x.knots.size(); ++k) {
+    if (!p.HasParameterBlock(x.knots[k].data())) continue;
+    const bool first = k == 0 || data.knot_segment[k - 1] != data.knot_segment[k];
+    if (first || !calibrate) {
+      p.SetParameterBlockConstant(x.knots[k].data());  // the segment's start is p₀'s
+    }
+    if (!first && calibrate && p.HasParameterBlock(x.knots[k - 1].data()))
+      p.AddResidualBlock(new ceres::AutoDiffCostFunction<WalkPrior, 2, 2, 2>(new WalkPrior{data.walk_sigma}), nullptr,
+                         x.knots[k - 1].data(), x.knots[k].data());
   }
   for (auto& w : data.windows) {
     auto* cost = new ceres::AutoDiffCostFunction<DepthWindowResidual, 1, 4, 1, 3, 1, 1>(new DepthWindowResidual(w));
@@ -514,7 +591,8 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
       const FixResidual& f = data.fixes[i];
       double r[2];
       const double zero_p0[2] = {0.0, 0.0};
-      f(x.qe, &x.s, x.rd.data(), &x.delta, x.ra[static_cast<std::size_t>(data.fix_source[i])].data(), zero_p0, r);
+      f(x.qe, &x.s, x.rd.data(), &x.delta, x.ra[static_cast<std::size_t>(data.fix_source[i])].data(), zero_p0, zero_p0,
+        zero_p0, r);
       const auto seg = static_cast<std::size_t>(data.fix_segment[i]);
       sum[seg] -= Eigen::Vector2d(r[0], r[1]) * f.sigma;
       ++count[seg];
@@ -579,8 +657,6 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
   }
   out.converged = summary.IsSolutionUsable();
   out.message = summary.BriefReport();
-  if (data.fixes.size() == nf) record_fixes(b, data, out.fix_after_ne);
-  else out.fix_after_ne = out.fix_before_ne;  // (a fix fell out of the shifted DVL data: keep shapes)
   record_depth(b, data, out.depth_window_after_m, out.depth_zero_after_m);
   out.depth_window_time_s = Eigen::Map<Eigen::VectorXd>(data.window_time.data(), static_cast<Eigen::Index>(data.window_time.size()));
   out.depth_zero_time_s = Eigen::Map<Eigen::VectorXd>(data.zero_time.data(), static_cast<Eigen::Index>(data.zero_time.size()));
@@ -595,11 +671,15 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
       chi2 += r.squaredNorm();
       m += static_cast<int>(r.size());
     }
+  // Degrees of freedom: the knots are tied by their priors (as many prior residuals as knot
+  // coordinates), so only the other free parameters are subtracted.
   int n_free = 0;
   std::vector<double*> blocks;
   p.GetParameterBlocks(&blocks);
-  for (double* blk : blocks)
-    if (!p.IsParameterBlockConstant(blk)) n_free += p.ParameterBlockTangentSize(blk);
+  for (double* blk : blocks) {
+    const bool knot = std::any_of(x.knots.begin(), x.knots.end(), [&](const Eigen::Vector2d& v) { return v.data() == blk; });
+    if (!p.IsParameterBlockConstant(blk) && !knot) n_free += p.ParameterBlockTangentSize(blk);
+  }
   out.variance_factor = m > n_free ? chi2 / (m - n_free) : 1.0;
   const double inflate = std::max(1.0, out.variance_factor);
 
@@ -722,6 +802,16 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
       if (i != j && si > 0.0 && sj > 0.0) out.correlation(i, j) = cov(i, j) / (si * sj);
     }
   out.parameters = std::move(params);
+  // ---- after: the pure dead reckoning with the calibrated mountings (the walk set to 0, the
+  // segments' starts refitted), as "before" with the file's
+  {
+    Unknowns after = x;
+    for (auto& k : after.knots) k.setZero();
+    Built a = build(data, after, dvl, refs, opt, false);
+    solve(*a.problem, 20);
+    if (data.fixes.size() == nf) record_fixes(a, data, out.fix_after_ne);
+    else out.fix_after_ne = out.fix_before_ne;  // (a fix fell out of the shifted DVL data: keep shapes)
+  }
   return out;
 }
 

@@ -16,10 +16,12 @@
 //   ṗ(t) = R(t) [ R_m v_d(t + δ) / (1 + s) − ω(t) × r_d ],
 // and a fix of the reference point at lever arm r_a is p(t_j) + R(t_j) r_a. Within a segment of
 // continuous DVL data (gaps ≤ max_dvl_gap_s) the start position p₀ (north, east) is a nuisance
-// parameter; across segments nothing is shared but the calibration.
+// parameter, and so is the dead-reckoning error's random walk b(t) (linear between knots, steps
+// with the prior the DVL's and the heading's noise give; options knot_spacing_s); across segments
+// nothing is shared but the calibration.
 //
 // Residuals (each whitened by its 1σ; a robust loss on each):
-//   fix j (horizontal north, east):  p₀ + P(t_j) + (R_j r_a)_{NE} − p_ref,j
+//   fix j (horizontal north, east):  p₀ + P(t_j) + (R_j r_a)_{NE} + b(t_j) − p_ref,j
 //   depth window [t_a, t_b] (disjoint windows of depth samples):
 //        d_b − d_a − (1 + k) [ΔP_z + (R_b r_p − R_a r_p)_z]
 //        (σ² = 2σ_d² + (σ_v² + (|v| σ_att)²) Δt_dvl (t_b − t_a): the sensor noise and the
@@ -53,6 +55,7 @@ struct AttitudeTrack {
   Eigen::MatrixXd rpy_rad;    ///< (n, 3) body roll, pitch, yaw (ZYX), rad
   Eigen::MatrixXd rate_rad_s; ///< (n, 3) body angular rate p, q, r at those times, rad/s
   double roll_pitch_noise_rad = 0.0035;  ///< 1σ of roll and pitch per sample, rad
+  double heading_noise_rad = 0.0035;     ///< 1σ of the heading per sample, rad
 };
 
 /// The DVL's valid bottom-track velocities, in its own frame, stamped as logged.
@@ -101,6 +104,12 @@ struct SensorCalibrationOptions {
   double depth_window_s = 2.0;      ///< length of each depth window, s
   double min_fixes = 20;            ///< fewer fixes (in all): InputError
   int time_offset_iterations = 4;   ///< re-linearisations about the last δ
+  /// Knots of the dead-reckoning error's random walk (north, east) every this many seconds of
+  /// each segment (≤ 0: none): the DVL's and the heading's white noise integrate into a walk of
+  /// variance q t, q = (σ_v² + (v σ_ψ)²) Δt_dvl (v the median DVL speed), which the fixes would
+  /// otherwise read as a mounting error, with σ too small. walk_scale multiplies its 1σ.
+  double knot_spacing_s = 10.0;
+  double walk_scale = 1.0;
   /// The sea surface's height in the reference's height datum (GNSS: above the ellipsoid, as the
   /// fixes' z is −(h − datum h)): z_ref = 0 at the surface. The depth zero needs it.
   double surface_z_m = 0.0;
