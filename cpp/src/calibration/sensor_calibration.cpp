@@ -496,7 +496,11 @@ Built build(Data& data, Unknowns& x, const DvlTrack& dvl, const std::vector<Posi
 
 ceres::Solver::Summary solve(ceres::Problem& p, int max_iterations = 100) {
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // Sparse: the dead-reckoning walk's knots each touch a few fixes only.
+  so.linear_solver_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                                  ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
+                              ? ceres::SPARSE_NORMAL_CHOLESKY
+                              : ceres::DENSE_QR;
   so.max_num_iterations = max_iterations;
   so.function_tolerance = 1e-10;
   so.parameter_tolerance = 1e-10;
@@ -702,9 +706,18 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
   Eigen::MatrixXd cov_t = Eigen::MatrixXd::Zero(nt, nt);
   if (nt > 0) {
     ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    co.min_reciprocal_condition_number = 1e-14;
+    // Sparse QR where Ceres has a sparse library (the priors keep the problem full rank), else SVD.
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      co.algorithm_type = ceres::SPARSE_QR;
+      co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      co.algorithm_type = ceres::SPARSE_QR;
+      co.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    } else {
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      co.min_reciprocal_condition_number = 1e-14;
+    }
     ceres::Covariance covariance(co);
     std::vector<const double*> ptrs;
     for (const auto& bl : cov_blocks) ptrs.push_back(bl.ptr);
