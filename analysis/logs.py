@@ -464,3 +464,146 @@ def best_lag(time_s: np.ndarray, x: np.ndarray, y: np.ndarray, max_lag_s: float)
         if c > best[1]:
             best = (k * dt, c)
     return best
+
+
+# ---- raw sensor streams -----------------------------------------------------------------------
+
+#: The raw sensor streams and their columns (docs/log_format.md, "Raw sensor streams"): each
+#: sensor's own samples at its own stamps (s), in its own frame, as the vehicle's drivers deliver them.
+SENSOR_STREAMS = {
+    "imu": ("time_s", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"),
+    "dvl": ("time_s", "vx", "vy", "vz", "valid", "std_x", "std_y", "std_z"),
+    "depth": ("time_s", "pressure_Pa", "std_Pa"),
+    "gps": ("time_s", "lat_deg", "lon_deg", "alt_m", "horizontal_std_m", "vertical_std_m"),
+    "ahrs": ("time_s", "roll", "pitch", "yaw", "std_roll", "std_pitch", "std_yaw"),
+    "usbl": ("time_s", "north", "east", "down", "std_m"),
+}
+#: Where a stream's array columns go in the CSV (stream key -> CSV columns).
+_STREAM_ARRAYS = {
+    "imu": {"gyro": ("gyro_x", "gyro_y", "gyro_z"), "accel": ("accel_x", "accel_y", "accel_z")},
+    "dvl": {"velocity": ("vx", "vy", "vz"), "std": ("std_x", "std_y", "std_z")},
+    "ahrs": {"rpy": ("roll", "pitch", "yaw"), "std": ("std_roll", "std_pitch", "std_yaw")},
+    "usbl": {"position": ("north", "east", "down")},
+}
+
+
+@dataclasses.dataclass
+class SensorStreams:
+    """Raw sensor streams of one run: ``streams[name][column]`` numpy arrays (names of
+    :data:`SENSOR_STREAMS`; array columns as ``SimulatedLoop.recorded_readings`` gives them:
+    imu gyro/accel (n, 3), dvl velocity/std (n, 3) and valid (n,) bool, ahrs rpy/std (n, 3), usbl
+    position (n, 3)). datum: (lat_deg, lon_deg, h_m) the geodetic origin of the NED frame and the
+    sea surface's ellipsoid height (None when the log does not say); source: the files read."""
+
+    streams: dict
+    datum: Optional[tuple] = None
+    source: str = ""
+
+    def has(self, name: str) -> bool:
+        s = self.streams.get(name)
+        return s is not None and len(s["time_s"]) > 0
+
+    def require(self, name: str, why: str) -> dict:
+        """The stream ``name``, or LogError naming it and why it is needed."""
+        if not self.has(name):
+            have = ", ".join(k for k in self.streams if self.has(k)) or "none"
+            raise LogError(f"{self.source}: stream {name} = (missing or empty): needed for {why} "
+                           f"(streams with samples: {have})")
+        return self.streams[name]
+
+
+def write_sensor_streams(readings: Mapping[str, Mapping[str, np.ndarray]], out_dir: PathLike,
+                         datum: Optional[Sequence[float]] = None) -> list:
+    """Writes ``SimulatedLoop.recorded_readings()`` (or the same layout) as ``sensor_<stream>.csv``
+    files (one per stream with samples) and ``sensors.json`` (the datum: lat_deg, lon_deg, h_m)
+    under ``out_dir``; returns the paths written."""
+    import json
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    for name, columns in SENSOR_STREAMS.items():
+        s = readings.get(name)
+        if s is None or len(s["time_s"]) == 0:
+            continue
+        cols = {}
+        for key, value in s.items():
+            arr = np.asarray(value)
+            if key in _STREAM_ARRAYS.get(name, {}):
+                for j, c in enumerate(_STREAM_ARRAYS[name][key]):
+                    cols[c] = arr[:, j]
+            else:
+                cols[key] = arr.astype(float)
+        path = out / f"sensor_{name}.csv"
+        data = np.column_stack([cols[c] for c in columns])
+        np.savetxt(path, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+        files.append(path)
+    meta = out / "sensors.json"
+    meta.write_text(json.dumps({"datum": list(map(float, datum)) if datum is not None else None,
+                                "streams": [p.name for p in files]}, indent=2) + "\n")
+    files.append(meta)
+    return files
+
+
+def read_sensor_streams(paths: Union[PathLike, Sequence[PathLike]]) -> SensorStreams:
+    """Reads raw sensor streams: directories holding ``sensor_<stream>.csv`` (and ``sensors.json``),
+    or those files themselves; several runs are joined in the order given (their times must not
+    overlap). Raises LogError naming the file and column that is missing or malformed."""
+    import json
+
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    files: dict = {name: [] for name in SENSOR_STREAMS}
+    datum = None
+    sources = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = [p / f"sensor_{n}.csv" for n in SENSOR_STREAMS if (p / f"sensor_{n}.csv").is_file()]
+            if not found:
+                raise LogError(f"logs = {p}: expected sensor_<stream>.csv files (mvp-gnc sim --sensors) "
+                               f"for streams {', '.join(SENSOR_STREAMS)}")
+            if (p / "sensors.json").is_file():
+                meta = json.loads((p / "sensors.json").read_text())
+                datum = tuple(meta["datum"]) if meta.get("datum") else datum
+        elif p.name == "sensors.json" and p.is_file():
+            meta = json.loads(p.read_text())
+            datum = tuple(meta["datum"]) if meta.get("datum") else datum
+            continue
+        else:
+            found = [p]
+        for f in found:
+            stem = f.stem
+            name = stem[len("sensor_"):] if stem.startswith("sensor_") else ""
+            if name not in SENSOR_STREAMS:
+                raise LogError(f"logs = {f}: expected a file named sensor_<stream>.csv with stream one of "
+                               f"{', '.join(SENSOR_STREAMS)}")
+            files[name].append(f)
+            sources.append(str(f))
+    streams = {}
+    for name, fs in files.items():
+        parts = []
+        for f in fs:
+            table = read_table(f)
+            where = str(f)
+            part = {"time_s": _time(table, "time_s", 1.0, where)}
+            for c in SENSOR_STREAMS[name][1:]:
+                part[c] = _column(table, c, where)
+            parts.append(part)
+        if not parts:
+            continue
+        joined = {c: np.concatenate([q[c] for q in parts]) for c in parts[0]}
+        if np.any(np.diff(joined["time_s"]) <= 0):
+            raise LogError(f"{', '.join(map(str, fs))}: time_s = (overlapping runs): expected runs in time "
+                           "order that do not overlap")
+        s = {"time_s": joined["time_s"]}
+        for key, cols in _STREAM_ARRAYS.get(name, {}).items():
+            s[key] = np.column_stack([joined[c] for c in cols])
+        for c in SENSOR_STREAMS[name][1:]:
+            if not any(c in cols for cols in _STREAM_ARRAYS.get(name, {}).values()):
+                s[c] = joined[c]
+        if name == "dvl":
+            s["valid"] = s["valid"] > 0.5
+        streams[name] = s
+    if not streams:
+        raise LogError(f"logs = {', '.join(map(str, paths))}: no sensor streams found")
+    return SensorStreams(streams, datum, ", ".join(sources))

@@ -1,4 +1,6 @@
-"""Calibration tools of mvp-gnc: thrust curves fitted from manufacturer bench data.
+"""Calibration tools of mvp-gnc: thrust curves fitted from manufacturer bench data, and the sensors'
+mountings (DVL rotation, scale, lever arm, time offset; GNSS lever arm; depth zero) from logs
+(``calibrate_sensors``, docs/sensor_calibration.md; CLI ``mvp-gnc calibrate-sensors``).
 
 >>> from mvp_gnc import calibration as cal
 >>> table = cal.read_thrust_data(["T200_12V.csv", "T200_16V.csv"])      # doctest: +SKIP
@@ -20,11 +22,16 @@ from .metrics import curve_figures, data_dead_band, figures_frame, polyfit_curve
 from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataError,
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
                       read_thrust_data, read_thrust_xlsx, table_from_arrays)
+from .maneuver import calibration_mission
+from .sensors import (CalibrationInputError, SensorCalibration, calibrate_sensors, dead_reckon,
+                      mount_updates, plot_report, prepare_inputs, write_vehicle)
 from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_section,
-                      update_vehicle_thruster, write_curve_yaml)
+                      update_vehicle_sensor_mounts, update_vehicle_thruster, write_curve_yaml)
 
 __all__ = [
-    "COMMAND_UNITS", "FORCE_UNITS", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
+    "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "SensorCalibration", "calibrate_sensors",
+    "calibration_mission", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
+    "update_vehicle_sensor_mounts", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",
     "ThrustTableFit", "curve_block_lines", "curve_figures", "data_dead_band", "figures_frame",
     "fit_thrust", "fit_thrust_table",

@@ -317,3 +317,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--no-progress", action="store_true", help="no progress output")
     p.set_defaults(func=_fit_thrust)
+    from . import sensor_cli
+    sensor_cli.register(subparsers)

@@ -240,3 +240,116 @@ def _same_spec(a: ThrustCurveSpec, b: ThrustCurveSpec) -> bool:
                 and eq(s.voltage_V, t.voltage_V)):
             return False
     return True
+
+
+def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Optional[dict] = None,
+                                 out: Optional[PathLike] = None) -> str:
+    """Replaces the mount of sensors of a vehicle YAML: ``mounts = {sensor name: {"position_m": (3,),
+    "rpy_rad": (3,)}}`` (body frame, m and ZYX rad; a mount given as ``quaternion_wxyz`` is written
+    as one), keeping every other byte of the file. ``comments = {sensor name: [lines]}`` go in a
+    block (below a ``# --- written by mvp-gnc`` line, replacing an earlier such block) just above
+    that sensor's list entry. Writes ``out`` (default: in place) after the result loads with
+    ``mvp_gnc.load_vehicle`` with those mounts. Returns the text."""
+    import numpy as np
+
+    path = Path(vehicle)
+    text = path.read_bytes().decode("utf-8")
+    nl = "\r\n" if "\r\n" in text else "\n"
+    root = _compose_root(text, str(path))
+    sensors = next((v for k, v in root.value if k.value == "sensors"), None)
+    if not isinstance(sensors, yaml.SequenceNode):
+        raise ValueError(f"{path}: sensors = (missing): expected a list of sensors")
+    spans = []  # (start, end, replacement)
+    inserts = []  # (line start offset, lines to put above, how many earlier block lines to drop)
+    names = []
+    for item in sensors.value:
+        if not isinstance(item, yaml.MappingNode):
+            continue
+        entries = {k.value: (k, v) for k, v in item.value}
+        name = getattr(entries.get("name", (None, None))[1], "value", None)
+        names.append(name)
+        if name not in mounts:
+            continue
+        if "mount" not in entries or not isinstance(entries["mount"][1], yaml.MappingNode):
+            raise ValueError(f"{path}: sensors.{name}.mount = (missing): expected a mount mapping to replace")
+        mount = {k.value: v for k, v in entries["mount"][1].value}
+        # The mount may be given in another frame than the body (``frame: base_link``): the frame's
+        # pose follows from the file's values and the loaded (body) mount, and the new body mount
+        # is written back in that frame.
+        from .sensors import rotation_from_rpy, rpy_from_rotation
+        raw = yaml.safe_load(text[entries["mount"][1].start_mark.index:entries["mount"][1].end_mark.index])
+        loaded = next(s for s in load_vehicle(str(path)).sensors if s.name == name).mount
+        p_raw = np.asarray(raw.get("position_m", [0.0, 0.0, 0.0]), dtype=float)
+        if "rpy_rad" in raw:
+            r_raw = rotation_from_rpy(np.asarray(raw["rpy_rad"], dtype=float))[0]
+        elif "quaternion_wxyz" in raw:
+            w, x, y, z = np.asarray(raw["quaternion_wxyz"], dtype=float)
+            r_raw = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                              [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                              [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        else:
+            r_raw = np.eye(3)
+        r_frame = np.asarray(loaded.rotation) @ r_raw.T
+        t_frame = np.asarray(loaded.position_m) - r_frame @ p_raw
+        body_pos = np.asarray(mounts[name]["position_m"], dtype=float)
+        body_rot = rotation_from_rpy(np.asarray(mounts[name]["rpy_rad"], dtype=float))[0]
+        pos = r_frame.T @ (body_pos - t_frame)
+        rpy = rpy_from_rotation(r_frame.T @ body_rot)[0]
+        if "position_m" not in mount:
+            raise ValueError(f"{path}: sensors.{name}.mount.position_m = (missing): expected the lever arm to replace")
+        v = mount["position_m"]
+        spans.append((v.start_mark.index, v.end_mark.index, _list(np.round(pos, 6))))
+        if "rpy_rad" in mount:
+            v = mount["rpy_rad"]
+            spans.append((v.start_mark.index, v.end_mark.index, _list(np.round(rpy, 8))))
+        elif "quaternion_wxyz" in mount:
+            r = rotation_from_rpy(rpy)[0]
+            w = math.sqrt(max(0.0, 1.0 + r[0, 0] + r[1, 1] + r[2, 2])) / 2.0
+            if w > 1e-6:
+                q = [w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)]
+            else:  # a half turn: from the largest diagonal term
+                i = int(np.argmax(np.diag(r)))
+                j, k = (i + 1) % 3, (i + 2) % 3
+                s = math.sqrt(max(0.0, 1.0 + r[i, i] - r[j, j] - r[k, k])) * 2.0
+                q = [0.0] * 4
+                q[0] = (r[k, j] - r[j, k]) / s
+                q[1 + i] = s / 4.0
+                q[1 + j] = (r[j, i] + r[i, j]) / s
+                q[1 + k] = (r[k, i] + r[i, k]) / s
+            v = mount["quaternion_wxyz"]
+            spans.append((v.start_mark.index, v.end_mark.index, _list(np.round(q, 10))))
+        else:
+            raise ValueError(f"{path}: sensors.{name}.mount.rpy_rad = (missing): expected rpy_rad or quaternion_wxyz")
+        if comments and comments.get(name):
+            start = item.start_mark.index
+            line_start = text.rfind("\n", 0, start) + 1
+            pad = " " * (len(text[line_start:start]) - len(text[line_start:start].lstrip(" ")))
+            before = text[:line_start].splitlines(keepends=True)
+            drop = 0
+            for i in range(len(before) - 1, -1, -1):
+                stripped = before[i].lstrip(" ")
+                if stripped.startswith(MARK):
+                    drop = len(before) - i
+                    break
+                if not stripped.startswith("#"):
+                    break
+            block = f"{pad}{MARK} (calibrate-sensors){nl}" + "".join(f"{pad}# {c}{nl}" for c in comments[name])
+            inserts.append((line_start, block, sum(len(b) for b in before[len(before) - drop:]) if drop else 0))
+    missing = [n for n in mounts if n not in names]
+    if missing:
+        raise ValueError(f"{path}: sensors = {missing}: expected sensors of the file ({names})")
+    edits = [(s, e, rep) for s, e, rep in spans] + [(ls - drop, ls, block) for ls, block, drop in inserts]
+    new = text
+    for start, end, rep in sorted(edits, key=lambda x: (x[0], x[1]), reverse=True):
+        new = new[:start] + rep + new[end:]
+
+    def check(vehicle_obj) -> None:
+        for s in vehicle_obj.sensors:
+            if s.name in mounts:
+                want = np.asarray(mounts[s.name]["position_m"], dtype=float)
+                if not np.allclose(s.mount.position_m, want, atol=1e-5):
+                    raise ValueError(f"{path}: sensors.{s.name}.mount = (written): expected it to load back "
+                                     "as the calibrated mount")
+
+    _write_checked(new, Path(out) if out is not None else path, check)
+    return new

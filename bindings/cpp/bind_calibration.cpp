@@ -6,11 +6,77 @@
 
 #include <cmath>
 
+#include "mvp/calibration/sensor_calibration.hpp"
 #include "mvp/calibration/thrust_fit.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
 using namespace mvp;
+
+namespace {
+
+/// An (n, cols) float array (n = -1: any), else InputError naming the argument and the shape.
+Eigen::MatrixXd rows_of(const py::handle& obj, const std::string& name, long n, long cols) {
+  auto a = py_args::as_array(obj, name);
+  if (!a || a.ndim() != 2 || a.shape(1) != cols || (n >= 0 && a.shape(0) != n)) {
+    throw InputError(name, a ? "shape " + py_args::shape_text(a) : py_args::repr_short(obj),
+                     "expected shape (" + (n >= 0 ? std::to_string(n) : std::string("n")) + ", " +
+                         std::to_string(cols) + ")");
+  }
+  Eigen::MatrixXd m(a.shape(0), cols);
+  for (py::ssize_t r = 0; r < a.shape(0); ++r)
+    for (py::ssize_t c = 0; c < cols; ++c) m(r, c) = a.at(r, c);
+  return m;
+}
+
+py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::string>& ref_names) {
+  py::dict d;
+  py::list params;
+  for (const auto& p : r.parameters) {
+    py::dict one;
+    one["name"] = p.name;
+    one["unit"] = p.unit;
+    one["nominal"] = p.nominal;
+    one["estimate"] = p.estimate;
+    one["std"] = p.std;
+    one["prior_std"] = p.prior_std;
+    one["estimated"] = p.estimated;
+    params.append(one);
+  }
+  d["parameters"] = params;
+  d["correlation"] = r.correlation;
+  const Quaternion& q = r.dvl_mount_orientation;
+  d["dvl_mount_rpy_rad"] = Vector3(euler_from_quaternion(q));
+  d["dvl_error_rpy_rad"] = Vector3(r.dvl_error_rpy_rad);
+  d["dvl_scale"] = r.dvl_scale;
+  d["dvl_time_offset_s"] = r.dvl_time_offset_s;
+  d["dvl_lever_arm_m"] = Vector3(r.dvl_lever_arm_m);
+  py::dict arms;
+  for (std::size_t i = 0; i < r.reference_lever_arm_m.size(); ++i) arms[py::str(ref_names[i])] = Vector3(r.reference_lever_arm_m[i]);
+  d["reference_lever_arm_m"] = arms;
+  d["depth_offset_m"] = r.depth_offset_m;
+  d["depth_scale"] = r.depth_scale;
+  d["variance_factor"] = r.variance_factor;
+  d["fix_time_s"] = r.fix_time_s;
+  d["fix_reference_ne"] = r.fix_reference_ne;
+  d["fix_before_ne"] = r.fix_before_ne;
+  d["fix_after_ne"] = r.fix_after_ne;
+  d["fix_segment"] = r.fix_segment;
+  d["fix_source"] = r.fix_source;
+  d["depth_window_time_s"] = r.depth_window_time_s;
+  d["depth_window_before_m"] = r.depth_window_before_m;
+  d["depth_window_after_m"] = r.depth_window_after_m;
+  d["depth_zero_time_s"] = r.depth_zero_time_s;
+  d["depth_zero_before_m"] = r.depth_zero_before_m;
+  d["depth_zero_after_m"] = r.depth_zero_after_m;
+  d["segments"] = r.segments;
+  d["iterations"] = r.iterations;
+  d["converged"] = r.converged;
+  d["message"] = r.message;
+  return d;
+}
+
+}  // namespace
 
 void bind_calibration(py::module_& parent) {
   py::module_ m = parent.def_submodule(
@@ -153,6 +219,106 @@ Fit a monotone thrust surface F(u, V) with Ceres.
 command: normalised commands u, shape (n,); force_N: forces in N, shape (n,), negative in
 reverse; voltage_V: supply voltage of each sample in V, shape (n,), or None (one unknown voltage).
 Returns a ThrustFit. Raises ValueError naming the problem on bad input.
+)doc");
+
+  m.def(
+      "calibrate_sensors",
+      [](const py::object& attitude_time_s, const py::object& attitude_rpy_rad, const py::object& attitude_rate_rad_s,
+         double attitude_noise_rad, const py::object& dvl_time_s, const py::object& dvl_velocity_m_s,
+         double dvl_noise_m_s, const py::object& dvl_mount_position_m, const py::object& dvl_mount_rpy_rad,
+         const py::list& references, const py::object& depth_time_s, const py::object& depth_m, double depth_noise_m,
+         const py::object& depth_lever_arm_m, const py::dict& estimate, const RobustLoss loss, double loss_scale,
+         double surface_z_m, double max_time_offset_s, double max_dvl_gap_s, int min_fixes,
+         double heading_noise_rad, double knot_spacing_s) {
+        AttitudeTrack att;
+        att.time_s = py_args::dynamic_vector(attitude_time_s, "attitude_time_s");
+        const long na = static_cast<long>(att.time_s.size());
+        att.rpy_rad = rows_of(attitude_rpy_rad, "attitude_rpy_rad", na, 3);
+        att.rate_rad_s = rows_of(attitude_rate_rad_s, "attitude_rate_rad_s", na, 3);
+        att.roll_pitch_noise_rad = attitude_noise_rad;
+        att.heading_noise_rad = heading_noise_rad;
+        DvlTrack dvl;
+        dvl.time_s = py_args::dynamic_vector(dvl_time_s, "dvl_time_s");
+        dvl.velocity_m_s = rows_of(dvl_velocity_m_s, "dvl_velocity_m_s", static_cast<long>(dvl.time_s.size()), 3);
+        dvl.noise_m_s = dvl_noise_m_s;
+        dvl.mount = Pose::from_rpy(py_args::vector<3>(dvl_mount_position_m, "dvl_mount_position_m"),
+                                   py_args::vector<3>(dvl_mount_rpy_rad, "dvl_mount_rpy_rad"));
+        std::vector<PositionFixes> refs;
+        std::vector<std::string> names;
+        for (std::size_t i = 0; i < references.size(); ++i) {
+          const std::string path = "references[" + std::to_string(i) + "]";
+          if (!py::isinstance<py::dict>(references[i]))
+            throw InputError(path, py_args::repr_short(references[i]),
+                             "expected a dict {name, time_s, position_ned_m, horizontal_std_m, height_std_m, lever_arm_m}");
+          const py::dict r = references[i].cast<py::dict>();
+          for (const char* key : {"name", "time_s", "position_ned_m", "horizontal_std_m", "lever_arm_m"})
+            if (!r.contains(key)) throw InputError(path + "." + key, "(missing)", "required");
+          PositionFixes f;
+          f.name = py::str(r["name"]).cast<std::string>();
+          f.time_s = py_args::dynamic_vector(r["time_s"], path + ".time_s");
+          const long n = static_cast<long>(f.time_s.size());
+          f.position_ned_m = rows_of(r["position_ned_m"], path + ".position_ned_m", n, 3);
+          f.horizontal_std_m = py_args::dynamic_vector(r["horizontal_std_m"], path + ".horizontal_std_m", n);
+          if (r.contains("height_std_m") && !r["height_std_m"].is_none())
+            f.height_std_m = py_args::dynamic_vector(r["height_std_m"], path + ".height_std_m", n);
+          f.lever_arm_m = py_args::vector<3>(r["lever_arm_m"], path + ".lever_arm_m");
+          names.push_back(f.name);
+          refs.push_back(std::move(f));
+        }
+        DepthTrack depth;
+        const bool has_depth = !depth_time_s.is_none();
+        if (has_depth) {
+          depth.time_s = py_args::dynamic_vector(depth_time_s, "depth_time_s");
+          depth.depth_m = py_args::dynamic_vector(depth_m, "depth_m", static_cast<long>(depth.time_s.size()));
+          depth.noise_m = depth_noise_m;
+          depth.lever_arm_m = py_args::vector<3>(depth_lever_arm_m, "depth_lever_arm_m");
+        }
+        SensorCalibrationOptions o;
+        o.loss = loss;
+        o.loss_scale = loss_scale;
+        o.surface_z_m = surface_z_m;
+        o.max_time_offset_s = max_time_offset_s;
+        o.max_dvl_gap_s = max_dvl_gap_s;
+        o.min_fixes = min_fixes;
+        o.knot_spacing_s = knot_spacing_s;
+        bool* flags[] = {&o.dvl_rotation, &o.dvl_scale, &o.dvl_lever_arm, &o.dvl_time_offset,
+                         &o.reference_lever_arm, &o.depth_offset, &o.depth_scale, &o.vertical_lever_arms};
+        const char* keys[] = {"dvl_rotation", "dvl_scale", "dvl_lever_arm", "dvl_time_offset",
+                              "reference_lever_arm", "depth_offset", "depth_scale", "vertical_lever_arms"};
+        for (auto kv : estimate) {
+          const std::string key = py::str(kv.first).cast<std::string>();
+          bool found = false;
+          for (int i = 0; i < 8; ++i)
+            if (key == keys[i]) {
+              *flags[i] = kv.second.cast<bool>();
+              found = true;
+            }
+          if (!found)
+            throw InputError("estimate." + key, py_args::repr_short(kv.second),
+                             "expected one of dvl_rotation, dvl_scale, dvl_lever_arm, dvl_time_offset, "
+                             "reference_lever_arm, depth_offset, depth_scale, vertical_lever_arms");
+        }
+        SensorCalibrationResult res;
+        {
+          py::gil_scoped_release release;
+          res = calibrate_sensors(att, dvl, refs, has_depth ? &depth : nullptr, o);
+        }
+        return result_dict(res, names);
+      },
+      py::arg("attitude_time_s"), py::arg("attitude_rpy_rad"), py::arg("attitude_rate_rad_s"),
+      py::arg("attitude_noise_rad"), py::arg("dvl_time_s"), py::arg("dvl_velocity_m_s"), py::arg("dvl_noise_m_s"),
+      py::arg("dvl_mount_position_m"), py::arg("dvl_mount_rpy_rad"), py::arg("references"),
+      py::arg("depth_time_s") = py::none(), py::arg("depth_m") = py::none(), py::arg("depth_noise_m") = 0.01,
+      py::arg("depth_lever_arm_m") = py::make_tuple(0.0, 0.0, 0.0), py::arg("estimate") = py::dict(),
+      py::arg("loss") = RobustLoss::huber, py::arg("loss_scale") = 3.0, py::arg("surface_z_m") = 0.0,
+      py::arg("max_time_offset_s") = 1.0, py::arg("max_dvl_gap_s") = 2.0, py::arg("min_fixes") = 20,
+      py::arg("heading_noise_rad") = 0.0035, py::arg("knot_spacing_s") = 10.0,
+      R"doc(
+Batch calibration of the DVL mounting (rotation error on SO(3), scale, lever arm, time offset), the
+position references' lever arms and the depth sensor's zero offset and scale, with Ceres
+(mvp/calibration/sensor_calibration.hpp). Use mvp_gnc.calibration.calibrate_sensors, which builds
+these arrays from sensor streams. Returns a dict of the estimates, per-parameter σ, correlations
+and residuals before/after. Raises ValueError naming what is missing on bad input.
 )doc");
 
   m.def("bernstein_to_monomial", &bernstein_to_monomial, py::arg("bernstein"),

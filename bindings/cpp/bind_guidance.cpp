@@ -4,6 +4,8 @@
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+
+#include <cmath>
 #include <pybind11/stl.h>
 
 #include <mutex>
@@ -390,6 +392,46 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
                std::to_string(f.sensors.size()) + " sensor faults)";
       });
 
+  py::class_<MountErrors>(m, "MountErrors", R"doc(
+The simulated sensors' true mountings' departure from the vehicle file's (simulation.mount_errors;
+simulation only: the navigation filter keeps the file's mountings). dvl_rpy_rad: roll, pitch, yaw
+(rad) of the true DVL mount after the file's (R_true = R_file · Rz Ry Rx); dvl_scale: added to the
+DVL's scale-factor error (0.01 = +1 %); dvl_time_offset_s: stamp minus true time of each DVL
+velocity, s (> 0: stamped late); gps_lever_arm_m: true antenna minus the file's, body frame, m;
+depth_offset_m: zero offset added to the pressure sensor's depth, m.)doc")
+      .def(py::init([](const py::object& dvl_rpy_rad, double dvl_scale, double dvl_time_offset_s,
+                       const py::object& gps_lever_arm_m, double depth_offset_m) {
+             MountErrors e;
+             e.dvl_rpy_rad = py_args::vector<3>(dvl_rpy_rad, "dvl_rpy_rad");
+             e.dvl_scale = dvl_scale;
+             e.dvl_time_offset_s = dvl_time_offset_s;
+             e.gps_lever_arm_m = py_args::vector<3>(gps_lever_arm_m, "gps_lever_arm_m");
+             e.depth_offset_m = depth_offset_m;
+             if (!(std::fabs(dvl_scale) < 0.5))
+               throw InputError("dvl_scale", format_number(dvl_scale), "must be in (-0.5, 0.5)");
+             if (!(std::fabs(dvl_time_offset_s) <= 5.0))
+               throw InputError("dvl_time_offset_s", format_number(dvl_time_offset_s), "must be in [-5, 5] s");
+             if (!std::isfinite(depth_offset_m))
+               throw InputError("depth_offset_m", format_number(depth_offset_m), "must be finite");
+             return e;
+           }),
+           py::arg("dvl_rpy_rad") = py::make_tuple(0.0, 0.0, 0.0), py::arg("dvl_scale") = 0.0,
+           py::arg("dvl_time_offset_s") = 0.0, py::arg("gps_lever_arm_m") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("depth_offset_m") = 0.0)
+      .def_property_readonly("dvl_rpy_rad", [](const MountErrors& e) { return Vector3(e.dvl_rpy_rad); })
+      .def_readonly("dvl_scale", &MountErrors::dvl_scale)
+      .def_readonly("dvl_time_offset_s", &MountErrors::dvl_time_offset_s)
+      .def_property_readonly("gps_lever_arm_m", [](const MountErrors& e) { return Vector3(e.gps_lever_arm_m); })
+      .def_readonly("depth_offset_m", &MountErrors::depth_offset_m)
+      .def("any", &MountErrors::any, "Whether any error is non-zero.")
+      .def("__repr__", [](const MountErrors& e) {
+        return "MountErrors(dvl_rpy_rad=[" + format_number(e.dvl_rpy_rad.x()) + ", " + format_number(e.dvl_rpy_rad.y()) +
+               ", " + format_number(e.dvl_rpy_rad.z()) + "], dvl_scale=" + format_number(e.dvl_scale) +
+               ", dvl_time_offset_s=" + format_number(e.dvl_time_offset_s) + ", gps_lever_arm_m=[" +
+               format_number(e.gps_lever_arm_m.x()) + ", " + format_number(e.gps_lever_arm_m.y()) + ", " +
+               format_number(e.gps_lever_arm_m.z()) + "], depth_offset_m=" + format_number(e.depth_offset_m) + ")";
+      });
+
   py::class_<Mission>(m, "Mission", "A mission file (docs/missions.md), loaded strictly.")
       .def_readonly("name", &Mission::name)
       .def_readonly("source", &Mission::source)
@@ -434,6 +476,7 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
              d["end_state"] = s.end_state;
              d["end_after_s"] = s.end_after_s;
              d["faults"] = s.faults;
+             d["mount_errors"] = s.mount_errors;
              return d;
            }, "How `mvp-gnc sim` runs it (docs/missions.md, simulation).")
       .def_property_readonly("health", [](const Mission& ms) {

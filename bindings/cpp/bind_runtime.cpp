@@ -58,6 +58,88 @@ py::dict log_dict(const LoopLog& log) {
   return d;
 }
 
+/// The recorded raw sensor samples as numpy columns per stream.
+py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
+  std::size_t n[6] = {0, 0, 0, 0, 0, 0};
+  for (const SensorReadings& r : rec) {
+    n[0] += r.has_imu;
+    n[1] += r.has_dvl;
+    n[2] += r.has_depth;
+    n[3] += r.has_gps && r.gps_status == Status::ok;
+    n[4] += r.has_attitude;
+    n[5] += r.has_position;
+  }
+  auto vec = [](std::size_t rows) { return py::array_t<double>(static_cast<py::ssize_t>(rows)); };
+  auto mat = [](std::size_t rows) { return py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows), 3}); };
+  py::array_t<double> imu_t = vec(n[0]), imu_w = mat(n[0]), imu_f = mat(n[0]);
+  py::array_t<double> dvl_t = vec(n[1]), dvl_v = mat(n[1]), dvl_s = mat(n[1]);
+  py::array_t<bool> dvl_ok(static_cast<py::ssize_t>(n[1]));
+  py::array_t<double> dep_t = vec(n[2]), dep_p = vec(n[2]), dep_s = vec(n[2]);
+  py::array_t<double> gps_t = vec(n[3]), gps_lat = vec(n[3]), gps_lon = vec(n[3]), gps_alt = vec(n[3]),
+                      gps_h = vec(n[3]), gps_v = vec(n[3]);
+  py::array_t<double> ahrs_t = vec(n[4]), ahrs_rpy = mat(n[4]), ahrs_s = mat(n[4]);
+  py::array_t<double> usbl_t = vec(n[5]), usbl_p = mat(n[5]), usbl_s = vec(n[5]);
+  std::size_t k[6] = {0, 0, 0, 0, 0, 0};
+  auto row3 = [](py::array_t<double>& a, std::size_t i, const Vector3& v) {
+    auto m = a.mutable_unchecked<2>();
+    for (int j = 0; j < 3; ++j) m(static_cast<py::ssize_t>(i), j) = v[j];
+  };
+  auto set = [](py::array_t<double>& a, std::size_t i, double v) { a.mutable_data()[i] = v; };
+  for (const SensorReadings& r : rec) {
+    if (r.has_imu) {
+      set(imu_t, k[0], r.imu.time_s);
+      row3(imu_w, k[0], r.imu.angular_rate_rad_s);
+      row3(imu_f, k[0], r.imu.specific_force_m_s2);
+      ++k[0];
+    }
+    if (r.has_dvl) {
+      set(dvl_t, k[1], r.dvl.time_s);
+      row3(dvl_v, k[1], r.dvl.velocity_m_s);
+      row3(dvl_s, k[1], r.dvl.std_m_s);
+      dvl_ok.mutable_data()[k[1]] = r.dvl_status == Status::ok && r.dvl.bottom_lock && r.dvl.valid[0] &&
+                                    r.dvl.valid[1] && r.dvl.valid[2];
+      ++k[1];
+    }
+    if (r.has_depth) {
+      set(dep_t, k[2], r.depth.time_s);
+      set(dep_p, k[2], r.depth.pressure_Pa);
+      set(dep_s, k[2], r.depth.std_Pa);
+      ++k[2];
+    }
+    if (r.has_gps && r.gps_status == Status::ok) {
+      set(gps_t, k[3], r.gps.time_s);
+      set(gps_lat, k[3], r.gps.lat_deg);
+      set(gps_lon, k[3], r.gps.lon_deg);
+      set(gps_alt, k[3], r.gps.alt_m);
+      set(gps_h, k[3], r.gps.horizontal_std_m);
+      set(gps_v, k[3], r.gps.vertical_std_m);
+      ++k[3];
+    }
+    if (r.has_attitude) {
+      set(ahrs_t, k[4], r.attitude.time_s);
+      row3(ahrs_rpy, k[4], r.attitude.rpy_rad);
+      row3(ahrs_s, k[4], r.attitude.std_rad);
+      ++k[4];
+    }
+    if (r.has_position) {
+      set(usbl_t, k[5], r.position.time_s);
+      row3(usbl_p, k[5], r.position.position);
+      set(usbl_s, k[5], std::sqrt(std::max(0.0, r.position.covariance_m2.trace() / 3.0)));
+      ++k[5];
+    }
+  }
+  py::dict d, imu, dvl, depth, gps, ahrs, usbl;
+  imu["time_s"] = imu_t; imu["gyro"] = imu_w; imu["accel"] = imu_f;
+  dvl["time_s"] = dvl_t; dvl["velocity"] = dvl_v; dvl["valid"] = dvl_ok; dvl["std"] = dvl_s;
+  depth["time_s"] = dep_t; depth["pressure_Pa"] = dep_p; depth["std_Pa"] = dep_s;
+  gps["time_s"] = gps_t; gps["lat_deg"] = gps_lat; gps["lon_deg"] = gps_lon; gps["alt_m"] = gps_alt;
+  gps["horizontal_std_m"] = gps_h; gps["vertical_std_m"] = gps_v;
+  ahrs["time_s"] = ahrs_t; ahrs["rpy"] = ahrs_rpy; ahrs["std"] = ahrs_s;
+  usbl["time_s"] = usbl_t; usbl["position"] = usbl_p; usbl["std_m"] = usbl_s;
+  d["imu"] = imu; d["dvl"] = dvl; d["depth"] = depth; d["gps"] = gps; d["ahrs"] = ahrs; d["usbl"] = usbl;
+  return d;
+}
+
 }  // namespace
 
 void bind_runtime(py::module_& m) {
@@ -75,7 +157,8 @@ mvp_gnc.missions for the Python face.
                        const std::string& ahrs_preset, const py::object& initial_position_std_m,
                        const py::object& initial_velocity_std_m_s,
                        const py::object& initial_attitude_std_rad, double nav_seafloor_depth_m,
-                       bool sensor_constant_errors, const MissionFaults& faults) {
+                       bool sensor_constant_errors, const MissionFaults& faults,
+                       const MountErrors& mount_errors, bool record_readings) {
              SimulatedLoopSettings s;
              auto& n = s.navigation;
              if (navigation == "ekf") s.loop.navigation = true;
@@ -94,6 +177,8 @@ mvp_gnc.missions for the Python face.
              n.seafloor_depth_m = nav_seafloor_depth_m;
              n.sensor_constant_errors = sensor_constant_errors;
              s.faults = faults;
+             s.mount_errors = mount_errors;
+             s.record_readings = record_readings;
              s.loop.control_rate_Hz = control_rate_Hz;
              s.physics_rate_Hz = physics_rate_Hz;
              s.thruster_time_constant_s = thruster_time_constant_s;
@@ -113,7 +198,8 @@ mvp_gnc.missions for the Python face.
            py::arg("initial_velocity_std_m_s") = py::make_tuple(0.05, 0.05, 0.05),
            py::arg("initial_attitude_std_rad") = py::make_tuple(0.005, 0.005, 0.01),
            py::arg("nav_seafloor_depth_m") = 30.0, py::arg("sensor_constant_errors") = true,
-           py::arg("faults") = MissionFaults{},
+           py::arg("faults") = MissionFaults{}, py::arg("mount_errors") = MountErrors{},
+           py::arg("record_readings") = false,
            R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
 estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
 nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
@@ -122,7 +208,17 @@ imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' 
 'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
 zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
 faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
-vehicle loop detects a failed thruster from its telemetry (see health).)doc")
+vehicle loop detects a failed thruster from its telemetry (see health). mount_errors: MountErrors
+of the simulated sensors (their true mountings; the filter keeps the file's). record_readings: keep
+every raw sensor sample the filter was fed (recorded_readings()).)doc")
+      .def("recorded_readings", [](const SimulatedLoop& c) { return recorded_readings_dict(c.recorded_readings()); },
+           R"doc(The raw sensor streams of the run since reset() (record_readings=True), each sensor's
+samples at its own times in its own frame, as {stream: {column: array}}: imu (time_s, gyro (n, 3)
+rad/s, accel (n, 3) m/s², IMU frame); dvl (time_s, velocity (n, 3) m/s DVL frame, valid (n,) bool:
+bottom lock and every axis valid, std (n, 3) m/s); depth (time_s, pressure_Pa, std_Pa); gps
+(time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
+(n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
+each sample's stamp (a DVL time offset included), s.)doc")
       .def("reset",
            [](SimulatedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
            py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")
@@ -230,6 +326,13 @@ end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, st
           "nis_mean = their ratio (~1 when consistent) and per-sensor "
           "EKF health ('sensors'); empty counts without navigation.")
       .def_property_readonly("time_s", [](SimulatedLoop& c) { return c.simulator().state().time_s; })
+      .def_property_readonly(
+          "datum",
+          [](const SimulatedLoop& c) {
+            const GeodeticPosition& d = c.settings().loop.datum;
+            return py::make_tuple(d.lat_deg, d.lon_deg, d.h_m);
+          },
+          "(lat_deg, lon_deg, h_m): the WGS84 origin of the simulator's NED frame (the GPS fixes' datum).")
       .def_property_readonly(
           "health",
           [](const SimulatedLoop& c) {

@@ -166,6 +166,10 @@ def _sim(args: argparse.Namespace) -> int:
         nav_options["imu_preset"] = args.imu_preset
     if args.dvl_preset:
         nav_options["dvl_preset"] = args.dvl_preset
+    if args.sensors:
+        if args.nav != "ekf":
+            raise ValueError("--sensors = on: the raw sensor streams need --nav ekf (the simulated sensors)")
+        nav_options["record_readings"] = True
     if not args.json:
         print(f"simulating {args.mission} (navigation: {args.nav}) ...", file=sys.stderr, flush=True)
     res = missions.run_mission(args.mission, duration_s=args.duration, operator=operator,
@@ -179,6 +183,9 @@ def _sim(args: argparse.Namespace) -> int:
     steps = [("log.csv", lambda p: res.log.to_csv(p)),
              ("log.parquet", lambda p: res.log.to_parquet(p)),
              ("summary.json", lambda p: missions.write_summary(s, p))]
+    if args.sensors:
+        from .analysis.logs import write_sensor_streams
+        steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"])))
     if not args.no_plots:
         steps.append(("path3d.png, actuators.png, states.png", lambda p: plot_mission(res, out)))
     files = write_outputs(out, steps, progress=not args.json)
@@ -308,6 +315,9 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
                    help="inject a fault besides the mission's simulation.faults (repeatable): a thruster "
                    "by name gives no thrust (sway_bow@100), a sensor type drops out (dvl@100-160) or, with "
                    "+OFFSET, is corrupted (depth@200-260+0.5; docs/missions.md)")
+    p.add_argument("--sensors", action="store_true",
+                   help="also write the raw sensor streams (sensor_imu.csv, sensor_dvl.csv, ..., "
+                   "sensors.json; docs/log_format.md): the input of mvp-gnc calibrate-sensors")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_sim)
 

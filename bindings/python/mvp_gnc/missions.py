@@ -159,6 +159,8 @@ class MissionResult:
     log: Any  # mvp_gnc.sim.SimLog
     wall_time_s: float
     summary: dict[str, Any]
+    #: The raw sensor streams (``SimulatedLoop.recorded_readings``) when run with record_readings=True.
+    readings: dict[str, Any] | None = None
 
     def segments(self) -> "Any":
         """The per-leg figures of the summary as a pandas DataFrame (one row per leg)."""
@@ -193,7 +195,8 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     loop = SimulatedLoop(vehicle, sim["control_rate_Hz"], sim["physics_rate_Hz"],
                          sim["thruster_time_constant_s"], sim["current_ned_m_s"], True,
                          sim["seabed_depth_m"], navigation=navigation, nav_seed=int(nav_seed),
-                         faults=sim["faults"] if faults is None else faults, **nav_options)
+                         faults=sim["faults"] if faults is None else faults,
+                         mount_errors=nav_options.pop("mount_errors", sim["mount_errors"]), **nav_options)
     loop.reset(sim["initial_state"])
     loop.set_helm(helm)
     total = float(duration_s if duration_s is not None else sim["duration_s"])
@@ -218,7 +221,11 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
         counts = loop.navigation_counts
         summary["nav_nis_mean"] = float(counts["nis_mean"])
         summary["nav_sensors"] = counts["sensors"]
-    return MissionResult(mission, vehicle, helm, log, wall, summary)
+    readings = None
+    if nav_options.get("record_readings"):
+        readings = loop.recorded_readings()
+        readings["datum"] = loop.datum
+    return MissionResult(mission, vehicle, helm, log, wall, summary, readings)
 
 
 def _path_behaviors(helm: Any) -> list[tuple[int, Any]]:

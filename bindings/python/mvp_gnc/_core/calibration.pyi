@@ -7,7 +7,7 @@ import mvp_gnc._core
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'fit_thrust_curve']
+__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'calibrate_sensors', 'fit_thrust_curve']
 class RobustLoss:
     """
     Robust loss of the thrust fit.
@@ -469,6 +469,14 @@ class ThrustFit:
 def bernstein_to_monomial(bernstein: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> list[float]:
     """
     Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.
+    """
+def calibrate_sensors(attitude_time_s: typing.Any, attitude_rpy_rad: typing.Any, attitude_rate_rad_s: typing.Any, attitude_noise_rad: typing.SupportsFloat | typing.SupportsIndex, dvl_time_s: typing.Any, dvl_velocity_m_s: typing.Any, dvl_noise_m_s: typing.SupportsFloat | typing.SupportsIndex, dvl_mount_position_m: typing.Any, dvl_mount_rpy_rad: typing.Any, references: list, depth_time_s: typing.Any = None, depth_m: typing.Any = None, depth_noise_m: typing.SupportsFloat | typing.SupportsIndex = 0.01, depth_lever_arm_m: typing.Any = (0.0, 0.0, 0.0), estimate: dict = {}, loss: RobustLoss = ..., loss_scale: typing.SupportsFloat | typing.SupportsIndex = 3.0, surface_z_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dvl_gap_s: typing.SupportsFloat | typing.SupportsIndex = 2.0, min_fixes: typing.SupportsInt | typing.SupportsIndex = 20, heading_noise_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0035, knot_spacing_s: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict:
+    """
+    Batch calibration of the DVL mounting (rotation error on SO(3), scale, lever arm, time offset), the
+    position references' lever arms and the depth sensor's zero offset and scale, with Ceres
+    (mvp/calibration/sensor_calibration.hpp). Use mvp_gnc.calibration.calibrate_sensors, which builds
+    these arrays from sensor streams. Returns a dict of the estimates, per-parameter σ, correlations
+    and residuals before/after. Raises ValueError naming what is missing on bad input.
     """
 def fit_thrust_curve(command: typing.Any, force_N: typing.Any, voltage_V: typing.Any = None, options: ThrustFitOptions = ...) -> ThrustFit:
     """

@@ -1,0 +1,99 @@
+"""``mvp-gnc calibrate-sensors`` and ``mvp-gnc calibration-mission``: sensor mountings from raw
+sensor streams into the vehicle file (calibration/sensors.py), and the run that observes them
+(calibration/maneuver.py)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    from ..analysis.logs import LogError, read_sensor_streams
+    from .sensors import CalibrationInputError, calibrate_sensors, plot_report, write_vehicle
+
+    only = tuple(x.strip() for x in args.only.split(",") if x.strip())
+    only = tuple("gnss" if x in ("gps", "usbl") else x for x in only)
+    try:
+        streams = read_sensor_streams(args.logs)
+        res = calibrate_sensors(streams, args.vehicle, only, surface_height_m=args.surface_height,
+                                loss=args.loss, min_fixes=args.min_fixes)
+    except (LogError, CalibrationInputError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(res.to_json(), indent=2, default=float))
+    else:
+        print(res.summary_text())
+    files = []
+    if args.report:
+        out = Path(args.report)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(res.to_json(), indent=2, default=float) + "\n")
+        (out / "summary.txt").write_text(res.summary_text() + "\n")
+        files += [out / "summary.json", out / "summary.txt"]
+        if not args.no_plots:
+            files += plot_report(res, out)
+    if not args.dry_run:
+        target = args.out or args.vehicle
+        written = write_vehicle(res, args.vehicle, out=args.out, logs=args.logs)
+        if written:
+            files.append(Path(target))
+            if not args.json:
+                print("wrote the mounts of " + ", ".join(written) + f" into {target}")
+        elif not args.json:
+            print(f"nothing observed well enough to write: {target} left as it is")
+    if files and not args.json:
+        print("  files: " + ", ".join(map(str, files)))
+    return 0
+
+
+def _mission(args: argparse.Namespace) -> int:
+    from .maneuver import calibration_mission, path_length_m
+
+    doc = calibration_mission(args.vehicle, args.out, leg_m=args.leg, radius_m=args.radius, depth_m=args.depth,
+                              speed_m_s=args.speed, second_speed_m_s=args.second_speed)
+    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path (boxes {args.leg:g} m, figure-eight radius "
+          f"{args.radius:g} m, box at {args.depth:g} m), up to {doc['simulation']['duration_s']:.0f} s; run it with "
+          f"mvp-gnc sim {args.out} --out RUN --sensors, then mvp-gnc calibrate-sensors RUN --vehicle {args.vehicle}")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Adds ``calibrate-sensors`` and ``calibration-mission``."""
+    p = subparsers.add_parser(
+        "calibrate-sensors", help="DVL mounting, scale and time offset, GNSS lever arm, depth zero from logs",
+        description="Batch calibration (Ceres) of the DVL's mounting rotation (SO(3)), scale factor, lever arm and "
+        "time offset, the GNSS antenna's (USBL transponder's) lever arm and the pressure sensor's zero offset and "
+        "scale, from raw sensor streams (mvp-gnc sim --sensors; docs/log_format.md) against the GNSS/USBL fixes "
+        "and the AHRS attitude. Prints a summary first, estimates with 1-sigma, residuals before/after and an "
+        "observability report; writes the observed mounts into the vehicle file in place (or --out) with a comment "
+        "saying where they came from. docs/sensor_calibration.md.")
+    p.add_argument("logs", nargs="+", help="run directories with sensor_<stream>.csv (or those files)")
+    p.add_argument("--vehicle", required=True, help="the vehicle YAML the logs were recorded with")
+    p.add_argument("--only", default="dvl,gnss,depth", help="parameter groups: dvl, gnss, depth (default all)")
+    p.add_argument("--out", help="write the updated vehicle YAML here (default: in place)")
+    p.add_argument("--report", metavar="DIR", help="write summary.json, summary.txt, tracks.png, residuals.png here")
+    p.add_argument("--dry-run", action="store_true", help="do not write the vehicle file")
+    p.add_argument("--no-plots", action="store_true", help="no figures in the report")
+    p.add_argument("--surface-height", type=float, default=None,
+                   help="sea surface height above the WGS84 ellipsoid, m (for the depth zero when the log has no datum)")
+    p.add_argument("--loss", default="huber", choices=["none", "huber", "cauchy", "soft_l1"], help="robust loss (huber)")
+    p.add_argument("--min-fixes", type=int, default=20, help="fewest fixes while the DVL has bottom lock (20)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(func=_calibrate)
+
+    q = subparsers.add_parser(
+        "calibration-mission", help="write a sensor calibration run (boxes, figure-eight, a box at depth)",
+        description="Write a mission (docs/missions.md) that observes the sensors' mountings: a box and a "
+        "figure-eight at the surface (GNSS), a box at depth, a last box at the surface.")
+    q.add_argument("vehicle", help="vehicle YAML")
+    q.add_argument("--out", required=True, help="mission YAML to write")
+    q.add_argument("--leg", type=float, default=60.0, help="box leg, m (60)")
+    q.add_argument("--radius", type=float, default=12.0, help="figure-eight loop radius, m (12)")
+    q.add_argument("--depth", type=float, default=5.0, help="depth of the box at depth, m (5)")
+    q.add_argument("--speed", type=float, default=0.8, help="surge speed of the boxes, m/s (0.8)")
+    q.add_argument("--second-speed", type=float, default=0.5, help="surge speed of the figure-eight and last box, m/s (0.5)")
+    q.set_defaults(func=_mission)

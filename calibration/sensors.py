@@ -1,0 +1,592 @@
+"""Sensor-offset calibration from raw sensor streams: the DVL's mounting rotation, scale factor,
+lever arm and time offset, the GNSS antenna's (or USBL transponder's) lever arm, and the pressure
+sensor's zero offset and scale, by batch least squares in C++ (Ceres; the model and its residuals
+are in ``mvp/calibration/sensor_calibration.hpp``), after Kinsey & Whitcomb (IEEE JOE 2007).
+
+>>> from mvp_gnc.analysis import logs
+>>> from mvp_gnc import calibration as cal, load_vehicle
+>>> streams = logs.read_sensor_streams("run/")                         # doctest: +SKIP
+>>> res = cal.calibrate_sensors(streams, load_vehicle("vehicle.yaml"))  # doctest: +SKIP
+>>> print(res.summary_text())                                           # doctest: +SKIP
+
+Frames and units: NED world, FRD body; angles rad (reports in degrees); the DVL's mounting error
+R_e is about the DVL's own axes (its true mount is the file's followed by R_e); the time offset is
+the DVL's stamp minus the true time of its velocity, s; the DVL scale error s makes it read
+(1 + s) times the true velocity; the depth zero offset b and scale k make the sensor read
+(1 + k) · depth + b (depth from pressure with the vehicle's water density and 101325 Pa).
+
+Every estimated parameter has a weak prior about the vehicle file's value, so a parameter the log
+cannot observe comes out with σ close to its prior σ: the observability report says so (and which
+manoeuvre would observe it), and such a parameter is not written into the vehicle file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+
+from .. import _core, load_vehicle
+
+PathLike = Union[str, Path]
+
+#: Standard gravity (core/types.hpp kGravity) and the atmosphere the depth conversion assumes.
+GRAVITY_M_S2 = 9.80665
+ATMOSPHERE_PA = 101325.0
+#: What ``only`` may name, and the parameter groups each switches on.
+GROUPS = {
+    "dvl": ("dvl_rotation", "dvl_scale", "dvl_time_offset"),
+    "gnss": ("reference_lever_arm",),
+    "depth": ("depth_offset", "depth_scale"),
+    # Not in the defaults: the fixes see only the DVL's lever arm relative to the antenna's, and
+    # the vertical components hardly at all (sensor_calibration.hpp).
+    "dvl-lever-arm": ("dvl_lever_arm",),
+    "vertical": ("vertical_lever_arms",),
+}
+DEFAULT_GROUPS = ("dvl", "gnss", "depth")
+#: A parameter is "not observed" when its σ is above this fraction of its prior σ, "weak" above
+#: WEAK_FRACTION; a pair is "correlated" above CORRELATED.
+UNOBSERVED_FRACTION = 0.5
+WEAK_FRACTION = 0.1
+CORRELATED = 0.9
+
+#: The manoeuvre that observes each parameter (by name suffix).
+ADVICE = {
+    "dvl.roll": "sway or roll motion (a torpedo AUV that barely rolls cannot observe it: keep the file's value)",
+    "dvl.pitch": "dives and climbs at speed (the depth sensor sees the DVL's vertical velocity)",
+    "dvl.yaw": "straight legs in several headings between fixes (a box, a figure-eight)",
+    "dvl.scale": "long straight legs between fixes; dives whose depth change the pressure sensor measures",
+    "dvl.lever_arm_x": "the fixes see only its difference from the antenna's: measure it on the drawing",
+    "dvl.lever_arm_y": "the fixes see only its difference from the antenna's: measure it on the drawing",
+    "dvl.lever_arm_z": "roll and pitch rates (nearly unobservable level: measure it on the drawing)",
+    "dvl.time_offset": "speed changes and tight turns (the velocity's direction changes quickly)",
+    "lever_arm_x": "turns at the surface (the antenna swings about the centre of gravity)",
+    "lever_arm_y": "turns at the surface (the antenna swings about the centre of gravity)",
+    "lever_arm_z": "pitch and roll at the surface, and GNSS heights (weak: measure it on the drawing)",
+    "depth.offset": "time at the surface with GNSS heights (limited by the GNSS vertical noise)",
+    "depth.scale": "dives over a larger depth range",
+}
+
+
+class CalibrationInputError(ValueError):
+    """The streams or the vehicle lack what the calibration needs; the message names it."""
+
+
+# ---- rotations (vectorised) ---------------------------------------------------------------------
+
+def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
+    """(n, 3) ZYX roll, pitch, yaw (rad) -> (n, 3, 3) rotation matrices R = Rz Ry Rx."""
+    rpy = np.atleast_2d(np.asarray(rpy, dtype=float))
+    cf, sf = np.cos(rpy[:, 0]), np.sin(rpy[:, 0])
+    ct, st = np.cos(rpy[:, 1]), np.sin(rpy[:, 1])
+    cp, sp = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
+    r = np.empty((len(rpy), 3, 3))
+    r[:, 0, 0] = cp * ct
+    r[:, 0, 1] = cp * st * sf - sp * cf
+    r[:, 0, 2] = cp * st * cf + sp * sf
+    r[:, 1, 0] = sp * ct
+    r[:, 1, 1] = sp * st * sf + cp * cf
+    r[:, 1, 2] = sp * st * cf - cp * sf
+    r[:, 2, 0] = -st
+    r[:, 2, 1] = ct * sf
+    r[:, 2, 2] = ct * cf
+    return r
+
+
+def rpy_from_rotation(r: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) rotation matrices -> (n, 3) ZYX roll, pitch, yaw, rad."""
+    r = np.asarray(r, dtype=float).reshape(-1, 3, 3)
+    roll = np.arctan2(r[:, 2, 1], r[:, 2, 2])
+    pitch = np.arcsin(np.clip(-r[:, 2, 0], -1.0, 1.0))
+    yaw = np.arctan2(r[:, 1, 0], r[:, 0, 0])
+    return np.column_stack([roll, pitch, yaw])
+
+
+def _sensor(vehicle: Any, kind: str) -> Any:
+    for s in vehicle.sensors:
+        if str(s.type).split(".")[-1] == kind:
+            return s
+    return None
+
+
+# ---- inputs -------------------------------------------------------------------------------------
+
+def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GROUPS,
+                   surface_height_m: Optional[float] = None) -> dict:
+    """The arrays of ``_core.calibration.calibrate_sensors`` from raw streams
+    (:class:`mvp_gnc.analysis.logs.SensorStreams`) and the vehicle (its mounts and noise figures).
+
+    The attitude source is the AHRS (its mount applied: R_body = R_ahrs · R_mountᵀ), the body rate
+    the IMU's gyro (its mount applied, interpolated onto the AHRS times; without an IMU, finite
+    differences of the attitude). Fixes: GNSS (lat, lon, h -> NED about the log's datum, or the
+    first fix) and USBL (NED). Raises :class:`CalibrationInputError` naming what is missing."""
+    from ..analysis.logs import LogError
+
+    only = tuple(only)
+    unknown = [g for g in only if g not in GROUPS]
+    if unknown or not only:
+        raise CalibrationInputError(f"only = {','.join(only) or '(empty)'}: expected a comma list of "
+                                    f"{', '.join(GROUPS)}")
+    try:
+        ahrs = streams.require("ahrs", "the attitude source (the DVL's velocities are rotated by it)")
+        dvl = streams.require("dvl", "dead reckoning against the fixes (every calibrated parameter)")
+    except LogError as err:
+        raise CalibrationInputError(str(err)) from None
+    s_ahrs, s_dvl = _sensor(vehicle, "ahrs"), _sensor(vehicle, "dvl")
+    if s_ahrs is None or s_dvl is None:
+        missing = "ahrs" if s_ahrs is None else "dvl"
+        raise CalibrationInputError(f"vehicle {vehicle.name}: sensors.{missing} = (missing): expected a "
+                                    f"{missing} sensor entry with its mount")
+    # Attitude of the body.
+    r_mount = s_ahrs.mount.rotation
+    r_body = rotation_from_rpy(ahrs["rpy"]) @ r_mount.T
+    rpy = rpy_from_rotation(r_body)
+    t_att = np.asarray(ahrs["time_s"], dtype=float)
+    imu = streams.streams.get("imu")
+    s_imu = _sensor(vehicle, "imu")
+    if imu is not None and len(imu["time_s"]) > 1 and s_imu is not None:
+        w_body = np.asarray(imu["gyro"]) @ s_imu.mount.rotation.T
+        rate = np.column_stack([np.interp(t_att, imu["time_s"], w_body[:, j]) for j in range(3)])
+    else:  # ω from the attitude: vee((RₖᵀRₖ₊₁ − RₖᵀRₖ₊₁ᵀ) / 2) / Δt
+        d = np.einsum("nji,njk->nik", r_body[:-1], r_body[1:])
+        w = np.column_stack([d[:, 2, 1] - d[:, 1, 2], d[:, 0, 2] - d[:, 2, 0], d[:, 1, 0] - d[:, 0, 1]]) / 2
+        w /= np.diff(t_att)[:, None]
+        rate = np.vstack([w, w[-1:]])
+    ahrs_spec = _core.ahrs_settings(s_ahrs)
+    dvl_spec = _core.dvl_settings(s_dvl)
+    valid = np.asarray(dvl["valid"], dtype=bool)
+    if valid.sum() < 10:
+        raise CalibrationInputError(f"{streams.source}: dvl.valid = {int(valid.sum())} valid pings: expected "
+                                    "at least 10 bottom-track velocities (is the DVL in bottom lock?)")
+    inputs: dict = {
+        "attitude_time_s": t_att, "attitude_rpy_rad": rpy, "attitude_rate_rad_s": rate,
+        "attitude_noise_rad": max(float(ahrs_spec.attitude_noise_rad), 1e-4),
+        "heading_noise_rad": max(float(ahrs_spec.heading_noise_rad), 1e-4),
+        "dvl_time_s": np.asarray(dvl["time_s"])[valid], "dvl_velocity_m_s": np.asarray(dvl["velocity"])[valid],
+        "dvl_noise_m_s": max(float(dvl_spec.velocity_noise_m_s), 1e-3),
+        "dvl_mount_position_m": np.asarray(s_dvl.mount.position_m), "dvl_mount_rpy_rad": np.asarray(s_dvl.mount.rpy),
+    }
+    refs = []
+    datum = streams.datum
+    surface_z = 0.0
+    gps = streams.streams.get("gps")
+    s_gps = _sensor(vehicle, "gps")
+    if gps is not None and len(gps["time_s"]) > 0:
+        if s_gps is None:
+            raise CalibrationInputError(f"vehicle {vehicle.name}: sensors.gps = (missing): the log has GNSS "
+                                        "fixes; the vehicle file must give the antenna's mount")
+        if datum is None:
+            h0 = float(surface_height_m) if surface_height_m is not None else float(gps["alt_m"][0])
+            datum = (float(gps["lat_deg"][0]), float(gps["lon_deg"][0]), h0)
+        elif surface_height_m is not None:
+            surface_z = -(float(surface_height_m) - float(datum[2]))
+        ned = _core.navigation.LocalNed(*datum).to_ned_array(np.column_stack([gps["lat_deg"], gps["lon_deg"], gps["alt_m"]]))
+        have_height = streams.datum is not None or surface_height_m is not None
+        refs.append({"name": "gps", "time_s": np.asarray(gps["time_s"], dtype=float), "position_ned_m": ned,
+                     "horizontal_std_m": np.asarray(gps["horizontal_std_m"], dtype=float),
+                     "height_std_m": np.asarray(gps["vertical_std_m"], dtype=float) if have_height else None,
+                     "lever_arm_m": np.asarray(s_gps.mount.position_m)})
+    usbl = streams.streams.get("usbl")
+    s_usbl = _sensor(vehicle, "usbl")
+    if usbl is not None and len(usbl["time_s"]) > 0 and s_usbl is not None:
+        refs.append({"name": "usbl", "time_s": np.asarray(usbl["time_s"], dtype=float),
+                     "position_ned_m": np.asarray(usbl["position"], dtype=float),
+                     "horizontal_std_m": np.asarray(usbl["std_m"], dtype=float), "height_std_m": None,
+                     "lever_arm_m": np.asarray(s_usbl.mount.position_m)})
+    if not refs:
+        raise CalibrationInputError(f"{streams.source}: streams gps and usbl = (missing or empty): expected "
+                                    "position fixes (GNSS at the surface or USBL) to calibrate against")
+    inputs["references"] = refs
+    inputs["surface_z_m"] = surface_z
+    estimate = {k: False for g in GROUPS.values() for k in g}
+    for g in only:
+        for k in GROUPS[g]:
+            estimate[k] = True
+    if "depth" in only:
+        depth = streams.streams.get("depth")
+        s_depth = _sensor(vehicle, "depth")
+        if depth is None or len(depth["time_s"]) < 10 or s_depth is None:
+            raise CalibrationInputError(f"{streams.source}: stream depth = (missing, or no depth sensor in the "
+                                        "vehicle file): needed for the depth offset and scale; leave it out "
+                                        "with --only dvl,gnss")
+        rho_g = float(vehicle.body.water_density_kg_m3) * GRAVITY_M_S2
+        inputs["depth_time_s"] = np.asarray(depth["time_s"], dtype=float)
+        inputs["depth_m"] = (np.asarray(depth["pressure_Pa"], dtype=float) - ATMOSPHERE_PA) / rho_g
+        inputs["depth_noise_m"] = max(float(_core.depth_settings(s_depth).noise_m), 1e-3)
+        inputs["depth_lever_arm_m"] = np.asarray(s_depth.mount.position_m)
+    inputs["estimate"] = estimate
+    inputs["datum"] = datum
+    return inputs
+
+
+# ---- the result ---------------------------------------------------------------------------------
+
+@dataclasses.dataclass
+class SensorCalibration:
+    """What :func:`calibrate_sensors` found.
+
+    parameters: one dict per scalar parameter (name, unit, nominal: the file's value, estimate,
+    std: posterior 1σ, prior_std, estimated, status: fixed | observed | weak | not observed);
+    correlation: (p, p); raw: the C++ result dict (residuals before/after, tracks); findings: the
+    observability report's lines; vehicle: the vehicle it was run for."""
+
+    parameters: list
+    correlation: np.ndarray
+    raw: dict
+    findings: list
+    vehicle_name: str
+    only: tuple
+    sources: str = ""
+
+    def parameter(self, name: str) -> dict:
+        for p in self.parameters:
+            if p["name"] == name:
+                return p
+        raise KeyError(name)
+
+    def residual_rms(self) -> dict:
+        """Horizontal fix residual RMS (m) and depth-window residual RMS (m) before and after."""
+        r = self.raw
+        ref = r["fix_reference_ne"]
+        out = {"fix_rms_before_m": float(np.sqrt(np.mean(np.sum((r["fix_before_ne"] - ref) ** 2, axis=1)))),
+               "fix_rms_after_m": float(np.sqrt(np.mean(np.sum((r["fix_after_ne"] - ref) ** 2, axis=1))))}
+        # The track's error without the fixes' white noise: residuals averaged over 30 s bins.
+        t = r["fix_time_s"]
+        bins = np.floor((t - t[0]) / 30.0).astype(int)
+        for key, track in (("before", r["fix_before_ne"]), ("after", r["fix_after_ne"])):
+            d = track - ref
+            means = np.array([d[bins == b].mean(axis=0) for b in np.unique(bins)])
+            out[f"track_rms_{key}_m"] = float(np.sqrt(np.mean(np.sum(means ** 2, axis=1))))
+        if len(r["depth_window_before_m"]):
+            out["depth_window_rms_before_m"] = float(np.sqrt(np.mean(r["depth_window_before_m"] ** 2)))
+            out["depth_window_rms_after_m"] = float(np.sqrt(np.mean(r["depth_window_after_m"] ** 2)))
+        if len(r["depth_zero_before_m"]):
+            out["depth_zero_rms_before_m"] = float(np.sqrt(np.mean(r["depth_zero_before_m"] ** 2)))
+            out["depth_zero_rms_after_m"] = float(np.sqrt(np.mean(r["depth_zero_after_m"] ** 2)))
+        return out
+
+    def summary_text(self) -> str:
+        """A short human summary first (what changed, how well determined), then the table."""
+        rms = self.residual_rms()
+        lines = [f"sensor calibration of {self.vehicle_name} ({', '.join(self.only)}): "
+                 f"{len(self.raw['fix_time_s'])} fixes in {self.raw['segments']} DVL segment(s); dead-reckoned track "
+                 f"vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> {rms['track_rms_after_m']:.2f} m "
+                 f"(each fix: {rms['fix_rms_before_m']:.2f} -> {rms['fix_rms_after_m']:.2f} m)"
+                 + (f"; depth-window RMS {100 * rms['depth_window_rms_before_m']:.1f} -> "
+                    f"{100 * rms['depth_window_rms_after_m']:.1f} cm" if "depth_window_rms_before_m" in rms else "")]
+        observed = [p for p in self.parameters if p["status"] == "observed"]
+        poor = [p for p in self.parameters if p["status"] in ("weak", "not observed")]
+        lines.append("  determined: " + (", ".join(f"{p['name']} {_value(p)}" for p in observed) or "nothing"))
+        if poor:
+            lines.append("  poorly determined (reported with their sigma, not written): "
+                         + ", ".join(f"{p['name']} ({p['status']})" for p in poor))
+        if not self.raw["converged"]:
+            lines.append("  WARNING: the solver did not converge: " + self.raw["message"])
+        lines.append(f"  variance factor (reduced chi^2) {self.raw['variance_factor']:.2f}"
+                     + (" (sigmas scaled up by it)" if self.raw["variance_factor"] > 1 else ""))
+        lines.append("")
+        lines.append(f"  {'parameter':<20} {'file':>10} {'estimate':>12} {'1 sigma':>10} {'prior':>8}  status")
+        for p in self.parameters:
+            if not p["estimated"]:
+                continue
+            f, u = _display(p)
+            lines.append(f"  {p['name']:<20} {f * p['nominal']:>10.4g} {f * p['estimate']:>12.4g} "
+                         f"{f * p['std']:>10.3g} {f * p['prior_std']:>8.3g}  {p['status']} ({u})")
+        if self.findings:
+            lines.append("")
+            lines.append("observability:")
+            lines += ["  " + f for f in self.findings]
+        return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return {"vehicle": self.vehicle_name, "only": list(self.only), "sources": self.sources,
+                "parameters": self.parameters, "residuals": self.residual_rms(),
+                "variance_factor": self.raw["variance_factor"], "segments": self.raw["segments"],
+                "fixes": int(len(self.raw["fix_time_s"])), "converged": bool(self.raw["converged"]),
+                "findings": self.findings,
+                "correlation": {"names": [p["name"] for p in self.parameters],
+                                "matrix": np.round(self.correlation, 4).tolist()}}
+
+
+def _display(p: dict) -> tuple:
+    """Display factor and unit: degrees for angles, % for scales, cm for lever arms, ms for times."""
+    if p["unit"] == "rad":
+        return 180.0 / math.pi, "deg"
+    if p["unit"] == "1":
+        return 100.0, "%"
+    if p["unit"] == "s":
+        return 1000.0, "ms"
+    return 100.0, "cm"
+
+
+def _value(p: dict) -> str:
+    f, u = _display(p)
+    shown = f * (p["estimate"] - p["nominal"]) if p["unit"] == "m" else f * p["estimate"]
+    what = "change " if p["unit"] == "m" else ""
+    return f"{what}{shown:+.3g} ± {f * p['std']:.2g} {u}"
+
+
+def _observability(params: list, corr: np.ndarray) -> list:
+    """Status of each parameter and the report's lines (poorly determined, correlated, advice)."""
+    findings = []
+    for p in params:
+        if not p["estimated"]:
+            p["status"] = "fixed"
+            continue
+        ratio = p["std"] / p["prior_std"] if p["prior_std"] > 0 else 0.0
+        p["status"] = ("not observed" if not math.isfinite(ratio) or ratio > UNOBSERVED_FRACTION
+                       else "weak" if ratio > WEAK_FRACTION else "observed")
+        if p["status"] != "observed":
+            f, u = _display(p)
+            findings.append(f"{p['name']}: {p['status']} (sigma {f * p['std']:.3g} {u}, "
+                            f"{100 * ratio:.0f} % of its prior): needs {_advice(p['name'])}")
+    names = [p["name"] for p in params]
+    for i in range(len(params)):
+        for j in range(i + 1, len(params)):
+            if params[i]["estimated"] and params[j]["estimated"] and abs(corr[i, j]) > CORRELATED:
+                findings.append(f"{names[i]} and {names[j]} are correlated ({corr[i, j]:+.2f}): the log cannot "
+                                f"tell them apart; separate them with {_advice(names[i])}, or "
+                                f"{_advice(names[j])}")
+    return findings
+
+
+def _advice(name: str) -> str:
+    if name in ADVICE:
+        return ADVICE[name]
+    for key, text in ADVICE.items():
+        if name.endswith(key):
+            return text
+    return "more varied motion"
+
+
+def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GROUPS, *,
+                      surface_height_m: Optional[float] = None, loss: str = "huber", loss_scale: float = 3.0,
+                      max_time_offset_s: float = 1.0, min_fixes: int = 20) -> SensorCalibration:
+    """Calibrates the sensors' mountings from raw streams.
+
+    Parameters
+    ----------
+    streams : mvp_gnc.analysis.logs.SensorStreams
+        Raw sensor streams (``read_sensor_streams``): ahrs and dvl always, gps and/or usbl fixes,
+        imu (body rate; else from the attitude) and depth (for the depth group).
+    vehicle : mvp_gnc.Vehicle or path
+        The vehicle file the streams were logged with: its mounts are the starting point (and
+        the priors' centres), its noise figures weigh the residuals.
+    only : sequence of str
+        Parameter groups: ``dvl`` (rotation, scale, time offset), ``gnss`` (the position
+        reference's horizontal lever arm), ``depth`` (zero offset and scale); and, not by
+        default, ``dvl-lever-arm`` (the DVL's horizontal lever arm: the fixes see only its
+        difference from the antenna's, so it rests on its prior) and ``vertical`` (the vertical
+        components of the lever arms estimated too: on a level vehicle they trade off against the
+        depth zero).
+    surface_height_m : float, optional
+        The sea surface's height in the GNSS height datum (above the WGS84 ellipsoid), m; the
+        depth zero offset needs it when the log's ``sensors.json`` has no datum.
+    loss, loss_scale : str, float
+        Robust loss (none, huber, cauchy, soft_l1) and its scale in σ of each residual.
+    max_time_offset_s : float
+        Bound on the DVL time offset, s.
+    min_fixes : int
+        Fewer fixes while the DVL has bottom lock is an error.
+
+    Returns
+    -------
+    SensorCalibration
+        Estimates with σ, correlations, residuals before/after and the observability report.
+
+    Raises
+    ------
+    CalibrationInputError
+        A stream, a sensor entry or enough fixes / motion is missing (the message names it).
+    """
+    if isinstance(vehicle, (str, Path)):
+        vehicle = load_vehicle(str(vehicle))
+    inputs = prepare_inputs(streams, vehicle, only, surface_height_m)
+    inputs.pop("datum")
+    losses = {"none": _core.calibration.RobustLoss.none, "huber": _core.calibration.RobustLoss.huber,
+              "cauchy": _core.calibration.RobustLoss.cauchy, "soft_l1": _core.calibration.RobustLoss.soft_l1}
+    if loss not in losses:
+        raise CalibrationInputError(f"loss = {loss}: expected one of {', '.join(losses)}")
+    try:
+        raw = _core.calibration.calibrate_sensors(**inputs, loss=losses[loss], loss_scale=float(loss_scale),
+                                                  max_time_offset_s=float(max_time_offset_s),
+                                                  min_fixes=int(min_fixes))
+    except ValueError as err:
+        raise CalibrationInputError(f"{streams.source}: {err}") from None
+    params = [dict(p) for p in raw["parameters"]]
+    corr = np.asarray(raw["correlation"])
+    findings = _observability(params, corr)
+    return SensorCalibration(params, corr, raw, findings, vehicle.name, tuple(only), streams.source)
+
+
+# ---- writing the vehicle file ---------------------------------------------------------------------
+
+def mount_updates(result: SensorCalibration, vehicle: Any) -> dict:
+    """The new mounts: ``{sensor name: {"position_m": (3,), "rpy_rad": (3,)}}`` for the DVL and the
+    position references, each axis changed only where it is observed (status observed or weak is
+    not enough: only ``observed``)."""
+    ok = {p["name"]: p for p in result.parameters if p["status"] == "observed"}
+    out = {}
+    s_dvl = _sensor(vehicle, "dvl")
+    pos = np.array(s_dvl.mount.position_m, dtype=float)
+    err = np.zeros(3)
+    changed = False
+    for i, axis in enumerate(("roll", "pitch", "yaw")):
+        if f"dvl.{axis}" in ok:
+            err[i] = ok[f"dvl.{axis}"]["estimate"]
+            changed = True
+    for i, axis in enumerate("xyz"):
+        if f"dvl.lever_arm_{axis}" in ok:
+            pos[i] = ok[f"dvl.lever_arm_{axis}"]["estimate"]
+            changed = True
+    if changed:
+        r = s_dvl.mount.rotation @ rotation_from_rpy(err)[0]
+        out[s_dvl.name] = {"position_m": pos, "rpy_rad": rpy_from_rotation(r)[0]}
+    for kind in ("gps", "usbl"):
+        s = _sensor(vehicle, kind)
+        if s is None:
+            continue
+        pos = np.array(s.mount.position_m, dtype=float)
+        changed = False
+        for i, axis in enumerate("xyz"):
+            if f"{kind}.lever_arm_{axis}" in ok:
+                pos[i] = ok[f"{kind}.lever_arm_{axis}"]["estimate"]
+                changed = True
+        if changed:
+            out[s.name] = {"position_m": pos, "rpy_rad": np.asarray(s.mount.rpy)}
+    return out
+
+
+def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Optional[PathLike] = None,
+                  logs: Sequence[str] = ()) -> dict:
+    """Writes the observed mounts into the vehicle YAML (in place, or ``out``), keeping the rest of
+    the file, with a comment above each changed sensor saying where the values came from (and
+    the scale, time offset and depth zero that the vehicle file has no field for). Returns the
+    updates written (:func:`mount_updates`)."""
+    import datetime
+
+    from .yaml_io import update_vehicle_sensor_mounts
+
+    vehicle = load_vehicle(str(vehicle_path))
+    updates = mount_updates(result, vehicle)
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    rms = result.residual_rms()
+    head = [f"mount from mvp-gnc calibrate-sensors, {when}, logs: {', '.join(map(str, logs)) or result.sources}",
+            f"dead-reckoned track vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> "
+            f"{rms['track_rms_after_m']:.2f} m"]
+    comments = {}
+    for name in updates:
+        kind = next(str(s.type).split(".")[-1] for s in vehicle.sensors if s.name == name)
+        lines = list(head)
+        for p in result.parameters:
+            if p["name"].startswith(kind + ".") and p["estimated"]:
+                note = "" if p["status"] == "observed" else f" ({p['status']}: not applied)"
+                if p["name"] in ("dvl.scale", "dvl.time_offset"):
+                    note = " (not in the vehicle file: apply it in the driver)"
+                lines.append(f"{p['name']} = {_value(p)}{note}")
+        comments[name] = lines
+    if updates:
+        update_vehicle_sensor_mounts(vehicle_path, updates, comments, out=out)
+    return updates
+
+
+# ---- plots --------------------------------------------------------------------------------------
+
+def plot_report(result: SensorCalibration, out_dir: PathLike) -> list:
+    """``tracks.png`` (the dead-reckoned track before/after against the fixes) and ``residuals.png``
+    (horizontal fix residuals and depth-window residuals before/after) under ``out_dir``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    r = result.raw
+    ref, before, after = r["fix_reference_ne"], r["fix_before_ne"], r["fix_after_ne"]
+    seg = r["fix_segment"]
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    ax.plot(ref[:, 1], ref[:, 0], ".", ms=2, color="0.6", label="reference fixes")
+    for k, s in enumerate(np.unique(seg)):
+        m = seg == s
+        ax.plot(before[m, 1], before[m, 0], "-", color="tab:red", lw=1, label="dead reckoning, file mounts" if k == 0 else None)
+        ax.plot(after[m, 1], after[m, 0], "-", color="tab:blue", lw=1, label="dead reckoning, calibrated" if k == 0 else None)
+    ax.set_xlabel("east, m")
+    ax.set_ylabel("north, m")
+    ax.set_aspect("equal", adjustable="datalim")
+    rms = result.residual_rms()
+    ax.set_title(f"{result.vehicle_name}: DVL + attitude dead reckoning at the fixes\n"
+                 f"track vs fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m (file) -> "
+                 f"{rms['track_rms_after_m']:.2f} m (calibrated)")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    tracks = out / "tracks.png"
+    fig.tight_layout()
+    fig.savefig(tracks, dpi=120)
+    plt.close(fig)
+
+    has_depth = len(r["depth_window_time_s"]) > 0
+    fig, axes = plt.subplots(2 if has_depth else 1, 1, figsize=(9, 6.5 if has_depth else 3.8), squeeze=False)
+    a = axes[0, 0]
+    t = r["fix_time_s"]
+    bins = np.floor((t - t[0]) / 30.0).astype(int)
+    for track, colour, label in ((before, "tab:red", "file mounts"), (after, "tab:blue", "calibrated")):
+        d = np.linalg.norm(track - ref, axis=1)
+        a.plot(t, d, ".", ms=1, color=colour, alpha=0.25)
+        mt = np.array([t[bins == b].mean() for b in np.unique(bins)])
+        md = np.array([np.linalg.norm((track - ref)[bins == b].mean(axis=0)) for b in np.unique(bins)])
+        a.plot(mt, md, "-o", ms=3, color=colour, label=f"{label}: 30 s mean")
+    a.set_ylabel("horizontal fix residual, m")
+    a.set_ylim(0, max(2.0, float(np.percentile(np.linalg.norm(before - ref, axis=1), 99))))
+    a.set_xlabel("time, s")
+    a.legend(fontsize=8)
+    a.grid(alpha=0.3)
+    a.set_title("residuals before / after calibration")
+    if has_depth:
+        b = axes[1, 0]
+        tw = r["depth_window_time_s"]
+        b.plot(tw, 100 * r["depth_window_before_m"], ".", ms=2, color="tab:red", label="file mounts")
+        b.plot(tw, 100 * r["depth_window_after_m"], ".", ms=2, color="tab:blue", label="calibrated")
+        b.set_ylabel("depth change - DVL vertical, cm")
+        b.set_xlabel("time (end of each depth window), s")
+        b.legend(fontsize=8)
+        b.grid(alpha=0.3)
+    residuals = out / "residuals.png"
+    fig.tight_layout()
+    fig.savefig(residuals, dpi=120)
+    plt.close(fig)
+    return [tracks, residuals]
+
+
+# ---- dead reckoning (for the drift figure) ------------------------------------------------------
+
+def dead_reckon(inputs: dict, rpy_error_rad: Sequence[float] = (0.0, 0.0, 0.0), scale: float = 0.0,
+                lever_arm_m: Optional[Sequence[float]] = None, time_offset_s: float = 0.0,
+                mount_rpy_rad: Optional[Sequence[float]] = None) -> tuple:
+    """DVL + attitude dead reckoning of the centre of gravity from :func:`prepare_inputs` arrays,
+    with a mounting (error ``rpy_error_rad`` after the file's mount, or an absolute
+    ``mount_rpy_rad``), scale error, DVL lever arm (default: the file's) and time offset.
+
+    Returns
+    -------
+    (time_s, position) : (n,) s and (n, 3) NED displacement from the first DVL sample, m.
+    """
+    t_dvl = inputs["dvl_time_s"] - time_offset_s
+    v = inputs["dvl_velocity_m_s"]
+    t_att = inputs["attitude_time_s"]
+    keep = (t_dvl >= t_att[0]) & (t_dvl <= t_att[-1])
+    t_dvl, v = t_dvl[keep], v[keep]
+    rpy = np.column_stack([np.interp(t_dvl, t_att, np.unwrap(inputs["attitude_rpy_rad"][:, j])) for j in range(3)])
+    w = np.column_stack([np.interp(t_dvl, t_att, inputs["attitude_rate_rad_s"][:, j]) for j in range(3)])
+    r = rotation_from_rpy(rpy)
+    base = rotation_from_rpy(mount_rpy_rad if mount_rpy_rad is not None else inputs["dvl_mount_rpy_rad"])[0]
+    r_m = base @ rotation_from_rpy(rpy_error_rad)[0]
+    arm = np.asarray(inputs["dvl_mount_position_m"] if lever_arm_m is None else lever_arm_m, dtype=float)
+    v_body = v @ r_m.T / (1.0 + scale) - np.cross(w, arm)
+    v_ned = np.einsum("nij,nj->ni", r, v_body)
+    dt = np.diff(t_dvl)
+    p = np.vstack([np.zeros(3), np.cumsum(0.5 * (v_ned[1:] + v_ned[:-1]) * dt[:, None], axis=0)])
+    return t_dvl, p

@@ -1,0 +1,184 @@
+"""Sensor-offset calibration from a simulated run with known truth: mounting errors injected into the
+simulated sensors (simulation.mount_errors), the calibration mission flown with the raw streams
+recorded, ``calibrate_sensors`` recovering the errors within their reported σ; the streams' files,
+the vehicle file written in place, the CLI, and bad input naming what is missing."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import mvp_gnc
+from mvp_gnc import MountErrors, load_vehicle
+from mvp_gnc import cli as mvp_cli
+from mvp_gnc.analysis import logs
+from mvp_gnc.calibration import CalibrationInputError, calibrate_sensors, calibration_mission, write_vehicle
+from mvp_gnc.calibration.maneuver import simulate_calibration_run
+
+ROOT = Path(__file__).resolve().parents[2]
+ALPHA = ROOT / "examples" / "alpha" / "vehicle.yaml"
+DEG = math.pi / 180.0
+ERRORS = dict(dvl_rpy_rad=(0.5 * DEG, 1.0 * DEG, 2.0 * DEG), dvl_scale=0.01, dvl_time_offset_s=0.15,
+              gps_lever_arm_m=(0.15, 0.0, 0.0), depth_offset_m=0.2)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """A short calibration run (boxes of 25 m) of ALPHA with the issue's mounting errors."""
+    work = tmp_path_factory.mktemp("calrun")
+    res, streams = simulate_calibration_run(ALPHA, MountErrors(**ERRORS), seed=1, work_dir=work,
+                                            leg_m=25.0, radius_m=8.0, depth_m=3.0)
+    return res, streams, work
+
+
+@pytest.fixture(scope="module")
+def calibration(run):
+    return calibrate_sensors(run[1], load_vehicle(str(ALPHA)))
+
+
+def test_mount_errors_load_from_the_mission_and_bad_ones_name_the_field(tmp_path):
+    doc = calibration_mission(ALPHA, tmp_path / "m.yaml")
+    doc["vehicle"] = str(ALPHA)
+    doc["simulation"]["mount_errors"] = {"dvl": {"rpy_deg": [0.5, 1, 2], "scale": 0.01, "time_offset_s": 0.15},
+                                         "gps": {"lever_arm_m": [0.15, 0, 0]}, "depth": {"offset_m": 0.2}}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+    e = mvp_gnc.load_mission(tmp_path / "m.yaml").simulation["mount_errors"]
+    assert e.dvl_rpy_rad == pytest.approx(np.radians([0.5, 1, 2]))
+    assert (e.dvl_scale, e.dvl_time_offset_s, e.depth_offset_m) == (0.01, 0.15, 0.2)
+    assert e.gps_lever_arm_m == pytest.approx([0.15, 0, 0]) and e.any()
+    doc["simulation"]["mount_errors"] = {"dvl": {"time_offset_s": 7, "yaw": 1}}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+    with pytest.raises(mvp_gnc.ConfigError, match=r"simulation.mount_errors.dvl.time_offset_s = 7: must be in \[-5, 5\]"):
+        mvp_gnc.load_mission(tmp_path / "m.yaml")
+    with pytest.raises(ValueError, match=r"dvl_scale = 0.7: must be in \(-0.5, 0.5\)"):
+        MountErrors(dvl_scale=0.7)
+
+
+def test_recorded_streams_carry_the_injected_time_offset_and_round_trip_through_files(run, tmp_path):
+    res, streams, _ = run
+    dvl = streams.streams["dvl"]
+    # The DVL runs at 5 Hz from t = 0; every stamp is 0.15 s after its 0.2 s grid slot (within the
+    # 2 ms physics step on which the sample is taken).
+    frac = np.mod(dvl["time_s"] - 0.15 + 1e-9, 0.2)
+    assert np.max(np.minimum(frac, 0.2 - frac)) < 0.0021
+    assert np.median(np.minimum(frac, 0.2 - frac)) < 1e-6
+    assert dvl["valid"].mean() > 0.95
+    assert len(streams.streams["gps"]["time_s"]) > 200
+    files = logs.write_sensor_streams(res.readings, tmp_path, streams.datum)
+    assert {f.name for f in files} >= {"sensor_dvl.csv", "sensor_ahrs.csv", "sensor_gps.csv", "sensors.json"}
+    back = logs.read_sensor_streams(tmp_path)
+    assert back.datum == pytest.approx(streams.datum)
+    assert back.streams["dvl"]["velocity"] == pytest.approx(dvl["velocity"], rel=1e-8, abs=1e-9)
+    assert back.streams["dvl"]["valid"].dtype == bool
+
+
+def test_calibration_recovers_the_injected_errors_within_their_sigma(run, calibration):
+    vehicle = load_vehicle(str(ALPHA))
+    gps = [s for s in vehicle.sensors if s.name == "gps"][0].mount.position_m
+    truth = {"dvl.pitch": 1.0 * DEG, "dvl.yaw": 2.0 * DEG, "dvl.scale": 0.01, "dvl.time_offset": 0.15,
+             "gps.lever_arm_x": gps[0] + 0.15, "gps.lever_arm_y": gps[1]}
+    for name, value in truth.items():
+        p = calibration.parameter(name)
+        assert p["status"] == "observed", (name, p)
+        assert abs(p["estimate"] - value) < 3.5 * p["std"] + 1e-12, (name, p, value)
+    # How well this short run (a third of the full calibration mission's path) determines them.
+    assert calibration.parameter("dvl.yaw")["std"] < 0.25 * DEG
+    assert calibration.parameter("dvl.pitch")["std"] < 0.1 * DEG
+    assert calibration.parameter("dvl.scale")["std"] < 0.003
+    assert calibration.parameter("dvl.time_offset")["std"] < 0.06
+    assert calibration.parameter("gps.lever_arm_x")["std"] < 0.06
+    # Held by default (the fixes see only the DVL's position relative to the antenna's).
+    assert not calibration.parameter("dvl.lever_arm_x")["estimated"]
+    assert calibration.parameter("gps.lever_arm_z")["status"] == "fixed"
+    # The roll is seen through the sway in turns and the heave in dives: less well than the pitch.
+    roll = calibration.parameter("dvl.roll")
+    assert roll["std"] > calibration.parameter("dvl.pitch")["std"] and abs(roll["estimate"] - 0.5 * DEG) < 3.5 * roll["std"]
+    rms = calibration.residual_rms()
+    assert rms["track_rms_after_m"] < 0.6 * rms["track_rms_before_m"]
+    text = calibration.summary_text()
+    assert text.startswith("sensor calibration of") and ("observability:" in text) == bool(calibration.findings)
+
+
+def test_write_vehicle_changes_the_observed_mounts_only_and_says_where_they_came_from(calibration, tmp_path):
+    target = tmp_path / "vehicle.yaml"
+    shutil.copy(ALPHA, target)
+    before = target.read_text()
+    written = write_vehicle(calibration, target, logs=["run1"])
+    assert set(written) == {"dvl", "gps"}
+    after = target.read_text()
+    v = load_vehicle(str(target))
+    dvl = [s for s in v.sensors if s.name == "dvl"][0]
+    gps = [s for s in v.sensors if s.name == "gps"][0]
+    assert gps.mount.position_m[0] == pytest.approx(calibration.parameter("gps.lever_arm_x")["estimate"], abs=1e-6)
+    # The roll is not observed: the new mount keeps the file's roll of the error (its yaw and pitch change).
+    old = [s for s in load_vehicle(str(ALPHA)).sensors if s.name == "dvl"][0]
+    err = old.mount.rotation.T @ dvl.mount.rotation
+    assert math.degrees(math.atan2(err[1, 0], err[0, 0])) == pytest.approx(
+        math.degrees(calibration.parameter("dvl.yaw")["estimate"]), abs=1e-4)
+    assert "# --- written by mvp-gnc (calibrate-sensors)" in after and "logs: run1" in after
+    assert "dvl.scale = " in after and "apply it in the driver" in after
+    # Every line that is not a sensor's mount or the comment blocks is unchanged.
+    changed = [ln for ln in after.splitlines() if ln not in before.splitlines()]
+    assert all(ln.lstrip().startswith(("#", "mount:")) for ln in changed), changed
+    # A second write replaces the comment block instead of stacking another.
+    write_vehicle(calibration, target, logs=["run2"])
+    assert target.read_text().count("written by mvp-gnc (calibrate-sensors)") == 2  # dvl and gps, once each
+
+
+def test_cli_calibrate_sensors_report_and_bad_input(run, tmp_path, capsys):
+    res, streams, _ = run
+    logdir = tmp_path / "run"
+    logs.write_sensor_streams(res.readings, logdir, streams.datum)
+    target = tmp_path / "v.yaml"
+    shutil.copy(ALPHA, target)
+    rc = mvp_cli.main(["calibrate-sensors", str(logdir), "--vehicle", str(target), "--report",
+                           str(tmp_path / "rep"), "--only", "dvl,gnss"])
+    out = capsys.readouterr().out
+    assert rc == 0 and out.startswith("sensor calibration of")
+    assert "wrote the mounts of" in out
+    s = json.loads((tmp_path / "rep" / "summary.json").read_text())
+    assert {p["name"] for p in s["parameters"] if p["estimated"]} >= {"dvl.yaw", "gps.lever_arm_x"}
+    assert not any(p["estimated"] for p in s["parameters"] if p["name"].startswith("depth."))
+    assert (tmp_path / "rep" / "tracks.png").stat().st_size > 10000
+    # Bad input: no DVL stream; the error names it.
+    (logdir / "sensor_dvl.csv").unlink()
+    rc = mvp_cli.main(["calibrate-sensors", str(logdir), "--vehicle", str(target), "--dry-run"])
+    assert rc == 2 and "stream dvl = (missing or empty)" in capsys.readouterr().err
+
+
+def test_bad_input_too_few_fixes_and_no_motion(run):
+    _, streams, _ = run
+    vehicle = load_vehicle(str(ALPHA))
+    few = logs.SensorStreams(dict(streams.streams), streams.datum, "few")
+    gps = dict(streams.streams["gps"])
+    few.streams["gps"] = {k: v[10:18] for k, v in gps.items()}
+    with pytest.raises(CalibrationInputError, match=r"fixes = 8 inside the DVL data: expected at least 20"):
+        calibrate_sensors(few, vehicle, ("dvl", "gnss"))
+    still = logs.SensorStreams(dict(streams.streams), streams.datum, "still")
+    g = {k: np.array(v, copy=True) for k, v in gps.items()}
+    g["lat_deg"][:] = g["lat_deg"][0]
+    g["lon_deg"][:] = g["lon_deg"][0]
+    still.streams["gps"] = g
+    with pytest.raises(CalibrationInputError, match="no motion"):
+        calibrate_sensors(still, vehicle, ("dvl",))
+    nodepth = logs.SensorStreams({k: v for k, v in streams.streams.items() if k != "depth"}, streams.datum, "nodepth")
+    with pytest.raises(CalibrationInputError, match="stream depth = .*--only dvl,gnss"):
+        calibrate_sensors(nodepth, vehicle)
+    with pytest.raises(CalibrationInputError, match="only = mag: expected"):
+        calibrate_sensors(streams, vehicle, ("mag",))
+
+
+def test_calibration_mission_loads_and_covers_turns_both_ways(tmp_path):
+    doc = calibration_mission(ALPHA, tmp_path / "cal.yaml", leg_m=30.0)
+    m = mvp_gnc.load_mission(tmp_path / "cal.yaml")
+    assert m.states == ["start", "surface_box", "figure_eight", "depth_box", "last_box", "finished"]
+    eight = np.asarray(doc["waypoints"]["surface_eight"]["points"])
+    assert eight[:, 1].max() > 15 and eight[:, 1].min() < -15  # loops east and west of the start
+    with pytest.raises(ValueError, match="leg_m = -1: must be > 0"):
+        calibration_mission(ALPHA, None, leg_m=-1)
