@@ -106,7 +106,8 @@ def report(runs: list, vehicle) -> str:
     for name, (_, goal) in truth.items():
         errs = np.array([r["params"][name]["error"] for r in runs if name in r["params"]])
         sig = np.array([r["params"][name]["std"] for r in runs if name in r["params"]])
-        if errs.size == 0:
+        if errs.size == 0 or not np.any(sig > 0):  # held at the file's value (not estimated)
+            lines.append(f"  {name:<17} {'held at the file value (not estimated by default)':>50}")
             continue
         if name.startswith("dvl.") and name[4:] in ("roll", "pitch", "yaw"):
             f, u = 1 / DEG, "deg"
@@ -124,7 +125,8 @@ def report(runs: list, vehicle) -> str:
         lines.append(f"  {name:<17} {f * worst:>10.3g} {u:<3} {(f * goal if goal else float('nan')):>9.3g} "
                      f"{f * float(np.mean(sig)):>11.3g} {in3:>7}/{n:<2} {in2:>7}/{n:<2}  {verdict}")
     d = {k: np.array([r[k] for r in runs]) for k in ("drift_file_pct", "drift_calibrated_pct", "drift_true_pct")}
-    lines.append("  dead-reckoning drift without GPS (DVL + attitude, whole run; final error / distance), mean (worst):")
+    lines.append("  dead-reckoning drift without GPS (DVL + attitude over the whole calibration run, the same run the "
+                 "mounts were calibrated on; final horizontal error / distance travelled), mean (worst):")
     lines.append(f"    file mounts {np.mean(d['drift_file_pct']):.3f} % ({np.max(d['drift_file_pct']):.3f}), calibrated "
                  f"{np.mean(d['drift_calibrated_pct']):.3f} % ({np.max(d['drift_calibrated_pct']):.3f}), true mounts "
                  f"{np.mean(d['drift_true_pct']):.3f} % ({np.max(d['drift_true_pct']):.3f})")
@@ -139,8 +141,13 @@ def main(argv=None) -> int:
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--vehicle", default=str(ROOT / "examples/alpha/vehicle.yaml"))
     ap.add_argument("--json", help="write the per-seed results here")
+    ap.add_argument("--from-json", help="print the report of results written by --json (no runs)")
     args = ap.parse_args(argv)
     from mvp_gnc import load_vehicle
+
+    if args.from_json:
+        print(report(json.loads(Path(args.from_json).read_text()), load_vehicle(args.vehicle)))
+        return 0
 
     runs = []
     for seed in range(args.first_seed, args.first_seed + args.seeds):

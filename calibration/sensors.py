@@ -251,14 +251,15 @@ class SensorCalibration:
         """Horizontal fix residual RMS (m) and depth-window residual RMS (m) before and after."""
         r = self.raw
         ref = r["fix_reference_ne"]
-        out = {"fix_rms_before_m": float(np.sqrt(np.mean(np.sum((r["fix_before_ne"] - ref) ** 2, axis=1)))),
-               "fix_rms_after_m": float(np.sqrt(np.mean(np.sum((r["fix_after_ne"] - ref) ** 2, axis=1))))}
+        # (a fix outside the DVL data once shifted by the estimated time offset is NaN after)
+        out = {"fix_rms_before_m": float(np.sqrt(np.nanmean(np.sum((r["fix_before_ne"] - ref) ** 2, axis=1)))),
+               "fix_rms_after_m": float(np.sqrt(np.nanmean(np.sum((r["fix_after_ne"] - ref) ** 2, axis=1))))}
         # The track's error without the fixes' white noise: residuals averaged over 30 s bins.
         t = r["fix_time_s"]
         bins = np.floor((t - t[0]) / 30.0).astype(int)
         for key, track in (("before", r["fix_before_ne"]), ("after", r["fix_after_ne"])):
             d = track - ref
-            means = np.array([d[bins == b].mean(axis=0) for b in np.unique(bins)])
+            means = np.array([np.nanmean(d[bins == b], axis=0) for b in np.unique(bins)])
             out[f"track_rms_{key}_m"] = float(np.sqrt(np.mean(np.sum(means ** 2, axis=1))))
         if len(r["depth_window_before_m"]):
             out["depth_window_rms_before_m"] = float(np.sqrt(np.mean(r["depth_window_before_m"] ** 2)))
@@ -537,10 +538,10 @@ def plot_report(result: SensorCalibration, out_dir: PathLike) -> list:
         d = np.linalg.norm(track - ref, axis=1)
         a.plot(t, d, ".", ms=1, color=colour, alpha=0.25)
         mt = np.array([t[bins == b].mean() for b in np.unique(bins)])
-        md = np.array([np.linalg.norm((track - ref)[bins == b].mean(axis=0)) for b in np.unique(bins)])
+        md = np.array([np.linalg.norm(np.nanmean((track - ref)[bins == b], axis=0)) for b in np.unique(bins)])
         a.plot(mt, md, "-o", ms=3, color=colour, label=f"{label}: 30 s mean")
     a.set_ylabel("horizontal fix residual, m")
-    a.set_ylim(0, max(2.0, float(np.percentile(np.linalg.norm(before - ref, axis=1), 99))))
+    a.set_ylim(0, max(2.0, float(np.nanpercentile(np.linalg.norm(before - ref, axis=1), 99))))
     a.set_xlabel("time, s")
     a.legend(fontsize=8)
     a.grid(alpha=0.3)

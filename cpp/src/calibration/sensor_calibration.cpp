@@ -614,10 +614,17 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
   out.fix_after_ne.resize(static_cast<Eigen::Index>(nf), 2);
   out.fix_segment.resize(static_cast<Eigen::Index>(nf));
   out.fix_source.resize(static_cast<Eigen::Index>(nf));
+  // Rows are the fixes of the first linearisation; a later one (about another δ₀) may gain or
+  // lose a fix at a segment's edge: rows are matched by (reference, index), a lost one is NaN.
+  std::vector<std::pair<int, int>> row_key;
+  for (std::size_t i = 0; i < nf; ++i) row_key.emplace_back(data.fix_source[i], data.fix_index[i]);
   auto record_fixes = [&](Built& b, Data& dd, Eigen::MatrixXd& where) {
+    where.setConstant(std::numeric_limits<double>::quiet_NaN());
     for (std::size_t i = 0; i < dd.fixes.size(); ++i) {
+      const auto it = std::lower_bound(row_key.begin(), row_key.end(), std::make_pair(dd.fix_source[i], dd.fix_index[i]));
+      if (it == row_key.end() || *it != std::make_pair(dd.fix_source[i], dd.fix_index[i])) continue;
       const Eigen::VectorXd r = block_residual(*b.problem, b.fix_ids[i]);
-      const auto row = static_cast<Eigen::Index>(i);
+      const auto row = static_cast<Eigen::Index>(it - row_key.begin());
       where.row(row) = dd.fixes[i].ref.head<2>().transpose() + r.transpose() * dd.fixes[i].sigma;
     }
   };
@@ -822,8 +829,7 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
     for (auto& k : after.knots) k.setZero();
     Built a = build(data, after, dvl, refs, opt, false);
     solve(*a.problem, 20);
-    if (data.fixes.size() == nf) record_fixes(a, data, out.fix_after_ne);
-    else out.fix_after_ne = out.fix_before_ne;  // (a fix fell out of the shifted DVL data: keep shapes)
+    record_fixes(a, data, out.fix_after_ne);
   }
   return out;
 }

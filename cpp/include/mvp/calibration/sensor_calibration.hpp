@@ -144,7 +144,8 @@ struct SensorCalibrationResult {
   double depth_offset_m = 0.0, depth_scale = 0.0;
   double variance_factor = 1.0;  ///< reduced χ² of the fit (the covariance is scaled by max(1, it))
   // Per fix (all references, in order): time, reference (north, east), the dead-reckoned point
-  // before (file mountings) and after, and the segment.
+  // before (file mountings) and after (NaN for a fix outside the DVL data once shifted by the
+  // estimated time offset), and the segment.
   Eigen::VectorXd fix_time_s;
   Eigen::MatrixXd fix_reference_ne, fix_before_ne, fix_after_ne;
   Eigen::VectorXi fix_segment;
