@@ -176,6 +176,7 @@ SensorSuiteSettings simulated_sensor_settings(const Vehicle& vehicle, const Simu
   suite.environment.water_density_kg_m3 = vehicle.body.water_density_kg_m3;
   suite.datum = settings.loop.datum;
   suite.seed = settings.navigation.seed;
+  suite.mount_errors = settings.mount_errors;
   return suite;
 }
 
@@ -210,6 +211,7 @@ SimulatedLoopSettings simulated_loop_settings(const MissionSimulation& sim) {
   s.thruster_time_constant_s = sim.thruster_time_constant_s;
   s.current_ned_m_s = sim.current_ned_m_s;
   s.faults = sim.faults;
+  s.mount_errors = sim.mount_errors;
   return s;
 }
 

@@ -84,6 +84,9 @@ struct SimulatedLoopSettings {
   /// vehicle's nominal model. Each > 0 and finite (an InputError names the field otherwise).
   double plant_mass_scale = 1.0;
   double plant_damping_scale = 1.0;
+  /// The simulated sensors' true mountings' departure from the vehicle file's (a mission's
+  /// simulation.mount_errors); the filter keeps the file's mountings.
+  MountErrors mount_errors{};
 };
 
 /// The loop settings a mission's `simulation:` block asks for (its faults too), navigation on (as
