@@ -1,6 +1,6 @@
 """Writing vehicle YAML in place: a thrust-curve block (a stand-alone ``curve.yaml``, or one
-thruster's block in a vehicle file) and the values of a top-level section (``hydrodynamics``, as
-identified from logs), keeping every other byte of the file (comments and formatting included).
+thruster's block in a vehicle file), the values of a top-level section (``hydrodynamics``, as
+identified from logs) and a control mode's PID gains (as auto-tuned), keeping every other byte of the file (comments and formatting included).
 
 The in-place edit is textual: PyYAML's composer locates the thruster's ``thrust_curve`` key and
 value in the text; only that span is replaced, and the result is verified by loading it with
@@ -203,24 +203,78 @@ def update_vehicle_section(vehicle: PathLike, section: str, values: dict, commen
     new = text
     for start, end, flow in sorted(spans, reverse=True):
         new = new[:start] + flow + new[end:]
-    # The comment block above the section key (an earlier one replaced).
-    key_start = node[0].start_mark.index
-    line_start = new.rfind("\n", 0, key_start) + 1
-    before = new[:line_start].splitlines(keepends=True)
+    new = _with_comment_block(new, node[0].start_mark.index, section, comments,
+                              "\r\n" if "\r\n" in text else "\n")
+    _write_checked(new, Path(out) if out is not None else path, check or (lambda v: None))
+    return new
+
+
+def _with_comment_block(text: str, key_start: int, label: str, comments: Sequence[str], nl: str) -> str:
+    """``text`` with a ``# --- written by mvp-gnc (label)`` comment block just above the line of the key
+    at ``key_start`` (at the key's indentation), replacing an earlier such block there."""
+    line_start = text.rfind("\n", 0, key_start) + 1
+    indent = " " * (key_start - line_start)
+    before = text[:line_start].splitlines(keepends=True)
     old_block = 0
     for i in range(len(before) - 1, -1, -1):
-        if before[i].startswith(MARK):
+        line = before[i].lstrip()
+        if line.startswith(MARK):
             old_block = len(before) - i
             break
-        if not before[i].startswith("#"):
+        if not line.startswith("#"):
             break
     if old_block:
         before = before[:len(before) - old_block]
-    nl = "\r\n" if "\r\n" in text else "\n"
-    block = "".join(f"# {c}{nl}" if c else f"#{nl}" for c in comments)
+    block = "".join(f"{indent}# {c}{nl}" if c else f"{indent}#{nl}" for c in comments)
     if comments:
-        block = f"{MARK} ({section}){nl}" + block
-    new = "".join(before) + block + new[line_start:]
+        block = f"{indent}{MARK} ({label}){nl}" + block
+    return "".join(before) + block + text[line_start:]
+
+
+def update_mode_gains(vehicle: PathLike, mode: str, gains: dict, comments: Sequence[str] = (),
+                      out: Optional[PathLike] = None, check=None) -> str:
+    """Replaces the PID entries of control mode ``mode`` of a vehicle YAML: ``gains`` maps a DOF key
+    as written in the file (``z``, ``yaw``, ...) to ``{"p": .., "i": .., "d": .., ...}``; each DOF's
+    value is rewritten as one flow mapping that keeps its other keys (``integral_limit``,
+    ``output_limit``) and their order, every other byte of the file kept. A comment block (as
+    ``update_vehicle_section``'s) goes just above the mode's key. Writes ``out`` (default: in place)
+    after the result loads with ``mvp_gnc.load_vehicle`` and passes ``check(vehicle)``. Returns the
+    text."""
+    path = Path(vehicle)
+    text = path.read_bytes().decode("utf-8")
+    root = _compose_root(text, str(path))
+    modes = next((v for k, v in root.value if k.value == "control_modes"), None)
+    if not isinstance(modes, yaml.MappingNode):
+        raise ValueError(f"{path}: control_modes = (missing): expected a mapping of control modes")
+    entry = next(((k, v) for k, v in modes.value if k.value == mode), None)
+    if entry is None or not isinstance(entry[1], yaml.MappingNode):
+        names = [k.value for k, _ in modes.value]
+        raise ValueError(f"{path}: control_modes.{mode} = (missing): expected one of {names}")
+    dofs = {k.value: v for k, v in entry[1].value}
+    spans = []
+    for dof, values in gains.items():
+        if dof not in dofs or not isinstance(dofs[dof], yaml.MappingNode):
+            raise ValueError(f"{path}: control_modes.{mode}.{dof} = (missing): expected the DOF's gains "
+                             f"(written: {list(dofs)})")
+        v = dofs[dof]
+        items = [(k.value, text[val.start_mark.index:val.end_mark.index].strip()) for k, val in v.value]
+        keys = [k for k, _ in items]
+        for key, x in values.items():
+            if key in keys:
+                items[keys.index(key)] = (key, _num(float(x)))
+            else:
+                items.append((key, _num(float(x))))
+        body = text[v.start_mark.index:v.end_mark.index]
+        lines = body.splitlines(keepends=True)
+        while len(lines) > 1 and (not lines[-1].strip() or lines[-1].lstrip().startswith("#")):
+            lines.pop()
+        end = v.start_mark.index + len("".join(lines).rstrip("\r\n"))
+        spans.append((v.start_mark.index, end, "{" + ", ".join(f"{k}: {x}" for k, x in items) + "}"))
+    new = text
+    for start, end, flow in sorted(spans, reverse=True):
+        new = new[:start] + flow + new[end:]
+    new = _with_comment_block(new, entry[0].start_mark.index, f"control_modes.{mode}", comments,
+                              "\r\n" if "\r\n" in text else "\n")
     _write_checked(new, Path(out) if out is not None else path, check or (lambda v: None))
     return new
 

@@ -1,7 +1,8 @@
 """The benchmark harnesses run end to end, tiny: bench/run_allocation_bench.py (the C++ replay
 benches from the build tree, the DAQP peer the set-up built into build/bench-peers, OSQP and
 quadprog) and bench/run_control_bench.py (the C++ closed loop and controller beside the numpy
-reference). Nothing here builds or downloads a peer; the timeouts are only a guard against a hung
+reference), bench/run_tuning_bench.py (identification, tuning and the TRUE-simulator check of one
+mode, tiny budgets). Nothing here builds or downloads a peer; the timeouts are only a guard against a hung
 run (generous: a busy 2-core machine must never hit them), never a speed check."""
 
 from __future__ import annotations
@@ -9,6 +10,8 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+
+import pytest
 
 from conftest import REPO
 
@@ -66,3 +69,18 @@ def test_control_bench_smoke() -> None:
         assert r["dz"] < 1e-3 and r["dyaw"] < 1e-2, r
         for key in ("ours", "peer", "ours_wall", "peer_wall", "step_ns", "np_ns", "plant", "alloc"):
             assert r[key] > 0.0, (key, r)
+
+
+def test_tuning_bench_smoke() -> None:
+    import mvp_gnc
+    if not getattr(getattr(mvp_gnc._core, "tuning", None), "HAVE_AUTOTUNE", False):
+        pytest.skip("mvp_gnc built without NLopt (auto-tuning off)")
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "run_tuning_bench.py"), "--smoke",
+                          "--cases", "alpha/flight"],
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
+    assert out.returncode == 0, out.stdout + out.stderr
+    text = out.stdout
+    assert "alpha / flight (z, pitch, yaw, u)" in text, text
+    for label in ("TRUE ", "TRUE, damping -20 %", "TRUE, damping +20 %"):
+        assert label in text, text
+    assert "evaluations/s: C++" in text and "numpy loop" in text and "tuning time per mode" in text, text

@@ -8,7 +8,7 @@ import mvp_gnc._core.calibration
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['IdentificationData', 'IdentificationOptions', 'IdentificationResult', 'IdentifiedModel', 'apply_model', 'identify_model', 'model_acceleration', 'simulate_model']
+__all__: list[str] = ['HAVE_AUTOTUNE', 'IdentificationData', 'IdentificationOptions', 'IdentificationResult', 'IdentifiedModel', 'ScenarioFigures', 'TuningAlgorithm', 'TuningEvaluation', 'TuningOptions', 'TuningResult', 'TuningStep', 'apply_model', 'available_wrench', 'corner_vehicle', 'default_tuning_steps', 'evaluate_gains', 'gains_array', 'identify_model', 'model_acceleration', 'simc_gains', 'simulate_model', 'tune_mode', 'with_gains', 'with_mode']
 class IdentificationData:
     """
     Uniformly sampled log data for identify_model: N samples of period dt_s. pose (N, 6) x y z roll
@@ -253,9 +253,406 @@ class IdentificationResult:
     @property
     def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
+class TuningStep:
+    """
+    One step of the tuning set and its bounds: dof (name), step (m, rad, m/s or rad/s), settle_s (2 %
+    band, s), overshoot_percent (% of the step), sse (steady-state error bound, the DOF's unit),
+    duration_s (run after the step, s; 0: 1.4 settle_s + 2 s).
+    """
+    dof: str
+    def __init__(self, dof: str, step: typing.SupportsFloat | typing.SupportsIndex, settle_s: typing.SupportsFloat | typing.SupportsIndex = 30.0, overshoot_percent: typing.SupportsFloat | typing.SupportsIndex = 10.0, sse: typing.SupportsFloat | typing.SupportsIndex = 0.01, duration_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def duration_s(self) -> float:
+        ...
+    @duration_s.setter
+    def duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def overshoot_percent(self) -> float:
+        ...
+    @overshoot_percent.setter
+    def overshoot_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def settle_s(self) -> float:
+        ...
+    @settle_s.setter
+    def settle_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sse(self) -> float:
+        ...
+    @sse.setter
+    def sse(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def step(self) -> float:
+        ...
+    @step.setter
+    def step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TuningAlgorithm:
+    """
+    NLopt algorithm of tune_mode().
+    
+    Members:
+    
+      cobyla : LN_COBYLA: the constraints taken directly
+    
+      auglag_bobyqa : AUGLAG around LN_BOBYQA
+    """
+    __members__: typing.ClassVar[dict[str, TuningAlgorithm]]
+    auglag_bobyqa: typing.ClassVar[TuningAlgorithm]
+    cobyla: typing.ClassVar[TuningAlgorithm]
+    @typing.overload
+    def __eq__(self, other: TuningAlgorithm) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: TuningAlgorithm) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class TuningOptions:
+    """
+    Settings of tune_mode() and TuningObjective (mvp/tuning/autotune.hpp). Spreads are relative
+    half-widths of the robustness corners per velocity DOF u v w p q r, arrays of shape (6,).
+    """
+    algorithm: TuningAlgorithm
+    mode: str
+    def __init__(self) -> None:
+        ...
+    @property
+    def control_rate_Hz(self) -> float:
+        ...
+    @control_rate_Hz.setter
+    def control_rate_Hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def corners(self) -> bool:
+        """
+        Fly the four robustness corners too.
+        """
+    @corners.setter
+    def corners(self, arg0: bool) -> None:
+        ...
+    @property
+    def current_duration_s(self) -> float:
+        """
+        s (0: no disturbance run).
+        """
+    @current_duration_s.setter
+    def current_duration_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def current_ned_m_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Disturbance current, NED, m/s, shape (3,).
+        """
+    @current_ned_m_s.setter
+    def current_ned_m_s(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dof_evaluations(self) -> int:
+        """
+        Stage 1 budget per DOF (its gains alone on its step and the disturbance).
+        """
+    @dof_evaluations.setter
+    def dof_evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dof_initial_step(self) -> float:
+        """
+        Stage 1's NLopt initial step in ln(gain).
+        """
+    @dof_initial_step.setter
+    def dof_initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def effort_weight(self) -> float:
+        ...
+    @effort_weight.setter
+    def effort_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gain_floor(self) -> float:
+        ...
+    @gain_floor.setter
+    def gain_floor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gain_range(self) -> float:
+        ...
+    @gain_range.setter
+    def gain_range(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def held_angle_rad(self) -> float:
+        ...
+    @held_angle_rad.setter
+    def held_angle_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def held_position_m(self) -> float:
+        ...
+    @held_position_m.setter
+    def held_position_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_step(self) -> float:
+        """
+        Stage 2's NLopt initial step in ln(gain).
+        """
+    @initial_step.setter
+    def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_evaluations(self) -> int:
+        """
+        Stage 2 budget (every gain on every scenario; 0: no joint stage).
+        """
+    @max_evaluations.setter
+    def max_evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def physics_rate_Hz(self) -> float:
+        ...
+    @physics_rate_Hz.setter
+    def physics_rate_Hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def settle_s(self) -> float:
+        """
+        Settling bound of the default steps, s.
+        """
+    @settle_s.setter
+    def settle_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spread_inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @spread_inertia.setter
+    def spread_inertia(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def spread_linear_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @spread_linear_damping.setter
+    def spread_linear_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def spread_quadratic_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @spread_quadratic_damping.setter
+    def spread_quadratic_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def step_time_s(self) -> float:
+        ...
+    @step_time_s.setter
+    def step_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def steps(self) -> list[TuningStep]:
+        """
+        list[TuningStep]; empty: default_tuning_steps().
+        """
+    @steps.setter
+    def steps(self, arg0: collections.abc.Sequence[TuningStep]) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thruster_time_constant_s(self) -> float:
+        ...
+    @thruster_time_constant_s.setter
+    def thruster_time_constant_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def xtol_rel(self) -> float:
+        ...
+    @xtol_rel.setter
+    def xtol_rel(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ScenarioFigures:
+    """
+    Figures of one run: itae (s^2, error over the step), overshoot_percent, settling_time_s (nan: never),
+    steady_state_error (the DOF's unit), effort_s, max_held_deviation (disturbance, per bound),
+    max_thrust_N; corner 0 nominal, 1..4 M+D-, M-D+, M+D+, M-D-.
+    """
+    @property
+    def corner(self) -> int:
+        ...
+    @property
+    def disturbance(self) -> bool:
+        ...
+    @property
+    def dof(self) -> str:
+        ...
+    @property
+    def effort_s(self) -> float:
+        ...
+    @property
+    def itae(self) -> float:
+        ...
+    @property
+    def max_held_deviation(self) -> float:
+        ...
+    @property
+    def max_thrust_N(self) -> float:
+        ...
+    @property
+    def met(self) -> bool:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def overshoot_percent(self) -> float:
+        ...
+    @property
+    def settling_time_s(self) -> float:
+        ...
+    @property
+    def steady_state_error(self) -> float:
+        ...
+class TuningEvaluation:
+    """
+    Judgement of a set of gains: objective (mean over the models of sum ITAE + effort_weight effort),
+    constraints (figure / bound - 1 per step: overshoot, settling, sse; then held), max_violation, met,
+    runs (list[ScenarioFigures]), itae_nominal (per mode DOF, s^2; nan: not stepped).
+    """
+    @property
+    def constraints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def itae_nominal(self) -> list[float]:
+        ...
+    @property
+    def max_violation(self) -> float:
+        ...
+    @property
+    def met(self) -> bool:
+        ...
+    @property
+    def objective(self) -> float:
+        ...
+    @property
+    def runs(self) -> list[ScenarioFigures]:
+        ...
+class TuningResult:
+    """
+    What tune_mode() found: initial (config), simc and tuned ControlMode with their evaluations;
+    evaluations (objective evaluations; stage 1's fly one DOF's step and the disturbance),
+    full_evaluations (of which on every scenario), simulations (runs in all), seconds (wall), algorithm,
+    termination, start ("config" or "simc"), history (objective per evaluation).
+    """
+    @property
+    def algorithm(self) -> str:
+        ...
+    @property
+    def dofs(self) -> list[str]:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def full_evaluations(self) -> int:
+        ...
+    @property
+    def history(self) -> list[float]:
+        ...
+    @property
+    def initial(self) -> mvp_gnc._core.ControlMode:
+        ...
+    @property
+    def initial_eval(self) -> TuningEvaluation:
+        ...
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def simc(self) -> mvp_gnc._core.ControlMode:
+        ...
+    @property
+    def simc_eval(self) -> TuningEvaluation:
+        ...
+    @property
+    def simulations(self) -> int:
+        ...
+    @property
+    def start(self) -> str:
+        ...
+    @property
+    def steps(self) -> list[TuningStep]:
+        ...
+    @property
+    def termination(self) -> str:
+        ...
+    @property
+    def tuned(self) -> mvp_gnc._core.ControlMode:
+        ...
+    @property
+    def tuned_eval(self) -> TuningEvaluation:
+        ...
 def apply_model(vehicle: mvp_gnc._core.Vehicle, model: IdentifiedModel) -> mvp_gnc._core.Vehicle:
     """
     A copy of the vehicle with the model's DOFs' added mass (M_ii - M_RB,ii), linear and quadratic damping diagonal terms replaced.
+    """
+def available_wrench(vehicle: mvp_gnc._core.Vehicle, mode: str) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    Largest wrench the allocator gives on each DOF of the mode, at rest and level: shape (12,), N or N m (0 outside the mode).
+    """
+def corner_vehicle(vehicle: mvp_gnc._core.Vehicle, mode: str, options: TuningOptions, corner: typing.SupportsInt | typing.SupportsIndex, dofs: collections.abc.Sequence[str] = []) -> mvp_gnc._core.Vehicle:
+    """
+    The vehicle on robustness corner 0 (nominal) .. 4 (M+D-, M-D+, M+D+, M-D-) for the mode's velocity DOFs (or those of `dofs`, e.g. all six), spreads from options.
+    """
+def default_tuning_steps(vehicle: mvp_gnc._core.Vehicle, mode: str, settle_s: typing.SupportsFloat | typing.SupportsIndex = 30.0) -> list[TuningStep]:
+    """
+    One step per DOF of the mode with the control_figures bounds (list[TuningStep]).
+    """
+def evaluate_gains(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, gains: typing.Any) -> TuningEvaluation:
+    """
+    Fly every scenario of the objective with gains (n_dofs, 3) and judge them (TuningEvaluation).
+    """
+def gains_array(mode: mvp_gnc._core.ControlMode) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    p, i, d per DOF of a ControlMode (DOF order): shape (n_dofs, 3).
     """
 def identify_model(vehicle: mvp_gnc._core.Vehicle, data: IdentificationData, options: IdentificationOptions) -> IdentificationResult:
     """
@@ -265,7 +662,24 @@ def model_acceleration(vehicle: mvp_gnc._core.Vehicle, model: IdentifiedModel, v
     """
     The model's acceleration of its DOFs at one state (velocity (6,), pose (6,), lagged wrench (6,)).
     """
+def simc_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, steps: collections.abc.Sequence[TuningStep] = [], control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    SIMC (Skogestad 2003) p, i, d per DOF of the mode on a first-order-plus-delay fit of the model: shape (n_dofs, 3).
+    """
 def simulate_model(vehicle: mvp_gnc._core.Vehicle, data: IdentificationData, model: IdentifiedModel, begin: typing.SupportsInt | typing.SupportsIndex, end: typing.SupportsInt | typing.SupportsIndex, substep_s: typing.SupportsFloat | typing.SupportsIndex = 0.025) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     Open-loop prediction of the model's DOFs over samples [begin, end), from the measured velocity at begin: shape (end - begin, len(model.dofs)).
     """
+def tune_mode(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, progress: typing.Any = None) -> TuningResult:
+    """
+    Tune the p, i, d of options.mode on the vehicle's model with NLopt; progress(evaluation, objective, max_violation) after each evaluation. Raises ValueError naming the field on bad input (unknown mode, a step outside the mode).
+    """
+def with_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, gains: typing.Any) -> mvp_gnc._core.Vehicle:
+    """
+    A copy of the vehicle with the mode's p, i, d replaced by gains (n_dofs, 3) in DOF order.
+    """
+def with_mode(vehicle: mvp_gnc._core.Vehicle, mode: mvp_gnc._core.ControlMode) -> mvp_gnc._core.Vehicle:
+    """
+    A copy of the vehicle with mode.name's gains (p, i, d and limits) replaced by mode's.
+    """
+HAVE_AUTOTUNE: bool = True
