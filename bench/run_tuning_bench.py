@@ -100,13 +100,19 @@ def scenario_seconds(options) -> float:
     return models * (steps + options.current_duration_s)
 
 
+def _pct(x) -> str:
+    return "/".join(f"{100 * v:.0f}" for v in x) + " %"
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", default=",".join(f"{v}/{m}" for v, m, _ in MODES))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--log-s", type=float, default=240.0, help="excitation log length, s")
-    p.add_argument("--dof-evaluations", type=int, default=30)
-    p.add_argument("--max-evaluations", type=int, default=40)
+    p.add_argument("--dof-evaluations", type=int, default=25)
+    p.add_argument("--max-evaluations", type=int, default=30)
+    p.add_argument("--min-spread", type=float, default=0.2,
+                   help="smallest corner spread (2 sigma of the identification is ~1 %% on sim logs)")
     p.add_argument("--smoke", action="store_true", help="tiny budgets (a test of the script)")
     a = p.parse_args(argv)
     if a.smoke:
@@ -125,7 +131,7 @@ def main(argv=None) -> int:
                 print(f"{name}: identified from a {a.log_s:.0f} s TRUE-simulator log in "
                       f"{time.perf_counter() - t0:.1f} s")
             model, summary = models[name]
-            spread = at.spread_from_identification(summary)
+            spread = at.spread_from_identification(summary, min_spread=a.min_spread)
             t = tuning.tune(model, mode, settle_s=settle, spread=spread, max_evaluations=a.max_evaluations,
                             dof_evaluations=a.dof_evaluations)
             r = t.result
@@ -134,6 +140,7 @@ def main(argv=None) -> int:
                   f"in {r.seconds:.1f} s wall ({r.evaluations} evaluations, {r.full_evaluations} of them on "
                   f"every scenario; {r.simulations} runs; {r.algorithm}, start {r.start}, {r.termination}); corners from sigma: "
                   f"{', '.join(spread['known']) or 'none'}")
+            print(f"  corners: inertia {_pct(spread['inertia'])}, damping {_pct(spread['linear_damping'])} (u v w p q r)")
             print(f"  on the identified model + corners: tuned {'met' if t.tuned_eval.met else 'NOT met'}, "
                   f"config {'met' if r.initial_eval.met else 'NOT met'}, SIMC {'met' if r.simc_eval.met else 'NOT met'}")
             for label, factor in (("TRUE", 1.0), ("TRUE, damping -20 %", 0.8), ("TRUE, damping +20 %", 1.2)):
@@ -141,14 +148,16 @@ def main(argv=None) -> int:
                 et, st, pt = fly(v, mode, settle, t.tuned, limits_from=r.tuned)
                 ec, sc, pc = fly(v, mode, settle, config)
                 es, ss, _ = fly(v, mode, settle, t.simc, limits_from=r.tuned)
-                worst = max((x / y for x, y in zip(pt, pc) if y > 0 and not math.isnan(x)), default=float("nan"))
+                ratios = {d: x / y for d, x, y in zip(t.dofs, pt, pc) if y > 0 and not math.isnan(x)}
+                wd = max(ratios, key=ratios.get) if ratios else "-"
+                worst = ratios.get(wd, float("nan"))
                 print(f"  {label:<20} bounds met: tuned {'yes' if et.met else 'NO'}, config {'yes' if ec.met else 'NO'}, "
                       f"SIMC {'yes' if es.met else 'NO'}; sum ITAE tuned {st:.3g} s^2 vs config {sc:.3g} "
-                      f"({100 * (st / sc - 1):+.0f} %), SIMC {ss:.3g}; worst DOF tuned/config {worst:.2f}")
-                if not et.met:
-                    for f in et.runs:
+                      f"({100 * (st / sc - 1):+.0f} %), SIMC {ss:.3g}; worst DOF tuned/config {wd} {worst:.2f}")
+                for who, e in (("tuned", et), ("config", ec)):
+                    for f in e.runs:
                         if not f.met:
-                            print(f"      missed: {f.name}: overshoot {f.overshoot_percent:.1f} %, settling "
+                            print(f"      {who} missed: {f.name}: overshoot {f.overshoot_percent:.1f} %, settling "
                                   f"{f.settling_time_s:.2f} s, sse {f.steady_state_error:.3g}, held {f.max_held_deviation:.2f}")
             sim_s = scenario_seconds(t.options)
             # 1 thread, cpu time: one evaluation of the tuned gains.

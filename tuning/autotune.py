@@ -49,7 +49,8 @@ def _require() -> None:
 
 
 def spread_from_identification(summary: Union[Mapping[str, Any], PathLike], k_sigma: float = 2.0,
-                               default: float = DEFAULT_SPREAD, cap: float = 0.9) -> dict:
+                               default: float = DEFAULT_SPREAD, cap: float = 0.9,
+                               min_spread: float = 0.0) -> dict:
     """Relative half-widths of the robustness corners from an identification summary.
 
     Parameters
@@ -62,6 +63,9 @@ def spread_from_identification(summary: Union[Mapping[str, Any], PathLike], k_si
         Relative spread where sigma is unknown or the value is 0 (default 0.2 = 20 %).
     cap : float
         Largest relative spread (keeps the corner's inertia and damping positive).
+    min_spread : float
+        Smallest relative spread (default 0: the identification's 2 sigma, however small; sim-to-sim
+        fits give ~1 %, which leaves no margin for a model error the data did not show).
 
     Returns
     -------
@@ -82,7 +86,7 @@ def spread_from_identification(summary: Union[Mapping[str, Any], PathLike], k_si
             value, sigma = p.get("value"), p.get("sigma")
             if sigma is None or value is None or not value > 0 or not math.isfinite(sigma):
                 continue
-            out[prefix[head]][VELOCITY.index(dof)] = min(cap, k_sigma * sigma / value)
+            out[prefix[head]][VELOCITY.index(dof)] = min(cap, max(min_spread, k_sigma * sigma / value))
             known.append(name)
     out["known"] = known
     return out

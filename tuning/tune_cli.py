@@ -35,7 +35,11 @@ def _worst(ev, dof: str) -> dict:
 
 def _tune_checked(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(args.vehicle)
-    spread = at.spread_from_identification(args.identification) if args.identification else None
+    spread = (at.spread_from_identification(args.identification, min_spread=args.min_spread)
+              if args.identification else None)
+    defaults = at.TuningOptions()
+    args.dof_evaluations = defaults.dof_evaluations if args.dof_evaluations is None else args.dof_evaluations
+    args.max_evaluations = defaults.max_evaluations if args.max_evaluations is None else args.max_evaluations
     fields = {"max_evaluations": args.max_evaluations, "dof_evaluations": args.dof_evaluations,
               "threads": args.threads,
               "corners": not args.no_corners, "algorithm": getattr(at.TuningAlgorithm, args.algorithm)}
@@ -139,10 +143,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "at 2 sigma of the identified parameters")
     p.add_argument("--settle-s", type=float, default=30.0,
                    help="settling bound of the steps, s (30; BlueROV2's figures use 10)")
-    p.add_argument("--dof-evaluations", type=int, default=30,
-                   help="stage 1: evaluations per DOF, its gains alone on its step (30)")
-    p.add_argument("--max-evaluations", type=int, default=40,
-                   help="stage 2: evaluations of every gain together on every scenario (40; 0: none)")
+    p.add_argument("--min-spread", type=float, default=0.0,
+                   help="with --identification: the smallest relative corner spread (0; e.g. 0.2 "
+                   "to stay robust to 20 %% damping error whatever sigma says)")
+    p.add_argument("--dof-evaluations", type=int,
+                   help="stage 1: evaluations per DOF, its gains alone on its step (25)")
+    p.add_argument("--max-evaluations", type=int,
+                   help="stage 2: evaluations of every gain together on every scenario (30; 0: none)")
     p.add_argument("--threads", type=int, default=2, help="scenario threads (2)")
     p.add_argument("--algorithm", choices=("cobyla", "auglag_bobyqa"), default="cobyla",
                    help="NLopt algorithm (cobyla: constraints taken directly)")

@@ -495,7 +495,8 @@ struct Search {
     for (std::size_t j = 0; j < x.size(); ++j) {
       const Dof d = dofs[static_cast<std::size_t>(slot[j] / 3)];
       PidGains& g = m.gains[static_cast<std::size_t>(index(d))];
-      const double v = x[j] <= floor_log + 1e-9 ? 0.0 : scale[j] * std::exp(x[j]);
+      // Within 10 % of its floor a gain is off (0), not a tiny value nobody would write.
+      const double v = x[j] <= floor_log + 0.1 ? 0.0 : scale[j] * std::exp(x[j]);
       (slot[j] % 3 == 0 ? g.p : slot[j] % 3 == 1 ? g.i : g.d) = v;
     }
     return m;
@@ -719,7 +720,14 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
     res.tuned_eval = after2;
   }
   res.termination.clear();
-  for (const auto& t : terminations) res.termination += (res.termination.empty() ? "" : ", ") + t;
+  for (std::size_t i = 0; i < terminations.size(); ++i) {
+    if (std::find(terminations.begin(), terminations.begin() + static_cast<std::ptrdiff_t>(i),
+                  terminations[i]) != terminations.begin() + static_cast<std::ptrdiff_t>(i))
+      continue;
+    const auto n = std::count(terminations.begin(), terminations.end(), terminations[i]);
+    res.termination += (res.termination.empty() ? "" : ", ") + terminations[i] +
+                       (n > 1 ? " (" + std::to_string(n) + " stages)" : std::string());
+  }
   if (res.termination.empty()) res.termination = "no parameters";
   res.evaluations = total;
   res.full_evaluations += extra_evals;

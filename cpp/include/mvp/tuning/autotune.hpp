@@ -24,7 +24,7 @@
 // disturbance, every model; the other DOFs at their current gains), stage 2 every gain together on
 // every scenario (the couplings). Each stage is one NLopt run.
 // Problem (in y = ln(gain / scale), scale = the config's gain or, where it is 0, SIMC's; bounds
-// [ln(gain_floor), ln(gain_range)] around it; a gain at its floor is written as 0):
+// [ln(gain_floor), ln(gain_range)] around it; a gain within 0.1 of its floor is 0):
 //     minimise   mean over scenarios of Σ ITAE + effort_weight · effort
 //     subject to, per step and figure (overshoot, settling, steady-state error), over the corners:
 //                max figure / bound − 1 ≤ 0;   disturbance: max held deviation / bound − 1 ≤ 0.
@@ -91,9 +91,9 @@ struct TuningOptions {
   TuningAlgorithm algorithm = TuningAlgorithm::cobyla;
   /// Stage 1: per DOF with a step, its p, i, d alone on that step and the disturbance (every model),
   /// the other DOFs at their current gains, in the mode's DOF order: at most this many evaluations each.
-  int dof_evaluations = 30;
+  int dof_evaluations = 25;
   /// Stage 2: every gain together on every scenario from stage 1's result (0: no joint stage).
-  int max_evaluations = 40;
+  int max_evaluations = 30;
   double dof_initial_step = 1.0;     ///< stage 1's initial NLopt step in ln(gain) (1: ×2.7)
   double initial_step = 0.3;         ///< stage 2's (0.3: ×1.35)
   double gain_range = 10.0;          ///< upper bound: scale · gain_range (noise-free runs favour high gains)
