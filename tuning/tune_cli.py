@@ -131,7 +131,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the vehicle's model (the project's controller, allocator, thrust curves and simulator): "
         "NLopt minimises ITAE plus effort over one step per DOF and a current disturbance, subject "
         "to the step bounds (overshoot, settling, steady-state error) on the model and on its "
-        "robustness corners (inertia and damping +-2 sigma from --identification, else +-20 %%). "
+        "robustness corners (inertia and damping +-2 sigma from --identification, else +-20 %). "
         "Compares with SIMC (Skogestad 2003) and the config's gains; writes the gains into the "
         "vehicle YAML in place (or --out), keeping the rest of the file.")
     p.add_argument("--vehicle", required=True, help="vehicle YAML (the identified model), updated in place")
