@@ -12,7 +12,7 @@ from . import calibration
 from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -2626,6 +2626,38 @@ class MissionFaults:
     @property
     def thrusters(self) -> list[ThrusterFault]:
         ...
+class MountErrors:
+    """
+    The simulated sensors' true mountings' departure from the vehicle file's (simulation.mount_errors;
+    simulation only: the navigation filter keeps the file's mountings). dvl_rpy_rad: roll, pitch, yaw
+    (rad) of the true DVL mount after the file's (R_true = R_file · Rz Ry Rx); dvl_scale: added to the
+    DVL's scale-factor error (0.01 = +1 %); dvl_time_offset_s: stamp minus true time of each DVL
+    velocity, s (> 0: stamped late); gps_lever_arm_m: true antenna minus the file's, body frame, m;
+    depth_offset_m: zero offset added to the pressure sensor's depth, m.
+    """
+    def __init__(self, dvl_rpy_rad: typing.Any = (0.0, 0.0, 0.0), dvl_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, dvl_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, gps_lever_arm_m: typing.Any = (0.0, 0.0, 0.0), depth_offset_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def any(self) -> bool:
+        """
+        Whether any error is non-zero.
+        """
+    @property
+    def depth_offset_m(self) -> float:
+        ...
+    @property
+    def dvl_rpy_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def dvl_scale(self) -> float:
+        ...
+    @property
+    def dvl_time_offset_s(self) -> float:
+        ...
+    @property
+    def gps_lever_arm_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
 class Mission:
     """
     A mission file (docs/missions.md), loaded strictly.
@@ -2685,7 +2717,7 @@ class SimulatedLoop:
     control_rate_Hz, with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim and
     mvp_gnc.missions for the Python face.
     """
-    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ..., plant_mass_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, plant_damping_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ..., plant_mass_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, plant_damping_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, mount_errors: MountErrors = ..., record_readings: bool = False) -> None:
         """
         navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
         estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
@@ -2698,7 +2730,19 @@ class SimulatedLoop:
         vehicle loop detects a failed thruster from its telemetry (see health).
         plant_mass_scale / plant_damping_scale: the plant's model error (> 0): the simulated body's mass,
         inertia and displaced volume (trim kept) / its linear and quadratic damping times these; the
-        vehicle loop keeps the nominal model.
+        vehicle loop keeps the nominal model. mount_errors: MountErrors of the simulated sensors (their
+        true mountings; the filter keeps the file's). record_readings: keep every raw sensor sample the
+        filter was fed (recorded_readings()).
+        """
+    def recorded_readings(self) -> dict:
+        """
+        The raw sensor streams of the run since reset() (record_readings=True), each sensor's
+        samples at its own times in its own frame, as {stream: {column: array}}: imu (time_s, gyro (n, 3)
+        rad/s, accel (n, 3) m/s², IMU frame); dvl (time_s, velocity (n, 3) m/s DVL frame, valid (n,) bool:
+        bottom lock and every axis valid, std (n, 3) m/s); depth (time_s, pressure_Pa, std_Pa); gps
+        (time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
+        (n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
+        each sample's stamp (a DVL time offset included), s.
         """
     def reset(self, state: typing.Any) -> None:
         """
@@ -2718,6 +2762,11 @@ class SimulatedLoop:
     def set_helm(self, helm: Helm) -> None:
         """
         Let a Helm drive mode and setpoints each cycle (None: the event schedule only).
+        """
+    @property
+    def datum(self) -> tuple[float, float, float]:
+        """
+        (lat_deg, lon_deg, h_m): the WGS84 origin of the simulator's NED frame (the GPS fixes' datum).
         """
     @property
     def health(self) -> dict:
