@@ -13,7 +13,7 @@ motor_controller:
   servos:
     - {thruster: stern_port, channel: 4, neutral: 0.5, range_rad: 2.356}
     - {thruster: stern_starboard, channel: 5, neutral: 0.5, range_rad: 2.356}
-  link_timeout_s: 0.5
+  link_timeout_s: 0.4
 clock: wall
 watchdog_cycles: 3
 realtime_priority: 50          # SCHED_FIFO when permitted (setcap cap_sys_nice+ep mvp-vehicle)

@@ -51,8 +51,8 @@ void read_channel_common(Map& m, const Vehicle& v, std::string& thruster, int& i
     if (index < 0)
       issues.error(m.at("thruster"), *name, "expected a thruster of " + v.name + " (" + thruster_names(v) + ")");
   }
-  channel = m.integer("channel", true, 0, kMotorBoardChannels - 1, "board channel").value_or(0);
-  direction = m.number_or("direction", 1.0, "+1 or -1");
+  channel = m.integer("channel", true, 0, kMotorBoardChannels - 1, "board channel").value_or(channel);
+  direction = m.number_or("direction", direction, "+1 or -1");
   if (direction != 1.0 && direction != -1.0)
     issues.error(m.at("direction"), format_number(direction), "expected +1 or -1");
 }
@@ -88,7 +88,7 @@ void read_faults(Map& motor, SimulatedBoardFaults& f, Issues& issues) {
   each(all, "corrupt", issues, [&](Map& m, std::size_t) {
     SimulatedBoardFaults::Corrupt c;
     window(m, c.from_s, c.to_s);
-    c.every_s = m.number_or("every_s", 0.5, "period of the corrupt bytes, s");
+    c.every_s = m.number_or("every_s", c.every_s, "period of the corrupt bytes, s");
     if (!(c.every_s >= 0.01 && std::isfinite(c.every_s)))
       issues.error(m.at("every_s"), format_number(c.every_s), "must be >= 0.01 s and finite");
     f.corrupt.push_back(c);
@@ -103,7 +103,7 @@ void read_motor(Map& top, const Vehicle& v, MotorLinkConfig& mc, Issues& issues)
   if (transport == "serial") {
     mc.transport = LinkTransport::serial;
     mc.device = m.string("device", true, "the serial device (e.g. /dev/ttyACM0)").value_or("");
-    mc.baud = m.integer("baud", false, 9600, 921600, "baud rate").value_or(kMotorBoardBaud);
+    mc.baud = m.integer("baud", false, 9600, 921600, "baud rate").value_or(mc.baud);
   } else if (transport == "tcp") {
     mc.transport = LinkTransport::tcp;
     mc.host = m.string("host", true, "host name or address").value_or("");
@@ -113,30 +113,30 @@ void read_motor(Map& top, const Vehicle& v, MotorLinkConfig& mc, Issues& issues)
   } else {
     issues.error(m.at("transport"), transport, "expected serial, tcp or simulated");
   }
-  mc.link_timeout_s = m.number_or("link_timeout_s", 0.5, "no line for this long: link lost, s");
+  mc.link_timeout_s = m.number_or("link_timeout_s", mc.link_timeout_s, "no line for this long: link lost, s");
   if (!(mc.link_timeout_s >= 0.05 && mc.link_timeout_s <= 10.0))
     issues.error(m.at("link_timeout_s"), format_number(mc.link_timeout_s), "expected 0.05 … 10 s");
-  mc.reconnect_interval_s = m.number_or("reconnect_interval_s", 1.0, "retry period of a lost link, s");
+  mc.reconnect_interval_s = m.number_or("reconnect_interval_s", mc.reconnect_interval_s, "retry period of a lost link, s");
   if (!(mc.reconnect_interval_s >= 0.05 && mc.reconnect_interval_s <= 60.0))
     issues.error(m.at("reconnect_interval_s"), format_number(mc.reconnect_interval_s), "expected 0.05 … 60 s");
-  mc.current_A_per_N15 = m.number_or("current_A_per_N15", 0.065, "ESC current per thrust^1.5, A/N^1.5 (0: off)");
-  mc.idle_current_A = m.number_or("idle_current_A", 0.1, "ESC current at zero thrust, A");
+  mc.current_A_per_N15 = m.number_or("current_A_per_N15", mc.current_A_per_N15, "ESC current per thrust^1.5, A/N^1.5 (0: off)");
+  mc.idle_current_A = m.number_or("idle_current_A", mc.idle_current_A, "ESC current at zero thrust, A");
   if (!(mc.current_A_per_N15 >= 0.0)) issues.error(m.at("current_A_per_N15"), format_number(mc.current_A_per_N15), "must be >= 0");
   if (!(mc.idle_current_A >= 0.0)) issues.error(m.at("idle_current_A"), format_number(mc.idle_current_A), "must be >= 0");
   mc.thrusters.clear();
   mc.servos.clear();
   each(m, "thrusters", issues, [&](Map& e, std::size_t) {
-    ThrusterChannel c;
+    ThrusterChannel c;  // its defaults are the struct's (config/links.hpp)
     read_channel_common(e, v, c.thruster, c.thruster_index, c.channel, c.direction, issues);
-    c.neutral = e.number_or("neutral", 0.0, "signal at zero thrust");
+    c.neutral = e.number_or("neutral", c.neutral, "signal at zero thrust");
     if (!(std::abs(c.neutral) <= 0.2)) issues.error(e.at("neutral"), format_number(c.neutral), "expected -0.2 … 0.2");
     mc.thrusters.push_back(c);
   });
   each(m, "servos", issues, [&](Map& e, std::size_t) {
     ServoChannel c;
     read_channel_common(e, v, c.thruster, c.thruster_index, c.channel, c.direction, issues);
-    c.neutral = e.number_or("neutral", 0.5, "signal at servo angle 0");
-    c.range_rad = e.number_or("range_rad", 2.356, "angle at neutral ± 0.5, rad");
+    c.neutral = e.number_or("neutral", c.neutral, "signal at servo angle 0");
+    c.range_rad = e.number_or("range_rad", c.range_rad, "angle at neutral ± 0.5, rad");
     if (!(c.neutral >= 0.2 && c.neutral <= 0.8)) issues.error(e.at("neutral"), format_number(c.neutral), "expected 0.2 … 0.8");
     if (!(c.range_rad > 0.0 && c.range_rad <= 2 * kPi)) issues.error(e.at("range_rad"), format_number(c.range_rad), "expected 0 < range_rad <= 2 pi");
     if (c.thruster_index >= 0 && v.thrusters[static_cast<std::size_t>(c.thruster_index)].kind != ThrusterKind::articulated)
@@ -232,16 +232,16 @@ LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehic
       }
       check_map(vehicle, c.motor, "motor_controller", issues);
     }
-    c.control_rate_Hz = top.number_or("control_rate_Hz", 0.0, "control rate, Hz (0: the mission's)");
+    c.control_rate_Hz = top.number_or("control_rate_Hz", c.control_rate_Hz, "control rate, Hz (0: the mission's)");
     if (!(c.control_rate_Hz == 0.0 || (c.control_rate_Hz >= 1.0 && c.control_rate_Hz <= 2000.0)))
       issues.error(top.at("control_rate_Hz"), format_number(c.control_rate_Hz), "expected 0 (the mission's) or 1 … 2000 Hz");
-    c.clock = top.string("clock", false, "wall or lockstep").value_or("wall");
+    c.clock = top.string("clock", false, "wall or lockstep").value_or(c.clock);
     if (c.clock != "wall" && c.clock != "lockstep")
       issues.error(top.at("clock"), c.clock, "expected wall or lockstep");
     else if (c.clock == "lockstep" && c.motor.transport != LinkTransport::simulated)
       issues.error(top.at("clock"), c.clock, "lockstep needs motor_controller.transport: simulated");
-    c.watchdog_cycles = top.integer("watchdog_cycles", false, 1, 1000, "cycles without a fresh command").value_or(3);
-    c.realtime_priority = top.integer("realtime_priority", false, 0, 99, "SCHED_FIFO priority (0: off)").value_or(0);
+    c.watchdog_cycles = top.integer("watchdog_cycles", false, 1, 1000, "cycles without a fresh command").value_or(c.watchdog_cycles);
+    c.realtime_priority = top.integer("realtime_priority", false, 0, 99, "SCHED_FIFO priority (0: off)").value_or(c.realtime_priority);
     c.log_rotate_bytes = top.number_or("log_rotate_bytes", c.log_rotate_bytes, "log file size before rotation, bytes");
     if (!(c.log_rotate_bytes >= 4096.0 && c.log_rotate_bytes <= 1e12))
       issues.error(top.at("log_rotate_bytes"), format_number(c.log_rotate_bytes), "expected 4096 … 1e12 bytes");

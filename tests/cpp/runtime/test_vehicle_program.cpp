@@ -135,8 +135,9 @@ TEST(VehicleProgram, ALostLinkIsDetectedWithinHalfASecondAndResumesOnlyOnTheOper
   const ProgramSummary s = hil.run(o);
   ASSERT_EQ(s.link_losses.size(), 1u);
   const LinkLossEvent& e = s.link_losses[0];
-  EXPECT_LE(e.detected_s - e.last_line_s, 0.5 + hil.program->period_s() + 1e-9);
-  EXPECT_LE(e.detected_s, 100.0 + 0.5 + hil.program->period_s() + 1e-9);
+  EXPECT_LE(e.detected_s - e.last_line_s, 0.4 + hil.program->period_s() + 1e-9);
+  EXPECT_LE(e.detected_s - 100.0, 0.5);  // within 0.5 s of the cable being pulled
+  EXPECT_GT(e.detected_s, 100.0);
   EXPECT_NEAR(e.up_again_s, 103.0, 0.2);
   EXPECT_NEAR(e.resumed_s, 108.0, 1e-9);
   // Thrust was held at zero from the detection to the operator's request: ~8 s of cycles.
@@ -158,7 +159,7 @@ TEST(VehicleProgram, ABoardResetIsALossAndTheChannelsAreEnabledAgain) {
   o.requests = {{155.0, "survey"}};
   const ProgramSummary s = hil.run(o);
   ASSERT_EQ(s.link_losses.size(), 1u);
-  EXPECT_LE(s.link_losses[0].detected_s, 150.0 + 0.5 + 0.05 + 1e-9);
+  EXPECT_LE(s.link_losses[0].detected_s - 150.0, 0.5);
   EXPECT_NEAR(s.link_losses[0].up_again_s, 151.0, 0.2);  // 1 s of boot silence
   EXPECT_EQ(hil.board->counts().resets, 1);
   EXPECT_GE(hil.board->counts().pwmi, 12);  // 6 channels at start, 6 again after the reset

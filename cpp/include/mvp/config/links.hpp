@@ -70,8 +70,10 @@ struct MotorLinkConfig {
   int port = 0;         ///< tcp
   std::vector<ThrusterChannel> thrusters;  ///< one per vehicle thruster
   std::vector<ServoChannel> servos;        ///< one per articulated thruster
-  /// No well-formed line from the board for this long: the link is lost, s.
-  double link_timeout_s = 0.5;
+  /// No well-formed line from the board for this long: the link is lost, s. The board reports every
+  /// 100 ms (MULR), so 0.4 s is four missed reports, and a loss is declared within 0.5 s of the
+  /// cable being pulled at control rates down to 10 Hz.
+  double link_timeout_s = 0.4;
   /// How often a lost serial or TCP link is reopened, s.
   double reconnect_interval_s = 1.0;
   /// ESC current per thrust for the thrusters' telemetry: |F| ≈ ((I − idle) / per_N15)^(2/3)
