@@ -24,7 +24,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 DEG = math.pi / 180.0
 
-#: The injected errors (the issue's check) and the goals: parameter -> (truth, goal on |error|).
+#: The injected errors (the calibration check of docs/sensor_calibration.md) and the goals: parameter -> (truth, goal on |error|).
 INJECTED = {"dvl_rpy_rad": (0.5 * DEG, 1.0 * DEG, 2.0 * DEG), "dvl_scale": 0.01, "dvl_time_offset_s": 0.15,
             "gps_lever_arm_m": (0.15, 0.0, 0.0), "depth_offset_m": 0.2}
 

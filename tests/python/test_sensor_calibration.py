@@ -30,7 +30,7 @@ ERRORS = dict(dvl_rpy_rad=(0.5 * DEG, 1.0 * DEG, 2.0 * DEG), dvl_scale=0.01, dvl
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A short calibration run (boxes of 25 m) of ALPHA with the issue's mounting errors."""
+    """A short calibration run (boxes of 25 m) of ALPHA with the check's mounting errors (docs/sensor_calibration.md)."""
     work = tmp_path_factory.mktemp("calrun")
     res, streams = simulate_calibration_run(ALPHA, MountErrors(**ERRORS), seed=1, work_dir=work,
                                             leg_m=25.0, radius_m=8.0, depth_m=3.0)
