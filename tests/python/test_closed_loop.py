@@ -1,5 +1,5 @@
 """Closed loop (controller + allocator + thrust curves + simulator): ALPHA's flight-mode figures
-(issue #4) with numbers, the log, and the step CLI."""
+(docs/control_figures.md) with numbers, the log, and the step CLI."""
 
 from __future__ import annotations
 
