@@ -34,6 +34,7 @@ def test_the_survey_through_the_board_matches_the_simulated_loop(hil_run):
     assert summary["stop_reason"] == "mission complete"
     assert summary["final_state"] == "finished"
     assert summary["link"]["lines"] > 15000 and summary["link"]["bad_checksum"] == 0
+    assert summary["log_dropped"] == 0 and summary["log_rows"] == summary["cycles"]
     hil = vp.survey_figures(SURVEY, out)
     sim = missions.run_mission(SURVEY, nav_seed=0).summary
     assert hil["waypoints_reached"] == sim["waypoints_reached"] == 5
@@ -49,6 +50,8 @@ def test_a_replay_of_the_raw_input_gives_the_same_log(hil_run, tmp_path):
     done = subprocess.run([str(vp.executable()), "--replay", str(out), "--log", str(replay), "--quiet"],
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
+    # On simulated time the log waits for its writer: no row is dropped however fast the replay runs.
+    assert json.loads((replay / "summary.json").read_text())["log_dropped"] == 0
     a = vp.read_log(out)
     b = vp.read_log(replay)
     assert len(a) == len(b) > 6000

@@ -275,6 +275,9 @@ void CycleLogger::write_bytes(int fd, const char* data, std::size_t n) noexcept 
 
 bool CycleLogger::push(const CycleRecord& record) noexcept {
   const std::size_t head = head_.load(std::memory_order_relaxed);
+  // On simulated time nothing is late: wait for the writer rather than lose the row.
+  while (wait_when_full_ && !stop_.load() && head - tail_.load(std::memory_order_acquire) >= kRecords)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (head - tail_.load(std::memory_order_acquire) >= kRecords) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
@@ -287,6 +290,9 @@ bool CycleLogger::push(const CycleRecord& record) noexcept {
 bool CycleLogger::raw(RawKind kind, std::uint32_t cycle, const void* data, std::size_t n) noexcept {
   const std::size_t total = kRawHeader + n;
   const std::size_t head = raw_head_.load(std::memory_order_relaxed);
+  while (wait_when_full_ && !stop_.load() && total <= kRawBytes &&
+         head - raw_tail_.load(std::memory_order_acquire) + total > kRawBytes)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (n > 0xffffffffu || head - raw_tail_.load(std::memory_order_acquire) + total > kRawBytes) {
     raw_dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;

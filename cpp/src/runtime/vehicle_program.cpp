@@ -74,6 +74,7 @@ VehicleProgram::VehicleProgram(const Mission& mission, const Vehicle& vehicle, c
   if (vehicle.thrusters.size() > static_cast<std::size_t>(kMaxLoggedThrusters))
     throw InputError("vehicle.thrusters", std::to_string(vehicle.thrusters.size()),
                      "the vehicle program drives at most " + std::to_string(kMaxLoggedThrusters) + " thrusters");
+  set_logger(logger);
   loop_.reset(mission.simulation.initial_state);
   loop_.set_helm(helm_);
   loop_.set_mission_end(mission.simulation.end_state, mission.simulation.end_after_s);

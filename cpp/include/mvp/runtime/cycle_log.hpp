@@ -105,6 +105,9 @@ class CycleLogger {
   bool push(const CycleRecord& record) noexcept;
   /// Queues a raw record; false (counted) when it does not fit. noexcept, no allocation.
   bool raw(RawKind kind, std::uint32_t cycle, const void* data, std::size_t n) noexcept;
+  /// true: push() and raw() wait for room instead of dropping (a run on simulated time, where no
+  /// cycle can be late; the vehicle program sets it for the lockstep clock). Default false.
+  void set_wait_when_full(bool wait) noexcept { wait_when_full_ = wait; }
   /// Drains both rings, writes and syncs, stops the thread. Idempotent.
   void close() noexcept;
 
@@ -141,6 +144,7 @@ class CycleLogger {
   std::string header_, line_, timing_line_;
   std::thread thread_;
   bool closed_ = false;
+  bool wait_when_full_ = false;
 };
 
 }  // namespace mvp

@@ -93,8 +93,12 @@ class VehicleProgram {
                  ReadingSource* sensors, Clock& clock, CycleLogger* logger = nullptr);
   ~VehicleProgram();
 
-  /// Logs every cycle and the raw input (nullptr: no log). Before run().
-  void set_logger(CycleLogger* logger) noexcept { logger_ = logger; }
+  /// Logs every cycle and the raw input (nullptr: no log). Before run(). On simulated time the
+  /// logger waits for its writer rather than drop a row (CycleLogger::set_wait_when_full).
+  void set_logger(CycleLogger* logger) noexcept {
+    logger_ = logger;
+    if (logger_) logger_->set_wait_when_full(clock_.simulated());
+  }
   /// Replays a raw.bin (read_raw_log) instead of reading the motor link and the sensors. The
   /// clock must be a LockstepClock.
   void set_replay(const std::vector<RawRecord>* records);
