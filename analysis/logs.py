@@ -184,8 +184,9 @@ def _euler_rates_to_body(rpy: np.ndarray, rates: np.ndarray) -> np.ndarray:
     return np.column_stack([p, q, r])
 
 
-def _world_to_body(rpy: np.ndarray, v_world: np.ndarray) -> np.ndarray:
-    """v_b = R(η)ᵀ v_n with R the ZYX rotation body → NED."""
+def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
+    """(n, 3) ZYX roll, pitch, yaw (rad) -> (n, 3, 3) rotation matrices R = Rz Ry Rx (body -> NED)."""
+    rpy = np.atleast_2d(np.asarray(rpy, dtype=float))
     cf, sf = np.cos(rpy[:, 0]), np.sin(rpy[:, 0])
     ct, st = np.cos(rpy[:, 1]), np.sin(rpy[:, 1])
     cp, sp = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
@@ -199,7 +200,12 @@ def _world_to_body(rpy: np.ndarray, v_world: np.ndarray) -> np.ndarray:
     r[:, 2, 0] = -st
     r[:, 2, 1] = ct * sf
     r[:, 2, 2] = ct * cf
-    return np.einsum("nji,nj->ni", r, v_world)
+    return r
+
+
+def _world_to_body(rpy: np.ndarray, v_world: np.ndarray) -> np.ndarray:
+    """v_b = R(η)ᵀ v_n with R the ZYX rotation body → NED."""
+    return np.einsum("nji,nj->ni", rotation_from_rpy(rpy), v_world)
 
 
 # ---- the project's own logs -------------------------------------------------------------------

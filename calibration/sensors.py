@@ -30,6 +30,7 @@ from typing import Any, Optional, Sequence, Union
 import numpy as np
 
 from .. import _core, load_vehicle
+from ..analysis.logs import rotation_from_rpy  # noqa: F401  (the one vectorised ZYX rotation; yaml_io imports it from here)
 
 PathLike = Union[str, Path]
 
@@ -76,25 +77,6 @@ class CalibrationInputError(ValueError):
 
 
 # ---- rotations (vectorised) ---------------------------------------------------------------------
-
-def rotation_from_rpy(rpy: np.ndarray) -> np.ndarray:
-    """(n, 3) ZYX roll, pitch, yaw (rad) -> (n, 3, 3) rotation matrices R = Rz Ry Rx."""
-    rpy = np.atleast_2d(np.asarray(rpy, dtype=float))
-    cf, sf = np.cos(rpy[:, 0]), np.sin(rpy[:, 0])
-    ct, st = np.cos(rpy[:, 1]), np.sin(rpy[:, 1])
-    cp, sp = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
-    r = np.empty((len(rpy), 3, 3))
-    r[:, 0, 0] = cp * ct
-    r[:, 0, 1] = cp * st * sf - sp * cf
-    r[:, 0, 2] = cp * st * cf + sp * sf
-    r[:, 1, 0] = sp * ct
-    r[:, 1, 1] = sp * st * sf + cp * cf
-    r[:, 1, 2] = sp * st * cf - cp * sf
-    r[:, 2, 0] = -st
-    r[:, 2, 1] = ct * sf
-    r[:, 2, 2] = ct * cf
-    return r
-
 
 def rpy_from_rotation(r: np.ndarray) -> np.ndarray:
     """(n, 3, 3) rotation matrices -> (n, 3) ZYX roll, pitch, yaw, rad."""
