@@ -25,7 +25,8 @@ include(GNUInstallDirs)
 
 set(MVP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-# ---- the vehicle core: everything the vehicle runs, up to runtime's VehicleLoop; Eigen, yaml-cpp and GeographicLib only
+# ---- the vehicle core: everything the vehicle runs, up to runtime's VehicleLoop; Eigen, yaml-cpp,
+# GeographicLib and (header-only, at build time) nlohmann-json only
 file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/core/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/config/*.cpp"
@@ -47,7 +48,8 @@ target_include_directories(mvp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(mvp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${MVP_YAML_TARGET} mvp::geographiclib)
+target_link_libraries(mvp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${MVP_YAML_TARGET} mvp::geographiclib
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(mvp_core PRIVATE ${MVP_WARNINGS})
 
 # ---- the simulator: the plant, the simulated sensors and the simulated loop (SimulatedLoop) ----------

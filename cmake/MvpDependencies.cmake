@@ -4,6 +4,9 @@ find_package(MvpYamlCpp REQUIRED)
 set(MVP_YAML_TARGET mvp::yaml_cpp)
 # Geodesy (navigation): part of the vehicle build, so required.
 find_package(MvpGeographicLib REQUIRED)
+# JSON of the vehicle program's byte inputs (DVL reports, operator channel): header-only, so it is
+# needed to build the vehicle core and never by what links it.
+find_package(nlohmann_json 3.10 REQUIRED)
 
 # An optional component is switched off (with a message) when its library is missing, unless
 # MVP_REQUIRE_ALL is ON (as in CI), where a missing library is an error: no test skips silently.

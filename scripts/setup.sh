@@ -7,7 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 APT_PACKAGES=(
   build-essential pkg-config          # compiler, pkg-config (Ipopt, GeographicLib)
-  libeigen3-dev libyaml-cpp-dev libgeographiclib-dev   # the vehicle build
+  libeigen3-dev libyaml-cpp-dev libgeographiclib-dev nlohmann-json3-dev   # the vehicle build
   libceres-dev                         # calibration and tuning tools (identification)
   libnlopt-cxx-dev                     # tuning tools (PID auto-tuning)
   coinor-libipopt-dev                  # offline allocation reference

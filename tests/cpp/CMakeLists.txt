@@ -5,7 +5,9 @@ file(GLOB_RECURSE MVP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
      "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 file(GLOB MVP_TEST_SUPPORT CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
 add_executable(mvp_tests ${MVP_TEST_SOURCES} ${MVP_TEST_SUPPORT})
-target_include_directories(mvp_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# The vehicle core's private headers (cpp/src) too: its JSON parser is tested on its own.
+target_include_directories(mvp_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/cpp/src/runtime")
+target_link_libraries(mvp_tests PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(mvp_tests PRIVATE mvp_core mvp_simulation mvp::geographiclib GTest::gtest_main)
 if(TARGET mvp_calibration)
   target_link_libraries(mvp_tests PRIVATE mvp_calibration)
