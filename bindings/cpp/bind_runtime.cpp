@@ -353,6 +353,7 @@ end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, st
               one["thruster"] = c.vehicle().thrusters[static_cast<std::size_t>(f.thruster)].name;
               one["time_s"] = f.time_s;
               one["how"] = f.reported ? "reported" : "detected";
+              one["evidence"] = f.reported ? "reported" : f.runaway ? "gives far more than asked" : "gives far less than asked";
               failed.append(one);
             }
             d["thruster_failures"] = failed;
@@ -361,6 +362,6 @@ end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, st
             return d;
           },
           "The vehicle loop's health: trip (the watchdog check that moved the helm to its fail state, "
-          "or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported}], and "
+          "or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported, evidence}], and "
           "thrust_stopped (why all thrust was stopped after a failure, or None) with its time.");
 }

@@ -180,6 +180,11 @@ void copy_file(const std::string& from, const std::string& to) {
   if (!out) throw IoError(to, std::strerror(errno), "a file the log can be written to");
 }
 
+const char* failure_evidence(const ThrusterFailure& f) {
+  if (f.reported) return "reported";
+  return f.runaway ? "gives far more than asked" : "gives far less than asked";
+}
+
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
   std::ostringstream s;
@@ -235,7 +240,8 @@ std::string summary_json(const ProgramSummary& s, double rate_Hz, bool simulated
   j << "],\n  \"thruster_failures\": [";
   for (std::size_t i = 0; i < s.thruster_failures.size(); ++i)
     j << (i ? ", " : "") << "{\"thruster\": " << s.thruster_failures[i].thruster << ", \"time_s\": "
-      << json_number(s.thruster_failures[i].time_s) << "}";
+      << json_number(s.thruster_failures[i].time_s)
+      << ", \"evidence\": \"" << failure_evidence(s.thruster_failures[i]) << "\"}";
   j << "],\n  \"zero_thrust_cycles\": " << s.zero_thrust_cycles << ",\n  \"log_rows\": " << s.log_rows
     << ",\n  \"log_dropped\": " << s.log_dropped << ",\n  \"raw_dropped\": " << s.raw_dropped << "\n}\n";
   return j.str();
@@ -262,7 +268,8 @@ void print_summary(const ProgramSummary& s, double rate_Hz, bool simulated_clock
     std::printf("  link lost: last line %.2f s, detected %.2f s (after %.2f s); back %.2f s; resumed %.2f s\n", e.last_line_s,
                 e.detected_s, e.detected_s - e.last_line_s, e.up_again_s, e.resumed_s);
   for (double t : s.watchdog_trips) std::printf("  host watchdog zeroed thrust at %.2f s\n", t);
-  for (const ThrusterFailure& f : s.thruster_failures) std::printf("  thruster %d declared failed at %.2f s\n", f.thruster, f.time_s);
+  for (const ThrusterFailure& f : s.thruster_failures)
+    std::printf("  thruster %d declared failed at %.2f s (%s)\n", f.thruster, f.time_s, failure_evidence(f));
   if (!s.health_trip.empty()) std::printf("  helm watchdog: %s\n", s.health_trip.c_str());
   if (s.log_dropped || s.raw_dropped) std::printf("  log: %ld rows and %ld raw records dropped (disk too slow)\n", s.log_dropped, s.raw_dropped);
 }

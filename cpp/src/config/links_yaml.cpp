@@ -83,6 +83,10 @@ void read_faults(Map& motor, SimulatedBoardFaults& f, Issues& issues) {
     s.channel = m.integer("channel", true, 0, kMotorBoardChannels - 1, "board channel").value_or(0);
     s.from_s = m.number("from_s", true, "when the output freezes, s").value_or(0.0);
     if (!(s.from_s >= 0.0)) issues.error(m.at("from_s"), format_number(s.from_s), "must be >= 0");
+    if (m.has("signal")) {
+      s.signal = m.number("signal", true, "the signal the output sticks at, -1 ... 1").value_or(0.0);
+      if (!(std::abs(s.signal) <= 1.0)) issues.error(m.at("signal"), format_number(s.signal), "must be in [-1, 1]");
+    }
     f.stuck_channels.push_back(s);
   });
   each(all, "corrupt", issues, [&](Map& m, std::size_t) {

@@ -250,8 +250,12 @@ void SimulatedBoard::physics_step(double t) noexcept {
     reader_.reset();
     apply_pulses();
   }
-  for (const auto& s : wiring_.faults.stuck_channels)
-    if (t >= s.from_s - 1e-9) stuck_[static_cast<std::size_t>(s.channel)] = true;
+  for (const auto& s : wiring_.faults.stuck_channels) {
+    const auto c = static_cast<std::size_t>(s.channel);
+    if (stuck_[c] || t < s.from_s - 1e-9) continue;
+    stuck_[c] = true;
+    if (std::isfinite(s.signal)) output_[c] = s.signal;
+  }
   if (t >= next_slew_s_ - 1e-9) {
     next_slew_s_ += mcu::kSlewInterval_s;
     const double follow = mcu::kSlewThreshold_per_s * mcu::kSlewInterval_s;

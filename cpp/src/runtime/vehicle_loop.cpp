@@ -41,6 +41,7 @@ VehicleLoop::VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings)
   if (settings_.navigation) start_filter();
   const auto n = static_cast<std::size_t>(vehicle.thrusters.size());
   suspect_since_s_ = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), kNaN);
+  recent_ask_N_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
   declared_failed_.assign(n, 0);
   failures_.reserve(n);
   stopped_ = allocator_.last();  // sizes its vectors once
@@ -50,6 +51,9 @@ VehicleLoop::VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings)
                      format_number(settings_.thruster_fault_min_force_N) + ", " + format_number(settings_.thruster_fault_ratio) +
                          ", " + format_number(settings_.thruster_fault_s),
                      "min_force_N > 0, 0 < ratio < 1, time >= 0 and finite");
+  }
+  if (!(settings_.thruster_runaway_ratio >= 1.0 && std::isfinite(settings_.thruster_runaway_ratio))) {
+    throw InputError("thruster_runaway_ratio", format_number(settings_.thruster_runaway_ratio), "must be >= 1 and finite");
   }
 }
 
@@ -82,13 +86,21 @@ void VehicleLoop::set_thruster_health(int j, bool healthy, double time_s) noexce
 void VehicleLoop::report_thrust(const Eigen::VectorXd& forces_N, double time_s) noexcept {
   if (forces_N.size() != suspect_since_s_.size() || !out_.allocation) return;
   const Eigen::VectorXd& asked = out_.allocation->forces_N;
+  const double since_s = std::isnan(last_thrust_report_s_) ? 0.0 : std::max(0.0, time_s - last_thrust_report_s_);
+  last_thrust_report_s_ = time_s;
+  const double decay = std::exp(-since_s / std::max(settings_.thruster_fault_s, 1e-3));
   for (Eigen::Index j = 0; j < forces_N.size(); ++j) {
     const auto k = static_cast<std::size_t>(j);
-    if (declared_failed_[k]) continue;
     const double want = std::abs(asked[j]);
+    recent_ask_N_[j] = std::isfinite(want) ? std::max(want, recent_ask_N_[j] * decay) : recent_ask_N_[j];
+    if (declared_failed_[k]) continue;
+    const double given = std::abs(forces_N[j]);
     const bool short_of_it = want >= settings_.thruster_fault_min_force_N &&
-                             !(std::abs(forces_N[j]) >= settings_.thruster_fault_ratio * want);
-    if (!short_of_it) {
+                             !(given >= settings_.thruster_fault_ratio * want);
+    // NaN telemetry is "short of it" above and never a runaway here.
+    const bool runs_away =
+        given > settings_.thruster_runaway_ratio * recent_ask_N_[j] + settings_.thruster_fault_min_force_N;
+    if (!short_of_it && !runs_away) {
       suspect_since_s_[j] = kNaN;
     } else if (std::isnan(suspect_since_s_[j])) {
       suspect_since_s_[j] = time_s;
@@ -96,7 +108,7 @@ void VehicleLoop::report_thrust(const Eigen::VectorXd& forces_N, double time_s) 
       declared_failed_[k] = 1;
       allocator_.set_failed(static_cast<int>(j), true);
       if (failures_.size() < failures_.capacity())
-        failures_.push_back(ThrusterFailure{static_cast<int>(j), time_s, false});
+        failures_.push_back(ThrusterFailure{static_cast<int>(j), time_s, false, runs_away && !short_of_it});
     }
   }
 }
@@ -131,6 +143,8 @@ void VehicleLoop::reset(const Vector12& state, const Eigen::VectorXd& servo_angl
     declared_failed_[j] = 0;
   }
   suspect_since_s_.setConstant(kNaN);
+  recent_ask_N_.setZero();
+  last_thrust_report_s_ = kNaN;
   failures_.clear();
   stopped_reason_ = nullptr;
   stopped_time_s_ = kNaN;

@@ -125,6 +125,85 @@ TEST(VehicleLoop, RequestsAndMissionEnd) {
   EXPECT_THROW(check_events(vehicle, {bad}), InputError);
 }
 
+TEST(VehicleLoop, AThrusterStuckAtAnOldCommandIsDeclaredFailedButOneSlewingDownIsNot) {
+  const Vehicle vehicle = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  VehicleLoop loop(vehicle);  // 20 Hz; fault time 0.5 s, runaway ratio 1.5, min force 1 N
+  const VehicleLoopSettings& ls = loop.settings();
+  Vector12 state = Vector12::Zero();
+  state[index(Dof::z)] = 2.0;
+  LoopEvent dive;  // hold 3 m while at 2 m: the heave thrusters push hard
+  dive.mode = 0;
+  dive.dofs = vehicle.control_modes[0].dofs;
+  dive.setpoint = state;
+  dive.setpoint[index(Dof::z)] = 3.0;
+  LoopEvent there = dive;  // then the vehicle is where it should be: the asks fall
+  there.setpoint[index(Dof::z)] = 2.0;
+  const double dt = loop.period_s();
+  int k = 0;
+  // Flies 1 s of the dive with healthy telemetry, then switches to `there`; returns the strongest
+  // thruster and its ask then.
+  auto dive_then_arrive = [&](int& strongest, double& ask) {
+    loop.reset(state);
+    loop.apply(dive);
+    for (int i = 0; i < 20; ++i, ++k) {
+      const CycleOutput& out = loop.step(k * dt, state);
+      out.allocation->forces_N.cwiseAbs().maxCoeff(&strongest);
+      ask = out.allocation->forces_N[strongest];
+      loop.report_thrust(out.allocation->forces_N, (k + 1) * dt);
+    }
+    loop.apply(there);
+  };
+  int strongest = -1;
+  double big = 0.0;
+  dive_then_arrive(strongest, big);
+  ASSERT_GE(std::abs(big), 10.0);
+  // A healthy but slow thruster slewing down from the big ask over 0.8 s (longer than the fault
+  // time: a check without memory of the ask would flag it) is never suspected.
+  double smallest_ask = kInf;
+  for (int i = 0; i < 40; ++i, ++k) {
+    const CycleOutput& out = loop.step(k * dt, state);
+    Eigen::VectorXd telemetry = out.allocation->forces_N;
+    const double slewing = std::abs(big) * std::max(0.0, 1.0 - (i + 1) * dt / 0.8);
+    smallest_ask = std::min(smallest_ask, std::abs(telemetry[strongest]));
+    telemetry[strongest] = std::copysign(std::max(std::abs(telemetry[strongest]), slewing), big);
+    loop.report_thrust(telemetry, (k + 1) * dt);
+  }
+  EXPECT_TRUE(loop.thruster_failures().empty());
+  // The asks did fall far enough for a stuck thruster to stand out.
+  ASSERT_LT(ls.thruster_runaway_ratio * smallest_ask + ls.thruster_fault_min_force_N, std::abs(big));
+  // The same thruster stuck at the big ask: the remembered ask decays from |big| with τ = 0.5 s
+  // until the thruster gives more than 1.5 times it plus 1 N, at t* = 0.5 ln(1.5 |big| / (|big| − 1))
+  // (while the asks stay below it), and 0.5 s later the thruster is declared failed.
+  dive_then_arrive(strongest, big);
+  const double stuck_from = k * dt;
+  double declared = -1.0;
+  for (int i = 0; i < 80 && declared < 0.0; ++i, ++k) {
+    const CycleOutput& out = loop.step(k * dt, state);
+    Eigen::VectorXd telemetry = out.allocation->forces_N;
+    telemetry[strongest] = big;
+    loop.report_thrust(telemetry, (k + 1) * dt);
+    if (!loop.thruster_failures().empty()) declared = (k + 1) * dt;
+  }
+  ASSERT_EQ(loop.thruster_failures().size(), 1u);
+  EXPECT_EQ(loop.thruster_failures()[0].thruster, strongest);
+  EXPECT_TRUE(loop.thruster_failures()[0].runaway);
+  EXPECT_FALSE(loop.thruster_failures()[0].reported);
+  const double t_star = ls.thruster_fault_s *
+      std::log(ls.thruster_runaway_ratio * std::abs(big) / (std::abs(big) - ls.thruster_fault_min_force_N));
+  EXPECT_GE(declared - stuck_from, t_star + ls.thruster_fault_s - 1e-9);
+  EXPECT_LE(declared - stuck_from, t_star + ls.thruster_fault_s + 2 * dt);
+  EXPECT_TRUE(loop.allocator().failed(strongest));
+  // And a runaway ratio below 1 is refused, naming the field.
+  VehicleLoopSettings bad;
+  bad.thruster_runaway_ratio = 0.5;
+  try {
+    VehicleLoop refused(vehicle, bad);
+    FAIL() << "accepted a runaway ratio of 0.5";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.issue().path, "thruster_runaway_ratio");
+  }
+}
+
 TEST(VehicleLoop, ThrusterTelemetryDeclaresAFailureAfterItsTimeAndTheAllocatorDropsIt) {
   const Vehicle vehicle = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
   VehicleLoop loop(vehicle);  // 20 Hz, fault time 0.5 s

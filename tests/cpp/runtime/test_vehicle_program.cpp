@@ -181,14 +181,30 @@ TEST(VehicleProgram, CorruptLinesAreRejectedAndCountedWithoutHarm) {
   EXPECT_EQ(hil.waypoints_reached(), Hil::kWaypoints);
 }
 
-TEST(VehicleProgram, AStuckChannelNeitherCrashesNorStallsTheLoop) {
-  // stern_port's ESC (channel 2 in the default map) freezes at 120 s mid-survey.
+TEST(VehicleProgram, AChannelFrozenAtItsValueNeitherCrashesNorStallsTheLoop) {
+  // stern_port's ESC (channel 2 in the default map) freezes at 120 s mid-survey, at the under 2 N
+  // it gives while cruising: too little to tell from its current, and too little to matter.
   Hil hil("  faults:\n    stuck_channels: [{channel: 2, from_s: 120.0}]\n");
   const ProgramSummary s = hil.run();
   EXPECT_TRUE(s.stop_reason == "mission complete" || s.final_state == "surface") << s.stop_reason;
   EXPECT_EQ(s.skipped_cycles, 0);
   EXPECT_GT(s.cycles, static_cast<long>(120.0 / 0.05));
   EXPECT_EQ(s.link.rejected(), 0);
+}
+
+TEST(VehicleProgram, AnEscLatchedOnAWrongCommandIsDeclaredFailedFromItsCurrent) {
+  // stern_port's ESC sticks at signal 0.3 (about 40 % of its thrust) at 120 s while it is asked for
+  // under 2 N: its reported current gives it away within the fault time and a report or two.
+  Hil hil("  faults:\n    stuck_channels: [{channel: 2, from_s: 120.0, signal: 0.3}]\n");
+  const ProgramSummary s = hil.run();
+  EXPECT_EQ(s.skipped_cycles, 0);
+  EXPECT_EQ(s.link.rejected(), 0);
+  ASSERT_EQ(s.thruster_failures.size(), 1u);
+  EXPECT_EQ(s.thruster_failures[0].thruster, 2);
+  EXPECT_FALSE(s.thruster_failures[0].reported);
+  EXPECT_TRUE(s.thruster_failures[0].runaway);
+  EXPECT_GT(s.thruster_failures[0].time_s, 120.5);
+  EXPECT_LT(s.thruster_failures[0].time_s, 121.0);
 }
 
 TEST(VehicleProgram, TheHostWatchdogZeroesThrustWhenTheLoopStalls) {
@@ -323,6 +339,8 @@ TEST(Links, TheLoaderIsStrictAndNamesTheField) {
   EXPECT_NE(error("motor_controller:\n  transport: serial\n  device: /dev/x\n  faults: {board_resets: [1]}\n")
                 .find("faults are injected by the simulated board only"), std::string::npos);
   EXPECT_NE(error("watchdog_cycles: 1e308\n").find("watchdog_cycles = 1e+308"), std::string::npos);
+  const std::string stuck = error("motor_controller:\n  faults: {stuck_channels: [{channel: 2, from_s: 1, signal: 1.5}]}\n");
+  EXPECT_NE(stuck.find("stuck_channels[0].signal = 1.5: must be in [-1, 1]"), std::string::npos) << stuck;
   // The example files load.
   EXPECT_EQ(load_links(kDir + "/links.yaml", v).motor.thrusters[3].direction, -1.0);
   EXPECT_EQ(load_links(kDir + "/links_simulated.yaml", v).clock, "lockstep");

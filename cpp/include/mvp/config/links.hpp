@@ -49,7 +49,8 @@ struct SimulatedBoardFaults {
   std::vector<double> board_resets;  ///< the board restarts: channels off, 1 s silent, then reports
   struct Stuck {
     int channel = 0;
-    double from_s = 0.0;  ///< the channel's output freezes at its value then
+    double from_s = 0.0;  ///< the channel's output freezes then …
+    double signal = kNaN;  ///< … at this signal (an ESC latched on a wrong command); NaN: where it was
   };
   std::vector<Stuck> stuck_channels;
   /// Corrupt bytes in the board's output: every `every_s` inside the window one of each kind in

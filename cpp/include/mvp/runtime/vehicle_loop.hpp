@@ -21,7 +21,11 @@
 // Vehicle health. The thrusters' telemetry (report_thrust: the force each one gives, as its ESC
 // reports it) is compared with what the allocator asked for: a thruster asked for at least
 // thruster_fault_min_force_N that gives less than thruster_fault_ratio of it for thruster_fault_s is
-// declared failed, and the allocator stops using it (Allocator::set_failed); a failure reported
+// declared failed, and so is one that runs away: it gives more than thruster_runaway_ratio times
+// what it was asked for lately plus thruster_fault_min_force_N for thruster_fault_s, as an ESC stuck
+// at an old command does ("lately": the largest ask, decaying with time constant thruster_fault_s,
+// so that a healthy thruster slewing down after a large ask is not suspected). The allocator stops
+// using a failed thruster (Allocator::set_failed); a failure reported
 // directly (set_thruster_health) does the same at once. With the helm's watchdog on (a mission's
 // `health:` block, guidance/health.hpp), each cycle checks the vehicle's health before the helm
 // steps, and a tripped check moves the helm to its fail state with the check as the reason. When a
@@ -67,9 +71,11 @@ struct VehicleLoopSettings {
   GeodeticPosition datum{55.7, 12.6, 0.0};  ///< WGS84 origin of the local NED frame
   /// Thruster failure detection from telemetry (report_thrust): a thruster asked for at least
   /// thruster_fault_min_force_N that gives less than thruster_fault_ratio of it for
-  /// thruster_fault_s is declared failed.
+  /// thruster_fault_s is declared failed; so is one giving more than thruster_runaway_ratio times
+  /// its recent largest ask plus thruster_fault_min_force_N for thruster_fault_s.
   double thruster_fault_min_force_N = 1.0;
   double thruster_fault_ratio = 0.1;
+  double thruster_runaway_ratio = 1.5;
   double thruster_fault_s = 0.5;
 };
 
@@ -127,6 +133,7 @@ struct ThrusterFailure {
   int thruster = -1;
   double time_s = 0.0;  ///< when it was declared failed
   bool reported = false;  ///< set_thruster_health (true) or detected from telemetry (false)
+  bool runaway = false;   ///< detected giving far more than asked (false: far less, or reported)
 };
 
 class VehicleLoop {
@@ -222,7 +229,9 @@ class VehicleLoop {
   HealthWatchdog watchdog_;
   const char* health_trip_ = nullptr;
   double health_trip_time_s_ = kNaN;
-  Eigen::VectorXd suspect_since_s_;        ///< per thruster: since when it under-delivers (NaN: not)
+  Eigen::VectorXd suspect_since_s_;        ///< per thruster: since when it under- or over-delivers (NaN: not)
+  Eigen::VectorXd recent_ask_N_;           ///< per thruster: largest |ask|, decaying (τ = thruster_fault_s)
+  double last_thrust_report_s_ = kNaN;
   std::vector<char> declared_failed_;
   std::vector<ThrusterFailure> failures_;  ///< capacity: one per thruster
   AllocationResult stopped_;               ///< the output while thrust is stopped (sized at construction)
