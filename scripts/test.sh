@@ -17,7 +17,9 @@ fi
 # --no-tests=error: a C++ stage that finds no test is a failure, not a pass.
 "$CTEST" --test-dir "$MVP_BUILD_DIR" --output-on-failure --no-tests=error -j2 || status=1
 echo "== Python tests (pytest)"
-"$PY" -m pytest tests/python -q -p no:cacheprovider
+# On every core (pytest-xdist; MVP_TEST_WORKERS=0 runs them in this process), one test file per
+# worker so that a file's module fixtures are computed once.
+"$PY" -m pytest tests/python -q -p no:cacheprovider -n "${MVP_TEST_WORKERS:-auto}" --dist loadfile
 rc=$?
 # pytest exits 5 when it collected nothing: that is a failure here, not a pass.
 [ $rc -eq 0 ] || status=1

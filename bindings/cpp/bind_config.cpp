@@ -187,6 +187,10 @@ at the CG, SI units. `warnings` lists suspicious but legal values (`path = value
         "The bytes of a config file: only a regular file (not a device, pipe or folder) of at most "
         "MAX_CONFIG_FILE_BYTES. Raises ConfigError (path `file`) otherwise, never echoing content.");
   m.attr("MAX_CONFIG_FILE_BYTES") = kMaxConfigFileBytes;
+  // The loops' and the plant's defaults (one place: config/vehicle.hpp).
+  m.attr("DEFAULT_CONTROL_RATE_HZ") = kDefaultControlRate_Hz;
+  m.attr("DEFAULT_PHYSICS_RATE_HZ") = kDefaultPhysicsRate_Hz;
+  m.attr("DEFAULT_THRUSTER_TIME_CONSTANT_S") = kDefaultThrusterTimeConstant_s;
   m.def("load_vehicle_string", &load_vehicle_from_string, py::arg("text"),
         py::arg("source") = "<string>", "Load a vehicle from YAML text.");
   m.def("save_vehicle",

@@ -143,6 +143,10 @@ py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
 }  // namespace
 
 void bind_runtime(py::module_& m) {
+  // The keyword defaults are those of the settings structs, so that they live in one place.
+  const SimulatedLoopSettings d{};
+  const SimulatedNavigationSettings& dn = d.navigation;
+  const auto tuple3 = [](const Vector3& v) { return py::make_tuple(v[0], v[1], v[2]); };
   py::class_<SimulatedLoop>(m, "SimulatedLoop", R"doc(
 The vehicle loop against the simulator, in C++: the vehicle's GNC loop (navigation → helm →
 controller → allocator, runtime/vehicle_loop.hpp) fed by the simulated plant and sensors, at
@@ -190,20 +194,24 @@ mvp_gnc.missions for the Python face.
              s.loop.seabed_depth_m = seabed_depth_m;
              return std::make_unique<SimulatedLoop>(v, s);
            }),
-           py::arg("vehicle"), py::arg("control_rate_Hz") = 20.0, py::arg("physics_rate_Hz") = 1000.0,
-           py::arg("thruster_time_constant_s") = 0.05,
-           py::arg("current_ned_m_s") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("restoring_feedforward") = true, py::arg("seabed_depth_m") = kInf,
-           py::arg("navigation") = "truth", py::arg("nav_seed") = 0,
-           py::arg("nav_initialisation") = "truth", py::arg("imu_preset") = "",
-           py::arg("dvl_preset") = "", py::arg("ahrs_preset") = "",
-           py::arg("initial_position_std_m") = py::make_tuple(0.5, 0.5, 0.1),
-           py::arg("initial_velocity_std_m_s") = py::make_tuple(0.05, 0.05, 0.05),
-           py::arg("initial_attitude_std_rad") = py::make_tuple(0.005, 0.005, 0.01),
-           py::arg("nav_seafloor_depth_m") = 30.0, py::arg("sensor_constant_errors") = true,
-           py::arg("faults") = MissionFaults{}, py::arg("plant_mass_scale") = 1.0,
-           py::arg("plant_damping_scale") = 1.0, py::arg("mount_errors") = MountErrors{},
-           py::arg("record_readings") = false,
+           py::arg("vehicle"), py::arg("control_rate_Hz") = d.loop.control_rate_Hz,
+           py::arg("physics_rate_Hz") = d.physics_rate_Hz,
+           py::arg("thruster_time_constant_s") = d.thruster_time_constant_s,
+           py::arg("current_ned_m_s") = tuple3(d.current_ned_m_s),
+           py::arg("restoring_feedforward") = d.loop.controller.restoring_feedforward,
+           py::arg("seabed_depth_m") = d.loop.seabed_depth_m,
+           py::arg("navigation") = d.loop.navigation ? "ekf" : "truth", py::arg("nav_seed") = dn.seed,
+           py::arg("nav_initialisation") =
+               dn.initialisation == SimulatedNavigationSettings::Initialisation::gps ? "gps" : "truth", py::arg("imu_preset") = dn.imu_preset,
+           py::arg("dvl_preset") = dn.dvl_preset, py::arg("ahrs_preset") = dn.ahrs_preset,
+           py::arg("initial_position_std_m") = tuple3(dn.initial_position_std_m),
+           py::arg("initial_velocity_std_m_s") = tuple3(dn.initial_velocity_std_m_s),
+           py::arg("initial_attitude_std_rad") = tuple3(dn.initial_attitude_std_rad),
+           py::arg("nav_seafloor_depth_m") = dn.seafloor_depth_m,
+           py::arg("sensor_constant_errors") = dn.sensor_constant_errors,
+           py::arg("faults") = MissionFaults{}, py::arg("plant_mass_scale") = d.plant_mass_scale,
+           py::arg("plant_damping_scale") = d.plant_damping_scale, py::arg("mount_errors") = MountErrors{},
+           py::arg("record_readings") = d.record_readings,
            R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
 estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
 nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,

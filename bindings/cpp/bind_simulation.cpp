@@ -49,7 +49,7 @@ void bind_simulation(py::module_& m) {
              s.seed = seed;
              return s;
            }),
-           py::arg("dt") = 0.001, py::arg("thruster_time_constant") = 0.05,
+           py::arg("dt") = SimulatorSettings{}.dt_s, py::arg("thruster_time_constant") = SimulatorSettings{}.thruster_time_constant_s,
            py::arg("current") = py::make_tuple(0.0, 0.0, 0.0), py::arg("seed") = 0)
       .def_readwrite("dt_s", &SimulatorSettings::dt_s, "RK4 step, s (> 0).")
       .def_readwrite("thruster_time_constant_s", &SimulatorSettings::thruster_time_constant_s,
@@ -87,8 +87,6 @@ ocean current, weight at the CG and buoyancy at the CB scaled by the hull's subm
 surface; thrusters with a first-order lag on the thrust-curve force, rate- and angle-limited servos,
 failure injection; fixed-step RK4. World NED, body FRD about the CG, SI units, radians. The equations
 are in cpp/include/mvp/simulation/simulator.hpp.
-
-Simulator(vehicle, dt=0.001, thruster_time_constant=0.05, current=(0, 0, 0), seed=0)
 )doc")
       .def(py::init([](const Vehicle& v, double dt, double thruster_time_constant,
                        const py::object& current, std::uint64_t seed) {
@@ -99,7 +97,7 @@ Simulator(vehicle, dt=0.001, thruster_time_constant=0.05, current=(0, 0, 0), see
              s.seed = seed;
              return new PySimulator(v, s);
            }),
-           py::arg("vehicle"), py::arg("dt") = 0.001, py::arg("thruster_time_constant") = 0.05,
+           py::arg("vehicle"), py::arg("dt") = SimulatorSettings{}.dt_s, py::arg("thruster_time_constant") = SimulatorSettings{}.thruster_time_constant_s,
            py::arg("current") = py::make_tuple(0.0, 0.0, 0.0), py::arg("seed") = 0)
       .def(py::init([](const Vehicle& v, const SimulatorSettings& s) { return new PySimulator(v, s); }),
            py::arg("vehicle"), py::arg("settings"))

@@ -245,7 +245,7 @@ termination, start ("config" or "simc"), history (objective per evaluation).
       [](const Vehicle& v, const std::string& mode, const std::vector<TuningStep>& steps,
          double rate, double lag) { return gains_array(simc_gains(v, mode, steps, rate, lag)); },
       py::arg("vehicle"), py::arg("mode"), py::arg("steps") = std::vector<TuningStep>{},
-      py::arg("control_rate_Hz") = 20.0, py::arg("thruster_time_constant_s") = 0.05,
+      py::arg("control_rate_Hz") = kDefaultControlRate_Hz, py::arg("thruster_time_constant_s") = kDefaultThrusterTimeConstant_s,
       "SIMC (Skogestad 2003) p, i, d per DOF of the mode on a first-order-plus-delay fit of the "
       "model: shape (n_dofs, 3).");
   m.def("gains_array", &gains_array, py::arg("mode"),

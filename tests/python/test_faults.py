@@ -77,6 +77,7 @@ def test_sway_bow_failure_is_detected_and_the_helm_reaches_its_fail_state(sway_b
     s = res.summary
     failures = s["health"]["thruster_failures"]
     assert [f["thruster"] for f in failures] == ["sway_bow"]
+    assert failures[0]["how"] == "detected" and failures[0]["evidence"] == "gives far less than asked"
     detected = failures[0]["time_s"]
     assert 100.0 < detected <= 102.0, detected                 # within 2 s of the failure
     assert s["health"]["trip"] == "thruster failure"

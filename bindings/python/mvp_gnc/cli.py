@@ -138,8 +138,10 @@ def _register_step(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step", required=True, type=float, metavar="VALUE", help="step size (SI, rad)")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
-    p.add_argument("--control-rate", type=float, default=20.0, help="control rate, Hz (default 20)")
-    p.add_argument("--physics-rate", type=float, default=1000.0, help="physics rate, Hz (default 1000)")
+    p.add_argument("--control-rate", type=float, default=_core.DEFAULT_CONTROL_RATE_HZ,
+                   help="control rate, Hz (default %(default)g)")
+    p.add_argument("--physics-rate", type=float, default=_core.DEFAULT_PHYSICS_RATE_HZ,
+                   help="physics rate, Hz (default %(default)g)")
     p.add_argument("--current", default="", help="ocean current north,east,down in m/s")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_step)
@@ -263,7 +265,8 @@ def mission_summary_text(s: dict) -> str:
                  f"{figure(s['real_time_factor'], digits=2)}x real time")
     health = s.get("health") or {}
     for f in health.get("thruster_failures", []):
-        lines.append(f"  thruster {f['thruster']} failed ({f['how']} at {figure(f['time_s'], 's')})")
+        why = f" ({f['evidence']})" if f.get("evidence") and f["how"] != "reported" else ""
+        lines.append(f"  thruster {f['thruster']} failed ({f['how']} at {figure(f['time_s'], 's')}){why}")
     if health.get("trip"):
         lines.append(f"  health watchdog: {health['trip']} at {figure(health['trip_time_s'], 's')} "
                      f"-> fail state")

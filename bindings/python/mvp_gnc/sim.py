@@ -20,7 +20,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ._core import DOF_NAMES, SimulatedLoop, Status, Vehicle, parse_dof
+from ._core import (DEFAULT_CONTROL_RATE_HZ, DEFAULT_PHYSICS_RATE_HZ, DEFAULT_THRUSTER_TIME_CONSTANT_S,
+                    DOF_NAMES, SimulatedLoop, Status, Vehicle, parse_dof)
 from .metrics import step_metrics
 
 _STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
@@ -141,9 +142,9 @@ def read_log(path: str | Path) -> "Any":
 
 def run(vehicle: Vehicle, duration_s: float, *, events: Sequence[Event] = (),
         initial_state: Sequence[float] | None = None, mode: str | None = None,
-        control_rate_Hz: float = 20.0, physics_rate_Hz: float = 1000.0,
+        control_rate_Hz: float = DEFAULT_CONTROL_RATE_HZ, physics_rate_Hz: float = DEFAULT_PHYSICS_RATE_HZ,
         current_ned_m_s: Sequence[float] = (0.0, 0.0, 0.0),
-        thruster_time_constant_s: float = 0.05, restoring_feedforward: bool = True,
+        thruster_time_constant_s: float = DEFAULT_THRUSTER_TIME_CONSTANT_S, restoring_feedforward: bool = True,
         navigation: str = "truth", nav_seed: int = 0, seabed_depth_m: float = float("inf"),
         **nav_options: Any) -> SimLog:
     """Runs the closed loop for ``duration_s`` and returns its log.

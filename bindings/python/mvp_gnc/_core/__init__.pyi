@@ -12,7 +12,7 @@ from . import calibration
 from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -1594,8 +1594,6 @@ class Simulator:
     surface; thrusters with a first-order lag on the thrust-curve force, rate- and angle-limited servos,
     failure injection; fixed-step RK4. World NED, body FRD about the CG, SI units, radians. The equations
     are in cpp/include/mvp/simulation/simulator.hpp.
-    
-    Simulator(vehicle, dt=0.001, thruster_time_constant=0.05, current=(0, 0, 0), seed=0)
     """
     @typing.overload
     def __init__(self, vehicle: Vehicle, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: typing.Any = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
@@ -2771,7 +2769,7 @@ class SimulatedLoop:
     @property
     def health(self) -> dict:
         """
-        The vehicle loop's health: trip (the watchdog check that moved the helm to its fail state, or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported}], and thrust_stopped (why all thrust was stopped after a failure, or None) with its time.
+        The vehicle loop's health: trip (the watchdog check that moved the helm to its fail state, or None), trip_time_s (None without a trip), thruster_failures [{thruster, time_s, how: detected|reported, evidence}], and thrust_stopped (why all thrust was stopped after a failure, or None) with its time.
         """
     @property
     def helm(self) -> Helm:
@@ -2976,6 +2974,9 @@ def wrap_angle(angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -
     """
     Angle(s) in rad wrapped to (-π, π].
     """
+DEFAULT_CONTROL_RATE_HZ: float = 20.0
+DEFAULT_PHYSICS_RATE_HZ: float = 1000.0
+DEFAULT_THRUSTER_TIME_CONSTANT_S: float = 0.05
 DOF_NAMES: tuple = ('x', 'y', 'z', 'roll', 'pitch', 'yaw', 'u', 'v', 'w', 'p', 'q', 'r')
 HAVE_CALIBRATION: bool = True
 HAVE_IMAGING: bool = True

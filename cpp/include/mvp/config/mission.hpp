@@ -86,9 +86,9 @@ struct MountErrors {
 /// How the simulator runs the mission (`simulation:` block; every key optional).
 struct MissionSimulation {
   double duration_s = 600.0;      ///< simulated time, s (the run stops early when the helm ends)
-  double control_rate_Hz = 20.0;
-  double physics_rate_Hz = 1000.0;
-  double thruster_time_constant_s = 0.05;
+  double control_rate_Hz = kDefaultControlRate_Hz;
+  double physics_rate_Hz = kDefaultPhysicsRate_Hz;
+  double thruster_time_constant_s = kDefaultThrusterTimeConstant_s;
   Vector12 initial_state = Vector12::Zero();  ///< DOF order
   double seabed_depth_m = kInf;   ///< flat seabed for altitude (inf: none)
   Vector3 current_ned_m_s = Vector3::Zero();

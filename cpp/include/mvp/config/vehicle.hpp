@@ -149,6 +149,15 @@ struct PidGains {
   }
 };
 
+/// The defaults of every loop and plant that runs a vehicle (VehicleLoop, the simulated loop, a
+/// mission's `simulation:` block, the tuner, the bindings): here once, used everywhere.
+constexpr double kDefaultControlRate_Hz = 20.0;
+/// The simulator's RK4 rate when none is given, Hz.
+constexpr double kDefaultPhysicsRate_Hz = 1000.0;
+/// A thruster's first-order force lag when none is given, s (a small ROV thruster spins up in tens
+/// of ms).
+constexpr double kDefaultThrusterTimeConstant_s = 0.05;
+
 /// A control mode: a named set of DOFs, each with its PID gains.
 struct ControlMode {
   std::string name;

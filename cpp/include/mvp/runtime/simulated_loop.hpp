@@ -65,8 +65,8 @@ struct SimulatedLoopSettings {
   /// the simulated sensors, the controller on its estimate) or off (on the true state), datum (the
   /// WGS84 origin of the simulator's NED frame).
   VehicleLoopSettings loop{};
-  double physics_rate_Hz = 1000.0;  ///< ≥ 200 Hz; an integer multiple of the control rate is best
-  double thruster_time_constant_s = 0.05;
+  double physics_rate_Hz = kDefaultPhysicsRate_Hz;  ///< ≥ 200 Hz; an integer multiple of the control rate is best
+  double thruster_time_constant_s = kDefaultThrusterTimeConstant_s;
   Vector3 current_ned_m_s = Vector3::Zero();
   SimulatedNavigationSettings navigation{};
   /// Keep every sensor reading the filter was fed (SimulatedLoop::recorded_readings): the raw

@@ -53,7 +53,7 @@
 namespace mvp {
 
 struct VehicleLoopSettings {
-  double control_rate_Hz = 20.0;  ///< 10 … 100 Hz typical
+  double control_rate_Hz = kDefaultControlRate_Hz;  ///< 10 … 100 Hz typical
   /// Controller settings; the loop turns the restoring feed-forward on (buoyancy offsets are known
   /// from the vehicle file, so the integrators need not learn them).
   ControllerSettings controller = [] {

@@ -74,8 +74,8 @@
 namespace mvp {
 
 struct SimulatorSettings {
-  double dt_s = 0.001;                        ///< RK4 step, s (> 0)
-  double thruster_time_constant_s = 0.05;     ///< first-order lag on force, s (≥ 0; 0: instantaneous)
+  double dt_s = 1.0 / kDefaultPhysicsRate_Hz;  ///< RK4 step, s (> 0)
+  double thruster_time_constant_s = kDefaultThrusterTimeConstant_s;  ///< first-order lag on force, s (≥ 0; 0: instantaneous)
   Vector3 current_ned_m_s = Vector3::Zero();  ///< ocean current, world frame (NED), m/s
   std::uint64_t seed = 0;                     ///< for any randomness (none yet; sensors later)
 };

@@ -83,9 +83,9 @@ struct TuningOptions {
   bool corners = true;               ///< fly the four robustness corners too
   ModelSpread spread{};
   double effort_weight = 0.1;        ///< weight of the effort term (s of ITAE per s of effort)
-  double control_rate_Hz = 20.0;
+  double control_rate_Hz = kDefaultControlRate_Hz;
   double physics_rate_Hz = 200.0;    ///< the plant's RK4 rate in the tuning runs (≥ 200)
-  double thruster_time_constant_s = 0.05;
+  double thruster_time_constant_s = kDefaultThrusterTimeConstant_s;
   double step_time_s = 1.0;          ///< when the step comes in each step run, s
   int threads = 2;                   ///< scenario threads per evaluation (≥ 1)
   TuningAlgorithm algorithm = TuningAlgorithm::cobyla;
@@ -161,8 +161,8 @@ Vector12 available_wrench(const Vehicle& vehicle, const std::string& mode);
 /// SIMC gains (header comment) for every DOF of the mode, for the given steps (the step sizes set
 /// the linearisation and the kick limit; DOFs without a step use the default step size).
 ControlMode simc_gains(const Vehicle& vehicle, const std::string& mode,
-                       const std::vector<TuningStep>& steps, double control_rate_Hz = 20.0,
-                       double thruster_time_constant_s = 0.05);
+                       const std::vector<TuningStep>& steps, double control_rate_Hz = kDefaultControlRate_Hz,
+                       double thruster_time_constant_s = kDefaultThrusterTimeConstant_s);
 
 /// The objective (header comment): validates the mode and the steps once (InputError naming the
 /// field: unknown mode, a step on a DOF outside the mode, bad bounds or rates).
