@@ -33,6 +33,8 @@
 #include "mvp/runtime/byte_link.hpp"
 #include "mvp/runtime/clock.hpp"
 #include "mvp/runtime/cycle_log.hpp"
+#include "mvp/runtime/operator_channel.hpp"
+#include "mvp/runtime/power.hpp"
 #include "mvp/runtime/simulated_board.hpp"
 #include "mvp/runtime/vehicle_program.hpp"
 
@@ -236,7 +238,7 @@ std::string summary_json(const ProgramSummary& s, double rate_Hz, bool simulated
   for (std::size_t i = 0; i < s.thruster_failures.size(); ++i)
     j << (i ? ", " : "") << "{\"thruster\": " << s.thruster_failures[i].thruster << ", \"time_s\": "
       << json_number(s.thruster_failures[i].time_s) << "}";
-  j << "],\n  \"zero_thrust_cycles\": " << s.zero_thrust_cycles << ",\n  \"log_rows\": " << s.log_rows
+  j << "],\n  \"operator_commands\": " << s.operator_commands << ",\n  \"zero_thrust_cycles\": " << s.zero_thrust_cycles << ",\n  \"log_rows\": " << s.log_rows
     << ",\n  \"log_dropped\": " << s.log_dropped << ",\n  \"raw_dropped\": " << s.raw_dropped << "\n}\n";
   return j.str();
 }
@@ -342,6 +344,17 @@ int run(const Args& a) {
     }
   }
   if (replay) program->set_replay(&records);
+  // Payload ports; a replay switches simulated ones (it must not touch the vehicle's hardware).
+  std::unique_ptr<PowerSwitch> power = replay && links.power.backend != "none"
+                                           ? std::make_unique<SimulatedPowerSwitch>(links.power.ports)
+                                           : open_power(links.power);
+  program->set_power(power.get());
+  // The operator channel (its token file checked, its socket bound) before the loop starts.
+  std::unique_ptr<OperatorChannel> operator_channel;
+  if (!replay && links.operator_channel.enabled()) {
+    operator_channel = std::make_unique<OperatorChannel>(links.operator_channel, program->operator_vocabulary());
+    program->set_operator_channel(operator_channel.get());
+  }
   ProgramOptions options;
   // The mission's duration bounds every run (a safety timeout on the vehicle); its end state ends it sooner.
   options.duration_s = std::isfinite(a.duration) ? a.duration : mission.simulation.duration_s;
@@ -373,6 +386,8 @@ int run(const Args& a) {
     std::printf("mvp-vehicle: the navigation sensors' drivers are not in this build yet (only the motor board's "
                 "barometer): navigation starts when a reading source gives a GPS fix and an AHRS attitude; until "
                 "then thrust stays at zero\n");
+  if (operator_channel && !a.quiet) std::printf("mvp-vehicle: operator channel on %s\n", operator_channel->address().c_str());
+  if (power && !a.quiet) std::printf("mvp-vehicle: %d power ports (%s)\n", power->ports(), power->backend());
   std::fflush(stdout);
   const ProgramSummary s = program->run(options);
   g_program.store(nullptr);

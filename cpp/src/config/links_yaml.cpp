@@ -177,6 +177,59 @@ void check_map(const Vehicle& v, const MotorLinkConfig& mc, const std::string& p
   }
 }
 
+void read_operator(Map& top, OperatorChannelConfig& o, Issues& issues) {
+  if (!top.has("operator")) return;
+  Map m(top.get("operator"), "operator", issues);
+  if (!m.ok()) return;
+  o.socket = m.string("socket", false, "a Unix socket path").value_or(o.socket);
+  o.tcp_port = m.integer("tcp_port", false, 1, 65535, "TCP port on 127.0.0.1").value_or(o.tcp_port);
+  if (!o.socket.empty() && o.tcp_port > 0)
+    issues.error(m.at("tcp_port"), std::to_string(o.tcp_port), "expected either socket or tcp_port, not both");
+  if (!o.socket.empty() && o.socket.size() > 100)
+    issues.error(m.at("socket"), o.socket, "expected a path of at most 100 bytes (a Unix socket's limit)");
+  o.token_file = m.string("token_file", o.enabled(), "the operator token's file (mode 0600)").value_or(o.token_file);
+  o.max_message_bytes = m.integer("max_message_bytes", false, 64, 65536, "bytes in one message").value_or(o.max_message_bytes);
+  o.max_clients = m.integer("max_clients", false, 1, 64, "clients at once").value_or(o.max_clients);
+  o.rate_per_s = m.number_or("rate_per_s", o.rate_per_s, "messages per second per client");
+  if (!(o.rate_per_s >= 0.1 && o.rate_per_s <= 1000.0))
+    issues.error(m.at("rate_per_s"), format_number(o.rate_per_s), "expected 0.1 … 1000 messages/s");
+  o.burst = m.integer("burst", false, 1, 1000, "messages in a burst").value_or(o.burst);
+  o.max_errors = m.integer("max_errors", false, 1, 100, "bad messages before a client is dropped").value_or(o.max_errors);
+  o.teleop_max_s = m.number_or("teleop_max_s", o.teleop_max_s, "longest teleop hold, s");
+  if (!(o.teleop_max_s > 0.0 && o.teleop_max_s <= 10.0))
+    issues.error(m.at("teleop_max_s"), format_number(o.teleop_max_s), "expected 0 < teleop_max_s <= 10 s");
+  o.start_state = m.string("start_state", false, "the helm state `start` asks for").value_or(o.start_state);
+  o.stop_state = m.string("stop_state", false, "the helm state `stop` asks for").value_or(o.stop_state);
+  m.finish();
+}
+
+void read_power(Map& top, PowerConfig& p, Issues& issues) {
+  if (!top.has("power")) return;
+  Map m(top.get("power"), "power", issues);
+  if (!m.ok()) return;
+  p.backend = m.string("backend", true, "gpio, simulated or none").value_or(p.backend);
+  if (p.backend != "gpio" && p.backend != "simulated" && p.backend != "none")
+    issues.error(m.at("backend"), p.backend, "expected gpio, simulated or none");
+  p.chip = m.string("chip", false, "the GPIO character device").value_or(p.chip);
+  std::set<std::string> names;
+  std::set<int> lines;
+  each(m, "ports", issues, [&](Map& e, std::size_t) {
+    PowerPortConfig port;
+    port.name = e.string("name", true, "the port's name").value_or("");
+    port.line = e.integer("line", true, 0, 511, "the GPIO line's offset").value_or(0);
+    port.active_low = e.boolean("active_low", false, "true: on when the line is low").value_or(port.active_low);
+    port.initial_on = e.boolean("initial_on", false, "the port's state at start").value_or(port.initial_on);
+    if (port.name.empty() || port.name.size() > 40)
+      issues.error(e.at("name"), port.name, "expected a name of 1 … 40 bytes");
+    else if (!names.insert(port.name).second)
+      issues.error(e.at("name"), port.name, "port name already used");
+    if (!lines.insert(port.line).second) issues.error(e.at("line"), std::to_string(port.line), "line already used");
+    p.ports.push_back(port);
+  });
+  if (p.ports.size() > 32) issues.error(m.at("ports"), std::to_string(p.ports.size()) + " ports", "expected at most 32");
+  m.finish();
+}
+
 }  // namespace
 
 const char* to_string(LinkTransport transport) noexcept {
@@ -245,6 +298,8 @@ LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehic
     c.log_rotate_bytes = top.number_or("log_rotate_bytes", c.log_rotate_bytes, "log file size before rotation, bytes");
     if (!(c.log_rotate_bytes >= 4096.0 && c.log_rotate_bytes <= 1e12))
       issues.error(top.at("log_rotate_bytes"), format_number(c.log_rotate_bytes), "expected 4096 … 1e12 bytes");
+    read_operator(top, c.operator_channel, issues);
+    read_power(top, c.power, issues);
     top.finish();
   }
   if (!issues.errors.empty()) throw ConfigError(std::move(issues.errors));

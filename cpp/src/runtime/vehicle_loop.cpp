@@ -113,6 +113,7 @@ void VehicleLoop::start_filter() {
 void VehicleLoop::reset(const Vector12& state, const Eigen::VectorXd& servo_angles_rad) {
   controller_.reset();
   allocator_.reset();
+  teleop_until_s_ = -kInf;
   // The allocator's servo angles are where the last run left them: start them where the servos now
   // are, so that every run after reset() is the same run.
   if (servo_angles_rad.size() > 0) allocator_.set_servo_angles(servo_angles_rad);
@@ -194,6 +195,14 @@ void VehicleLoop::apply(const LoopEvent& e) noexcept {
   controller_.set_setpoint(setpoint_);
 }
 
+void VehicleLoop::teleoperate(int mode, DofSet dofs, const Vector12& setpoint, double until_s) noexcept {
+  if (mode < 0 || mode >= static_cast<int>(vehicle_.control_modes.size())) return;
+  teleop_mode_ = mode;
+  teleop_dofs_ = dofs;
+  teleop_setpoint_ = setpoint;
+  teleop_until_s_ = until_s;
+}
+
 TransitionResult VehicleLoop::request(const std::string& state) {
   if (!helm_) return TransitionResult{false, "no helm"};
   return helm_->request_transition(state);
@@ -258,12 +267,20 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
                                ? settings_.seabed_depth_m - state[index(Dof::z)]
                                : std::numeric_limits<double>::quiet_NaN();
     const HelmOutput& h = helm_->step(guidance_);
-    if (h.mode != controller_.mode_index()) controller_.set_mode(h.mode);
+    const bool teleop = teleoperating(time_s);
+    const int mode = teleop ? teleop_mode_ : h.mode;
+    if (mode != controller_.mode_index()) controller_.set_mode(mode);
     for (Dof d : kAllDofs) {
       if (h.dofs.contains(d)) setpoint_[index(d)] = h.setpoint[index(d)];
+      if (teleop && teleop_dofs_.contains(d)) setpoint_[index(d)] = teleop_setpoint_[index(d)];
     }
     controller_.set_setpoint(setpoint_);
     out.helm = &h;
+  } else if (teleoperating(time_s)) {
+    if (teleop_mode_ != controller_.mode_index()) controller_.set_mode(teleop_mode_);
+    for (Dof d : kAllDofs)
+      if (teleop_dofs_.contains(d)) setpoint_[index(d)] = teleop_setpoint_[index(d)];
+    controller_.set_setpoint(setpoint_);
   }
   if (!stopped_reason_ && !failures_.empty() && watchdog_.enabled() &&
       (std::abs(state[index(Dof::roll)]) > watchdog_.config().max_roll_pitch_rad ||

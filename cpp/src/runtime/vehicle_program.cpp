@@ -82,6 +82,7 @@ VehicleProgram::VehicleProgram(const Mission& mission, const Vehicle& vehicle, c
   losses_.reserve(1024);
   trips_.reserve(1024);
   answers_.reserve(1024);
+  request_name_.reserve(kOperatorNameBytes);
   late_ = std::make_unique<Histogram>();
   period_ = std::make_unique<Histogram>();
   compute_ = std::make_unique<Histogram>();
@@ -155,7 +156,7 @@ void VehicleProgram::fuse_reading(const SensorReadings& r, std::uint32_t k) noex
   loop_.fuse(r);
 }
 
-void VehicleProgram::make_request(const std::string& state, double t, std::uint32_t k, ProgramSummary&) noexcept {
+TransitionResult VehicleProgram::make_request(const std::string& state, double t, std::uint32_t k, ProgramSummary&) noexcept {
   if (logger_) logger_->raw(RawKind::request, k, state.data(), state.size());
   TransitionResult r;
   try {
@@ -175,6 +176,108 @@ void VehicleProgram::make_request(const std::string& state, double t, std::uint3
     if (!losses_.empty()) losses_.back().resumed_s = t;
     pending_event_ = "operator resumed thrust";
   }
+  return r;
+}
+
+OperatorVocabulary VehicleProgram::operator_vocabulary() const {
+  OperatorVocabulary v;
+  v.helm_states = helm_state_names();
+  for (const ControlMode& m : vehicle_.control_modes) {
+    v.mode_names.push_back(m.name);
+    v.mode_dofs.push_back(m.dofs);
+  }
+  if (power_)
+    for (int i = 0; i < power_->ports(); ++i) v.power_ports.push_back(power_->name(i));
+  else
+    for (const PowerPortConfig& p : links_.power.ports) v.power_ports.push_back(p.name);
+  return v;
+}
+
+void VehicleProgram::operator_command(const OperatorCommand& c, double t, std::uint32_t k, ProgramSummary& summary) noexcept {
+  ++operator_commands_;
+  bool ok = false;
+  const char* why = "";
+  const char* what = "";
+  switch (c.kind) {
+    case OperatorCommand::Kind::helm: {
+      // make_request records it (a request record) and resumes thrust held after a link loss.
+      request_name_.assign(c.name, strnlen(c.name, sizeof(c.name)));
+      const TransitionResult r = make_request(request_name_, t, k, summary);
+      if (operator_) operator_->answer(c, r.accepted, r.accepted ? "the helm goes there at this cycle" : r.reason.c_str());
+      return;
+    }
+    case OperatorCommand::Kind::abort:
+      loop_.stop_teleoperation();
+      what = "(abort)";
+      ok = true;
+      if (helm_ && helm_->fail("operator abort")) {
+        why = "the helm goes to its fail state";
+      } else {
+        awaiting_operator_ = true;
+        why = "no fail state: thrust held at zero until a helm request";
+      }
+      pending_event_ = "operator abort";
+      break;
+    case OperatorCommand::Kind::teleop:
+      what = "(teleop)";
+      if (c.duration_s <= 0.0) {
+        loop_.stop_teleoperation();
+        ok = true;
+        why = "the helm's setpoints again";
+      } else if (awaiting_operator_) {
+        why = "thrust is held at zero: resume with a helm request first";
+      } else if (!nav_started_) {
+        why = "navigation has not started";
+      } else {
+        DofSet dofs;
+        for (Dof d : kAllDofs)
+          if ((c.dofs >> index(d)) & 1u) dofs.insert(d);
+        Vector12 sp = Vector12::Zero();
+        for (int i = 0; i < 12; ++i) sp[i] = c.setpoint[i];
+        loop_.teleoperate(c.mode, dofs, sp, t + c.duration_s);
+        ok = true;
+        why = "teleoperating";
+        pending_event_ = "operator teleop";
+      }
+      break;
+    case OperatorCommand::Kind::power: {
+      what = "(power)";
+      const int port = power_ ? power_->find(c.name) : -1;
+      if (!power_) why = "no power manager (links.yaml power.backend)";
+      else if (port < 0) why = "no such power port";
+      else if (!power_->set(port, c.on)) why = "the power device refused the switch";
+      else {
+        ok = true;
+        why = c.on ? "port on" : "port off";
+        pending_event_ = "operator switched a power port";
+      }
+      break;
+    }
+  }
+  if (logger_) logger_->raw(RawKind::operator_command, k, &c, sizeof(c));
+  if (answers_.size() < answers_.capacity()) {
+    try {
+      answers_.push_back(OperatorAnswer{t, what, ok, ok ? "" : why});
+    } catch (...) {
+    }
+  }
+  if (operator_) operator_->answer(c, ok, why);
+}
+
+void VehicleProgram::publish_status(const CycleOutput& out, const char* source, double t) noexcept {
+  OperatorStatus& s = status_;
+  s.time_s = t;
+  ++s.cycles;
+  s.helm_state = out.helm ? out.helm->state : -1;
+  s.mode = out.mode;
+  for (int i = 0; i < 12; ++i) s.state[i] = out.state[i];
+  s.link = to_string(motor_.state());
+  s.command_source = source;
+  s.navigation = nav_started_;
+  s.awaiting_operator = awaiting_operator_;
+  s.teleop = loop_.teleoperating(t);
+  s.power = power_ ? power_->bits() : 0u;
+  operator_->publish(s);
 }
 
 void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& options, std::size_t& next_request,
@@ -202,6 +305,14 @@ void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& opti
           if (decode_readings(r.data.data(), r.data.size(), reading_)) fuse_reading(reading_, k);
           break;
         case RawKind::request: make_request(r.data, t, k, summary); break;
+        case RawKind::operator_command: {
+          OperatorCommand c;
+          if (r.data.size() != sizeof(c)) break;
+          std::memcpy(&c, r.data.data(), sizeof(c));
+          c.client = -1;
+          operator_command(c, t, k, summary);
+          break;
+        }
         case RawKind::stall: {
           double s = 0.0;
           if (r.data.size() == sizeof(s)) std::memcpy(&s, r.data.data(), sizeof(s));
@@ -260,6 +371,9 @@ void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& opti
            options.requests[request_order_[next_request]].time_s <= t + 1e-9) {
       make_request(options.requests[request_order_[next_request++]].state, t, k, summary);
     }
+    OperatorCommand c;
+    if (operator_)
+      while (operator_->pop(c)) operator_command(c, t, k, summary);
   }
   const bool link_up = motor_.state() == LinkState::up;
   if (link_up && !awaiting_operator_ && nav_started_ && motor_.thrust_estimates(thrust_estimate_))
@@ -279,6 +393,7 @@ void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& opti
     link_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count();
   }
   if (source[0] != 'l') ++summary.zero_thrust_cycles;
+  if (operator_) publish_status(out, source, t);
   last_fresh_s_.store(t);
   if (watchdog_tripped_.exchange(false)) {
     if (trips_.size() < trips_.capacity()) trips_.push_back(watchdog_trip_s_.load());
@@ -451,6 +566,7 @@ ProgramSummary VehicleProgram::run(const ProgramOptions& options) {
   summary.answers = answers_;
   summary.thruster_failures = loop_.thruster_failures();
   summary.health_trip = loop_.health_trip() ? loop_.health_trip() : "";
+  summary.operator_commands = operator_commands_;
   if (logger_) {
     logger_->close();
     summary.log_rows = logger_->rows_written();

@@ -83,6 +83,41 @@ struct MotorLinkConfig {
   SimulatedBoardFaults faults;  ///< transport simulated only
 };
 
+/// The operator's local control channel (runtime/operator_channel.hpp): JSON lines over a Unix
+/// socket or a TCP port bound to the loopback address. Off unless a socket or a port is given.
+struct OperatorChannelConfig {
+  std::string socket;      ///< Unix socket path ("": none)
+  int tcp_port = 0;        ///< TCP port on 127.0.0.1 (0: none)
+  /// The file holding the token commands that move the vehicle need: mode 0600 or stricter
+  /// (refused at start if group or others may read it). Required when the channel is on.
+  std::string token_file;
+  int max_message_bytes = 1024;  ///< a longer line drops its client
+  int max_clients = 4;           ///< further connections are told so and closed
+  double rate_per_s = 20.0;      ///< messages per second per client (token bucket) ...
+  int burst = 20;                ///< ... of this depth: a client beyond it is dropped
+  int max_errors = 3;            ///< malformed or refused messages before a client is dropped
+  double teleop_max_s = 2.0;     ///< the longest a teleop command holds without a new one, s
+  std::string start_state;       ///< the helm state `start` asks for ("": no start command)
+  std::string stop_state;        ///< the helm state `stop` asks for ("": no stop command)
+  bool enabled() const noexcept { return !socket.empty() || tcp_port > 0; }
+};
+
+/// A payload port switched by a GPIO line (MVP's board drives its ports with MOSFETs).
+struct PowerPortConfig {
+  std::string name;
+  int line = 0;             ///< the line's offset on the GPIO chip
+  bool active_low = false;  ///< the port is on when the line is low
+  bool initial_on = false;  ///< its state when the program starts
+};
+
+/// The power manager (runtime/power.hpp): `gpio` (a Linux GPIO character device), `simulated`,
+/// or `none`.
+struct PowerConfig {
+  std::string backend = "none";
+  std::string chip = "/dev/gpiochip0";  ///< gpio: the character device
+  std::vector<PowerPortConfig> ports;
+};
+
 struct LinksConfig {
   std::string source;
   MotorLinkConfig motor;
@@ -96,6 +131,8 @@ struct LinksConfig {
   int realtime_priority = 0;
   /// Start a new log file once the current one holds this many bytes.
   double log_rotate_bytes = 64.0 * 1024 * 1024;
+  OperatorChannelConfig operator_channel;  ///< YAML key `operator`
+  PowerConfig power;
 };
 
 /// Every thruster on channels 0 … N−1 in the vehicle's order, servos on the next channels;

@@ -177,6 +177,12 @@ class VehicleLoop {
   /// Switches mode and sets setpoints now (without a helm these are what the controller tracks).
   /// An out-of-range mode is ignored (validate schedules at setup: check_events).
   void apply(const LoopEvent& event) noexcept;
+  /// Operator teleoperation: until `until_s` (s, the loop's time) the controller runs `mode` and
+  /// the setpoints of `dofs` are `setpoint`'s, whatever the helm asks (the helm keeps stepping, and
+  /// its setpoints take over again after). An out-of-range mode is ignored. noexcept, no allocation.
+  void teleoperate(int mode, DofSet dofs, const Vector12& setpoint, double until_s) noexcept;
+  void stop_teleoperation() noexcept { teleop_until_s_ = -kInf; }
+  bool teleoperating(double time_s) const noexcept { return time_s < teleop_until_s_; }
   /// Operator request to move the helm to `state` (applied at the start of the next cycle).
   /// Refused without a helm.
   TransitionResult request(const std::string& state);
@@ -230,6 +236,10 @@ class VehicleLoop {
   double stopped_time_s_ = kNaN;
   std::string end_state_;
   double end_after_s_ = 0.0;
+  int teleop_mode_ = -1;
+  DofSet teleop_dofs_;
+  Vector12 teleop_setpoint_ = Vector12::Zero();
+  double teleop_until_s_ = -kInf;
 };
 
 /// Checks a schedule against the vehicle: modes index vehicle.control_modes (or −1), times sorted.

@@ -30,6 +30,8 @@
 #include "mvp/runtime/clock.hpp"
 #include "mvp/runtime/cycle_log.hpp"
 #include "mvp/runtime/motor_link.hpp"
+#include "mvp/runtime/operator_channel.hpp"
+#include "mvp/runtime/power.hpp"
 #include "mvp/runtime/reading_source.hpp"
 #include "mvp/runtime/vehicle_loop.hpp"
 
@@ -82,6 +84,7 @@ struct ProgramSummary {
   std::string health_trip;
   long log_rows = 0, log_dropped = 0, raw_dropped = 0;
   long zero_thrust_cycles = 0;  ///< cycles that sent zero thrust instead of the loop's commands
+  long operator_commands = 0;   ///< commands taken from the operator channel (or its replay)
 };
 
 class VehicleProgram {
@@ -99,6 +102,15 @@ class VehicleProgram {
     logger_ = logger;
     if (logger_) logger_->set_wait_when_full(clock_.simulated());
   }
+  /// Takes the operator channel's commands at step 3 of each cycle, answers them and publishes the
+  /// loop's state to it (nullptr: none). Before run().
+  void set_operator_channel(OperatorChannel* channel) noexcept { operator_ = channel; }
+  /// The payload ports the operator's `power` commands switch (nullptr: none). Before run().
+  void set_power(PowerSwitch* power) noexcept { power_ = power; }
+  /// The vocabulary the operator channel checks messages against: this mission's helm states,
+  /// the vehicle's control modes, the power ports.
+  OperatorVocabulary operator_vocabulary() const;
+
   /// Replays a raw.bin (read_raw_log) instead of reading the motor link and the sensors. The
   /// clock must be a LockstepClock.
   void set_replay(const std::vector<RawRecord>* records);
@@ -128,7 +140,9 @@ class VehicleProgram {
              std::size_t& next_record, ProgramSummary& summary) noexcept;
   void fuse_reading(const SensorReadings& r, std::uint32_t k) noexcept;
   bool start_navigation_if_ready(const SensorReadings& r) noexcept;
-  void make_request(const std::string& state, double t, std::uint32_t k, ProgramSummary& summary) noexcept;
+  TransitionResult make_request(const std::string& state, double t, std::uint32_t k, ProgramSummary& summary) noexcept;
+  void operator_command(const OperatorCommand& c, double t, std::uint32_t k, ProgramSummary& summary) noexcept;
+  void publish_status(const CycleOutput& out, const char* source, double t) noexcept;
 
   Mission mission_;
   Vehicle vehicle_;
@@ -163,6 +177,11 @@ class VehicleProgram {
   double previous_start_s_ = kNaN;
   const char* pending_event_ = "";
   double link_s_ = 0.0;
+  OperatorChannel* operator_ = nullptr;
+  PowerSwitch* power_ = nullptr;
+  std::string request_name_;  ///< an operator's helm request (capacity reserved)
+  OperatorStatus status_;
+  long operator_commands_ = 0;
   std::unique_ptr<Histogram> late_, period_, compute_;
 };
 
