@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only), built by tests/fuzz/run.sh: the vehicle loader, the mission loader,
-# the thrust-curve inversion, the motor board's line reader and the links loader, on the modules they exercise (core, actuators, config, and the
+# the thrust-curve inversion, the motor board's line reader, the links loader and the operator channel's message check, on the modules they exercise (core, actuators, config, and the
 # sensors and guidance the mission loader and helm use) compiled with the fuzzer's instrumentation and
 # ASan + UBSan. Not part of the normal build or of CI.
 cmake_minimum_required(VERSION 3.16)
@@ -17,9 +17,20 @@ file(GLOB MVP_FUZZ_SOURCES "${MVP_ROOT}/cpp/src/core/*.cpp" "${MVP_ROOT}/cpp/src
 add_library(mvp_fuzz_core STATIC ${MVP_FUZZ_SOURCES})
 target_include_directories(mvp_fuzz_core PUBLIC "${MVP_ROOT}/cpp/include")
 target_link_libraries(mvp_fuzz_core PUBLIC Eigen3::Eigen ${MVP_YAML_TARGET} mvp::geographiclib)
-foreach(target vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml)
+# The operator channel's message check, with the bounded JSON parser it reads through.
+find_package(Threads REQUIRED)
+file(GLOB MVP_FUZZ_CORE_ONLY "${MVP_ROOT}/cpp/src/core/*.cpp")
+add_library(mvp_fuzz_operator STATIC "${MVP_ROOT}/cpp/src/runtime/operator_channel.cpp"
+            "${MVP_ROOT}/cpp/src/runtime/json_text.cpp" ${MVP_FUZZ_CORE_ONLY})
+target_include_directories(mvp_fuzz_operator PUBLIC "${MVP_ROOT}/cpp/include" "${MVP_ROOT}/cpp/src/runtime")
+target_link_libraries(mvp_fuzz_operator PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+foreach(target vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml operator_channel)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE mvp_fuzz_core)
+  if(target STREQUAL operator_channel)
+    target_link_libraries(fuzz_${target} PRIVATE mvp_fuzz_operator)  # needs only core and its own two files
+  else()
+    target_link_libraries(fuzz_${target} PRIVATE mvp_fuzz_core)
+  endif()
   target_compile_definitions(fuzz_${target} PRIVATE MVP_ROOT_DIR="${MVP_ROOT}")
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

@@ -4,6 +4,7 @@
 # time), seeded with the examples and the hostile corpus. Prints, per target, the inputs executed
 # and the findings (crash-*, timeout-*, oom-* files); exits 1 if any. Not part of CI.
 #   bash tests/fuzz/run.sh [RUNS=1000000] [MAX_SECONDS=1800]
+#   FUZZ_TARGETS="operator_channel" bash tests/fuzz/run.sh     # some targets only
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 RUNS="${1:-1000000}"
@@ -12,12 +13,13 @@ CLANG="${CXX_FUZZ:-$(command -v clang++ || command -v clang++-14)}"
 [ -n "$CLANG" ] || { echo "run.sh: no clang++ (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
 BUILD=build/fuzz
 cmake -S tests/fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CLANG" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || exit 2
-cmake --build "$BUILD" -j"${MVP_JOBS:-2}" || exit 2
+TARGETS="${FUZZ_TARGETS:-vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml operator_channel}"
+cmake --build "$BUILD" -j"${MVP_JOBS:-2}" --target $(for t in $TARGETS; do printf 'fuzz_%s ' "$t"; done) || exit 2
 WORK="$BUILD/work"
 mkdir -p "$WORK"
 python3 tests/hostile/generate.py "$WORK/hostile" >/dev/null
 findings=0
-for target in vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml; do
+for target in $TARGETS; do
   corpus="$WORK/corpus_$target"
   rm -rf "$WORK/findings_$target"
   mkdir -p "$corpus" "$WORK/findings_$target"
@@ -25,6 +27,7 @@ for target in vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml; do
     vehicle_yaml) cp examples/*/vehicle.yaml "$corpus/" 2>/dev/null; cp "$WORK"/hostile/vehicle_*.yaml "$corpus/" ;;
     mission_yaml) cp examples/*/survey.yaml "$corpus/" 2>/dev/null; cp "$WORK"/hostile/mission_*.yaml "$corpus/" ;;
     links_yaml) cp examples/*/links*.yaml "$corpus/" 2>/dev/null ;;
+    operator_channel) cp tests/fuzz/corpus/operator_channel/* "$corpus/" ;;
     mcu_lines) printf '$PWMC,3,-0.250*%s\r\n$PWMR,1,3.000,0,1*%s\r\n' 00 00 >"$corpus/lines" ;;
   esac
   start=$(date +%s)
