@@ -39,7 +39,8 @@ file(GLOB_RECURSE MVP_CORE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/*.cpp")
 # The simulated loop is runtime too, but it sits above the simulator: it goes with mvp::simulation.
 set(MVP_SIMULATED_RUNTIME_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_loop.cpp"
-                                  "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_board.cpp")
+                                  "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_board.cpp"
+                                  "${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/runtime/simulated_sensors.cpp")
 list(REMOVE_ITEM MVP_CORE_SOURCES ${MVP_SIMULATED_RUNTIME_SOURCES})
 add_library(mvp_core STATIC ${MVP_CORE_SOURCES})
 add_library(mvp::core ALIAS mvp_core)

@@ -10,7 +10,7 @@ The offline tools (calibration, reference, tuning, imaging) may include any vehi
 module may include them; tuning sits above calibration (it shares calibration's robust-loss choice),
 the other tools do not include each other. Runtime holds both loops: the vehicle's (VehicleLoop and
 the vehicle program, in the vehicle library mvp::core) and the simulated ones (SimulatedLoop and the
-simulated motor board, in mvp::simulation, above simulation); only their files (SIMULATED_RUNTIME)
+simulated motor board and sensors, in mvp::simulation, above simulation); only their files (SIMULATED_RUNTIME)
 may include simulation, or their headers. Scans ``#include "mvp/<module>/..."`` in cpp/include/mvp/<module>/ and cpp/src/<module>/
 (tests and bindings may include anything). Prints one line per violation,
 ``file:line: module A includes module B (not below it)``, and exits 1 if there is any.
@@ -44,7 +44,8 @@ TOOL_RANK = max(RANKS.values()) + 1
 TOOLS_BELOW = {"tuning": {"calibration"}}
 
 # The runtime files that belong to the simulation library rather than the vehicle's.
-SIMULATED_RUNTIME = {"simulated_loop.hpp", "simulated_loop.cpp", "simulated_board.hpp", "simulated_board.cpp"}
+SIMULATED_RUNTIME = {"simulated_loop.hpp", "simulated_loop.cpp", "simulated_board.hpp", "simulated_board.cpp",
+                     "simulated_sensors.hpp", "simulated_sensors.cpp"}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"mvp/([A-Za-z0-9_]+)/([^"]*)"')
 

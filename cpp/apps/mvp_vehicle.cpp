@@ -33,7 +33,9 @@
 #include "mvp/runtime/byte_link.hpp"
 #include "mvp/runtime/clock.hpp"
 #include "mvp/runtime/cycle_log.hpp"
+#include "mvp/runtime/sensor_drivers.hpp"
 #include "mvp/runtime/simulated_board.hpp"
+#include "mvp/runtime/simulated_sensors.hpp"
 #include "mvp/runtime/vehicle_program.hpp"
 
 namespace {
@@ -41,6 +43,9 @@ namespace {
 using namespace mvp;
 
 std::atomic<VehicleProgram*> g_program{nullptr};
+
+/// How often, in simulated time, the drivers read their simulated devices on the lockstep clock.
+constexpr double kSensorPollStep_s = 0.001;
 
 extern "C" void on_signal(int) {
   if (VehicleProgram* p = g_program.load()) p->stop();
@@ -204,7 +209,26 @@ std::string timing_json(const TimingFigures& f) {
          ", \"max_us\": " + json_number(f.max_us) + "}";
 }
 
-std::string summary_json(const ProgramSummary& s, double rate_Hz, bool simulated_clock, const std::string& transport) {
+/// The drivers' counts (docs/vehicle_program.md), a JSON object's members.
+std::string sensors_json(SensorDrivers* d, long depth_out_of_range) {
+  std::ostringstream j;
+  j << ",\n  \"sensors\": {\"barometer\": {\"out_of_range\": " << depth_out_of_range << "}";
+  for (int i = 0; d && i < d->size(); ++i) {
+    const SensorDriver& s = *d->driver(i);
+    const SensorCounts& c = s.counts();
+    j << ", " << json_text(s.name()) << ": {\"bytes\": " << c.bytes << ", \"lines\": " << c.lines
+      << ", \"messages\": " << c.messages << ", \"readings\": " << c.readings << ", \"bad_checksum\": " << c.bad_checksum
+      << ", \"no_checksum\": " << c.no_checksum << ", \"malformed\": " << c.malformed << ", \"oversize\": " << c.oversize
+      << ", \"truncated\": " << c.truncated << ", \"noise_bytes\": " << c.noise_bytes << ", \"unknown\": " << c.unknown
+      << ", \"invalid\": " << c.invalid << ", \"out_of_range\": " << c.out_of_range << ", \"stale\": " << c.stale
+      << ", \"device_errors\": " << c.device_errors << ", \"reopens\": " << c.reopens << ", \"dropped\": " << c.dropped << "}";
+  }
+  j << "}";
+  return j.str();
+}
+
+std::string summary_json(const ProgramSummary& s, double rate_Hz, bool simulated_clock, const std::string& transport,
+                         const std::string& extra = "") {
   std::ostringstream j;
   j << "{\n  \"stop_reason\": " << json_text(s.stop_reason) << ",\n  \"time_s\": " << json_number(s.time_s)
     << ",\n  \"control_rate_Hz\": " << json_number(rate_Hz) << ",\n  \"clock\": \"" << (simulated_clock ? "lockstep" : "wall")
@@ -237,8 +261,20 @@ std::string summary_json(const ProgramSummary& s, double rate_Hz, bool simulated
     j << (i ? ", " : "") << "{\"thruster\": " << s.thruster_failures[i].thruster << ", \"time_s\": "
       << json_number(s.thruster_failures[i].time_s) << "}";
   j << "],\n  \"zero_thrust_cycles\": " << s.zero_thrust_cycles << ",\n  \"log_rows\": " << s.log_rows
-    << ",\n  \"log_dropped\": " << s.log_dropped << ",\n  \"raw_dropped\": " << s.raw_dropped << "\n}\n";
+    << ",\n  \"log_dropped\": " << s.log_dropped << ",\n  \"raw_dropped\": " << s.raw_dropped << extra << "\n}\n";
   return j.str();
+}
+
+void print_sensors(SensorDrivers* d, long depth_out_of_range) {
+  for (int i = 0; d && i < d->size(); ++i) {
+    const SensorDriver& s = *d->driver(i);
+    const SensorCounts& c = s.counts();
+    std::printf("  %s: %ld readings from %ld lines; %ld rejected (checksum %ld, malformed %ld, oversize/truncated %ld), "
+                "%ld invalid, %ld out of range, %ld stale, %ld device errors\n",
+                s.name().c_str(), c.readings, c.lines, c.rejected(), c.bad_checksum + c.no_checksum, c.malformed,
+                c.oversize + c.truncated, c.invalid, c.out_of_range, c.stale, c.device_errors);
+  }
+  if (depth_out_of_range) std::printf("  barometer: %ld readings out of range refused\n", depth_out_of_range);
 }
 
 void print_summary(const ProgramSummary& s, double rate_Hz, bool simulated_clock, bool quiet) {
@@ -314,12 +350,55 @@ int run(const Args& a) {
       transport = "simulated (pty)";
     }
     board = std::make_unique<SimulatedBoard>(vehicle, plant, links.motor, *device_end);
-    board->reset(mission.simulation.initial_state);
   }
+  // The navigation sensors' drivers (links.yaml sensors:), their simulated counterparts behind the
+  // same bytes when asked for.
+  std::unique_ptr<SimulatedSensorDevices> devices;
+  std::unique_ptr<FdLink> dvl_link, gnss_link, ahrs_link;
+  std::unique_ptr<SensorDrivers> drivers;
+  if (!replay && links.sensors.any()) {
+    const SensorLinksConfig& sc = links.sensors;
+    const bool any_simulated = (sc.dvl.link.enabled && sc.dvl.link.transport == LinkTransport::simulated) ||
+                               (sc.gnss.link.enabled && sc.gnss.link.transport == LinkTransport::simulated) ||
+                               (sc.ahrs.link.enabled && sc.ahrs.link.transport == LinkTransport::simulated);
+    if (any_simulated) {
+      devices = std::make_unique<SimulatedSensorDevices>(sc, lockstep, mission.simulation.seabed_depth_m);
+      board->set_sensor_devices(devices.get());
+    }
+    auto open_link = [&](const SensorLinkConfig& l, ByteLink* simulated_end, std::unique_ptr<FdLink>& own) -> ByteLink* {
+      if (!l.enabled) return nullptr;
+      if (l.transport == LinkTransport::simulated) return simulated_end;
+      own = l.transport == LinkTransport::serial ? open_serial(l.device, l.baud) : open_tcp(l.host, l.port);
+      return own.get();
+    };
+    ByteLink* dvl = open_link(sc.dvl.link, devices ? devices->dvl_host() : nullptr, dvl_link);
+    ByteLink* gnss = open_link(sc.gnss.link, devices ? devices->gnss_host() : nullptr, gnss_link);
+    ByteLink* ahrs = open_link(sc.ahrs.link, devices ? devices->ahrs_host() : nullptr, ahrs_link);
+    drivers = std::make_unique<SensorDrivers>(vehicle, sc, dvl, gnss, ahrs);
+    drivers->set_plant(board.get());
+  }
+  if (board) board->reset(mission.simulation.initial_state);
+  ReadingSource* sensors = drivers ? static_cast<ReadingSource*>(drivers.get()) : board.get();
   std::unique_ptr<Clock> clock;
   if (lockstep) {
     auto ls = std::make_unique<LockstepClock>();
-    if (board) ls->set_advance([b = board.get()](double t) { b->advance_to(t); });
+    if (board && drivers) {
+      // The simulated devices write at their sensors' times and the drivers read after every
+      // millisecond of plant time, so each reading is stamped when it arrived, as on the vehicle.
+      ls->set_advance([b = board.get(), d = drivers.get()](double t) {
+        const double start = b->time_s();
+        const auto steps = static_cast<long>(std::floor((t - start) / kSensorPollStep_s + 1e-6));
+        for (long i = 1; i <= steps; ++i) {
+          const double u = start + static_cast<double>(i) * kSensorPollStep_s;
+          b->advance_to(u);
+          d->poll(u);
+        }
+        b->advance_to(t);
+        d->poll(t);
+      });
+    } else if (board) {
+      ls->set_advance([b = board.get()](double t) { b->advance_to(t); });
+    }
     clock = std::move(ls);
   } else {
     clock = std::make_unique<MonotonicClock>();
@@ -330,7 +409,7 @@ int run(const Args& a) {
 
   std::unique_ptr<CycleLogger> logger;
   std::unique_ptr<VehicleProgram> program;
-  program = std::make_unique<VehicleProgram>(mission, vehicle, links, host_end.get(), board.get(), *clock);
+  program = std::make_unique<VehicleProgram>(mission, vehicle, links, host_end.get(), sensors, *clock);
   if (!log_dir.empty()) {
     logger = std::make_unique<CycleLogger>(log_dir, vehicle, program->helm_state_names(), program->owner_names(),
                                            true, board != nullptr, links.log_rotate_bytes);
@@ -357,6 +436,7 @@ int run(const Args& a) {
   ::sigaction(SIGTERM, &sa, nullptr);
   if (board && !lockstep) board->start();
   if (!lockstep) static_cast<MonotonicClock&>(*clock).restart();  // time 0 = the first cycle, not the setup
+  if (drivers && !lockstep) drivers->start(*clock);
   if (!log_dir.empty()) {
     // Where the program's clock starts on CLOCK_MONOTONIC: another process (a test) relates the
     // log's times to its own clock with it.
@@ -369,19 +449,22 @@ int run(const Args& a) {
     std::printf("mvp-vehicle: %s on %s, %s clock, %.0f Hz%s%s\n", vehicle.name.c_str(), transport.c_str(),
                 lockstep ? "lockstep" : "wall", program->loop().settings().control_rate_Hz,
                 log_dir.empty() ? "" : ", log ", log_dir.c_str());
-  if (!board && !replay)
-    std::printf("mvp-vehicle: the navigation sensors' drivers are not in this build yet (only the motor board's "
-                "barometer): navigation starts when a reading source gives a GPS fix and an AHRS attitude; until "
-                "then thrust stays at zero\n");
+  if (!board && !replay && !drivers)
+    std::printf("mvp-vehicle: no navigation sensors in the links file (sensors: dvl, gnss, ahrs), only the motor "
+                "board's barometer: navigation starts when a GPS fix and an AHRS attitude arrive; until then thrust "
+                "stays at zero\n");
   std::fflush(stdout);
   const ProgramSummary s = program->run(options);
   g_program.store(nullptr);
+  if (drivers) drivers->stop();
   if (board) board->stop();
   const double rate = program->loop().settings().control_rate_Hz;
   print_summary(s, rate, lockstep, a.quiet);
+  const long depth_refused = program->motor().depth_out_of_range();
+  if (!a.quiet) print_sensors(drivers.get(), depth_refused);
   if (!log_dir.empty()) {
     std::ofstream out(log_dir + "/summary.json");
-    out << summary_json(s, rate, lockstep, transport);
+    out << summary_json(s, rate, lockstep, transport, sensors_json(drivers.get(), depth_refused));
   }
   return 0;
 }

@@ -93,6 +93,113 @@ void read_faults(Map& motor, SimulatedBoardFaults& f, Issues& issues) {
       issues.error(m.at("every_s"), format_number(c.every_s), "must be >= 0.01 s and finite");
     f.corrupt.push_back(c);
   });
+  each(all, "depth_garbage", issues, [&](Map& m, std::size_t) {
+    SimulatedBoardFaults::Window w;
+    window(m, w.from_s, w.to_s);
+    f.depth_garbage.push_back(w);
+  });
+  all.finish();
+}
+
+void read_barometer(Map& motor, BarometerConfig& b, Issues& issues) {
+  if (!motor.has("barometer")) return;
+  Map m(motor.get("barometer"), motor.at("barometer"), issues);
+  if (!m.ok()) return;
+  b.water_density_kg_m3 = m.number_or("water_density_kg_m3", b.water_density_kg_m3, "water density, kg/m^3 (0: the vehicle's)");
+  if (!(b.water_density_kg_m3 == 0.0 || (b.water_density_kg_m3 >= 900.0 && b.water_density_kg_m3 <= 1100.0)))
+    issues.error(m.at("water_density_kg_m3"), format_number(b.water_density_kg_m3), "expected 0 (the vehicle's) or 900 … 1100 kg/m^3");
+  b.atmospheric_pressure_Pa = m.number_or("atmospheric_pressure_Pa", b.atmospheric_pressure_Pa, "surface pressure, Pa");
+  if (!(b.atmospheric_pressure_Pa >= 80000.0 && b.atmospheric_pressure_Pa <= 110000.0))
+    issues.error(m.at("atmospheric_pressure_Pa"), format_number(b.atmospheric_pressure_Pa), "expected 80000 … 110000 Pa");
+  b.max_depth_m = m.number_or("max_depth_m", b.max_depth_m, "deepest plausible reading, m");
+  if (!(b.max_depth_m >= 1.0 && b.max_depth_m <= 11000.0))
+    issues.error(m.at("max_depth_m"), format_number(b.max_depth_m), "expected 1 … 11000 m");
+  m.finish();
+}
+
+/// A sensor entry's link fields; the defaults are the entry's struct's. `m` stays open for the
+/// sensor's own fields.
+void read_sensor_link(Map& m, SensorLinkConfig& l, Issues& issues) {
+  l.enabled = true;
+  const std::string transport = m.string("transport", true, "serial, tcp or simulated").value_or("simulated");
+  if (transport == "serial") {
+    l.transport = LinkTransport::serial;
+    l.device = m.string("device", true, "the serial device (e.g. /dev/ttyUSB0)").value_or("");
+    l.baud = m.integer("baud", false, 1200, 921600, "baud rate").value_or(l.baud);
+  } else if (transport == "tcp") {
+    l.transport = LinkTransport::tcp;
+    l.host = m.string("host", l.host.empty(), "host name or address").value_or(l.host);
+    l.port = m.integer("port", l.port == 0, 1, 65535, "TCP port").value_or(l.port);
+  } else if (transport == "simulated") {
+    l.transport = LinkTransport::simulated;
+  } else {
+    issues.error(m.at("transport"), transport, "expected serial, tcp or simulated");
+  }
+  l.stale_after_s = m.number_or("stale_after_s", l.stale_after_s, "no reading for this long: stale, s");
+  if (!(l.stale_after_s >= 0.01 && l.stale_after_s <= 600.0))
+    issues.error(m.at("stale_after_s"), format_number(l.stale_after_s), "expected 0.01 … 600 s");
+  l.reconnect_interval_s = m.number_or("reconnect_interval_s", l.reconnect_interval_s, "retry period of a failed device, s");
+  if (!(l.reconnect_interval_s >= 0.05 && l.reconnect_interval_s <= 60.0))
+    issues.error(m.at("reconnect_interval_s"), format_number(l.reconnect_interval_s), "expected 0.05 … 60 s");
+}
+
+void positive(Map& m, const char* key, double& value, double hi, const char* what, Issues& issues) {
+  value = m.number_or(key, value, what);
+  if (!(value > 0.0 && value <= hi))
+    issues.error(m.at(key), format_number(value), "expected > 0 and <= " + format_number(hi));
+}
+
+void read_sensors(Map& top, SensorLinksConfig& c, Issues& issues) {
+  if (!top.has("sensors")) return;
+  Map all(top.get("sensors"), "sensors", issues);
+  if (!all.ok()) return;
+  if (all.has("dvl")) {
+    Map m(all.get("dvl"), all.at("dvl"), issues);
+    if (m.ok()) {
+      DvlDriverConfig& d = c.dvl;  // defaults: the struct's (config/links.hpp)
+      read_sensor_link(m, d.link, issues);
+      positive(m, "max_speed_m_s", d.max_speed_m_s, 50.0, "fastest plausible velocity, m/s", issues);
+      positive(m, "min_std_m_s", d.min_std_m_s, 1.0, "floor of the velocity's sigma, m/s", issues);
+      m.finish();
+    }
+  }
+  if (all.has("gnss")) {
+    Map m(all.get("gnss"), all.at("gnss"), issues);
+    if (m.ok()) {
+      GnssDriverConfig& g = c.gnss;
+      read_sensor_link(m, g.link, issues);
+      positive(m, "uere_m", g.uere_m, 100.0, "user-equivalent range error, m", issues);
+      positive(m, "vertical_factor", g.vertical_factor, 10.0, "vertical sigma per horizontal sigma", issues);
+      positive(m, "max_hdop", g.max_hdop, 99.0, "largest usable HDOP", issues);
+      g.min_quality = m.integer("min_quality", false, 1, 8, "lowest usable GGA fix quality").value_or(g.min_quality);
+      m.finish();
+    }
+  }
+  if (all.has("ahrs")) {
+    Map m(all.get("ahrs"), all.at("ahrs"), issues);
+    if (m.ok()) {
+      AhrsDriverConfig& a = c.ahrs;
+      read_sensor_link(m, a.link, issues);
+      const std::string protocol = m.string("protocol", false, "vectornav").value_or("vectornav");
+      if (protocol != "vectornav") issues.error(m.at("protocol"), protocol, "expected vectornav (VectorNav ASCII: VNYMR)");
+      a.declination_deg = m.number_or("declination_deg", a.declination_deg, "magnetic declination, deg (east positive)");
+      if (!(std::abs(a.declination_deg) <= 180.0))
+        issues.error(m.at("declination_deg"), format_number(a.declination_deg), "expected -180 … 180 deg");
+      a.attitude_rate_Hz = m.number_or("attitude_rate_Hz", a.attitude_rate_Hz, "attitude readings per second (0: the vehicle's ahrs rate)");
+      if (!(a.attitude_rate_Hz >= 0.0 && a.attitude_rate_Hz <= 1000.0))
+        issues.error(m.at("attitude_rate_Hz"), format_number(a.attitude_rate_Hz), "expected 0 … 1000 Hz");
+      if (auto v = m.has("attitude_std_rad") ? m.numbers("attitude_std_rad", false, 3, "roll, pitch, yaw 1-sigma, rad") : std::nullopt) {
+        for (int i = 0; i < 3; ++i) {
+          if (!((*v)[static_cast<std::size_t>(i)] > 0.0 && (*v)[static_cast<std::size_t>(i)] <= 1.0))
+            issues.error(m.at("attitude_std_rad"), format_number((*v)[static_cast<std::size_t>(i)]), "expected 0 < sigma <= 1 rad");
+          a.attitude_std_rad[i] = (*v)[static_cast<std::size_t>(i)];
+        }
+      }
+      positive(m, "max_rate_rad_s", a.max_rate_rad_s, 100.0, "fastest plausible angular rate, rad/s", issues);
+      positive(m, "max_accel_m_s2", a.max_accel_m_s2, 2000.0, "largest plausible specific force, m/s^2", issues);
+      m.finish();
+    }
+  }
   all.finish();
 }
 
@@ -143,10 +250,11 @@ void read_motor(Map& top, const Vehicle& v, MotorLinkConfig& mc, Issues& issues)
       issues.error(e.at("thruster"), c.thruster, "expected an articulated thruster (only those have servos)");
     mc.servos.push_back(c);
   });
+  read_barometer(m, mc.barometer, issues);
   read_faults(m, mc.faults, issues);
   if (mc.transport != LinkTransport::simulated &&
       (!mc.faults.link_loss.empty() || !mc.faults.board_resets.empty() || !mc.faults.stuck_channels.empty() ||
-       !mc.faults.corrupt.empty()))
+       !mc.faults.corrupt.empty() || !mc.faults.depth_garbage.empty()))
     issues.error(m.at("faults"), transport, "faults are injected by the simulated board only (transport: simulated)");
   m.finish();
 }
@@ -232,6 +340,12 @@ LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehic
       }
       check_map(vehicle, c.motor, "motor_controller", issues);
     }
+    read_sensors(top, c.sensors, issues);
+    for (const auto& [name, link] : {std::pair<const char*, const SensorLinkConfig*>{"dvl", &c.sensors.dvl.link},
+                                     {"gnss", &c.sensors.gnss.link}, {"ahrs", &c.sensors.ahrs.link}})
+      if (link->enabled && link->transport == LinkTransport::simulated && c.motor.transport != LinkTransport::simulated)
+        issues.error(std::string("sensors.") + name + ".transport", "simulated",
+                     "a simulated sensor needs motor_controller.transport: simulated (the simulator is behind the board)");
     c.control_rate_Hz = top.number_or("control_rate_Hz", c.control_rate_Hz, "control rate, Hz (0: the mission's)");
     if (!(c.control_rate_Hz == 0.0 || (c.control_rate_Hz >= 1.0 && c.control_rate_Hz <= 2000.0)))
       issues.error(top.at("control_rate_Hz"), format_number(c.control_rate_Hz), "expected 0 (the mission's) or 1 … 2000 Hz");
@@ -240,6 +354,12 @@ LinksConfig load_links_from_string(const std::string& yaml, const Vehicle& vehic
       issues.error(top.at("clock"), c.clock, "expected wall or lockstep");
     else if (c.clock == "lockstep" && c.motor.transport != LinkTransport::simulated)
       issues.error(top.at("clock"), c.clock, "lockstep needs motor_controller.transport: simulated");
+    else if (c.clock == "lockstep")
+      for (const auto& [name, link] : {std::pair<const char*, const SensorLinkConfig*>{"dvl", &c.sensors.dvl.link},
+                                       {"gnss", &c.sensors.gnss.link}, {"ahrs", &c.sensors.ahrs.link}})
+        if (link->enabled && link->transport != LinkTransport::simulated)
+          issues.error(std::string("sensors.") + name + ".transport", to_string(link->transport),
+                       "clock: lockstep runs simulated sensors only");
     c.watchdog_cycles = top.integer("watchdog_cycles", false, 1, 1000, "cycles without a fresh command").value_or(c.watchdog_cycles);
     c.realtime_priority = top.integer("realtime_priority", false, 0, 99, "SCHED_FIFO priority (0: off)").value_or(c.realtime_priority);
     c.log_rotate_bytes = top.number_or("log_rotate_bytes", c.log_rotate_bytes, "log file size before rotation, bytes");

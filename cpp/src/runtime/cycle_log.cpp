@@ -177,8 +177,8 @@ std::vector<RawRecord> read_raw_log(const std::string& path) {
     std::uint32_t len = 0;
     std::memcpy(&r.cycle, bytes.data() + i + 1, 4);
     std::memcpy(&len, bytes.data() + i + 5, 4);
-    if (kind < 1 || kind > 7)
-      throw IoError(path, "record kind " + std::to_string(kind) + " at byte " + std::to_string(i), "kinds 1 … 7");
+    if (kind < 1 || kind > 8)
+      throw IoError(path, "record kind " + std::to_string(kind) + " at byte " + std::to_string(i), "kinds 1 … 8");
     if (i + kRawHeader + len > bytes.size()) break;  // cut short at the end: a killed run
     r.kind = static_cast<RawKind>(kind);
     r.data.assign(bytes, i + kRawHeader, len);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mvp/navigation/ekf.hpp"
 #include "mvp/sensors/sensor_settings.hpp"
 
 namespace mvp {
@@ -31,6 +32,14 @@ MotorLink::MotorLink(const Vehicle& vehicle, const MotorLinkConfig& config, Byte
   telemetry_.current_A.fill(kNaN);
   telemetry_.pwmr_time_s.fill(kNaN);
   const double rho_g = vehicle.body.water_density_kg_m3 * kGravity;
+  // The filter turns pressure into depth with the vehicle's density and standard atmosphere; the
+  // barometer's own density and surface pressure (links.yaml) are applied here, once, by handing
+  // the filter the pressure that gives the barometer's depth under the filter's conversion.
+  const EkfSettings filter;  // its gravity and surface pressure (from_vehicle keeps them)
+  filter_rho_g_ = vehicle.body.water_density_kg_m3 * filter.gravity_m_s2;
+  filter_atmosphere_Pa_ = filter.atmospheric_pressure_Pa;
+  baro_rho_g_ = (config_.barometer.water_density_kg_m3 > 0.0 ? config_.barometer.water_density_kg_m3
+                                                            : vehicle.body.water_density_kg_m3) * filter.gravity_m_s2;
   for (const SensorConfig& s : vehicle.sensors)
     if (s.type == SensorType::depth) {
       depth_std_Pa_ = std::max(rho_g * depth_settings(s).noise_m, 1.0);
@@ -193,8 +202,13 @@ void MotorLink::update_state(double time_s) noexcept {
 bool MotorLink::take_depth(DepthMeasurement& out) noexcept {
   if (!barr_new_) return false;
   barr_new_ = false;
+  const double depth_m = (telemetry_.pressure_mbar * 100.0 - config_.barometer.atmospheric_pressure_Pa) / baro_rho_g_;
+  if (!(depth_m >= -kMaxDepthAboveSurface_m && depth_m <= config_.barometer.max_depth_m)) {
+    ++depth_out_of_range_;  // garbage from the sensor: never fused
+    return false;
+  }
   out.time_s = telemetry_.barr_time_s;
-  out.pressure_Pa = telemetry_.pressure_mbar * 100.0;
+  out.pressure_Pa = filter_atmosphere_Pa_ + filter_rho_g_ * depth_m;
   out.std_Pa = depth_std_Pa_;
   return true;
 }

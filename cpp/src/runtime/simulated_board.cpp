@@ -64,6 +64,7 @@ void SimulatedBoard::reset(const Vector12& state) {
   next_slew_s_ = next_frame_s_ = next_pwmr_s_ = next_barr_s_ = next_mulr_s_ = next_safr_s_ = 0.0;
   next_corrupt_s_ = 0.0;
   corrupt_kind_ = 0;
+  garbage_kind_ = 0;
   boot_until_s_ = -1.0;
   next_reset_ = 0;
   reader_.reset(true);
@@ -75,6 +76,7 @@ void SimulatedBoard::reset(const Vector12& state) {
   // The first poll at time 0, as SimulatedLoop fuses right after starting the filter.
   sensors_->poll(simulator_, readings_);
   faults_.apply_sensors(0.0, readings_);
+  if (devices_) devices_->take(readings_, simulator_.state());
   if (readings_.has_depth) last_pressure_Pa_ = readings_.depth.pressure_Pa;
   readings_.has_depth = false;  // depth goes through the board's barometer (BARR)
   if (readings_.any()) {
@@ -188,7 +190,17 @@ void SimulatedBoard::send_reports(double t) noexcept {
   if (t >= next_barr_s_ - 1e-9) {
     next_barr_s_ = t + mcu::kBarrPeriod_s;
     const double rho_g = vehicle_.body.water_density_kg_m3 * kGravity;
-    const double p = std::isfinite(last_pressure_Pa_) ? last_pressure_Pa_ : kAtmosphere_Pa + rho_g * std::max(0.0, s.position_m.z());
+    double p = std::isfinite(last_pressure_Pa_) ? last_pressure_Pa_ : kAtmosphere_Pa + rho_g * std::max(0.0, s.position_m.z());
+    for (const auto& w : wiring_.faults.depth_garbage) {
+      if (!in_window(t, w.from_s, w.to_s)) continue;
+      // Garbage in turn: a negative pressure, 10 km of water, a 50 m jump.
+      switch (garbage_kind_++ % 3) {
+        case 0: p = -5000.0; break;
+        case 1: p = kAtmosphere_Pa + rho_g * 10000.0; break;
+        default: p += rho_g * 50.0; break;
+      }
+      break;
+    }
     send(tx_, mcu::write_barr(p / 100.0, 10.0, (p - kAtmosphere_Pa) / rho_g, tx_, sizeof(tx_)));
   }
   if (t >= next_mulr_s_ - 1e-9) {
@@ -274,6 +286,7 @@ void SimulatedBoard::physics_step(double t) noexcept {
   sensors_->poll(simulator_, readings_);
   const double now = simulator_.state().time_s;
   faults_.apply_sensors(now, readings_);
+  if (devices_) devices_->take(readings_, simulator_.state());
   if (readings_.has_depth) last_pressure_Pa_ = readings_.depth.pressure_Pa;
   readings_.has_depth = false;
   if (readings_.any()) {

@@ -212,6 +212,10 @@ void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& opti
           }
           break;
         }
+        case RawKind::sensor_event:
+          if (logger_) logger_->raw(RawKind::sensor_event, k, r.data.data(), r.data.size());
+          if (!*event) event = r.data.c_str();
+          break;
         case RawKind::cycle:
         case RawKind::navigation_start: break;
       }
@@ -223,8 +227,14 @@ void VehicleProgram::cycle(std::uint32_t k, double t, const ProgramOptions& opti
     link_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count();
     if (logger_ && motor_.rx_size() > 0) logger_->raw(RawKind::motor_rx, k, motor_.rx(), motor_.rx_size());
     if (logger_ && motor_.failed_in_poll()) logger_->raw(RawKind::device_failed, k, nullptr, 0);
-    if (sensors_)
+    if (sensors_) {
       while (sensors_->next(t, reading_)) fuse_reading(reading_, k);
+      // A driver's news (a stale sensor, a lost fix) is the cycle's log entry when it has none.
+      if (!*event) {
+        event = sensors_->take_event();
+        if (*event && logger_) logger_->raw(RawKind::sensor_event, k, event, std::strlen(event));
+      }
+    }
   }
   DepthMeasurement depth;
   if (motor_.take_depth(depth)) {

@@ -60,6 +60,17 @@ struct SimulatedBoardFaults {
     double every_s = 0.5;
   };
   std::vector<Corrupt> corrupt;
+  /// BARR reports whose numbers are garbage inside these windows (a negative pressure, one of
+  /// 10 km of water, a jump of 50 m in turn): the host must refuse them.
+  std::vector<Window> depth_garbage;
+};
+
+/// The board's barometer (BARR) as a depth sensor: the pressure becomes depth with this water
+/// density and surface pressure, and a pressure outside the plausible range is refused (counted).
+struct BarometerConfig {
+  double water_density_kg_m3 = 0.0;         ///< 0: the vehicle's body.water_density_kg_m3
+  double atmospheric_pressure_Pa = 101325.0;  ///< the pressure the sensor reads at the surface, Pa
+  double max_depth_m = 300.0;               ///< deeper than this (or above the surface by 2 m): refused
 };
 
 struct MotorLinkConfig {
@@ -80,12 +91,64 @@ struct MotorLinkConfig {
   /// from PWMR's current (a propeller's power goes as thrust^1.5); 0 turns the telemetry off.
   double current_A_per_N15 = 0.065;
   double idle_current_A = 0.1;
+  BarometerConfig barometer;
   SimulatedBoardFaults faults;  ///< transport simulated only
+};
+
+/// How a navigation sensor is reached (links.yaml sensors.dvl / gnss / ahrs). `simulated`: the
+/// simulator's counterpart speaking the same bytes (the motor board must be simulated too).
+struct SensorLinkConfig {
+  bool enabled = false;       ///< the entry is in links.yaml
+  LinkTransport transport = LinkTransport::simulated;
+  std::string device;         ///< serial
+  int baud = 115200;          ///< serial
+  std::string host;           ///< tcp
+  int port = 0;               ///< tcp
+  double stale_after_s = 1.0;  ///< no accepted reading for this long: the sensor is stale (counted, logged)
+  double reconnect_interval_s = 1.0;  ///< how often a failed device is reopened, s
+};
+
+/// Water Linked DVL A50, JSON over TCP (docs/sensor_protocols.md).
+struct DvlDriverConfig {
+  SensorLinkConfig link{false, LinkTransport::tcp, "", 115200, "192.168.194.95", 16171, 1.0, 1.0};
+  double max_speed_m_s = 5.0;     ///< a faster velocity is out of range (refused)
+  double min_std_m_s = 0.002;     ///< floor of the σ taken from the report's covariance, m/s
+};
+
+/// A GNSS receiver's NMEA 0183 over serial: GGA gives the fix, σ = HDOP · uere_m.
+struct GnssDriverConfig {
+  SensorLinkConfig link{false, LinkTransport::serial, "", 9600, "", 0, 2.0, 1.0};
+  double uere_m = 2.0;            ///< user-equivalent range error, 1σ, m: horizontal σ = HDOP · uere
+  double vertical_factor = 2.0;   ///< vertical σ = this · horizontal σ (GGA has no VDOP)
+  int min_quality = 1;            ///< GGA fix quality below this: no fix (not fused)
+  double max_hdop = 10.0;         ///< a larger HDOP: out of range (refused)
+};
+
+/// An AHRS / IMU speaking VectorNav's ASCII output (VNYMR; VNYPR, VNIMU also read): its angular
+/// rate and specific force are the IMU samples that drive the filter's predict; its attitude is
+/// forwarded at attitude_rate_Hz.
+struct AhrsDriverConfig {
+  SensorLinkConfig link{false, LinkTransport::serial, "", 115200, "", 0, 0.1, 1.0};
+  double declination_deg = 0.0;   ///< added to the unit's (magnetic) yaw for true north
+  /// Attitude readings forwarded per second (0: the vehicle's ahrs sensor's rate; a vehicle
+  /// without an ahrs sensor uses the unit's rates and acceleration only).
+  double attitude_rate_Hz = 0.0;
+  Vector3 attitude_std_rad = Vector3(0.0035, 0.0035, 0.035);  ///< roll, pitch, yaw 1σ, rad
+  double max_rate_rad_s = 35.0;   ///< faster: out of range (a VN-100's gyro spans ±2000 °/s)
+  double max_accel_m_s2 = 160.0;  ///< larger: out of range (±16 g)
+};
+
+struct SensorLinksConfig {
+  DvlDriverConfig dvl;
+  GnssDriverConfig gnss;
+  AhrsDriverConfig ahrs;
+  bool any() const noexcept { return dvl.link.enabled || gnss.link.enabled || ahrs.link.enabled; }
 };
 
 struct LinksConfig {
   std::string source;
   MotorLinkConfig motor;
+  SensorLinksConfig sensors;  ///< the navigation sensors' drivers (none: the simulated board's readings)
   /// Control rate, Hz (0: the mission's simulation.control_rate_Hz).
   double control_rate_Hz = 0.0;
   /// "wall" (the monotonic clock, on the vehicle) or "lockstep" (simulated time; transport simulated).

@@ -67,6 +67,7 @@ enum class RawKind : std::uint8_t {
   device_failed = 5,  ///< the motor device reported an error (read failed)
   stall = 6,          ///< f64 seconds: the loop was stalled (an injected fault) this cycle
   navigation_start = 7,  ///< the filter's start (encode_navigation_start)
+  sensor_event = 8,   ///< a sensor driver's log entry (its text: "dvl stale: ...")
 };
 
 /// SensorReadings as bytes (host byte order; the reasons are not kept). Returns the length.

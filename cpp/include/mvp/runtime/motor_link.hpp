@@ -67,8 +67,13 @@ class MotorLink {
   double thruster_signal(int thruster, double command) const noexcept;
   double servo_signal(int thruster, double angle_rad) const noexcept;
 
-  /// The BARR received since the last call, as a depth measurement (pressure in Pa) stamped time_s.
+  /// The BARR received since the last call, as a depth measurement (pressure in Pa) stamped time_s:
+  /// depth from the barometer's density and surface pressure (links.yaml motor_controller.barometer),
+  /// handed on as the pressure the filter's conversion (standard atmosphere, the vehicle's density)
+  /// turns into that depth. A depth outside −2 m … max_depth_m is refused and counted.
   bool take_depth(DepthMeasurement& out) noexcept;
+  /// BARR readings refused as out of range.
+  long depth_out_of_range() const noexcept { return depth_out_of_range_; }
   /// Thrust estimates from the ESC currents (N, signed as the last command), one per thruster;
   /// false when the telemetry is off or a thruster's PWMR has not arrived yet.
   bool thrust_estimates(Eigen::VectorXd& forces_N) const noexcept;
@@ -105,6 +110,10 @@ class MotorLink {
   BoardTelemetry telemetry_;
   bool barr_new_ = false;
   double depth_std_Pa_ = 100.0;
+  static constexpr double kMaxDepthAboveSurface_m = 2.0;
+  double filter_rho_g_ = 1025.0 * kGravity, baro_rho_g_ = 1025.0 * kGravity;
+  double filter_atmosphere_Pa_ = 101325.0;
+  long depth_out_of_range_ = 0;
   LinkState state_ = LinkState::waiting;
   bool became_lost_ = false, became_up_ = false;
   double last_line_s_ = kNaN;

@@ -20,6 +20,9 @@ class ReadingSource {
   virtual bool navigation_start(EkfInitialState& /*out*/) { return false; }
   /// The plant's true state (a simulated plant only; for the log), DOF order.
   virtual bool truth(Vector12& /*out*/) noexcept { return false; }
+  /// A change in a sensor worth a log entry since the last call ("dvl stale: ...", "gnss: no
+  /// fix"), a static text, or "" (none). noexcept.
+  virtual const char* take_event() noexcept { return ""; }
 };
 
 }  // namespace mvp

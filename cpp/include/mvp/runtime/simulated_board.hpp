@@ -13,9 +13,11 @@
 //     and servos (angle = direction · (signal − neutral) · 2 · range_rad), through links.yaml's map;
 //   - reports from the simulated state: PWMR per enabled channel every 150 ms (ESC current from the
 //     thruster's actual force, I = idle + k |F|^1.5), BARR every 200 ms (the vehicle's depth sensor
-//     model's absolute pressure, mbar), MULR every 100 ms (a 16 V battery), SAFR every 1 s.
+//     model's absolute pressure, mbar; garbage inside a depth_garbage fault window), MULR every
+//     100 ms (a 16 V battery), SAFR every 1 s.
 // The vehicle's other sensors (IMU, DVL, GPS, AHRS, USBL) are sampled after every physics step, as
-// in SimulatedLoop, and handed out through the ReadingSource interface the real drivers implement.
+// in SimulatedLoop, and handed out through the ReadingSource interface the real drivers implement,
+// or, for those simulated behind their bytes (set_sensor_devices), written to their devices.
 // Faults (links.yaml motor_controller.faults): link loss windows, board resets (channels off, 1 s
 // boot silence), stuck channels, corrupt bytes; the mission's plant and sensor faults too.
 //
@@ -35,6 +37,7 @@
 #include "mvp/runtime/mcu_protocol.hpp"
 #include "mvp/runtime/reading_source.hpp"
 #include "mvp/runtime/simulated_loop.hpp"
+#include "mvp/runtime/simulated_sensors.hpp"
 
 namespace mvp {
 
@@ -65,6 +68,11 @@ class SimulatedBoard final : public ReadingSource {
   void start();
   void stop() noexcept;
 
+  /// The navigation sensors simulated behind their own bytes: each physics step's readings go to
+  /// them first (they write what they simulate); the rest stays in this board's readings. Before
+  /// reset().
+  void set_sensor_devices(SimulatedSensorDevices* devices) noexcept { devices_ = devices; }
+
   bool next(double up_to_s, SensorReadings& out) noexcept override;
   bool navigation_start(EkfInitialState& out) override;
   bool truth(Vector12& out) noexcept override;
@@ -93,6 +101,7 @@ class SimulatedBoard final : public ReadingSource {
   Simulator simulator_;
   FaultInjector faults_;
   std::optional<SensorSuite> sensors_;
+  SimulatedSensorDevices* devices_ = nullptr;
   SensorReadings readings_;
   EkfInitialState nav_start_;
   double dt_ = 0.001;
@@ -108,6 +117,7 @@ class SimulatedBoard final : public ReadingSource {
   double next_slew_s_ = 0.0, next_frame_s_ = 0.0, next_pwmr_s_ = 0.0, next_barr_s_ = 0.0;
   double next_mulr_s_ = 0.0, next_safr_s_ = 0.0, next_corrupt_s_ = 0.0;
   int corrupt_kind_ = 0;
+  int garbage_kind_ = 0;
   double boot_until_s_ = -1.0;
   std::size_t next_reset_ = 0;
   double last_pressure_Pa_ = kNaN;
