@@ -1,5 +1,6 @@
 # libFuzzer targets (clang only), built by tests/fuzz/run.sh: the vehicle loader, the mission loader,
-# the thrust-curve inversion, the motor board's line reader and the links loader, on the modules they exercise (core, actuators, config, and the
+# the thrust-curve inversion, the motor board's line reader, the links loader and the
+# navigation sensors' parsers (NMEA 0183, VectorNav, the DVL A50's JSON), on the modules they exercise (core, actuators, config, and the
 # sensors and guidance the mission loader and helm use) compiled with the fuzzer's instrumentation and
 # ASan + UBSan. Not part of the normal build or of CI.
 cmake_minimum_required(VERSION 3.16)
@@ -13,11 +14,12 @@ include(MvpDependencies)
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g -O1)
 file(GLOB MVP_FUZZ_SOURCES "${MVP_ROOT}/cpp/src/core/*.cpp" "${MVP_ROOT}/cpp/src/actuators/*.cpp"
      "${MVP_ROOT}/cpp/src/config/*.cpp" "${MVP_ROOT}/cpp/src/guidance/*.cpp"
-     "${MVP_ROOT}/cpp/src/sensors/*.cpp" "${MVP_ROOT}/cpp/src/runtime/mcu_protocol.cpp")
+     "${MVP_ROOT}/cpp/src/sensors/*.cpp" "${MVP_ROOT}/cpp/src/runtime/mcu_protocol.cpp"
+     "${MVP_ROOT}/cpp/src/runtime/sensor_protocols.cpp" "${MVP_ROOT}/cpp/src/runtime/json_text.cpp")
 add_library(mvp_fuzz_core STATIC ${MVP_FUZZ_SOURCES})
 target_include_directories(mvp_fuzz_core PUBLIC "${MVP_ROOT}/cpp/include")
-target_link_libraries(mvp_fuzz_core PUBLIC Eigen3::Eigen ${MVP_YAML_TARGET} mvp::geographiclib)
-foreach(target vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml)
+target_link_libraries(mvp_fuzz_core PUBLIC Eigen3::Eigen ${MVP_YAML_TARGET} mvp::geographiclib nlohmann_json::nlohmann_json)
+foreach(target vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml nmea vectornav a50)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE mvp_fuzz_core)
   target_compile_definitions(fuzz_${target} PRIVATE MVP_ROOT_DIR="${MVP_ROOT}")

@@ -17,7 +17,7 @@ WORK="$BUILD/work"
 mkdir -p "$WORK"
 python3 tests/hostile/generate.py "$WORK/hostile" >/dev/null
 findings=0
-for target in vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml; do
+for target in vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml nmea vectornav a50; do
   corpus="$WORK/corpus_$target"
   rm -rf "$WORK/findings_$target"
   mkdir -p "$corpus" "$WORK/findings_$target"
@@ -26,6 +26,7 @@ for target in vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml; do
     mission_yaml) cp examples/*/survey.yaml "$corpus/" 2>/dev/null; cp "$WORK"/hostile/mission_*.yaml "$corpus/" ;;
     links_yaml) cp examples/*/links*.yaml "$corpus/" 2>/dev/null ;;
     mcu_lines) printf '$PWMC,3,-0.250*%s\r\n$PWMR,1,3.000,0,1*%s\r\n' 00 00 >"$corpus/lines" ;;
+    nmea|vectornav|a50) cp tests/fuzz/corpus/$target/* "$corpus/" ;;
   esac
   start=$(date +%s)
   "$BUILD/fuzz_$target" "$corpus" -runs="$RUNS" -max_total_time="$MAX_S" -max_len=65536 \
