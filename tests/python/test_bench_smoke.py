@@ -95,3 +95,15 @@ def test_tuning_bench_smoke() -> None:
     for label in ("TRUE ", "TRUE, damping -20 %", "TRUE, damping +20 %"):
         assert label in text, text
     assert "evaluations/s: C++" in text and "numpy loop" in text and "tuning time per mode" in text, text
+
+
+def test_sensor_parser_bench_smoke() -> None:
+    # Every line of the same bytes parses on both sides: the C++ parsers and pynmea2 / json.
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "run_sensor_parser_bench.py"), "--seconds", "0.01"],
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
+    assert out.returncode == 0, out.stdout + out.stderr
+    text = out.stdout
+    assert "nmea (mvp parse_nmea)" in text and "(60000 lines, 60000 parsed" in text, text
+    assert "a50 (mvp parse_a50" in text and "(5000 lines, 5000 parsed" in text, text
+    assert "nmea (pynmea2 1.19.0" in text and "(60000 lines, 60000 parsed)" in text, text
+    assert "a50 (Python json.loads" in text and "(5000 lines, 5000 parsed)" in text, text
