@@ -13,7 +13,7 @@ CLANG="${CXX_FUZZ:-$(command -v clang++ || command -v clang++-14)}"
 [ -n "$CLANG" ] || { echo "run.sh: no clang++ (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
 BUILD=build/fuzz
 cmake -S tests/fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CLANG" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || exit 2
-TARGETS="${FUZZ_TARGETS:-vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml operator_channel}"
+TARGETS="${FUZZ_TARGETS:-vehicle_yaml mission_yaml thrust_curve mcu_lines links_yaml operator_channel nmea vectornav a50}"
 cmake --build "$BUILD" -j"${MVP_JOBS:-2}" --target $(for t in $TARGETS; do printf 'fuzz_%s ' "$t"; done) || exit 2
 WORK="$BUILD/work"
 mkdir -p "$WORK"
@@ -29,6 +29,7 @@ for target in $TARGETS; do
     links_yaml) cp examples/*/links*.yaml "$corpus/" 2>/dev/null ;;
     operator_channel) cp tests/fuzz/corpus/operator_channel/* "$corpus/" ;;
     mcu_lines) printf '$PWMC,3,-0.250*%s\r\n$PWMR,1,3.000,0,1*%s\r\n' 00 00 >"$corpus/lines" ;;
+    nmea|vectornav|a50) cp tests/fuzz/corpus/$target/* "$corpus/" ;;
   esac
   start=$(date +%s)
   "$BUILD/fuzz_$target" "$corpus" -runs="$RUNS" -max_total_time="$MAX_S" -max_len=65536 \

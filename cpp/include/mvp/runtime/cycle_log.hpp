@@ -68,6 +68,7 @@ enum class RawKind : std::uint8_t {
   stall = 6,          ///< f64 seconds: the loop was stalled (an injected fault) this cycle
   navigation_start = 7,  ///< the filter's start (encode_navigation_start)
   operator_command = 8,  ///< an operator channel's command but a helm request (OperatorCommand's bytes)
+  sensor_event = 9,   ///< a sensor driver's log entry (its text: "dvl stale: ...")
 };
 
 /// SensorReadings as bytes (host byte order; the reasons are not kept). Returns the length.
