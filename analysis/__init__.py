@@ -5,6 +5,9 @@ logs     log readers (the project's own CSV/Parquet logs, ``rostopic echo -p`` C
          YAML, alignment onto one time base, gap reports (``mvp_gnc.analysis.logs``)
 colour   underwater colour correction after Ancuti et al. (IEEE TIP 27(1), 2018): C++ on OpenCV,
          numpy arrays in and out (``mvp_gnc.analysis.colour``); CLI ``mvp-gnc color-correct``
+mosaic   navigation-aided photomosaics (ORB + RANSAC, Ceres adjustment, OpenCV blending; numpy in
+         and out) (``mvp_gnc.analysis.mosaic``); CLI ``mvp-gnc mosaic``; synthetic cases with known
+         truth in ``mosaic_synthetic``
 image_metrics   UCIQE, UIQM, CIEDE2000 and sRGB -> CIELAB (numpy)
 chart    the 24-patch colour chart: patch location and colour differences
 
@@ -16,3 +19,6 @@ from .._core import HAVE_IMAGING
 
 if HAVE_IMAGING:  # built with OpenCV (MVP_WITH_OPENCV)
     from .colour import ColourCorrectionSettings, correct_colour, read_image, write_image
+    from .._core import imaging as _imaging
+    if hasattr(_imaging, "build_mosaic"):  # and Ceres (the mosaics' adjustment)
+        from .mosaic import MosaicSettings, build_mosaic

@@ -68,10 +68,10 @@ if(MVP_WITH_OPENCV)
   find_package(MvpOpenCV QUIET)
   if(MvpOpenCV_FOUND)
     set(MVP_HAVE_OPENCV ON)
-    message(STATUS "mvp-gnc: OpenCV ${MvpOpenCV_VERSION} (core, imgproc, imgcodecs): imaging tools ON")
+    message(STATUS "mvp-gnc: OpenCV ${MvpOpenCV_VERSION} (core, imgproc, imgcodecs, features2d, calib3d, flann, stitching): imaging tools ON")
   else()
-    mvp_optional_missing(MVP_WITH_OPENCV "OpenCV (core, imgproc, imgcodecs)"
-      "apt-get install libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev")
+    mvp_optional_missing(MVP_WITH_OPENCV "OpenCV (core, imgproc, imgcodecs, features2d, calib3d, flann, stitching)"
+      "apt-get install libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-features2d-dev libopencv-calib3d-dev libopencv-flann-dev libopencv-stitching-dev")
   endif()
 endif()
 

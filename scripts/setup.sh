@@ -12,6 +12,7 @@ APT_PACKAGES=(
   libnlopt-cxx-dev                     # tuning tools (PID auto-tuning)
   coinor-libipopt-dev                  # offline allocation reference
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev   # imaging tools (colour correction)
+  libopencv-features2d-dev libopencv-calib3d-dev libopencv-flann-dev libopencv-stitching-dev   # photomosaics (~116 more packages)
   libgtest-dev libgmock-dev            # C++ tests
   python3-venv
 )

@@ -13,6 +13,9 @@
 
 #include "mvp/core/error.hpp"
 #include "mvp/imaging/colour_correction.hpp"
+#ifdef MVP_HAVE_MOSAIC
+#include "mvp/imaging/mosaic.hpp"
+#endif
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
@@ -100,6 +103,215 @@ std::vector<cv::Mat> level_list(const std::vector<py::object>& objs, const std::
   }
   return out;
 }
+
+#ifdef MVP_HAVE_MOSAIC
+// A frame argument: (height, width) or (height, width, 3) uint8, copied.
+cv::Mat frame_of(const py::handle& obj, const std::string& name) {
+  if (!py::isinstance<py::array>(obj))
+    throw InputError(name, py_args::repr_short(obj), "expected a numpy array");
+  py::array a = py::reinterpret_borrow<py::array>(obj);
+  if (!(a.ndim() == 2 || (a.ndim() == 3 && a.shape(2) == 3)) || a.size() == 0)
+    throw InputError(name, "shape " + py_args::shape_text(a),
+                     "expected (height, width) grey or (height, width, 3) RGB");
+  if (!a.dtype().is(py::dtype::of<std::uint8_t>()))
+    throw InputError(name, "dtype " + py::str(a.dtype()).cast<std::string>(), "expected uint8");
+  if (a.shape(0) > (1 << 16) || a.shape(1) > (1 << 16))
+    throw InputError(name, "shape " + py_args::shape_text(a), "expected sides of at most 65536 px");
+  py::array c = py::array::ensure(a, py::array::c_style);
+  return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)),
+                 a.ndim() == 3 ? CV_8UC3 : CV_8UC1, c.mutable_data()).clone();
+}
+
+std::vector<cv::Mat> frames_of(const py::handle& obj) {
+  if (py::isinstance<py::array>(obj) || py::isinstance<py::str>(obj) || !py::isinstance<py::sequence>(obj))
+    throw InputError("frames", py_args::repr_short(obj), "expected a list of uint8 arrays");
+  std::vector<cv::Mat> out;
+  const auto seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (std::size_t k = 0; k < seq.size(); ++k) out.push_back(frame_of(seq[k], "frames[" + std::to_string(k) + "]"));
+  return out;
+}
+
+// (n, 3, 3) float64 transforms, or None for none.
+std::vector<cv::Matx33d> transforms_of(const py::handle& obj, const std::string& name, long n) {
+  std::vector<cv::Matx33d> out;
+  if (obj.is_none()) return out;
+  const auto a = py_args::as_array(obj, name);
+  if (a.ndim() != 3 || a.shape(0) != n || a.shape(1) != 3 || a.shape(2) != 3)
+    throw InputError(name, "shape " + py_args::shape_text(a),
+                     "expected (" + std::to_string(n) + ", 3, 3): one transform per frame");
+  for (long k = 0; k < n; ++k) {
+    cv::Matx33d m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m(r, c) = a.at(k, r, c);
+    out.push_back(m);
+  }
+  return out;
+}
+
+py::array matrix_array(const cv::Matx33d& m) {
+  py::array_t<double> out({3, 3});
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.mutable_at(r, c) = m(r, c);
+  return out;
+}
+
+py::array points_array(const std::vector<cv::Point2d>& pts) {
+  py::array_t<double> out({static_cast<py::ssize_t>(pts.size()), static_cast<py::ssize_t>(2)});
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    out.mutable_at(k, 0) = pts[k].x;
+    out.mutable_at(k, 1) = pts[k].y;
+  }
+  return out;
+}
+
+py::dict pair_dict(const PairMatch& pm) {
+  py::dict d;
+  d["i"] = pm.i;
+  d["j"] = pm.j;
+  d["h_ij"] = matrix_array(pm.h_ij);
+  d["points_i"] = points_array(pm.points_i);
+  d["points_j"] = points_array(pm.points_j);
+  d["inliers"] = static_cast<int>(pm.points_i.size());
+  d["candidates"] = pm.candidates;
+  d["rms_px"] = pm.rms_px;
+  d["constrained"] = pm.constrained;
+  return d;
+}
+
+void bind_mosaic(py::module_& m) {
+  py::enum_<PairModel>(m, "PairModel", "Transform fitted by RANSAC to each pair's matches.")
+      .value("similarity", PairModel::similarity)
+      .value("homography", PairModel::homography);
+  py::class_<MosaicSettings>(m, "MosaicSettings", R"doc(
+Settings of build_mosaic() (mvp/imaging/mosaic.hpp states the method). Pixel quantities are frame
+pixels; prior_sigma_px is in mosaic-plane pixels.
+)doc")
+      .def(py::init<>())
+      .def_readwrite("max_features", &MosaicSettings::max_features, "ORB keypoints per frame, >= 10.")
+      .def_readwrite("match_ratio", &MosaicSettings::match_ratio, "Lowe's ratio test threshold, (0, 1].")
+      .def_readwrite("ransac_threshold_px", &MosaicSettings::ransac_threshold_px,
+                     "RANSAC inlier distance, px, > 0.")
+      .def_readwrite("min_inliers", &MosaicSettings::min_inliers, "Inliers for a pair to count, >= 4.")
+      .def_readwrite("pair_model", &MosaicSettings::pair_model, "PairModel.similarity or .homography.")
+      .def_readwrite("prior_radius_px", &MosaicSettings::prior_radius_px,
+                     "Search radius around the navigation prior's prediction, px, > 0.")
+      .def_readwrite("prior_sigma_px", &MosaicSettings::prior_sigma_px,
+                     "1-sigma of the navigation prior, mosaic px, > 0.")
+      .def_readwrite("min_overlap", &MosaicSettings::min_overlap,
+                     "Footprint overlap (fraction of the smaller) of a candidate pair, (0, 1].")
+      .def_readwrite("huber_px", &MosaicSettings::huber_px, "Huber loss scale of the adjustment, px, > 0.")
+      .def_readwrite("max_pair_points", &MosaicSettings::max_pair_points,
+                     "Inliers per pair kept for the adjustment, >= 4.")
+      .def_readwrite("max_iterations", &MosaicSettings::max_iterations, "Levenberg-Marquardt iterations, >= 1.")
+      .def_readwrite("canvas_scale", &MosaicSettings::canvas_scale,
+                     "Output px per mosaic-plane px, (0, 4].")
+      .def_readwrite("blend_bands", &MosaicSettings::blend_bands, "Multi-band blending bands, 0 (feather) ... 10.")
+      .def_readwrite("exposure_compensation", &MosaicSettings::exposure_compensation,
+                     "Block gain compensation before blending.")
+      .def_readwrite("find_seams", &MosaicSettings::find_seams, "Dynamic-programming seams before blending.")
+      .def("validate", &MosaicSettings::validate, "Raises ValueError naming the first bad field.");
+
+  m.def(
+      "register_pair",
+      [](const py::object& frame_i, const py::object& frame_j, const MosaicSettings& s,
+         const py::object& prior_ij) -> py::object {
+        s.validate();
+        const cv::Mat a = frame_of(frame_i, "frame_i"), b = frame_of(frame_j, "frame_j");
+        check_frames({a, b});
+        std::vector<cv::Matx33d> prior;
+        if (!prior_ij.is_none()) {
+          const auto p = py_args::as_array(prior_ij, "prior_ij");
+          if (p.ndim() != 2 || p.shape(0) != 3 || p.shape(1) != 3)
+            throw InputError("prior_ij", "shape " + py_args::shape_text(p), "expected (3, 3)");
+          cv::Matx33d h;
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) h(r, c) = p.at(r, c);
+          prior.push_back(h);
+        }
+        PairMatch pm;
+        pm.j = 1;
+        bool ok = false;
+        {
+          py::gil_scoped_release release;
+          ok = match_pair(detect_features(a, s), detect_features(b, s), a.size(), s,
+                          prior.empty() ? nullptr : &prior[0], pm);
+        }
+        if (!ok) return py::none();
+        return pair_dict(pm);
+      },
+      py::arg("frame_i"), py::arg("frame_j"), py::arg("settings") = MosaicSettings(),
+      py::arg("prior_ij") = py::none(), R"doc(
+ORB features of both frames, matched (within settings.prior_radius_px of prior_ij's prediction when
+given) and verified by RANSAC. frame_i, frame_j: (height, width) or (height, width, 3) uint8 of one
+size. prior_ij: (3, 3) frame-j pixel -> frame-i pixel, or None. Returns None when the pair does not
+verify, else a dict: h_ij (3, 3, frame j -> frame i), points_i, points_j ((n, 2) inliers, px),
+inliers, candidates, rms_px, constrained.
+)doc");
+
+  m.def(
+      "build_mosaic",
+      [](const py::object& frames_obj, const py::object& priors_obj, const MosaicSettings& s,
+         const py::object& progress, bool compose) {
+        s.validate();
+        const std::vector<cv::Mat> frames = frames_of(frames_obj);
+        const auto priors = transforms_of(priors_obj, "priors", static_cast<long>(frames.size()));
+        MosaicProgress cb;
+        if (!progress.is_none()) {
+          cb = [&progress](const std::string& stage, int done, int total) {
+            py::gil_scoped_acquire acquire;
+            progress(stage, done, total);
+          };
+        }
+        MosaicResult r;
+        {
+          py::gil_scoped_release release;
+          r = build_mosaic(frames, priors, s, cb, compose);
+        }
+        py::dict d;
+        const auto n = static_cast<py::ssize_t>(frames.size());
+        py::array_t<double> transforms({n, py::ssize_t(3), py::ssize_t(3)});
+        py::array_t<bool> placed(n);
+        for (py::ssize_t k = 0; k < n; ++k) {
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) transforms.mutable_at(k, a, b) = r.adjustment.transforms[k](a, b);
+          placed.mutable_at(k) = r.adjustment.placed[k];
+        }
+        d["transforms"] = transforms;
+        d["placed"] = placed;
+        py::list pairs;
+        for (const auto& pm : r.pairs) pairs.append(pair_dict(pm));
+        d["pairs"] = pairs;
+        d["attempted_pairs"] = r.attempted_pairs;
+        d["mean_error_px"] = r.adjustment.mean_error_px;
+        d["rms_error_px"] = r.adjustment.rms_error_px;
+        d["initial_rms_px"] = r.adjustment.initial_rms_px;
+        d["residual_pairs"] = r.adjustment.residual_pairs;
+        d["iterations"] = r.adjustment.iterations;
+        if (compose) {
+          d["image"] = array_of(r.composite.image);
+          d["mask"] = array_of(r.composite.mask);
+          py::array_t<double> origin(2);
+          origin.mutable_at(0) = r.composite.origin.x;
+          origin.mutable_at(1) = r.composite.origin.y;
+          d["origin"] = origin;
+          d["scale"] = r.composite.scale;
+        }
+        return d;
+      },
+      py::arg("frames"), py::arg("priors") = py::none(), py::arg("settings") = MosaicSettings(),
+      py::arg("progress") = py::none(), py::arg("compose") = true, R"doc(
+Registers, adjusts and (compose=True) blends frames into one mosaic.
+
+frames: list of (height, width) or (height, width, 3) uint8 arrays, all of one shape (at least 2).
+priors: None, or (n, 3, 3) float64: frame pixel -> mosaic-plane pixel, from the navigation.
+progress: None or a callable (stage, done, total). Returns a dict: transforms (n, 3, 3) frame pixel
+-> mosaic-plane pixel, placed (n,) bool, pairs (list of register_pair dicts), attempted_pairs,
+mean_error_px / rms_error_px (inlier distances after adjustment), initial_rms_px, residual_pairs,
+iterations, and with compose: image (H, W, 3) uint8, mask (H, W) uint8, origin (2,) mosaic-plane
+coordinates of the image's top-left corner, scale (output px per mosaic px).
+)doc");
+}
+#endif  // MVP_HAVE_MOSAIC
 
 }  // namespace
 
@@ -251,5 +463,8 @@ shape and dtype. Releases the GIL (threads may correct several images at once).
         write_image(path, img);
       },
       py::arg("path"), py::arg("image"), "Writes a (height, width, 3) RGB uint8 or uint16 image.");
+#ifdef MVP_HAVE_MOSAIC
+  bind_mosaic(m);
+#endif
 }
 #endif  // MVP_HAVE_IMAGING

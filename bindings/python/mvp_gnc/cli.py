@@ -351,6 +351,9 @@ def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
     if getattr(_core, "HAVE_IMAGING", False):
         from .analysis import colour_cli
         registrars.append(colour_cli.register)
+        if hasattr(_core.imaging, "build_mosaic"):  # imaging built with Ceres
+            from .analysis import mosaic_cli
+            registrars.append(mosaic_cli.register)
     return registrars
 
 

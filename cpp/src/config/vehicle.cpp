@@ -20,13 +20,14 @@ const char* to_string(SensorType type) noexcept {
     case SensorType::gps: return "gps";
     case SensorType::ahrs: return "ahrs";
     case SensorType::usbl: return "usbl";
+    case SensorType::camera: return "camera";
   }
   return "?";
 }
 
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept {
   for (SensorType t : {SensorType::imu, SensorType::dvl, SensorType::depth, SensorType::gps,
-                       SensorType::ahrs, SensorType::usbl}) {
+                       SensorType::ahrs, SensorType::usbl, SensorType::camera}) {
     if (name == to_string(t)) return t;
   }
   return std::nullopt;
@@ -47,6 +48,10 @@ const std::vector<std::string>& sensor_spec_names(SensorType type) {
                                                 "heading_bias_rad"};
   static const std::vector<std::string> usbl = {"position_noise_m", "range_noise_fraction",
                                                 "latency_s"};
+  // A pinhole camera (OpenCV's model): image size, focal lengths and principal point in px, then
+  // the radial (k1, k2, k3) and tangential (p1, p2) distortion coefficients.
+  static const std::vector<std::string> camera = {"width_px", "height_px", "fx_px", "fy_px",
+                                                  "cx_px", "cy_px", "k1", "k2", "p1", "p2", "k3"};
   switch (type) {
     case SensorType::imu: return imu;
     case SensorType::dvl: return dvl;
@@ -54,6 +59,7 @@ const std::vector<std::string>& sensor_spec_names(SensorType type) {
     case SensorType::gps: return gps;
     case SensorType::ahrs: return ahrs;
     case SensorType::usbl: return usbl;
+    case SensorType::camera: return camera;
   }
   return imu;
 }
@@ -71,9 +77,22 @@ const std::vector<std::string>& sensor_preset_names(SensorType type) {
   }
 }
 
+const std::vector<std::string>& sensor_required_specs(SensorType type) {
+  static const std::vector<std::string> camera = {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px"};
+  static const std::vector<std::string> none;
+  return type == SensorType::camera ? camera : none;
+}
+
+double sensor_spec_min(SensorType type, const std::string& name) {
+  if (type == SensorType::camera && (name == "k1" || name == "k2" || name == "k3" || name == "p1" || name == "p2"))
+    return -kInf;
+  return 0.0;
+}
+
 double sensor_spec_max(SensorType type, const std::string& name) {
   if (type == SensorType::dvl && name == "dropout_probability") return 1.0;  // a chance per ping
   if (type == SensorType::dvl && name == "scale_error") return 0.5;  // beyond: not a DVL
+  if (type == SensorType::camera && (name == "width_px" || name == "height_px")) return 65537.0;
   return kInf;
 }
 

@@ -650,9 +650,10 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
       if (sp.ok()) {
         for (const auto& name : sensor_spec_names(s.type)) {
           if (auto x = sp.number(name, false, "see docs/vehicle_config.md")) {
-            const double hi = sensor_spec_max(s.type, name);
-            if (!(*x >= 0.0 && std::isfinite(*x))) {
-              issues.error(sp.at(name), format_number(*x), "must be >= 0 and finite");
+            const double lo = sensor_spec_min(s.type, name), hi = sensor_spec_max(s.type, name);
+            if (!(*x >= lo && std::isfinite(*x))) {
+              issues.error(sp.at(name), format_number(*x),
+                           lo == 0.0 ? "must be >= 0 and finite" : "must be finite");
               ok = false;
             } else if (!(*x < hi)) {
               issues.error(sp.at(name), format_number(*x), "must be in [0, " + format_number(hi) + ")");
@@ -662,6 +663,25 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
           }
         }
         sp.finish();
+      }
+    }
+    if (ok) {
+      for (const auto& need : sensor_required_specs(s.type)) {
+        const bool given = std::any_of(s.specs.begin(), s.specs.end(),
+                                       [&](const auto& kv) { return kv.first == need; });
+        if (!given) {
+          issues.error(m.at("specs") + "." + need, "(missing)",
+                       std::string("a ") + to_string(s.type) + " needs its image size and intrinsics " +
+                           "(width_px, height_px, fx_px, fy_px, cx_px, cy_px)");
+          ok = false;
+        } else if (need != "cx_px" && need != "cy_px") {
+          const double v = std::find_if(s.specs.begin(), s.specs.end(), [&](const auto& kv) { return kv.first == need; })->second;
+          if (!(v > 0.0) || ((need == "width_px" || need == "height_px") && v != std::floor(v))) {
+            issues.error(m.at("specs") + "." + need, format_number(v),
+                         need == "fx_px" || need == "fy_px" ? "must be > 0" : "must be a whole number of px >= 1");
+            ok = false;
+          }
+        }
       }
     }
     m.finish();

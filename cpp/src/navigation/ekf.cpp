@@ -162,7 +162,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
     a.mount = c.mount;
     if (c.rate_Hz > 0.0) a.timeout_s = std::max(1.0, 10.0 / c.rate_Hz);
   };
-  std::array<bool, 6> seen{};  // the first sensor of each type is the one the filter fuses
+  std::array<bool, kNumSensorTypes> seen{};  // the first sensor of each type is the one the filter fuses
   for (const auto& c : vehicle.sensors) {
     bool& first = seen[static_cast<std::size_t>(c.type)];
     if (first) continue;
@@ -212,6 +212,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
         break;
       }
       case SensorType::usbl: aiding(NavSensor::position, c); break;
+      case SensorType::camera: break;  // not a navigation aid here (the photomosaics use it)
     }
   }
   return s;

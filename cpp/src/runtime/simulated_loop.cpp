@@ -164,6 +164,7 @@ void FaultInjector::apply_sensors(double t, SensorReadings& r) const noexcept {
         if (outage) r.has_position = false;
         else r.position.position += f.offset;
         break;
+      case SensorType::camera: break;  // not simulated (mission faults never name it)
     }
   }
 }

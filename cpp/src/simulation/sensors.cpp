@@ -426,6 +426,7 @@ SensorSuite::SensorSuite(const Vehicle& vehicle, const SensorSuiteSettings& sett
         case SensorType::usbl:
           if (usbl_.empty()) usbl_.emplace_back(usbl_settings(c), settings.environment, seed);
           break;
+        case SensorType::camera: break;  // images are not simulated in the loop
       }
     } catch (const ConfigError& e) {
       for (const ConfigIssue& i : e.issues()) issues.push_back(i);

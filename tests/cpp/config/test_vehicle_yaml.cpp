@@ -163,5 +163,65 @@ thrusters:
   }
 }
 
+// A camera sensor: intrinsics and distortion in its specs, the optical frame's pose as its mount.
+const std::string kCameraHead = R"(
+name: cam
+body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
+       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
+hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
+                quadratic_damping: [1, 1, 1, 1, 1, 1]}
+thrusters:
+  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
+     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
+sensors:
+  - name: camera
+    type: camera
+    mount: {position_m: [0.3, 0.0, 0.15], rpy_rad: [0.0, 0.0, 1.5707963267948966]}
+    rate_Hz: 0.5
+)";
+
+TEST(VehicleYaml, CameraSensorLoadsItsIntrinsicsAndRoundTrips) {
+  const Vehicle v = load_vehicle_from_string(
+      kCameraHead + "    specs: {width_px: 480, height_px: 360, fx_px: 380, fy_px: 381, cx_px: 239.5, "
+                    "cy_px: 179.5, k1: -0.12, p2: 0.001}\n");
+  ASSERT_EQ(v.sensors.size(), 1u);
+  const SensorConfig& c = v.sensors[0];
+  EXPECT_EQ(c.type, SensorType::camera);
+  auto spec = [&](const std::string& n) {
+    for (const auto& kv : c.specs)
+      if (kv.first == n) return kv.second;
+    return -999.0;
+  };
+  EXPECT_EQ(spec("width_px"), 480.0);
+  EXPECT_EQ(spec("fy_px"), 381.0);
+  EXPECT_EQ(spec("k1"), -0.12);  // distortion may be negative
+  EXPECT_EQ(spec("k2"), -999.0);  // not given: absent (0 for the tools)
+  // Optical axis (camera z) along body z (down), camera x along body y (starboard).
+  const Matrix3 r = c.mount.orientation.toRotationMatrix();
+  EXPECT_NEAR(r(2, 2), 1.0, 1e-12);
+  EXPECT_NEAR(r(1, 0), 1.0, 1e-12);
+  EXPECT_EQ(load_vehicle_from_string(vehicle_to_yaml(v)), v);
+}
+
+TEST(VehicleYaml, CameraWithoutIntrinsicsNamesWhatIsMissing) {
+  auto first_error = [](const std::string& yaml) {
+    try {
+      load_vehicle_from_string(yaml);
+    } catch (const ConfigError& e) {
+      return e.issues().front().to_string();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(first_error(kCameraHead + "    specs: {width_px: 480, height_px: 360, fy_px: 380, cx_px: 239.5, cy_px: 179.5}\n"),
+            "sensors[0].specs.fx_px = (missing): a camera needs its image size and intrinsics "
+            "(width_px, height_px, fx_px, fy_px, cx_px, cy_px)");
+  EXPECT_EQ(first_error(kCameraHead + "    specs: {width_px: 480.5, height_px: 360, fx_px: 380, fy_px: 380, cx_px: 239.5, cy_px: 179.5}\n"),
+            "sensors[0].specs.width_px = 480.5: must be a whole number of px >= 1");
+  EXPECT_EQ(first_error(kCameraHead + "    specs: {width_px: 480, height_px: 360, fx_px: -1, fy_px: 380, cx_px: 239.5, cy_px: 179.5}\n"),
+            "sensors[0].specs.fx_px = -1: must be >= 0 and finite");
+  EXPECT_EQ(first_error(kCameraHead + "    specs: {width_px: 480, height_px: 360, fx_px: 0, fy_px: 380, cx_px: 239.5, cy_px: 179.5}\n"),
+            "sensors[0].specs.fx_px = 0: must be > 0");
+}
+
 }  // namespace
 }  // namespace mvp

@@ -735,9 +735,12 @@ class SensorType:
       ahrs
     
       usbl
+    
+      camera
     """
     __members__: typing.ClassVar[dict[str, SensorType]]
     ahrs: typing.ClassVar[SensorType]
+    camera: typing.ClassVar[SensorType]
     depth: typing.ClassVar[SensorType]
     dvl: typing.ClassVar[SensorType]
     gps: typing.ClassVar[SensorType]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import collections.abc
 import numpy
 import typing
-__all__: list[str] = ['ColourCorrectionSettings', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalized_weights', 'pyramid_levels', 'read_image', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
+__all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
 class ColourCorrectionSettings:
     """
     Settings of correct_colour() (Ancuti et al., IEEE TIP 27(1), 2018), with the paper's defaults where
@@ -83,6 +83,196 @@ class ColourCorrectionSettings:
     @sharpen_sigma_px.setter
     def sharpen_sigma_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class PairModel:
+    """
+    Transform fitted by RANSAC to each pair's matches.
+    
+    Members:
+    
+      similarity
+    
+      homography
+    """
+    __members__: typing.ClassVar[dict[str, PairModel]]
+    homography: typing.ClassVar[PairModel]
+    similarity: typing.ClassVar[PairModel]
+    @typing.overload
+    def __eq__(self, other: PairModel) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PairModel) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class MosaicSettings:
+    """
+    Settings of build_mosaic() (mvp/imaging/mosaic.hpp states the method). Pixel quantities are frame
+    pixels; prior_sigma_px is in mosaic-plane pixels.
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        Raises ValueError naming the first bad field.
+        """
+    @property
+    def blend_bands(self) -> int:
+        """
+        Multi-band blending bands, 0 (feather) ... 10.
+        """
+    @blend_bands.setter
+    def blend_bands(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def canvas_scale(self) -> float:
+        """
+        Output px per mosaic-plane px, (0, 4].
+        """
+    @canvas_scale.setter
+    def canvas_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def exposure_compensation(self) -> bool:
+        """
+        Block gain compensation before blending.
+        """
+    @exposure_compensation.setter
+    def exposure_compensation(self, arg0: bool) -> None:
+        ...
+    @property
+    def find_seams(self) -> bool:
+        """
+        Dynamic-programming seams before blending.
+        """
+    @find_seams.setter
+    def find_seams(self, arg0: bool) -> None:
+        ...
+    @property
+    def huber_px(self) -> float:
+        """
+        Huber loss scale of the adjustment, px, > 0.
+        """
+    @huber_px.setter
+    def huber_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def match_ratio(self) -> float:
+        """
+        Lowe's ratio test threshold, (0, 1].
+        """
+    @match_ratio.setter
+    def match_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_features(self) -> int:
+        """
+        ORB keypoints per frame, >= 10.
+        """
+    @max_features.setter
+    def max_features(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        """
+        Levenberg-Marquardt iterations, >= 1.
+        """
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_pair_points(self) -> int:
+        """
+        Inliers per pair kept for the adjustment, >= 4.
+        """
+    @max_pair_points.setter
+    def max_pair_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_inliers(self) -> int:
+        """
+        Inliers for a pair to count, >= 4.
+        """
+    @min_inliers.setter
+    def min_inliers(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_overlap(self) -> float:
+        """
+        Footprint overlap (fraction of the smaller) of a candidate pair, (0, 1].
+        """
+    @min_overlap.setter
+    def min_overlap(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pair_model(self) -> PairModel:
+        """
+        PairModel.similarity or .homography.
+        """
+    @pair_model.setter
+    def pair_model(self, arg0: PairModel) -> None:
+        ...
+    @property
+    def prior_radius_px(self) -> float:
+        """
+        Search radius around the navigation prior's prediction, px, > 0.
+        """
+    @prior_radius_px.setter
+    def prior_radius_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def prior_sigma_px(self) -> float:
+        """
+        1-sigma of the navigation prior, mosaic px, > 0.
+        """
+    @prior_sigma_px.setter
+    def prior_sigma_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ransac_threshold_px(self) -> float:
+        """
+        RANSAC inlier distance, px, > 0.
+        """
+    @ransac_threshold_px.setter
+    def ransac_threshold_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+def build_mosaic(frames: typing.Any, priors: typing.Any = None, settings: MosaicSettings = ..., progress: typing.Any = None, compose: bool = True) -> dict:
+    """
+    Registers, adjusts and (compose=True) blends frames into one mosaic.
+    
+    frames: list of (height, width) or (height, width, 3) uint8 arrays, all of one shape (at least 2).
+    priors: None, or (n, 3, 3) float64: frame pixel -> mosaic-plane pixel, from the navigation.
+    progress: None or a callable (stage, done, total). Returns a dict: transforms (n, 3, 3) frame pixel
+    -> mosaic-plane pixel, placed (n,) bool, pairs (list of register_pair dicts), attempted_pairs,
+    mean_error_px / rms_error_px (inlier distances after adjustment), initial_rms_px, residual_pairs,
+    iterations, and with compose: image (H, W, 3) uint8, mask (H, W) uint8, origin (2,) mosaic-plane
+    coordinates of the image's top-left corner, scale (output px per mosaic px).
+    """
 def clahe_lightness(image: typing.Any, clip_limit: typing.SupportsFloat | typing.SupportsIndex = 2.0, tiles: typing.SupportsInt | typing.SupportsIndex = 8) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """
     Baseline: OpenCV's CLAHE on the L* of an 8-bit RGB image (tiles x tiles tiles).
@@ -137,6 +327,14 @@ def pyramid_levels(rows: typing.SupportsInt | typing.SupportsIndex, cols: typing
 def read_image(path: str) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """
     (height, width, 3) RGB uint8 or uint16 (as stored), turned upright by its EXIF orientation.
+    """
+def register_pair(frame_i: typing.Any, frame_j: typing.Any, settings: MosaicSettings = ..., prior_ij: typing.Any = None) -> typing.Any:
+    """
+    ORB features of both frames, matched (within settings.prior_radius_px of prior_ij's prediction when
+    given) and verified by RANSAC. frame_i, frame_j: (height, width) or (height, width, 3) uint8 of one
+    size. prior_ij: (3, 3) frame-j pixel -> frame-i pixel, or None. Returns None when the pair does not
+    verify, else a dict: h_ij (3, 3, frame j -> frame i), points_i, points_j ((n, 2) inliers, px),
+    inliers, candidates, rms_px, constrained.
     """
 def sharpened_input(image: typing.Any, sigma_px: typing.SupportsFloat | typing.SupportsIndex = 5.0, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """

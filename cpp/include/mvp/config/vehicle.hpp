@@ -5,6 +5,7 @@
 // converted by the loader. The schema with every key is documented in docs/vehicle_config.md.
 
 #include <array>
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <string>
@@ -108,11 +109,15 @@ struct Hydrodynamics {
   }
 };
 
-enum class SensorType { imu, dvl, depth, gps, ahrs, usbl };
+/// The sensor kinds a vehicle file may list. `camera` is for the offline tools (photomosaics): the
+/// navigation filter and the simulator ignore it.
+enum class SensorType { imu, dvl, depth, gps, ahrs, usbl, camera };
+/// Number of SensorType values (arrays indexed by type).
+inline constexpr std::size_t kNumSensorTypes = 7;
 const char* to_string(SensorType type) noexcept;
-/// The type a name (imu, dvl, depth, gps, ahrs, usbl) stands for; nullopt for any other name.
+/// The type a name (imu, dvl, depth, gps, ahrs, usbl, camera) stands for; nullopt for any other name.
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept;
-constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs or usbl";
+constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs, usbl or camera";
 
 struct SensorConfig {
   std::string name;
@@ -133,6 +138,10 @@ const std::vector<std::string>& sensor_spec_names(SensorType type);
 /// Preset names a sensor type accepts (their datasheet figures: sensors/imu_spec.hpp,
 /// aiding_spec.hpp; a test holds the lists equal). Empty: the type has no presets.
 const std::vector<std::string>& sensor_preset_names(SensorType type);
+/// Specs a sensor type requires (a camera: its image size and pinhole intrinsics).
+const std::vector<std::string>& sensor_required_specs(SensorType type);
+/// Inclusive lower bound of a spec value: 0, or -kInf for a camera's distortion coefficients.
+double sensor_spec_min(SensorType type, const std::string& name);
 /// Exclusive upper bound of a spec value (every spec is >= 0 and finite; a fraction such as
 /// dvl dropout_probability is also < its bound); kInf when only finiteness bounds it.
 double sensor_spec_max(SensorType type, const std::string& name);
