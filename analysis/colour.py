@@ -27,6 +27,7 @@ from typing import Any, Optional
 import numpy as np
 
 from .._core import imaging as _im
+from ._settings import with_overrides
 
 ColourCorrectionSettings = _im.ColourCorrectionSettings
 compensate_channels = _im.compensate_channels
@@ -68,16 +69,8 @@ def make_settings(settings: Optional[ColourCorrectionSettings] = None,
     ValueError
         An unknown field, or a value out of range (the message names the field).
     """
-    s = ColourCorrectionSettings() if settings is None else settings
-    for name, value in overrides.items():
-        if value is None:
-            continue
-        if name not in SETTINGS_FIELDS:
-            raise ValueError(f"settings.{name} = {value!r}: unknown field (expected one of "
-                             f"{', '.join(SETTINGS_FIELDS)})")
-        setattr(s, name, value)
-    s.validate()
-    return s
+    return with_overrides(ColourCorrectionSettings() if settings is None else settings, SETTINGS_FIELDS,
+                          overrides)
 
 
 def correct_colour(image: np.ndarray, settings: Optional[ColourCorrectionSettings] = None,

@@ -30,6 +30,7 @@ from typing import Any, Callable, Optional, Sequence
 import numpy as np
 
 from .._core import imaging as _im
+from ._settings import with_overrides
 from .logs import rotation_from_rpy
 
 MosaicSettings = _im.MosaicSettings
@@ -185,16 +186,7 @@ def make_settings(settings: Optional[MosaicSettings] = None, **overrides: Any) -
     ValueError
         An unknown field or a value out of range (the message names the field).
     """
-    s = MosaicSettings() if settings is None else settings
-    for name, value in overrides.items():
-        if value is None:
-            continue
-        if name not in SETTINGS_FIELDS:
-            raise ValueError(f"settings.{name} = {value!r}: unknown field (expected one of "
-                             f"{', '.join(SETTINGS_FIELDS)})")
-        setattr(s, name, value)
-    s.validate()
-    return s
+    return with_overrides(MosaicSettings() if settings is None else settings, SETTINGS_FIELDS, overrides)
 
 
 def build_mosaic(frames: Sequence[np.ndarray], priors: Optional[np.ndarray] = None,
