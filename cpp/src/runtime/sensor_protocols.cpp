@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "json_text.hpp"
+#include "mvp/runtime/mcu_protocol.hpp"
 
 namespace mvp::sensor_io {
 namespace {
@@ -72,7 +73,7 @@ ParseError checked_body(const char* line, std::size_t n, const char*& body, std:
   if (hi < 0 || lo < 0) return ParseError::bad_checksum;
   body = line + 1;
   body_n = s - 1;
-  if (xor_checksum(body, body_n) != static_cast<std::uint8_t>(hi * 16 + lo)) return ParseError::bad_checksum;
+  if (mcu::checksum(body, body_n) != static_cast<std::uint8_t>(hi * 16 + lo)) return ParseError::bad_checksum;
   return ParseError::ok;
 }
 
@@ -159,7 +160,7 @@ struct Out {
 /// Frames what lies between out+1 and o.p as `$BODY*XX\r\n`; returns the length or 0.
 std::size_t finish_frame(char* out, Out& o) noexcept {
   const auto body_n = static_cast<std::size_t>(o.p - out - 1);
-  const std::uint8_t x = xor_checksum(out + 1, body_n);
+  const std::uint8_t x = mcu::checksum(out + 1, body_n);
   o.put('*');
   o.put(kHex[x >> 4]);
   o.put(kHex[x & 15]);
@@ -207,12 +208,6 @@ const char* to_string(ParseError error) noexcept {
     case ParseError::too_deep: return "nested too deep";
   }
   return "?";
-}
-
-std::uint8_t xor_checksum(const char* body, std::size_t n) noexcept {
-  std::uint8_t x = 0;
-  for (std::size_t i = 0; i < n; ++i) x ^= static_cast<std::uint8_t>(body[i]);
-  return x;
 }
 
 // ---- NMEA ----

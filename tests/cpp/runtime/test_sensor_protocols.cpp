@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mvp/config/vehicle_yaml.hpp"
+#include "mvp/runtime/mcu_protocol.hpp"
 #include "mvp/runtime/sensor_drivers.hpp"
 #include "mvp/runtime/sensor_protocols.hpp"
 #include "support/alloc_counter.hpp"
@@ -25,7 +26,7 @@ ParseError vn(const std::string& line, VnSample& s) { return parse_vectornav(lin
 
 std::string framed(const std::string& body) {
   char hex[3];
-  std::snprintf(hex, sizeof(hex), "%02X", xor_checksum(body.data(), body.size()));
+  std::snprintf(hex, sizeof(hex), "%02X", mcu::checksum(body.data(), body.size()));
   return "$" + body + "*" + hex;
 }
 

@@ -86,7 +86,8 @@ struct LineCounts {
   }
 };
 
-/// XOR of the bytes.
+/// XOR of the bytes: NMEA 0183's checksum, which the board's lines, the GNSS's sentences and
+/// VectorNav's 8-bit checksum all use (runtime/sensor_protocols.cpp reads them with it too).
 std::uint8_t checksum(const char* body, std::size_t n) noexcept;
 
 /// Frames BODY as `$BODY*XX\r\n` into out; returns the length, or 0 when it does not fit in `cap`

@@ -32,9 +32,6 @@ enum class ParseError : std::uint8_t {
 };
 const char* to_string(ParseError error) noexcept;
 
-/// XOR of the bytes (NMEA 0183 and VectorNav's 8-bit checksum).
-std::uint8_t xor_checksum(const char* body, std::size_t n) noexcept;
-
 // ---- NMEA 0183 (GNSS) -----------------------------------------------------------------------
 
 enum class NmeaType : std::uint8_t { gga, rmc, vtg };
