@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "mvp/config/vehicle_yaml.hpp"
@@ -457,6 +458,52 @@ TEST(SensorDrivers, APollOfEveryDriverAllocatesNothing) {
   }
   EXPECT_EQ(allocated, 0);
   EXPECT_EQ(got, 60);
+}
+
+// On the vehicle the drivers poll on their own thread (start(), the wall clock). The DVL's JSON
+// report is parsed into a document there, which allocates (bounded by the report's 4 kB limit);
+// the loop's thread, which takes the readings with next(), allocates nothing.
+TEST(SensorDrivers, OnTheWallClockTheDvlsJsonIsParsedOffTheLoopsThread) {
+  SensorLinksConfig config = all_links();
+  Vehicle vehicle;
+  StringLink dvl_link;
+  A50Velocity v;
+  v.velocity_m_s = Vector3(0.5, 0.0, 0.01);
+  v.fom_m_s = 0.01;
+  v.has_covariance = true;
+  v.covariance = Vector3(1e-4, 4e-4, 1e-4).asDiagonal();
+  v.velocity_valid = true;
+  v.altitude_m = 5.0;
+  v.beams = v.beams_valid = 4;
+  char buf[2048];
+  const std::size_t n = write_a50_velocity(v, buf, sizeof(buf));
+  constexpr int kReports = 40;
+  for (int i = 0; i < kReports; ++i) dvl_link.data.append(buf, n);
+  SensorDrivers drivers(vehicle, config, &dvl_link, nullptr, nullptr);
+  MonotonicClock clock;
+  SensorReadings r;
+  int got = 0;
+  long on_loop_thread = -1, in_process = -1;
+  {
+    test::AllocationCounter allocations;
+    drivers.start(clock);  // starting the thread allocates, on this thread
+    test::AllocationCounter loop_allocations;
+    // A hang guard only: the driver's thread reads the 40 reports in its first polls.
+    while (got < kReports && clock.now_s() < 60.0) {
+      if (drivers.next(kInf, r)) {
+        got += r.has_dvl;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+    on_loop_thread = loop_allocations.count_on_this_thread();
+    drivers.stop();
+    in_process = allocations.count();
+  }
+  EXPECT_EQ(got, kReports);
+  EXPECT_EQ(on_loop_thread, 0);
+  EXPECT_GT(in_process, kReports);  // the documents were built, on the driver's thread
+  EXPECT_EQ(drivers.dvl()->counts().messages, kReports);
 }
 
 TEST(SensorLinks, TheLoaderReadsTheSensorsStrictlyWithTheStructsDefaults) {

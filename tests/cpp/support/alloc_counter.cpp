@@ -18,8 +18,13 @@ namespace {
 
 std::atomic<long> g_allocations{0};
 std::atomic<long> g_frees{0};
+// A plain thread-local of the executable: static TLS, so reading it never allocates.
+thread_local long t_allocations = 0;
 
-void note_allocation() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+void note_allocation() noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
+}
 void note_free(void* pointer) noexcept {
   if (pointer != nullptr) g_frees.fetch_add(1, std::memory_order_relaxed);
 }
@@ -119,7 +124,10 @@ namespace mvp::test {
 
 AllocationCounter::AllocationCounter() noexcept
     : start_allocations_(g_allocations.load(std::memory_order_relaxed)),
-      start_frees_(g_frees.load(std::memory_order_relaxed)) {}
+      start_frees_(g_frees.load(std::memory_order_relaxed)),
+      start_this_thread_(t_allocations) {}
+
+long AllocationCounter::count_on_this_thread() const noexcept { return t_allocations - start_this_thread_; }
 
 long AllocationCounter::count() const noexcept {
   return g_allocations.load(std::memory_order_relaxed) - start_allocations_;

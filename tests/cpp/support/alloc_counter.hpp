@@ -15,8 +15,9 @@
 // bypass the wrap; operator new is still caught there because replacing it is global. Link the code
 // under test statically (mvp_core is a static library) so that its mallocs are seen too.
 //
-// The counter is process-wide (all threads); keep gtest assertions, which may allocate, outside the
-// measured scope.
+// count() is process-wide (all threads); count_on_this_thread() counts only the thread that made
+// the counter (read it there), for a consumer whose producer thread may allocate. Keep gtest
+// assertions, which may allocate, outside the measured scope.
 
 namespace mvp::test {
 
@@ -27,10 +28,13 @@ class AllocationCounter {
   long count() const noexcept;
   /// Deallocations (delete + free) since construction.
   long frees() const noexcept;
+  /// Allocations made by the calling thread since construction; call it on the constructing thread.
+  long count_on_this_thread() const noexcept;
 
  private:
   long start_allocations_;
   long start_frees_;
+  long start_this_thread_;
 };
 
 /// Total allocations counted since the program started (all threads).

@@ -20,7 +20,9 @@
 //
 // Threads: poll() is the producer (the lockstep clock's hook, or start()'s thread every
 // millisecond on the wall clock), next() the consumer (the loop): single-producer single-consumer
-// rings, nothing allocated or thrown after construction.
+// rings, nothing thrown. Nothing is allocated after construction, except that the DVL's JSON
+// report is parsed into a document (nlohmann::json, bounded by kA50MaxReportBytes): on the vehicle
+// that happens on the drivers' thread, never on the loop's (a test holds both).
 
 #include <atomic>
 #include <memory>
@@ -62,7 +64,7 @@ class SensorDriver {
   SensorDriver& operator=(const SensorDriver&) = delete;
 
   /// Reads what has arrived, stamping it now_s; reopens a failed device when due; judges
-  /// staleness. The producer side. noexcept, no allocation.
+  /// staleness. The producer side. noexcept; allocates only in the DVL's JSON parse.
   void poll(double now_s) noexcept;
   /// Parses bytes as if they had arrived at now_s (the pure path poll() uses; tests, fuzzing).
   virtual void feed(const char* data, std::size_t n, double now_s) noexcept = 0;
