@@ -17,6 +17,7 @@ inline double median(std::vector<double> v) {
 
 /// The q-quantile of v (q in [0, 1]) as the ⌊q·n⌋-th smallest value, clamped to the largest.
 inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
                                                            std::floor(q * static_cast<double>(v.size()))));

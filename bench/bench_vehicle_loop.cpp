@@ -64,7 +64,7 @@ Figures bare_timer(double rate_Hz, double seconds) {
   }
   auto figures = [](const std::vector<double>& v) {
     return TimingFigures{static_cast<long>(v.size()), bench::percentile(v, 0.5), bench::percentile(v, 0.99),
-                         bench::percentile(v, 0.999), *std::max_element(v.begin(), v.end())};
+                         bench::percentile(v, 0.999), v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end())};
   };
   Figures f;
   f.late = figures(late);
@@ -147,6 +147,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each case's lines as soon as it ends (runs are long)
   if (smoke) {
     seconds = 2.0;
     khz_seconds = 2.0;
@@ -167,8 +168,10 @@ int main(int argc, char** argv) {
     print("bare clock_nanosleep loop (peer)", bare_timer(rate, seconds), false);
     print("mvp-vehicle loop + link (pty)", program(mission, vehicle, rate, seconds, true), true);
   }
-  std::printf("1000 Hz, no motor link\n");
-  print("bare clock_nanosleep loop (peer)", bare_timer(1000.0, khz_seconds), false);
-  print("mvp-vehicle loop", program(mission, vehicle, 1000.0, khz_seconds, false), false);
+  if (khz_seconds > 0.0) {  // --khz-seconds 0: the control rates only
+    std::printf("1000 Hz, no motor link\n");
+    print("bare clock_nanosleep loop (peer)", bare_timer(1000.0, khz_seconds), false);
+    print("mvp-vehicle loop", program(mission, vehicle, 1000.0, khz_seconds, false), false);
+  }
   return 0;
 }
