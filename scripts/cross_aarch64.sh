@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cross-builds mvp-vehicle and the C++ tests for aarch64 (the Raspberry Pi 4's architecture) with
-# Debian's cross toolchain, runs the tests and a short hardware-in-the-loop run (mvp-vehicle in
-# front of the simulated motor board, lockstep clock) under qemu-aarch64, and prints how long each
+# Debian's cross toolchain, runs the tests and a hardware-in-the-loop survey (mvp-vehicle in front
+# of the simulated motor board, with the DVL, GNSS and AHRS each behind its own protocol, lockstep
+# clock: links_sensors.yaml) under qemu-aarch64, and prints how long each
 # stage took. Not in CI: on a 2-core machine the build and the emulated test suite are expected to take tens of
 # minutes (docs/deploy.md says what was measured).
 #
@@ -104,7 +105,7 @@ stage_start "HIL run under qemu"
 EX=$ROOT/examples/articulated_auv
 rm -rf "$OUT/hil"
 set +e
-"${QEMU[@]}" "$OUT/build/mvp-vehicle" "$EX/vehicle.yaml" "$EX/survey.yaml" --links "$EX/links_simulated.yaml" \
+"${QEMU[@]}" "$OUT/build/mvp-vehicle" "$EX/vehicle.yaml" "$EX/survey.yaml" --links "$EX/links_sensors.yaml" \
   --log "$OUT/hil" | tee "$OUT/hil.txt"
 rc=${PIPESTATUS[0]}
 set -e
