@@ -4,8 +4,9 @@ The numerics are C++ (``mvp_gnc._core.calibration.fit_thrust_curve``, Ceres): Be
 in the command with non-negative increments (monotone by construction), a dead band, separate
 forward and reverse branches, a robust loss, the degree by cross-validation, and, for data at
 several voltages, a surface F(u, V) whose coefficients are polynomials in V. This module turns the
-fit into the vehicle config's ``thrust_curve`` block (monomial ``forward``/``reverse`` in u, low ->
-high degree, ``dead_band``, and a ``voltage_table`` for voltage-aware curves).
+fit into the vehicle config's ``thrust_curve`` block: each branch in Bernstein form
+(``forward: {knots, bernstein}``, forces in N on the branch's command interval, the basis the fit
+solves in), ``dead_band``, and a ``voltage_table`` for voltage-aware curves.
 """
 
 from __future__ import annotations
@@ -162,8 +163,9 @@ class ThrustTableFit:
     """The voltage-aware curve the config carries: one per-voltage fit at each data voltage.
 
     ``entries[i]`` is the fit of the data at ``voltages_V[i]`` alone (its own degree by CV and dead
-    band), certified monotone from the lowest dead-band edge of itself and its neighbours
-    (``ThrustFitOptions.monotone_from_*``), so that the runtime's linear interpolation between
+    band), monotone from the lowest dead-band edge of itself and its neighbours (in Bernstein form
+    it holds its edge force below its first knot; a polynomial that would fall there is refitted
+    with ``ThrustFitOptions.monotone_from_*``), so that the runtime's linear interpolation between
     neighbouring entries (``ThrustCurve.set_voltage``) is monotone. ``table`` is the whole thrust
     table. Evaluate with :meth:`curve` (the runtime curve of :meth:`spec`).
     """

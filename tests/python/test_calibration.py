@@ -170,8 +170,8 @@ def test_in_place_update_keeps_other_bytes(tmp_path, fit12):
     j = before.index(key, i)
     assert new.startswith(before[:j]) and new.endswith(before[j + len(key):])
     vehicle = mvp_gnc.load_vehicle(str(v))
-    assert list(vehicle.thruster("t3_rear_stbd").thrust_curve.shapes[0].forward) == \
-        list(fit12.spec().shapes[0].forward)
+    assert vehicle.thruster("t3_rear_stbd").thrust_curve.shapes[0].forward_pieces == \
+        fit12.spec().shapes[0].forward_pieces
     with pytest.raises(ValueError, match="thruster = 'nope'"):
         cal.update_vehicle_thruster(v, "nope", fit12.spec())
 
@@ -285,7 +285,10 @@ def test_piecewise_fit_writes_a_block_the_loader_reads(tmp_path):
     assert len(fit.fit.reverse.pieces) >= 2 and len(fit.fit.forward.pieces) == 1
     spec = fit.spec()
     shape = spec.shapes[0]
-    assert shape.forward and shape.forward_pieces.empty()
+    # The forward branch is one Bernstein piece on [base, 1] (the fit's own basis), not monomials.
+    assert not shape.forward and len(shape.forward_pieces.bernstein) == 1
+    assert list(shape.forward_pieces.knots) == [fit.fit.forward.base, 1.0]
+    assert np.all(np.diff(shape.forward_pieces.bernstein[0]) >= 0)
     knots = list(shape.reverse_pieces.knots)
     assert knots[-1] == -1.0 and np.all(np.diff(knots) < 0)
     b = np.concatenate(shape.reverse_pieces.bernstein)
@@ -316,3 +319,99 @@ def test_notebook_runs(tmp_path):
     assert len(notebook_images(stored)) >= 2, "store the notebook with its figures (GitHub shows them)"
     nb = run_notebook(path, cwd=tmp_path)  # from another working directory than notebooks/
     assert len(notebook_images(nb)) >= 2  # figures inline, not swallowed by a non-GUI backend
+
+
+_NUMBER = r"-?\d+\.\d*(?:e[-+]?\d+)?|-?\d+e[-+]?\d+"
+
+
+def _round_text(text: str, digits: int = 4) -> str:
+    """Every decimal number in ``text`` rounded to ``digits`` significant digits."""
+    import re
+    return re.sub(_NUMBER, lambda m: repr(float(f"{float(m.group()):.{digits - 1}e}")), text)
+
+
+def _rounded_curve(tmp_path, spec):
+    """(curve as written, curve with every stored number rounded to 4 significant digits), both
+    loaded through the vehicle loader from a copy of the BlueROV2 example."""
+    v = tmp_path / "rounding.yaml"
+    v.write_bytes((REPO / "examples" / "bluerov2_heavy" / "vehicle.yaml").read_bytes())
+    text = cal.update_vehicle_thruster(v, "t1_front_stbd", spec)
+    exact = mvp_gnc.load_vehicle(str(v)).thruster("t1_front_stbd").curve()
+    block = cal.format_curve_block(spec, indent=4)
+    assert text.count(block) == 1
+    v.write_text(text.replace(block, _round_text(block)), encoding="utf-8")
+    rounded = mvp_gnc.load_vehicle(str(v)).thruster("t1_front_stbd").curve()
+    return exact, rounded
+
+
+def rounding_shift_pct(exact, rounded, voltages=(math.nan,)) -> float:
+    """Largest |F_rounded − F| over 200001 commands in [−1, 1] outside both curves' dead bands, in %
+    of full thrust (the larger of |min force| and max force), over the given voltages."""
+    u = np.linspace(-1.0, 1.0, 200001)
+    worst = 0.0
+    for v in voltages:
+        if not math.isnan(v):
+            exact.set_voltage(v)
+            rounded.set_voltage(v)
+        fe, fr = exact.force(u), rounded.force(u)
+        both = (fe != 0.0) & (fr != 0.0)  # a dead-band edge moved by rounding is not a curve change
+        full = max(exact.max_force_N, -exact.min_force_N)
+        worst = max(worst, 100.0 * float(np.max(np.abs(fr[both] - fe[both]))) / full)
+    return worst
+
+
+def monomial_rounding_shift_pct(spec) -> float:
+    """The same figure for the monomial form the fit wrote before (Σ cᵢ uⁱ per branch, the same
+    polynomial expanded), its coefficients rounded to 4 significant digits."""
+    from mvp_gnc._core.calibration import bernstein_to_monomial
+    shape = spec.shapes[0]
+    worst, full = 0.0, 0.0
+    for pieces, sign in ((shape.forward_pieces, 1.0), (shape.reverse_pieces, -1.0)):
+        assert len(pieces.bernstein) == 1
+        k0, k1 = pieces.knots
+        mono = np.polynomial.Polynomial(bernstein_to_monomial(pieces.bernstein[0]))
+        in_u = mono(np.polynomial.Polynomial([-k0 / (k1 - k0), 1.0 / (k1 - k0)]))
+        rounded = np.array([float(f"{c:.3e}") for c in in_u.coef])
+        edge = shape.dead_band_max if sign > 0 else shape.dead_band_min
+        u = np.linspace(edge, k1, 100001)[1:]
+        f = in_u(u)
+        full = max(full, float(np.max(np.abs(f))))
+        worst = max(worst, float(np.max(np.abs(np.polynomial.polynomial.polyval(u, rounded) - f))))
+    return 100.0 * worst / full
+
+
+def test_rounding_the_written_curve_to_4_digits_moves_it_under_0p1_pct(tmp_path, fit12):
+    """The fit writes Bernstein coefficients (forces, N): rounding every stored number of the block
+    (coefficients, knots, dead band) to 4 significant digits moves the curve by < 0.1 % of full
+    thrust; the same polynomial as monomial coefficients moves far more."""
+    spec = fit12.spec()
+    exact, rounded = _rounded_curve(tmp_path, spec)
+    shift = rounding_shift_pct(exact, rounded)
+    print(f"12 V fit: rounding to 4 digits moves the curve by {shift:.4f} % of full thrust "
+          f"(monomial form: {monomial_rounding_shift_pct(spec):.3f} %)")
+    assert shift < 0.1
+    assert monomial_rounding_shift_pct(spec) > 1.0  # what the form replaces could not be rounded
+    # The loaded block is the fit itself (the Bernstein form is the fit's basis: no conversion).
+    u = np.linspace(-1, 1, 2001)
+    np.testing.assert_allclose(exact.force(u), fit12.curve().force(u), atol=1e-12)
+
+
+def test_rounding_a_voltage_table_and_pieces_to_4_digits(tmp_path):
+    """The same bound for a voltage table (every entry and an interpolated voltage) and for a
+    piecewise branch."""
+    table = cal.read_thrust_data([DATA / "T200_12V.csv", DATA / "T200_16V.csv"])
+    fit = cal.fit_thrust(table, degree=10, degree_voltage=1)
+    exact, rounded = _rounded_curve(tmp_path, fit.spec())
+    shift = rounding_shift_pct(exact, rounded, voltages=(12.0, 13.3, 14.0, 16.0))
+    print(f"12/16 V table: {shift:.4f} % of full thrust")
+    assert shift < 0.1
+    u = np.linspace(-1, 1, 201)
+    f = np.where(u > 0.09, 0.4 + 40 * np.clip((u - 0.09) / 0.91, 0, 1) ** 1.6, 0.0)
+    f = np.where(u < -0.08, -(0.3 + 30 * np.clip((-u - 0.08) / 0.92, 0, 1) ** 1.5), f)
+    f = f - np.where(u < -0.935, 1.2, 0.0)
+    pieces = cal.fit_thrust(cal.table_from_arrays(u, f), degree=12)
+    assert len(pieces.fit.reverse.pieces) >= 2
+    exact, rounded = _rounded_curve(tmp_path, pieces.spec())
+    shift = rounding_shift_pct(exact, rounded)
+    print(f"piecewise: {shift:.4f} % of full thrust")
+    assert shift < 0.1

@@ -85,7 +85,10 @@ def test_in_place_update_keeps_rest_byte_identical(tmp_path, capsys):
     assert after[start:len(after) - len(tail)].startswith(b"    thrust_curve:\n      command_range:")
     vehicle = mvp_gnc.load_vehicle(str(v))
     t = vehicle.thruster("t5_front_stbd_vert")
-    assert t.thrust_curve.shapes[0].forward and t.thrust_curve.shapes[0].voltage_V == 16.0
+    # Written in Bernstein form (forces in N), not as monomial coefficients.
+    shape = t.thrust_curve.shapes[0]
+    assert not shape.forward and len(shape.forward_pieces.bernstein) == 1
+    assert shape.voltage_V == 16.0
     # Twice: the block-style value is found and replaced again, rest still identical.
     assert main(["fit-thrust", str(DATA / "T200_12V.csv"), "--vehicle", str(v),
                  "--thruster", "t5_front_stbd_vert"]) == 0

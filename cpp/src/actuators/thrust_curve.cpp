@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mvp/core/error.hpp"
+#include "mvp/core/numerics.hpp"
 
 namespace mvp {
 namespace {
@@ -12,6 +13,12 @@ constexpr int kScanSteps = 512;        // grid for locating the first extremum o
 constexpr double kForceTolerance = 1e-11;  // N; command() promises 1e-9
 
 bool same_double(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// Numbers a curve may hold: finite and within the config bound, so that every force, slope and
+// Newton step of the inversion stays finite (a curve near 1e212 N overflows and inverts outside the
+// command range). The YAML loader refuses the same numbers; this guards curves built in code.
+bool sane(double v) { return std::isfinite(v) && std::abs(v) <= kMaxConfigMagnitude; }
+constexpr const char* kSaneText = "coefficients must be finite numbers with |c| <= 1e9 (N)";
 
 std::string list_text(const std::vector<double>& v) {
   std::string text = "[";
@@ -101,11 +108,11 @@ void ThrustCurve::init(const std::string& path) {
   };
   command_min_ = spec_.command_min;
   command_max_ = spec_.command_max;
-  if (!std::isfinite(command_min_) || !std::isfinite(command_max_) || command_min_ > 0.0 ||
+  if (!sane(command_min_) || !sane(command_max_) || command_min_ > 0.0 ||
       command_max_ < 0.0 || command_min_ >= command_max_) {
     add(path + ".command_range",
         "[" + format_number(command_min_) + ", " + format_number(command_max_) + "]",
-        "must be finite [min, max] with min <= 0 <= max and min < max");
+        "must be finite [min, max] with min <= 0 <= max and min < max (|x| <= 1e9)");
     throw ConfigError(std::move(issues));
   }
   const auto n = spec_.shapes.size();
@@ -150,11 +157,9 @@ void ThrustCurve::init(const std::string& path) {
                 std::to_string(kMaxCurveDegree) + ")");
         return;
       }
-      for (double v : c) {
-        if (!std::isfinite(v)) {
-          add(sp + "." + key, list_text(c), "coefficients must be finite numbers");
-          return;
-        }
+      if (!std::all_of(c.begin(), c.end(), sane)) {
+        add(sp + "." + key, list_text(c), kSaneText);
+        return;
       }
       std::copy(c.begin(), c.end(), dst.c.begin());
       dst.degree = static_cast<int>(c.size()) - 1;
@@ -200,8 +205,8 @@ void ThrustCurve::init(const std::string& path) {
         if (b.empty() || b.size() > static_cast<std::size_t>(kMaxCurveDegree + 1)) {
           add(kb, list_text(b), "1.." + std::to_string(kMaxCurveDegree + 1) + " coefficients");
           good = false;
-        } else if (!std::all_of(b.begin(), b.end(), [](double v) { return std::isfinite(v); })) {
-          add(kb, list_text(b), "coefficients must be finite numbers");
+        } else if (!std::all_of(b.begin(), b.end(), sane)) {
+          add(kb, list_text(b), kSaneText);
           good = false;
         } else if (j > 0 && std::abs(b.front() - pc.bernstein[j - 1].back()) >
                                 1e-9 * (1.0 + std::abs(b.front()))) {

@@ -803,32 +803,31 @@ ThrustCurveShape ThrustFit::shape(double voltage_V) const {
   ThrustCurveShape out;
   double t = 0.0;
   if (voltage_aware()) t = (voltage_V - voltage_min_V) / (voltage_max_V - voltage_min_V);
-  auto poly = [&](const ThrustBranchFit& b) {
+  // Each branch as written: its Bernstein coefficients (N) on [base, extent], the fit's own basis.
+  // One piece is the slice at V, Σ_j c_kj B_j^p(t); several are the single-voltage fit's pieces.
+  // Bernstein coefficients are forces that rise from the dead-band edge to full thrust, and since
+  // the basis is non-negative and sums to 1, rounding each by δ moves the curve by at most max |δ|.
+  auto pieces = [&](const ThrustBranchFit& b) {
+    ThrustCurvePieces pc;
+    if (b.pieces.size() > 1) {
+      for (double k : b.knots) pc.knots.push_back(b.sign * k);
+      for (const auto& piece : b.pieces) {
+        pc.bernstein.emplace_back();
+        for (double c : piece) pc.bernstein.back().push_back(b.sign * c);
+      }
+      return pc;
+    }
     std::vector<double> bs(static_cast<std::size_t>(b.degree + 1), 0.0);
     for (int k = 0; k <= b.degree; ++k)
       for (int j = 0; j <= b.degree_voltage; ++j)
         bs[static_cast<std::size_t>(k)] += b.coefficients_N(k, j) * bernstein(b.degree_voltage, j, t);
-    const std::vector<double> mono = bernstein_to_monomial(bs);
-    const double w = b.extent - b.base;
-    std::vector<double> c = compose_affine(mono, -b.base / w, b.sign / w);
-    for (double& v : c) v *= b.sign;
-    return c;
-  };
-  auto pieces = [](const ThrustBranchFit& b) {
-    ThrustCurvePieces pc;
-    for (double k : b.knots) pc.knots.push_back(b.sign * k);
-    for (const auto& piece : b.pieces) {
-      pc.bernstein.emplace_back();
-      for (double c : piece) pc.bernstein.back().push_back(b.sign * c);
-    }
+    for (double& v : bs) v *= b.sign;
+    pc.knots = {b.sign * b.base, b.sign * b.extent};
+    pc.bernstein = {std::move(bs)};
     return pc;
   };
-  if (forward.present) {
-    if (forward.pieces.size() > 1) out.forward_pieces = pieces(forward); else out.forward = poly(forward);
-  }
-  if (reverse.present) {
-    if (reverse.pieces.size() > 1) out.reverse_pieces = pieces(reverse); else out.reverse = poly(reverse);
-  }
+  if (forward.present) out.forward_pieces = pieces(forward);
+  if (reverse.present) out.reverse_pieces = pieces(reverse);
   const auto db = dead_band(voltage_V);
   out.dead_band_min = db.first;
   out.dead_band_max = db.second;

@@ -18,6 +18,7 @@
 #include "mvp/config/config_file.hpp"
 #include "mvp/config/vehicle.hpp"
 #include "mvp/core/error.hpp"
+#include "mvp/core/numerics.hpp"
 
 namespace mvp::strict_yaml {
 
@@ -40,9 +41,8 @@ struct Issues {
 constexpr std::size_t kMaxFileBytes = kMaxConfigFileBytes;
 constexpr std::size_t kMaxNodes = 100000;         // nodes, every alias expansion counted
 constexpr int kMaxDepth = 64;                     // nesting levels (the schema needs fewer than 10)
-/// Largest magnitude of a finite number in a config file: any physical quantity in SI units fits
-/// (and products of two stay finite); beyond it a value is a typo or an attack (1e308 kg).
-constexpr double kMaxMagnitude = 1e9;
+/// Largest magnitude of a finite number in a config file (see core/numerics.hpp).
+constexpr double kMaxMagnitude = kMaxConfigMagnitude;
 
 /// Appends the node as flow YAML to `out`, stopping once `out` holds more than `limit` characters or
 /// `depth` levels have been entered: the cost is bounded whatever the node.

@@ -2,6 +2,7 @@
 // interpolation, bad curves, and no allocation on the real-time calls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -208,6 +209,47 @@ TEST(ThrustCurve, BadCurvesNameTheField) {
   table.shapes[1].voltage_V = 12.0;
   EXPECT_NE(message(table).find("voltage_table[1].voltage_V = 12: voltages must increase"),
             std::string::npos);
+}
+
+TEST(ThrustCurve, ConstructorsRefuseAbsurdNumbersNamingTheField) {
+  // What the YAML loader refuses (|x| > 1e9) is refused by the constructors too: such a curve
+  // overflows and its inversion leaves the command range.
+  try {
+    ThrustCurve c(std::vector<double>{0.0, 1e212, 1e212});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("thrust_curve.coefficients = [0, "), std::string::npos) << what;
+    EXPECT_NE(what.find(": coefficients must be finite numbers with |c| <= 1e9 (N)"),
+              std::string::npos) << what;
+  }
+  ThrustCurveSpec pieces = spec_with({});
+  pieces.shapes[0].coefficients.clear();
+  pieces.shapes[0].forward_pieces.knots = {0.0, 1.0};
+  pieces.shapes[0].forward_pieces.bernstein = {{0.0, 2e9}};
+  pieces.shapes[0].reverse = {0.0, 10.0};
+  try {
+    ThrustCurve c(pieces, "thrusters[0].thrust_curve");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("thrusters[0].thrust_curve.forward.bernstein[0] = [0, "),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ThrustCurve(std::vector<double>{0.0, 10.0}, -2e9, 1.0), ConfigError);
+  // At the bound the curve is usable: every command lies in the command range and gives the
+  // nearest force within rounding of its magnitude.
+  std::vector<double> odd(16, 0.0);  // 1e9 (u + u³ + … + u¹⁵): monotone, 8e9 N at u = 1
+  for (std::size_t i = 1; i < odd.size(); i += 2) odd[i] = 1e9;
+  const ThrustCurve big(odd);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> fraction(-1.2, 1.2);
+  for (int k = 0; k < 500; ++k) {
+    const double request = fraction(rng) * big.max_force_N();
+    const ThrustCommand c = big.command(request);
+    ASSERT_TRUE(c.command >= big.command_min() && c.command <= big.command_max()) << request;
+    const double reachable = std::clamp(request, big.min_force_N(), big.max_force_N());
+    EXPECT_LE(std::abs(c.force_N - reachable), 1e-12 * big.max_force_N() + 1e-9) << request;
+  }
 }
 
 TEST(ThrustCurve, RealTimeCallsAllocateNothing) {

@@ -162,8 +162,10 @@ class ThrustFit {
   double force(double command, double voltage_V) const;
   /// Dead band [d₋, d₊] (commands) at V.
   std::pair<double, double> dead_band(double voltage_V) const;
-  /// The slice at V as monomial forward/reverse polynomials in u (low → high degree) with its
-  /// dead band, ready for ThrustCurve. voltage_V of the shape is V (NaN if the fit has none).
+  /// The slice at V with its dead band, ready for ThrustCurve: each branch in Bernstein form
+  /// (ThrustCurvePieces; one piece on [base, extent] unless the fit has several), the basis the fit
+  /// solves in, whose coefficients are forces (N) a person can read and round. voltage_V of the
+  /// shape is V (NaN if the fit has none).
   ThrustCurveShape shape(double voltage_V) const;
   /// A thrust_curve block: one shape (single voltage, or `voltages` of size 1), or a voltage table
   /// at `voltages` (increasing, 2..kMaxCurveVoltages; empty: the data voltages).
