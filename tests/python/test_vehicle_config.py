@@ -151,6 +151,62 @@ def test_alpha_warnings_name_the_unreachable_limit() -> None:
     assert heave.effective_limits_N.min == pytest.approx(-36.405, abs=1e-3)
 
 
+def _body_reach(vehicle: mvp_gnc.Vehicle, axis: int) -> float:
+    """What the (fixed) thrusters together give along a body axis, the larger direction, N."""
+    up = down = 0.0
+    for t in vehicle.thrusters:
+        lo, hi = (t.direction[axis] * f for f in (t.effective_limits_N.min, t.effective_limits_N.max))
+        up += max(lo, hi, 0.0)
+        down += max(-lo, -hi, 0.0)
+    return max(up, down)
+
+
+def _integral_warnings(vehicle: mvp_gnc.Vehicle) -> list:
+    return [w for w in vehicle.warnings if w.path.endswith(".integral_limit")]
+
+
+def test_integral_limit_below_what_body_outputs_add_warns() -> None:
+    """A world x/y integral must cancel what the mode's u/v outputs add as the heading turns (and a
+    z integral what w adds): a limit below that warns with the figure."""
+    doc = alpha_doc()
+    doc["control_modes"]["station"] = {"x": {"p": 1.0, "i": 0.1, "integral_limit": 10.0},
+                                       "y": {"p": 1.0, "i": 0.1, "integral_limit": 500.0},
+                                       "u": {"p": 10.0}, "v": {"p": 10.0}}
+    vehicle = load_doc(doc)
+    assert all(t.kind == mvp_gnc.ThrusterKind.fixed for t in vehicle.thrusters)
+    need = math.hypot(_body_reach(vehicle, 0), _body_reach(vehicle, 1))
+    assert 50.0 < need < 100.0  # ALPHA: the surge thruster and the sway thruster
+    [w] = _integral_warnings(vehicle)  # y's 500 N covers it
+    assert (w.path, w.value) == ("control_modes.station.x.integral_limit", "10")
+    import re
+    figure = float(re.match(r"at least the ([0-9.]+) N that the mode's u and v outputs", w.expected)[1])
+    assert figure == pytest.approx(need, rel=1e-5)
+    assert "steady offset remains while the allocator reports ok" in w.expected
+    # The outputs' own limits bound what they add: then 10 N covers it.
+    doc["control_modes"]["station"]["u"]["output_limit"] = 6.0
+    doc["control_modes"]["station"]["v"]["output_limit"] = 8.0
+    assert _integral_warnings(load_doc(doc)) == []
+    doc["control_modes"]["station"]["v"]["output_limit"] = 9.0  # hypot(6, 9) = 10.8 N > 10 N
+    [w] = _integral_warnings(load_doc(doc))
+    figure = float(re.match(r"at least the ([0-9.]+) N", w.expected)[1])
+    assert figure == pytest.approx(math.hypot(6.0, 9.0), rel=1e-9)
+    # No integral (i = 0): nothing to cover with.
+    doc["control_modes"]["station"]["x"]["i"] = 0.0
+    assert _integral_warnings(load_doc(doc)) == []
+    # z beside w, level: w's output adds to z directly.
+    doc["control_modes"]["hover"] = {"z": {"p": 1.0, "i": 0.1, "integral_limit": 20.0},
+                                     "w": {"p": 5.0}}
+    [w] = _integral_warnings(load_doc(doc))
+    assert w.path == "control_modes.hover.z.integral_limit"
+    figure = float(re.match(r"at least the ([0-9.]+) N that the mode's w output", w.expected)[1])
+    assert figure == pytest.approx(_body_reach(vehicle, 2), rel=1e-5) and figure > 20.0
+
+
+@pytest.mark.parametrize("name", ["alpha", "articulated_auv", "bluerov2_heavy"])
+def test_shipped_modes_need_no_integral_limit_warning(name: str) -> None:
+    assert _integral_warnings(mvp_gnc.load_vehicle(EXAMPLES / name / "vehicle.yaml")) == []
+
+
 def test_buoyancy_far_from_neutral_warns() -> None:
     doc = alpha_doc()
     doc["body"]["volume_m3"] *= 1.3

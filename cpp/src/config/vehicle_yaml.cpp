@@ -689,6 +689,61 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
   }
 }
 
+// The largest body-frame force (N) all thrusters together can give along body axis `axis` (0 = x,
+// 1 = y, 2 = z) in either direction, each within its effective limits (articulated ones at their
+// best servo angle, sampled over the servo travel): what a mode's u, v or w output can reach.
+double body_force_reach(const Vehicle& v, int axis) {
+  double up = 0.0, down = 0.0;
+  for (const ThrusterConfig& t : v.thrusters) {
+    const Limits& f = t.effective_limits_N;
+    double best_up = 0.0, best_down = 0.0;
+    const int samples = t.articulation ? 181 : 1;
+    for (int k = 0; k < samples; ++k) {
+      Vector3 dir = t.direction();
+      if (t.articulation) {
+        const Limits& a = t.articulation->angle_limits_rad;
+        const double angle = a.min + (a.max - a.min) * k / (samples - 1);
+        dir = t.pose.rotation() * (Eigen::AngleAxisd(angle, t.articulation->axis) * Vector3::UnitX());
+      }
+      const double lo = dir[axis] * f.min, hi = dir[axis] * f.max;
+      best_up = std::max({best_up, lo, hi});
+      best_down = std::max({best_down, -lo, -hi});
+    }
+    up += best_up;
+    down += best_down;
+  }
+  return std::max(up, down);
+}
+
+// A mode that mixes world-frame position DOFs with body-frame force DOFs: the body outputs turn
+// with the vehicle (u and v project onto north and east as the heading turns; w adds to z when
+// level), and the world DOF's integral is what must cancel them in steady state. A limit below what
+// those outputs can add (their output limit, or the thrusters' reach) leaves a steady offset while
+// the allocator reports ok: warn, naming the figure.
+void warn_integral_limits(const Vehicle& v, const ControlMode& mode,
+                          const std::map<Dof, std::string>& paths, Issues& issues) {
+  auto output = [&](Dof d, int axis) {
+    if (!mode.dofs.contains(d)) return 0.0;
+    return std::min(mode.gain(d).output_limit, body_force_reach(v, axis));
+  };
+  const double horizontal = std::hypot(output(Dof::u, 0), output(Dof::v, 1));
+  const double vertical = output(Dof::w, 2);
+  for (Dof d : {Dof::x, Dof::y, Dof::z}) {
+    if (!mode.dofs.contains(d) || !(mode.gain(d).i > 0.0)) continue;
+    const double need = d == Dof::z ? vertical : horizontal;
+    const double limit = mode.gain(d).integral_limit;
+    if (!(limit < need)) continue;
+    const std::string sources = d == Dof::z ? "w output" : "u and v outputs";
+    issues.warn(paths.at(d), format_number(limit),
+                std::string("at least the ") + format_number(need) + " N that the mode's " + sources +
+                    " can add on world " + to_string(d) +
+                    (d == Dof::z ? " (level)" : " as the heading turns") +
+                    " (their output_limit, or the thrusters' reach): below it the " + to_string(d) +
+                    " integral cannot cancel them and a steady offset remains while the allocator "
+                    "reports ok; raise it or omit it (unbounded)");
+  }
+}
+
 void read_control_modes(Map& top, Vehicle& v, Issues& issues) {
   if (!top.has("control_modes")) return;
   Map modes(top.get("control_modes"), "control_modes", issues);
@@ -700,6 +755,7 @@ void read_control_modes(Map& top, Vehicle& v, Issues& issues) {
     if (!m.ok()) continue;
     ControlMode mode;
     mode.name = name;
+    std::map<Dof, std::string> limit_paths;  // where each DOF's integral_limit is (or would be)
     bool ok = true;
     if (!valid_name(name)) {
       issues.error(m.path(), name, "a mode name of letters, digits, _ and -");
@@ -743,13 +799,17 @@ void read_control_modes(Map& top, Vehicle& v, Issues& issues) {
       }
       mode.dofs.insert(*dof);
       mode.gains[static_cast<std::size_t>(index(*dof))] = gains;
+      limit_paths[*dof] = g.at("integral_limit");
     }
     m.finish();
     if (mode.dofs.empty() && ok) {
       issues.error(m.path(), render(kv.second), "a control mode needs at least one DOF");
       ok = false;
     }
-    if (ok) v.control_modes.push_back(std::move(mode));
+    if (ok) {
+      warn_integral_limits(v, mode, limit_paths, issues);
+      v.control_modes.push_back(std::move(mode));
+    }
   }
 }
 
