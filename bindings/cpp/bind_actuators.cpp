@@ -94,22 +94,77 @@ reachable, else returns the nearest reachable force flagged saturated; 0 N gives
            }),
            py::arg("coefficients"), py::arg("command_range") = std::pair<double, double>(-1.0, 1.0),
            py::arg("dead_band") = std::pair<double, double>(0.0, 0.0),
-           "coefficients: N per u^i, low -> high degree; command_range: (min, max) command; "
-           "dead_band: (min, max) commands with no thrust. Raises ConfigError on a bad curve.")
+           R"doc(A polynomial curve.
+
+Parameters
+----------
+coefficients : sequence of float
+    N per uⁱ, low -> high degree (|c| <= 1e9).
+command_range : (float, float)
+    (min, max) command, min <= 0 <= max.
+dead_band : (float, float)
+    (min, max) commands with no thrust.
+
+Raises
+------
+ConfigError
+    On a bad curve, naming the field.
+)doc")
       .def(py::init<const ThrustCurveSpec&, const std::string&>(), py::arg("spec"),
-           py::arg("path") = "thrust_curve", "From a vehicle's thrust-curve block.")
+           py::arg("path") = "thrust_curve", R"doc(A curve from a vehicle's thrust-curve block.
+
+Parameters
+----------
+spec : ThrustCurveSpec
+    Shapes (polynomial or Bernstein branches, dead band, voltage), command range.
+path : str
+    Named in the ConfigError of a bad curve.
+)doc")
       .def("force",
            [](const ThrustCurve& c, const py::object& u) {
              return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.force(x); });
            },
-           py::arg("command"), "F(u) in N (scalar or array); u is clamped to the command range.")
+           py::arg("command"), R"doc(Force for a command.
+
+Parameters
+----------
+command : float or array_like
+    Normalised command u; clamped to the command range first.
+
+Returns
+-------
+float or numpy.ndarray
+    F(u), N (same shape as command; 0 inside the dead band and at u = 0).
+)doc")
       .def("slope",
            [](const ThrustCurve& c, const py::object& u) {
              return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.slope(x); });
            },
-           py::arg("command"), "dF/du in N per unit command (scalar or array).")
-      .def("command", &ThrustCurve::command, py::arg("force_N"),
-           "The command for a force request in N: ThrustCommand(command, force_N, saturated).")
+           py::arg("command"), R"doc(Slope of the curve.
+
+Parameters
+----------
+command : float or array_like
+    Normalised command u.
+
+Returns
+-------
+float or numpy.ndarray
+    dF/du, N per unit command (0 inside the dead band).
+)doc")
+      .def("command", &ThrustCurve::command, py::arg("force_N"), R"doc(The command for a force request.
+
+Parameters
+----------
+force_N : float
+    Requested force, N (along the thrust axis; negative in reverse).
+
+Returns
+-------
+ThrustCommand
+    (command, force_N achieved, saturated): an unreachable force gives the nearest reachable one,
+    flagged; exact to 1e-9 N otherwise.
+)doc")
       .def("command_array",
            [](const ThrustCurve& c, const py::object& forces) {
              const Eigen::VectorXd f = py_args::dynamic_vector(forces, "force_N");
@@ -126,8 +181,18 @@ reachable, else returns the nearest reachable force flagged saturated; 0 N gives
              }
              return py::make_tuple(u, achieved, sat);
            },
-           py::arg("force_N"),
-           "Vectorised command(): (commands, achieved forces N, saturated) arrays of shape (n,).")
+           py::arg("force_N"), R"doc(Vectorised command().
+
+Parameters
+----------
+force_N : array_like, shape (n,)
+    Requested forces, N.
+
+Returns
+-------
+tuple of numpy.ndarray, each shape (n,)
+    Commands, achieved forces (N) and saturated flags.
+)doc")
       .def_property_readonly("min_force_N", &ThrustCurve::min_force_N, "Most negative force, N.")
       .def_property_readonly("max_force_N", &ThrustCurve::max_force_N, "Largest force, N.")
       .def_property_readonly("min_forward_force_N", &ThrustCurve::min_forward_force_N,
@@ -147,7 +212,19 @@ reachable, else returns the nearest reachable force flagged saturated; 0 N gives
       .def_property_readonly("voltage_aware", &ThrustCurve::voltage_aware)
       .def_property_readonly("voltage_V", &ThrustCurve::voltage_V, "Current supply voltage, V.")
       .def("set_voltage", &ThrustCurve::set_voltage, py::arg("voltage_V"),
-           "Re-evaluate a voltage-aware curve at V; saturated outside the table's voltages.")
+           R"doc(Re-evaluate a voltage-aware curve at a supply voltage (a plain curve ignores it).
+
+Parameters
+----------
+voltage_V : float
+    Supply voltage, V.
+
+Returns
+-------
+Status
+    ok; saturated outside the table's voltages (the nearest is used); fallback for a non-finite V
+    (curve unchanged).
+)doc")
       .def_property_readonly("spec", &ThrustCurve::spec)
       .def("__repr__", [](const ThrustCurve& c) {
         return "ThrustCurve(force " + std::to_string(c.min_force_N()) + " .. " +

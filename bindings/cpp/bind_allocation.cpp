@@ -196,13 +196,31 @@ poses, a weighted least-squares QP with least-norm tie-breaking, hard force limi
 rate limits (the fan), slew limits and failed thrusters, then thrust-curve commands.
 )doc")
       .def(py::init<const Vehicle&, const AllocatorSettings&>(), py::arg("vehicle"),
-           py::arg("settings") = AllocatorSettings{})
+           py::arg("settings") = AllocatorSettings{}, R"doc(An allocator for a vehicle.
+
+Parameters
+----------
+vehicle : Vehicle
+    From load_vehicle(): its thrusters' poses, curves, limits and articulations.
+settings : AllocatorSettings, optional
+    DOF weights, tie-breaking, servo fan and polygon settings (docs/vehicle_config.md).
+)doc")
       .def("allocation_matrix",
            [](const PyAllocator& a, const py::object& attitude) {
              return a.allocator.allocation_matrix(py_args::vector<3>(attitude, "attitude"));
            },
-           py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0),
-           "(12, N + 2M) matrix at attitude (roll, pitch, yaw) rad and the current servo angles.")
+           py::arg("attitude") = py::make_tuple(0.0, 0.0, 0.0), R"doc(The allocation matrix.
+
+Parameters
+----------
+attitude : array_like, shape (3,)
+    Roll, pitch, yaw, rad (rotates the world rows into the body).
+
+Returns
+-------
+numpy.ndarray, shape (12, N + 2M)
+    Wrench per allocation variable at that attitude and the current servo angles (paper Eqs. 1, 5).
+)doc")
       .def("allocate",
            [](PyAllocator& a, const py::object& tau, const py::object& mode_or_dofs,
               const py::object& attitude, const py::object& dt, const py::kwargs& kwargs) {
@@ -269,14 +287,38 @@ dict
 )doc")
       .def("set_failed", [](PyAllocator& a, const py::object& which, bool failed) {
              a.allocator.set_failed(thruster_index(a, which), failed);
-           }, py::arg("thruster"), py::arg("failed") = true, "Mark a thruster (name or index) failed.")
+           }, py::arg("thruster"), py::arg("failed") = true, R"doc(Mark a thruster failed (forced to 0) or healthy.
+
+Parameters
+----------
+thruster : str or int
+    Name or index.
+failed : bool
+    True: failed; False: healthy again.
+)doc")
       .def("set_servo_angles", [](PyAllocator& a, const py::object& angles) {
              a.allocator.set_servo_angles(
                  py_args::dynamic_vector(angles, "servo_angles_rad", a.allocator.num_thrusters()));
-           }, py::arg("servo_angles_rad"))
+           }, py::arg("servo_angles_rad"), R"doc(Set the servo angles, e.g. from servo feedback.
+
+Parameters
+----------
+servo_angles_rad : array_like, shape (N,)
+    Per thruster, rad (ignored for fixed thrusters).
+)doc")
       .def("failed", [](const PyAllocator& a, const py::object& which) {
              return a.allocator.failed(thruster_index(a, which));
-           }, py::arg("thruster"), "Whether a thruster (name or index) is marked failed.")
+           }, py::arg("thruster"), R"doc(Whether a thruster is marked failed.
+
+Parameters
+----------
+thruster : str or int
+    Name or index.
+
+Returns
+-------
+bool
+)doc")
       .def_property_readonly("num_thrusters", [](const PyAllocator& a) { return a.allocator.num_thrusters(); },
                              "Number of thrusters N.")
       .def("reset", [](PyAllocator& a) { a.allocator.reset(); })
@@ -285,5 +327,17 @@ dict
       .def_property_readonly("lever_arm_m", [](const PyAllocator& a) { return a.allocator.lever_arm_m(); })
       .def_property_readonly("polygon_loss", [](const PyAllocator& a) { return a.allocator.polygon_loss(); },
                              "Worst-case loss of reach of the inscribed polygon, 1 − cos(π/sides).")
-      .def("column", [](const PyAllocator& a, int k) { return a.allocator.column(k); }, py::arg("thruster"));
+      .def("column", [](const PyAllocator& a, int k) { return a.allocator.column(k); }, py::arg("thruster"),
+           R"doc(Column of a thruster's (first) allocation variable.
+
+Parameters
+----------
+thruster : int
+    Index.
+
+Returns
+-------
+int
+    Column in allocation_matrix() (an articulated thruster has two: this and the next).
+)doc");
 }

@@ -165,14 +165,41 @@ at the CG, SI units. `warnings` lists suspicious but legal values (`path = value
           throw InputError("mode", name, "unknown control mode (defined: " + known + ")");
         }
         return *mode;
-      }, py::arg("name"), "The control mode of that name; ValueError if there is none.")
+      }, py::arg("name"), R"doc(A control mode by name.
+
+Parameters
+----------
+name : str
+    The mode's name as in control_modes.
+
+Returns
+-------
+ControlMode
+    Its DOFs and PID gains (a copy). ValueError, listing the defined modes, if there is none.
+)doc")
       .def("thruster", [](const Vehicle& v, const std::string& name) {
         const ThrusterConfig* t = v.find_thruster(name);
         if (t == nullptr) throw InputError("thruster", name, "unknown thruster");
         return *t;
-      }, py::arg("name"))
-      .def("to_yaml", &vehicle_to_yaml,
-           "Canonical YAML (poses in the body frame); loading it gives the same vehicle.")
+      }, py::arg("name"), R"doc(A thruster by name.
+
+Parameters
+----------
+name : str
+    The thruster's name as in thrusters[].
+
+Returns
+-------
+Thruster
+    Its pose, curve, limits (a copy); ``.curve()`` gives the ThrustCurve. ValueError if unknown.
+)doc")
+      .def("to_yaml", &vehicle_to_yaml, R"doc(The vehicle as canonical YAML.
+
+Returns
+-------
+str
+    YAML with poses in the body frame; loading it gives the same vehicle.
+)doc")
       .def("__eq__", &Vehicle::operator==)
       .def("__repr__", [](const Vehicle& v) {
         return "Vehicle(" + v.name + ", " + std::to_string(v.thrusters.size()) + " thrusters)";
@@ -180,8 +207,24 @@ at the CG, SI units. `warnings` lists suspicious but legal values (`path = value
 
   m.def("load_vehicle",
         [](const std::filesystem::path& path) { return load_vehicle(path.string()); },
-        py::arg("path"),
-        "Load and validate a vehicle YAML file. Raises ConfigError listing every violation.");
+        py::arg("path"), R"doc(Load and validate a vehicle YAML file (docs/vehicle_config.md).
+
+Parameters
+----------
+path : str or os.PathLike
+    The vehicle file.
+
+Returns
+-------
+Vehicle
+    Body, hydrodynamics, thrusters, sensors, control_modes; ``warnings`` lists legal but suspicious
+    values (each ``path = value: expected``).
+
+Raises
+------
+ConfigError
+    Listing every violation, each as ``path = value: expected``.
+)doc");
   m.def("read_config_file",
         [](const std::filesystem::path& path) { return py::bytes(read_config_file(path.string())); },
         py::arg("path"),
@@ -193,8 +236,29 @@ at the CG, SI units. `warnings` lists suspicious but legal values (`path = value
   m.attr("DEFAULT_PHYSICS_RATE_HZ") = kDefaultPhysicsRate_Hz;
   m.attr("DEFAULT_THRUSTER_TIME_CONSTANT_S") = kDefaultThrusterTimeConstant_s;
   m.def("load_vehicle_string", &load_vehicle_from_string, py::arg("text"),
-        py::arg("source") = "<string>", "Load a vehicle from YAML text.");
+        py::arg("source") = "<string>", R"doc(Load and validate a vehicle from YAML text.
+
+Parameters
+----------
+text : str
+    The vehicle YAML.
+source : str
+    Name used in error messages.
+
+Returns
+-------
+Vehicle
+    As load_vehicle(); ConfigError on violations.
+)doc");
   m.def("save_vehicle",
         [](const Vehicle& v, const std::filesystem::path& path) { save_vehicle(v, path.string()); },
-        py::arg("vehicle"), py::arg("path"), "Write the vehicle's canonical YAML to a file.");
+        py::arg("vehicle"), py::arg("path"), R"doc(Write the vehicle's canonical YAML to a file.
+
+Parameters
+----------
+vehicle : Vehicle
+    The vehicle to save.
+path : str or os.PathLike
+    The file to write (replaced).
+)doc");
 }

@@ -25,7 +25,20 @@ void bind_constant_velocity(py::module_& m) {
       });
 
   m.def("chi_square_quantile", &chi_square_quantile, py::arg("dof"), py::arg("probability"),
-        "x with P(χ²_dof ≤ x) = probability, for dof 1, 2 or 3.");
+        R"doc(Quantile of the χ² distribution.
+
+Parameters
+----------
+dof : int
+    Degrees of freedom, 1, 2 or 3.
+probability : float
+    In (0, 1).
+
+Returns
+-------
+float
+    x with P(χ²_dof ≤ x) = probability.
+)doc");
 
   py::class_<ConstantVelocityFilter>(m, "ConstantVelocityFilter", R"doc(
 Constant-velocity Kalman filter for position fixes (USBL / acoustic positions): state (p, v) in the
@@ -45,7 +58,20 @@ cpp/include/mvp/navigation/constant_velocity.hpp.
              return ConstantVelocityFilter(s);
            }),
            py::arg("acceleration_noise_m2_s3") = 0.05, py::arg("initial_velocity_std_m_s") = 1.0,
-           py::arg("gating") = true, py::arg("gate_probability") = 0.999)
+           py::arg("gating") = true, py::arg("gate_probability") = 0.999,
+           R"doc(A constant-velocity position filter.
+
+Parameters
+----------
+acceleration_noise_m2_s3 : float
+    White-acceleration spectral density, m²/s³.
+initial_velocity_std_m_s : float
+    Velocity uncertainty at the first fix, m/s.
+gating : bool
+    Reject fixes whose NIS exceeds the χ² gate.
+gate_probability : float
+    The gate's probability (3 DOF χ² quantile).
+)doc")
       .def("reset", &ConstantVelocityFilter::reset, "Forget everything; the next fix initialises.")
       .def("update",
            [](ConstantVelocityFilter& f, double time_s, const py::object& position_m,
@@ -54,9 +80,35 @@ cpp/include/mvp/navigation/constant_velocity.hpp.
                              py_args::matrix<3, 3>(covariance_m2, "covariance_m2"));
            },
            py::arg("time_s"), py::arg("position_m"), py::arg("covariance_m2"),
-           "Fuse a fix: time_s (s), position_m (3,) m, covariance_m2 (3, 3) m² (SPD).")
+           R"doc(Fuse one position fix.
+
+Parameters
+----------
+time_s : float
+    Time of the fix, s.
+position_m : array_like, shape (3,)
+    Position, m (the fixes' frame, e.g. local NED).
+covariance_m2 : array_like, shape (3, 3)
+    Its covariance, m² (symmetric positive definite).
+
+Returns
+-------
+ConstantVelocityUpdate
+    Status (ok: fused, rejected), reason, innovation and NIS.
+)doc")
       .def("predict", &ConstantVelocityFilter::predict, py::arg("time_s"),
-           "Predict to a later time, s; fallback for an earlier or non-finite time.")
+           R"doc(Predict to a later time.
+
+Parameters
+----------
+time_s : float
+    s.
+
+Returns
+-------
+Status
+    ok; fallback for an earlier or non-finite time.
+)doc")
       .def("run",
            [](ConstantVelocityFilter& f, const py::object& time_s, const py::object& position_m,
               const py::object& covariance_m2) {
@@ -113,9 +165,22 @@ cpp/include/mvp/navigation/constant_velocity.hpp.
              return out;
            },
            py::arg("time_s"), py::arg("position_m"), py::arg("covariance_m2"), R"doc(
-Fuse N fixes in order: time_s (N,) s, position_m (N, 3) m, covariance_m2 (N, 3, 3) m². Returns a
-dict of arrays: position_m and velocity_m_s (N, 3) (the estimate after each fix), innovation_m
-(N, 3), nis (N,), fused (N,) bool, reason (list of N str).
+Fuse N fixes in order.
+
+Parameters
+----------
+time_s : array_like, shape (N,)
+    s.
+position_m : array_like, shape (N, 3)
+    m.
+covariance_m2 : array_like, shape (N, 3, 3)
+    m².
+
+Returns
+-------
+dict
+    position_m and velocity_m_s (N, 3) (the estimate after each fix), innovation_m (N, 3),
+    nis (N,), fused (N,) bool, reason (list of N str).
 )doc")
       .def_property_readonly("initialized", &ConstantVelocityFilter::initialized)
       .def_property_readonly("time_s", &ConstantVelocityFilter::time_s, "Filter time, s.")

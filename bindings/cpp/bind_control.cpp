@@ -116,14 +116,32 @@ limits, restart when dt > max_dt_s. Discretisation (dt from the caller's clock):
 Pid(gains, settings) or Pid(p=..., i=..., d=..., integral_limit=inf, output_limit=inf, settings=...).
 )doc")
       .def(py::init<const PidGains&, const PidSettings&>(), py::arg("gains"),
-           py::arg("settings") = PidSettings{})
+           py::arg("settings") = PidSettings{}, R"doc(A PID loop.
+
+Parameters
+----------
+gains : PidGains
+    p, i, d, integral_limit, output_limit (output units: N, N·m).
+settings : PidSettings, optional
+    Derivative filter, anti-windup, angle wrapping.
+)doc")
       .def(py::init([](double p, double i, double d, double integral_limit, double output_limit,
                        const PidSettings& settings) {
              return Pid(gains_from(p, i, d, integral_limit, output_limit), settings);
            }),
            py::arg("p") = 0.0, py::arg("i") = 0.0, py::arg("d") = 0.0,
            py::arg("integral_limit") = kInf, py::arg("output_limit") = kInf,
-           py::arg("settings") = PidSettings{})
+           py::arg("settings") = PidSettings{}, R"doc(A PID loop from its gains.
+
+Parameters
+----------
+p, i, d : float
+    Gains (≥ 0).
+integral_limit, output_limit : float
+    Bounds of the integral term and of the output, output units (inf: unbounded).
+settings : PidSettings, optional
+    Derivative filter, anti-windup, angle wrapping.
+)doc")
       .def("step",
            [](Pid& pid, double setpoint, double measurement, double dt_s, double feedforward,
               const py::object& rate) {
@@ -132,12 +150,40 @@ Pid(gains, settings) or Pid(p=..., i=..., d=..., integral_limit=inf, output_limi
            },
            py::arg("setpoint"), py::arg("measurement"), py::arg("dt_s"), py::arg("feedforward") = 0.0,
            py::arg("rate") = py::none(),
-           "One step; the derivative from `rate` (measured derivative of the measurement) when given, "
-           "else a filtered finite difference. Returns a PidOutput (a copy).")
+           R"doc(One PID step.
+
+Parameters
+----------
+setpoint, measurement : float
+    In the loop's unit (m, rad, m/s ...); angles wrap when the settings say ``angle``.
+dt_s : float
+    Time since the last step, s (caller's clock).
+feedforward : float
+    Added to the output, output units.
+rate : float, optional
+    Measured derivative of the measurement; None: a filtered finite difference.
+
+Returns
+-------
+PidOutput
+    A copy: output, error, P/I/D terms, status.
+)doc")
       .def("feedback", &Pid::feedback, py::arg("achieved"),
-           "The value the actuators achieved for the last output (back-calculation).")
+           R"doc(What the actuators achieved for the last output (back-calculation anti-windup).
+
+Parameters
+----------
+achieved : float
+    Output units (N, N·m).
+)doc")
       .def("reset", &Pid::reset)
-      .def("set_gains", &Pid::set_gains, py::arg("gains"))
+      .def("set_gains", &Pid::set_gains, py::arg("gains"), R"doc(Replace the gains (bumpless).
+
+Parameters
+----------
+gains : PidGains
+    p, i, d, integral_limit, output_limit.
+)doc")
       .def_property_readonly("gains", &Pid::gains)
       .def_property_readonly("settings", &Pid::settings)
       .def_property_readonly("tracking_gain", &Pid::tracking_gain, "Kt, 1/s.")
@@ -197,7 +243,15 @@ derivatives from the state's velocities; body DOFs (u v w p q r) in the body fra
 bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
 )doc")
       .def(py::init<const Vehicle&, ControllerSettings>(), py::arg("vehicle"),
-           py::arg("settings") = ControllerSettings{})
+           py::arg("settings") = ControllerSettings{}, R"doc(A controller for a vehicle's control modes.
+
+Parameters
+----------
+vehicle : Vehicle
+    From load_vehicle(): its control_modes (PID gains per DOF) and body (restoring feed-forward).
+settings : ControllerSettings, optional
+    Derivative filter, anti-windup, feed-forward, bumpless transfer.
+)doc")
       .def("set_mode",
            [](Controller& c, const py::object& mode) {
              if (py::isinstance<py::str>(mode)) {
@@ -210,7 +264,13 @@ bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
                                 "expected a mode index in [0, " + std::to_string(c.modes().size()) + ")");
              }
            },
-           py::arg("mode"), "Switch to a mode by name or index; ValueError if there is none.")
+           py::arg("mode"), R"doc(Switch the control mode.
+
+Parameters
+----------
+mode : str or int
+    Name or index in vehicle.control_modes; ValueError, listing the modes, if there is none.
+)doc")
       .def_property_readonly("mode", [](const Controller& c) { return c.mode().name; })
       .def_property_readonly("mode_index", &Controller::mode_index)
       .def_property_readonly("modes", [](const Controller& c) {
@@ -223,29 +283,60 @@ bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
            [](Controller& c, const py::object& setpoint) {
              c.set_setpoint(dof_vector(setpoint, "setpoint", c.setpoint()));
            },
-           py::arg("setpoint"),
-           "(12,) in DOF order, or a dict {DOF name or alias: value} that changes only those "
-           "DOFs. Keeps the integrals.")
+           py::arg("setpoint"), R"doc(Set the setpoint (keeps the integrals).
+
+Parameters
+----------
+setpoint : array_like, shape (12,), or dict
+    DOF order (world pose NED m / ZYX Euler rad, body velocities m/s, rad/s), or a dict
+    {DOF name or alias: value} that changes only those DOFs. Only the mode's DOFs are used.
+)doc")
       .def_property_readonly("setpoint", [](const Controller& c) { return c.setpoint(); })
       .def("step",
            [](Controller& c, const py::object& state, double dt_s) {
              return c.step(py_args::vector<12>(state, "state"), dt_s);
            },
-           py::arg("state"), py::arg("dt_s"),
-           "One cycle. state: (12,) x y z roll pitch yaw (NED, ZYX Euler, rad) u v w p q r (body "
-           "velocities); dt_s: seconds since the last step (caller's clock). Returns a "
-           "ControlOutput (a copy).")
+           py::arg("state"), py::arg("dt_s"), R"doc(One control cycle.
+
+Parameters
+----------
+state : array_like, shape (12,)
+    x y z (NED, m) roll pitch yaw (ZYX Euler, rad) u v w (m/s) p q r (rad/s, body FRD).
+dt_s : float
+    Time since the last step, s (caller's clock).
+
+Returns
+-------
+ControlOutput
+    A copy: tau (12,), the allocator's desired wrench (world rows in NED, body rows in FRD), the
+    errors, integrals and status.
+)doc")
       .def("feedback",
            [](Controller& c, const py::object& achieved) {
              c.feedback(py_args::vector<12>(achieved, "achieved"));
            },
-           py::arg("achieved"),
-           "(12,) the wrench the allocator achieved for the last tau (AllocationResult."
-           "wrench_achieved): anti-windup.")
+           py::arg("achieved"), R"doc(Anti-windup: what the allocator achieved for the last tau.
+
+Parameters
+----------
+achieved : array_like, shape (12,)
+    AllocationResult.wrench_achieved, N and N·m, DOF order.
+)doc")
       .def("reset", &Controller::reset, "Integrals and filters to zero; keeps mode and setpoint.")
       .def_property_readonly("last", &Controller::last)
       .def("pid", [](const Controller& c, const py::object& dof) { return c.pid(dof_arg(dof)); },
-           py::arg("dof"), "A copy of one DOF's Pid (its state and gains).")
+           py::arg("dof"), R"doc(One DOF's PID.
+
+Parameters
+----------
+dof : str or Dof
+    Name or alias.
+
+Returns
+-------
+Pid
+    A copy (its state and gains).
+)doc")
       .def_property_readonly("integrals", [](const Controller& c) {
         Vector12 v;
         for (Dof d : kAllDofs) v[index(d)] = c.pid(d).integral();
@@ -255,6 +346,17 @@ bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
            [](const Controller& c, const py::object& attitude) {
              return c.restoring_feedforward(py_args::vector<3>(attitude, "attitude"));
            },
-           py::arg("attitude"), "(12,) g(η) on every row at attitude (roll, pitch, yaw) rad.")
+           py::arg("attitude"), R"doc(The restoring feed-forward g(η).
+
+Parameters
+----------
+attitude : array_like, shape (3,)
+    Roll, pitch, yaw, rad.
+
+Returns
+-------
+numpy.ndarray, shape (12,)
+    Weight/buoyancy wrench on every DOF's row, N and N·m.
+)doc")
       .def_property_readonly("settings", &Controller::settings);
 }

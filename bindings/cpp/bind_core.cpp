@@ -75,32 +75,82 @@ void bind_core(py::module_& m) {
     return py::tuple(names);
   }();
   m.def("parse_dof", [](const std::string& name) { return dof_from_string(name, "dof"); },
-        py::arg("name"),
-        "The DOF of a canonical name or an alias (surge=u, sway=v, heave=w, depth=z, "
-        "heading=yaw); ValueError otherwise.");
+        py::arg("name"), R"doc(The DOF of a name.
+
+Parameters
+----------
+name : str
+    Canonical (x y z roll pitch yaw u v w p q r) or an alias (surge=u, sway=v, heave=w, depth=z,
+    heading=yaw).
+
+Returns
+-------
+Dof
+    ValueError, listing the names, otherwise.
+)doc");
 
   m.def("rotation_from_euler",
         [](const py::object& rpy) { return rotation_from_euler(py_args::vector<3>(rpy, "rpy")); },
-        py::arg("rpy"),
-        "R = Rz(yaw)·Ry(pitch)·Rx(roll), shape (3, 3): rotates body (FRD) vectors into the world "
-        "(NED) frame. rpy: (3,) roll, pitch, yaw in rad.");
+        py::arg("rpy"), R"doc(Rotation matrix of ZYX Euler angles.
+
+Parameters
+----------
+rpy : array_like, shape (3,)
+    Roll, pitch, yaw, rad.
+
+Returns
+-------
+numpy.ndarray, shape (3, 3)
+    R = Rz(yaw)·Ry(pitch)·Rx(roll): rotates body (FRD) vectors into the world (NED) frame.
+)doc");
   m.def("quaternion_from_euler",
         [](const py::object& rpy) {
           return wxyz(quaternion_from_euler(py_args::vector<3>(rpy, "rpy")));
         },
-        py::arg("rpy"), "Unit quaternion (w, x, y, z), shape (4,), of R(rpy).");
+        py::arg("rpy"), R"doc(Quaternion of ZYX Euler angles.
+
+Parameters
+----------
+rpy : array_like, shape (3,)
+    Roll, pitch, yaw, rad.
+
+Returns
+-------
+numpy.ndarray, shape (4,)
+    Unit quaternion (w, x, y, z) of R(rpy) (body to world).
+)doc");
   m.def("euler_from_rotation",
         [](const py::object& r) { return euler_from_rotation(py_args::matrix<3, 3>(r, "rotation")); },
-        py::arg("rotation"),
-        "ZYX Euler angles (roll, pitch, yaw) in rad, shape (3,), of a (3, 3) rotation matrix; pitch "
-        "in [-π/2, π/2]; at gimbal lock roll = 0.");
+        py::arg("rotation"), R"doc(ZYX Euler angles of a rotation matrix.
+
+Parameters
+----------
+rotation : array_like, shape (3, 3)
+    Body-to-world rotation.
+
+Returns
+-------
+numpy.ndarray, shape (3,)
+    Roll, pitch, yaw, rad; pitch in [-π/2, π/2]; at gimbal lock roll = 0.
+)doc");
   m.def("euler_from_quaternion",
         [](const py::object& q) {
           const Eigen::Vector4d v = py_args::vector<4>(q, "quaternion_wxyz");
           if (v.norm() < 1e-12) throw InputError("quaternion_wxyz", "0", "must be non-zero");
           return euler_from_quaternion(Quaternion(v[0], v[1], v[2], v[3]));
         },
-        py::arg("quaternion_wxyz"), "ZYX Euler angles (rad) of a quaternion (w, x, y, z).");
+        py::arg("quaternion_wxyz"), R"doc(ZYX Euler angles of a quaternion.
+
+Parameters
+----------
+quaternion_wxyz : array_like, shape (4,)
+    (w, x, y, z), non-zero (normalised here), body to world.
+
+Returns
+-------
+numpy.ndarray, shape (3,)
+    Roll, pitch, yaw, rad.
+)doc");
   m.def("euler_rate_matrix",
         [](const py::object& rpy, double min_cos_pitch) {
           bool clamped = false;
@@ -108,10 +158,31 @@ void bind_core(py::module_& m) {
           return py::make_tuple(t, clamped);
         },
         py::arg("rpy"), py::arg("min_cos_pitch") = kMinCosPitch,
-        "Euler-rate matrix T(Θ) (Fossen Eq. 2.41), Θ̇ = T·(p, q, r); the paper's J in its allocation "
-        "Eq. 1. Returns (T (3, 3), clamped): |cos pitch| is kept ≥ min_cos_pitch so T stays finite "
-        "near ±90° pitch; clamped tells whether that guard acted.");
+        R"doc(Euler-rate matrix T(Θ) (Fossen Eq. 2.41), Θ̇ = T·(p, q, r); the paper's J in Eq. 1.
+
+Parameters
+----------
+rpy : array_like, shape (3,)
+    Roll, pitch, yaw, rad.
+min_cos_pitch : float
+    |cos pitch| is kept at least this, so that T stays finite near ±90° pitch.
+
+Returns
+-------
+tuple of (numpy.ndarray, bool)
+    T, shape (3, 3), and whether the pitch guard acted.
+)doc");
   m.attr("MIN_COS_PITCH") = kMinCosPitch;
-  m.def("wrap_angle", py::vectorize(&wrap_angle), py::arg("angle"),
-        "Angle(s) in rad wrapped to (-π, π].");
+  m.def("wrap_angle", py::vectorize(&wrap_angle), py::arg("angle"), R"doc(Wrap angles.
+
+Parameters
+----------
+angle : float or array_like
+    Angle(s), rad.
+
+Returns
+-------
+float or numpy.ndarray
+    The same angle(s) in (-π, π].
+)doc");
 }

@@ -242,7 +242,13 @@ for is an error, every missing required one too (units in the names).
            });
 
   m.def("behavior_types", [] { return default_registry().types(); },
-        "Behavior types a mission may name (built-ins and registered plugins).");
+        R"doc(Behavior types a mission may name.
+
+Returns
+-------
+list of str
+    The built-ins and the registered plugins.
+)doc");
   m.def("register_behavior",
         [](const std::string& type, const py::object& factory, const std::string& description, bool replace) {
           // Kept for the process (the registry is static); never destroyed after the interpreter.
@@ -254,8 +260,20 @@ for is an error, every missing required one too (units in the names).
           }, description, replace);
         },
         py::arg("type"), py::arg("factory"), py::arg("description") = "", py::arg("replace") = false,
-        R"doc(Registers a behavior type for missions: factory(name, params: BehaviorParams) -> Behavior.
-Read every parameter through params (strict: unknown or missing ones are named in the error).)doc");
+        R"doc(Registers a behavior type for missions.
+
+Parameters
+----------
+type : str
+    The name missions use (``type:`` of a behavior).
+factory : callable
+    factory(name, params: BehaviorParams) -> Behavior; read every parameter through params
+    (strict: unknown or missing ones are named in the error).
+description : str
+    One line for ``behavior_types`` listings.
+replace : bool
+    Replace an existing type of that name (else ValueError).
+)doc");
 
   py::class_<Helm, py::smart_holder>(m, "Helm", R"doc(
 The helm FSM: states (each a control mode + behaviors at priorities), per-DOF priority arbitration,
@@ -264,7 +282,15 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
 (Mission.build_helm) and give it to SimulatedLoop.set_helm, or step it yourself.
 )doc")
       .def("start", [](Helm& h, const py::object& state, double time_s) { h.start(py_args::vector<12>(state, "state"), time_s); },
-           py::arg("state"), py::arg("time_s"))
+           py::arg("state"), py::arg("time_s"), R"doc(Enter the initial state.
+
+Parameters
+----------
+state : array_like, shape (12,)
+    The vehicle's state in DOF order (NED pose, ZYX Euler rad, body velocities).
+time_s : float
+    Mission time, s.
+)doc")
       .def("step", [](Helm& h, const py::object& state, double time_s, double dt_s, double altitude_m) {
              BehaviorInput in;
              in.state = py_args::vector<12>(state, "state");
@@ -275,12 +301,47 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
              return output_dict(h);
            }, py::arg("state"), py::arg("time_s"), py::arg("dt_s"),
            py::arg("altitude_m") = std::numeric_limits<double>::quiet_NaN(),
-           "One cycle; returns {state, mode, progress, transitioned, setpoint: {dof: v}, owners: {dof: name}}.")
+           R"doc(One helm cycle: behaviors, arbitration, transitions.
+
+Parameters
+----------
+state : array_like, shape (12,)
+    The vehicle's (estimated) state in DOF order.
+time_s, dt_s : float
+    Mission time and time since the last step, s.
+altitude_m : float
+    Height above the seabed, m (NaN: unknown).
+
+Returns
+-------
+dict
+    {state, mode, progress, transitioned, setpoint: {dof: value}, owners: {dof: name}}.
+)doc")
       .def("request_transition", [](Helm& h, const std::string& state) {
              TransitionResult r = h.request_transition(state);
              return py::make_tuple(r.accepted, r.reason);
-           }, py::arg("state"), "Operator request: (accepted, reason); applied at the next step.")
-      .def("sensor_update", &Helm::sensor_update, py::arg("sensor"), py::arg("time_s"))
+           }, py::arg("state"), R"doc(Operator request for a state change (applied at the next step).
+
+Parameters
+----------
+state : str
+    The helm state to go to.
+
+Returns
+-------
+tuple of (bool, str)
+    (accepted, reason).
+)doc")
+      .def("sensor_update", &Helm::sensor_update, py::arg("sensor"), py::arg("time_s"),
+           R"doc(Report a sensor's reading (for sensor-timeout behaviors).
+
+Parameters
+----------
+sensor : str
+    The sensor's name.
+time_s : float
+    Time of the reading, s.
+)doc")
       .def_property_readonly("state", [](const Helm& h) { return h.state_name(); })
       .def_property_readonly("states", [](const Helm& h) {
              py::list out;
@@ -288,19 +349,61 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
              return out;
            })
       .def("owner", [](const Helm& h, const std::string& dof) { return h.owner_name(dof_from_string(dof, "dof")); },
-           py::arg("dof"), "Who set `dof` in the last cycle: a behavior name, 'hold', 'last' or 'none'.")
-      .def("owner_code_name", &Helm::owner_code_name, py::arg("code"))
+           py::arg("dof"), R"doc(Who set a DOF in the last cycle.
+
+Parameters
+----------
+dof : str
+    DOF name or alias.
+
+Returns
+-------
+str
+    A behavior name, 'hold', 'last' or 'none'.
+)doc")
+      .def("owner_code_name", &Helm::owner_code_name, py::arg("code"), R"doc(Name of an owner code.
+
+Parameters
+----------
+code : int
+    As in the log column helm_owner (-1 last, -2 hold, -3 none).
+
+Returns
+-------
+str
+)doc")
       .def_property_readonly("owner_names", [](const Helm& h) {
              py::list out;
              for (const auto& b : h.behaviors()) out.append(b->name());
              return out;
            }, "Behavior names by owner code (log column helm_owner); -1 last, -2 hold, -3 none.")
-      .def("behavior", &Helm::behavior, py::arg("name"))
+      .def("behavior", &Helm::behavior, py::arg("name"), R"doc(A behavior of the helm.
+
+Parameters
+----------
+name : str
+    The behavior's name in the mission.
+
+Returns
+-------
+Behavior
+)doc")
       .def("behavior_status", [](const Helm& h, const std::string& name) {
              const int i = h.find_behavior(name);
              if (i < 0) throw InputError("name", name, "no behavior of that name in this helm");
              return py::make_tuple(h.behavior_status(i), std::string(h.behavior_reason(i)));
-           }, py::arg("name"), "(BehaviorStatus, reason) the behavior reported in the last step.")
+           }, py::arg("name"), R"doc(What a behavior reported in the last step.
+
+Parameters
+----------
+name : str
+    The behavior's name.
+
+Returns
+-------
+tuple of (BehaviorStatus, str)
+    (status, reason).
+)doc")
       .def_property_readonly("behaviors", &Helm::behaviors)
       .def_property_readonly("history", [](const Helm& h) {
              py::list out;
@@ -320,7 +423,15 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
                } catch (py::error_already_set&) {
                }
              });
-           }, py::arg("state"), py::arg("hook"), "hook(from_state, to_state, cause) on entering `state`.")
+           }, py::arg("state"), py::arg("hook"), R"doc(Call a hook on entering a state.
+
+Parameters
+----------
+state : str
+    The helm state.
+hook : callable
+    hook(from_state, to_state, cause).
+)doc")
       .def("set_exit_hook", [](Helm& h, const std::string& state, py::function f) {
              std::shared_ptr<py::object> keep(new py::object(f), [](py::object* o) { py::gil_scoped_acquire g; delete o; });
              h.set_exit_hook(state, [keep, &h](const HelmTransition& t) {
@@ -330,7 +441,15 @@ unowned mode DOFs held (declared hold or last setpoint, never 0), transitions by
                } catch (py::error_already_set&) {
                }
              });
-           }, py::arg("state"), py::arg("hook"), "hook(from_state, to_state, cause) on leaving `state`.");
+           }, py::arg("state"), py::arg("hook"), R"doc(Call a hook on leaving a state.
+
+Parameters
+----------
+state : str
+    The helm state.
+hook : callable
+    hook(from_state, to_state, cause).
+)doc");
 
   py::class_<ThrusterFault>(m, "ThrusterFault",
                             "A thruster that gives no thrust from from_s until to_s (s from the start; simulation only).")
@@ -508,5 +627,21 @@ depth_offset_m: zero offset added to the pressure sensor's depth, m.)doc")
           Mission ms = load_mission_from_string(yaml, source, base_dir);
           waypoints_ned(ms);
           return ms;
-        }, py::arg("yaml"), py::arg("source") = "<string>", py::arg("base_dir") = ".");
+        }, py::arg("yaml"), py::arg("source") = "<string>", py::arg("base_dir") = ".",
+        R"doc(Load and validate a mission from YAML text (see load_mission for files).
+
+Parameters
+----------
+yaml : str or bytes
+    The mission YAML.
+source : str
+    Name used in error messages.
+base_dir : str
+    Folder the mission's relative paths (its vehicle file) are resolved against.
+
+Returns
+-------
+Mission
+    ConfigError, listing every violation, otherwise.
+)doc");
 }

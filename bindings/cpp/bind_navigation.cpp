@@ -373,14 +373,51 @@ The equations are in cpp/include/mvp/navigation/ekf.hpp.
 
 Ekf(settings=EkfSettings())
 )doc")
-      .def(py::init<const EkfSettings&>(), py::arg("settings") = EkfSettings{})
-      .def("initialise", &Ekf::initialise, py::arg("initial"), "Start from a known EkfInitialState.")
+      .def(py::init<const EkfSettings&>(), py::arg("settings") = EkfSettings{}, R"doc(An EKF.
+
+Parameters
+----------
+settings : EkfSettings, optional
+    Noise densities, initial uncertainties, gates, mounts (validated: ConfigError naming the field).
+)doc")
+      .def("initialise", &Ekf::initialise, py::arg("initial"), R"doc(Start from a known state.
+
+Parameters
+----------
+initial : EkfInitialState
+    Position (NED m), velocity, attitude, biases and their uncertainties.
+)doc")
       .def("initialise_from_gps", &Ekf::initialise_from_gps, py::arg("fix"), py::arg("attitude"),
            py::arg("velocity_std_m_s") = 0.2,
-           "Start at rest at the surface from a GpsFix and an AttitudeMeasurement (sets the datum "
-           "to the fix if none is set).")
+           R"doc(Start at rest at the surface from a GPS fix and an attitude.
+
+Parameters
+----------
+fix : GpsFix
+    Sets the datum to the fix if none is set.
+attitude : AttitudeMeasurement
+    AHRS roll, pitch, yaw.
+velocity_std_m_s : float
+    Initial velocity uncertainty, m/s.
+
+Returns
+-------
+UpdateResult
+    status, reason.
+)doc")
       .def_property_readonly("initialised", &Ekf::initialised)
-      .def("predict", &Ekf::predict, py::arg("imu"), "Integrate one ImuSample to its time_s.")
+      .def("predict", &Ekf::predict, py::arg("imu"), R"doc(Integrate one IMU sample to its time.
+
+Parameters
+----------
+imu : ImuSample
+    time_s, angular_rate_rad_s (3,) and specific_force_m_s2 (3,), IMU frame.
+
+Returns
+-------
+UpdateResult
+    status, reason.
+)doc")
       .def("predict_many",
            [](Ekf& e, const py::object& time_s, const py::object& rates, const py::object& forces) {
              const Eigen::VectorXd t = py_args::dynamic_vector(time_s, "time_s");
@@ -404,14 +441,94 @@ Ekf(settings=EkfSettings())
              return ok;
            },
            py::arg("time_s"), py::arg("angular_rate_rad_s"), py::arg("specific_force_m_s2"),
-           "predict() over (N,) times with (N, 3) rates (rad/s) and forces (m/s²), IMU frame. "
-           "Returns how many were ok.")
-      .def("update_dvl", &Ekf::update_dvl, py::arg("m"))
-      .def("update_depth", &Ekf::update_depth, py::arg("m"))
-      .def("update_gps", &Ekf::update_gps, py::arg("m"))
-      .def("update_attitude", &Ekf::update_attitude, py::arg("m"))
-      .def("update_heading", &Ekf::update_heading, py::arg("m"))
-      .def("update_position", &Ekf::update_position, py::arg("m"))
+           R"doc(predict() over many IMU samples.
+
+Parameters
+----------
+time_s : array_like, shape (N,)
+    s.
+angular_rate_rad_s : array_like, shape (N, 3)
+    rad/s, IMU frame.
+specific_force_m_s2 : array_like, shape (N, 3)
+    m/s², IMU frame.
+
+Returns
+-------
+int
+    How many predictions were ok.
+)doc")
+      .def("update_dvl", &Ekf::update_dvl, py::arg("m"), R"doc(Fuse a dvl measurement (late ones replayed).
+
+Parameters
+----------
+m : DvlMeasurement
+    bottom velocity, DVL frame, m/s.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
+      .def("update_depth", &Ekf::update_depth, py::arg("m"), R"doc(Fuse a depth measurement (late ones replayed).
+
+Parameters
+----------
+m : DepthMeasurement
+    pressure or depth.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
+      .def("update_gps", &Ekf::update_gps, py::arg("m"), R"doc(Fuse a gps measurement (late ones replayed).
+
+Parameters
+----------
+m : GpsFix
+    latitude, longitude, height and their uncertainty.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
+      .def("update_attitude", &Ekf::update_attitude, py::arg("m"), R"doc(Fuse a attitude measurement (late ones replayed).
+
+Parameters
+----------
+m : AttitudeMeasurement
+    roll, pitch, yaw, rad.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
+      .def("update_heading", &Ekf::update_heading, py::arg("m"), R"doc(Fuse a heading measurement (late ones replayed).
+
+Parameters
+----------
+m : HeadingMeasurement
+    yaw, rad.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
+      .def("update_position", &Ekf::update_position, py::arg("m"), R"doc(Fuse a position measurement (late ones replayed).
+
+Parameters
+----------
+m : PositionFix
+    NED or geodetic position and covariance.
+
+Returns
+-------
+UpdateResult
+    status (ok, rejected by the gate or the mask, fallback) and reason.
+)doc")
       .def_property_readonly("time_s", &Ekf::time_s, "Filter time (of the last IMU sample), s.")
       .def_property_readonly("position", [](const Ekf& e) { return Vector3(e.position()); },
                              "(3,) CG position, NED, m.")
@@ -441,9 +558,39 @@ Ekf(settings=EkfSettings())
       .def_property_readonly("state12", &Ekf::state12,
                              "(12,) x y z roll pitch yaw (NED, rad) and u v w p q r (body).")
       .def("health", [](const Ekf& e, const py::object& which) { return e.health(sensor_arg(which)); },
-           py::arg("sensor"), "SensorHealth of a NavSensor (or its name) at the filter time.")
-      .def("imu_healthy", &Ekf::imu_healthy, py::arg("now_s"))
-      .def("gate", &Ekf::gate, py::arg("dimension"), "Chi-square gate for 1..3 rows.")
+           py::arg("sensor"), R"doc(A sensor's health at the filter time.
+
+Parameters
+----------
+sensor : NavSensor or str
+
+Returns
+-------
+SensorHealth
+)doc")
+      .def("imu_healthy", &Ekf::imu_healthy, py::arg("now_s"), R"doc(Whether IMU samples arrive.
+
+Parameters
+----------
+now_s : float
+    s.
+
+Returns
+-------
+bool
+)doc")
+      .def("gate", &Ekf::gate, py::arg("dimension"), R"doc(The chi-square gate.
+
+Parameters
+----------
+dimension : int
+    Rows of the measurement, 1..3.
+
+Returns
+-------
+float
+    NIS threshold.
+)doc")
       .def_property_readonly("replay_horizon_s", &Ekf::replay_horizon_s,
                              "Earliest stamp a late measurement may carry, s.")
       .def_property_readonly("datum",

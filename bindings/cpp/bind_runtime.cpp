@@ -212,20 +212,48 @@ mvp_gnc.missions for the Python face.
            py::arg("faults") = MissionFaults{}, py::arg("plant_mass_scale") = d.plant_mass_scale,
            py::arg("plant_damping_scale") = d.plant_damping_scale, py::arg("mount_errors") = MountErrors{},
            py::arg("record_readings") = d.record_readings,
-           R"doc(navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
-estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
-nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
-rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
-imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
-'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
-zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
-faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
-vehicle loop detects a failed thruster from its telemetry (see health).
-plant_mass_scale / plant_damping_scale: the plant's model error (> 0): the simulated body's mass,
-inertia and displaced volume (trim kept) / its linear and quadratic damping times these; the
-vehicle loop keeps the nominal model. mount_errors: MountErrors of the simulated sensors (their
-true mountings; the filter keeps the file's). record_readings: keep every raw sensor sample the
-filter was fed (recorded_readings()).)doc")
+           R"doc(The vehicle's loop (navigation, helm, controller, allocator) against the simulator.
+
+Parameters
+----------
+vehicle : Vehicle
+    From load_vehicle().
+control_rate_Hz, physics_rate_Hz : float
+    Loop and plant rates, Hz.
+thruster_time_constant_s : float
+    First-order lag of the thrusters, s.
+current_ned_m_s : array_like, shape (3,)
+    Ocean current, NED m/s.
+restoring_feedforward : bool
+    Add g(η) to the PID outputs.
+seabed_depth_m : float
+    Flat seabed depth, m (inf: none).
+navigation : {'truth', 'ekf'}
+    The controller sees the true state, or the EKF's estimate fed by the vehicle's simulated
+    sensors (streams seeded by nav_seed).
+nav_seed : int
+    Seed of the sensor noise.
+nav_initialisation : {'truth', 'gps'}
+    'truth': the true pose plus an error drawn from initial_*_std (NED m, NED m/s, rad); 'gps':
+    first GPS fix + AHRS attitude (the vehicle must start at the surface).
+imu_preset, dvl_preset, ahrs_preset : str
+    Override the vehicle's sensor presets ('' keeps them; ahrs 'none' drops the AHRS).
+initial_position_std_m, initial_velocity_std_m_s, initial_attitude_std_rad : array_like, shape (3,)
+    Initial estimate errors (NED m, NED m/s, rad).
+nav_seafloor_depth_m : float
+    The DVL's seabed when seabed_depth_m is inf, m.
+sensor_constant_errors : bool
+    False zeroes the DVL scale error, AHRS heading bias and depth bias.
+faults : MissionFaults
+    Injected into the plant and sensors; the loop detects a failed thruster from its telemetry.
+plant_mass_scale, plant_damping_scale : float
+    The plant's model error (> 0): mass, inertia and volume (trim kept) / damping times these;
+    the loop keeps the nominal model.
+mount_errors : MountErrors
+    The simulated sensors' true mountings (the filter keeps the file's).
+record_readings : bool
+    Keep every raw sensor sample the filter was fed (recorded_readings()).
+)doc")
       .def("recorded_readings", [](const SimulatedLoop& c) { return recorded_readings_dict(c.recorded_readings()); },
            R"doc(The raw sensor streams of the run since reset() (record_readings=True), each sensor's
 samples at its own times in its own frame, as {stream: {column: array}}: imu (time_s, gyro (n, 3)
@@ -233,10 +261,22 @@ rad/s, accel (n, 3) m/s², IMU frame); dvl (time_s, velocity (n, 3) m/s DVL fram
 bottom lock and every axis valid, std (n, 3) m/s); depth (time_s, pressure_Pa, std_Pa); gps
 (time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
 (n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
-each sample's stamp (a DVL time offset included), s.)doc")
+each sample's stamp (a DVL time offset included), s.
+
+Returns
+-------
+dict of str to dict of str to numpy.ndarray
+    {stream: {column: array}} as above.
+)doc")
       .def("reset",
            [](SimulatedLoop& c, const py::object& state) { c.reset(py_args::vector<12>(state, "state")); },
-           py::arg("state"), "Initial true state (12,), DOF order; setpoints hold it.")
+           py::arg("state"), R"doc(Start again from a true state (the setpoints hold it).
+
+Parameters
+----------
+state : array_like, shape (12,)
+    DOF order: NED pose (m, ZYX Euler rad), body velocities (m/s, rad/s).
+)doc")
       .def("run",
            [](SimulatedLoop& c, double duration_s, const py::list& events) {
              std::vector<LoopEvent> ev;
@@ -264,9 +304,20 @@ each sample's stamp (a DVL time offset included), s.)doc")
              }
              return log_dict(*log);
            },
-           py::arg("duration_s"), py::arg("events") = py::list(),
-           "Run for duration_s; events: list of (time_s from the run's start, mode index or -1, "
-           "{dof: setpoint}). Returns a dict of numpy arrays, one row per control cycle.")
+           py::arg("duration_s"), py::arg("events") = py::list(), R"doc(Run the loop on an event schedule.
+
+Parameters
+----------
+duration_s : float
+    Simulated time, s.
+events : list of (float, int, dict)
+    (time_s from the run's start, mode index or -1, {dof: setpoint}).
+
+Returns
+-------
+dict of str to numpy.ndarray
+    The log, one row per control cycle.
+)doc")
       .def("run_mission",
            [](SimulatedLoop& c, double duration_s, const py::object& requests, double chunk_s,
               const std::string& end_state, double end_after_s) {
@@ -298,12 +349,36 @@ each sample's stamp (a DVL time offset included), s.)doc")
            },
            py::arg("duration_s"), py::arg("operator") = py::list(), py::arg("chunk_s") = 10.0,
            py::arg("end_state") = "", py::arg("end_after_s") = 0.0,
-           R"doc(Runs the helm's mission for up to duration_s (s). operator: (time_s, state) requests,
-made at the first chunk boundary at or after their time (a chunk ends at the cycle nearest a pending
-request). The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
-end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, state, accepted, reason}]).)doc")
+           R"doc(Runs the helm's mission (set_helm first).
+
+Parameters
+----------
+duration_s : float
+    Longest run, s.
+operator : list of (float, str)
+    (time_s, state) requests, made at the first chunk boundary at or after their time (a chunk
+    ends at the cycle nearest a pending request).
+chunk_s : float
+    The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
+    end_state for end_after_s.
+end_state : str
+    '' : never stop early.
+end_after_s : float
+    s.
+
+Returns
+-------
+tuple of (dict, list)
+    The log (numpy arrays per control cycle) and the answers [{time_s, state, accepted, reason}].
+)doc")
       .def("set_helm", &SimulatedLoop::set_helm, py::arg("helm").none(true),
-           "Let a Helm drive mode and setpoints each cycle (None: the event schedule only).")
+           R"doc(Let a Helm drive mode and setpoints each cycle.
+
+Parameters
+----------
+helm : Helm or None
+    None: the event schedule only.
+)doc")
       .def_property_readonly("helm", &SimulatedLoop::helm)
       .def_property_readonly(
           "navigation_counts",

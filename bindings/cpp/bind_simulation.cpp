@@ -98,17 +98,52 @@ are in cpp/include/mvp/simulation/simulator.hpp.
              return new PySimulator(v, s);
            }),
            py::arg("vehicle"), py::arg("dt") = SimulatorSettings{}.dt_s, py::arg("thruster_time_constant") = SimulatorSettings{}.thruster_time_constant_s,
-           py::arg("current") = py::make_tuple(0.0, 0.0, 0.0), py::arg("seed") = 0)
+           py::arg("current") = py::make_tuple(0.0, 0.0, 0.0), py::arg("seed") = 0,
+           R"doc(A plant for a vehicle.
+
+Parameters
+----------
+vehicle : Vehicle
+    From load_vehicle().
+dt : float
+    RK4 step, s.
+thruster_time_constant : float
+    First-order lag of the thrusters, s.
+current : array_like, shape (3,)
+    Ocean current, NED m/s.
+seed : int
+    Seed of the plant's random draws.
+)doc")
       .def(py::init([](const Vehicle& v, const SimulatorSettings& s) { return new PySimulator(v, s); }),
-           py::arg("vehicle"), py::arg("settings"))
+           py::arg("vehicle"), py::arg("settings"), R"doc(A plant for a vehicle, from settings.
+
+Parameters
+----------
+vehicle : Vehicle
+    From load_vehicle().
+settings : SimulatorSettings
+    dt_s, thruster_time_constant_s, current_ned_m_s, seed, ...
+)doc")
       .def("reset",
            [](PySimulator& p, const py::object& state) {
              p.sim.reset(state.is_none() ? Vector12::Zero() : py_args::vector<12>(state, "dof_state"));
            },
-           py::arg("dof_state") = py::none(),
-           "Start from (12,) x y z roll pitch yaw u v w p q r; forces 0, servos 0, t = 0.")
+           py::arg("dof_state") = py::none(), R"doc(Start again: forces 0, servos 0, t = 0.
+
+Parameters
+----------
+dof_state : array_like, shape (12,), optional
+    x y z roll pitch yaw (NED m, ZYX Euler rad) u v w p q r (body m/s, rad/s); None: at rest at
+    the origin.
+)doc")
       .def("set_state", [](PySimulator& p, const SimState& s) { p.sim.set_state(s); },
-           py::arg("state"), "Restore a state taken from `state`.")
+           py::arg("state"), R"doc(Restore a state.
+
+Parameters
+----------
+state : SimState
+    Taken from the ``state`` property earlier.
+)doc")
       .def("set_commands",
            [](PySimulator& p, const py::object& commands, const py::object& servo_setpoints) {
              const long n = p.sim.num_thrusters();
@@ -120,13 +155,33 @@ are in cpp/include/mvp/simulation/simulator.hpp.
              return p.sim.set_commands(c, s);
            },
            py::arg("commands"), py::arg("servo_setpoints") = py::none(),
-           "commands: (N,) per thruster, through its thrust curve; servo_setpoints: (N,) rad "
-           "(ignored for fixed thrusters; None keeps the current setpoints). NaN stops a thruster / "
-           "holds a servo (fallback); out-of-range values are clamped (saturated). Returns a Status.")
+           R"doc(Set the thruster commands and servo setpoints.
+
+Parameters
+----------
+commands : array_like, shape (N,)
+    Per thruster, normalised, through its thrust curve; NaN stops a thruster.
+servo_setpoints : array_like, shape (N,), optional
+    rad (ignored for fixed thrusters; NaN holds a servo); None keeps the current setpoints.
+
+Returns
+-------
+Status
+    ok; saturated when values were clamped to their range; fallback for NaN entries.
+)doc")
       .def("step", [](PySimulator& p, double duration) { return p.sim.step(duration); },
-           py::arg("duration"),
-           "Advance by duration s in RK4 steps of dt (the last shortened). Returns a Status "
-           "(fallback, state unchanged, on a negative or non-finite duration).")
+           py::arg("duration"), R"doc(Advance the plant in RK4 steps of dt (the last shortened).
+
+Parameters
+----------
+duration : float
+    Simulated time to advance, s.
+
+Returns
+-------
+Status
+    ok; fallback (state unchanged) on a negative or non-finite duration.
+)doc")
       .def_property_readonly("state", [](const PySimulator& p) { return p.sim.state(); },
                              "SimState (a copy).")
       .def_property_readonly("dof_state", [](const PySimulator& p) { return p.sim.dof_state(); },
@@ -154,18 +209,42 @@ are in cpp/include/mvp/simulation/simulator.hpp.
              if (!v.allFinite()) throw InputError("current", "(not finite)", "must be finite");
              p.sim.set_current(v);
            },
-           py::arg("current"), "Set the (3,) NED ocean current, m/s.")
+           py::arg("current"), R"doc(Set the ocean current.
+
+Parameters
+----------
+current : array_like, shape (3,)
+    World frame (NED), m/s.
+)doc")
       .def("set_thruster_failed",
            [](PySimulator& p, const py::object& which, bool failed) {
              p.sim.set_thruster_failed(p.index(which), failed);
            },
            py::arg("thruster"), py::arg("failed") = true,
-           "Fail (zero force at once) or restore a thruster, by index or name.")
+           R"doc(Fail (zero force at once) or restore a thruster.
+
+Parameters
+----------
+thruster : str or int
+    Name or index.
+failed : bool
+    True: failed; False: restored.
+)doc")
       .def("thruster_failed",
            [](const PySimulator& p, const py::object& which) {
              return p.sim.thruster_failed(p.index(which));
            },
-           py::arg("thruster"))
+           py::arg("thruster"), R"doc(Whether a thruster is failed.
+
+Parameters
+----------
+thruster : str or int
+    Name or index.
+
+Returns
+-------
+bool
+)doc")
       .def_property_readonly("submerged_fraction",
                              [](const PySimulator& p) { return p.sim.submerged_fraction(); })
       .def_property_readonly("energy", [](const PySimulator& p) { return p.sim.energy_J(); },
@@ -357,12 +436,78 @@ A50, ±1.01 % long-term) or `dvl_0p2` (0.2 %-class, Teledyne RDI Workhorse Navig
       .def_readwrite("latency_s", &UsblSettings::latency_s, "Delivery delay after the stamp, s.");
   mount_properties(usbl);
 
-  m.def("imu_settings", &imu_settings, py::arg("sensor"), "ImuSettings of a vehicle's imu sensor (preset, then specs).");
-  m.def("dvl_settings", &dvl_settings, py::arg("sensor"), "DvlSettings of a vehicle's dvl sensor.");
-  m.def("depth_settings", &depth_settings, py::arg("sensor"), "DepthSettings of a vehicle's depth sensor.");
-  m.def("gps_settings", &gps_settings, py::arg("sensor"), "GpsSettings of a vehicle's gps sensor.");
-  m.def("ahrs_settings", &ahrs_settings, py::arg("sensor"), "AhrsSettings of a vehicle's ahrs sensor.");
-  m.def("usbl_settings", &usbl_settings, py::arg("sensor"), "UsblSettings of a vehicle's usbl sensor.");
+  m.def("imu_settings", &imu_settings, py::arg("sensor"), R"doc(ImuSettings of a vehicle's imu sensor (preset, then specs).
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type imu (Vehicle.sensors).
+
+Returns
+-------
+ImuSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+  m.def("dvl_settings", &dvl_settings, py::arg("sensor"), R"doc(DvlSettings of a vehicle's dvl sensor.
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type dvl (Vehicle.sensors).
+
+Returns
+-------
+DvlSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+  m.def("depth_settings", &depth_settings, py::arg("sensor"), R"doc(DepthSettings of a vehicle's depth sensor.
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type depth (Vehicle.sensors).
+
+Returns
+-------
+DepthSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+  m.def("gps_settings", &gps_settings, py::arg("sensor"), R"doc(GpsSettings of a vehicle's gps sensor.
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type gps (Vehicle.sensors).
+
+Returns
+-------
+GpsSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+  m.def("ahrs_settings", &ahrs_settings, py::arg("sensor"), R"doc(AhrsSettings of a vehicle's ahrs sensor.
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type ahrs (Vehicle.sensors).
+
+Returns
+-------
+AhrsSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+  m.def("usbl_settings", &usbl_settings, py::arg("sensor"), R"doc(UsblSettings of a vehicle's usbl sensor.
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type usbl (Vehicle.sensors).
+
+Returns
+-------
+UsblSettings
+    Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
 
   m.def("sensor_truth",
         [](const PySimulator& p) {
@@ -376,10 +521,18 @@ A50, ±1.01 % long-term) or `dvl_0p2` (0.2 %-class, Teledyne RDI Workhorse Navig
           d["angular_acceleration_body"] = Eigen::Vector3d(t.angular_acceleration_body);
           return d;
         },
-        py::arg("simulator"),
-        "The simulator's true motion for the sensors: dict of time_s, position_m (3,), "
-        "quaternion_wxyz (4,), velocity (6,), linear_acceleration_body (3,) = v̇ + ω × v, "
-        "angular_acceleration_body (3,).");
+        py::arg("simulator"), R"doc(The simulator's true motion, as the sensor models take it.
+
+Parameters
+----------
+simulator : Simulator
+
+Returns
+-------
+dict
+    time_s, position_m (3,) NED, quaternion_wxyz (4,), velocity (6,) body, linear_acceleration_body
+    (3,) = v̇ + ω × v, m/s², angular_acceleration_body (3,), rad/s².
+)doc");
 
   py::class_<ImuModel>(m, "ImuModel", "Simulated IMU (equations in simulation/sensors.hpp).")
       .def(py::init<const ImuSettings&, std::uint64_t>(), py::arg("settings"), py::arg("seed") = 0)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import re
 import sys
 from pathlib import Path
 
@@ -31,3 +32,17 @@ def test_package_is_typed() -> None:
     import mvp_gnc
 
     assert (Path(mvp_gnc.__file__).parent / "py.typed").exists()
+
+
+def test_array_parameters_are_numpy_typed() -> None:
+    """Arrays the bindings take are numpy.typing.ArrayLike in the stubs, not typing.Any (and the
+    list of such names in gen_stubs.py names only parameters that exist)."""
+    import gen_stubs
+
+    stubs = "\n".join(p.read_text() for p in
+                      (REPO / "bindings" / "python" / "mvp_gnc" / "_core").glob("*.pyi"))
+    for name in sorted(gen_stubs.ARRAY_PARAMETERS):
+        assert re.search(rf"[(, ]{name}: numpy\.typing\.ArrayLike\b", stubs), name
+        assert not re.search(rf"[(, ]{name}: typing\.Any\b", stubs), name
+    assert "numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]" not in stubs
+    assert "def allocate(self, tau_desired: numpy.typing.ArrayLike" in stubs

@@ -47,7 +47,23 @@ def _local(tag: str) -> str:
 def read_kml(path: str | Path, default_depth_m: float) -> list[KmlPlacemark]:
     """The Placemarks of a KML file in document order (see the module doc for altitude → depth).
 
-    Raises ValueError naming the file and the element for malformed coordinates."""
+    Parameters
+    ----------
+    path : str or Path
+        The KML file.
+    default_depth_m : float
+        Depth (m, ≥ 0) of points without a negative altitude.
+
+    Returns
+    -------
+    list of KmlPlacemark
+        Name, kind (LineString or Point) and points (n, 3) lat_deg, lon_deg, depth_m of each.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the element, for malformed coordinates.
+    """
     if not (np.isfinite(default_depth_m) and default_depth_m >= 0):
         raise ValueError(f"default_depth_m = {default_depth_m}: expected a depth >= 0 in m")
     path = Path(path)
@@ -92,8 +108,23 @@ def read_kml(path: str | Path, default_depth_m: float) -> list[KmlPlacemark]:
 
 
 def kml_waypoints(path: str | Path, default_depth_m: float, placemark: str | None = None) -> np.ndarray:
-    """Waypoints (n, 3) lat_deg, lon_deg, depth_m from a KML file: the named Placemark's points, or
-    (placemark None) the first LineString, or else every Point in document order."""
+    """Waypoints from a KML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The KML file.
+    default_depth_m : float
+        Depth (m, ≥ 0) of points without a negative altitude.
+    placemark : str, optional
+        The Placemark whose points to take; None: the first LineString, or else every Point in
+        document order.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+        lat_deg, lon_deg (WGS 84), depth_m.
+    """
     marks = read_kml(path, default_depth_m)
     if placemark is not None:
         found = [m for m in marks if m.name == placemark]
@@ -130,8 +161,24 @@ def _expand_kml(doc: dict, base: Path) -> dict:
 
 
 def load_mission(path: str | Path) -> Mission:
-    """Loads a mission YAML strictly (raises ConfigError listing every violation); waypoint lists
-    given as ``{kml: FILE, default_depth_m: D[, placemark: NAME]}`` are imported from KML first."""
+    """Loads a mission YAML strictly (docs/missions.md).
+
+    Parameters
+    ----------
+    path : str or Path
+        The mission file; waypoint lists given as ``{kml: FILE, default_depth_m: D[, placemark:
+        NAME]}`` are imported from KML first (FILE relative to the mission's folder).
+
+    Returns
+    -------
+    Mission
+        The vehicle file it names, its behaviors, states and simulation settings.
+
+    Raises
+    ------
+    ConfigError
+        Listing every violation, each as ``path = value: expected``.
+    """
     import yaml
 
     path = Path(path)
@@ -173,20 +220,41 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
                 navigation: str = "ekf", nav_seed: int = 0, faults: MissionFaults | None = None,
                 current_ned_m_s: Sequence[float] | None = None, **nav_options: Any) -> MissionResult:
     """Runs a mission in the simulated loop (``SimulatedLoop.run_mission``: the vehicle's loop in
-    C++ against the simulator) with its helm driving mode and setpoints. Stops at
-    simulation.duration_s (or ``duration_s``), or at the first ``chunk_s`` boundary (s) at which the
-    helm has been in simulation.end_state for end_after_s. ``operator``: (time_s, state) requests
-    made at those times (s from the start, to the nearest control cycle); the summary's
-    ``operator`` lists each with accepted / reason.
-    navigation: 'ekf' (default: the helm and the controller act on the EKF's estimate, fed by the
-    vehicle's simulated sensors seeded by ``nav_seed``; nav_options as for ``mvp_gnc.sim.run``) or
-    'truth'. The summary's tracking figures are against the true state; with the EKF it adds the
-    navigation error against the true state (``nav_*`` keys, ``mvp_gnc.sim.nav_error``).
-    faults: the ``MissionFaults`` to inject (default: the mission's ``simulation.faults``); the
-    summary's ``health`` says what the vehicle detected (failed thrusters, the watchdog's trip).
-    current_ned_m_s: the ocean current (3,), NED m/s (default: the mission's). nav_options may also
-    carry the plant's model error (``plant_mass_scale``, ``plant_damping_scale``: SimulatedLoop).
-    Returns the log and the survey summary."""
+    C++ against the simulator) with its helm driving mode and setpoints.
+
+    Parameters
+    ----------
+    mission : str, Path or Mission
+        A mission file (loaded with :func:`load_mission`) or a loaded mission.
+    duration_s : float, optional
+        Longest run, s (default the mission's simulation.duration_s). The run also stops at the
+        first ``chunk_s`` boundary at which the helm has been in simulation.end_state for
+        end_after_s.
+    chunk_s : float
+        Granularity of that check, s.
+    operator : sequence of (float, str)
+        (time_s, state) requests made at those times (s from the start, to the nearest control
+        cycle); the summary's ``operator`` lists each with accepted / reason.
+    navigation : {'ekf', 'truth'}
+        'ekf': the helm and the controller act on the EKF's estimate, fed by the vehicle's
+        simulated sensors seeded by ``nav_seed``; 'truth': on the true state.
+    nav_seed : int
+        Seed of the simulated sensors' noise.
+    faults : MissionFaults, optional
+        Faults to inject (default the mission's ``simulation.faults``); the summary's ``health``
+        says what the vehicle detected (failed thrusters, the watchdog's trip).
+    current_ned_m_s : array_like, shape (3,), optional
+        Ocean current, NED m/s (default the mission's).
+    **nav_options
+        As for :func:`mvp_gnc.sim.run`; may also carry the plant's model error
+        (``plant_mass_scale``, ``plant_damping_scale``: SimulatedLoop).
+
+    Returns
+    -------
+    MissionResult
+        The mission, vehicle, helm, log (SimLog), wall time and the survey summary (figures against
+        the true state; with the EKF also the navigation error, ``nav_*`` keys).
+    """
     from .sim import SimLog, nav_error
 
     if not isinstance(mission, Mission):
@@ -250,6 +318,20 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
     path has owned z for ``recover_s`` (a periodic surfacing above it takes z; its dive back is not
     line tracking). Thrust change = the largest per-cycle |Δ allocated force| over thrusters; "at
     switches" = the 3 s after each segment switch, "tracking" = the rows where depth is measured.
+
+    Parameters
+    ----------
+    mission, vehicle, helm, log
+        The run's mission, vehicle, helm and SimLog (as in :class:`MissionResult`).
+    wall_time_s : float
+        Wall-clock time the run took, s.
+    recover_s : float
+        Time the path must have owned z before depth error is measured, s.
+
+    Returns
+    -------
+    dict
+        The figures, keys with their units (m, s, N, counts).
     """
     raw = log.raw
     t = raw["time_s"]

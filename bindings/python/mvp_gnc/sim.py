@@ -134,7 +134,18 @@ class SimLog:
 
 
 def read_log(path: str | Path) -> "Any":
-    """Reads a log written by SimLog.to_csv or to_parquet into a pandas DataFrame."""
+    """Reads a log written by SimLog.to_csv or to_parquet.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.csv`` or ``.parquet`` file.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per control cycle, the columns of :attr:`SimLog.columns`.
+    """
     import pandas as pd
     path = Path(path)
     return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
@@ -147,16 +158,44 @@ def run(vehicle: Vehicle, duration_s: float, *, events: Sequence[Event] = (),
         thruster_time_constant_s: float = DEFAULT_THRUSTER_TIME_CONSTANT_S, restoring_feedforward: bool = True,
         navigation: str = "truth", nav_seed: int = 0, seabed_depth_m: float = float("inf"),
         **nav_options: Any) -> SimLog:
-    """Runs the closed loop for ``duration_s`` and returns its log.
+    """Runs the closed loop (controller, allocator, thrust curves, 6-DOF plant; in C++) and logs it.
 
-    navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's estimate,
-    fed by the vehicle's simulated sensors seeded by ``nav_seed``; the log then has ``est.*``
-    columns). nav_options go to ``SimulatedLoop`` (nav_initialisation, imu_preset, dvl_preset,
-    ahrs_preset, initial_position_std_m, ..., nav_seafloor_depth_m).
+    Parameters
+    ----------
+    vehicle : Vehicle
+        From :func:`mvp_gnc.load_vehicle`; needs at least one control mode.
+    duration_s : float
+        Simulated time, s.
+    events : sequence of Event, optional
+        Mode switches and setpoint changes at given times.
+    initial_state : array_like, shape (12,), optional
+        True state in DOF order (world pose NED m / ZYX Euler rad, body velocities m/s, rad/s);
+        default at rest 2 m deep. The setpoints start at it (velocities 0).
+    mode : str, optional
+        Initial control mode (default the vehicle's first).
+    control_rate_Hz, physics_rate_Hz : float
+        Loop and plant rates, Hz.
+    current_ned_m_s : array_like, shape (3,)
+        Water current in the world frame (NED), m/s.
+    thruster_time_constant_s : float
+        First-order lag of the thrusters, s.
+    restoring_feedforward : bool
+        Add the known weight/buoyancy wrench g(η) to the PID outputs.
+    navigation : {'truth', 'ekf'}
+        What the controller sees: the true state, or the EKF's estimate fed by the vehicle's
+        simulated sensors seeded by ``nav_seed`` (the log then has ``est.*`` columns).
+    nav_seed : int
+        Seed of the simulated sensors' noise.
+    seabed_depth_m : float
+        Depth of a flat seabed, m (inf: none).
+    **nav_options
+        Passed to ``SimulatedLoop`` (nav_initialisation, imu_preset, dvl_preset, ahrs_preset,
+        initial_position_std_m, ..., nav_seafloor_depth_m).
 
-    initial_state: (12,) true state in DOF order (default: at rest, 2 m deep); the setpoints start
-    at it (velocities 0). mode: the initial control mode (default the vehicle's first).
-    restoring_feedforward: add the known weight/buoyancy wrench g(η) to the PID outputs.
+    Returns
+    -------
+    SimLog
+        Per cycle: time, true and estimated state, setpoints, thrusts, commands, statuses.
     """
     modes = [m.name for m in vehicle.control_modes]
     if not modes:
@@ -200,9 +239,33 @@ class StepResult:
 def step_response(vehicle: Vehicle, *, mode: str, dof: str, step: float, duration_s: float = 60.0,
                   step_time_s: float = 2.0, initial_state: Sequence[float] | None = None,
                   setpoints: Mapping[str, float] | None = None, **kwargs: Any) -> StepResult:
-    """A step of ``step`` (SI units, rad) on ``dof`` in ``mode`` at ``step_time_s``; the mode's other
-    DOFs hold the initial state (or ``setpoints``). Returns the log and the figures
-    (rise_time_s, overshoot_percent, settling_time_s, steady_state_error, max_thrust_N)."""
+    """A step response in the closed loop: ``dof`` steps by ``step`` at ``step_time_s``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        From :func:`mvp_gnc.load_vehicle`.
+    mode : str
+        A control mode of the vehicle that controls ``dof``.
+    dof : str
+        DOF name or alias (``"z"``, ``"depth"``, ``"u"`` ...).
+    step : float
+        Size of the step in the DOF's unit (m, rad, m/s, rad/s).
+    duration_s, step_time_s : float
+        Length of the run and time of the step, s.
+    initial_state : array_like, shape (12,), optional
+        As for :func:`run` (default at rest 2 m deep).
+    setpoints : mapping of str to float, optional
+        What the mode's other DOFs hold (default: the initial state, velocities 0).
+    **kwargs
+        Passed to :func:`run`.
+
+    Returns
+    -------
+    StepResult
+        The log and the figures: rise_time_s, overshoot_percent, settling_time_s,
+        steady_state_error, max_thrust_N.
+    """
     canonical = str(parse_dof(dof))
     names = {m.name: m for m in vehicle.control_modes}
     if mode not in names:
@@ -227,9 +290,20 @@ def step_response(vehicle: Vehicle, *, mode: str, dof: str, step: float, duratio
 
 
 def nav_error(log: SimLog) -> dict[str, float]:
-    """Navigation error against the true state over a run with navigation='ekf': horizontal RMS,
-    final and max (m), depth RMS (m), heading RMS (deg), the mean position NEES (3 DOF: about 3 when
-    the covariance is honest) and the update counts. Keys contain ``nav``."""
+    """Navigation error against the true state over a run with ``navigation='ekf'``.
+
+    Parameters
+    ----------
+    log : SimLog
+        From :func:`run` with ``navigation='ekf'``.
+
+    Returns
+    -------
+    dict of str to float
+        Horizontal RMS, final and max error (m), depth RMS (m), heading RMS (deg), the mean
+        position NEES (3 DOF: about 3 when the covariance is honest) and the update counts; every
+        key contains ``nav``.
+    """
     r = log.raw
     if "nav_state" not in r:
         raise ValueError("log = without navigation: expected a run with navigation='ekf'")

@@ -375,34 +375,107 @@ class ThrustCurve:
     @typing.overload
     def __init__(self, coefficients: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], command_range: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (-1.0, 1.0), dead_band: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> None:
         """
-        coefficients: N per u^i, low -> high degree; command_range: (min, max) command; dead_band: (min, max) commands with no thrust. Raises ConfigError on a bad curve.
+        A polynomial curve.
+        
+        Parameters
+        ----------
+        coefficients : sequence of float
+            N per uⁱ, low -> high degree (|c| <= 1e9).
+        command_range : (float, float)
+            (min, max) command, min <= 0 <= max.
+        dead_band : (float, float)
+            (min, max) commands with no thrust.
+        
+        Raises
+        ------
+        ConfigError
+            On a bad curve, naming the field.
         """
     @typing.overload
     def __init__(self, spec: ThrustCurveSpec, path: str = 'thrust_curve') -> None:
         """
-        From a vehicle's thrust-curve block.
+        A curve from a vehicle's thrust-curve block.
+        
+        Parameters
+        ----------
+        spec : ThrustCurveSpec
+            Shapes (polynomial or Bernstein branches, dead band, voltage), command range.
+        path : str
+            Named in the ConfigError of a bad curve.
         """
     def __repr__(self) -> str:
         ...
     def command(self, force_N: typing.SupportsFloat | typing.SupportsIndex) -> ThrustCommand:
         """
-        The command for a force request in N: ThrustCommand(command, force_N, saturated).
+        The command for a force request.
+        
+        Parameters
+        ----------
+        force_N : float
+            Requested force, N (along the thrust axis; negative in reverse).
+        
+        Returns
+        -------
+        ThrustCommand
+            (command, force_N achieved, saturated): an unreachable force gives the nearest reachable one,
+            flagged; exact to 1e-9 N otherwise.
         """
-    def command_array(self, force_N: typing.Any) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+    def command_array(self, force_N: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
         """
-        Vectorised command(): (commands, achieved forces N, saturated) arrays of shape (n,).
+        Vectorised command().
+        
+        Parameters
+        ----------
+        force_N : array_like, shape (n,)
+            Requested forces, N.
+        
+        Returns
+        -------
+        tuple of numpy.ndarray, each shape (n,)
+            Commands, achieved forces (N) and saturated flags.
         """
-    def force(self, command: typing.Any) -> typing.Any:
+    def force(self, command: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64] | float:
         """
-        F(u) in N (scalar or array); u is clamped to the command range.
+        Force for a command.
+        
+        Parameters
+        ----------
+        command : float or array_like
+            Normalised command u; clamped to the command range first.
+        
+        Returns
+        -------
+        float or numpy.ndarray
+            F(u), N (same shape as command; 0 inside the dead band and at u = 0).
         """
     def set_voltage(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
-        Re-evaluate a voltage-aware curve at V; saturated outside the table's voltages.
+        Re-evaluate a voltage-aware curve at a supply voltage (a plain curve ignores it).
+        
+        Parameters
+        ----------
+        voltage_V : float
+            Supply voltage, V.
+        
+        Returns
+        -------
+        Status
+            ok; saturated outside the table's voltages (the nearest is used); fallback for a non-finite V
+            (curve unchanged).
         """
-    def slope(self, command: typing.Any) -> typing.Any:
+    def slope(self, command: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64] | float:
         """
-        dF/du in N per unit command (scalar or array).
+        Slope of the curve.
+        
+        Parameters
+        ----------
+        command : float or array_like
+            Normalised command u.
+        
+        Returns
+        -------
+        float or numpy.ndarray
+            dF/du, N per unit command (0 inside the dead band).
         """
     @property
     def command_range(self) -> tuple[float, float]:
@@ -572,7 +645,7 @@ class Thruster:
         Servo, or None when fixed.
         """
     @property
-    def direction(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+    def direction(self) -> numpy.typing.NDArray[typing.Any]:
         """
         Unit thrust direction in the body frame, shape (3,), read-only (it follows from the pose).
         """
@@ -852,13 +925,40 @@ class Vehicle:
         ...
     def mode(self, name: str) -> ControlMode:
         """
-        The control mode of that name; ValueError if there is none.
+        A control mode by name.
+        
+        Parameters
+        ----------
+        name : str
+            The mode's name as in control_modes.
+        
+        Returns
+        -------
+        ControlMode
+            Its DOFs and PID gains (a copy). ValueError, listing the defined modes, if there is none.
         """
     def thruster(self, name: str) -> Thruster:
-        ...
+        """
+        A thruster by name.
+        
+        Parameters
+        ----------
+        name : str
+            The thruster's name as in thrusters[].
+        
+        Returns
+        -------
+        Thruster
+            Its pose, curve, limits (a copy); ``.curve()`` gives the ThrustCurve. ValueError if unknown.
+        """
     def to_yaml(self) -> str:
         """
-        Canonical YAML (poses in the body frame); loading it gives the same vehicle.
+        The vehicle as canonical YAML.
+        
+        Returns
+        -------
+        str
+            YAML with poses in the body frame; loading it gives the same vehicle.
         """
     @property
     def body(self) -> RigidBody:
@@ -977,7 +1077,7 @@ class DenseQpSolver:
         ...
     def reset_warm_start(self) -> None:
         ...
-    def solve(self, H: typing.Any, f: typing.Any, lb: typing.Any, ub: typing.Any, A: typing.Any = None, b: typing.Any = None, warm_start: bool = True) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], QpStatus]:
+    def solve(self, H: numpy.typing.ArrayLike, f: numpy.typing.ArrayLike, lb: numpy.typing.ArrayLike, ub: numpy.typing.ArrayLike, A: numpy.typing.ArrayLike = None, b: numpy.typing.ArrayLike = None, warm_start: bool = True) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], QpStatus]:
         """
         Solve; returns (x (n,), QpStatus). Arrays are copied (this wrapper is for tests and scripting; the C++ call itself allocates nothing).
         """
@@ -1095,8 +1195,17 @@ class Allocator:
     rate limits (the fan), slew limits and failed thrusters, then thrust-curve commands.
     """
     def __init__(self, vehicle: Vehicle, settings: AllocatorSettings = ...) -> None:
-        ...
-    def allocate(self, tau_desired: typing.Any, mode_or_dofs: typing.Any = None, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> AllocationResult:
+        """
+        An allocator for a vehicle.
+        
+        Parameters
+        ----------
+        vehicle : Vehicle
+            From load_vehicle(): its thrusters' poses, curves, limits and articulations.
+        settings : AllocatorSettings, optional
+            DOF weights, tie-breaking, servo fan and polygon settings (docs/vehicle_config.md).
+        """
+    def allocate(self, tau_desired: numpy.typing.ArrayLike, mode_or_dofs: typing.Any = None, attitude: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> AllocationResult:
         """
         One allocation cycle: thruster forces, servo angles and commands for a desired wrench.
         
@@ -1117,17 +1226,48 @@ class Allocator:
         AllocationResult
             A copy: forces_N, commands, servo_angles_rad (N,), wrench_achieved, residual (12,), status.
         """
-    def allocation_matrix(self, attitude: typing.Any = (0.0, 0.0, 0.0)) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def allocation_matrix(self, attitude: numpy.typing.ArrayLike = (0.0, 0.0, 0.0)) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        (12, N + 2M) matrix at attitude (roll, pitch, yaw) rad and the current servo angles.
+        The allocation matrix.
+        
+        Parameters
+        ----------
+        attitude : array_like, shape (3,)
+            Roll, pitch, yaw, rad (rotates the world rows into the body).
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12, N + 2M)
+            Wrench per allocation variable at that attitude and the current servo angles (paper Eqs. 1, 5).
         """
     def column(self, thruster: typing.SupportsInt | typing.SupportsIndex) -> int:
-        ...
+        """
+        Column of a thruster's (first) allocation variable.
+        
+        Parameters
+        ----------
+        thruster : int
+            Index.
+        
+        Returns
+        -------
+        int
+            Column in allocation_matrix() (an articulated thruster has two: this and the next).
+        """
     def failed(self, thruster: typing.Any) -> bool:
         """
-        Whether a thruster (name or index) is marked failed.
+        Whether a thruster is marked failed.
+        
+        Parameters
+        ----------
+        thruster : str or int
+            Name or index.
+        
+        Returns
+        -------
+        bool
         """
-    def qp_problem(self, tau_desired: typing.Any, mode_or_dofs: typing.Any = None, attitude: typing.Any = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> dict:
+    def qp_problem(self, tau_desired: numpy.typing.ArrayLike, mode_or_dofs: typing.Any = None, attitude: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.Any = None, **kwargs) -> dict:
         """
         The QP that allocate() would solve this cycle, without solving it.
         
@@ -1146,10 +1286,24 @@ class Allocator:
         ...
     def set_failed(self, thruster: typing.Any, failed: bool = True) -> None:
         """
-        Mark a thruster (name or index) failed.
+        Mark a thruster failed (forced to 0) or healthy.
+        
+        Parameters
+        ----------
+        thruster : str or int
+            Name or index.
+        failed : bool
+            True: failed; False: healthy again.
         """
-    def set_servo_angles(self, servo_angles_rad: typing.Any) -> None:
-        ...
+    def set_servo_angles(self, servo_angles_rad: numpy.typing.ArrayLike) -> None:
+        """
+        Set the servo angles, e.g. from servo feedback.
+        
+        Parameters
+        ----------
+        servo_angles_rad : array_like, shape (N,)
+            Per thruster, rad (ignored for fixed thrusters).
+        """
     @property
     def dof_weights(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         ...
@@ -1326,21 +1480,69 @@ class Pid:
     """
     @typing.overload
     def __init__(self, gains: PidGains, settings: PidSettings = ...) -> None:
-        ...
+        """
+        A PID loop.
+        
+        Parameters
+        ----------
+        gains : PidGains
+            p, i, d, integral_limit, output_limit (output units: N, N·m).
+        settings : PidSettings, optional
+            Derivative filter, anti-windup, angle wrapping.
+        """
     @typing.overload
     def __init__(self, p: typing.SupportsFloat | typing.SupportsIndex = 0.0, i: typing.SupportsFloat | typing.SupportsIndex = 0.0, d: typing.SupportsFloat | typing.SupportsIndex = 0.0, integral_limit: typing.SupportsFloat | typing.SupportsIndex = ..., output_limit: typing.SupportsFloat | typing.SupportsIndex = ..., settings: PidSettings = ...) -> None:
-        ...
+        """
+        A PID loop from its gains.
+        
+        Parameters
+        ----------
+        p, i, d : float
+            Gains (≥ 0).
+        integral_limit, output_limit : float
+            Bounds of the integral term and of the output, output units (inf: unbounded).
+        settings : PidSettings, optional
+            Derivative filter, anti-windup, angle wrapping.
+        """
     def feedback(self, achieved: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
-        The value the actuators achieved for the last output (back-calculation).
+        What the actuators achieved for the last output (back-calculation anti-windup).
+        
+        Parameters
+        ----------
+        achieved : float
+            Output units (N, N·m).
         """
     def reset(self) -> None:
         ...
     def set_gains(self, gains: PidGains) -> None:
-        ...
+        """
+        Replace the gains (bumpless).
+        
+        Parameters
+        ----------
+        gains : PidGains
+            p, i, d, integral_limit, output_limit.
+        """
     def step(self, setpoint: typing.SupportsFloat | typing.SupportsIndex, measurement: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex, feedforward: typing.SupportsFloat | typing.SupportsIndex = 0.0, rate: typing.Any = None) -> PidOutput:
         """
-        One step; the derivative from `rate` (measured derivative of the measurement) when given, else a filtered finite difference. Returns a PidOutput (a copy).
+        One PID step.
+        
+        Parameters
+        ----------
+        setpoint, measurement : float
+            In the loop's unit (m, rad, m/s ...); angles wrap when the settings say ``angle``.
+        dt_s : float
+            Time since the last step, s (caller's clock).
+        feedforward : float
+            Added to the output, output units.
+        rate : float, optional
+            Measured derivative of the measurement; None: a filtered finite difference.
+        
+        Returns
+        -------
+        PidOutput
+            A copy: output, error, P/I/D terms, status.
         """
     @property
     def filtered_rate(self) -> float:
@@ -1464,34 +1666,92 @@ class Controller:
     bumpless; DOFs leaving a mode are reset. Starts in the vehicle's first mode.
     """
     def __init__(self, vehicle: Vehicle, settings: ControllerSettings = ...) -> None:
-        ...
-    def feedback(self, achieved: typing.Any) -> None:
         """
-        (12,) the wrench the allocator achieved for the last tau (AllocationResult.wrench_achieved): anti-windup.
+        A controller for a vehicle's control modes.
+        
+        Parameters
+        ----------
+        vehicle : Vehicle
+            From load_vehicle(): its control_modes (PID gains per DOF) and body (restoring feed-forward).
+        settings : ControllerSettings, optional
+            Derivative filter, anti-windup, feed-forward, bumpless transfer.
+        """
+    def feedback(self, achieved: numpy.typing.ArrayLike) -> None:
+        """
+        Anti-windup: what the allocator achieved for the last tau.
+        
+        Parameters
+        ----------
+        achieved : array_like, shape (12,)
+            AllocationResult.wrench_achieved, N and N·m, DOF order.
         """
     def pid(self, dof: typing.Any) -> Pid:
         """
-        A copy of one DOF's Pid (its state and gains).
+        One DOF's PID.
+        
+        Parameters
+        ----------
+        dof : str or Dof
+            Name or alias.
+        
+        Returns
+        -------
+        Pid
+            A copy (its state and gains).
         """
     def reset(self) -> None:
         """
         Integrals and filters to zero; keeps mode and setpoint.
         """
-    def restoring_feedforward(self, attitude: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def restoring_feedforward(self, attitude: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
-        (12,) g(η) on every row at attitude (roll, pitch, yaw) rad.
+        The restoring feed-forward g(η).
+        
+        Parameters
+        ----------
+        attitude : array_like, shape (3,)
+            Roll, pitch, yaw, rad.
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+            Weight/buoyancy wrench on every DOF's row, N and N·m.
         """
     def set_mode(self, mode: typing.Any) -> None:
         """
-        Switch to a mode by name or index; ValueError if there is none.
+        Switch the control mode.
+        
+        Parameters
+        ----------
+        mode : str or int
+            Name or index in vehicle.control_modes; ValueError, listing the modes, if there is none.
         """
-    def set_setpoint(self, setpoint: typing.Any) -> None:
+    def set_setpoint(self, setpoint: numpy.typing.ArrayLike) -> None:
         """
-        (12,) in DOF order, or a dict {DOF name or alias: value} that changes only those DOFs. Keeps the integrals.
+        Set the setpoint (keeps the integrals).
+        
+        Parameters
+        ----------
+        setpoint : array_like, shape (12,), or dict
+            DOF order (world pose NED m / ZYX Euler rad, body velocities m/s, rad/s), or a dict
+            {DOF name or alias: value} that changes only those DOFs. Only the mode's DOFs are used.
         """
-    def step(self, state: typing.Any, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> ControlOutput:
+    def step(self, state: numpy.typing.ArrayLike, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> ControlOutput:
         """
-        One cycle. state: (12,) x y z roll pitch yaw (NED, ZYX Euler, rad) u v w p q r (body velocities); dt_s: seconds since the last step (caller's clock). Returns a ControlOutput (a copy).
+        One control cycle.
+        
+        Parameters
+        ----------
+        state : array_like, shape (12,)
+            x y z (NED, m) roll pitch yaw (ZYX Euler, rad) u v w (m/s) p q r (rad/s, body FRD).
+        dt_s : float
+            Time since the last step, s (caller's clock).
+        
+        Returns
+        -------
+        ControlOutput
+            A copy: tau (12,), the allocator's desired wrench (world rows in NED, body rows in FRD), the
+            errors, integrals and status.
         """
     @property
     def dofs(self) -> list:
@@ -1523,7 +1783,7 @@ class SimulatorSettings:
     """
     Settings of the simulator.
     """
-    def __init__(self, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: typing.Any = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def current_ned_m_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -1599,37 +1859,117 @@ class Simulator:
     are in cpp/include/mvp/simulation/simulator.hpp.
     """
     @typing.overload
-    def __init__(self, vehicle: Vehicle, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: typing.Any = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
-        ...
+    def __init__(self, vehicle: Vehicle, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, thruster_time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.05, current: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        A plant for a vehicle.
+        
+        Parameters
+        ----------
+        vehicle : Vehicle
+            From load_vehicle().
+        dt : float
+            RK4 step, s.
+        thruster_time_constant : float
+            First-order lag of the thrusters, s.
+        current : array_like, shape (3,)
+            Ocean current, NED m/s.
+        seed : int
+            Seed of the plant's random draws.
+        """
     @typing.overload
     def __init__(self, vehicle: Vehicle, settings: SimulatorSettings) -> None:
-        ...
+        """
+        A plant for a vehicle, from settings.
+        
+        Parameters
+        ----------
+        vehicle : Vehicle
+            From load_vehicle().
+        settings : SimulatorSettings
+            dt_s, thruster_time_constant_s, current_ned_m_s, seed, ...
+        """
     def reset(self, dof_state: typing.Any = None) -> None:
         """
-        Start from (12,) x y z roll pitch yaw u v w p q r; forces 0, servos 0, t = 0.
+        Start again: forces 0, servos 0, t = 0.
+        
+        Parameters
+        ----------
+        dof_state : array_like, shape (12,), optional
+            x y z roll pitch yaw (NED m, ZYX Euler rad) u v w p q r (body m/s, rad/s); None: at rest at
+            the origin.
         """
-    def set_commands(self, commands: typing.Any, servo_setpoints: typing.Any = None) -> Status:
+    def set_commands(self, commands: numpy.typing.ArrayLike, servo_setpoints: numpy.typing.ArrayLike = None) -> Status:
         """
-        commands: (N,) per thruster, through its thrust curve; servo_setpoints: (N,) rad (ignored for fixed thrusters; None keeps the current setpoints). NaN stops a thruster / holds a servo (fallback); out-of-range values are clamped (saturated). Returns a Status.
+        Set the thruster commands and servo setpoints.
+        
+        Parameters
+        ----------
+        commands : array_like, shape (N,)
+            Per thruster, normalised, through its thrust curve; NaN stops a thruster.
+        servo_setpoints : array_like, shape (N,), optional
+            rad (ignored for fixed thrusters; NaN holds a servo); None keeps the current setpoints.
+        
+        Returns
+        -------
+        Status
+            ok; saturated when values were clamped to their range; fallback for NaN entries.
         """
-    def set_current(self, current: typing.Any) -> None:
+    def set_current(self, current: numpy.typing.ArrayLike) -> None:
         """
-        Set the (3,) NED ocean current, m/s.
+        Set the ocean current.
+        
+        Parameters
+        ----------
+        current : array_like, shape (3,)
+            World frame (NED), m/s.
         """
     def set_state(self, state: SimState) -> None:
         """
-        Restore a state taken from `state`.
+        Restore a state.
+        
+        Parameters
+        ----------
+        state : SimState
+            Taken from the ``state`` property earlier.
         """
     def set_thruster_failed(self, thruster: typing.Any, failed: bool = True) -> None:
         """
-        Fail (zero force at once) or restore a thruster, by index or name.
+        Fail (zero force at once) or restore a thruster.
+        
+        Parameters
+        ----------
+        thruster : str or int
+            Name or index.
+        failed : bool
+            True: failed; False: restored.
         """
     def step(self, duration: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
-        Advance by duration s in RK4 steps of dt (the last shortened). Returns a Status (fallback, state unchanged, on a negative or non-finite duration).
+        Advance the plant in RK4 steps of dt (the last shortened).
+        
+        Parameters
+        ----------
+        duration : float
+            Simulated time to advance, s.
+        
+        Returns
+        -------
+        Status
+            ok; fallback (state unchanged) on a negative or non-finite duration.
         """
     def thruster_failed(self, thruster: typing.Any) -> bool:
-        ...
+        """
+        Whether a thruster is failed.
+        
+        Parameters
+        ----------
+        thruster : str or int
+            Name or index.
+        
+        Returns
+        -------
+        bool
+        """
     @property
     def acceleration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
@@ -2523,36 +2863,134 @@ class Helm:
     (Mission.build_helm) and give it to SimulatedLoop.set_helm, or step it yourself.
     """
     def behavior(self, name: str) -> Behavior:
-        ...
+        """
+        A behavior of the helm.
+        
+        Parameters
+        ----------
+        name : str
+            The behavior's name in the mission.
+        
+        Returns
+        -------
+        Behavior
+        """
     def behavior_status(self, name: str) -> tuple[BehaviorStatus, str]:
         """
-        (BehaviorStatus, reason) the behavior reported in the last step.
+        What a behavior reported in the last step.
+        
+        Parameters
+        ----------
+        name : str
+            The behavior's name.
+        
+        Returns
+        -------
+        tuple of (BehaviorStatus, str)
+            (status, reason).
         """
     def owner(self, dof: str) -> str:
         """
-        Who set `dof` in the last cycle: a behavior name, 'hold', 'last' or 'none'.
+        Who set a DOF in the last cycle.
+        
+        Parameters
+        ----------
+        dof : str
+            DOF name or alias.
+        
+        Returns
+        -------
+        str
+            A behavior name, 'hold', 'last' or 'none'.
         """
     def owner_code_name(self, code: typing.SupportsInt | typing.SupportsIndex) -> str:
-        ...
+        """
+        Name of an owner code.
+        
+        Parameters
+        ----------
+        code : int
+            As in the log column helm_owner (-1 last, -2 hold, -3 none).
+        
+        Returns
+        -------
+        str
+        """
     def request_transition(self, state: str) -> tuple[bool, str]:
         """
-        Operator request: (accepted, reason); applied at the next step.
+        Operator request for a state change (applied at the next step).
+        
+        Parameters
+        ----------
+        state : str
+            The helm state to go to.
+        
+        Returns
+        -------
+        tuple of (bool, str)
+            (accepted, reason).
         """
     def sensor_update(self, sensor: str, time_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+        """
+        Report a sensor's reading (for sensor-timeout behaviors).
+        
+        Parameters
+        ----------
+        sensor : str
+            The sensor's name.
+        time_s : float
+            Time of the reading, s.
+        """
     def set_entry_hook(self, state: str, hook: collections.abc.Callable) -> None:
         """
-        hook(from_state, to_state, cause) on entering `state`.
+        Call a hook on entering a state.
+        
+        Parameters
+        ----------
+        state : str
+            The helm state.
+        hook : callable
+            hook(from_state, to_state, cause).
         """
     def set_exit_hook(self, state: str, hook: collections.abc.Callable) -> None:
         """
-        hook(from_state, to_state, cause) on leaving `state`.
+        Call a hook on leaving a state.
+        
+        Parameters
+        ----------
+        state : str
+            The helm state.
+        hook : callable
+            hook(from_state, to_state, cause).
         """
-    def start(self, state: typing.Any, time_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    def step(self, state: typing.Any, time_s: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex, altitude_m: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
+    def start(self, state: numpy.typing.ArrayLike, time_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
-        One cycle; returns {state, mode, progress, transitioned, setpoint: {dof: v}, owners: {dof: name}}.
+        Enter the initial state.
+        
+        Parameters
+        ----------
+        state : array_like, shape (12,)
+            The vehicle's state in DOF order (NED pose, ZYX Euler rad, body velocities).
+        time_s : float
+            Mission time, s.
+        """
+    def step(self, state: numpy.typing.ArrayLike, time_s: typing.SupportsFloat | typing.SupportsIndex, dt_s: typing.SupportsFloat | typing.SupportsIndex, altitude_m: typing.SupportsFloat | typing.SupportsIndex = ...) -> dict:
+        """
+        One helm cycle: behaviors, arbitration, transitions.
+        
+        Parameters
+        ----------
+        state : array_like, shape (12,)
+            The vehicle's (estimated) state in DOF order.
+        time_s, dt_s : float
+            Mission time and time since the last step, s.
+        altitude_m : float
+            Height above the seabed, m (NaN: unknown).
+        
+        Returns
+        -------
+        dict
+            {state, mode, progress, transitioned, setpoint: {dof: value}, owners: {dof: name}}.
         """
     @property
     def behaviors(self) -> list[Behavior]:
@@ -2636,7 +3074,7 @@ class MountErrors:
     velocity, s (> 0: stamped late); gps_lever_arm_m: true antenna minus the file's, body frame, m;
     depth_offset_m: zero offset added to the pressure sensor's depth, m.
     """
-    def __init__(self, dvl_rpy_rad: typing.Any = (0.0, 0.0, 0.0), dvl_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, dvl_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, gps_lever_arm_m: typing.Any = (0.0, 0.0, 0.0), depth_offset_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, dvl_rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dvl_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, dvl_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, gps_lever_arm_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), depth_offset_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -2718,22 +3156,49 @@ class SimulatedLoop:
     control_rate_Hz, with the plant integrated at physics_rate_Hz (RK4). Use mvp_gnc.sim and
     mvp_gnc.missions for the Python face.
     """
-    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: typing.Any = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: typing.Any = (0.5, 0.5, 0.1), initial_velocity_std_m_s: typing.Any = (0.05, 0.05, 0.05), initial_attitude_std_rad: typing.Any = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ..., plant_mass_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, plant_damping_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, mount_errors: MountErrors = ..., record_readings: bool = False) -> None:
+    def __init__(self, vehicle: Vehicle, control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, physics_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 1000.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, current_ned_m_s: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), restoring_feedforward: bool = True, seabed_depth_m: typing.SupportsFloat | typing.SupportsIndex = ..., navigation: str = 'truth', nav_seed: typing.SupportsInt | typing.SupportsIndex = 0, nav_initialisation: str = 'truth', imu_preset: str = '', dvl_preset: str = '', ahrs_preset: str = '', initial_position_std_m: numpy.typing.ArrayLike = (0.5, 0.5, 0.1), initial_velocity_std_m_s: numpy.typing.ArrayLike = (0.05, 0.05, 0.05), initial_attitude_std_rad: numpy.typing.ArrayLike = (0.005, 0.005, 0.01), nav_seafloor_depth_m: typing.SupportsFloat | typing.SupportsIndex = 30.0, sensor_constant_errors: bool = True, faults: MissionFaults = ..., plant_mass_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, plant_damping_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, mount_errors: MountErrors = ..., record_readings: bool = False) -> None:
         """
-        navigation: 'truth' (the controller sees the true state) or 'ekf' (it sees the EKF's
-        estimate, the EKF fed by the vehicle's simulated sensors, streams seeded by nav_seed).
-        nav_initialisation: 'truth' (the true pose plus an error drawn from initial_*_std: NED m, NED m/s,
-        rad) or 'gps' (first GPS fix + AHRS attitude; the vehicle must start at the surface).
-        imu_preset / dvl_preset / ahrs_preset override the vehicle's sensor presets ('' keeps them; ahrs
-        'none' drops the AHRS). nav_seafloor_depth_m: the DVL's seabed when seabed_depth_m is inf, m. sensor_constant_errors=False
-        zeroes the DVL scale error, AHRS heading bias and depth bias (in the sensors and so in the EKF's states).
-        faults: MissionFaults injected into the plant and sensors (a mission's simulation['faults']); the
-        vehicle loop detects a failed thruster from its telemetry (see health).
-        plant_mass_scale / plant_damping_scale: the plant's model error (> 0): the simulated body's mass,
-        inertia and displaced volume (trim kept) / its linear and quadratic damping times these; the
-        vehicle loop keeps the nominal model. mount_errors: MountErrors of the simulated sensors (their
-        true mountings; the filter keeps the file's). record_readings: keep every raw sensor sample the
-        filter was fed (recorded_readings()).
+        The vehicle's loop (navigation, helm, controller, allocator) against the simulator.
+        
+        Parameters
+        ----------
+        vehicle : Vehicle
+            From load_vehicle().
+        control_rate_Hz, physics_rate_Hz : float
+            Loop and plant rates, Hz.
+        thruster_time_constant_s : float
+            First-order lag of the thrusters, s.
+        current_ned_m_s : array_like, shape (3,)
+            Ocean current, NED m/s.
+        restoring_feedforward : bool
+            Add g(η) to the PID outputs.
+        seabed_depth_m : float
+            Flat seabed depth, m (inf: none).
+        navigation : {'truth', 'ekf'}
+            The controller sees the true state, or the EKF's estimate fed by the vehicle's simulated
+            sensors (streams seeded by nav_seed).
+        nav_seed : int
+            Seed of the sensor noise.
+        nav_initialisation : {'truth', 'gps'}
+            'truth': the true pose plus an error drawn from initial_*_std (NED m, NED m/s, rad); 'gps':
+            first GPS fix + AHRS attitude (the vehicle must start at the surface).
+        imu_preset, dvl_preset, ahrs_preset : str
+            Override the vehicle's sensor presets ('' keeps them; ahrs 'none' drops the AHRS).
+        initial_position_std_m, initial_velocity_std_m_s, initial_attitude_std_rad : array_like, shape (3,)
+            Initial estimate errors (NED m, NED m/s, rad).
+        nav_seafloor_depth_m : float
+            The DVL's seabed when seabed_depth_m is inf, m.
+        sensor_constant_errors : bool
+            False zeroes the DVL scale error, AHRS heading bias and depth bias.
+        faults : MissionFaults
+            Injected into the plant and sensors; the loop detects a failed thruster from its telemetry.
+        plant_mass_scale, plant_damping_scale : float
+            The plant's model error (> 0): mass, inertia and volume (trim kept) / damping times these;
+            the loop keeps the nominal model.
+        mount_errors : MountErrors
+            The simulated sensors' true mountings (the filter keeps the file's).
+        record_readings : bool
+            Keep every raw sensor sample the filter was fed (recorded_readings()).
         """
     def recorded_readings(self) -> dict:
         """
@@ -2744,25 +3209,69 @@ class SimulatedLoop:
         (time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
         (n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
         each sample's stamp (a DVL time offset included), s.
+        
+        Returns
+        -------
+        dict of str to dict of str to numpy.ndarray
+            {stream: {column: array}} as above.
         """
-    def reset(self, state: typing.Any) -> None:
+    def reset(self, state: numpy.typing.ArrayLike) -> None:
         """
-        Initial true state (12,), DOF order; setpoints hold it.
+        Start again from a true state (the setpoints hold it).
+        
+        Parameters
+        ----------
+        state : array_like, shape (12,)
+            DOF order: NED pose (m, ZYX Euler rad), body velocities (m/s, rad/s).
         """
     def run(self, duration_s: typing.SupportsFloat | typing.SupportsIndex, events: list = []) -> dict:
         """
-        Run for duration_s; events: list of (time_s from the run's start, mode index or -1, {dof: setpoint}). Returns a dict of numpy arrays, one row per control cycle.
+        Run the loop on an event schedule.
+        
+        Parameters
+        ----------
+        duration_s : float
+            Simulated time, s.
+        events : list of (float, int, dict)
+            (time_s from the run's start, mode index or -1, {dof: setpoint}).
+        
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            The log, one row per control cycle.
         """
     def run_mission(self, duration_s: typing.SupportsFloat | typing.SupportsIndex, operator: typing.Any = [], chunk_s: typing.SupportsFloat | typing.SupportsIndex = 10.0, end_state: str = '', end_after_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[dict, list]:
         """
-        Runs the helm's mission for up to duration_s (s). operator: (time_s, state) requests,
-        made at the first chunk boundary at or after their time (a chunk ends at the cycle nearest a pending
-        request). The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
-        end_state for end_after_s ('' : never). Returns (log dict, answers: [{time_s, state, accepted, reason}]).
+        Runs the helm's mission (set_helm first).
+        
+        Parameters
+        ----------
+        duration_s : float
+            Longest run, s.
+        operator : list of (float, str)
+            (time_s, state) requests, made at the first chunk boundary at or after their time (a chunk
+            ends at the cycle nearest a pending request).
+        chunk_s : float
+            The run stops at the first chunk boundary (every chunk_s, s) at which the helm has been in
+            end_state for end_after_s.
+        end_state : str
+            '' : never stop early.
+        end_after_s : float
+            s.
+        
+        Returns
+        -------
+        tuple of (dict, list)
+            The log (numpy arrays per control cycle) and the answers [{time_s, state, accepted, reason}].
         """
     def set_helm(self, helm: Helm) -> None:
         """
-        Let a Helm drive mode and setpoints each cycle (None: the event schedule only).
+        Let a Helm drive mode and setpoints each cycle.
+        
+        Parameters
+        ----------
+        helm : Helm or None
+            None: the event schedule only.
         """
     @property
     def datum(self) -> tuple[float, float, float]:
@@ -2824,24 +3333,74 @@ class ConstantVelocityFilter:
     cpp/include/mvp/navigation/constant_velocity.hpp.
     """
     def __init__(self, acceleration_noise_m2_s3: typing.SupportsFloat | typing.SupportsIndex = 0.05, initial_velocity_std_m_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, gating: bool = True, gate_probability: typing.SupportsFloat | typing.SupportsIndex = 0.999) -> None:
-        ...
+        """
+        A constant-velocity position filter.
+        
+        Parameters
+        ----------
+        acceleration_noise_m2_s3 : float
+            White-acceleration spectral density, m²/s³.
+        initial_velocity_std_m_s : float
+            Velocity uncertainty at the first fix, m/s.
+        gating : bool
+            Reject fixes whose NIS exceeds the χ² gate.
+        gate_probability : float
+            The gate's probability (3 DOF χ² quantile).
+        """
     def predict(self, time_s: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
-        Predict to a later time, s; fallback for an earlier or non-finite time.
+        Predict to a later time.
+        
+        Parameters
+        ----------
+        time_s : float
+            s.
+        
+        Returns
+        -------
+        Status
+            ok; fallback for an earlier or non-finite time.
         """
     def reset(self) -> None:
         """
         Forget everything; the next fix initialises.
         """
-    def run(self, time_s: typing.Any, position_m: typing.Any, covariance_m2: typing.Any) -> dict:
+    def run(self, time_s: numpy.typing.ArrayLike, position_m: numpy.typing.ArrayLike, covariance_m2: numpy.typing.ArrayLike) -> dict:
         """
-        Fuse N fixes in order: time_s (N,) s, position_m (N, 3) m, covariance_m2 (N, 3, 3) m². Returns a
-        dict of arrays: position_m and velocity_m_s (N, 3) (the estimate after each fix), innovation_m
-        (N, 3), nis (N,), fused (N,) bool, reason (list of N str).
+        Fuse N fixes in order.
+        
+        Parameters
+        ----------
+        time_s : array_like, shape (N,)
+            s.
+        position_m : array_like, shape (N, 3)
+            m.
+        covariance_m2 : array_like, shape (N, 3, 3)
+            m².
+        
+        Returns
+        -------
+        dict
+            position_m and velocity_m_s (N, 3) (the estimate after each fix), innovation_m (N, 3),
+            nis (N,), fused (N,) bool, reason (list of N str).
         """
-    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, position_m: typing.Any, covariance_m2: typing.Any) -> ConstantVelocityUpdate:
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, position_m: numpy.typing.ArrayLike, covariance_m2: numpy.typing.ArrayLike) -> ConstantVelocityUpdate:
         """
-        Fuse a fix: time_s (s), position_m (3,) m, covariance_m2 (3, 3) m² (SPD).
+        Fuse one position fix.
+        
+        Parameters
+        ----------
+        time_s : float
+            Time of the fix, s.
+        position_m : array_like, shape (3,)
+            Position, m (the fixes' frame, e.g. local NED).
+        covariance_m2 : array_like, shape (3, 3)
+            Its covariance, m² (symmetric positive definite).
+        
+        Returns
+        -------
+        ConstantVelocityUpdate
+            Status (ok: fused, rejected), reason, innovation and NIS.
         """
     @property
     def covariance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
@@ -2889,64 +3448,228 @@ class ConstantVelocityFilter:
 def ahrs_settings(sensor: Sensor) -> AhrsSettings:
     """
     AhrsSettings of a vehicle's ahrs sensor.
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type ahrs (Vehicle.sensors).
+    
+    Returns
+    -------
+    AhrsSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
 def behavior_types() -> list[str]:
     """
-    Behavior types a mission may name (built-ins and registered plugins).
+    Behavior types a mission may name.
+    
+    Returns
+    -------
+    list of str
+        The built-ins and the registered plugins.
     """
 def chi_square_quantile(dof: typing.SupportsInt | typing.SupportsIndex, probability: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
-    x with P(χ²_dof ≤ x) = probability, for dof 1, 2 or 3.
+    Quantile of the χ² distribution.
+    
+    Parameters
+    ----------
+    dof : int
+        Degrees of freedom, 1, 2 or 3.
+    probability : float
+        In (0, 1).
+    
+    Returns
+    -------
+    float
+        x with P(χ²_dof ≤ x) = probability.
     """
 def depth_settings(sensor: Sensor) -> DepthSettings:
     """
     DepthSettings of a vehicle's depth sensor.
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type depth (Vehicle.sensors).
+    
+    Returns
+    -------
+    DepthSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
 def dvl_settings(sensor: Sensor) -> DvlSettings:
     """
     DvlSettings of a vehicle's dvl sensor.
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type dvl (Vehicle.sensors).
+    
+    Returns
+    -------
+    DvlSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
-def euler_from_quaternion(quaternion_wxyz: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+def euler_from_quaternion(quaternion_wxyz: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
-    ZYX Euler angles (rad) of a quaternion (w, x, y, z).
+    ZYX Euler angles of a quaternion.
+    
+    Parameters
+    ----------
+    quaternion_wxyz : array_like, shape (4,)
+        (w, x, y, z), non-zero (normalised here), body to world.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Roll, pitch, yaw, rad.
     """
-def euler_from_rotation(rotation: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+def euler_from_rotation(rotation: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
-    ZYX Euler angles (roll, pitch, yaw) in rad, shape (3,), of a (3, 3) rotation matrix; pitch in [-π/2, π/2]; at gimbal lock roll = 0.
+    ZYX Euler angles of a rotation matrix.
+    
+    Parameters
+    ----------
+    rotation : array_like, shape (3, 3)
+        Body-to-world rotation.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Roll, pitch, yaw, rad; pitch in [-π/2, π/2]; at gimbal lock roll = 0.
     """
-def euler_rate_matrix(rpy: typing.Any, min_cos_pitch: typing.SupportsFloat | typing.SupportsIndex = 0.008726535498373935) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], bool]:
+def euler_rate_matrix(rpy: numpy.typing.ArrayLike, min_cos_pitch: typing.SupportsFloat | typing.SupportsIndex = 0.008726535498373935) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], bool]:
     """
-    Euler-rate matrix T(Θ) (Fossen Eq. 2.41), Θ̇ = T·(p, q, r); the paper's J in its allocation Eq. 1. Returns (T (3, 3), clamped): |cos pitch| is kept ≥ min_cos_pitch so T stays finite near ±90° pitch; clamped tells whether that guard acted.
+    Euler-rate matrix T(Θ) (Fossen Eq. 2.41), Θ̇ = T·(p, q, r); the paper's J in Eq. 1.
+    
+    Parameters
+    ----------
+    rpy : array_like, shape (3,)
+        Roll, pitch, yaw, rad.
+    min_cos_pitch : float
+        |cos pitch| is kept at least this, so that T stays finite near ±90° pitch.
+    
+    Returns
+    -------
+    tuple of (numpy.ndarray, bool)
+        T, shape (3, 3), and whether the pitch guard acted.
     """
 def gps_settings(sensor: Sensor) -> GpsSettings:
     """
     GpsSettings of a vehicle's gps sensor.
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type gps (Vehicle.sensors).
+    
+    Returns
+    -------
+    GpsSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
 def imu_settings(sensor: Sensor) -> ImuSettings:
     """
     ImuSettings of a vehicle's imu sensor (preset, then specs).
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type imu (Vehicle.sensors).
+    
+    Returns
+    -------
+    ImuSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
 def load_mission(path: str) -> Mission:
     """
     Loads a mission YAML strictly (raises ConfigError listing every violation).
     """
 def load_mission_from_string(yaml: str, source: str = '<string>', base_dir: str = '.') -> Mission:
-    ...
+    """
+    Load and validate a mission from YAML text (see load_mission for files).
+    
+    Parameters
+    ----------
+    yaml : str or bytes
+        The mission YAML.
+    source : str
+        Name used in error messages.
+    base_dir : str
+        Folder the mission's relative paths (its vehicle file) are resolved against.
+    
+    Returns
+    -------
+    Mission
+        ConfigError, listing every violation, otherwise.
+    """
 def load_vehicle(path: os.PathLike | str | bytes) -> Vehicle:
     """
-    Load and validate a vehicle YAML file. Raises ConfigError listing every violation.
+    Load and validate a vehicle YAML file (docs/vehicle_config.md).
+    
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The vehicle file.
+    
+    Returns
+    -------
+    Vehicle
+        Body, hydrodynamics, thrusters, sensors, control_modes; ``warnings`` lists legal but suspicious
+        values (each ``path = value: expected``).
+    
+    Raises
+    ------
+    ConfigError
+        Listing every violation, each as ``path = value: expected``.
     """
 def load_vehicle_string(text: str, source: str = '<string>') -> Vehicle:
     """
-    Load a vehicle from YAML text.
+    Load and validate a vehicle from YAML text.
+    
+    Parameters
+    ----------
+    text : str
+        The vehicle YAML.
+    source : str
+        Name used in error messages.
+    
+    Returns
+    -------
+    Vehicle
+        As load_vehicle(); ConfigError on violations.
     """
 def parse_dof(name: str) -> Dof:
     """
-    The DOF of a canonical name or an alias (surge=u, sway=v, heave=w, depth=z, heading=yaw); ValueError otherwise.
+    The DOF of a name.
+    
+    Parameters
+    ----------
+    name : str
+        Canonical (x y z roll pitch yaw u v w p q r) or an alias (surge=u, sway=v, heave=w, depth=z,
+        heading=yaw).
+    
+    Returns
+    -------
+    Dof
+        ValueError, listing the names, otherwise.
     """
-def quaternion_from_euler(rpy: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+def quaternion_from_euler(rpy: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
-    Unit quaternion (w, x, y, z), shape (4,), of R(rpy).
+    Quaternion of ZYX Euler angles.
+    
+    Parameters
+    ----------
+    rpy : array_like, shape (3,)
+        Roll, pitch, yaw, rad.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        Unit quaternion (w, x, y, z) of R(rpy) (body to world).
     """
 def read_config_file(path: os.PathLike | str | bytes) -> bytes:
     """
@@ -2954,28 +3677,86 @@ def read_config_file(path: os.PathLike | str | bytes) -> bytes:
     """
 def register_behavior(type: str, factory: typing.Any, description: str = '', replace: bool = False) -> None:
     """
-    Registers a behavior type for missions: factory(name, params: BehaviorParams) -> Behavior.
-    Read every parameter through params (strict: unknown or missing ones are named in the error).
+    Registers a behavior type for missions.
+    
+    Parameters
+    ----------
+    type : str
+        The name missions use (``type:`` of a behavior).
+    factory : callable
+        factory(name, params: BehaviorParams) -> Behavior; read every parameter through params
+        (strict: unknown or missing ones are named in the error).
+    description : str
+        One line for ``behavior_types`` listings.
+    replace : bool
+        Replace an existing type of that name (else ValueError).
     """
-def rotation_from_euler(rpy: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+def rotation_from_euler(rpy: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
-    R = Rz(yaw)·Ry(pitch)·Rx(roll), shape (3, 3): rotates body (FRD) vectors into the world (NED) frame. rpy: (3,) roll, pitch, yaw in rad.
+    Rotation matrix of ZYX Euler angles.
+    
+    Parameters
+    ----------
+    rpy : array_like, shape (3,)
+        Roll, pitch, yaw, rad.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        R = Rz(yaw)·Ry(pitch)·Rx(roll): rotates body (FRD) vectors into the world (NED) frame.
     """
 def save_vehicle(vehicle: Vehicle, path: os.PathLike | str | bytes) -> None:
     """
     Write the vehicle's canonical YAML to a file.
+    
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle to save.
+    path : str or os.PathLike
+        The file to write (replaced).
     """
 def sensor_truth(simulator: Simulator) -> dict:
     """
-    The simulator's true motion for the sensors: dict of time_s, position_m (3,), quaternion_wxyz (4,), velocity (6,), linear_acceleration_body (3,) = v̇ + ω × v, angular_acceleration_body (3,).
+    The simulator's true motion, as the sensor models take it.
+    
+    Parameters
+    ----------
+    simulator : Simulator
+    
+    Returns
+    -------
+    dict
+        time_s, position_m (3,) NED, quaternion_wxyz (4,), velocity (6,) body, linear_acceleration_body
+        (3,) = v̇ + ω × v, m/s², angular_acceleration_body (3,), rad/s².
     """
 def usbl_settings(sensor: Sensor) -> UsblSettings:
     """
     UsblSettings of a vehicle's usbl sensor.
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type usbl (Vehicle.sensors).
+    
+    Returns
+    -------
+    UsblSettings
+        Its noise, rate and mounting as the simulator and the filter use them.
     """
-def wrap_angle(angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+def wrap_angle(angle: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64] | float:
     """
-    Angle(s) in rad wrapped to (-π, π].
+    Wrap angles.
+    
+    Parameters
+    ----------
+    angle : float or array_like
+        Angle(s), rad.
+    
+    Returns
+    -------
+    float or numpy.ndarray
+        The same angle(s) in (-π, π].
     """
 DEFAULT_CONTROL_RATE_HZ: float = 20.0
 DEFAULT_PHYSICS_RATE_HZ: float = 1000.0

@@ -432,7 +432,7 @@ class ThrustFit:
         """
         (min, max) commands of the dead band at V.
         """
-    def force(self, command: typing.Any, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> typing.Any:
+    def force(self, command: numpy.typing.ArrayLike, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> numpy.typing.NDArray[numpy.float64] | float:
         """
         F(u, V) in N (command scalar or array; V in volts, ignored without voltages).
         """
@@ -470,7 +470,7 @@ def bernstein_to_monomial(bernstein: collections.abc.Sequence[typing.SupportsFlo
     """
     Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.
     """
-def calibrate_sensors(attitude_time_s: typing.Any, attitude_rpy_rad: typing.Any, attitude_rate_rad_s: typing.Any, attitude_noise_rad: typing.SupportsFloat | typing.SupportsIndex, dvl_time_s: typing.Any, dvl_velocity_m_s: typing.Any, dvl_noise_m_s: typing.SupportsFloat | typing.SupportsIndex, dvl_mount_position_m: typing.Any, dvl_mount_rpy_rad: typing.Any, references: list, depth_time_s: typing.Any = None, depth_m: typing.Any = None, depth_noise_m: typing.SupportsFloat | typing.SupportsIndex = 0.01, depth_lever_arm_m: typing.Any = (0.0, 0.0, 0.0), estimate: dict = {}, loss: RobustLoss = ..., loss_scale: typing.SupportsFloat | typing.SupportsIndex = 3.0, surface_z_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dvl_gap_s: typing.SupportsFloat | typing.SupportsIndex = 2.0, min_fixes: typing.SupportsInt | typing.SupportsIndex = 20, heading_noise_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0035, knot_spacing_s: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict:
+def calibrate_sensors(attitude_time_s: numpy.typing.ArrayLike, attitude_rpy_rad: numpy.typing.ArrayLike, attitude_rate_rad_s: numpy.typing.ArrayLike, attitude_noise_rad: typing.SupportsFloat | typing.SupportsIndex, dvl_time_s: numpy.typing.ArrayLike, dvl_velocity_m_s: numpy.typing.ArrayLike, dvl_noise_m_s: typing.SupportsFloat | typing.SupportsIndex, dvl_mount_position_m: numpy.typing.ArrayLike, dvl_mount_rpy_rad: numpy.typing.ArrayLike, references: list, depth_time_s: numpy.typing.ArrayLike = None, depth_m: numpy.typing.ArrayLike = None, depth_noise_m: typing.SupportsFloat | typing.SupportsIndex = 0.01, depth_lever_arm_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), estimate: dict = {}, loss: RobustLoss = ..., loss_scale: typing.SupportsFloat | typing.SupportsIndex = 3.0, surface_z_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dvl_gap_s: typing.SupportsFloat | typing.SupportsIndex = 2.0, min_fixes: typing.SupportsInt | typing.SupportsIndex = 20, heading_noise_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0035, knot_spacing_s: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict:
     """
     Batch calibration of the DVL mounting (rotation error on SO(3), scale, lever arm, time offset), the
     position references' lever arms and the depth sensor's zero offset and scale, with Ceres
@@ -478,7 +478,7 @@ def calibrate_sensors(attitude_time_s: typing.Any, attitude_rpy_rad: typing.Any,
     these arrays from sensor streams. Returns a dict of the estimates, per-parameter σ, correlations
     and residuals before/after. Raises ValueError naming what is missing on bad input.
     """
-def fit_thrust_curve(command: typing.Any, force_N: typing.Any, voltage_V: typing.Any = None, options: ThrustFitOptions = ...) -> ThrustFit:
+def fit_thrust_curve(command: numpy.typing.ArrayLike, force_N: numpy.typing.ArrayLike, voltage_V: numpy.typing.ArrayLike = None, options: ThrustFitOptions = ...) -> ThrustFit:
     """
     Fit a monotone thrust surface F(u, V) with Ceres.
     

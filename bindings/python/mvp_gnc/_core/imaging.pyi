@@ -4,6 +4,7 @@ Underwater colour correction on OpenCV (use mvp_gnc.analysis).
 from __future__ import annotations
 import collections.abc
 import numpy
+import numpy.typing
 import typing
 __all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
 class ColourCorrectionSettings:
@@ -273,46 +274,46 @@ def build_mosaic(frames: typing.Any, priors: typing.Any = None, settings: Mosaic
     iterations, and with compose: image (H, W, 3) uint8, mask (H, W) uint8, origin (2,) mosaic-plane
     coordinates of the image's top-left corner, scale (output px per mosaic px).
     """
-def clahe_lightness(image: typing.Any, clip_limit: typing.SupportsFloat | typing.SupportsIndex = 2.0, tiles: typing.SupportsInt | typing.SupportsIndex = 8) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def clahe_lightness(image: numpy.typing.ArrayLike, clip_limit: typing.SupportsFloat | typing.SupportsIndex = 2.0, tiles: typing.SupportsInt | typing.SupportsIndex = 8) -> numpy.typing.NDArray[typing.Any]:
     """
     Baseline: OpenCV's CLAHE on the L* of an 8-bit RGB image (tiles x tiles tiles).
     """
-def collapse_pyramid(pyramid: collections.abc.Sequence[typing.Any]) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def collapse_pyramid(pyramid: collections.abc.Sequence[typing.Any]) -> numpy.typing.NDArray[typing.Any]:
     """
     Inverse of laplacian_pyramid.
     """
-def compensate_channels(image: typing.Any, settings: ColourCorrectionSettings = ...) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def compensate_channels(image: numpy.typing.ArrayLike, settings: ColourCorrectionSettings = ...) -> numpy.typing.NDArray[typing.Any]:
     """
     Stage 1: I_rc = I_r + alpha (mean_g - mean_r)(1 - I_r) I_g (and blue if asked); float32 out.
     """
-def correct_colour(image: typing.Any, settings: ColourCorrectionSettings = ...) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def correct_colour(image: numpy.typing.ArrayLike, settings: ColourCorrectionSettings = ...) -> numpy.typing.NDArray[typing.Any]:
     """
     The whole method: compensation, Gray-World, the two inputs, their weights and the multi-scale fusion.
     
     image: (height, width, 3) RGB, uint8, uint16 or float32 in [0, 1]. Returns an array of the same
     shape and dtype. Releases the GIL (threads may correct several images at once).
     """
-def fuse(inputs: collections.abc.Sequence[typing.Any], weights: collections.abc.Sequence[typing.Any], levels: typing.SupportsInt | typing.SupportsIndex) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def fuse(inputs: collections.abc.Sequence[typing.Any], weights: collections.abc.Sequence[typing.Any], levels: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[typing.Any]:
     """
     Multi-scale fusion: sum over levels and inputs of G_l{weight} * L_l{input}, clipped to [0, 1].
     """
-def fusion_weight(image: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def fusion_weight(image: numpy.typing.ArrayLike) -> numpy.typing.NDArray[typing.Any]:
     """
     W_L + W_S + W_Sat of one input, (height, width) float32.
     """
-def gamma_input(image: typing.Any, gamma: typing.SupportsFloat | typing.SupportsIndex = 1.5) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def gamma_input(image: numpy.typing.ArrayLike, gamma: typing.SupportsFloat | typing.SupportsIndex = 1.5) -> numpy.typing.NDArray[typing.Any]:
     """
     First input: I**gamma.
     """
-def gaussian_pyramid(image: typing.Any, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
+def gaussian_pyramid(image: numpy.typing.ArrayLike, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
     """
     Gaussian pyramid (float32 RGB levels, finest first).
     """
-def gray_world(image: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def gray_world(image: numpy.typing.ArrayLike) -> numpy.typing.NDArray[typing.Any]:
     """
     Stage 2: each channel scaled by grey mean / channel mean, clipped; float32 out.
     """
-def laplacian_pyramid(image: typing.Any, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
+def laplacian_pyramid(image: numpy.typing.ArrayLike, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
     """
     Laplacian pyramid (float32 levels, finest first; the last is the coarsest Gaussian level).
     """
@@ -324,11 +325,11 @@ def pyramid_levels(rows: typing.SupportsInt | typing.SupportsIndex, cols: typing
     """
     Default pyramid depth: 1 + floor(log2(min(rows, cols) / 8)), at least 1.
     """
-def read_image(path: str) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def read_image(path: str) -> numpy.typing.NDArray[typing.Any]:
     """
     (height, width, 3) RGB uint8 or uint16 (as stored), turned upright by its EXIF orientation.
     """
-def register_pair(frame_i: typing.Any, frame_j: typing.Any, settings: MosaicSettings = ..., prior_ij: typing.Any = None) -> typing.Any:
+def register_pair(frame_i: numpy.typing.ArrayLike, frame_j: numpy.typing.ArrayLike, settings: MosaicSettings = ..., prior_ij: numpy.typing.ArrayLike = None) -> typing.Any:
     """
     ORB features of both frames, matched (within settings.prior_radius_px of prior_ij's prediction when
     given) and verified by RANSAC. frame_i, frame_j: (height, width) or (height, width, 3) uint8 of one
@@ -336,19 +337,19 @@ def register_pair(frame_i: typing.Any, frame_j: typing.Any, settings: MosaicSett
     verify, else a dict: h_ij (3, 3, frame j -> frame i), points_i, points_j ((n, 2) inliers, px),
     inliers, candidates, rms_px, constrained.
     """
-def sharpened_input(image: typing.Any, sigma_px: typing.SupportsFloat | typing.SupportsIndex = 5.0, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def sharpened_input(image: numpy.typing.ArrayLike, sigma_px: typing.SupportsFloat | typing.SupportsIndex = 5.0, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.typing.NDArray[typing.Any]:
     """
     Second input: (I + N{I - G_sigma * I}) / 2, N the per-channel stretch to [0, 1] between the clip_percent-th and (100 - clip_percent)-th percentiles.
     """
-def weight_maps(image: typing.Any) -> list:
+def weight_maps(image: numpy.typing.ArrayLike) -> list:
     """
     [laplacian, saliency, saturation] weight maps of one input, (height, width) float32 each.
     """
-def white_balance(image: typing.Any, settings: ColourCorrectionSettings = ...) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def white_balance(image: numpy.typing.ArrayLike, settings: ColourCorrectionSettings = ...) -> numpy.typing.NDArray[typing.Any]:
     """
     Stages 1 and 2; float32 out.
     """
-def write_image(path: str, image: typing.Any) -> None:
+def write_image(path: str, image: numpy.typing.ArrayLike) -> None:
     """
     Writes a (height, width, 3) RGB uint8 or uint16 image.
     """

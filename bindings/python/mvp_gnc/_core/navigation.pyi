@@ -17,7 +17,7 @@ class LocalNed:
     """
     def __init__(self, lat_deg: typing.SupportsFloat | typing.SupportsIndex, lon_deg: typing.SupportsFloat | typing.SupportsIndex, h_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
-    def to_geodetic(self, ned_m: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def to_geodetic(self, ned_m: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         (3,) lat_deg, lon_deg, h_m of a (3,) NED point, m.
         """
@@ -25,7 +25,7 @@ class LocalNed:
         """
         (3,) NED position, m, of a geodetic point (degrees, m).
         """
-    def to_ned_array(self, geodetic: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+    def to_ned_array(self, geodetic: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
         """
         (N, 3) NED, m, of (N, 3) rows lat_deg, lon_deg, h_m.
         """
@@ -38,7 +38,7 @@ class ImuSample:
     """
     IMU sample: mean angular rate (rad/s) and specific force (m/s², at rest (0, 0, -g)) over the interval ending at time_s, in the IMU frame.
     """
-    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, angular_rate_rad_s: typing.Any, specific_force_m_s2: typing.Any) -> None:
+    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, angular_rate_rad_s: numpy.typing.ArrayLike, specific_force_m_s2: numpy.typing.ArrayLike) -> None:
         ...
     @property
     def angular_rate_rad_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -67,7 +67,7 @@ class DvlMeasurement:
     DVL bottom-track velocity of the DVL origin, DVL frame, m/s: v_dvl = R_mᵀ (Rᵀ v + ω × r).
     """
     bottom_lock: bool
-    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, velocity_m_s: typing.Any, std_m_s: typing.Any = (0.01, 0.01, 0.01), valid: typing.Any = (True, True, True), bottom_lock: bool = True) -> None:
+    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, velocity_m_s: numpy.typing.ArrayLike, std_m_s: numpy.typing.ArrayLike = (0.01, 0.01, 0.01), valid: numpy.typing.ArrayLike = (True, True, True), bottom_lock: bool = True) -> None:
         ...
     @property
     def std_m_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -193,7 +193,7 @@ class AttitudeMeasurement:
     """
     AHRS attitude: ZYX (roll, pitch, yaw) of the sensor frame in NED, rad.
     """
-    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, rpy_rad: typing.Any, std_rad: typing.Any = (0.005, 0.005, 0.02)) -> None:
+    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, rpy_rad: numpy.typing.ArrayLike, std_rad: numpy.typing.ArrayLike = (0.005, 0.005, 0.02)) -> None:
         ...
     @property
     def rpy_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -269,7 +269,7 @@ class PositionFix:
     External position fix (e.g. USBL) of the sensor's mount origin; covariance NED, m².
     """
     frame: PositionFrame
-    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any, covariance_m2: typing.Any = ..., frame: PositionFrame = ...) -> None:
+    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex, position: numpy.typing.ArrayLike, covariance_m2: numpy.typing.ArrayLike = ..., frame: PositionFrame = ...) -> None:
         ...
     @property
     def covariance_m2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
@@ -361,7 +361,7 @@ class NavSensorSettings:
     Settings of one aiding sensor.
     """
     enabled: bool
-    def set_mount(self, position_m: typing.Any, rpy_rad: typing.Any = (0.0, 0.0, 0.0)) -> None:
+    def set_mount(self, position_m: numpy.typing.ArrayLike, rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """
         Mount: lever arm (3,) m and ZYX rpy (3,) rad in the body frame.
         """
@@ -408,7 +408,7 @@ class EkfSettings:
         """
         The settings of a sensor slot (NavSensor or its name), editable in place.
         """
-    def set_imu_mount(self, position_m: typing.Any, rpy_rad: typing.Any = (0.0, 0.0, 0.0)) -> None:
+    def set_imu_mount(self, position_m: numpy.typing.ArrayLike, rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0)) -> None:
         ...
     def validate(self) -> None:
         ...
@@ -581,7 +581,7 @@ class EkfInitialState:
     """
     A known initial state for Ekf.initialise.
     """
-    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, position_m: typing.Any = (0.0, 0.0, 0.0), velocity_m_s: typing.Any = (0.0, 0.0, 0.0), quaternion_wxyz: typing.Any = (1.0, 0.0, 0.0, 0.0), position_std_m: typing.Any = (1.0, 1.0, 1.0), velocity_std_m_s: typing.Any = (0.1, 0.1, 0.1), attitude_std_rad: typing.Any = (0.02, 0.02, 0.02)) -> None:
+    def __init__(self, time_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, position_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), velocity_m_s: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), quaternion_wxyz: numpy.typing.ArrayLike = (1.0, 0.0, 0.0, 0.0), position_std_m: numpy.typing.ArrayLike = (1.0, 1.0, 1.0), velocity_std_m_s: numpy.typing.ArrayLike = (0.1, 0.1, 0.1), attitude_std_rad: numpy.typing.ArrayLike = (0.02, 0.02, 0.02)) -> None:
         ...
     @property
     def accel_bias_m_s2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -754,45 +754,196 @@ class Ekf:
     Ekf(settings=EkfSettings())
     """
     def __init__(self, settings: EkfSettings = ...) -> None:
-        ...
+        """
+        An EKF.
+        
+        Parameters
+        ----------
+        settings : EkfSettings, optional
+            Noise densities, initial uncertainties, gates, mounts (validated: ConfigError naming the field).
+        """
     def gate(self, dimension: typing.SupportsInt | typing.SupportsIndex) -> float:
         """
-        Chi-square gate for 1..3 rows.
+        The chi-square gate.
+        
+        Parameters
+        ----------
+        dimension : int
+            Rows of the measurement, 1..3.
+        
+        Returns
+        -------
+        float
+            NIS threshold.
         """
     def health(self, sensor: typing.Any) -> SensorHealth:
         """
-        SensorHealth of a NavSensor (or its name) at the filter time.
+        A sensor's health at the filter time.
+        
+        Parameters
+        ----------
+        sensor : NavSensor or str
+        
+        Returns
+        -------
+        SensorHealth
         """
     def imu_healthy(self, now_s: typing.SupportsFloat | typing.SupportsIndex) -> bool:
-        ...
+        """
+        Whether IMU samples arrive.
+        
+        Parameters
+        ----------
+        now_s : float
+            s.
+        
+        Returns
+        -------
+        bool
+        """
     def initialise(self, initial: EkfInitialState) -> None:
         """
-        Start from a known EkfInitialState.
+        Start from a known state.
+        
+        Parameters
+        ----------
+        initial : EkfInitialState
+            Position (NED m), velocity, attitude, biases and their uncertainties.
         """
     def initialise_from_gps(self, fix: GpsFix, attitude: AttitudeMeasurement, velocity_std_m_s: typing.SupportsFloat | typing.SupportsIndex = 0.2) -> None:
         """
-        Start at rest at the surface from a GpsFix and an AttitudeMeasurement (sets the datum to the fix if none is set).
+        Start at rest at the surface from a GPS fix and an attitude.
+        
+        Parameters
+        ----------
+        fix : GpsFix
+            Sets the datum to the fix if none is set.
+        attitude : AttitudeMeasurement
+            AHRS roll, pitch, yaw.
+        velocity_std_m_s : float
+            Initial velocity uncertainty, m/s.
+        
+        Returns
+        -------
+        UpdateResult
+            status, reason.
         """
     def predict(self, imu: ImuSample) -> UpdateResult:
         """
-        Integrate one ImuSample to its time_s.
+        Integrate one IMU sample to its time.
+        
+        Parameters
+        ----------
+        imu : ImuSample
+            time_s, angular_rate_rad_s (3,) and specific_force_m_s2 (3,), IMU frame.
+        
+        Returns
+        -------
+        UpdateResult
+            status, reason.
         """
-    def predict_many(self, time_s: typing.Any, angular_rate_rad_s: typing.Any, specific_force_m_s2: typing.Any) -> int:
+    def predict_many(self, time_s: numpy.typing.ArrayLike, angular_rate_rad_s: numpy.typing.ArrayLike, specific_force_m_s2: numpy.typing.ArrayLike) -> int:
         """
-        predict() over (N,) times with (N, 3) rates (rad/s) and forces (m/s²), IMU frame. Returns how many were ok.
+        predict() over many IMU samples.
+        
+        Parameters
+        ----------
+        time_s : array_like, shape (N,)
+            s.
+        angular_rate_rad_s : array_like, shape (N, 3)
+            rad/s, IMU frame.
+        specific_force_m_s2 : array_like, shape (N, 3)
+            m/s², IMU frame.
+        
+        Returns
+        -------
+        int
+            How many predictions were ok.
         """
     def update_attitude(self, m: AttitudeMeasurement) -> UpdateResult:
-        ...
+        """
+        Fuse a attitude measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : AttitudeMeasurement
+            roll, pitch, yaw, rad.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     def update_depth(self, m: DepthMeasurement) -> UpdateResult:
-        ...
+        """
+        Fuse a depth measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : DepthMeasurement
+            pressure or depth.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     def update_dvl(self, m: DvlMeasurement) -> UpdateResult:
-        ...
+        """
+        Fuse a dvl measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : DvlMeasurement
+            bottom velocity, DVL frame, m/s.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     def update_gps(self, m: GpsFix) -> UpdateResult:
-        ...
+        """
+        Fuse a gps measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : GpsFix
+            latitude, longitude, height and their uncertainty.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     def update_heading(self, m: HeadingMeasurement) -> UpdateResult:
-        ...
+        """
+        Fuse a heading measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : HeadingMeasurement
+            yaw, rad.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     def update_position(self, m: PositionFix) -> UpdateResult:
-        ...
+        """
+        Fuse a position measurement (late ones replayed).
+        
+        Parameters
+        ----------
+        m : PositionFix
+            NED or geodetic position and covariance.
+        
+        Returns
+        -------
+        UpdateResult
+            status (ok, rejected by the gate or the mask, fallback) and reason.
+        """
     @property
     def accel_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """

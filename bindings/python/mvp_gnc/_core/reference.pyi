@@ -124,11 +124,11 @@ class ArticulatedReference:
         """
         (min, max) N in this reference's thrust mode.
         """
-    def run(self, wrenches: typing.Any, dofs: typing.Any, attitudes: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, initial_angles_rad: typing.Any = None) -> dict:
+    def run(self, wrenches: numpy.typing.ArrayLike, dofs: typing.Any, attitudes: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, initial_angles_rad: numpy.typing.ArrayLike = None) -> dict:
         """
         Receding horizon over T cycles. wrenches: (T, 12) desired wrenches, DOF order (N, N·m); dofs: a control mode name or DOF names; attitudes: (3,) or (T, 3) rad; dt: control period, s; initial_angles_rad: (N,) or None (all 0). Returns a dict: forces_N (T, N), servo_angles_rad (T, N), wrench_achieved (T, 12), residual (T, 12), weighted_error (T,), rms_error, max_error, max_rate_violation, max_angle_violation, max_force_violation, windows, unsolved_windows, iterations, time_s.
         """
-    def solve_window(self, wrenches: typing.Any, dofs: typing.Any, attitudes: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, angles_rad: typing.Any = None, previous_forces_N: typing.Any = None) -> dict:
+    def solve_window(self, wrenches: numpy.typing.ArrayLike, dofs: typing.Any, attitudes: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, angles_rad: numpy.typing.ArrayLike = None, previous_forces_N: numpy.typing.ArrayLike = None) -> dict:
         """
         One window of H = len(wrenches) cycles from servo angles angles_rad (N,). Returns a dict: forces_N (H, N), servo_angles_rad (H, N), weighted_error (H,), objective, start, ipopt_status, iterations, solved.
         """
@@ -153,7 +153,7 @@ def compare(vehicle: mvp_gnc._core.Vehicle, dofs: typing.Any = 'flight5', manoeu
     only the reference meets the demand, 1 when both do),
     violations, times, and the full runs under convex, reference, reference_forward).
     """
-def run_convex(vehicle: mvp_gnc._core.Vehicle, wrenches: typing.Any, dofs: typing.Any, attitudes: typing.Any = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, settings: mvp_gnc._core.AllocatorSettings = ..., initial_angles_rad: typing.Any = None) -> dict:
+def run_convex(vehicle: mvp_gnc._core.Vehicle, wrenches: numpy.typing.ArrayLike, dofs: typing.Any, attitudes: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, settings: mvp_gnc._core.AllocatorSettings = ..., initial_angles_rad: numpy.typing.ArrayLike = None) -> dict:
     """
     The real-time convex Allocator run cycle by cycle (vehicle as configured); the same dict as ArticulatedReference.run (windows = iterations = 0).
     """

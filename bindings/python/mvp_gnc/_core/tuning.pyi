@@ -646,7 +646,7 @@ def default_tuning_steps(vehicle: mvp_gnc._core.Vehicle, mode: str, settle_s: ty
     """
     One step per DOF of the mode with the control_figures bounds (list[TuningStep]).
     """
-def evaluate_gains(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, gains: typing.Any) -> TuningEvaluation:
+def evaluate_gains(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, gains: numpy.typing.ArrayLike) -> TuningEvaluation:
     """
     Fly every scenario of the objective with gains (n_dofs, 3) and judge them (TuningEvaluation).
     """
@@ -674,7 +674,7 @@ def tune_mode(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, progress: 
     """
     Tune the p, i, d of options.mode on the vehicle's model with NLopt; progress(evaluation, objective, max_violation) after each evaluation. Raises ValueError naming the field on bad input (unknown mode, a step outside the mode).
     """
-def with_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, gains: typing.Any) -> mvp_gnc._core.Vehicle:
+def with_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, gains: numpy.typing.ArrayLike) -> mvp_gnc._core.Vehicle:
     """
     A copy of the vehicle with the mode's p, i, d replaced by gains (n_dofs, 3) in DOF order.
     """
