@@ -144,7 +144,12 @@ if(SKBUILD_SCRIPTS_DIR)
   # pip install . puts mvp-vehicle on the environment's PATH beside mvp-gnc.
   install(TARGETS mvp_vehicle RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
 endif()
-install(DIRECTORY cpp/include/mvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+# Only the headers of the installed libraries: the offline tools (calibration, tuning, reference,
+# imaging) are built for the Python module and the tests but not installed, so their headers would
+# name symbols no installed target provides (tests/cpp/consumer checks that they are absent).
+install(DIRECTORY cpp/include/mvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
+        PATTERN "calibration" EXCLUDE PATTERN "tuning" EXCLUDE PATTERN "reference" EXCLUDE
+        PATTERN "imaging" EXCLUDE)
 install(EXPORT mvp_gncTargets NAMESPACE mvp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mvp_gnc
         COMPONENT dev)
 configure_package_config_file(cmake/mvp_gncConfig.cmake.in
