@@ -5,6 +5,10 @@
 # and the findings (crash-*, timeout-*, oom-* files); exits 1 if any. Not part of CI.
 #   bash tests/fuzz/run.sh [RUNS=1000000] [MAX_SECONDS=1800]
 #   FUZZ_TARGETS="operator_channel" bash tests/fuzz/run.sh     # some targets only
+#   FUZZ_TIMEOUT=60 bash tests/fuzz/run.sh                    # seconds one input may take (10):
+#                                                              # libFuzzer's clock is the wall's,
+#                                                              # so give more on a busy machine
+# A slow-unit-* file (an input over 10 s) is kept for a look but is not a finding.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 RUNS="${1:-1000000}"
@@ -33,12 +37,12 @@ for target in $TARGETS; do
   esac
   start=$(date +%s)
   "$BUILD/fuzz_$target" "$corpus" -runs="$RUNS" -max_total_time="$MAX_S" -max_len=65536 \
-    -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$WORK/findings_$target/" -print_final_stats=1 \
+    -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -artifact_prefix="$WORK/findings_$target/" -print_final_stats=1 \
     >"$WORK/$target.log" 2>&1
   rc=$?
   secs=$(( $(date +%s) - start ))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$WORK/$target.log" | tail -1)
-  found=$(find "$WORK/findings_$target" -type f | wc -l)
+  found=$(find "$WORK/findings_$target" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   findings=$((findings + found))
   echo "fuzz $target: ${execs:-?} inputs in ${secs} s, exit $rc, findings $found ($WORK/findings_$target)"
 done
