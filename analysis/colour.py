@@ -10,7 +10,12 @@ Stages (each callable alone, float32 out):
 
 1. :func:`compensate_channels` -- red (and optionally blue) compensated from green, paper Eq. 4,
    ``I_rc = I_r + alpha (mean_g - mean_r) (1 - I_r) I_g`` with alpha = 1.
-2. :func:`gray_world` -- each channel scaled by the grey mean over its own mean.
+2. :func:`gray_world` -- each channel scaled by the grey mean over its own mean, in linear light
+   (sRGB decoded, scaled, encoded again: the water's cast multiplies linear intensities).
+2b. :func:`normalize_range` (``stretch_range``, on by default; not in the paper) -- the paper's
+   linear normalisation N{} (one shift and scale for all channels, 1 % of the values clipped at
+   each end) applied to the balanced image, which removes the veil of scattered light that
+   Gray-World's gains leave (raised blacks, dimmed whites: a grey, flat result).
 3. :func:`gamma_input` (``I ** gamma``) and :func:`sharpened_input` (normalised unsharp masking
    ``(I + N{I - G * I}) / 2``).
 4. :func:`weight_maps` (Laplacian contrast, saliency, saturation) and :func:`normalized_weights`
@@ -33,6 +38,7 @@ ColourCorrectionSettings = _im.ColourCorrectionSettings
 compensate_channels = _im.compensate_channels
 gray_world = _im.gray_world
 white_balance = _im.white_balance
+normalize_range = _im.normalize_range
 gamma_input = _im.gamma_input
 sharpened_input = _im.sharpened_input
 weight_maps = _im.weight_maps
@@ -47,7 +53,7 @@ fuse = _im.fuse
 #: Field names of ColourCorrectionSettings, in the C++ struct's order (the one list the CLI and
 #: make_settings() read).
 SETTINGS_FIELDS = ("red_alpha", "compensate_blue", "blue_alpha", "gamma", "sharpen_sigma_px",
-                   "sharpen_clip_percent", "delta", "levels")
+                   "stretch_range", "range_clip_percent", "sharpen_clip_percent", "delta", "levels")
 
 #: Image file extensions the batch tools pick up in a folder (what OpenCV's imgcodecs decodes).
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".ppm", ".pgm")
@@ -84,7 +90,8 @@ def correct_colour(image: np.ndarray, settings: Optional[ColourCorrectionSetting
         1 x 1.
     settings : ColourCorrectionSettings, optional
         Defaults: the paper's (alpha = 1, delta = 0.1) and ours where the paper gives no value
-        (gamma, sharpen_sigma_px, sharpen_clip_percent, levels from the size); see
+        (gamma, sharpen_sigma_px, the clip percentages, the range normalisation stretch_range,
+        levels from the size); see
         ``ColourCorrectionSettings()``.
     **overrides
         Settings fields by name (``red_alpha=0.5``, ``compensate_blue=True``...).
@@ -162,6 +169,6 @@ __all__ = [
     "ColourCorrectionSettings", "IMAGE_SUFFIXES", "SETTINGS_FIELDS", "collapse_pyramid",
     "collect_images", "compensate_channels", "correct_colour", "correct_file", "fuse",
     "fusion_weight", "gamma_input", "gaussian_pyramid", "gray_world", "laplacian_pyramid",
-    "make_settings", "normalized_weights", "pyramid_levels", "read_image", "sharpened_input",
-    "weight_maps", "white_balance", "write_image",
+    "make_settings", "normalize_range", "normalized_weights", "pyramid_levels", "read_image",
+    "sharpened_input", "weight_maps", "white_balance", "write_image",
 ]

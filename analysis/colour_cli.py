@@ -168,9 +168,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "color-correct", help="underwater colour correction of images (Ancuti et al. 2018)",
         description="Colour-correct underwater images by colour balance and multi-scale fusion "
-        "(Ancuti et al., IEEE TIP 27(1), 2018): red compensation from green, Gray-World, a "
-        "gamma-corrected and a sharpened input fused with Laplacian, saliency and saturation "
-        "weights over a Laplacian pyramid. 8- and 16-bit images, EXIF orientation applied.")
+        "(Ancuti et al., IEEE TIP 27(1), 2018): red compensation from green, Gray-World in linear "
+        "light, a range normalisation, a gamma-corrected and a sharpened input fused with "
+        "Laplacian, saliency and saturation weights over a Laplacian pyramid. 8- and 16-bit "
+        "images, EXIF orientation applied.")
     p.add_argument("inputs", nargs="+", metavar="IN", help="image files or folders of images")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--jobs", type=int, default=None,
@@ -186,6 +187,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"exponent of the gamma-corrected input (default {d.gamma:g})")
     p.add_argument("--sharpen-sigma", dest="sharpen_sigma_px", type=float, default=None,
                    help=f"unsharp-masking Gaussian sigma, px (default {d.sharpen_sigma_px:g})")
+    p.add_argument("--no-stretch-range", dest="stretch_range", action="store_const", const=False,
+                   default=None, help="do not normalise the balanced image's range before fusion "
+                   "(the paper's pipeline as printed; results keep the water's veil)")
+    p.add_argument("--range-clip", dest="range_clip_percent", type=float, default=None,
+                   help="%% of the channel values saturated at each end by the range normalisation "
+                   f"(default {d.range_clip_percent:g}; 0: min-max)")
     p.add_argument("--sharpen-clip", dest="sharpen_clip_percent", type=float, default=None,
                    help="%% of pixels saturated at each end by the unsharp mask's stretch "
                    f"(default {d.sharpen_clip_percent:g}; 0: min-max)")

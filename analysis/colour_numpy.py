@@ -4,7 +4,7 @@ A straightforward, readable second implementation of the same equations (float64
 filters with the same kernels and mirrored borders as the OpenCV calls of the C++ core). It serves
 two purposes: an oracle for the tests (stage by stage) and the peer of the speed figure
 (``python -m mvp_gnc.analysis.colour_study``). Known differences from the C++ core, all small: the
-C++ core works in float32, OpenCV's L*a*b* conversion uses a D65 white of (0.950456, 1, 1.088754)
+C++ core works in float32 (its percentiles of float32 values too), OpenCV's L*a*b* conversion uses a D65 white of (0.950456, 1, 1.088754)
 and a tabulated sRGB curve, and OpenCV's pyrUp treats the last row and column differently from the
 zero-insertion upsampling here. The tests bound the resulting difference of the whole method.
 """
@@ -42,10 +42,25 @@ def compensate(img: np.ndarray, red_alpha: float = 1.0, blue_alpha: float | None
     return np.clip(out, 0.0, 1.0)
 
 
+#: Largest gain of the range normalisation (the C++ core's kMaxStretchGain).
+MAX_STRETCH_GAIN = 4.0
+
+
+def srgb_to_linear(x: np.ndarray) -> np.ndarray:
+    x = np.clip(x, 0.0, 1.0)
+    return np.where(x <= 0.04045, x / 12.92, ((x + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(x: np.ndarray) -> np.ndarray:
+    x = np.clip(x, 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1.0 / 2.4) - 0.055)
+
+
 def gray_world(img: np.ndarray) -> np.ndarray:
-    m = img.reshape(-1, 3).mean(axis=0)
+    lin = srgb_to_linear(img)
+    m = lin.reshape(-1, 3).mean(axis=0)
     gain = np.where(m > 1e-6, m.mean() / np.where(m > 1e-6, m, 1.0), 1.0)
-    return np.minimum(img * gain, 1.0)
+    return linear_to_srgb(lin * gain)
 
 
 def _order_statistic(x: np.ndarray, percent: float) -> float:
@@ -53,19 +68,24 @@ def _order_statistic(x: np.ndarray, percent: float) -> float:
     return float(np.partition(x.ravel(), k)[k])
 
 
+def normalize_range(x: np.ndarray, clip_percent: float, max_gain: float = np.inf) -> np.ndarray:
+    """N{}: one shift and scale for every value of ``x`` (all channels), clipped to [0, 1]."""
+    if clip_percent > 0:
+        lo, hi = _order_statistic(x, clip_percent), _order_statistic(x, 100 - clip_percent)
+    else:
+        lo, hi = float(x.min()), float(x.max())
+    r = hi - lo
+    if not r > 0:
+        return np.clip(x, 0.0, 1.0)
+    if r * max_gain >= 1.0:
+        return np.clip((x - lo) / r, 0.0, 1.0)
+    offset = lo * (1.0 - max_gain * r) / (1.0 - r) if r < 1.0 else 0.0
+    return np.clip(offset + max_gain * (x - lo), 0.0, 1.0)
+
+
 def sharpened(img: np.ndarray, sigma_px: float, clip_percent: float) -> np.ndarray:
     blurred = ndimage.gaussian_filter(img, sigma=(sigma_px, sigma_px, 0), mode="mirror", truncate=4.0)
-    d = img - blurred
-    n = np.zeros_like(d)
-    for c in range(3):
-        dc = d[..., c]
-        if clip_percent > 0:
-            lo, hi = _order_statistic(dc, clip_percent), _order_statistic(dc, 100 - clip_percent)
-        else:
-            lo, hi = dc.min(), dc.max()
-        if hi > lo:
-            n[..., c] = np.clip((dc - lo) / (hi - lo), 0.0, 1.0)
-    return (img + n) / 2.0
+    return (img + normalize_range(img - blurred, clip_percent)) / 2.0
 
 
 def rgb_to_lab(img: np.ndarray) -> np.ndarray:
@@ -135,6 +155,8 @@ def correct_colour(image: np.ndarray, settings=None) -> np.ndarray:
     s = ColourCorrectionSettings() if settings is None else settings
     unit = to_unit(image)
     balanced = gray_world(compensate(unit, s.red_alpha, s.blue_alpha if s.compensate_blue else None))
+    if s.stretch_range:
+        balanced = normalize_range(balanced, s.range_clip_percent, MAX_STRETCH_GAIN)
     inputs = [balanced ** s.gamma, sharpened(balanced, s.sharpen_sigma_px, s.sharpen_clip_percent)]
     w = [weights(i) for i in inputs]
     total = w[0] + w[1] + 2 * s.delta

@@ -10,6 +10,10 @@
    method (:mod:`mvp_gnc.analysis.colour_numpy`), in the same run on the same image, with the
    largest and mean difference of their 8-bit outputs;
 
+4. with ``--stages``, the same means after each stage of the method (compensation, Gray-World,
+   range normalisation, the two inputs, the fusion) and for the paper's pipeline as printed
+   (``stretch_range=False``), which is how the stage that costs contrast was found;
+
 and with ``--figures`` writes ``colour_lsui.jpg`` and ``colour_chart.jpg`` there (small versions of
 the images, for docs/).
 """
@@ -80,6 +84,50 @@ def speed(image: np.ndarray, repeats: int = 3) -> dict:
             "mean_diff": float(diff.mean())}
 
 
+def _u8(unit: np.ndarray) -> np.ndarray:
+    return np.round(np.clip(unit, 0.0, 1.0) * 255.0).astype(np.uint8)
+
+
+def stage_images(image: np.ndarray) -> dict[str, np.ndarray]:
+    """The 8-bit image after each stage of the method (default settings), by stage name."""
+    s = colour.make_settings()
+    compensated = colour.compensate_channels(image, s)
+    balanced = colour.gray_world(compensated)
+    ranged = colour.normalize_range(balanced, s.range_clip_percent)
+    return {
+        "raw": image,
+        "1 compensated": _u8(compensated),
+        "2 gray-world (linear light)": _u8(balanced),
+        "2b range normalised": _u8(ranged),
+        "3 input 1: gamma": _u8(colour.gamma_input(ranged, s.gamma)),
+        "3 input 2: sharpened": _u8(colour.sharpened_input(ranged, s.sharpen_sigma_px,
+                                                           s.sharpen_clip_percent)),
+        "5 fused (ours)": colour.correct_colour(image, s),
+        "paper as printed (no 2b)": colour.correct_colour(image, s, stretch_range=False),
+    }
+
+
+def stage_table(data: Path) -> list[dict]:
+    """Mean UCIQE and UIQM over the LSUI images and the chart's mean CIEDE2000 after each stage."""
+    per_image = [stage_images(colour.read_image(data / "lsui_paired" / "raw" / f"{n}.jpg"))
+                 for n in LSUI_NAMES]
+    air = colour.read_image(data / "colorchart" / "calib_1_above.png")
+    under = colour.read_image(data / "colorchart" / "calib_1_under.png")
+    ca, cu = chart.locate_chart(air), chart.locate_chart(under)
+    chart_stages = stage_images(under)
+    rows = []
+    for k in per_image[0]:
+        terms = [image_metrics.uciqe_terms(imgs[k]) for imgs in per_image]
+        rows.append({"stage": k, "uciqe": float(np.mean([t.uciqe for t in terms])),
+                     "con_l": float(np.mean([t.con_l for t in terms])),
+                     "sigma_c": float(np.mean([t.sigma_c for t in terms])),
+                     "mu_s": float(np.mean([t.mu_s for t in terms])),
+                     "uiqm": float(np.mean([image_metrics.uiqm(imgs[k]) for imgs in per_image])),
+                     "delta_e": float(chart.chart_delta_e(
+                         ca.rgb, chart.sample_patches(chart_stages[k], cu)).mean())})
+    return rows
+
+
 def _figure_lsui(rows: list[dict], path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -126,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--data", type=Path, default=DEFAULT_DATA,
                    help="the shared images folder (lsui_paired/, colorchart/)")
     p.add_argument("--figures", type=Path, default=None, help="write the figures into this folder")
+    p.add_argument("--stages", action="store_true",
+                   help="also print the metrics after each stage of the method")
     args = p.parse_args(argv)
 
     rows = lsui_table(args.data)
@@ -151,6 +201,15 @@ def main(argv: list[str] | None = None) -> int:
           f"numpy/scipy {s['numpy_mp_s']:.3f} MP/s ({s['numpy_s'] * 1e3:.0f} ms), "
           f"{s['ours_mp_s'] / s['numpy_mp_s']:.1f}x; 8-bit outputs differ by at most "
           f"{s['max_diff']} levels, {s['mean_diff']:.3f} on average")
+
+    if args.stages:
+        print("\nAfter each stage: mean UCIQE (its terms: lightness contrast con_l, chroma spread "
+              "sigma_c, saturation mu_s) and UIQM over the 4 LSUI images, mean ΔE00 on the chart")
+        print("| stage | UCIQE | con_l | sigma_c | mu_s | UIQM | chart ΔE00 |")
+        print("|---|---|---|---|---|---|---|")
+        for r in stage_table(args.data):
+            print(f"| {r['stage']} | {r['uciqe']:.3f} | {r['con_l']:.1f} | {r['sigma_c']:.2f} | "
+                  f"{r['mu_s']:.3f} | {r['uiqm']:.3f} | {r['delta_e']:.2f} |")
 
     if args.figures:
         args.figures.mkdir(parents=True, exist_ok=True)

@@ -321,7 +321,8 @@ void bind_imaging(py::module_& parent) {
 
   py::class_<ColourCorrectionSettings>(m, "ColourCorrectionSettings", R"doc(
 Settings of correct_colour() (Ancuti et al., IEEE TIP 27(1), 2018), with the paper's defaults where
-it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given in the paper.
+it gives them (alpha = 1, delta = 0.1); gamma, sharpen_sigma_px, the clip percentages and the range
+normalisation (stretch_range) are not in the paper.
 )doc")
       .def(py::init<>())
       .def_readwrite("red_alpha", &ColourCorrectionSettings::red_alpha,
@@ -334,9 +335,15 @@ it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given
                      "Exponent of the first fusion input I**gamma, > 0.")
       .def_readwrite("sharpen_sigma_px", &ColourCorrectionSettings::sharpen_sigma_px,
                      "Standard deviation of the unsharp-masking Gaussian, px, > 0.")
+      .def_readwrite("stretch_range", &ColourCorrectionSettings::stretch_range,
+                     "Normalise the balanced image's range with N{} before the two inputs (not in "
+                     "the paper; without it the results keep the water's veil, grey and flat).")
+      .def_readwrite("range_clip_percent", &ColourCorrectionSettings::range_clip_percent,
+                     "% of the channel values saturated at each end by the range normalisation, "
+                     "[0, 50) (0: min-max).")
       .def_readwrite("sharpen_clip_percent", &ColourCorrectionSettings::sharpen_clip_percent,
-                     "% of pixels saturated at each end by the stretch of the unsharp mask, [0, 50) "
-                     "(0: min-max).")
+                     "% of the channel values saturated at each end by the stretch of the unsharp "
+                     "mask, [0, 50) (0: min-max).")
       .def_readwrite("delta", &ColourCorrectionSettings::delta,
                      "delta of the weight normalisation (paper: 0.1), > 0.")
       .def_readwrite("levels", &ColourCorrectionSettings::levels,
@@ -348,6 +355,8 @@ it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given
                ", compensate_blue=" + (s.compensate_blue ? "True" : "False") +
                ", blue_alpha=" + format_number(s.blue_alpha) + ", gamma=" + format_number(s.gamma) +
                ", sharpen_sigma_px=" + format_number(s.sharpen_sigma_px) +
+               ", stretch_range=" + (s.stretch_range ? "True" : "False") +
+               ", range_clip_percent=" + format_number(s.range_clip_percent) +
                ", sharpen_clip_percent=" + format_number(s.sharpen_clip_percent) +
                ", delta=" + format_number(s.delta) + ", levels=" + std::to_string(s.levels) + ")";
       });
@@ -365,7 +374,8 @@ it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given
         return array_of(out);
       },
       py::arg("image"), py::arg("settings") = ColourCorrectionSettings(), R"doc(
-The whole method: compensation, Gray-World, the two inputs, their weights and the multi-scale fusion.
+The whole method: compensation, Gray-World, the range normalisation, the two inputs, their weights
+and the multi-scale fusion.
 
 image: (height, width, 3) RGB, uint8, uint16 or float32 in [0, 1]. Returns an array of the same
 shape and dtype. Releases the GIL (threads may correct several images at once).
@@ -378,7 +388,8 @@ shape and dtype. Releases the GIL (threads may correct several images at once).
         py::arg("image"), py::arg("settings") = ColourCorrectionSettings(),
         "Stage 1: I_rc = I_r + alpha (mean_g - mean_r)(1 - I_r) I_g (and blue if asked); float32 out.");
   m.def("gray_world", [](const py::object& image) { return array_of(gray_world(unit_of(image, "image"))); },
-        py::arg("image"), "Stage 2: each channel scaled by grey mean / channel mean, clipped; float32 out.");
+        py::arg("image"), "Stage 2: Gray-World in linear light: each channel's sRGB-decoded values scaled by grey mean / "
+        "channel mean, clipped, encoded again; float32 out.");
   m.def("white_balance",
         [](const py::object& image, const ColourCorrectionSettings& s) {
           return array_of(white_balance(unit_of(image, "image"), s));
@@ -395,8 +406,17 @@ shape and dtype. Releases the GIL (threads may correct several images at once).
         },
         py::arg("image"), py::arg("sigma_px") = ColourCorrectionSettings().sharpen_sigma_px,
         py::arg("clip_percent") = ColourCorrectionSettings().sharpen_clip_percent,
-        "Second input: (I + N{I - G_sigma * I}) / 2, N the per-channel stretch to [0, 1] between "
-        "the clip_percent-th and (100 - clip_percent)-th percentiles.");
+        "Second input: (I + N{I - G_sigma * I}) / 2, N the stretch to [0, 1] of all channels at "
+        "once (normalize_range).");
+  m.def("normalize_range",
+        [](const py::object& image, double clip_percent, double max_gain) {
+          return array_of(normalize_range(unit_of(image, "image"), clip_percent, max_gain));
+        },
+        py::arg("image"), py::arg("clip_percent") = ColourCorrectionSettings().range_clip_percent,
+        py::arg("max_gain") = kMaxStretchGain,
+        "N{}: one shift and scale for all channels taking the clip_percent-th percentile of all "
+        "values to 0 and the (100 - clip_percent)-th to 1, gain at most max_gain (the room left "
+        "shared as it was; a constant image unchanged), clipped; float32 out.");
   m.def("weight_maps",
         [](const py::object& image) { return arrays_of(weight_maps(unit_of(image, "image"))); },
         py::arg("image"),

@@ -75,9 +75,33 @@ def test_gray_world_removes_a_known_cast():
     before = channel_means(img)
     assert before[1] / before[0] > 4.0  # strongly green: red attenuated to 15 %
     wb = colour.gray_world(img)
-    after = channel_means(wb)
-    np.testing.assert_allclose(after, before.mean() / 255.0, rtol=2e-3)  # clipping aside, exact
+    # Gray-World works in linear light: there the three channel means become the grey mean.
+    lin_before = channel_means(colour_numpy.srgb_to_linear(img / 255.0))
+    after = channel_means(colour_numpy.srgb_to_linear(wb.astype(np.float64)))
+    np.testing.assert_allclose(after, lin_before.mean(), rtol=2e-3)  # clipping aside, exact
     np.testing.assert_allclose(wb, colour_numpy.gray_world(img / 255.0), atol=2e-6)
+    # A cast that multiplies linear intensities, on a neutral scene, is removed pixel by pixel.
+    grey = np.repeat(scene()[..., :1], 3, axis=2)
+    cast = colour_numpy.linear_to_srgb(colour_numpy.srgb_to_linear(grey) * TRANSMITTANCE)
+    neutral = colour.gray_world(cast.astype(np.float32))
+    assert np.abs(neutral - neutral[..., 1:2]).max() < 1e-5
+
+
+def test_range_normalisation_removes_a_known_veil():
+    truth = scene().astype(np.float32)
+    lo, hi = truth.min(), truth.max()
+    veiled = (0.3 + 0.45 * (truth - lo) / (hi - lo)).astype(np.float32)  # blacks lifted, whites dimmed
+    np.testing.assert_allclose(colour.normalize_range(veiled, 0.0), (truth - lo) / (hi - lo), atol=2e-6)
+    for clip, gain in ((1.0, np.inf), (2.5, 4.0), (1.0, 1.5)):
+        np.testing.assert_allclose(colour.normalize_range(veiled, clip, gain),
+                                   colour_numpy.normalize_range(veiled.astype(np.float64), clip, gain),
+                                   atol=2e-6)
+    flat = np.full((5, 5, 3), 0.3, np.float32)
+    np.testing.assert_array_equal(colour.normalize_range(flat), flat)  # nothing to stretch
+    with pytest.raises(ValueError, match=r"^clip_percent = 50: must be in \[0, 50\)"):
+        colour.normalize_range(flat, 50.0)
+    with pytest.raises(ValueError, match=r"^settings.range_clip_percent = -1: must be in \[0, 50\)"):
+        colour.make_settings(range_clip_percent=-1)
 
 
 def test_laplacian_pyramid_reconstructs_its_input():
@@ -118,13 +142,22 @@ def test_correction_restores_the_colour_balance_of_a_synthetic_underwater_image(
     assert before[1] / before[0] > 4.0
     assert abs(after[1] / after[0] - 1) < 0.1 and abs(after[1] / after[2] - 1) < 0.1
     # The hue of the scene comes back: the chroma of the result correlates with the truth's far
-    # better than the cast image's does (the method does not remove the veiling light, so the
-    # colour difference to the truth is not the measure here).
+    # better than the cast image's does.
     def ab(x):
         return image_metrics.srgb_to_lab(x)[..., 1:].ravel()
     assert np.corrcoef(ab(out), ab(truth))[0, 1] > np.corrcoef(ab(img), ab(truth))[0, 1] + 0.1
     assert image_metrics.uciqe(out) > image_metrics.uciqe(img) + 1.0
     assert image_metrics.uiqm(out) > image_metrics.uiqm(img) + 0.3
+    # The veiling light goes with the range normalisation: the colours are nearer the truth's and
+    # the lightness spans what the truth's does, which the paper's pipeline without it does not.
+    def delta_e(x):
+        return float(image_metrics.ciede2000(image_metrics.srgb_to_lab(x),
+                                             image_metrics.srgb_to_lab(truth)).mean())
+    def span(x):
+        return np.ptp(np.percentile(image_metrics.srgb_to_lab(x)[..., 0], [1, 99]))
+    veiled = analysis.correct_colour(img, stretch_range=False)
+    assert delta_e(out) < delta_e(veiled) - 2.0, (delta_e(out), delta_e(veiled))
+    assert span(out) > 0.85 * span(truth) > span(veiled), (span(out), span(truth), span(veiled))
 
 
 def test_same_output_as_the_numpy_peer():
@@ -283,8 +316,8 @@ def test_cli_reports_bad_inputs(tmp_path, capsys):
 
 # ---- shared underwater images --------------------------------------------------------------------
 
-def test_real_images_are_balanced_and_gain_uiqm(shared_data):
-    raw_uiqm, out_uiqm = [], []
+def test_real_images_are_balanced_and_gain_uiqm_and_uciqe(shared_data):
+    raw_uiqm, out_uiqm, raw_uciqe, out_uciqe = [], [], [], []
     for name in ("30", "44", "47", "49"):
         raw = analysis.read_image(shared_data / "images" / "lsui_paired" / "raw" / f"{name}.jpg")
         out = analysis.correct_colour(raw)
@@ -293,9 +326,13 @@ def test_real_images_are_balanced_and_gain_uiqm(shared_data):
         assert m.max() / m.min() < 1.05, (name, m)             # grey-world after
         raw_uiqm.append(image_metrics.uiqm(raw))
         out_uiqm.append(image_metrics.uiqm(out))
-    # UIQM rises on average. (UCIQE does not: it rewards chroma spread, which a cast has plenty of;
-    # docs/colour_correction.md shows the table.)
+        raw_uciqe.append(image_metrics.uciqe(raw))
+        out_uciqe.append(image_metrics.uciqe(out))
+    # Both rise on average (docs/colour_correction.md shows the table): UIQM by its sharpness and
+    # contrast terms, UCIQE by the lightness contrast the range normalisation gives back, although
+    # the neutral result has less chroma than the cast.
     assert np.mean(out_uiqm) > np.mean(raw_uiqm) + 0.1, (raw_uiqm, out_uiqm)
+    assert np.mean(out_uciqe) > np.mean(raw_uciqe) + 3.0, (raw_uciqe, out_uciqe)
 
 
 def test_chart_is_located_in_air_and_under_water_and_the_correction_lowers_delta_e(shared_data):

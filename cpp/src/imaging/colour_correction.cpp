@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sys/stat.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -86,6 +87,9 @@ void ColourCorrectionSettings::validate() const {
   require_non_negative(blue_alpha, "settings.blue_alpha");
   require_positive(gamma, "settings.gamma");
   require_positive(sharpen_sigma_px, "settings.sharpen_sigma_px");
+  if (!(range_clip_percent >= 0.0 && range_clip_percent < 50.0))
+    throw InputError("settings.range_clip_percent", format_number(range_clip_percent),
+                     "must be in [0, 50)");
   if (!(sharpen_clip_percent >= 0.0 && sharpen_clip_percent < 50.0))
     throw InputError("settings.sharpen_clip_percent", format_number(sharpen_clip_percent),
                      "must be in [0, 50)");
@@ -157,15 +161,50 @@ cv::Mat compensate_channels(const cv::Mat& unit, const ColourCorrectionSettings&
   return out;
 }
 
+namespace {
+void check_float(const cv::Mat& m, const char* name) {
+  if (m.empty() || m.depth() != CV_32F)
+    throw InputError(name, m.empty() ? "empty" : depth_name(m.depth()), "expected a float32 image");
+}
+
+// `curve` everywhere, `line` where x <= knee (x already clipped to [0, 1]); vectorised by OpenCV.
+cv::Mat piecewise(const cv::Mat& x, double knee, const cv::Mat& line, const cv::Mat& curve) {
+  cv::Mat below;
+  cv::compare(x, knee, below, cv::CMP_LE);
+  cv::Mat out = curve.clone();
+  line.copyTo(out, below);
+  return out;
+}
+}  // namespace
+
+cv::Mat srgb_to_linear(const cv::Mat& unit) {
+  check_float(unit, "image");
+  cv::Mat x = unit.clone();
+  cv::patchNaNs(x, 0.0);
+  clip_unit(x);
+  cv::Mat curve;
+  cv::pow(affine(x, 1.0 / 1.055, 0.055 / 1.055), 2.4, curve);  // ((x + 0.055) / 1.055)^2.4
+  return piecewise(x, 0.04045, affine(x, 1.0 / 12.92, 0.0), curve);
+}
+
+cv::Mat linear_to_srgb(const cv::Mat& linear) {
+  check_float(linear, "image");
+  cv::Mat x = linear.clone();
+  cv::patchNaNs(x, 0.0);
+  clip_unit(x);
+  cv::Mat curve;
+  cv::pow(x, 1.0 / 2.4, curve);
+  return piecewise(x, 0.0031308, affine(x, 12.92, 0.0), affine(curve, 1.055, -0.055));
+}
+
 cv::Mat gray_world(const cv::Mat& unit) {
   check_unit(unit, "image");
-  const cv::Scalar mean = cv::mean(unit);
+  const cv::Mat linear = srgb_to_linear(unit);
+  const cv::Scalar mean = cv::mean(linear);
   const double grey = (mean[0] + mean[1] + mean[2]) / 3.0;
   cv::Scalar gain;
   for (int c = 0; c < 3; ++c) gain[c] = mean[c] > kMinChannelMean ? grey / mean[c] : 1.0;
-  cv::Mat out = scale_channels(unit, gain);
-  clip_unit(out);
-  return out;
+  return linear_to_srgb(scale_channels(linear, gain));
 }
 
 cv::Mat white_balance(const cv::Mat& unit, const ColourCorrectionSettings& settings) {
@@ -181,46 +220,58 @@ cv::Mat gamma_input(const cv::Mat& balanced, double gamma) {
 }
 
 namespace {
-// The k-th smallest value of a one-channel float32 image, k = floor(p / 100 · (n − 1)).
-double order_statistic(const cv::Mat& one, double percent) {
+// The k-th smallest of all the values of a float32 image (every channel), k = floor(p / 100 · (n − 1)).
+double order_statistic(const cv::Mat& m, double percent) {
   std::vector<float> v;
-  v.assign(one.begin<float>(), one.end<float>());
+  const cv::Mat flat = m.isContinuous() ? m.reshape(1, 1) : m.clone().reshape(1, 1);
+  v.assign(flat.begin<float>(), flat.end<float>());
   const size_t k = static_cast<size_t>(std::floor(percent / 100.0 * static_cast<double>(v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
+
+void check_clip_percent(double clip_percent) {
+  if (!(clip_percent >= 0.0 && clip_percent < 50.0))
+    throw InputError("clip_percent", format_number(clip_percent), "must be in [0, 50)");
+}
 }  // namespace
+
+cv::Mat normalize_range(const cv::Mat& image, double clip_percent, double max_gain) {
+  check_float(image, "image");
+  check_clip_percent(clip_percent);
+  if (!(max_gain > 0.0)) throw InputError("max_gain", format_number(max_gain), "must be > 0");
+  double lo = 0.0, hi = 0.0;
+  if (clip_percent > 0.0) {
+    lo = order_statistic(image, clip_percent);
+    hi = order_statistic(image, 100.0 - clip_percent);
+  } else {
+    cv::minMaxLoc(image.reshape(1), &lo, &hi);
+  }
+  const double range = hi - lo;
+  cv::Mat out;
+  if (!(range > 0.0)) {  // constant (to the percentiles): nothing to stretch
+    out = image.clone();
+  } else if (range * max_gain >= 1.0) {
+    out = affine(image, 1.0 / range, -lo / range);
+  } else {
+    // Gain max_gain; the room 1 − max_gain·range is shared as it was, lo below and 1 − hi above.
+    const double offset = range < 1.0 ? lo * (1.0 - max_gain * range) / (1.0 - range) : 0.0;
+    out = affine(image, max_gain, offset - max_gain * lo);
+  }
+  clip_unit(out);
+  return out;
+}
 
 cv::Mat sharpened_input(const cv::Mat& balanced, double sigma_px, double clip_percent) {
   check_unit(balanced, "image");
   require_positive(sigma_px, "sigma_px");
-  if (!(clip_percent >= 0.0 && clip_percent < 50.0))
-    throw InputError("clip_percent", format_number(clip_percent), "must be in [0, 50)");
+  check_clip_percent(clip_percent);
   cv::Mat blurred;
   cv::GaussianBlur(balanced, blurred, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REFLECT_101);
   cv::Mat diff;
   cv::subtract(balanced, blurred, diff);
-  std::vector<cv::Mat> detail;
-  cv::split(diff, detail);
-  for (cv::Mat& d : detail) {
-    double lo = 0.0, hi = 0.0;
-    if (clip_percent > 0.0) {
-      lo = order_statistic(d, clip_percent);
-      hi = order_statistic(d, 100.0 - clip_percent);
-    } else {
-      cv::minMaxLoc(d, &lo, &hi);
-    }
-    if (hi > lo) {
-      d = affine(d, 1.0 / (hi - lo), -lo / (hi - lo));
-      clip_unit(d);
-    } else {
-      d.setTo(0.0);
-    }
-  }
-  cv::Mat stretched;
-  cv::merge(detail, stretched);
   cv::Mat out;
-  cv::addWeighted(balanced, 0.5, stretched, 0.5, 0.0, out);
+  cv::addWeighted(balanced, 0.5, normalize_range(diff, clip_percent), 0.5, 0.0, out);
   return out;
 }
 
@@ -376,7 +427,10 @@ cv::Mat correct_colour(const cv::Mat& image, const ColourCorrectionSettings& set
   settings.validate();
   check_rgb_image(image, "image");
   const cv::Mat unit = to_unit_float(image);
-  const cv::Mat balanced = white_balance(unit, settings);
+  const cv::Mat balanced = settings.stretch_range
+                               ? normalize_range(white_balance(unit, settings), settings.range_clip_percent,
+                                                 kMaxStretchGain)
+                               : white_balance(unit, settings);
   const std::vector<cv::Mat> inputs{gamma_input(balanced, settings.gamma),
                                     sharpened_input(balanced, settings.sharpen_sigma_px,
                                                     settings.sharpen_clip_percent)};

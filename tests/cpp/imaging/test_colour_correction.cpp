@@ -28,6 +28,21 @@ cv::Mat cast_scene(int rows, int cols, cv::Vec3f t, unsigned seed = 7) {
   return img;
 }
 
+// Each channel c of `m` multiplied by t[c].
+cv::Mat scale_cast(const cv::Mat& m, cv::Vec3f t) {
+  cv::Mat out = m.clone();
+  out.forEach<cv::Vec3f>([&](cv::Vec3f& p, const int*) {
+    for (int c = 0; c < 3; ++c) p[c] *= t[c];
+  });
+  return out;
+}
+
+cv::Mat affine_of(const cv::Mat& m, double a, double b) {
+  cv::Mat out;
+  m.convertTo(out, CV_32F, a, b);
+  return out;
+}
+
 double max_abs_diff(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat d;
   cv::absdiff(a, b, d);
@@ -36,13 +51,66 @@ double max_abs_diff(const cv::Mat& a, const cv::Mat& b) {
   return hi;
 }
 
+TEST(ColourCorrection, SrgbCodingRoundTripsAndHasTheStandardsValues) {
+  cv::Mat ramp(1, 256, CV_32FC3);
+  for (int i = 0; i < 256; ++i) ramp.at<cv::Vec3f>(0, i) = cv::Vec3f::all(static_cast<float>(i / 255.0));
+  EXPECT_LE(max_abs_diff(linear_to_srgb(srgb_to_linear(ramp)), ramp), 2e-6);
+  const cv::Mat lin = srgb_to_linear(ramp);
+  // IEC 61966-2-1: 0.5 encoded is 0.214041 linear; the linear segment below 0.04045 is x / 12.92.
+  EXPECT_NEAR(lin.at<cv::Vec3f>(0, 128)[0], std::pow((128 / 255.0 + 0.055) / 1.055, 2.4), 1e-6);
+  EXPECT_NEAR(srgb_to_linear(cv::Mat(1, 1, CV_32FC3, cv::Scalar::all(0.5))).at<cv::Vec3f>(0, 0)[1], 0.214041, 1e-6);
+  EXPECT_NEAR(lin.at<cv::Vec3f>(0, 10)[2], 10 / 255.0 / 12.92, 1e-8);
+}
+
 TEST(ColourCorrection, GrayWorldRemovesAKnownCast) {
-  const cv::Mat img = cast_scene(64, 48, {0.3f, 0.9f, 0.7f});
-  const cv::Scalar before = channel_means(img);
-  EXPECT_NEAR(before[0] / before[1], 0.3 / 0.9, 0.01);
-  const cv::Scalar after = channel_means(gray_world(img));
-  const double grey = (before[0] + before[1] + before[2]) / 3.0;
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], grey, 1e-5) << "channel " << c;
+  // The water multiplies each channel's linear intensity by t_c: seen through it, a grey-world
+  // scene of neutral greys is srgb(t_c · lin(base)). Gray-World in linear light must give every
+  // pixel back as a neutral grey (r = g = b), with the three linear means equal.
+  const cv::Mat grey = cast_scene(64, 48, {1.0f, 1.0f, 1.0f});
+  const cv::Mat img = linear_to_srgb(scale_cast(srgb_to_linear(grey), {0.3f, 0.9f, 0.7f}));
+  const cv::Scalar before = channel_means(srgb_to_linear(img));
+  EXPECT_NEAR(before[0] / before[1], 0.3 / 0.9, 1e-6);
+  const cv::Mat wb = gray_world(img);
+  const cv::Scalar after = channel_means(srgb_to_linear(wb));
+  const double mean_grey = (before[0] + before[1] + before[2]) / 3.0;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], mean_grey, 1e-5) << "channel " << c;
+  std::vector<cv::Mat> ch;
+  cv::split(wb, ch);
+  EXPECT_LE(max_abs_diff(ch[0], ch[1]), 2e-6);  // neutral, pixel by pixel
+  EXPECT_LE(max_abs_diff(ch[1], ch[2]), 2e-6);
+  // Gains on the encoded values instead leave a cast: the pixels are not neutral.
+  const cv::Scalar enc = channel_means(img);
+  std::vector<cv::Mat> e;
+  cv::split(img, e);
+  cv::Mat r_enc = e[0] * ((enc[0] + enc[1] + enc[2]) / 3.0 / enc[0]);
+  cv::Mat g_enc = e[1] * ((enc[0] + enc[1] + enc[2]) / 3.0 / enc[1]);
+  EXPECT_GT(max_abs_diff(r_enc, g_enc), 0.01);
+}
+
+TEST(ColourCorrection, NormalizeRangeRemovesAKnownVeilWithOneShiftAndScale) {
+  // I = 0.45 J + 0.3 (a veil lifting the blacks, dimming the whites) with J spanning [0, 1]:
+  // the min-max normalisation gives J back; one shift and scale for all channels, so a channel
+  // that spans less than the others keeps its smaller span.
+  cv::Mat j(10, 20, CV_32FC3);
+  for (int y = 0; y < j.rows; ++y)
+    for (int x = 0; x < j.cols; ++x) {
+      const float v = static_cast<float>(x) / (j.cols - 1);
+      j.at<cv::Vec3f>(y, x) = cv::Vec3f(v, 0.25f + 0.5f * v, 1.0f - v);
+    }
+  const cv::Mat veiled = affine_of(j, 0.45, 0.3);
+  EXPECT_LE(max_abs_diff(normalize_range(veiled, 0.0), j), 1e-6);
+  // A constant image comes back as it is; a nearly flat one is stretched by kMaxStretchGain at
+  // most, the room left shared as it was below and above (here 0.4 below, 0.5 above).
+  const cv::Mat flat(4, 4, CV_32FC3, cv::Scalar::all(0.3));
+  EXPECT_LE(max_abs_diff(normalize_range(flat, 1.0, kMaxStretchGain), flat), 0.0);
+  cv::Mat narrow = affine_of(j, 0.1, 0.4);  // [0.4, 0.5]
+  const cv::Mat n = normalize_range(narrow, 0.0, kMaxStretchGain);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(n.reshape(1), &lo, &hi);
+  EXPECT_NEAR(hi - lo, kMaxStretchGain * 0.1, 1e-6);
+  EXPECT_NEAR(lo / (1.0 - hi), 0.4 / 0.5, 1e-5);
+  EXPECT_THROW(normalize_range(flat, 50.0), InputError);
+  EXPECT_THROW(normalize_range(flat, 1.0, 0.0), InputError);
 }
 
 TEST(ColourCorrection, RedCompensationFollowsTheEquationPixelByPixel) {
@@ -111,6 +179,18 @@ TEST(ColourCorrection, SharpenedInputStretchesTheDetail) {
   cv::compare(s.reshape(1), hi.reshape(1) + 1e-6, above, cv::CMP_GT);
   EXPECT_EQ(cv::countNonZero(below), 0);
   EXPECT_EQ(cv::countNonZero(above), 0);
+  // N{} stretches all channels at once: the detail spans exactly [0, 1] over the three channels
+  // together, while red, whose texture has 0.5 / 0.9 of green's contrast here, spans about that
+  // much of it (a per-channel stretch would give it all of [0, 1], and a tint).
+  const cv::Mat detail = affine_of(sharpened_input(img, 2.0, 0.0), 2.0, 0.0) - img;
+  double dlo = 0, dhi = 0;
+  cv::minMaxLoc(detail.reshape(1), &dlo, &dhi);
+  EXPECT_NEAR(dlo, 0.0, 1e-6);
+  EXPECT_NEAR(dhi, 1.0, 1e-6);
+  std::vector<cv::Mat> dch;
+  cv::split(detail, dch);
+  cv::minMaxLoc(dch[0], &dlo, &dhi);
+  EXPECT_NEAR(dhi - dlo, 0.5 / 0.9, 0.02);
   // A constant image has no detail: N = 0, so I₂ = I / 2.
   const cv::Mat flat(8, 8, CV_32FC3, cv::Scalar(0.4, 0.4, 0.4));
   EXPECT_LE(max_abs_diff(sharpened_input(flat, 2.0), flat * 0.5), 1e-7);

@@ -5,11 +5,12 @@ from __future__ import annotations
 import collections.abc
 import numpy
 import typing
-__all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
+__all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalize_range', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
 class ColourCorrectionSettings:
     """
     Settings of correct_colour() (Ancuti et al., IEEE TIP 27(1), 2018), with the paper's defaults where
-    it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given in the paper.
+    it gives them (alpha = 1, delta = 0.1); gamma, sharpen_sigma_px, the clip percentages and the range
+    normalisation (stretch_range) are not in the paper.
     """
     def __init__(self) -> None:
         ...
@@ -60,6 +61,14 @@ class ColourCorrectionSettings:
     def levels(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def range_clip_percent(self) -> float:
+        """
+        % of the channel values saturated at each end by the range normalisation, [0, 50) (0: min-max).
+        """
+    @range_clip_percent.setter
+    def range_clip_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def red_alpha(self) -> float:
         """
         alpha of the red compensation from green (paper Eq. 4: 1), >= 0.
@@ -70,7 +79,7 @@ class ColourCorrectionSettings:
     @property
     def sharpen_clip_percent(self) -> float:
         """
-        % of pixels saturated at each end by the stretch of the unsharp mask, [0, 50) (0: min-max).
+        % of the channel values saturated at each end by the stretch of the unsharp mask, [0, 50) (0: min-max).
         """
     @sharpen_clip_percent.setter
     def sharpen_clip_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -82,6 +91,14 @@ class ColourCorrectionSettings:
         """
     @sharpen_sigma_px.setter
     def sharpen_sigma_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stretch_range(self) -> bool:
+        """
+        Normalise the balanced image's range with N{} before the two inputs (not in the paper; without it the results keep the water's veil, grey and flat).
+        """
+    @stretch_range.setter
+    def stretch_range(self, arg0: bool) -> None:
         ...
 class PairModel:
     """
@@ -287,7 +304,8 @@ def compensate_channels(image: typing.Any, settings: ColourCorrectionSettings = 
     """
 def correct_colour(image: typing.Any, settings: ColourCorrectionSettings = ...) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """
-    The whole method: compensation, Gray-World, the two inputs, their weights and the multi-scale fusion.
+    The whole method: compensation, Gray-World, the range normalisation, the two inputs, their weights
+    and the multi-scale fusion.
     
     image: (height, width, 3) RGB, uint8, uint16 or float32 in [0, 1]. Returns an array of the same
     shape and dtype. Releases the GIL (threads may correct several images at once).
@@ -310,11 +328,15 @@ def gaussian_pyramid(image: typing.Any, levels: typing.SupportsInt | typing.Supp
     """
 def gray_world(image: typing.Any) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """
-    Stage 2: each channel scaled by grey mean / channel mean, clipped; float32 out.
+    Stage 2: Gray-World in linear light: each channel's sRGB-decoded values scaled by grey mean / channel mean, clipped, encoded again; float32 out.
     """
 def laplacian_pyramid(image: typing.Any, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
     """
     Laplacian pyramid (float32 levels, finest first; the last is the coarsest Gaussian level).
+    """
+def normalize_range(image: typing.Any, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_gain: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+    """
+    N{}: one shift and scale for all channels taking the clip_percent-th percentile of all values to 0 and the (100 - clip_percent)-th to 1, gain at most max_gain (the room left shared as it was; a constant image unchanged), clipped; float32 out.
     """
 def normalized_weights(weights: collections.abc.Sequence[typing.Any], delta: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> list:
     """
@@ -338,7 +360,7 @@ def register_pair(frame_i: typing.Any, frame_j: typing.Any, settings: MosaicSett
     """
 def sharpened_input(image: typing.Any, sigma_px: typing.SupportsFloat | typing.SupportsIndex = 5.0, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
     """
-    Second input: (I + N{I - G_sigma * I}) / 2, N the per-channel stretch to [0, 1] between the clip_percent-th and (100 - clip_percent)-th percentiles.
+    Second input: (I + N{I - G_sigma * I}) / 2, N the stretch to [0, 1] of all channels at once (normalize_range).
     """
 def weight_maps(image: typing.Any) -> list:
     """
