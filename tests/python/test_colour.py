@@ -293,6 +293,13 @@ def test_cli_corrects_files_and_folders_with_a_contact_sheet(tmp_path, capsys):
     assert sheet.shape == (4 * (60 + 4) + 4, 2 * 60 + 3 * 4, 3)  # 4 rows of the largest (60 px) + gaps
     means = channel_means(analysis.read_image(out / "img0.png"))
     assert abs(means[1] / means[0] - 1) < 0.15
+    # The paper's pipeline as printed, without the range normalisation, by its flag.
+    plain = tmp_path / "plain"
+    assert main(["color-correct", str(src / "img0.png"), "--out", str(plain), "--no-sheet",
+                 "--no-stretch-range"]) == 0
+    want = analysis.correct_colour(analysis.read_image(src / "img0.png"), stretch_range=False)
+    np.testing.assert_array_equal(analysis.read_image(plain / "img0.png"), want)
+    assert np.abs(want.astype(int) - analysis.read_image(out / "img0.png")).max() > 10
 
 
 def test_cli_reports_bad_inputs(tmp_path, capsys):
@@ -312,6 +319,9 @@ def test_cli_reports_bad_inputs(tmp_path, capsys):
     assert main(["color-correct", str(mixed / "good.png"), "--out", str(tmp_path / "o3"),
                  "--gamma", "0"]) == 1
     assert "settings.gamma = 0: must be finite and > 0" in capsys.readouterr().err
+    assert main(["color-correct", str(mixed / "good.png"), "--out", str(tmp_path / "o4"),
+                 "--range-clip", "60"]) == 1
+    assert "settings.range_clip_percent = 60: must be in [0, 50)" in capsys.readouterr().err
 
 
 # ---- shared underwater images --------------------------------------------------------------------
