@@ -6,11 +6,12 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
+__all__: list[str] = ['ColourCorrectionSettings', 'MosaicSettings', 'PairModel', 'build_mosaic', 'clahe_lightness', 'collapse_pyramid', 'compensate_channels', 'correct_colour', 'fuse', 'fusion_weight', 'gamma_input', 'gaussian_pyramid', 'gray_world', 'laplacian_pyramid', 'normalize_range', 'normalized_weights', 'pyramid_levels', 'read_image', 'register_pair', 'sharpened_input', 'weight_maps', 'white_balance', 'write_image']
 class ColourCorrectionSettings:
     """
     Settings of correct_colour() (Ancuti et al., IEEE TIP 27(1), 2018), with the paper's defaults where
-    it gives them (alpha = 1, delta = 0.1); gamma and sharpen_sigma_px are not given in the paper.
+    it gives them (alpha = 1, delta = 0.1); gamma, sharpen_sigma_px, the clip percentages and the range
+    normalisation (stretch_range) are not in the paper.
     """
     def __init__(self) -> None:
         ...
@@ -61,6 +62,14 @@ class ColourCorrectionSettings:
     def levels(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def range_clip_percent(self) -> float:
+        """
+        % of the channel values saturated at each end by the range normalisation, [0, 50) (0: min-max).
+        """
+    @range_clip_percent.setter
+    def range_clip_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def red_alpha(self) -> float:
         """
         alpha of the red compensation from green (paper Eq. 4: 1), >= 0.
@@ -71,7 +80,7 @@ class ColourCorrectionSettings:
     @property
     def sharpen_clip_percent(self) -> float:
         """
-        % of pixels saturated at each end by the stretch of the unsharp mask, [0, 50) (0: min-max).
+        % of the channel values saturated at each end by the stretch of the unsharp mask, [0, 50) (0: min-max).
         """
     @sharpen_clip_percent.setter
     def sharpen_clip_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -83,6 +92,14 @@ class ColourCorrectionSettings:
         """
     @sharpen_sigma_px.setter
     def sharpen_sigma_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stretch_range(self) -> bool:
+        """
+        Normalise the balanced image's range with N{} before the two inputs (not in the paper; without it the results keep the water's veil, grey and flat).
+        """
+    @stretch_range.setter
+    def stretch_range(self, arg0: bool) -> None:
         ...
 class PairModel:
     """
@@ -288,7 +305,8 @@ def compensate_channels(image: numpy.typing.ArrayLike, settings: ColourCorrectio
     """
 def correct_colour(image: numpy.typing.ArrayLike, settings: ColourCorrectionSettings = ...) -> numpy.typing.NDArray[typing.Any]:
     """
-    The whole method: compensation, Gray-World, the two inputs, their weights and the multi-scale fusion.
+    The whole method: compensation, Gray-World, the range normalisation, the two inputs, their weights
+    and the multi-scale fusion.
     
     image: (height, width, 3) RGB, uint8, uint16 or float32 in [0, 1]. Returns an array of the same
     shape and dtype. Releases the GIL (threads may correct several images at once).
@@ -311,11 +329,15 @@ def gaussian_pyramid(image: numpy.typing.ArrayLike, levels: typing.SupportsInt |
     """
 def gray_world(image: numpy.typing.ArrayLike) -> numpy.typing.NDArray[typing.Any]:
     """
-    Stage 2: each channel scaled by grey mean / channel mean, clipped; float32 out.
+    Stage 2: Gray-World in linear light: each channel's sRGB-decoded values scaled by grey mean / channel mean, clipped, encoded again; float32 out.
     """
 def laplacian_pyramid(image: numpy.typing.ArrayLike, levels: typing.SupportsInt | typing.SupportsIndex) -> list:
     """
     Laplacian pyramid (float32 levels, finest first; the last is the coarsest Gaussian level).
+    """
+def normalize_range(image: typing.Any, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_gain: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+    """
+    N{}: one shift and scale for all channels taking the clip_percent-th percentile of all values to 0 and the (100 - clip_percent)-th to 1, gain at most max_gain (the room left shared as it was; a constant image unchanged), clipped; float32 out.
     """
 def normalized_weights(weights: collections.abc.Sequence[typing.Any], delta: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> list:
     """
@@ -339,7 +361,7 @@ def register_pair(frame_i: numpy.typing.ArrayLike, frame_j: numpy.typing.ArrayLi
     """
 def sharpened_input(image: numpy.typing.ArrayLike, sigma_px: typing.SupportsFloat | typing.SupportsIndex = 5.0, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> numpy.typing.NDArray[typing.Any]:
     """
-    Second input: (I + N{I - G_sigma * I}) / 2, N the per-channel stretch to [0, 1] between the clip_percent-th and (100 - clip_percent)-th percentiles.
+    Second input: (I + N{I - G_sigma * I}) / 2, N the stretch to [0, 1] of all channels at once (normalize_range).
     """
 def weight_maps(image: numpy.typing.ArrayLike) -> list:
     """
