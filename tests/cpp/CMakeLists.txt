@@ -3,6 +3,13 @@ include(GoogleTest)
 
 file(GLOB_RECURSE MVP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
+# The tests of an optional tool library (Ceres, Ipopt, OpenCV: left out of a vehicle or cross build)
+# are built only with that library.
+foreach(part calibration tuning reference imaging)
+  if(NOT TARGET mvp_${part})
+    list(FILTER MVP_TEST_SOURCES EXCLUDE REGEX "/${part}/test_[^/]*\\.cpp$")
+  endif()
+endforeach()
 file(GLOB MVP_TEST_SUPPORT CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
 add_executable(mvp_tests ${MVP_TEST_SOURCES} ${MVP_TEST_SUPPORT})
 # The vehicle core's private headers (cpp/src) too: its JSON parser is tested on its own.
