@@ -152,6 +152,22 @@ class Tuning:
             out = {"config": self.result.initial_eval, **out}
         return out
 
+    def itae_ratios(self, which: str = "tuned", against: str = "config") -> dict:
+        """Per stepped DOF: the largest ratio over the models (nominal and corners) of ``which``'s
+        step ITAE to ``against``'s (``tune`` keeps tuned / config <= ``options.itae_ratio`` on every
+        model); empty when ``against`` was not evaluated (no config gains)."""
+        ev = self.evaluations()
+        if which not in ev or against not in ev:
+            return {}
+        ref = {f.name: f.itae for f in ev[against].runs if not f.disturbance}
+        out: dict = {}
+        for f in ev[which].runs:
+            r = ref.get(f.name)
+            if f.disturbance or r is None or not r > 0:
+                continue
+            out[f.dof] = max(out.get(f.dof, 0.0), f.itae / r)
+        return {d: out[d] for d in self.dofs if d in out}
+
     def table(self) -> list:
         """Per DOF: the config's, SIMC's and the tuned p, i, d and the nominal step's ITAE (s^2)."""
         ev = self.evaluations()
@@ -185,7 +201,7 @@ class Tuning:
             "vehicle": self.vehicle.name, "mode": self.mode, "dofs": self.dofs,
             "algorithm": r.algorithm, "termination": r.termination, "start": r.start,
             "evaluations": r.evaluations, "full_evaluations": r.full_evaluations,
-            "simulations": r.simulations, "seconds": round(r.seconds, 3),
+            "simulations": r.simulations, "reused": r.reused, "seconds": round(r.seconds, 3),
             "steps": [{"dof": s.dof, "step": s.step, "settle_s": s.settle_s,
                        "overshoot_percent": s.overshoot_percent, "sse": s.sse} for s in r.steps],
             "spread": {"inertia": list(self.options.spread_inertia),
@@ -194,6 +210,8 @@ class Tuning:
             "current_ned_m_s": list(self.options.current_ned_m_s),
             "gains": self.table(),
             "figures": {k: figures(e) for k, e in self.evaluations().items()},
+            "itae_ratio_bound": float(self.options.itae_ratio),
+            "itae_ratio_worst": self.itae_ratios(),
             "history": list(r.history),
         }
 

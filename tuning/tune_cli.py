@@ -40,8 +40,9 @@ def _tune_checked(args: argparse.Namespace) -> int:
     defaults = at.TuningOptions()
     args.dof_evaluations = defaults.dof_evaluations if args.dof_evaluations is None else args.dof_evaluations
     args.max_evaluations = defaults.max_evaluations if args.max_evaluations is None else args.max_evaluations
+    args.itae_ratio = defaults.itae_ratio if args.itae_ratio is None else args.itae_ratio
     fields = {"max_evaluations": args.max_evaluations, "dof_evaluations": args.dof_evaluations,
-              "threads": args.threads,
+              "threads": args.threads, "itae_ratio": args.itae_ratio,
               "corners": not args.no_corners, "algorithm": getattr(at.TuningAlgorithm, args.algorithm)}
     options = at.make_options(vehicle, args.mode, settle_s=args.settle_s, spread=spread, **fields)
     bar = None
@@ -70,7 +71,7 @@ def _tune_checked(args: argparse.Namespace) -> int:
     models = "the model and its 4 corners" if options.corners else "the model"
     print(f"{vehicle.name} / {args.mode} ({', '.join(t.dofs)}): tuned in {figure(r.seconds, 's')}, "
           f"{r.evaluations} closed-loop evaluations ({r.full_evaluations} on every scenario, "
-          f"{r.simulations} runs; {r.algorithm}, "
+          f"{r.simulations} runs flown, {r.reused} reused; {r.algorithm}, "
           f"start {r.start}, {r.termination})")
     print(f"  bounds on {models}: tuned {'met' if t.tuned_eval.met else 'NOT met'}"
           + "".join(f"; {k} {'met' if e.met else 'not met'}" for k, e in ev.items() if k != "tuned"))
@@ -81,8 +82,9 @@ def _tune_checked(args: argparse.Namespace) -> int:
                          f"tuned gains meet the bounds, ITAE {figure(100 * (itae['tuned'] / itae[ref] - 1), '%')} vs {ref}",
                          "tuned gains miss a bound" if not t.tuned_eval.met else f"no better than {ref}",
                          "loosen --settle-s or check the model"))
+    ratios = t.itae_ratios()
     print(f"  {'DOF':<6} {'config p/i/d':>24} {'SIMC p/i/d':>24} {'tuned p/i/d':>24}   worst over models: "
-          "overshoot, settling, sse")
+          "overshoot, settling, sse" + (", ITAE tuned/config" if ratios else ""))
     for k, d in enumerate(t.dofs):
         def pid(g):
             return "/".join(figure(x, digits=3) for x in g[k])
@@ -90,7 +92,8 @@ def _tune_checked(args: argparse.Namespace) -> int:
         print(f"  {d:<6} {pid(t.config):>24} {pid(t.simc):>24} {pid(t.tuned):>24}   "
               f"{figure(w['overshoot_percent'], '%')}, "
               f"{'never' if math.isnan(w['settling_time_s']) else figure(w['settling_time_s'], 's')}, "
-              f"{figure(w['steady_state_error'], _UNITS[d])}")
+              f"{figure(w['steady_state_error'], _UNITS[d])}"
+              + (f", {ratios[d]:.2f}" if d in ratios else ""))
     if not args.no_write:
         target = args.out or args.vehicle
         if args.out:
@@ -151,6 +154,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--max-evaluations", type=int,
                    help="stage 2: evaluations of every gain together on every scenario (30; 0: none)")
     p.add_argument("--threads", type=int, default=2, help="scenario threads (2)")
+    p.add_argument("--itae-ratio", type=float,
+                   help="per DOF and model: the tuned ITAE at most this times the config gains' "
+                   "(1.1; 0: no such constraint)")
     p.add_argument("--algorithm", choices=("cobyla", "auglag_bobyqa"), default="cobyla",
                    help="NLopt algorithm (cobyla: constraints taken directly)")
     p.add_argument("--no-corners", action="store_true", help="tune on the nominal model only")

@@ -146,6 +146,8 @@ half-widths of the robustness corners per velocity DOF u v w p q r, arrays of sh
                       o.spread.quadratic_damping = py_args::vector<6>(v, "spread_quadratic_damping");
                     })
       .def_readwrite("effort_weight", &TuningOptions::effort_weight)
+      .def_readwrite("itae_ratio", &TuningOptions::itae_ratio,
+                     "Per step and model, ITAE <= itae_ratio x the config gains' (tune_mode; 0: no such constraint).")
       .def_readwrite("control_rate_Hz", &TuningOptions::control_rate_Hz)
       .def_readwrite("physics_rate_Hz", &TuningOptions::physics_rate_Hz)
       .def_readwrite("thruster_time_constant_s", &TuningOptions::thruster_time_constant_s)
@@ -182,7 +184,8 @@ max_thrust_N; corner 0 nominal, 1..4 M+D-, M-D+, M+D+, M-D-.
 
   py::class_<TuningEvaluation>(m, "TuningEvaluation", R"doc(
 Judgement of a set of gains: objective (mean over the models of sum ITAE + effort_weight effort),
-constraints (figure / bound - 1 per step: overshoot, settling, sse; then held), max_violation, met,
+constraints (figure / bound - 1 per step: overshoot, settling, sse; then held; then per step ITAE /
+(itae_ratio x the reference's) - 1, -1 without a reference), max_violation, met (the bounds),
 runs (list[ScenarioFigures]), itae_nominal (per mode DOF, s^2; nan: not stepped).
 )doc")
       .def_readonly("objective", &TuningEvaluation::objective)
@@ -195,7 +198,8 @@ runs (list[ScenarioFigures]), itae_nominal (per mode DOF, s^2; nan: not stepped)
   py::class_<TuningResult>(m, "TuningResult", R"doc(
 What tune_mode() found: initial (config), simc and tuned ControlMode with their evaluations;
 evaluations (objective evaluations; stage 1's fly one DOF's step and the disturbance),
-full_evaluations (of which on every scenario), simulations (runs in all), seconds (wall), algorithm,
+full_evaluations (of which on every scenario), simulations (runs flown), reused (runs taken from
+those flown already: each (gains, model, run) is flown once), seconds (wall), algorithm,
 termination, start ("config" or "simc"), history (objective per evaluation).
 )doc")
       .def_readonly("mode", &TuningResult::mode)
@@ -211,6 +215,7 @@ termination, start ("config" or "simc"), history (objective per evaluation).
       .def_readonly("evaluations", &TuningResult::evaluations)
       .def_readonly("full_evaluations", &TuningResult::full_evaluations)
       .def_readonly("simulations", &TuningResult::simulations)
+      .def_readonly("reused", &TuningResult::reused)
       .def_readonly("seconds", &TuningResult::seconds)
       .def_readonly("algorithm", &TuningResult::algorithm)
       .def_readonly("termination", &TuningResult::termination)

@@ -54,6 +54,12 @@ def test_tuned_gains_meet_the_bounds_on_the_model_and_its_corners(tuned_velocity
     assert t.result.start == "config"
     assert t.tuned_eval.objective <= t.result.initial_eval.objective * 1.001
     assert _itae(t.tuned_eval) < _itae(t.result.initial_eval)
+    # No DOF worse than 1.1x the config's ITAE on any model (the constraint; the written gains are
+    # rounded to 4 digits, hence the hair of slack).
+    ratios = t.itae_ratios()
+    assert list(ratios) == t.dofs and max(ratios.values()) <= 1.1 * 1.001, ratios
+    # Each (gains, model, run) flown once: the stages' starts and the judgements are reused.
+    assert t.result.reused >= 2 * 35
     # Stage 1: per DOF (2 starts + <= 8) on its step and the current, 5 models; stage 2 on all 35 runs.
     assert t.result.evaluations >= 6 * 3 and t.result.full_evaluations >= 4
     assert t.result.simulations > 35 * t.result.full_evaluations
@@ -134,6 +140,7 @@ def test_cli_tune_writes_gains_and_the_report(tmp_path: Path, capsys) -> None:
     s = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert s["mode"] == "velocity" and s["evaluations"] >= 3 and s["figures"]["tuned"]["met"] in (True, False)
     assert set(s["figures"]) == {"config", "simc", "tuned"}
+    assert s["itae_ratio_bound"] == 1.1 and set(s["itae_ratio_worst"]) == {"roll", "pitch", "u", "v", "w", "r"}
     assert (tmp_path / "r" / "steps_velocity.png").stat().st_size > 10_000
     assert "| u |" in (tmp_path / "r" / "gains.md").read_text()
 

@@ -4,8 +4,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -218,8 +221,28 @@ Vehicle with_gains(const Vehicle& vehicle, const ControlMode& gains) {
   return v;
 }
 
+// The runs flown, by (model, run, the bits of every gain fly() reads): the searches come back to gains
+// they have flown (a stage's start, the judgement after a stage), and stage 1's disturbance run
+// with the gains the previous DOF's stage ended on.
+struct TuningObjective::Memo {
+  using Key = std::vector<std::uint64_t>;
+  std::mutex mutex;
+  std::map<Key, ScenarioFigures> runs;
+  long flown = 0, reused = 0;
+};
+
+namespace {
+
+std::uint64_t bits(double x) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+}  // namespace
+
 TuningObjective::TuningObjective(const Vehicle& vehicle, TuningOptions options)
-    : vehicle_(vehicle), options_(std::move(options)) {
+    : vehicle_(vehicle), options_(std::move(options)), memo_(std::make_shared<Memo>()) {
   mode_ = find_mode_or_throw(vehicle_, options_.mode);
   mode_index_ = mode_index_of(vehicle_, options_.mode);
   if (options_.steps.empty()) options_.steps = default_tuning_steps(vehicle_, options_.mode, options_.settle_s);
@@ -238,8 +261,9 @@ TuningObjective::TuningObjective(const Vehicle& vehicle, TuningOptions options)
       throw InputError(p + ".duration_s", format_number(s.duration_s), "must be >= 0 s (0: automatic)");
   }
   check_positive(options_.control_rate_Hz, "control_rate_Hz", "must be > 0 Hz and finite");
-  if (!(options_.physics_rate_Hz >= 200.0) || !std::isfinite(options_.physics_rate_Hz))
-    throw InputError("physics_rate_Hz", format_number(options_.physics_rate_Hz), "must be >= 200 Hz");
+  if (!(options_.physics_rate_Hz >= options_.control_rate_Hz) || !std::isfinite(options_.physics_rate_Hz))
+    throw InputError("physics_rate_Hz", format_number(options_.physics_rate_Hz),
+                     "must be >= the control rate (" + format_number(options_.control_rate_Hz) + " Hz) and finite");
   if (options_.threads < 1)
     throw InputError("threads", std::to_string(options_.threads), "must be >= 1");
   if (options_.max_evaluations < 0)
@@ -252,9 +276,45 @@ TuningObjective::TuningObjective(const Vehicle& vehicle, TuningOptions options)
   if (!(options_.gain_floor < 1.0)) throw InputError("gain_floor", format_number(options_.gain_floor), "must be < 1");
   if (!(options_.effort_weight >= 0.0))
     throw InputError("effort_weight", format_number(options_.effort_weight), "must be >= 0");
+  if (!(options_.itae_ratio >= 0.0) || !std::isfinite(options_.itae_ratio))
+    throw InputError("itae_ratio", format_number(options_.itae_ratio), "must be >= 0 and finite (0: no ITAE constraint)");
   const int n_models = options_.corners ? 5 : 1;
   const DofSet vel = velocity_set(mode_);
   for (int c = 0; c < n_models; ++c) models_.push_back(corner_vehicle(vehicle_, vel, options_.spread, c));
+  reference_itae_.assign(models_.size() * options_.steps.size(), kNaN);
+}
+
+void TuningObjective::set_reference(const TuningEvaluation& reference) {
+  const std::size_t n_steps = options_.steps.size();
+  reference_itae_.assign(models_.size() * n_steps, kNaN);
+  // A run's step: the first step of its DOF and size not yet taken on its model (steps may repeat a DOF).
+  std::vector<bool> taken(reference_itae_.size(), false);
+  for (const auto& f : reference.runs) {
+    if (f.disturbance || f.corner < 0 || static_cast<std::size_t>(f.corner) >= models_.size()) continue;
+    for (std::size_t r = 0; r < n_steps; ++r) {
+      const std::size_t at = static_cast<std::size_t>(f.corner) * n_steps + r;
+      if (options_.steps[r].dof != f.dof || taken[at]) continue;
+      taken[at] = true;
+      reference_itae_[at] = f.itae;
+      break;
+    }
+  }
+}
+
+long TuningObjective::runs_flown() const noexcept {
+  std::lock_guard<std::mutex> lock(memo_->mutex);
+  return memo_->flown;
+}
+
+long TuningObjective::runs_reused() const noexcept {
+  std::lock_guard<std::mutex> lock(memo_->mutex);
+  return memo_->reused;
+}
+
+double TuningObjective::run_length_s(int run) const noexcept {
+  if (run >= static_cast<int>(options_.steps.size())) return options_.current_duration_s;
+  const auto& s = options_.steps[static_cast<std::size_t>(run)];
+  return options_.step_time_s + (s.duration_s > 0.0 ? s.duration_s : 1.4 * s.settle_s + 2.0);
 }
 
 ScenarioFigures TuningObjective::fly(const ControlMode& gains, int model, int run) const {
@@ -395,11 +455,39 @@ TuningEvaluation TuningObjective::evaluate(const ControlMode& gains, const std::
   const int per = static_cast<int>(which.size());
   const int n = static_cast<int>(models_.size()) * per;
   std::vector<ScenarioFigures> runs(static_cast<std::size_t>(n));
+  // The runs not flown yet with these gains, longest first (the threads then end together).
+  Memo::Key gain_key;
+  for (Dof d : mode_.dofs.to_vector()) {
+    const PidGains& g = gains.gain(d);
+    for (double x : {g.p, g.i, g.d, g.integral_limit, g.output_limit}) gain_key.push_back(bits(x));
+  }
+  std::vector<Memo::Key> keys(static_cast<std::size_t>(n), gain_key);
+  std::vector<int> todo;
+  {
+    std::lock_guard<std::mutex> lock(memo_->mutex);
+    for (int j = 0; j < n; ++j) {
+      Memo::Key& k = keys[static_cast<std::size_t>(j)];
+      k.push_back(static_cast<std::uint64_t>(j / per));
+      k.push_back(static_cast<std::uint64_t>(which[static_cast<std::size_t>(j % per)]));
+      const auto hit = memo_->runs.find(k);
+      if (hit == memo_->runs.end()) {
+        todo.push_back(j);
+      } else {
+        runs[static_cast<std::size_t>(j)] = hit->second;
+        ++memo_->reused;
+      }
+    }
+  }
+  std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
+    return run_length_s(which[static_cast<std::size_t>(a % per)]) > run_length_s(which[static_cast<std::size_t>(b % per)]);
+  });
+  const int n_todo = static_cast<int>(todo.size());
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&]() {
-    for (int j = next++; j < n; j = next++) {
+    for (int t = next++; t < n_todo; t = next++) {
+      const int j = todo[static_cast<std::size_t>(t)];
       try {
         runs[static_cast<std::size_t>(j)] = fly(gains, j / per, which[static_cast<std::size_t>(j % per)]);
       } catch (...) {
@@ -408,17 +496,23 @@ TuningEvaluation TuningObjective::evaluate(const ControlMode& gains, const std::
       }
     }
   };
-  const int extra = std::min(options_.threads, n) - 1;
+  const int extra = std::min(options_.threads, n_todo) - 1;
   std::vector<std::thread> pool;
   for (int t = 0; t < extra; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  {
+    std::lock_guard<std::mutex> lock(memo_->mutex);
+    for (int j : todo) memo_->runs.emplace(std::move(keys[static_cast<std::size_t>(j)]), runs[static_cast<std::size_t>(j)]);
+    memo_->flown += n_todo;
+  }
 
   TuningEvaluation ev;
   const int n_steps = static_cast<int>(options_.steps.size());
   const bool dist = all > n_steps;
-  ev.constraints = Eigen::VectorXd::Constant(3 * n_steps + (dist ? 1 : 0), -1.0);
+  const int held_at = 3 * n_steps, ratio_at = held_at + (dist ? 1 : 0);
+  ev.constraints = Eigen::VectorXd::Constant(ratio_at + n_steps, -1.0);
   double total = 0.0;
   ev.met = true;
   for (const auto& f : runs) {
@@ -441,8 +535,14 @@ TuningEvaluation TuningObjective::evaluate(const ControlMode& gains, const std::
       c0 = std::max(c0, f.overshoot_percent / s.overshoot_percent - 1.0);
       c1 = std::max(c1, settle / s.settle_s - 1.0);
       c2 = std::max(c2, sse / s.sse - 1.0);
+      const double ref = reference_itae_[static_cast<std::size_t>(j / per * n_steps + r)];
+      if (options_.itae_ratio > 0.0 && ref > 0.0 && std::isfinite(ref)) {
+        double& c3 = ev.constraints[ratio_at + r];
+        const double itae = std::isfinite(f.itae) ? f.itae : 1e3 * ref;
+        c3 = std::max(c3, itae / (options_.itae_ratio * ref) - 1.0);
+      }
     } else {
-      double& c = ev.constraints[3 * n_steps];
+      double& c = ev.constraints[held_at];
       c = std::max(c, f.max_held_deviation - 1.0);
     }
   }
@@ -572,12 +672,15 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
   }
   res.initial = config;
   const auto t_start = std::chrono::steady_clock::now();
-  res.simc_eval = objective.evaluate(res.simc);
   int extra_evals = 1;
   if (!scratch) {
     res.initial_eval = objective.evaluate(config);
+    // No DOF worse than the config's loop: its ITAE per step and model is the reference.
+    objective.set_reference(res.initial_eval);
+    res.initial_eval = objective.evaluate(config);  // judged against itself (the runs are reused)
     ++extra_evals;
   }
+  res.simc_eval = objective.evaluate(res.simc);
   const bool from_config = !scratch && !better(res.simc_eval, res.initial_eval);
   res.start = from_config ? "config" : "simc";
   const ControlMode& start = from_config ? config : res.simc;
@@ -592,10 +695,8 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
   }
   const int n_steps = static_cast<int>(res.steps.size());
   const bool dist = options.current_duration_s > 0.0;
-  const unsigned m = static_cast<unsigned>(n_steps * 3 + (dist ? 1 : 0));
+  const unsigned m = static_cast<unsigned>(n_steps * 4 + (dist ? 1 : 0));
   int total = extra_evals;
-  int simulations = extra_evals * objective.scenarios();
-  const int n_models = options.corners ? 5 : 1;
   std::vector<std::string> terminations;
 
   // One NLopt run over the gains of `ks` (indices into res.dofs) on the runs `subset`, from `current`.
@@ -659,7 +760,6 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
       why = std::string("nlopt failure: ") + e.what();
     }
     terminations.push_back(why);
-    simulations += s.evaluations * n_models * static_cast<int>(subset.empty() ? objective.scenarios() / n_models : subset.size());
     res.history.insert(res.history.end(), s.history.begin(), s.history.end());
     // The first evaluation is the stage's start (x0): keep the best only if it beats that.
     if (s.have_best) current = s.best_gains;
@@ -681,7 +781,6 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
       const TuningEvaluation with = objective.evaluate(current, subset);
       const TuningEvaluation without = objective.evaluate(no_i, subset);
       total += 2;
-      simulations += 2 * n_models * static_cast<int>(subset.size());
       if (better(without, with)) current = no_i;
     }
     stage({k}, subset, options.dof_evaluations, options.dof_initial_step);
@@ -689,7 +788,6 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
   TuningEvaluation after1 = objective.evaluate(current);
   ++total;
   ++res.full_evaluations;
-  simulations += objective.scenarios();
   std::vector<std::size_t> every(res.dofs.size());
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = k;
   const ControlMode stage1 = current;
@@ -698,7 +796,6 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
   if (options.max_evaluations > 0) {
     ++total;
     ++res.full_evaluations;
-    simulations += objective.scenarios();
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   // The best full evaluation: the start, after stage 1, after stage 2.
@@ -731,7 +828,8 @@ TuningResult tune_mode(const Vehicle& vehicle, const TuningOptions& options,
   if (res.termination.empty()) res.termination = "no parameters";
   res.evaluations = total;
   res.full_evaluations += extra_evals;
-  res.simulations = simulations;
+  res.simulations = static_cast<int>(objective.runs_flown());
+  res.reused = static_cast<int>(objective.runs_reused());
   return res;
 }
 }  // namespace mvp

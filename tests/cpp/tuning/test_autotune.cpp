@@ -96,8 +96,9 @@ TEST(Autotune, TheConfigGainsOfBlueRovVelocityMeetTheirBoundsOnTheModel) {
                        << f.settling_time_s << " s, sse " << f.steady_state_error;
     EXPECT_GT(f.itae, 0.0);
   }
-  EXPECT_EQ(e.constraints.size(), 3 * 6 + 1);
+  EXPECT_EQ(e.constraints.size(), 3 * 6 + 1 + 6);  // per step 3 bounds, held, per step the ITAE ratio
   EXPECT_LE(e.constraints.maxCoeff(), 0.0);
+  for (int r = 0; r < 6; ++r) EXPECT_EQ(e.constraints[19 + r], -1.0);  // no reference yet
   // Gains cut to a tenth: the steps are slower, ITAE grows and a settling bound is missed.
   ControlMode weak = *v.find_mode("velocity");
   for (Dof d : weak.dofs.to_vector()) {
@@ -109,6 +110,45 @@ TEST(Autotune, TheConfigGainsOfBlueRovVelocityMeetTheirBoundsOnTheModel) {
   EXPECT_FALSE(w.met);
   EXPECT_GT(w.max_violation, 0.0);
   EXPECT_GT(w.objective, e.objective);
+}
+
+TEST(Autotune, TheItaeConstraintHoldsEveryStepToTheReferenceAndEachRunIsFlownOnce) {
+  const Vehicle v = example("bluerov2_heavy");
+  TuningOptions o;
+  o.mode = "velocity";
+  o.settle_s = 10.0;
+  o.corners = false;
+  TuningObjective obj(v, o);
+  const ControlMode& config = *v.find_mode("velocity");
+  const TuningEvaluation e = obj.evaluate(config);
+  EXPECT_EQ(obj.runs_flown(), 7);
+  obj.set_reference(e);
+  // Judged against itself: ITAE / (1.1 · ITAE) − 1 on every step, the runs taken from the memo.
+  const TuningEvaluation same = obj.evaluate(config);
+  EXPECT_EQ(obj.runs_flown(), 7);
+  EXPECT_EQ(obj.runs_reused(), 7);
+  for (int r = 0; r < 6; ++r) EXPECT_NEAR(same.constraints[19 + r], 1.0 / 1.1 - 1.0, 1e-12) << r;
+  EXPECT_EQ(same.objective, e.objective);
+  EXPECT_LE(same.max_violation, 0.0);
+  // Surge's p and i halved: its step is slower, only its ratio is violated (within the bounds still).
+  ControlMode slow = config;
+  auto& gu = slow.gains[static_cast<std::size_t>(index(Dof::u))];
+  gu.p *= 0.5;
+  gu.i *= 0.5;
+  const TuningEvaluation s = obj.evaluate(slow);
+  EXPECT_EQ(obj.runs_flown(), 14);
+  const int u = 2;  // steps in the mode's order: roll pitch u v w r
+  const double ratio = s.runs[static_cast<std::size_t>(u)].itae / e.runs[static_cast<std::size_t>(u)].itae;
+  EXPECT_GT(ratio, 1.3);
+  EXPECT_NEAR(s.constraints[19 + u], ratio / 1.1 - 1.0, 1e-12);
+  EXPECT_GT(s.max_violation, 0.0);
+  // With itae_ratio 0 there is no such constraint.
+  o.itae_ratio = 0.0;
+  TuningObjective off(v, o);
+  off.set_reference(e);
+  EXPECT_EQ(off.evaluate(slow).constraints[19 + u], -1.0);
+  o.itae_ratio = -1.0;
+  EXPECT_NE(message_of([&] { TuningObjective bad(v, o); }).find("itae_ratio = -1: must be >= 0"), std::string::npos);
 }
 
 }  // namespace

@@ -435,6 +435,14 @@ class TuningOptions:
     def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def itae_ratio(self) -> float:
+        """
+        Per step and model, ITAE <= itae_ratio x the config gains' (tune_mode; 0: no such constraint).
+        """
+    @itae_ratio.setter
+    def itae_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_evaluations(self) -> int:
         """
         Stage 2 budget (every gain on every scenario; 0: no joint stage).
@@ -551,7 +559,8 @@ class ScenarioFigures:
 class TuningEvaluation:
     """
     Judgement of a set of gains: objective (mean over the models of sum ITAE + effort_weight effort),
-    constraints (figure / bound - 1 per step: overshoot, settling, sse; then held), max_violation, met,
+    constraints (figure / bound - 1 per step: overshoot, settling, sse; then held; then per step ITAE /
+    (itae_ratio x the reference's) - 1, -1 without a reference), max_violation, met (the bounds),
     runs (list[ScenarioFigures]), itae_nominal (per mode DOF, s^2; nan: not stepped).
     """
     @property
@@ -576,7 +585,8 @@ class TuningResult:
     """
     What tune_mode() found: initial (config), simc and tuned ControlMode with their evaluations;
     evaluations (objective evaluations; stage 1's fly one DOF's step and the disturbance),
-    full_evaluations (of which on every scenario), simulations (runs in all), seconds (wall), algorithm,
+    full_evaluations (of which on every scenario), simulations (runs flown), reused (runs taken from
+    those flown already: each (gains, model, run) is flown once), seconds (wall), algorithm,
     termination, start ("config" or "simc"), history (objective per evaluation).
     """
     @property
@@ -602,6 +612,9 @@ class TuningResult:
         ...
     @property
     def mode(self) -> str:
+        ...
+    @property
+    def reused(self) -> int:
         ...
     @property
     def seconds(self) -> float:

@@ -27,10 +27,15 @@
 // [ln(gain_floor), ln(gain_range)] around it; a gain within 0.1 of its floor is 0):
 //     minimise   mean over scenarios of Σ ITAE + effort_weight · effort
 //     subject to, per step and figure (overshoot, settling, steady-state error), over the corners:
-//                max figure / bound − 1 ≤ 0;   disturbance: max held deviation / bound − 1 ≤ 0.
+//                max figure / bound − 1 ≤ 0;   disturbance: max held deviation / bound − 1 ≤ 0;
+//                per step, over the models: ITAE / (itae_ratio · the reference gains' ITAE) − 1 ≤ 0
+//                (tune_mode: the config's gains where the file has any, so that no DOF gets more
+//                than 10 % worse than its hand-tuned loop on any model).
 // "Never settles" is scored as the run length plus the final error in bands, so the constraint
 // stays graded. The result is the best feasible point seen (lowest objective), else the least
-// infeasible one.
+// infeasible one. Each (gains, model, run) is flown once: the objective keeps the figures of the runs
+// it flew and reuses them (each stage starts from, and the judgement after it re-flies, gains seen
+// already).
 //
 // SIMC (Skogestad 2003) is the rule the report compares with and the from-scratch start: per DOF a
 // first-order-plus-delay fit of the model about the step (velocity DOFs: K = 1/D, τ = M/D with
@@ -39,6 +44,7 @@
 // keeps the step's proportional kick within half the DOF's available wrench).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,8 +89,13 @@ struct TuningOptions {
   bool corners = true;               ///< fly the four robustness corners too
   ModelSpread spread{};
   double effort_weight = 0.1;        ///< weight of the effort term (s of ITAE per s of effort)
+  /// Per step and model: ITAE ≤ itae_ratio × the reference gains' ITAE (TuningObjective::set_reference;
+  /// tune_mode takes the config's gains where the file has any). 0: no such constraint.
+  double itae_ratio = 1.1;
   double control_rate_Hz = kDefaultControlRate_Hz;
-  double physics_rate_Hz = 200.0;    ///< the plant's RK4 rate in the tuning runs (≥ 200)
+  /// The plant's RK4 rate in the tuning runs (≥ the control rate). 100 Hz: two steps per control
+  /// period, the thruster lag exact; every figure within 2e-6 (relative) of 1 kHz's, a third less time.
+  double physics_rate_Hz = 100.0;
   double thruster_time_constant_s = kDefaultThrusterTimeConstant_s;
   double step_time_s = 1.0;          ///< when the step comes in each step run, s
   int threads = 2;                   ///< scenario threads per evaluation (≥ 1)
@@ -120,9 +131,12 @@ struct ScenarioFigures {
 /// Gains and their judgement.
 struct TuningEvaluation {
   double objective = 0.0;
-  Eigen::VectorXd constraints;  ///< per step: overshoot, settling, sse (max over corners); then held
+  /// Per step: overshoot, settling, sse (figure / bound − 1, max over the models); then the held
+  /// deviation; then per step ITAE / (itae_ratio · reference ITAE) − 1 (max over the models; −1
+  /// without a reference).
+  Eigen::VectorXd constraints;
   double max_violation = 0.0;   ///< max(0, max constraint)
-  bool met = false;             ///< every bound met on every model
+  bool met = false;             ///< every bound met on every model (the ITAE ratios aside)
   std::vector<ScenarioFigures> runs;
   /// Per mode DOF (DOF order of the mode): ITAE of its step on the nominal model, s² (NaN: not stepped).
   std::vector<double> itae_nominal;
@@ -137,7 +151,8 @@ struct TuningResult {
   TuningEvaluation initial_eval, simc_eval, tuned_eval;
   int evaluations = 0;                ///< objective evaluations (stage 1's fly a subset of the scenarios)
   int full_evaluations = 0;           ///< of which on every scenario
-  int simulations = 0;                ///< scenario runs in all
+  int simulations = 0;                ///< scenario runs flown
+  int reused = 0;                     ///< runs an evaluation took from the ones flown already
   double seconds = 0.0;               ///< wall time of the optimisation
   std::string algorithm, termination;
   std::vector<double> history;        ///< objective per evaluation (NaN-free)
@@ -179,11 +194,18 @@ class TuningObjective {
   const std::vector<TuningStep>& steps() const noexcept { return options_.steps; }
   const ControlMode& mode() const noexcept { return mode_; }
   int scenarios() const noexcept { return static_cast<int>(models_.size() * runs_per_model()); }
+  /// The reference of the ITAE constraints (options().itae_ratio): the ITAE of every step run of
+  /// `reference` (an evaluation by this objective) on its model; step runs it lacks get none.
+  void set_reference(const TuningEvaluation& reference);
+  long runs_flown() const noexcept;   ///< runs simulated so far (by this objective and its copies)
+  long runs_reused() const noexcept;  ///< runs an evaluation took from those flown already
 
  private:
+  struct Memo;
   int runs_per_model() const noexcept {
     return static_cast<int>(options_.steps.size()) + (options_.current_duration_s > 0.0 ? 1 : 0);
   }
+  double run_length_s(int run) const noexcept;  ///< simulated seconds of run `run`
   ScenarioFigures fly(const ControlMode& gains, int model, int run) const;
 
   Vehicle vehicle_;
@@ -191,6 +213,8 @@ class TuningObjective {
   ControlMode mode_;
   int mode_index_ = 0;
   std::vector<Vehicle> models_;  ///< nominal, then the corners
+  std::vector<double> reference_itae_;  ///< model · steps + step; NaN: no reference
+  std::shared_ptr<Memo> memo_;          ///< runs flown, by (gains, model, run); shared by copies
 };
 
 /// Progress: (evaluation, objective, max violation) after each evaluation.
