@@ -19,6 +19,7 @@ NOTEBOOKS = {  # notebook: needs the shared data folder
     "navigation_drift.ipynb": False,
     "navigation_dtu_fixes.ipynb": True,
     "identify_tartan.ipynb": True,
+    "tune_from_log.ipynb": False,
 }
 
 
