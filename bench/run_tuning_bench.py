@@ -138,11 +138,17 @@ def main(argv=None) -> int:
             config = at.gains_array(true.mode(mode))
             print(f"\n{name} / {mode} ({', '.join(t.dofs)}), settle <= {settle:g} s: tuned on the identified model "
                   f"in {r.seconds:.1f} s wall ({r.evaluations} evaluations, {r.full_evaluations} of them on "
-                  f"every scenario; {r.simulations} runs; {r.algorithm}, start {r.start}, {r.termination}); corners from sigma: "
+                  f"every scenario; {r.simulations} runs flown, {r.reused} reused; {r.algorithm}, start {r.start}, "
+                  f"{r.termination}); corners from sigma: "
                   f"{', '.join(spread['known']) or 'none'}")
             print(f"  corners: inertia {_pct(spread['inertia'])}, damping {_pct(spread['linear_damping'])} (u v w p q r)")
             print(f"  on the identified model + corners: tuned {'met' if t.tuned_eval.met else 'NOT met'}, "
-                  f"config {'met' if r.initial_eval.met else 'NOT met'}, SIMC {'met' if r.simc_eval.met else 'NOT met'}")
+                  f"config {'met' if r.initial_eval.met else 'NOT met'}, SIMC {'met' if r.simc_eval.met else 'NOT met'}"
+                  f" (unrounded tuned gains {'met' if r.tuned_eval.met else 'NOT met'})")
+            for f in t.tuned_eval.runs:
+                if not f.met:
+                    print(f"      tuned (rounded) missed on the model: {f.name}: overshoot {f.overshoot_percent:.2f} %, "
+                          f"settling {f.settling_time_s:.2f} s, sse {f.steady_state_error:.3g}, held {f.max_held_deviation:.3f}")
             for label, factor in (("TRUE", 1.0), ("TRUE, damping -20 %", 0.8), ("TRUE, damping +20 %", 1.2)):
                 v = scaled_damping(true, factor)
                 et, st, pt = fly(v, mode, settle, t.tuned, limits_from=r.tuned)
@@ -154,6 +160,7 @@ def main(argv=None) -> int:
                 print(f"  {label:<20} bounds met: tuned {'yes' if et.met else 'NO'}, config {'yes' if ec.met else 'NO'}, "
                       f"SIMC {'yes' if es.met else 'NO'}; sum ITAE tuned {st:.3g} s^2 vs config {sc:.3g} "
                       f"({100 * (st / sc - 1):+.0f} %), SIMC {ss:.3g}; worst DOF tuned/config {wd} {worst:.2f}")
+                print("      ITAE tuned/config per DOF: " + ", ".join(f"{d} {x:.2f}" for d, x in ratios.items()))
                 for who, e in (("tuned", et), ("config", ec)):
                     for f in e.runs:
                         if not f.met:
