@@ -335,7 +335,7 @@ def laplacian_pyramid(image: numpy.typing.ArrayLike, levels: typing.SupportsInt 
     """
     Laplacian pyramid (float32 levels, finest first; the last is the coarsest Gaussian level).
     """
-def normalize_range(image: typing.Any, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_gain: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+def normalize_range(image: numpy.typing.ArrayLike, clip_percent: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_gain: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> numpy.typing.NDArray[typing.Any]:
     """
     N{}: one shift and scale for all channels taking the clip_percent-th percentile of all values to 0 and the (100 - clip_percent)-th to 1, gain at most max_gain (the room left shared as it was; a constant image unchanged), clipped; float32 out.
     """
