@@ -114,10 +114,42 @@ def make_options(vehicle: Any, mode: str, *, settle_s: float = 30.0,
     return o
 
 
+#: Significant digits the written gains are tried with, fewest first (17: a double exactly).
+WRITTEN_DIGITS = (4, 6, 17)
+
+
 def round_gains(gains: np.ndarray, digits: int = 4) -> np.ndarray:
     """Gains rounded to ``digits`` significant digits (what the vehicle file gets)."""
     g = np.asarray(gains, dtype=float)
     return np.array([[float(f"{x:.{digits}g}") for x in row] for row in g]).reshape(g.shape)
+
+
+def written_gains(gains: np.ndarray, unrounded_met: bool,
+                  evaluate: Callable[[np.ndarray], Any]) -> tuple[np.ndarray, Any]:
+    """The gains as the vehicle file gets them, and their evaluation.
+
+    Parameters
+    ----------
+    gains
+        (n_dofs, 3) p, i, d as the search left them.
+    unrounded_met
+        Whether those met every bound.
+    evaluate
+        Evaluation of a (n_dofs, 3) gain array (``.met``: every bound met).
+
+    Returns
+    -------
+    tuple
+        The gains rounded to the fewest of ``WRITTEN_DIGITS`` significant digits that still meet
+        what the unrounded gains met (a bound met by a hair can be lost to rounding), and their
+        evaluation.
+    """
+    for digits in WRITTEN_DIGITS:
+        rounded = round_gains(gains, digits)
+        evaluation = evaluate(rounded)
+        if evaluation.met or not unrounded_met:
+            break
+    return rounded, evaluation
 
 
 @dataclasses.dataclass
@@ -279,16 +311,19 @@ def tune(vehicle: Any, mode: str, *, settle_s: float = 30.0, steps: Optional[Seq
     Returns
     -------
     Tuning
-        Gains as written (rounded to 4 significant digits) and their evaluation, the config's and
-        SIMC's for comparison.
+        Gains as written (rounded to 4 significant digits, or 6 or all 17 when rounding would lose
+        a bound the unrounded gains meet) and their evaluation, the config's and SIMC's for
+        comparison.
     """
     options = make_options(vehicle, mode, settle_s=settle_s, steps=steps, spread=spread, **fields)
     result = _tn.tune_mode(vehicle, options, progress)
-    tuned = round_gains(gains_array(result.tuned))
     limits = {d: g.integral_limit for d, g in result.tuned.gains.items()}
     # Judge the gains as written: rounded, with the integral limits the search used (from scratch,
-    # an unbounded limit became the DOF's available wrench).
-    tuned_eval = evaluate_gains(_tn.with_mode(vehicle, result.tuned), options, tuned)
+    # an unbounded limit became the DOF's available wrench). Four significant digits unless that
+    # loses a bound the search met by a hair; then six, then all of them.
+    model = _tn.with_mode(vehicle, result.tuned)
+    tuned, tuned_eval = written_gains(gains_array(result.tuned), result.tuned_eval.met,
+                                      lambda g: evaluate_gains(model, options, g))
     return Tuning(vehicle, mode, options, result, tuned, tuned_eval, limits)
 
 

@@ -112,6 +112,29 @@ def _from_scratch(tmp_path: Path) -> Path:
     return path
 
 
+def test_written_gains_keep_more_digits_only_when_rounding_loses_a_bound() -> None:
+    gains = np.array([[1.23456789, 0.0123456789, 98.7654321], [2.5, 0.0, 0.125]])
+
+    class Evaluation:
+        def __init__(self, met: bool) -> None:
+            self.met = met
+
+    # A bound met by a hair: within 1e-5 relative of the search's gains, nothing coarser.
+    def by_a_hair(g):
+        return Evaluation(bool(np.allclose(g, gains, rtol=1e-5, atol=0.0)))
+
+    written, evaluation = at.written_gains(gains, True, by_a_hair)
+    assert evaluation.met and written[0, 0] == 1.23457 and written[0, 2] == 98.7654  # 6 digits
+    written, evaluation = at.written_gains(gains, True, lambda g: Evaluation(True))
+    assert evaluation.met and written[0, 0] == 1.235 and written[0, 1] == 0.01235  # 4 digits
+    # Unrounded gains that miss anyway are written with 4 digits, judged as they are.
+    written, evaluation = at.written_gains(gains, False, lambda g: Evaluation(False))
+    assert not evaluation.met and written[0, 0] == 1.235
+    # Nothing but the exact gains meets: all 17 digits.
+    written, evaluation = at.written_gains(gains, True, lambda g: Evaluation(bool(np.array_equal(g, gains))))
+    assert evaluation.met and np.array_equal(written, gains)
+
+
 def test_from_scratch_tuning_meets_the_bounds(tmp_path: Path) -> None:
     path = _from_scratch(tmp_path)
     v = mvp_gnc.load_vehicle(str(path))
