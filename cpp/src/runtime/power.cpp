@@ -88,9 +88,13 @@ GpioPowerSwitch::GpioPowerSwitch(const std::string& chip, std::vector<PowerPortC
     const int e = errno;
     ::close(chip_fd_);
     chip_fd_ = -1;
+    // ENOTTY: the device knows no such ioctl; ENOSYS: the kernel (or an emulator such as
+    // qemu-user, which does not translate it) has no GPIO v2 interface at all.
     throw IoError(chip, std::strerror(e),
-                  e == ENOTTY ? "a GPIO character device (this is not one)"
-                              : "lines that exist on the chip and are not held by another program");
+                  e == ENOTTY   ? "a GPIO character device (this is not one)"
+                  : e == ENOSYS ? "a GPIO character device with the kernel's v2 interface (Linux 5.10 or later; "
+                                  "not under qemu-user)"
+                                : "lines that exist on the chip and are not held by another program");
   }
   line_fd_ = req.fd;
 }
