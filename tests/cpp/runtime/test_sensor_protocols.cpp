@@ -283,6 +283,18 @@ TEST(SensorProtocols, TextParsersAllocateNothingAndRandomBytesNeverPass) {
 
 // ---- drivers ----
 
+/// A velocity report with bottom lock: 0.5 m/s ahead, 5 m above the bottom.
+A50Velocity bottom_lock_report() {
+  A50Velocity v;
+  v.velocity_m_s = Vector3(0.5, 0.0, 0.01);
+  v.fom_m_s = 0.01;
+  v.has_covariance = true;
+  v.covariance = Vector3(1e-4, 4e-4, 1e-4).asDiagonal();
+  v.velocity_valid = true;
+  v.altitude_m = 5.0;
+  return v;
+}
+
 SensorLinksConfig all_links() {
   SensorLinksConfig c;
   c.dvl.link.enabled = c.gnss.link.enabled = c.ahrs.link.enabled = true;
@@ -296,13 +308,7 @@ TEST(SensorDrivers, StampOnArrivalMarkInvalidRefuseOutOfRangeAndMergeInTimeOrder
   GnssNmeaDriver gnss(nullptr, config.gnss);
   VectorNavDriver ahrs(nullptr, config.ahrs, 10.0);
   char buf[2048];
-  A50Velocity v;
-  v.velocity_m_s = Vector3(0.5, 0.0, 0.01);
-  v.fom_m_s = 0.01;
-  v.has_covariance = true;
-  v.covariance = Vector3(1e-4, 4e-4, 1e-4).asDiagonal();
-  v.velocity_valid = true;
-  v.altitude_m = 5.0;
+  A50Velocity v = bottom_lock_report();
   dvl.feed(buf, write_a50_velocity(v, buf, sizeof(buf)), 1.25);
   v.velocity_valid = false;
   dvl.feed(buf, write_a50_velocity(v, buf, sizeof(buf)), 1.5);
@@ -467,13 +473,7 @@ TEST(SensorDrivers, OnTheWallClockTheDvlsJsonIsParsedOffTheLoopsThread) {
   SensorLinksConfig config = all_links();
   Vehicle vehicle;
   StringLink dvl_link;
-  A50Velocity v;
-  v.velocity_m_s = Vector3(0.5, 0.0, 0.01);
-  v.fom_m_s = 0.01;
-  v.has_covariance = true;
-  v.covariance = Vector3(1e-4, 4e-4, 1e-4).asDiagonal();
-  v.velocity_valid = true;
-  v.altitude_m = 5.0;
+  A50Velocity v = bottom_lock_report();
   v.beams = v.beams_valid = 4;
   char buf[2048];
   const std::size_t n = write_a50_velocity(v, buf, sizeof(buf));
