@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <tuple>
+#include <utility>
 #include <sys/stat.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -36,6 +38,11 @@ void require_positive(double value, const char* field) {
 void require_non_negative(double value, const char* field) {
   if (!(value >= 0.0) || !std::isfinite(value))
     throw InputError(field, format_number(value), "must be finite and >= 0");
+}
+
+// A percentage clipped at each end of a range: [0, 50).
+void require_clip_percent(double value, const char* field) {
+  if (!(value >= 0.0 && value < 50.0)) throw InputError(field, format_number(value), "must be in [0, 50)");
 }
 
 void check_unit(const cv::Mat& unit, const char* name) {
@@ -87,12 +94,8 @@ void ColourCorrectionSettings::validate() const {
   require_non_negative(blue_alpha, "settings.blue_alpha");
   require_positive(gamma, "settings.gamma");
   require_positive(sharpen_sigma_px, "settings.sharpen_sigma_px");
-  if (!(range_clip_percent >= 0.0 && range_clip_percent < 50.0))
-    throw InputError("settings.range_clip_percent", format_number(range_clip_percent),
-                     "must be in [0, 50)");
-  if (!(sharpen_clip_percent >= 0.0 && sharpen_clip_percent < 50.0))
-    throw InputError("settings.sharpen_clip_percent", format_number(sharpen_clip_percent),
-                     "must be in [0, 50)");
+  require_clip_percent(range_clip_percent, "settings.range_clip_percent");
+  require_clip_percent(sharpen_clip_percent, "settings.sharpen_clip_percent");
   require_positive(delta, "settings.delta");
   if (levels < 0)
     throw InputError("settings.levels", std::to_string(levels), "must be >= 0 (0: chosen from the size)");
@@ -220,30 +223,31 @@ cv::Mat gamma_input(const cv::Mat& balanced, double gamma) {
 }
 
 namespace {
-// The k-th smallest of all the values of a float32 image (every channel), k = floor(p / 100 · (n − 1)).
-double order_statistic(const cv::Mat& m, double percent) {
+// The k-th smallest of all the values of a float32 image (every channel) for k = floor(p / 100 · (n − 1))
+// at p = percent and at p = 100 − percent: one copy of the values, two partial sorts.
+std::pair<double, double> order_statistics(const cv::Mat& m, double percent) {
   std::vector<float> v;
   const cv::Mat flat = m.isContinuous() ? m.reshape(1, 1) : m.clone().reshape(1, 1);
   v.assign(flat.begin<float>(), flat.end<float>());
-  const size_t k = static_cast<size_t>(std::floor(percent / 100.0 * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-void check_clip_percent(double clip_percent) {
-  if (!(clip_percent >= 0.0 && clip_percent < 50.0))
-    throw InputError("clip_percent", format_number(clip_percent), "must be in [0, 50)");
+  auto rank = [&](double p) {
+    return static_cast<std::ptrdiff_t>(std::floor(p / 100.0 * static_cast<double>(v.size() - 1)));
+  };
+  const std::ptrdiff_t lo = rank(percent), hi = rank(100.0 - percent);
+  std::nth_element(v.begin(), v.begin() + lo, v.end());
+  const double low = v[static_cast<std::size_t>(lo)];
+  // Everything after lo is >= v[lo], so the upper rank lies there.
+  if (hi > lo) std::nth_element(v.begin() + lo + 1, v.begin() + hi, v.end());
+  return {low, v[static_cast<std::size_t>(hi)]};
 }
 }  // namespace
 
 cv::Mat normalize_range(const cv::Mat& image, double clip_percent, double max_gain) {
   check_float(image, "image");
-  check_clip_percent(clip_percent);
+  require_clip_percent(clip_percent, "clip_percent");
   if (!(max_gain > 0.0)) throw InputError("max_gain", format_number(max_gain), "must be > 0");
   double lo = 0.0, hi = 0.0;
   if (clip_percent > 0.0) {
-    lo = order_statistic(image, clip_percent);
-    hi = order_statistic(image, 100.0 - clip_percent);
+    std::tie(lo, hi) = order_statistics(image, clip_percent);
   } else {
     cv::minMaxLoc(image.reshape(1), &lo, &hi);
   }
@@ -265,7 +269,7 @@ cv::Mat normalize_range(const cv::Mat& image, double clip_percent, double max_ga
 cv::Mat sharpened_input(const cv::Mat& balanced, double sigma_px, double clip_percent) {
   check_unit(balanced, "image");
   require_positive(sigma_px, "sigma_px");
-  check_clip_percent(clip_percent);
+  require_clip_percent(clip_percent, "clip_percent");
   cv::Mat blurred;
   cv::GaussianBlur(balanced, blurred, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REFLECT_101);
   cv::Mat diff;
