@@ -1,4 +1,4 @@
-// Closed-loop speed (issue #4, "Figures"): simulated seconds per wall-clock second of the whole loop
+// Closed-loop speed: simulated seconds per wall-clock second of the whole loop
 // in C++ — mvp::SimulatedLoop::run: Controller::step → Allocator::allocate → thrust curves →
 // Simulator::step (RK4) — at 100 Hz control / 1 kHz physics, logging every control cycle, on one core.
 //

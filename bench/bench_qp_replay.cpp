@@ -1,4 +1,4 @@
-// QP solve time alone on a recorded allocation sequence (issue #3): DenseQpSolver, warm-started,
+// QP solve time alone on a recorded allocation sequence: DenseQpSolver, warm-started,
 // solving the problems in their recorded order (each cycle warm-starts from the previous one, as in
 // allocate()). Timing is batched: blocks of B consecutive solves are timed together, every pass over
 // the sequence times every block once, and a block's per-solve time is its median over the passes

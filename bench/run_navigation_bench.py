@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Navigation-filter cost of issue #6, in one run on one machine: time per IMU predict, per DVL update
+"""Navigation-filter cost, in one run on one machine: time per IMU predict, per DVL update
 (3 rows) and per depth update (1 row) of
 
 * our error-state EKF in C++ (bench/bench_navigation, median over blocks of calls; it also prints the

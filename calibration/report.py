@@ -1,4 +1,4 @@
-"""The T200 figures of issue #7: ``python -m mvp_gnc.calibration.report [DATA_DIR]`` (or
+"""The T200 thrust-curve fit figures: ``python -m mvp_gnc.calibration.report [DATA_DIR]`` (or
 ``mvp-gnc fit-thrust --report DATA_DIR``).
 
 For each T200 voltage (one CSV per voltage, ``T200_{10..20}V.csv``), beside each other:

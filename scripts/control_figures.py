@@ -1,4 +1,4 @@
-"""Closed-loop figures of every example vehicle in every control mode it is actuated for (issue #4):
+"""Closed-loop figures of every example vehicle in every control mode it is actuated for:
 step responses (rise time 10-90 %, overshoot, settling time in the 2 % band, steady-state error, max
 thrust) and depth held in a 0.2 m/s current. One table of cases feeds the tests
 (tests/python/test_control_figures.py), the document (docs/control_figures.md) and its plots
@@ -129,9 +129,9 @@ def _steps() -> list[StepCase]:
     c += [StepCase("alpha", "teleop", "u", 0.5, settle_s=20.0, duration_s=30.0),
           StepCase("alpha", "teleop", "r", 0.1, duration_s=30.0),
           StepCase("alpha", "teleop", "q", 0.05, duration_s=20.0)]
-    # Articulated AUV, flight5 (u z roll pitch yaw), from rest and cruising at 0.5 m/s (the survey of
-    # issue #5). Roll cannot be stepped at rest (~0.07 N m of roll moment, see the YAML): the figure is
-    # the recovery from a 10 deg heel.
+    # Articulated AUV, flight5 (u z roll pitch yaw), from rest and cruising at 0.5 m/s (the
+    # survey's speed). Roll cannot be stepped at rest (~0.07 N m of roll moment, see the YAML): the
+    # figure is the recovery from a 10 deg heel.
     a = "articulated_auv"
     # The first swing of that recovery is hydrostatic (roll zeta ~ 0.1): its "overshoot" bound is 65 %.
     stuck = ("the allocator leaves a stern thruster whose force reached 0 at its angle (the servo fan "

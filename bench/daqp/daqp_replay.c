@@ -1,4 +1,4 @@
-/* DAQP peer of bench_qp_replay (issue #3): the same recorded allocation QPs, solved in order by DAQP's
+/* DAQP peer of bench_qp_replay: the same recorded allocation QPs, solved in order by DAQP's
  * C API with its workspace kept (warm start: each solve starts from the previous working set), timed
  * the same way (blocks of B consecutive solves; a block's per-solve time is its median over the passes
  * divided by B; median and p99 over the blocks).

@@ -1,4 +1,4 @@
-# Benchmark vehicle (issue #3): 4 azimuth thrusters + 2 vertical thrusters, a dynamic-positioning
+# Benchmark vehicle: 4 azimuth thrusters + 2 vertical thrusters, a dynamic-positioning
 # layout (work-class ROV / hybrid AUV style). Not a real vehicle: a layout chosen to exercise the
 # articulated allocation (paper Eqs. 5-8) with four servo cones at once. Every number is OUR CHOICE.
 #

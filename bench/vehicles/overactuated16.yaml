@@ -1,4 +1,4 @@
-# Benchmark vehicle (issue #3): a 16-thruster over-actuated layout (OUR CHOICE, not a real vehicle):
+# Benchmark vehicle: a 16-thruster over-actuated layout (OUR CHOICE, not a real vehicle):
 # 8 horizontal T200 in two rings of four (corners vectored at 45 deg, mid-body pairs at 60 / 120 deg
 # from the bow) and 8 vertical T200. Every DOF has 2-3x the thrusters it needs, so the allocation
 # QP has a 10-dimensional null space that only the least-norm regularisation resolves.

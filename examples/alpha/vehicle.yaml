@@ -141,7 +141,7 @@ sensors:
 # Retuning them: step responses in the simulator (`mvp-gnc step`, notebooks/step_response.ipynb);
 # log-driven identification and auto-tuning are not in mvp-gnc yet.
 control_modes:
-  # flight: retuned (issue #4) in the simulator with restoring feed-forward on; MVP's gains were
+  # flight: retuned in the simulator with restoring feed-forward on; MVP's gains were
   #   z 10/0.1/20/20, u 10/5/5/30, pitch 10/0/10/20, yaw 15/1/10/20 (p/i/d/integral limit) and gave
   #   a 1 m depth step a 12 cm steady-state error (no feed-forward) or a slow 3 cm integral tail,
   #   28 % overshoot on a 0.5 m/s surge step and 9 % on a 90 deg heading step. The integral gains
@@ -151,7 +151,7 @@ control_modes:
     u:     {p: 20.0, i: 1.0,  d: 1.0,  integral_limit: 30.0}
     pitch: {p: 10.0, i: 0.0,  d: 10.0, integral_limit: 20.0}
     yaw:   {p: 15.0, i: 0.05, d: 16.0, integral_limit: 20.0}
-  # hold3: retuned (issue #4); MVP's gains were x 2.5/1/5/10, y 2.5/1/5/10, z 10/1/5/20,
+  # hold3: retuned in the simulator; MVP's gains were x 2.5/1/5/10, y 2.5/1/5/10, z 10/1/5/20,
   #   pitch 10/0.01/5/20, yaw 10/0.2/5/20 (p/i/d/integral limit, tests/cpp/control/test_controller.cpp
   #   keeps them). A 1 m x step overshot ~4x (i 1 against p 2.5 winds up while the surge thruster is
   #   at its limit) and never settled; z overshot 34 % and pitch 23 % (d 5 is too little damping).
@@ -164,7 +164,7 @@ control_modes:
     z:     {p: 20.0, i: 0.02, d: 35.0, integral_limit: 20.0}
     pitch: {p: 10.0, i: 0.0,  d: 10.0, integral_limit: 20.0}
     yaw:   {p: 10.0, i: 0.2,  d: 5.0,  integral_limit: 20.0}
-  # teleop: retuned (issue #4); MVP's gains were u 1/3/5/10, q 2/0.5/3/20, r 2/0.5/3/20. A 0.5 m/s
+  # teleop: retuned in the simulator; MVP's gains were u 1/3/5/10, q 2/0.5/3/20, r 2/0.5/3/20. A 0.5 m/s
   #   surge step overshot 38 % and, with q's weak integral (0.5 N m per rad of pitch), the Munk
   #   moment pitched the vehicle past 90 deg; u takes flight's gains, q and r a stiffer PI.
   teleop:                                   # joystick: surge speed, pitch rate, yaw rate

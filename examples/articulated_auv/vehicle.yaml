@@ -127,7 +127,7 @@ sensors:
 #     0...25 N forward-only thrusters -> only ~5 N of pure sway force at rest;
 #   - backing up (x < 0) needs the servos past 90 deg (>= 1.6 s at 1 rad/s) with the bow heave
 #     thruster cancelling the vertical part.
-# Retuned in the simulator (issue #4; figures, and the command that regenerates them, in
+# Retuned in the simulator (figures, and the command that regenerates them, in
 # docs/control_figures.md). The starting values were
 #   flight5: u 10/5/5 (30), z 10/0.1/20 (20), roll 5/0.1/5 (10), pitch 10/0/10 (20), yaw 15/1/10 (20)
 #   hold:    x 2.5/1/5 (10), y 1/0.1/3 (5, output 5), z 10/1/5 (20), roll 5/0.1/5 (10),
@@ -150,8 +150,8 @@ sensors:
 #     (depth in a 0.2 m/s current: 0.47-0.67 cm either way), so z and pitch stay without integral.
 #   pitch: p 30, d 25, no integral (same windup as z after a rise: a 4 deg tail): at cruise speed the
 #     Munk moment (Z_wdot - X_udot) u^2 = 3.6 N m/rad at 0.5 m/s, 14.5 at 1 m/s, exceeds the
-#     hydrostatic 2.16 N m/rad; p 10 let a 10 deg pitch step at 0.5 m/s overshoot 59 % (the survey of
-#     issue #5 runs at that speed).
+#     hydrostatic 2.16 N m/rad; p 10 let a 10 deg pitch step at 0.5 m/s overshoot 59 % (the
+#     survey runs at that speed).
 #   u: p 10, i 1, no d (a D term on the surge acceleration only added lag): no overshoot.
 #   yaw: flight5 15/0.05/10 (i 1 left a 20 s tail); hold 10/0/10.
 #   hold x: p 1, d 8, no integral. Backing up needs the stern thrust tilted past 90 deg to the 135 deg

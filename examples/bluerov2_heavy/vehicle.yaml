@@ -124,7 +124,7 @@ sensors:
     mount: {position_m: [-0.20, 0.05, -0.12], rpy_rad: [0.0, 0.0, 0.0]}
     rate_Hz: 2.0
 
-# Gains, output = force (N) / moment (N m). Retuned in the simulator (issue #4, figures and the command
+# Gains, output = force (N) / moment (N m). Retuned in the simulator (figures and the command
 # that regenerates them in docs/control_figures.md). The starting values derived from the model were
 #   hold6:    x, y 10/0.5/15 (limit 10), z 20/1/20 (20), roll, pitch 5/0.1/2 (5), yaw 5/0.1/3 (5)
 #   velocity: u, v, w 40/10/0 (30), roll, pitch 5/0.1/2 (5), r 5/1/0 (5)        (p/i/d (integral limit))

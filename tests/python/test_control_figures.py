@@ -1,4 +1,4 @@
-"""Closed-loop figures of every example vehicle in every control mode it is actuated for (issue #4):
+"""Closed-loop figures of every example vehicle in every control mode it is actuated for:
 each step case of scripts/control_figures.py meets its bounds (settling time, overshoot, steady-state
 error) with numbers, the mode's other DOFs are held meanwhile, depth stays within ±5 cm in a 0.2 m/s
 current from ahead, astern and the beam, and docs/control_figures.md is the script's output."""

@@ -1,4 +1,4 @@
-"""Navigation in the closed loop (issue 6): the controller and helm act on the EKF's estimate, the
+"""Navigation in the closed loop: the controller and helm act on the EKF's estimate, the
 log carries it, the survey missions complete on it, and the drift / consistency tools give their
 figures on reduced runs."""
 

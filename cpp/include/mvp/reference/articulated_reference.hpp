@@ -1,5 +1,5 @@
 #pragma once
-// Offline reference for articulated-thruster allocation (issue #3): the non-convex problem that the
+// Offline reference for articulated-thruster allocation: the non-convex problem that the
 // real-time Allocator (allocation/allocator.hpp, paper Eqs. 5–8) deliberately avoids, solved with
 // Ipopt over a receding horizon, to measure what the convex formulation gives up. Offline only: it
 // allocates, may throw, and takes milliseconds per cycle. Not for the vehicle loop.
