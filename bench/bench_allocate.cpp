@@ -1,6 +1,6 @@
-// The full Allocator::allocate() per cycle (issue #3): allocation-matrix rows, problem build (H, f,
+// The full Allocator::allocate() per cycle: allocation-matrix rows, problem build (H, f,
 // bounds, cone and polygon rows), the QP solve and the thrust-curve inversions, on a vehicle YAML and
-// a τ* sequence written by bench/qp_problems.py. Same batched timing as bench_qp_replay: blocks of B
+// a τ* sequence written by tests/oracles/qp_problems.py. Same batched timing as bench_qp_replay: blocks of B
 // consecutive cycles, a block's per-cycle time is its median over the passes / B, median and p99 over
 // the blocks. Every pass restarts the allocator (reset(), servos at 0), so every pass is the same run.
 //   bench_allocate VEHICLE.yaml TAU.bin [--passes P] [--block B]

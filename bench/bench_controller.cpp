@@ -1,8 +1,8 @@
-// Controller step time (issue #4, "Figures"): ns per mvp::Controller::step call (the PIDs of the
+// Controller step time: ns per mvp::Controller::step call (the PIDs of the
 // active mode with world-frame derivatives and the restoring feed-forward, as the vehicle loop sets it
 // up), median over timed blocks, on the states of a real closed-loop run: the depth + heading step
 // of bench_closed_loop (100 Hz, 20 s). Also step + feedback (the anti-windup input) per cycle.
-// bench/run_control_bench.py times the numpy reference (bench/numpy_pid.py) on the same states in
+// bench/run_control_bench.py times the numpy reference (tests/oracles/numpy_pid.py) on the same states in
 // the same run and prints the ratio.
 //
 //   bench_controller [VEHICLE.yaml ...] [--passes P] [--block B]

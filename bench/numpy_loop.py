@@ -3,8 +3,8 @@
 One control cycle, as cpp/include/mvp/runtime/simulated_loop.hpp orders it, built from the numpy pieces
 that exist for comparison:
 
-    state = sim.dof_state                                  bench/numpy_sim.py   (NumpySim, RK4 plant)
-    tau   = controller.step(state, dt)                     bench/numpy_pid.py   (NumpyController)
+    state = sim.dof_state                                  tests/oracles/numpy_sim.py   (NumpySim, RK4 plant)
+    tau   = controller.step(state, dt)                     tests/oracles/numpy_pid.py   (NumpyController)
     alloc = allocator.allocate(tau, rpy, dt)               below: the allocation QP of
                                                            allocator.hpp built with numpy, solved by
                                                            quadprog (run_allocation_bench.quadprog_solve),
@@ -24,9 +24,12 @@ manoeuvre, not bit for bit: quadprog and the C++ active-set solver agree to solv
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "oracles"))  # the numpy references
 from numpy_pid import NumpyController, euler_rate_matrix, rotation_from_euler
 from numpy_sim import NumpySim
 from run_allocation_bench import quadprog_solve

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Thruster-allocation figures of issue #3, in one run on one machine.
+"""Thruster-allocation figures (QP solve time against DAQP, quadprog and OSQP, allocate() per cycle), in one run on one machine.
 
-For each case (bench/qp_problems.py: a vehicle, a control mode, a fixed τ* sequence of slow sinusoids
+For each case (tests/oracles/qp_problems.py: a vehicle, a control mode, a fixed τ* sequence of slow sinusoids
 at 20 Hz run through Allocator.allocate, every cycle's QP recorded before allocate() solves it):
 
 * QP solve time alone, identical H, f, bounds and rows for every solver, in the recorded order:
@@ -39,6 +39,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests" / "oracles"))  # the numpy references
 import qp_problems as qpp  # noqa: E402
 import setup_peers  # noqa: E402
 
@@ -312,7 +313,7 @@ def main(argv=None) -> int:
               "(requirements/constraints.txt): re-run bash scripts/setup.sh", file=sys.stderr)
         return 2
 
-    print("Thruster allocation QP benchmark (issue #3)" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
+    print("Thruster allocation QP benchmark" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
     print(f"  {cycles} cycles per case at {qpp.CONTROL_RATE_HZ:.0f} Hz, level attitude; timed blocks of "
           f"{block} consecutive solves, {passes} passes; median / p99 over blocks of the per-solve time;\n"
           f"  C benches run {repeats}x as separate processes, interleaved (ours, DAQP, allocate); each figure is\n"

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Closed-loop and controller figures of issue #4, C++ beside the numpy reference, in one run.
+"""Closed-loop and controller figures, C++ beside the numpy reference, in one run.
 
 1. Simulated seconds per second of plant + controller + allocator at 100 Hz control / 1 kHz
    physics (RK4), logging every control cycle, one core (per CPU second of the running thread, and
    per wall-clock second beside it):
    - ours:  mvp::SimulatedLoop::run, the whole loop in C++ (build/py/bench/bench_closed_loop);
-   - peer:  the same loop in numpy (bench/numpy_loop.py: numpy_sim.py plant, numpy_pid.py controller,
+   - peer:  the same loop in numpy (bench/numpy_loop.py: tests/oracles/numpy_sim.py plant, numpy_pid.py controller,
             the allocation QP built with numpy and solved by quadprog, curve inversion by numpy.roots).
    The manoeuvre: at rest 2 m deep, hold (surge 0.5 m/s where the mode has u), at 1 s step depth
    +1 m and heading +90 deg, in the first mode of each example vehicle that controls z and yaw.
@@ -33,6 +33,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests" / "oracles"))  # the numpy references
 REPO = HERE.parent
 
 import mvp_gnc  # noqa: E402
@@ -128,7 +129,7 @@ def main(argv=None) -> int:
                   "cmake.define.MVP_BUILD_TESTS=ON builds the benches)", file=sys.stderr)
             return 2
     paths = [str(REPO / "examples" / v / "vehicle.yaml") for v in VEHICLES]
-    print("Closed-loop and controller benchmark (issue #4)" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
+    print("Closed-loop and controller benchmark" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
     print(f"  100 Hz control / 1 kHz physics (RK4), log every cycle, one thread; manoeuvre: hold 2 m, at 1 s "
           f"+1 m depth and +90 deg heading\n  C++: {duration:.0f} s simulated, median of {repeats}; "
           f"numpy: {np_duration:g} s simulated, median of {np_repeats}; numpy {np.__version__}")

@@ -1,4 +1,4 @@
-"""DenseQpSolver against exact oracles (issue #3): quadprog and DAQP, objective within
+"""DenseQpSolver against exact oracles: quadprog and DAQP, objective within
 1e-7 · max(1, |f*|), bounds never violated by more than 1e-9, rows by more than 1e-9 · max(1, |b|);
 OSQP at eps 1e-9 + polish only as a loose sanity check.
 
@@ -6,7 +6,7 @@ Two sets: thousands of seeded random feasible QPs (sizes of allocation problems 
 with the degenerate kinds allocation meets: parallel thrusters, rank-deficient modes, all bounds
 active, fixed variables, redundant and degenerate rows), solved cold and as warm-started sequences;
 and the QPs that Allocator.allocate solves for every example and bench vehicle in every control mode,
-recorded cycle by cycle (bench/qp_problems.py) and replayed warm as allocate() does.
+recorded cycle by cycle (tests/oracles/qp_problems.py) and replayed warm as allocate() does.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import mvp_gnc
 
 from conftest import REPO
 
-sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO / "tests" / "oracles"))
 import qp_problems as qpp  # noqa: E402
 
 import daqp  # noqa: E402  (required: the oracles are never skipped)

@@ -1,4 +1,4 @@
-"""The Python face of the controller, and the numpy reference (bench/numpy_pid.py) against C++."""
+"""The Python face of the controller, and the numpy reference (tests/oracles/numpy_pid.py) against C++."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import mvp_gnc
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
-sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO / "tests" / "oracles"))
 from numpy_pid import DOF_NAMES, NumpyController, NumpyPid  # noqa: E402
 
 

@@ -1,4 +1,4 @@
-"""The simulator seen from Python, and the numpy reference (bench/numpy_sim.py): the same model coded
+"""The simulator seen from Python, and the numpy reference (tests/oracles/numpy_sim.py): the same model coded
 independently in numpy, with the same RK4 and dt, gives the same 20 s trajectories with thrust, servos
 and current, to 1e-9 relative."""
 
@@ -13,7 +13,7 @@ import mvp_gnc
 
 from conftest import EXAMPLES, REPO
 
-sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO / "tests" / "oracles"))
 from numpy_sim import NumpySim  # noqa: E402
 
 

@@ -1,4 +1,4 @@
-"""Allocation QP problem sets for the benchmarks and the oracle tests (issue #3).
+"""Allocation QP problem sets for the benchmarks and the oracle tests.
 
 A *case* is a vehicle, a control mode and a fixed desired-wrench sequence τ*(t): one slow sinusoid per
 controlled DOF (periods 10-50 s) at the control rate, with amplitudes of 0.6 of what the vehicle can
@@ -41,7 +41,7 @@ import numpy as np
 
 import mvp_gnc
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PROBLEM_MAGIC = b"MVPQP01\0"
 TAU_MAGIC = b"MVPTAU1\0"
 DOF_NAMES = list(mvp_gnc.DOF_NAMES)
