@@ -124,6 +124,20 @@ std::uint8_t checksum(const char* body, std::size_t n) noexcept {
   return x;
 }
 
+Framing checked_body(const char* line, std::size_t n, const char*& body, std::size_t& body_n) noexcept {
+  if (n < 1 || line[0] != '$') return Framing::not_a_line;
+  const void* star = n > 1 ? std::memchr(line + 1, '*', n - 1) : nullptr;
+  if (!star) return Framing::no_checksum;
+  const auto s = static_cast<std::size_t>(static_cast<const char*>(star) - line);
+  if (n - s != 3) return Framing::bad_checksum;
+  const int hi = hex_digit(line[s + 1]), lo = hex_digit(line[s + 2]);
+  if (hi < 0 || lo < 0 || checksum(line + 1, s - 1) != static_cast<std::uint8_t>(hi * 16 + lo))
+    return Framing::bad_checksum;
+  body = line + 1;
+  body_n = s - 1;
+  return Framing::ok;
+}
+
 std::size_t frame(const char* body, std::size_t n, char* out, std::size_t cap) noexcept {
   const std::size_t line = n + 4;  // '$' body '*' XX
   if (line > kMaxLineBytes || line + 2 > cap) return 0;
@@ -197,16 +211,15 @@ std::size_t write_ack(bool ack, const char* what, char* out, std::size_t cap) no
 LineError parse_line(const char* line, std::size_t n, Message& out) noexcept {
   if (n < 1 || line[0] != '$') return LineError::malformed;
   if (n > kMaxLineBytes) return LineError::oversize;
-  const char* star = nullptr;
-  for (std::size_t i = 1; i < n; ++i)
-    if (line[i] == '*') star = line + i;
-  if (!star) return LineError::no_checksum;
-  const char* body = line + 1;
-  const auto body_n = static_cast<std::size_t>(star - body);
-  if (static_cast<std::size_t>(line + n - star) != 3) return LineError::bad_checksum;
-  const int hi = hex_digit(star[1]), lo = hex_digit(star[2]);
-  if (hi < 0 || lo < 0 || static_cast<std::uint8_t>(hi * 16 + lo) != checksum(body, body_n))
-    return LineError::bad_checksum;
+  const char* body = nullptr;
+  std::size_t body_n = 0;
+  switch (checked_body(line, n, body, body_n)) {
+    case Framing::ok: break;
+    case Framing::not_a_line: return LineError::malformed;
+    case Framing::no_checksum: return LineError::no_checksum;
+    case Framing::bad_checksum: return LineError::bad_checksum;
+  }
+  const char* star = body + body_n;
   Field f[kMaxFields];
   int count = 0;
   const char* start = body;

@@ -55,26 +55,16 @@ bool read_int(const Field& f, int lo, int hi, int& out) noexcept {
   return r.ec == std::errc() && r.ptr == f.p + f.n && out >= lo && out <= hi;
 }
 
-int hex_digit(char c) noexcept {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
-/// Checks `$BODY*XX` and gives BODY. A '*' followed by other than two hex digits is a bad checksum.
+/// Checks `$BODY*XX` (mcu::checked_body, the framing the board's lines share) and gives BODY.
 ParseError checked_body(const char* line, std::size_t n, const char*& body, std::size_t& body_n) noexcept {
-  if (n < 2 || line[0] != '$') return ParseError::malformed;
-  const void* star = std::memchr(line + 1, '*', n - 1);
-  if (!star) return ParseError::no_checksum;
-  const auto s = static_cast<std::size_t>(static_cast<const char*>(star) - line);
-  if (n - s != 3) return ParseError::bad_checksum;
-  const int hi = hex_digit(line[s + 1]), lo = hex_digit(line[s + 2]);
-  if (hi < 0 || lo < 0) return ParseError::bad_checksum;
-  body = line + 1;
-  body_n = s - 1;
-  if (mcu::checksum(body, body_n) != static_cast<std::uint8_t>(hi * 16 + lo)) return ParseError::bad_checksum;
-  return ParseError::ok;
+  if (n < 2) return ParseError::malformed;
+  switch (mcu::checked_body(line, n, body, body_n)) {
+    case mcu::Framing::ok: return ParseError::ok;
+    case mcu::Framing::not_a_line: return ParseError::malformed;
+    case mcu::Framing::no_checksum: return ParseError::no_checksum;
+    case mcu::Framing::bad_checksum: return ParseError::bad_checksum;
+  }
+  return ParseError::malformed;
 }
 
 /// hhmmss[.sss] -> seconds of the day.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mvp/runtime/mcu_protocol.hpp"
+#include "mvp/runtime/sensor_protocols.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mvp::mcu {
@@ -100,6 +101,12 @@ TEST(McuProtocol, TheParserRejectsWhatIsWrongAndSaysWhy) {
   EXPECT_EQ(why("$PWMC,1,0.500"), LineError::no_checksum);
   EXPECT_EQ(why("$PWMC,1,0.500*4"), LineError::bad_checksum);
   EXPECT_EQ(why("$PWMC,1,0.500*4G"), LineError::bad_checksum);
+  // '*' is the delimiter: one inside the body fails even when XX is the XOR of all before it (the
+  // board's lines and the sensors' sentences share this framing check).
+  EXPECT_EQ(why(framed("PWMC,1*,0.500")), LineError::bad_checksum);
+  const std::string two_stars = framed("GPGGA,1*2");
+  sensor_io::NmeaSentence nmea;
+  EXPECT_EQ(sensor_io::parse_nmea(two_stars.data(), two_stars.size(), nmea), sensor_io::ParseError::bad_checksum);
   EXPECT_EQ(why(framed("XXXX,1")), LineError::unknown);
   EXPECT_EQ(why(framed("PWMC,1")), LineError::malformed);             // a field short
   EXPECT_EQ(why(framed("PWMC,16,0.5")), LineError::malformed);        // no channel 16

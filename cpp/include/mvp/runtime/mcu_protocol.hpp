@@ -90,6 +90,21 @@ struct LineCounts {
 /// VectorNav's 8-bit checksum all use (runtime/sensor_protocols.cpp reads them with it too).
 std::uint8_t checksum(const char* body, std::size_t n) noexcept;
 
+/// What checked_body() found of a line's `$BODY*XX` framing.
+enum class Framing : std::uint8_t {
+  ok,
+  not_a_line,    ///< no leading '$'
+  no_checksum,   ///< no '*' after the '$'
+  bad_checksum,  ///< the first '*' is not followed by exactly two hex digits ending the line, or XX
+                 ///< is not BODY's checksum
+};
+
+/// Checks the framing of `line` (n bytes from the '$' to the checksum's last digit, without the
+/// line end) and on ok gives BODY, the bytes between '$' and the first '*'. '*' is the delimiter
+/// NMEA 0183 reserves, so a second '*' (inside BODY) fails as a bad checksum. The one framing check
+/// of the board's lines, the GNSS's sentences and VectorNav's.
+Framing checked_body(const char* line, std::size_t n, const char*& body, std::size_t& body_n) noexcept;
+
 /// Frames BODY as `$BODY*XX\r\n` into out; returns the length, or 0 when it does not fit in `cap`
 /// or the frame would exceed kMaxLineBytes.
 std::size_t frame(const char* body, std::size_t n, char* out, std::size_t cap) noexcept;
