@@ -41,7 +41,9 @@ struct Figures {
   double tx_Bps = 0, rx_Bps = 0, cpu_pct = 0, link_cpu_pct = 0;
 };
 
-/// The peer: sleep to each absolute start, record how late it woke.
+/// The peer: sleep to each absolute start, record how late it woke. A wake-up a whole period or more
+/// late skips the periods already gone, counted, as the vehicle loop does, so that the two loops'
+/// skipped counts compare: the peer does no work, so every skip it shows is the machine's.
 Figures bare_timer(double rate_Hz, double seconds) {
   const double dt = 1.0 / rate_Hz;
   const auto n = static_cast<std::size_t>(seconds * rate_Hz);
@@ -50,14 +52,21 @@ Figures bare_timer(double rate_Hz, double seconds) {
   period.reserve(n);
   const double t0 = monotonic_s() + 0.01;
   double prev = std::nan("");
+  long skipped = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double at = t0 + static_cast<double>(k) * dt;
+    double at = t0 + static_cast<double>(k) * dt;
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(at);
     ts.tv_nsec = static_cast<long>((at - std::floor(at)) * 1e9);
     while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
     const double now = monotonic_s();
+    if (now - at >= dt) {
+      const auto skip = static_cast<std::size_t>(std::floor((now - at) / dt));
+      skipped += static_cast<long>(skip);
+      k += skip;
+      at = t0 + static_cast<double>(k) * dt;
+    }
     late.push_back((now - at) * 1e6);
     if (std::isfinite(prev)) period.push_back(std::abs(now - prev - dt) * 1e6);
     prev = now;
@@ -69,7 +78,8 @@ Figures bare_timer(double rate_Hz, double seconds) {
   Figures f;
   f.late = figures(late);
   f.period = figures(period);
-  f.cycles = static_cast<long>(n);
+  f.cycles = static_cast<long>(late.size());
+  f.skipped = skipped;
   return f;
 }
 

@@ -1,5 +1,7 @@
 #include "mvp/runtime/clock.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <cerrno>
@@ -11,6 +13,12 @@ double monotonic_s() noexcept {
   timespec ts{};
   ::clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+bool run_at_normal_priority() noexcept {
+  sched_param p{};
+  p.sched_priority = 0;
+  return ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &p) == 0;
 }
 
 MonotonicClock::MonotonicClock() noexcept : start_s_(monotonic_s()) {}

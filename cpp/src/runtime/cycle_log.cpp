@@ -14,6 +14,7 @@
 #include "mvp/core/dof.hpp"
 #include "mvp/core/error.hpp"
 #include "mvp/core/status.hpp"
+#include "mvp/runtime/clock.hpp"
 
 namespace mvp {
 namespace {
@@ -407,6 +408,7 @@ void CycleLogger::drain() noexcept {
 }
 
 void CycleLogger::run() noexcept {
+  run_at_normal_priority();  // file I/O: never ahead of a real-time loop
   auto last_sync = std::chrono::steady_clock::now();
   while (!stop_.load()) {
     drain();

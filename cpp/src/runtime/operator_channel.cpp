@@ -20,6 +20,7 @@
 
 #include "json_text.hpp"
 #include "mvp/core/error.hpp"
+#include "mvp/runtime/clock.hpp"
 
 namespace mvp {
 
@@ -421,6 +422,7 @@ void OperatorChannel::handle_line(Client& c, std::string_view line) {
 }
 
 void OperatorChannel::serve() noexcept {
+  run_at_normal_priority();  // sockets and parsing: never ahead of a real-time loop
   std::vector<pollfd> fds;
   std::vector<char> buf(4096);
   const auto max_line = static_cast<std::size_t>(config_.max_message_bytes);

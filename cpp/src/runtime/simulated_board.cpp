@@ -327,6 +327,7 @@ void SimulatedBoard::advance_to(double time_s) noexcept {
 void SimulatedBoard::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] {
+    run_at_normal_priority();  // the stand-in for a separate computer: never ahead of the loop
     const double t0 = monotonic_s();
     while (running_.load()) {
       advance_to(monotonic_s() - t0);

@@ -4,6 +4,8 @@
 // the cycle allocates nothing; a replay of the raw input gives the same log.
 #include <gtest/gtest.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "mvp/config/links.hpp"
 #include "mvp/config/mission_yaml.hpp"
@@ -360,6 +363,39 @@ TEST(Links, ASerialDeviceThatIsNotThereIsAnIoErrorNamingIt) {
     EXPECT_NE(std::string(e.what()).find("serial /dev/mvp-no-such-device @115200"), std::string::npos) << e.what();
   }
   EXPECT_THROW(open_serial("/dev/null", 12345), InputError);
+}
+
+/// The policy of the calling thread (SCHED_OTHER, SCHED_FIFO, ...).
+int thread_policy() {
+  int policy = -1;
+  sched_param p{};
+  ::pthread_getschedparam(::pthread_self(), &policy, &p);
+  return policy;
+}
+
+TEST(Clock, AHelperThreadOfARealTimeLoopDropsToNormalPriority) {
+  // A thread made SCHED_FIFO (as mvp-vehicle --realtime makes its loop) starts a helper, which
+  // inherits the policy until run_at_normal_priority() drops it.
+  int inherited = -1, after = -1;
+  bool permitted = true;
+  std::thread loop([&] {
+    sched_param p{};
+    p.sched_priority = 1;
+    if (::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p) != 0) {
+      permitted = false;
+      return;
+    }
+    std::thread helper([&] {
+      inherited = thread_policy();
+      EXPECT_TRUE(run_at_normal_priority());
+      after = thread_policy();
+    });
+    helper.join();
+  });
+  loop.join();
+  if (!permitted) GTEST_SKIP() << "SCHED_FIFO not permitted here (needs CAP_SYS_NICE or an rtprio limit)";
+  EXPECT_EQ(inherited, SCHED_FIFO);
+  EXPECT_EQ(after, SCHED_OTHER);
 }
 
 }  // namespace

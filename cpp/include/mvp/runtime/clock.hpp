@@ -12,6 +12,13 @@ namespace mvp {
 /// CLOCK_MONOTONIC now, s.
 double monotonic_s() noexcept;
 
+/// Moves the calling thread to the normal time-sharing policy (SCHED_OTHER), whatever it
+/// inherited. A real-time program (mvp-vehicle --realtime) sets SCHED_FIFO for its loop; threads it
+/// starts inherit it, and those that only serve the loop (the log writer, the operator channel, a
+/// simulated board standing in for the motor board) must never take a core from it. Dropping a
+/// priority needs no privilege; returns false if the kernel refused anyway.
+bool run_at_normal_priority() noexcept;
+
 class Clock {
  public:
   virtual ~Clock() = default;
