@@ -32,7 +32,7 @@ from typing import Any, Optional
 import numpy as np
 
 from .._core import imaging as _im
-from ._settings import with_overrides
+from ._settings import fields_of, with_overrides
 
 ColourCorrectionSettings = _im.ColourCorrectionSettings
 compensate_channels = _im.compensate_channels
@@ -52,8 +52,7 @@ fuse = _im.fuse
 
 #: Field names of ColourCorrectionSettings, in the C++ struct's order (the one list the CLI and
 #: make_settings() read).
-SETTINGS_FIELDS = ("red_alpha", "compensate_blue", "blue_alpha", "gamma", "sharpen_sigma_px",
-                   "stretch_range", "range_clip_percent", "sharpen_clip_percent", "delta", "levels")
+SETTINGS_FIELDS = fields_of(ColourCorrectionSettings)
 
 #: Image file extensions the batch tools pick up in a folder (what OpenCV's imgcodecs decodes).
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".webp", ".ppm", ".pgm")

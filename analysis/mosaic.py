@@ -30,7 +30,7 @@ from typing import Any, Callable, Optional, Sequence
 import numpy as np
 
 from .._core import imaging as _im
-from ._settings import with_overrides
+from ._settings import fields_of, with_overrides
 from .logs import rotation_from_rpy
 
 MosaicSettings = _im.MosaicSettings
@@ -38,10 +38,7 @@ PairModel = _im.PairModel
 register_pair = _im.register_pair
 
 #: Field names of MosaicSettings, in the C++ struct's order.
-SETTINGS_FIELDS = ("max_features", "match_ratio", "ransac_threshold_px", "min_inliers", "pair_model",
-                   "prior_radius_px", "prior_sigma_px", "min_overlap", "huber_px", "max_pair_points",
-                   "max_iterations", "canvas_scale", "blend_bands", "exposure_compensation",
-                   "find_seams")
+SETTINGS_FIELDS = fields_of(MosaicSettings)
 
 
 @dataclasses.dataclass
@@ -316,29 +313,58 @@ def write_footprints(path: str | Path, names: Sequence[str], transforms: np.ndar
                      datum: Optional[dict] = None) -> Path:
     """GeoJSON FeatureCollection of the placed frames' footprints (one Polygon each).
 
-    Coordinates are [east, north] local metres from ``origin_ne`` when ``gsd_m`` is given (the
-    mosaic plane is north-up), else mosaic-plane pixels [u, v]; ``datum`` (lat_deg, lon_deg, h_m)
-    is recorded in the collection's properties so the local frame can be placed on the Earth.
+    With ``gsd_m`` (the mosaic plane is north-up, ``origin_ne`` its navigation origin, m) and a
+    ``datum`` (lat_deg, lon_deg[, h_m], the NED frame's geodetic origin), coordinates are
+    [longitude, latitude] in WGS84 degrees as RFC 7946 requires, so GIS tools place them; with
+    ``gsd_m`` alone they are [east, north] local metres from the NED origin (not placeable on the
+    Earth: say so in the collection's properties); without navigation, mosaic-plane pixels [u, v].
+    Rings run counter-clockwise on the map (RFC 7946's right-hand rule).
     """
     corners = frame_footprints(transforms, width_px, height_px)
+    local = None
+    if gsd_m is not None and datum is not None:
+        from ..navigation import LocalNed
+        d = [float(x) for x in datum]
+        if len(d) not in (2, 3):
+            raise ValueError(f"datum = {datum!r}: expected (lat_deg, lon_deg[, h_m])")
+        local = LocalNed(d[0], d[1], d[2] if len(d) == 3 else 0.0)
     feats = []
     for k, (name, quad) in enumerate(zip(names, corners)):
         if not placed[k]:
             continue
         if gsd_m is not None:
             ring = [[float(origin_ne[1]) + u * gsd_m, float(origin_ne[0]) - v * gsd_m] for u, v in quad]
+            if local is not None:
+                ring = [[round(float(g[1]), 9), round(float(g[0]), 9)]
+                        for g in (local.to_geodetic([n, e, 0.0]) for e, n in ring)]
         else:
             ring = [[float(u), float(v)] for u, v in quad]
+        # Counter-clockwise in x-right, y-up axes (east/north, lon/lat); pixel rows run down, so
+        # the pixel rings are left as they are.
+        if gsd_m is not None and _signed_area(ring) < 0:
+            ring = ring[::-1]
         ring.append(ring[0])
         feats.append({"type": "Feature", "properties": {"frame": str(name), "index": k},
                       "geometry": {"type": "Polygon", "coordinates": [ring]}})
+    if local is not None:
+        what = "WGS84 longitude, latitude, degrees (RFC 7946)"
+    elif gsd_m is not None:
+        what = "local east/north, m, from the navigation origin (no datum given: not WGS84)"
+    else:
+        what = "mosaic-plane pixels (no navigation)"
     doc = {"type": "FeatureCollection",
-           "properties": {"coordinates": "local east/north, m" if gsd_m is not None else
-                          "mosaic-plane pixels (no navigation)", "datum": datum},
+           "properties": {"coordinates": what, "datum": list(datum) if datum is not None else None},
            "features": feats}
     path = Path(path)
     path.write_text(json.dumps(doc, indent=1))
     return path
+
+
+def _signed_area(ring: Sequence[Sequence[float]]) -> float:
+    """Shoelace area of a closed-or-open polygon, > 0 when counter-clockwise (x right, y up)."""
+    x = np.array([p[0] for p in ring])
+    y = np.array([p[1] for p in ring])
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def _rows(a: Any, cols: int, name: str) -> np.ndarray:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import re
 import sys
 import time
@@ -70,12 +72,28 @@ def poses_at(log_path: str, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return pos, np.stack(rpy, 1)
 
 
+def datum_beside(log_path: str) -> Optional[tuple]:
+    """The ``datum`` of the ``sensors.json`` in the log's folder (``mvp-gnc sim --sensors``), or None."""
+    meta = Path(log_path).parent / "sensors.json"
+    if not meta.is_file():
+        return None
+    try:
+        d = json.loads(meta.read_text()).get("datum")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return tuple(float(x) for x in d) if isinstance(d, list) and len(d) in (2, 3) else None
+
+
 def run(inputs: Sequence[str], out_dir: str | Path, *, log: Optional[str] = None,
         vehicle: Optional[str] = None, seabed_depth_m: Optional[float] = None,
         frame_times_csv: Optional[str] = None, gsd_m: Optional[float] = None,
         colour_correct: bool = False, settings: Optional[MosaicSettings] = None,
-        stream=None) -> dict:
+        datum: Optional[Sequence[float]] = None, stream=None) -> dict:
     """Builds the mosaic of ``inputs`` into ``out_dir`` (see ``mvp-gnc mosaic -h``).
+
+    ``datum`` (lat_deg, lon_deg[, h_m]): the NED frame's geodetic origin, for footprints in
+    longitude and latitude; by default the ``datum`` of a ``sensors.json`` beside the log
+    (docs/log_format.md), if there is one.
 
     Returns a summary dict (frames, placed, pairs, mean/rms inlier error px, footprint size, verdict,
     and the paths written).
@@ -100,7 +118,11 @@ def run(inputs: Sequence[str], out_dir: str | Path, *, log: Optional[str] = None
         frames.append(img)
         progress.step(f"read {f.name}")
     shape = frames[0].shape
-    priors, origin_ne, camera, datum = None, (0.0, 0.0), None, None
+    priors, origin_ne, camera = None, (0.0, 0.0), None
+    if datum is not None and len(datum) not in (2, 3):
+        raise ValueError(f"--datum = {','.join(map(str, datum))}: expected LAT,LON[,H] (degrees, m)")
+    if log is not None and datum is None:
+        datum = datum_beside(log)
     if log is not None:
         from .. import load_vehicle
         camera = camera_from_vehicle(load_vehicle(vehicle))
@@ -161,7 +183,7 @@ def _mosaic(args: argparse.Namespace) -> int:
     try:
         s = run(args.frames, args.out, log=args.log, vehicle=args.vehicle, seabed_depth_m=args.seabed_depth,
                 frame_times_csv=args.frame_times, gsd_m=args.gsd, colour_correct=args.color_correct,
-                settings=settings)
+                settings=settings, datum=args.datum)
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -178,6 +200,17 @@ def _mosaic(args: argparse.Namespace) -> int:
     for p in s["written"]:
         print(f"wrote {p}")
     return 0 if s["verdict"] != "poor" else 1
+
+
+def _datum(text: str) -> tuple:
+    try:
+        d = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        d = ()
+    if len(d) not in (2, 3) or not all(math.isfinite(x) for x in d) or abs(d[0]) > 90 or abs(d[1]) > 180:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected LAT,LON[,H] (degrees in [-90, 90] and "
+                                         "[-180, 180], m)")
+    return d
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -198,6 +231,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="name,time_s of each frame (default: the last number in each file name)")
     p.add_argument("--gsd", type=float, default=None, metavar="M",
                    help="mosaic metres per pixel with --log (default: the frames' native GSD)")
+    p.add_argument("--datum", type=_datum, default=None, metavar="LAT,LON[,H]",
+                   help="geodetic origin of the log's NED frame (degrees, m): footprints.geojson in "
+                        "longitude/latitude (default: a sensors.json beside the log, else local metres)")
     p.add_argument("--color-correct", action="store_true",
                    help="colour-correct each frame first (mvp-gnc color-correct's method)")
     p.add_argument("--homography", action="store_true", help="verify pairs with homographies (default: similarities)")

@@ -39,7 +39,17 @@ SURVEY_DEPTH_M = 4.0
 #: Line length (north), spacing (east) and count of the lawnmower.
 LINE_M, SPACING_M, LINES = 14.0, 2.2, 4
 TEXTURE_RES_M = 0.005
-_REPO = Path(__file__).resolve().parents[1]
+
+
+def alpha_vehicle() -> Path:
+    """examples/alpha/vehicle.yaml of the mvp-gnc checkout: beside this file's source tree, else
+    under the working directory (an installed package carries no examples)."""
+    for root in (Path(__file__).resolve().parents[1], Path.cwd()):
+        path = root / "examples" / "alpha" / "vehicle.yaml"
+        if path.is_file():
+            return path
+    raise FileNotFoundError("examples/alpha/vehicle.yaml: not found beside the package or in the working "
+                            "directory; run from the mvp-gnc checkout")
 
 
 def mission_yaml(vehicle_path: Path) -> str:
@@ -104,7 +114,7 @@ def simulate_survey(nav_seed: int = 0, frame_interval_s: float = 2.0) -> dict[st
     from ..missions import run_mission
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "mission.yaml"
-        path.write_text(mission_yaml(_REPO / "examples" / "alpha" / "vehicle.yaml"))
+        path.write_text(mission_yaml(alpha_vehicle()))
         res = run_mission(path, navigation="ekf", nav_seed=nav_seed)
     log = res.log
     t = log.time_s
@@ -247,9 +257,15 @@ def synthetic_frames(kind: str, survey: dict[str, np.ndarray], seed: int = 1) ->
 def main(argv: Optional[list[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--nav-seed", type=int, default=0)
+    ap.add_argument("--frames", type=int, default=None, metavar="N",
+                    help="the survey's first N frames only (docs/mosaics.md's table: 50)")
     ap.add_argument("--out", default=None, help="folder for the mosaics and frames (PNG)")
     args = ap.parse_args(argv)
     survey = simulate_survey(args.nav_seed)
+    if args.frames is not None:
+        if args.frames < 2:
+            ap.error(f"--frames = {args.frames}: expected at least 2")
+        survey = {k: v[:args.frames] for k, v in survey.items()}
     print(f"survey: {len(survey['time_s'])} frames over {survey['time_s'][-1] - survey['time_s'][0]:.0f} s, "
           f"GSD {CAMERA.gsd_m(SEABED_DEPTH_M - SURVEY_DEPTH_M - CAMERA.position_body_m[2]) * 1000:.2f} mm")
     print(f"{'seafloor':10s} {'prior':6s} {'placed':>8s} {'pairs':>6s} {'RMS px':>8s} {'max px':>8s} "

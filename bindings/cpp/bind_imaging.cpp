@@ -23,6 +23,13 @@ using namespace mvp;
 
 namespace {
 
+// The array's elements are T in this machine's byte order (numpy's equivalence test). An identity
+// test on the dtype object would refuse an equal dtype that is another object, as after pickle.
+template <typename T>
+bool has_dtype(const py::array& a) {
+  return py::isinstance<py::array_t<T>>(a);
+}
+
 // A view of a numpy array as a cv::Mat (no copy); `holder` keeps the C-ordered buffer alive.
 cv::Mat mat_of(const py::handle& obj, const std::string& name, bool rgb, py::array& holder) {
   if (!py::isinstance<py::array>(obj))
@@ -34,9 +41,9 @@ cv::Mat mat_of(const py::handle& obj, const std::string& name, bool rgb, py::arr
                      rgb ? "expected (height, width, 3) RGB with height, width >= 1"
                          : "expected (height, width) with height, width >= 1");
   int depth = -1;
-  if (a.dtype().is(py::dtype::of<std::uint8_t>()) && rgb) depth = CV_8U;
-  else if (a.dtype().is(py::dtype::of<std::uint16_t>()) && rgb) depth = CV_16U;
-  else if (a.dtype().is(py::dtype::of<float>())) depth = CV_32F;
+  if (has_dtype<std::uint8_t>(a) && rgb) depth = CV_8U;
+  else if (has_dtype<std::uint16_t>(a) && rgb) depth = CV_16U;
+  else if (has_dtype<float>(a)) depth = CV_32F;
   if (depth < 0)
     throw InputError(name, "dtype " + py::str(a.dtype()).cast<std::string>(),
                      rgb ? "expected uint8, uint16 or float32" : "expected float32");
@@ -113,7 +120,7 @@ cv::Mat frame_of(const py::handle& obj, const std::string& name) {
   if (!(a.ndim() == 2 || (a.ndim() == 3 && a.shape(2) == 3)) || a.size() == 0)
     throw InputError(name, "shape " + py_args::shape_text(a),
                      "expected (height, width) grey or (height, width, 3) RGB");
-  if (!a.dtype().is(py::dtype::of<std::uint8_t>()))
+  if (!has_dtype<std::uint8_t>(a))
     throw InputError(name, "dtype " + py::str(a.dtype()).cast<std::string>(), "expected uint8");
   if (a.shape(0) > (1 << 16) || a.shape(1) > (1 << 16))
     throw InputError(name, "shape " + py_args::shape_text(a), "expected sides of at most 65536 px");
@@ -192,11 +199,17 @@ pixels; prior_sigma_px is in mosaic-plane pixels.
       .def_readwrite("ransac_threshold_px", &MosaicSettings::ransac_threshold_px,
                      "RANSAC inlier distance, px, > 0.")
       .def_readwrite("min_inliers", &MosaicSettings::min_inliers, "Inliers for a pair to count, >= 4.")
+      .def_readwrite("inlier_fraction", &MosaicSettings::inlier_fraction,
+                     "Share of a pair's candidate matches that must be RANSAC inliers, [0, 1).")
       .def_readwrite("pair_model", &MosaicSettings::pair_model, "PairModel.similarity or .homography.")
       .def_readwrite("prior_radius_px", &MosaicSettings::prior_radius_px,
                      "Search radius around the navigation prior's prediction, px, > 0.")
       .def_readwrite("prior_sigma_px", &MosaicSettings::prior_sigma_px,
-                     "1-sigma of the navigation prior, mosaic px, > 0.")
+                     "1-sigma of the navigation prior's position, mosaic px, > 0.")
+      .def_readwrite("prior_heading_sigma_rad", &MosaicSettings::prior_heading_sigma_rad,
+                     "1-sigma of the navigation prior's heading (rotation on the plane), rad, > 0.")
+      .def_readwrite("prior_scale_sigma", &MosaicSettings::prior_scale_sigma,
+                     "1-sigma of the navigation prior's scale (altitude), relative, > 0.")
       .def_readwrite("min_overlap", &MosaicSettings::min_overlap,
                      "Footprint overlap (fraction of the smaller) of a candidate pair, (0, 1].")
       .def_readwrite("huber_px", &MosaicSettings::huber_px, "Huber loss scale of the adjustment, px, > 0.")

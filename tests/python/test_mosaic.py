@@ -6,6 +6,7 @@ frames."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +105,20 @@ def test_pair_with_a_known_shift_is_registered_to_a_fraction_of_a_pixel():
     np.testing.assert_allclose(rc["h_ij"][:2, 2], [117.0, 13.0], atol=0.3)
     # Two unrelated scenes do not verify.
     assert mosaic.register_pair(a, texture(240, 320, seed=99)) is None
+
+
+def test_frames_that_went_through_pickle_are_taken():
+    # An unpickled array's dtype is an equal but distinct object: the type check is numpy's
+    # equivalence, not identity (and a byte-swapped float image is refused, not misread).
+    import pickle
+    a = texture(120, 160, 5)
+    b = np.ascontiguousarray(a[10:110, 20:150])
+    a2, b2 = pickle.loads(pickle.dumps((a[:100, :130].copy(), b)))
+    out = mosaic.register_pair(a2, b2)
+    assert out is not None and out["inliers"] >= 20, out
+    rgb = (np.repeat(a[..., None], 3, axis=2) / 255.0).astype(">f4")
+    with pytest.raises(ValueError, match="dtype"):
+        analysis.correct_colour(rgb)
 
 
 def test_bad_inputs_name_the_argument():
@@ -208,6 +223,28 @@ def test_cli_builds_a_georeferenced_mosaic_from_frames_and_a_log(tmp_path, capsy
     # First frame's footprint centre: ~0.3 m forward of the first pose (north 0), east 0.
     centre = ring[:4].mean(0)
     assert centre == pytest.approx([0.0, 0.3], abs=0.15)
+    assert geo["properties"]["coordinates"].startswith("local east/north")
+    # With the NED frame's datum beside the log (as `mvp-gnc sim --sensors` writes it) the
+    # footprints are WGS84 longitude/latitude (RFC 7946), counter-clockwise: 0.3 m north of the
+    # datum is 0.3 / 111 035 m per degree of latitude at 41.49 deg.
+    (tmp_path / "sensors.json").write_text(json.dumps({"datum": [41.4906, -71.4197, 0.0]}))
+    out2 = tmp_path / "out2"
+    assert main(["mosaic", str(src), "--log", str(log), "--vehicle", str(vehicle),
+                 "--seabed-depth", "7", "--out", str(out2)]) == 0
+    capsys.readouterr()
+    geo = json.loads((out2 / "footprints.geojson").read_text())
+    assert geo["properties"]["coordinates"].startswith("WGS84 longitude, latitude")
+    lonlat = np.array(geo["features"][0]["geometry"]["coordinates"][0])
+    lon, lat = lonlat[:4].mean(0)
+    m_per_deg_lat, m_per_deg_lon = 111035.0, 111035.0 * math.cos(math.radians(41.4906))
+    assert abs(lat - 41.4906) * m_per_deg_lat == pytest.approx(0.3, abs=0.15)
+    assert abs(lon + 71.4197) * m_per_deg_lon < 0.15
+    x, y = lonlat[:, 0], lonlat[:, 1]
+    assert np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]) > 0  # counter-clockwise
+    # A bad --datum is refused by the parser.
+    with pytest.raises(SystemExit):
+        main(["mosaic", str(src), "--datum", "91,0", "--out", str(out2)])
+    assert "expected LAT,LON[,H]" in capsys.readouterr().err
     # Bad combination: a log without a vehicle.
     assert main(["mosaic", str(src), "--log", str(log), "--out", str(out)]) == 2
     assert "--log/--vehicle = only one given" in capsys.readouterr().err

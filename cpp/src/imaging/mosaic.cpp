@@ -77,12 +77,21 @@ struct MatchResidual {
   }
 };
 
+// The navigation prior of one frame: its centre's position, its heading and its scale, each in
+// units of its own sigma (the prior as its nearest similarity: centre t, rotation theta, scale).
 struct PriorResidual {
-  double x, y, u, v, inv_sigma;  // centred frame point, its prior plane position
+  double tx, ty, theta, log_scale;
+  double inv_sigma_px, inv_sigma_rad, inv_sigma_scale;
   template <typename T>
   bool operator()(const T* s, T* r) const {
-    r[0] = ((s[0] * x - s[1] * y + s[2]) - u) * inv_sigma;
-    r[1] = ((s[1] * x + s[0] * y + s[3]) - v) * inv_sigma;
+    using std::atan2;
+    using std::log;
+    r[0] = (s[2] - tx) * inv_sigma_px;
+    r[1] = (s[3] - ty) * inv_sigma_px;
+    // The heading difference as the angle of the prior's rotation undone, in (-pi, pi].
+    const double c = std::cos(theta), sn = std::sin(theta);
+    r[2] = atan2(c * s[1] - sn * s[0], c * s[0] + sn * s[1]) * inv_sigma_rad;
+    r[3] = (T(0.5) * log(s[0] * s[0] + s[1] * s[1]) - log_scale) * inv_sigma_scale;
     return true;
   }
 };
@@ -113,10 +122,16 @@ void MosaicSettings::validate() const {
   require(ransac_threshold_px > 0.0 && std::isfinite(ransac_threshold_px), "ransac_threshold_px",
           ransac_threshold_px, "must be > 0");
   require(min_inliers >= 4, "min_inliers", min_inliers, "must be >= 4");
+  require(inlier_fraction >= 0.0 && inlier_fraction < 1.0, "inlier_fraction", inlier_fraction,
+          "must be in [0, 1)");
   require(prior_radius_px > 0.0 && std::isfinite(prior_radius_px), "prior_radius_px",
           prior_radius_px, "must be > 0");
   require(prior_sigma_px > 0.0 && std::isfinite(prior_sigma_px), "prior_sigma_px", prior_sigma_px,
           "must be > 0");
+  require(prior_heading_sigma_rad > 0.0 && std::isfinite(prior_heading_sigma_rad),
+          "prior_heading_sigma_rad", prior_heading_sigma_rad, "must be > 0");
+  require(prior_scale_sigma > 0.0 && std::isfinite(prior_scale_sigma), "prior_scale_sigma",
+          prior_scale_sigma, "must be > 0");
   require(min_overlap > 0.0 && min_overlap <= 1.0, "min_overlap", min_overlap, "must be in (0, 1]");
   require(huber_px > 0.0 && std::isfinite(huber_px), "huber_px", huber_px, "must be > 0");
   require(max_pair_points >= 4, "max_pair_points", max_pair_points, "must be >= 4");
@@ -256,6 +271,7 @@ bool match_pair(const FrameFeatures& fi, const FrameFeatures& fj, const cv::Size
   }
   const int n = static_cast<int>(out.points_i.size());
   if (n < settings.min_inliers) return false;
+  if (n < settings.inlier_fraction * out.candidates) return false;
   // A degenerate fit (all inliers on a small patch) or a scale far from 1 is not a frame pair.
   const double det = out.h_ij(0, 0) * out.h_ij(1, 1) - out.h_ij(0, 1) * out.h_ij(1, 0);
   if (!(det > 0.25 && det < 4.0)) return false;
@@ -358,14 +374,14 @@ MosaicAdjustment adjust_mosaic(int num_frames, const cv::Size& frame_size,
     }
   }
   if (with_prior) {
-    const double inv_sigma = 1.0 / settings.prior_sigma_px;
     for (int k = 0; k < num_frames; ++k) {
-      for (const auto& p : frame_points(frame_size)) {
-        const cv::Point2d q = apply(priors[k], p);
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 2, 4>(
-                                     new PriorResidual{p.x - c.x, p.y - c.y, q.x, q.y, inv_sigma}),
-                                 nullptr, params[k].s);
-      }
+      const Similarity p = similarity_of(nearest_similarity(priors[k], frame_size), c);
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<PriorResidual, 4, 4>(new PriorResidual{
+              p.s[2], p.s[3], std::atan2(p.s[1], p.s[0]), std::log(std::hypot(p.s[0], p.s[1])),
+              1.0 / settings.prior_sigma_px, 1.0 / settings.prior_heading_sigma_rad,
+              1.0 / settings.prior_scale_sigma}),
+          nullptr, params[k].s);
     }
   } else if (root >= 0 && problem.HasParameterBlock(params[root].s)) {
     problem.SetParameterBlockConstant(params[root].s);

@@ -144,10 +144,63 @@ Ring make_ring(int n, cv::Point2d bias, bool close) {
   return r;
 }
 
+// The largest RMS over the pairs of |T_i(p_i) - T_j(p_j)|, px.
+double worst_pair_rms(const std::vector<PairMatch>& pairs, const std::vector<cv::Matx33d>& t) {
+  double worst = 0.0;
+  for (const auto& pm : pairs) {
+    double sum2 = 0.0;
+    for (std::size_t k = 0; k < pm.points_i.size(); ++k) {
+      const cv::Point2d d = apply(t[pm.i], pm.points_i[k]) - apply(t[pm.j], pm.points_j[k]);
+      sum2 += d.dot(d);
+    }
+    worst = std::max(worst, std::sqrt(sum2 / static_cast<double>(pm.points_i.size())));
+  }
+  return worst;
+}
+
 double worst_error(const std::vector<cv::Matx33d>& t, const std::vector<cv::Matx33d>& truth) {
   double worst = 0.0;
   for (std::size_t k = 0; k < t.size(); ++k) worst = std::max(worst, max_map_difference(t[k], truth[k], kFrame));
   return worst;
+}
+
+// Two frames' features with `candidates` one-to-one matches (equal random descriptors), of which
+// the first `inliers` agree with a shift of (40, -25) px and the rest are scattered at random.
+std::pair<FrameFeatures, FrameFeatures> matched_features(int candidates, int inliers, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> x(20.0f, 300.0f), y(20.0f, 220.0f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  FrameFeatures fi, fj;
+  fi.descriptors.create(candidates, 32, CV_8U);
+  for (int k = 0; k < candidates; ++k) {
+    for (int b = 0; b < 32; ++b) fi.descriptors.at<unsigned char>(k, b) = static_cast<unsigned char>(byte(rng));
+    const cv::Point2f p(x(rng), y(rng));
+    fi.keypoints.emplace_back(p, 31.0f);
+    fj.keypoints.emplace_back(k < inliers ? p - cv::Point2f(40.0f, -25.0f) : cv::Point2f(x(rng), y(rng)), 31.0f);
+  }
+  fj.descriptors = fi.descriptors.clone();
+  return {fi, fj};
+}
+
+TEST(Mosaic, APairNeedsAShareOfItsCandidatesAsInliers) {
+  // 22 consistent matches among 100 pass min_inliers (20) but are too small a share: the signature
+  // of a false pair on faint texture, whose few inliers are chance agreements among many candidates.
+  MosaicSettings s;
+  PairMatch pm;
+  auto [fi, fj] = matched_features(100, 22, 3);
+  EXPECT_FALSE(match_pair(fi, fj, kFrame, s, nullptr, pm));
+  EXPECT_EQ(pm.candidates, 100);
+  s.inlier_fraction = 0.0;  // the share test off: the same pair verifies
+  ASSERT_TRUE(match_pair(fi, fj, kFrame, s, nullptr, pm));
+  EXPECT_NEAR(pm.h_ij(0, 2), 40.0, 0.5);
+  EXPECT_NEAR(pm.h_ij(1, 2), -25.0, 0.5);
+  // 40 of 100 is a true pair's share.
+  s = MosaicSettings{};
+  auto [gi, gj] = matched_features(100, 40, 4);
+  ASSERT_TRUE(match_pair(gi, gj, kFrame, s, nullptr, pm));
+  EXPECT_GE(static_cast<int>(pm.points_i.size()), 40);
+  s.inlier_fraction = 1.0;
+  EXPECT_THROW(s.validate(), InputError);
 }
 
 TEST(Mosaic, AdjustmentClosesALoop) {
@@ -159,10 +212,17 @@ TEST(Mosaic, AdjustmentClosesALoop) {
   MosaicSettings s;
   const MosaicAdjustment adj = adjust_mosaic(n, kFrame, ring.pairs, ring.chained, {}, s);
   for (bool p : adj.placed) EXPECT_TRUE(p);
+  // The loop closes: chained, the closing pair is off by the whole drift (19.8 px RMS); adjusted,
+  // every pair fits to under 1 px, the closing one included.
+  EXPECT_GT(worst_pair_rms(ring.pairs, ring.chained), 15.0);
+  EXPECT_LT(worst_pair_rms(ring.pairs, adj.transforms), 1.0);
+  // It reaches the least-squares optimum, which is not the truth: a bias that every pair shares
+  // cannot be seen in the pairs, and a ring of similarities absorbs it by bending (rotation and
+  // scale drifting by 0.02 rad and 2 % around it), which fits them better than the true placement
+  // (RMS 0.82 px against 1.9). So half the drift remains against the truth (10.0 px) where a
+  // translation-only model would leave 11/12 of one pair's bias.
+  EXPECT_LT(adj.rms_error_px, 0.6 * worst_pair_rms(ring.pairs, ring.truth));
   const double adjusted = worst_error(adj.transforms, ring.truth);
-  // Least squares would spread the loop's misclosure over its 12 pairs (11/12 of one pair's bias,
-  // 1.65 px, at worst); the adjustment as it stands only halves the drift (19.8 -> 10.0 px): a known
-  // shortfall (docs/mosaics.md). The bound holds what it reaches.
   EXPECT_LT(adjusted, chained / 1.9) << "chained " << chained << " px, adjusted " << adjusted << " px";
   EXPECT_LT(adj.rms_error_px, adj.initial_rms_px);
 

@@ -200,6 +200,14 @@ class MosaicSettings:
     def huber_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def inlier_fraction(self) -> float:
+        """
+        Share of a pair's candidate matches that must be RANSAC inliers, [0, 1).
+        """
+    @inlier_fraction.setter
+    def inlier_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def match_ratio(self) -> float:
         """
         Lowe's ratio test threshold, (0, 1].
@@ -256,6 +264,14 @@ class MosaicSettings:
     def pair_model(self, arg0: PairModel) -> None:
         ...
     @property
+    def prior_heading_sigma_rad(self) -> float:
+        """
+        1-sigma of the navigation prior's heading (rotation on the plane), rad, > 0.
+        """
+    @prior_heading_sigma_rad.setter
+    def prior_heading_sigma_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def prior_radius_px(self) -> float:
         """
         Search radius around the navigation prior's prediction, px, > 0.
@@ -264,9 +280,17 @@ class MosaicSettings:
     def prior_radius_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def prior_scale_sigma(self) -> float:
+        """
+        1-sigma of the navigation prior's scale (altitude), relative, > 0.
+        """
+    @prior_scale_sigma.setter
+    def prior_scale_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def prior_sigma_px(self) -> float:
         """
-        1-sigma of the navigation prior, mosaic px, > 0.
+        1-sigma of the navigation prior's position, mosaic px, > 0.
         """
     @prior_sigma_px.setter
     def prior_sigma_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:

@@ -17,14 +17,22 @@
 //    so that loops can close.
 // 3. Each pair's matches (Lowe's ratio test, `match_ratio`) are verified by RANSAC (calib3d) for a
 //    similarity or a homography (`pair_model`) with `ransac_threshold_px`; a pair with fewer than
-//    `min_inliers` inliers (or, with a prior, whose verified transform moves the frame centre more
-//    than `prior_radius_px` from the prediction) is dropped.
+//    `min_inliers` inliers, with inliers fewer than `inlier_fraction` of its candidates (the
+//    inlier-share test of Brown & Lowe, "Automatic panoramic image stitching using invariant
+//    features", IJCV 2007, without their offset of 8, which refuses true low-texture pairs), or,
+//    with a prior, whose verified transform moves the frame centre more than `prior_radius_px`
+//    from the prediction, is dropped.
 // 4. Global adjustment (Ceres, Levenberg-Marquardt): the similarities of all frames minimise
 //      sum over inlier pairs  huber(|T_i(p_i) - T_j(p_j)|² / s_ij², huber_px)
-//    + sum over frames, over the 4 corners and the centre c  |(T_k(c) - P_k(c)) / prior_sigma_px|²
+//    + sum over frames  |(T_k(c) - P_k(c)) / prior_sigma_px|² + ((θ_k - θ_Pk) / prior_heading_sigma_rad)²
+//                       + (ln(s_k / s_Pk) / prior_scale_sigma)²
 //    (s_ij the pair's mean scale, so the first sum is in frame pixels and shrinking the mosaic does
-//    not lower it; the second sum only with a prior; without one, the first frame of the largest connected set
-//    of frames is held fixed and frames outside that set are left unplaced).
+//    not lower it; c the frame centre, θ and s a similarity's rotation and scale, P_k taken as its
+//    nearest similarity; the second sum only with a prior; without one, the first frame of the
+//    largest connected set of frames is held fixed and frames outside that set are left unplaced).
+//    Heading and scale have their own sigmas because navigation knows them far better than where
+//    the vehicle is: without them a loop of pairs that share a bias closes by bending and
+//    shrinking the frames, which explains the pairs better than the true placement does.
 // 5. Composite (OpenCV stitching): each frame warped onto the canvas (canvas_scale output px per
 //    mosaic px), block gain exposure compensation, seams by dynamic programming on colour and
 //    gradient, multi-band blending (`blend_bands` bands; 0: feathering).
@@ -48,9 +56,18 @@ struct MosaicSettings {
   double match_ratio = 0.8;           ///< Lowe's ratio test threshold, in (0, 1]
   double ransac_threshold_px = 3.0;   ///< RANSAC inlier distance, px, > 0
   int min_inliers = 20;               ///< inliers for a pair to count, >= 4
+  /// Share of a pair's candidates (the matches RANSAC was given) that must be inliers, in [0, 1).
+  /// A false pair on faint texture gathers its few inliers from many chance candidates (14-20 %
+  /// on the synthetic sand), a true one keeps a larger share (27-44 % there, more on texture).
+  double inlier_fraction = 0.25;
   PairModel pair_model = PairModel::similarity;
   double prior_radius_px = 80.0;      ///< prior-constrained search radius, px, > 0
-  double prior_sigma_px = 20.0;       ///< 1-sigma of the navigation prior, mosaic px, > 0
+  double prior_sigma_px = 20.0;       ///< 1-sigma of the navigation prior's position, mosaic px, > 0
+  /// 1-sigma of the prior's heading (the frame's rotation on the plane), rad, > 0: an AHRS
+  /// heading is good to a degree or two where the position has drifted by metres.
+  double prior_heading_sigma_rad = 0.03;
+  /// 1-sigma of the prior's scale, relative, > 0: the altitude the DVL measures (2 % at 3 m).
+  double prior_scale_sigma = 0.02;
   double min_overlap = 0.15;          ///< footprint overlap of a candidate pair, in (0, 1]
   double huber_px = 2.0;              ///< scale of the adjustment's robust (Huber) loss, px, > 0
   int max_pair_points = 300;          ///< inliers per pair kept for the adjustment, >= 4
