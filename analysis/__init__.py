@@ -1,8 +1,9 @@
 """Offline analysis tools of mvp-gnc (``mvp_gnc.analysis``, after a dive); each tool is its own
 submodule.
 
-logs     log readers (the project's own CSV/Parquet logs, ``rostopic echo -p`` CSV) with a mapping
-         YAML, alignment onto one time base, gap reports (``mvp_gnc.analysis.logs``)
+logs     log readers (the project's own CSV/Parquet logs, ``rostopic echo -p`` CSV, ROS 1 / ROS 2 bags
+         and MCAP through rosbags) with a mapping YAML, alignment onto one time base, gap reports
+         (``mvp_gnc.analysis.logs``)
 colour   underwater colour correction after Ancuti et al. (IEEE TIP 27(1), 2018): C++ on OpenCV,
          numpy arrays in and out (``mvp_gnc.analysis.colour``); CLI ``mvp-gnc color-correct``
 mosaic   navigation-aided photomosaics (ORB + RANSAC, Ceres adjustment, OpenCV blending; numpy in

@@ -1,9 +1,11 @@
-"""Log readers: the project's own logs (CSV/Parquet of ``mvp-gnc sim``, docs/log_format.md) and
-``rostopic echo -p`` CSV files described by a small mapping YAML, aligned onto one uniform time base.
+"""Log readers: the project's own logs (CSV/Parquet of ``mvp-gnc sim``, docs/log_format.md),
+``rostopic echo -p`` CSV files and ROS 1 bags / ROS 2 bags (sqlite3 or MCAP storage, read with
+``rosbags``: no ROS install) described by a small mapping YAML, aligned onto one uniform time base.
 
 >>> from mvp_gnc.analysis import logs
 >>> sig = logs.read_project_log("log.csv", vehicle)                            # doctest: +SKIP
 >>> sig = logs.read_mapped("navigation_state_0.csv", logs.load_mapping("map.yaml"))  # doctest: +SKIP
+>>> sig = logs.read_mapped("dive.bag", logs.load_mapping("bag_map.yaml"))       # doctest: +SKIP
 
 Every reader returns :class:`Signals`: on a uniform grid, the pose (x y z NED, m; roll pitch yaw ZYX,
 rad), the body velocities (u v w p q r, FRD; m/s, rad/s) and the commanded body wrench (X Y Z K M N;
@@ -18,7 +20,7 @@ N, N m), a validity mask and the gaps found. Alignment rules (docs/log_readers.m
 - a stream interval longer than ``gap_factor`` times the larger of its median period and the grid
   period is a gap: the grid samples inside it are invalid and the gap is reported.
 
-Bad input (missing file, unknown stream or field, non-monotone time, a constant signal) raises
+Bad input (missing file, unknown stream, topic or field, non-monotone time, a constant signal) raises
 :class:`LogError` whose message names it, in the form ``where = value: what was expected``.
 """
 
@@ -270,39 +272,52 @@ def _valid(grid: np.ndarray, gaps: Sequence) -> np.ndarray:
     return ok
 
 
-# ---- rostopic echo -p CSV with a mapping --------------------------------------------------------
+# ---- mapped logs: rostopic echo -p CSV and ROS bags -------------------------------------------
 
 _SIGNALS = {"position": 3, "attitude": 3, "velocity": 3, "rates": 3, "wrench": 6}
-_FRAMES = {"position": ("ned",), "attitude": ("euler_zyx",), "velocity": ("world", "body"),
+_FRAMES = {"position": ("ned",), "attitude": ("euler_zyx", "quaternion"), "velocity": ("world", "body"),
            "rates": ("body", "euler"), "wrench": ("body",)}
+#: Fields of a signal in a given frame when that is not _SIGNALS' count (a quaternion x, y, z, w).
+_FRAME_FIELDS = {("attitude", "quaternion"): 4}
 _TOP_KEYS = {"format", "time", "time_unit", "rate_Hz", "gap_factor", "streams", "signals"}
 _TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+#: Mapping formats and the keys of one stream in each (docs/log_readers.md).
+_FORMATS = {"rostopic_csv": ("file", {"file", "time", "retime"}),
+            "rosbag": ("topic", {"topic", "time", "retime"})}
+#: A bag stream's time: the bag's record (receipt) time unless a message field is named.
+RECEIPT = "receipt"
 
 
 @dataclasses.dataclass
 class Mapping_:
     """A parsed mapping YAML (load_mapping)."""
 
-    streams: dict          # name -> {"file": pattern, "time": column}
+    streams: dict          # name -> {"file": pattern | "topic": name, "time": column, "retime"}
     signals: dict          # name -> {"stream", "fields", "frame"} or {"derive": "attitude"}
     time_unit: float = 1e-9
     rate_Hz: float = 20.0
     gap_factor: float = GAP_FACTOR
     source: str = "<mapping>"
+    format: str = "rostopic_csv"
 
 
 def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
     """Reads and checks a mapping (YAML file or dict), strictly: unknown keys are errors.
 
-    Keys: ``format: rostopic_csv``; ``time_unit`` (ns, us, ms, s; default ns); ``rate_Hz`` of the
-    grid (default 20); ``gap_factor`` (default 3); ``streams``: name -> ``{file: PATTERN, time:
-    COLUMN[, retime: uniform]}`` (``retime: uniform``: the sender publishes at a fixed rate but
-    the times are receipts that come in bursts; they are replaced by a uniform spacing over the
-    same span, which assumes no message was lost) (PATTERN with ``{suffix}``: the part of the given file's name after the first stream's
-    prefix, so ``navigation_state{suffix}`` and ``wrench{suffix}`` pair ``navigation_state_3.csv``
-    with ``wrench_3.csv``); ``signals``: position, attitude, velocity, wrench (required) and rates,
-    each ``{stream, fields: [...], frame}`` (frames: position ned; attitude euler_zyx; velocity world
-    or body; rates body or euler; wrench body), or rates ``{derive: attitude}`` (differentiated).
+    Keys: ``format``: ``rostopic_csv`` (default) or ``rosbag`` (ROS 1 ``.bag``, ROS 2 bag folder,
+    ``.db3`` or ``.mcap``); ``time_unit`` of numeric time columns or fields (ns, us, ms, s; default
+    ns); ``rate_Hz`` of the grid (default 20); ``gap_factor`` (default 3); ``streams``: name ->
+    ``{file: PATTERN, time: COLUMN[, retime: uniform]}`` (rostopic_csv) or ``{topic: NAME[, time:
+    FIELD][, retime: uniform]}`` (rosbag; time: ``receipt``, the bag's record time, by default, or a
+    message field such as ``header.stamp``). ``retime: uniform``: the sender publishes at a fixed
+    rate but the times are receipts that come in bursts; they are replaced by a uniform spacing over
+    the same span, which assumes no message was lost. PATTERN with ``{suffix}``: the part of the
+    given file's name after the first stream's prefix, so ``navigation_state{suffix}`` and
+    ``wrench{suffix}`` pair ``navigation_state_3.csv`` with ``wrench_3.csv``. ``signals``: position,
+    attitude, velocity, wrench (required) and rates, each ``{stream, fields: [...], frame}`` (frames:
+    position ned; attitude euler_zyx or quaternion (fields x, y, z, w); velocity world or body; rates
+    body or euler; wrench body), or rates ``{derive: attitude}`` (differentiated). Bag fields are
+    dotted message paths (``pose.pose.position.x``, ``data[3]``).
     """
     where = "mapping"
     if not isinstance(spec, Mapping):
@@ -317,8 +332,9 @@ def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
     if unknown:
         raise LogError(f"{where}.{sorted(unknown)[0]} = {spec[sorted(unknown)[0]]!r}: unknown key "
                        f"(expected {', '.join(sorted(_TOP_KEYS))})")
-    if spec.get("format", "rostopic_csv") != "rostopic_csv":
-        raise LogError(f"{where}.format = {spec['format']}: expected rostopic_csv")
+    fmt = spec.get("format", "rostopic_csv")
+    if fmt not in _FORMATS:
+        raise LogError(f"{where}.format = {fmt}: expected one of {', '.join(_FORMATS)}")
     unit = spec.get("time_unit", "ns")
     if unit not in _TIME_UNITS:
         raise LogError(f"{where}.time_unit = {unit}: expected one of {', '.join(_TIME_UNITS)}")
@@ -326,17 +342,20 @@ def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
     if not rate > 0:
         raise LogError(f"{where}.rate_Hz = {rate}: must be > 0")
     streams = spec.get("streams")
+    key, allowed = _FORMATS[fmt]
     if not isinstance(streams, Mapping) or not streams:
-        raise LogError(f"{where}.streams = {streams!r}: expected name: {{file, time}} entries")
+        raise LogError(f"{where}.streams = {streams!r}: expected name: {{{key}, time}} entries")
     parsed_streams = {}
     for name, s in streams.items():
-        if not isinstance(s, Mapping) or set(s) - {"file", "time", "retime"} or "file" not in s:
-            raise LogError(f"{where}.streams.{name} = {s!r}: expected {{file: PATTERN, time: COLUMN"
+        if not isinstance(s, Mapping) or set(s) - allowed or key not in s:
+            what = "PATTERN, time: COLUMN" if fmt == "rostopic_csv" else "NAME[, time: FIELD]"
+            raise LogError(f"{where}.streams.{name} = {s!r}: expected {{{key}: {what}"
                            "[, retime: uniform]}")
         retime = s.get("retime", "none")
         if retime not in ("none", "uniform"):
             raise LogError(f"{where}.streams.{name}.retime = {retime}: expected none or uniform")
-        parsed_streams[str(name)] = {"file": str(s["file"]), "time": str(s.get("time", "%time")),
+        default_time = "%time" if fmt == "rostopic_csv" else RECEIPT
+        parsed_streams[str(name)] = {key: str(s[key]), "time": str(s.get("time", default_time)),
                                      "retime": retime}
     signals = spec.get("signals")
     if not isinstance(signals, Mapping):
@@ -359,12 +378,13 @@ def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
         if s.get("stream") not in parsed_streams:
             raise LogError(f"{path}.stream = {s.get('stream')!r}: unknown stream "
                            f"(streams: {', '.join(parsed_streams)})")
-        fields = s.get("fields")
-        if not isinstance(fields, Sequence) or isinstance(fields, str) or len(fields) != _SIGNALS[name]:
-            raise LogError(f"{path}.fields = {fields!r}: expected {_SIGNALS[name]} field names")
         frame = s.get("frame", _FRAMES[name][0])
         if frame not in _FRAMES[name]:
             raise LogError(f"{path}.frame = {frame}: expected one of {', '.join(_FRAMES[name])}")
+        count = _FRAME_FIELDS.get((name, frame), _SIGNALS[name])
+        fields = s.get("fields")
+        if not isinstance(fields, Sequence) or isinstance(fields, str) or len(fields) != count:
+            raise LogError(f"{path}.fields = {fields!r}: expected {count} field names")
         parsed[name] = {"stream": s["stream"], "fields": [str(f) for f in fields], "frame": frame}
     for name in ("position", "attitude", "velocity", "wrench"):
         if name not in parsed:
@@ -372,7 +392,7 @@ def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
     if "rates" not in parsed:
         parsed["rates"] = {"derive": "attitude"}
     return Mapping_(parsed_streams, parsed, _TIME_UNITS[unit], rate,
-                    float(spec.get("gap_factor", GAP_FACTOR)), where)
+                    float(spec.get("gap_factor", GAP_FACTOR)), where, fmt)
 
 
 def stream_files(path: PathLike, mapping: Mapping_) -> dict:
@@ -387,19 +407,139 @@ def stream_files(path: PathLike, mapping: Mapping_) -> dict:
     return {s: path.parent / spec["file"].format(suffix=suffix) for s, spec in mapping.streams.items()}
 
 
-def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
-    """A ``rostopic echo -p`` CSV log (one file per topic) as Signals, per ``mapping``."""
+def _csv_streams(path: PathLike, mapping: Mapping_) -> tuple:
+    """({stream: table}, {stream: times s}, {stream: label}) of a rostopic CSV log."""
     files = stream_files(path, mapping)
     tables, times = {}, {}
     for s, f in files.items():
         tables[s] = read_table(f)
         times[s] = _time(tables[s], mapping.streams[s]["time"], mapping.time_unit, str(f))
+    return tables, times, {s: str(f) for s, f in files.items()}
+
+
+# ---- ROS bags (rosbags) -------------------------------------------------------------------------
+
+def _bag_paths(path: Path) -> Path:
+    """What rosbags opens for ``path``: a ROS 1 .bag file, or a ROS 2 bag folder (its .db3 / .mcap
+    file names the folder when metadata.yaml sits beside it; a lone .mcap is read as it is)."""
+    if path.is_dir():
+        if not (path / "metadata.yaml").is_file():
+            raise LogError(f"file = {path}: expected a ROS 2 bag folder (with metadata.yaml)")
+        return path
+    if not path.is_file():
+        raise LogError(f"file = {path}: expected an existing bag (.bag, .mcap, .db3 or a ROS 2 bag folder)")
+    if path.suffix in (".db3", ".mcap") and (path.parent / "metadata.yaml").is_file():
+        return path.parent
+    if path.suffix not in (".bag", ".mcap"):
+        raise LogError(f"file = {path}: expected a ROS 1 .bag, a ROS 2 bag folder or an .mcap file")
+    return path
+
+
+def _field(msg: Any, field: str, where: str, msgtype: str) -> Any:
+    """The value at a dotted path (``pose.pose.position.x``, ``data[2]``) of a message."""
+    value = msg
+    for part in field.split("."):
+        name, _, index = part.partition("[")
+        try:
+            if name:
+                value = getattr(value, name)
+            if index:
+                value = value[int(index.rstrip("]"))]
+        except (AttributeError, IndexError, ValueError, TypeError):
+            known = ", ".join(f for f in getattr(value, "__dataclass_fields__", {}) if not f.startswith("__"))
+            raise LogError(f"{where} = {field}: no such field in {msgtype} at {part!r}"
+                           + (f" (fields there: {known})" if known else "")) from None
+    return value
+
+
+def _stamp(value: Any, scale: float) -> float:
+    """A time field as s: a ROS Time (sec, nanosec) or a number in the mapping's time unit."""
+    if hasattr(value, "sec") and hasattr(value, "nanosec"):
+        return float(value.sec) + 1e-9 * float(value.nanosec)
+    return float(value) * scale
+
+
+def _bag_streams(path: PathLike, mapping: Mapping_) -> tuple:
+    """({stream: table}, {stream: times s}, {stream: label}) of a ROS 1 / ROS 2 bag, reading only
+    the mapped topics and fields (table columns named by field path)."""
+    try:
+        from rosbags.highlevel import AnyReader
+        from rosbags.typesys import Stores, get_typestore
+    except ImportError:
+        raise LogError(f"file = {path}: reading ROS bags needs rosbags (pip install rosbags)") from None
+    path = Path(path)
+    bag = _bag_paths(path)
+    needed: dict = {s: {} for s in mapping.streams}  # stream -> {field: where the mapping names it}
+    for name, spec in mapping.signals.items():
+        for k, f in enumerate(spec.get("fields", ())):
+            needed[spec["stream"]].setdefault(f, f"{mapping.source}.signals.{name}.fields[{k}]")
+    tables, times, labels = {}, {}, {}
+    try:
+        reader_cm = AnyReader([bag], default_typestore=get_typestore(Stores.LATEST))
+        with reader_cm as reader:
+            topics = {c.topic: c for c in reader.connections}
+            for s, spec in mapping.streams.items():
+                topic = spec["topic"]
+                labels[s] = f"{path}: {topic}"
+                if topic not in topics:
+                    raise LogError(f"{path}: {mapping.source}.streams.{s}.topic = {topic}: no such topic "
+                                   f"in the bag (topics: {', '.join(sorted(topics)) or 'none'})")
+                conns = [c for c in reader.connections if c.topic == topic]
+                msgtype = conns[0].msgtype
+                cols: dict = {f: [] for f in needed[s]}
+                stamps = []
+                for conn, t_ns, raw in reader.messages(connections=conns):
+                    msg = reader.deserialize(raw, conn.msgtype)
+                    if spec["time"] == RECEIPT:
+                        stamps.append(t_ns * 1e-9)
+                    else:
+                        stamps.append(_stamp(_field(msg, spec["time"], f"{labels[s]}: {mapping.source}."
+                                                    f"streams.{s}.time", msgtype), mapping.time_unit))
+                    for f, field_where in needed[s].items():
+                        v = _field(msg, f, f"{labels[s]}: {field_where}", msgtype)
+                        try:
+                            cols[f].append(float(v))
+                        except (TypeError, ValueError):
+                            raise LogError(f"{labels[s]}: {field_where} = {f}: expected a number in "
+                                           f"{msgtype} (got {type(v).__name__})") from None
+                if not stamps:
+                    raise LogError(f"{labels[s]}: {mapping.source}.streams.{s}.topic = {topic}: no messages")
+                time_col = "receipt" if spec["time"] == RECEIPT else spec["time"]
+                table = {f: np.asarray(c, dtype=float) for f, c in cols.items()}
+                table[time_col] = np.asarray(stamps, dtype=float)
+                tables[s] = table
+                times[s] = _time(table, time_col, 1.0, labels[s])
+    except LogError:
+        raise
+    except Exception as err:  # rosbags' own errors: a corrupt or unsupported bag
+        raise LogError(f"file = {path}: cannot read the bag ({type(err).__name__}: {err})") from None
+    return tables, times, labels
+
+
+def _quaternion_to_euler(q: np.ndarray) -> np.ndarray:
+    """(n, 4) unit quaternions x, y, z, w (body -> world) -> (n, 3) ZYX roll, pitch, yaw, rad."""
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x, y, z, w = q.T
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return np.column_stack([roll, pitch, yaw])
+
+
+def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
+    """A mapped log as Signals, per ``mapping``: a ``rostopic echo -p`` CSV log (one file per topic,
+    named by its first stream's file) or a ROS bag (``format: rosbag``)."""
+    if mapping.format == "rosbag":
+        tables, times, labels = _bag_streams(path, mapping)
+    else:
+        tables, times, labels = _csv_streams(path, mapping)
+    for s in times:
         if mapping.streams[s]["retime"] == "uniform":  # a fixed-rate sender, received in bursts
             times[s] = np.linspace(times[s][0], times[s][-1], len(times[s]))
     origin = max(t[0] for t in times.values())
     end = min(t[-1] for t in times.values())
     if not end - origin > 4.0 / mapping.rate_Hz:
-        raise LogError(f"{path}: streams = {', '.join(files)}: expected overlapping times "
+        raise LogError(f"{path}: streams = {', '.join(times)}: expected overlapping times "
                        f"(common span {end - origin:.3g} s)")
     dt = 1.0 / mapping.rate_Hz
     grid = origin + dt * np.arange(int(math.floor((end - origin) / dt + 1e-9)) + 1)
@@ -410,19 +550,21 @@ def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
         s = spec["stream"]
         cols = []
         for k, f in enumerate(spec["fields"]):
-            col = _column(tables[s], f, f"{files[s]}: {mapping.source}.signals.{name}.fields[{k}]")
+            col = _column(tables[s], f, f"{labels[s]}: {mapping.source}.signals.{name}.fields[{k}]")
             ok = np.isfinite(col)
             # A measured velocity or rate that never changes is a dead or empty field (the
             # identification checks the wrench rows it uses itself: an unused row may be 0).
             if name in ("velocity", "rates") and (not np.any(ok) or float(np.std(col[ok])) < CONSTANT_STD):
-                raise LogError(f"{files[s]}: {mapping.source}.signals.{name}.fields[{k}] = {f}: constant "
+                raise LogError(f"{labels[s]}: {mapping.source}.signals.{name}.fields[{k}] = {f}: constant "
                                f"(std < {CONSTANT_STD}): expected a measured signal")
             cols.append(col)
         return times[s], np.column_stack(cols), spec["frame"]
 
     t, pos, _ = fields("position")
     position = np.column_stack([np.interp(grid, t, pos[:, j]) for j in range(3)])
-    t, att, _ = fields("attitude")
+    t, att, frame = fields("attitude")
+    if frame == "quaternion":
+        att = _quaternion_to_euler(att)
     attitude = np.column_stack([_interp(grid, t, att[:, j], angle=True) for j in range(3)])
     t, vel, frame = fields("velocity")
     velocity = np.column_stack([np.interp(grid, t, vel[:, j]) for j in range(3)])

@@ -4,6 +4,7 @@ real Tartan AUV logs and on files the tests write), alignment rules and the bad 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -197,3 +198,170 @@ def test_project_log_without_navigation_says_so(tmp_path):
         logs.read_project_log(path, v)
     with pytest.raises(logs.LogError, match=r"state = estimate: expected 'est' or 'true'"):
         logs.read_project_log(path, v, state="estimate")
+
+
+# ---- ROS bags (rosbags): the tests write their own with rosbags' writers --------------------------
+
+def _quaternion(roll: float, pitch: float, yaw: float) -> tuple:
+    """ZYX Euler angles -> quaternion x, y, z, w (body -> world)."""
+    cr, sr = np.cos(roll / 2), np.sin(roll / 2)
+    cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
+    cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+#: The motion the bags carry (t in s from the bag's start): body velocities, attitude, the wrench.
+BAG_T0 = 1_700_000_000
+
+
+def _bag_motion(t: np.ndarray) -> dict:
+    return {"u": 0.3 * np.sin(t), "v": 0.05 * np.cos(0.7 * t), "w": 0.02 * np.sin(1.3 * t),
+            "roll": 0.02 * np.sin(0.9 * t), "pitch": 0.03 * np.cos(0.5 * t), "yaw": 0.4 * np.sin(0.25 * t),
+            "r": 0.1 * np.cos(0.25 * t), "X": 10 * np.sin(0.8 * t), "N": 2 * np.cos(0.3 * t)}
+
+
+def _write_bag(path: Path, kind: str, bad: str = "", n: int = 200, stamp_lag_s: float = 0.3) -> Path:
+    """A bag of ``kind`` (ros1, sqlite3, mcap) with /nav (nav_msgs/Odometry, 20 Hz, header stamps
+    ``stamp_lag_s`` before the record time) and /cmd (geometry_msgs/WrenchStamped, 50 Hz)."""
+    pytest.importorskip("rosbags")
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS1_NOETIC if kind == "ros1" else Stores.LATEST)
+    T = store.types
+    Time, Header = T["builtin_interfaces/msg/Time"], T["std_msgs/msg/Header"]
+    Vec, Point, Quat = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Point"], T["geometry_msgs/msg/Quaternion"]
+
+    def header(t: float) -> Any:
+        sec = int(np.floor(t))
+        stamp = Time(sec=BAG_T0 + sec, nanosec=int(round((t - sec) * 1e9)))
+        return Header(seq=0, stamp=stamp, frame_id="") if kind == "ros1" else Header(stamp=stamp, frame_id="")
+
+    nav, cmd = [], []
+    t_nav = np.arange(n) * 0.05
+    m = _bag_motion(t_nav)
+    for k, t in enumerate(t_nav):
+        ts = t - stamp_lag_s
+        if bad == "time" and k == 3:
+            ts = t_nav[2] - stamp_lag_s
+        vy = 0.0 if bad == "constant" else m["v"][k]
+        pose = T["geometry_msgs/msg/Pose"](position=Point(x=0.1 * t, y=0.0, z=2.0 + 0.01 * t),
+                                             orientation=Quat(*_quaternion(m["roll"][k], m["pitch"][k], m["yaw"][k])))
+        twist = T["geometry_msgs/msg/Twist"](linear=Vec(x=m["u"][k], y=vy, z=m["w"][k]),
+                                               angular=Vec(x=0.001 * np.sin(t), y=0.001 * np.cos(t), z=m["r"][k]))
+        msg = T["nav_msgs/msg/Odometry"](
+            header=header(ts), child_frame_id="base",
+            pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
+            twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)))
+        nav.append((int(round((BAG_T0 + t) * 1e9)), msg))
+    t_cmd = np.arange(int(n * 0.05 * 50)) * 0.02
+    mc = _bag_motion(t_cmd)
+    for k, t in enumerate(t_cmd):
+        w = T["geometry_msgs/msg/Wrench"](force=Vec(x=mc["X"][k], y=0.5, z=-1.0),
+                                            torque=Vec(x=0.0, y=0.1, z=mc["N"][k]))
+        cmd.append((int(round((BAG_T0 + t) * 1e9)), T["geometry_msgs/msg/WrenchStamped"](header=header(t), wrench=w)))
+    topics = (("/nav", "nav_msgs/msg/Odometry", nav), ("/cmd", "geometry_msgs/msg/WrenchStamped", cmd))
+    if kind == "ros1":
+        from rosbags.rosbag1 import Writer
+        out = path / "dive.bag"
+        with Writer(out) as writer:
+            for topic, msgtype, msgs in topics:
+                conn = writer.add_connection(topic, msgtype, typestore=store)
+                for t_ns, msg in msgs:
+                    writer.write(conn, t_ns, store.serialize_ros1(msg, msgtype))
+        return out
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    out = path / f"dive_{kind}"
+    plugin = StoragePlugin.MCAP if kind == "mcap" else StoragePlugin.SQLITE3
+    with Writer(out, version=8, storage_plugin=plugin) as writer:
+        for topic, msgtype, msgs in topics:
+            conn = writer.add_connection(topic, msgtype, typestore=store)
+            for t_ns, msg in msgs:
+                writer.write(conn, t_ns, store.serialize_cdr(msg, msgtype))
+    return out
+
+
+def _bag_mapping(**changes) -> dict:
+    spec = {
+        "format": "rosbag", "rate_Hz": 20,
+        "streams": {"nav": {"topic": "/nav", "time": "header.stamp"}, "cmd": {"topic": "/cmd"}},
+        "signals": {
+            "position": {"stream": "nav", "fields": ["pose.pose.position.x", "pose.pose.position.y",
+                                                     "pose.pose.position.z"], "frame": "ned"},
+            "attitude": {"stream": "nav", "frame": "quaternion",
+                         "fields": [f"pose.pose.orientation.{c}" for c in "xyzw"]},
+            "velocity": {"stream": "nav", "frame": "body",
+                         "fields": [f"twist.twist.linear.{c}" for c in "xyz"]},
+            "rates": {"stream": "nav", "frame": "body", "fields": [f"twist.twist.angular.{c}" for c in "xyz"]},
+            "wrench": {"stream": "cmd", "fields": [f"wrench.force.{c}" for c in "xyz"]
+                       + [f"wrench.torque.{c}" for c in "xyz"]},
+        }}
+    for path, value in changes.items():
+        node = spec
+        keys = path.split("__")
+        for k in keys[:-1]:
+            node = node[k]
+        node[keys[-1]] = value
+    return spec
+
+
+@pytest.mark.parametrize("kind", ["ros1", "sqlite3", "mcap"])
+def test_bags_the_test_writes_read_back(tmp_path, kind):
+    bag = _write_bag(tmp_path, kind)
+    s = logs.read_mapped(bag, logs.load_mapping(_bag_mapping()))
+    # The navigation by its header stamps (0.3 s before the record times), the wrench by the record
+    # time: the grid spans what both cover, from the wrench's first record (t = 0).
+    assert s.dt_s == pytest.approx(0.05)
+    t = s.time_s  # s after the common origin = the bag's start (the wrench's first record)
+    assert t[-1] == pytest.approx(199 * 0.05 - 0.3, abs=0.051)
+    m = _bag_motion(t + 0.3)  # the nav sample stamped at t was recorded at t + 0.3
+    inner = slice(2, -2)
+    np.testing.assert_allclose(s.velocity[inner, 0], m["u"][inner], atol=2e-3)  # linear interpolation
+    np.testing.assert_allclose(s.velocity[inner, 5], m["r"][inner], atol=2e-3)  # body rates as logged
+    np.testing.assert_allclose(s.pose[inner, 5], m["yaw"][inner], atol=2e-3)    # quaternion -> yaw
+    np.testing.assert_allclose(s.pose[inner, 3], m["roll"][inner], atol=2e-3)
+    np.testing.assert_allclose(s.pose[inner, 2], 2.0 + 0.01 * (t[inner] + 0.3), atol=1e-6)
+    # The wrench: 50 Hz held between messages, cell means over each 0.05 s grid cell.
+    mc = _bag_motion(t)
+    np.testing.assert_allclose(s.wrench[inner, 0], mc["X"][inner], atol=0.1)
+    np.testing.assert_allclose(s.wrench[inner, 1], 0.5, atol=1e-5)  # epoch times in float s: ~1e-7 s
+    assert s.gaps == [] and s.valid.all()
+    # The record time instead of the header stamp: the navigation shifts by 0.3 s.
+    r = logs.read_mapped(bag, logs.load_mapping(_bag_mapping(streams__nav__time="receipt")))
+    np.testing.assert_allclose(r.velocity[inner, 0], _bag_motion(r.time_s)["u"][inner], atol=2e-3)
+
+
+@pytest.mark.parametrize("kind, bad, change, message", [
+    ("mcap", "", {"streams__nav__topic": "/odom"},
+     r"streams.nav.topic = /odom: no such topic in the bag \(topics: /cmd, /nav\)"),
+    ("ros1", "", {"streams__nav__topic": "/odom"}, r"streams.nav.topic = /odom: no such topic"),
+    ("sqlite3", "", {"signals__position__fields": ["pose.pose.position.x", "pose.pose.position.q",
+                                                   "pose.pose.position.z"]},
+     r"signals.position.fields\[1\] = pose.pose.position.q: no such field in nav_msgs/msg/Odometry"),
+    ("ros1", "", {"streams__cmd__time": "header.stam"},
+     r"streams.cmd.time = header.stam: no such field in geometry_msgs/msg/WrenchStamped"),
+    ("mcap", "time", {}, r"/nav: header.stamp\[3\] = .*: time must increase"),
+    ("ros1", "constant", {}, r"signals.velocity.fields\[1\] = twist.twist.linear.y: constant"),
+    ("mcap", "", {"signals__attitude__fields": ["pose.pose.orientation.x"]},
+     r"signals.attitude.fields = \['pose.pose.orientation.x'\]: expected 4 field names"),
+    ("mcap", "", {"streams__cmd": {"file": "cmd{suffix}"}}, r"streams.cmd = .*: expected \{topic: NAME"),
+])
+def test_bad_bags_name_the_problem(tmp_path, kind, bad, change, message):
+    bag = _write_bag(tmp_path, kind, bad=bad)
+    with pytest.raises(logs.LogError, match=message):
+        logs.read_mapped(bag, logs.load_mapping(_bag_mapping(**change)))
+
+
+def test_bag_paths_and_formats(tmp_path):
+    bag = _write_bag(tmp_path, "mcap")
+    # The .mcap file inside the bag folder names the folder.
+    inner = next(bag.glob("*.mcap"))
+    s = logs.read_mapped(inner, logs.load_mapping(_bag_mapping()))
+    assert len(s) > 150
+    with pytest.raises(logs.LogError, match=r"file = .*nothing.bag: expected an existing bag"):
+        logs.read_mapped(tmp_path / "nothing.bag", logs.load_mapping(_bag_mapping()))
+    (tmp_path / "notes.txt").write_text("x")
+    with pytest.raises(logs.LogError, match=r"notes.txt: expected a ROS 1 .bag"):
+        logs.read_mapped(tmp_path / "notes.txt", logs.load_mapping(_bag_mapping()))
+    with pytest.raises(logs.LogError, match=r"mapping.format = ulog: expected one of rostopic_csv, rosbag"):
+        logs.load_mapping(_bag_mapping(format="ulog"))
