@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Optional, Union
 
 import numpy as np
-import yaml
 
 PathLike = Union[str, Path]
 
@@ -138,11 +137,12 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
         },
     }
     if out_path is not None:
-        head = ("# Sensor calibration run (mvp-gnc calibration-mission): boxes and a figure-eight at the surface\n"
-                "# (GNSS), a box at depth; fly it with the raw sensor streams logged, then\n"
-                "#   mvp-gnc calibrate-sensors RUN_DIR --vehicle VEHICLE.yaml\n"
-                "# Simulated mounting errors can be added under simulation.mount_errors (docs/missions.md).\n")
-        Path(out_path).write_text(head + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None), encoding="utf-8")
+        from ..missions import write_mission
+        write_mission(doc, out_path,
+                      "Sensor calibration run (mvp-gnc calibration-mission): boxes and a figure-eight at the surface\n"
+                      "(GNSS), a box at depth; fly it with the raw sensor streams logged, then\n"
+                      "  mvp-gnc calibrate-sensors RUN_DIR --vehicle VEHICLE.yaml\n"
+                      "Simulated mounting errors can be added under simulation.mount_errors (docs/missions.md).")
     return doc
 
 

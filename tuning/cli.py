@@ -91,8 +91,57 @@ def _identify_checked(args: argparse.Namespace) -> int:
     return 0
 
 
+def _excite(args: argparse.Namespace) -> int:
+    from .excite import write_excitation_mission
+    try:
+        ranges = {}
+        for r in args.range or []:
+            name, _, span = r.partition("=")
+            lo, _, hi = span.partition(":")
+            try:
+                ranges[name.strip()] = (float(lo), float(hi))
+            except ValueError:
+                raise ValueError(f"--range = {r}: expected DOF=LOW:HIGH (numbers)") from None
+        path, ex = write_excitation_mission(
+            args.vehicle, [d.strip() for d in args.dofs.split(",")], args.out, signal=args.signal,
+            duration_s=args.duration, hold_s=args.hold_s, seed=args.seed, fraction=args.fraction,
+            depth_m=args.depth, mode=args.mode, ranges=ranges or None)
+    except (ValueError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 1
+    print(f"wrote {path}: {ex.signal} of {', '.join(ex.dofs)} in mode {ex.mode}, {len(ex.times_s)} rows, "
+          f"{ex.duration_s:g} s; levels " + ", ".join(f"{d} {lo:.3g}..{hi:.3g}" for d, (lo, hi) in ex.levels.items()))
+    print(f"fly it: mvp-gnc sim {path} --out DIR; identify: mvp-gnc identify DIR/log.csv --vehicle "
+          f"{args.vehicle} " + " ".join(f"--dofs {d}" for d in ex.identified_dofs()))
+    return 0
+
+
+def _register_excite(subparsers: argparse._SubParsersAction) -> None:
+    from .excite import SIGNALS
+    p = subparsers.add_parser(
+        "excite", help="write an excitation mission (steps, PRBS, multisine) for identification",
+        description="Write a mission of setpoint steps, PRBS or multisines of the given DOFs within "
+        "the vehicle's limits (fraction of the steady speeds its thrusters give; a heading +-1.2 rad, "
+        "a depth +-1 m), flown by a setpoint_schedule behavior, to collect a log for mvp-gnc identify.")
+    p.add_argument("vehicle", help="vehicle YAML")
+    p.add_argument("--dofs", required=True, help="DOFs to excite, comma-separated (u,yaw)")
+    p.add_argument("--out", required=True, help="mission YAML to write")
+    p.add_argument("--signal", choices=SIGNALS, default="steps", help="excitation signal (steps)")
+    p.add_argument("--duration", type=float, default=240.0, help="excitation length, s (240)")
+    p.add_argument("--hold-s", type=float, default=6.0,
+                   help="step hold / 2 x PRBS bit / shortest multisine period, s (6)")
+    p.add_argument("--seed", type=int, default=0, help="random levels and PRBS start (0)")
+    p.add_argument("--fraction", type=float, default=0.7, help="of the steady speeds (0.7)")
+    p.add_argument("--depth", type=float, default=3.0, help="depth held, m (3)")
+    p.add_argument("--mode", help="control mode (default: the smallest that sets the DOFs)")
+    p.add_argument("--range", action="append", metavar="DOF=LOW:HIGH",
+                   help="explicit levels of a DOF (checked against the limits); repeatable")
+    p.set_defaults(func=_excite)
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Adds the ``identify`` subcommand."""
+    """Adds the ``identify`` and ``excite`` subcommands."""
+    _register_excite(subparsers)
     p = subparsers.add_parser(
         "identify", help="identify the vehicle's hydrodynamics from logs into its YAML",
         description="Fit the simulator's model (inertia, linear and quadratic damping per DOF; "

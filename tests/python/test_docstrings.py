@@ -19,7 +19,8 @@ MAIN_CLASSES = [mvp_gnc.Allocator, mvp_gnc.Controller, mvp_gnc.Pid, mvp_gnc.Helm
 PYTHON_FUNCTIONS = [mvp_gnc.sim.run, mvp_gnc.sim.step_response, mvp_gnc.sim.read_log,
                     mvp_gnc.sim.nav_error, mvp_gnc.missions.read_kml,
                     mvp_gnc.missions.kml_waypoints, mvp_gnc.missions.load_mission,
-                    mvp_gnc.missions.run_mission, mvp_gnc.missions.survey_summary]
+                    mvp_gnc.missions.run_mission, mvp_gnc.missions.survey_summary,
+                    mvp_gnc.missions.schedule_mission, mvp_gnc.missions.write_mission]
 
 _SIGNATURE = re.compile(r"^(?:\d+\. )?\w+\((.*)\) -> (.+)$")
 

@@ -443,3 +443,123 @@ def write_summary(summary: dict[str, Any], path: str | Path) -> Path:
     path = Path(path)
     path.write_text(json.dumps(summary, indent=2) + "\n")
     return path
+
+
+# ---- writing missions ---------------------------------------------------------------------------
+
+def schedule_mission(vehicle_file: str | Path, mode: str, dofs: Sequence[str], times_s: Sequence[float],
+                     values: Any, *, hold: dict[str, float] | None = None, interpolation: str = "hold",
+                     initial_state: dict[str, float] | None = None, name: str = "schedule",
+                     end_hold: dict[str, float] | None = None, settle_after_s: float = 5.0,
+                     mission_dir: str | Path | None = None) -> dict[str, Any]:
+    """A mission document (a dict, as the YAML holds it) that flies one ``setpoint_schedule`` in a
+    control mode and then holds still: the manoeuvre of an identification or calibration run.
+
+    Parameters
+    ----------
+    vehicle_file : str or Path
+        The vehicle YAML; written relative to ``mission_dir`` (where the mission will be saved).
+    mode : str
+        Control mode of the vehicle that flies the schedule.
+    dofs : sequence of str
+        The schedule's DOFs (columns of ``values``), DOFs of ``mode``.
+    times_s : sequence of float, shape (n,)
+        Time of each row, s after the schedule starts (increasing, the first >= 0).
+    values : array_like, shape (n, len(dofs))
+        Setpoints per row (SI units, rad; pose DOFs NED / ZYX Euler, velocities FRD).
+    hold : dict, optional
+        Values of the mode's other DOFs (``{"z": 3.0, "pitch": 0.0}``), held throughout.
+    interpolation : {'hold', 'linear'}
+        Between rows: steps, or straight lines.
+    initial_state : dict, optional
+        Simulator start (DOF names, SI units), e.g. ``{"z": 3.0}``.
+    name : str
+        The mission's name.
+    end_hold : dict, optional
+        Setpoints after the schedule (default: the velocity DOFs to 0, the rest as ``hold``).
+    settle_after_s : float
+        Time held at the end before the run stops, s.
+    mission_dir : str or Path, optional
+        Folder the mission is written to (default: the vehicle file's).
+
+    Returns
+    -------
+    dict
+        The mission; :func:`write_mission` saves it and loads it back to check it.
+    """
+    times = [float(t) for t in times_s]
+    table = np.asarray(values, dtype=float)
+    if table.shape != (len(times), len(dofs)):
+        raise ValueError(f"values = shape {table.shape}: expected ({len(times)}, {len(dofs)}) (one row "
+                         "per time, one column per DOF)")
+    if not np.all(np.isfinite(table)):
+        raise ValueError("values = (not finite): expected finite setpoints")
+    vehicle_file = Path(vehicle_file).resolve()
+    base = Path(mission_dir).resolve() if mission_dir is not None else vehicle_file.parent
+    try:
+        vehicle_ref = str(vehicle_file.relative_to(base))
+    except ValueError:
+        import os
+        vehicle_ref = os.path.relpath(vehicle_file, base)
+    hold = dict(hold or {})
+    after = dict(end_hold) if end_hold is not None else {
+        **hold, **{d: 0.0 for d in dofs if str(_core.parse_dof(d)) in ("u", "v", "w", "p", "q", "r")}}
+    rows = [[float(f"{x:.6g}") for x in row] for row in table]
+    states = {
+        "excite": {"mode": mode, "behaviors": {"schedule": {"priority": 10, "on_done": "settle"}}},
+        "settle": {"mode": mode, "hold": after, "behaviors": {"settle_timer": {"priority": 1, "on_done": "finished"}}},
+        "finished": {"mode": mode, "hold": after},
+    }
+    if hold:
+        states["excite"]["hold"] = hold
+    return {
+        "name": name,
+        "vehicle": vehicle_ref,
+        "behaviors": {
+            "schedule": {"type": "setpoint_schedule", "dofs": [str(d) for d in dofs],
+                         "times_s": [float(f"{t:.6g}") for t in times], "values": rows,
+                         "interpolation": interpolation},
+            "settle_timer": {"type": "timer", "duration_s": float(settle_after_s)},
+        },
+        "states": states,
+        "initial": "excite",
+        "simulation": {"duration_s": float(f"{times[-1] + settle_after_s + 1.0:.6g}"),
+                       "initial_state": dict(initial_state or {}), "end_state": "finished", "end_after_s": 0.0},
+    }
+
+
+def write_mission(doc: dict[str, Any], path: str | Path, comment: str = "") -> Path:
+    """Writes a mission document as YAML and loads it back with the strict loader.
+
+    Parameters
+    ----------
+    doc : dict
+        The mission (:func:`schedule_mission`, or any document of the schema in docs/missions.md).
+    path : str or Path
+        The YAML file to write (replaced); the document's ``vehicle`` is relative to its folder.
+    comment : str
+        Lines written as a ``#`` header.
+
+    Returns
+    -------
+    Path
+        ``path``, after :func:`load_mission` read it back and its behaviors and helm were built
+        (ConfigError naming what is wrong, behavior parameters included).
+    """
+    import yaml
+
+    path = Path(path)
+
+    class _Flow(yaml.SafeDumper):  # one row of a table per line
+        pass
+
+    def _list(dumper: yaml.SafeDumper, data: list) -> Any:
+        flow = all(not isinstance(x, (list, dict)) for x in data)
+        return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+    _Flow.add_representer(list, _list)
+    head = "".join(f"# {line}\n" if line else "#\n" for line in comment.splitlines())
+    path.write_text(head + yaml.dump(doc, Dumper=_Flow, sort_keys=False, width=100), encoding="utf-8")
+    mission = load_mission(path)
+    mission.build_helm(mission.vehicle())  # the behaviors' parameters, checked by their registry
+    return path

@@ -396,6 +396,65 @@ void PathFollowingBehavior::request(const BehaviorInput& in, BehaviorOutput& out
   }
 }
 
+// --- setpoint schedule -------------------------------------------------------------------------------
+
+SetpointScheduleBehavior::SetpointScheduleBehavior(std::string name, std::vector<Dof> order,
+                                                   std::vector<double> times_s,
+                                                   std::vector<double> values,
+                                                   Interpolation interpolation)
+    : Behavior("setpoint_schedule", std::move(name), DofSet{}),
+      order_(std::move(order)),
+      times_(std::move(times_s)),
+      values_(std::move(values)),
+      interpolation_(interpolation) {
+  if (order_.empty() || times_.empty() || values_.size() != times_.size() * order_.size()) {
+    throw InputError("setpoint_schedule " + this->name() + ".values",
+                     std::to_string(values_.size()) + " values for " + std::to_string(times_.size()) +
+                         " times x " + std::to_string(order_.size()) + " DOFs",
+                     "expected one value per time and DOF (at least one of each)");
+  }
+  DofSet dofs;
+  for (Dof d : order_) {
+    if (dofs.contains(d)) throw InputError("setpoint_schedule " + this->name() + ".dofs", to_string(d), "each DOF once");
+    dofs.insert(d);
+  }
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    if (!std::isfinite(times_[k]) || times_[k] < 0.0 || (k > 0 && !(times_[k] > times_[k - 1]))) {
+      throw InputError("setpoint_schedule " + this->name() + ".times_s[" + std::to_string(k) + "]",
+                       format_number(times_[k]), "expected finite times >= 0 that increase");
+    }
+  }
+  set_dofs(dofs);
+}
+
+void SetpointScheduleBehavior::activate(const BehaviorInput&) noexcept { cursor_ = 0; }
+
+void SetpointScheduleBehavior::request(const BehaviorInput& in, BehaviorOutput& out) noexcept {
+  const double t = in.state_time_s;
+  const std::size_t n = times_.size();
+  if (cursor_ >= n || t < times_[cursor_]) cursor_ = 0;  // re-entered without activate(): restart
+  while (cursor_ + 1 < n && times_[cursor_ + 1] <= t) ++cursor_;
+  const std::size_t m = order_.size();
+  const bool between = interpolation_ == Interpolation::linear && cursor_ + 1 < n && t > times_[cursor_];
+  const double frac = between ? (t - times_[cursor_]) / (times_[cursor_ + 1] - times_[cursor_]) : 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const Dof d = order_[j];
+    double v = values_[cursor_ * m + j];
+    if (between) {
+      double diff = values_[(cursor_ + 1) * m + j] - v;
+      if (is_angle(d)) diff = wrap_angle(diff);
+      v += frac * diff;
+    }
+    out.setpoint[index(d)] = is_angle(d) ? wrap_angle(v) : v;
+    out.dofs.insert(d);
+  }
+  out.progress = static_cast<int>(cursor_);
+  if (t >= times_[n - 1]) {
+    out.status = BehaviorStatus::done;
+    out.reason = "schedule complete";
+  }
+}
+
 // --- registry ---------------------------------------------------------------------------------------
 
 namespace {
@@ -480,6 +539,48 @@ void register_builtin_behaviors(BehaviorRegistry& r) {
     p.finish();
     return std::make_shared<TeleoperationBehavior>(name, dofs, lim, deadman);
   }, "setpoints from an operator input with limits and a dead-man timeout");
+  r.add("setpoint_schedule", [](const std::string& name, BehaviorParams& p) -> std::shared_ptr<Behavior> {
+    const auto names = p.words("dofs", "DOFs the schedule sets (the table's columns)");
+    std::vector<Dof> order;
+    DofSet seen;
+    for (const auto& n : names) {
+      const auto d = parse_dof(n);
+      if (!d) {
+        p.error("dofs", n, "not a DOF name (x y z roll pitch yaw u v w p q r or an alias)");
+      } else if (seen.contains(*d)) {
+        p.error("dofs", n, "each DOF once");
+      } else {
+        seen.insert(*d);
+        order.push_back(*d);
+      }
+    }
+    const auto times = p.numbers_or("times_s", {}, "time of each row, s after entering the state");
+    if (times.empty()) p.error("times_s", "[]", "expected at least one time, s");
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      if (!std::isfinite(times[k]) || times[k] < 0.0 || (k > 0 && !(times[k] > times[k - 1]))) {
+        p.error("times_s[" + std::to_string(k) + "]", format_number(times[k]),
+                "expected finite times >= 0 that increase (previous " +
+                    (k > 0 ? format_number(times[k - 1]) : std::string("none")) + ")");
+        break;
+      }
+    }
+    const int columns = names.empty() ? 1 : static_cast<int>(names.size());
+    const auto table = p.table("values", columns, 1, "setpoints per row, one column per DOF, SI units / rad");
+    if (!times.empty() && !table.empty() && table.size() != times.size()) {
+      p.error("values", std::to_string(table.size()) + " rows",
+              "expected one row per time (" + std::to_string(times.size()) + ")");
+    }
+    const std::string interp = p.text_or("interpolation", "hold", "hold (steps) or linear");
+    if (interp != "hold" && interp != "linear") p.error("interpolation", interp, "expected hold or linear");
+    p.finish();
+    std::vector<double> values;
+    values.reserve(table.size() * order.size());
+    for (const auto& row : table) values.insert(values.end(), row.begin(), row.end());
+    return std::make_shared<SetpointScheduleBehavior>(
+        name, order, times, values,
+        interp == "linear" ? SetpointScheduleBehavior::Interpolation::linear
+                           : SetpointScheduleBehavior::Interpolation::hold);
+  }, "a timed table of setpoints (excitation manoeuvres: steps, PRBS, multisines)");
   r.add("path_following", [](const std::string& name, BehaviorParams& p) -> std::shared_ptr<Behavior> {
     PathFollowingBehavior::Settings s;
     const bool from_start = p.boolean_or("from_start", true, "first segment from the position on activation");

@@ -344,10 +344,97 @@ TEST(Behaviors, DepthAltitudeSurfacingSensorTimeoutTeleopHoldTimer) {
   EXPECT_EQ(o.status, BehaviorStatus::done);
 }
 
+TEST(SetpointSchedule, HoldsStepsInterpolatesTheShorterWayAndIsDoneAtTheEnd) {
+  using S = SetpointScheduleBehavior;
+  Vector12 x = Vector12::Zero();
+  // Steps of u and yaw: row k from times[k]; before 1 s the first row; from 6 s done on the last.
+  S steps("s", {Dof::u, Dof::yaw}, {1.0, 3.0, 6.0}, {0.5, 0.1, 1.2, -0.4, 0.0, 3.0}, S::Interpolation::hold);
+  steps.activate(input(x, 100, 0));
+  BehaviorOutput o;
+  const double want_u[] = {0.5, 0.5, 0.5, 1.2, 1.2, 0.0, 0.0};
+  const double want_yaw[] = {0.1, 0.1, 0.1, -0.4, -0.4, 3.0, 3.0};
+  const double at_s[] = {0.0, 1.0, 2.99, 3.0, 5.99, 6.0, 9.0};
+  for (int k = 0; k < 7; ++k) {
+    steps.request(input(x, 100 + at_s[k], at_s[k]), (o = BehaviorOutput{}));
+    EXPECT_DOUBLE_EQ(o.setpoint[index(Dof::u)], want_u[k]) << at_s[k];
+    EXPECT_DOUBLE_EQ(o.setpoint[index(Dof::yaw)], want_yaw[k]) << at_s[k];
+    EXPECT_TRUE(o.dofs.contains(Dof::u) && o.dofs.contains(Dof::yaw) && o.dofs.size() == 2);
+    EXPECT_EQ(o.status, at_s[k] >= 6.0 ? BehaviorStatus::done : BehaviorStatus::running) << at_s[k];
+  }
+  EXPECT_STREQ(o.reason, "schedule complete");
+  // Re-entering the state restarts it.
+  steps.activate(input(x, 200, 0));
+  steps.request(input(x, 200, 0), (o = BehaviorOutput{}));
+  EXPECT_DOUBLE_EQ(o.setpoint[index(Dof::u)], 0.5);
+  EXPECT_EQ(o.status, BehaviorStatus::running);
+
+  // Linear: halfway between rows; the heading from 3.0 to -3.0 rad goes through ±π (0.28 rad), not 0.
+  S ramp("r", {Dof::z, Dof::yaw}, {0.0, 2.0, 4.0}, {1.0, 3.0, 3.0, -3.0, 2.0, -3.0}, S::Interpolation::linear);
+  ramp.activate(input(x, 0, 0));
+  const double pi = std::acos(-1.0), gap = 2 * pi - 6.0;  // 3 -> -3 rad the shorter way: 0.283 rad
+  ramp.request(input(x, 0.5, 0.5), (o = BehaviorOutput{}));
+  EXPECT_NEAR(o.setpoint[index(Dof::z)], 1.5, 1e-12);
+  EXPECT_NEAR(o.setpoint[index(Dof::yaw)], 3.0 + 0.25 * gap, 1e-12);
+  ramp.request(input(x, 1.5, 1.5), (o = BehaviorOutput{}));
+  EXPECT_NEAR(std::abs(o.setpoint[index(Dof::yaw)]), pi - 0.25 * gap, 1e-12);
+  EXPECT_LT(o.setpoint[index(Dof::yaw)], 0.0);  // past ±π
+  ramp.request(input(x, 3.0, 3.0), (o = BehaviorOutput{}));
+  EXPECT_NEAR(o.setpoint[index(Dof::z)], 2.5, 1e-12);
+  EXPECT_NEAR(o.setpoint[index(Dof::yaw)], -3.0, 1e-12);
+  EXPECT_EQ(o.status, BehaviorStatus::running);
+
+  EXPECT_THROW(S("bad", {Dof::u}, {0.0, 0.0}, {1.0, 2.0}, S::Interpolation::hold), InputError);
+  EXPECT_THROW(S("bad", {Dof::u}, {0.0, 1.0}, {1.0}, S::Interpolation::hold), InputError);
+}
+
+TEST(SetpointSchedule, RegistryChecksTheTableAtLoad) {
+  const BehaviorRegistry& reg = builtin_registry();
+  BehaviorParams good("behaviors.excite");
+  good.set("dofs", ParamValue::of(std::vector<std::string>{"surge", "yaw"}))
+      .set("times_s", ParamValue::of(std::vector<double>{0.0, 5.0}))
+      .set("values", ParamValue::of(std::vector<std::vector<double>>{{0.5, 0.0}, {1.0, 1.0}}))
+      .set("interpolation", ParamValue::of(std::string("linear")));
+  auto b = reg.create("setpoint_schedule", "excite", good);
+  EXPECT_EQ(b->dofs(), (DofSet{Dof::u, Dof::yaw}));
+  auto& s = dynamic_cast<SetpointScheduleBehavior&>(*b);
+  EXPECT_EQ(s.rows(), 2u);
+  EXPECT_DOUBLE_EQ(s.duration_s(), 5.0);
+  EXPECT_EQ(s.interpolation(), SetpointScheduleBehavior::Interpolation::linear);
+
+  BehaviorParams bad("behaviors.excite");
+  bad.set("dofs", ParamValue::of(std::vector<std::string>{"u", "warp"}))
+      .set("times_s", ParamValue::of(std::vector<double>{0.0, 5.0, 4.0}))
+      .set("values", ParamValue::of(std::vector<std::vector<double>>{{0.5, 0.0}, {1.0, 1.0}}))
+      .set("interpolation", ParamValue::of(std::string("cubic")));
+  try {
+    reg.create("setpoint_schedule", "excite", bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string all = e.what();
+    EXPECT_NE(all.find("behaviors.excite.dofs = warp: not a DOF name"), std::string::npos) << all;
+    EXPECT_NE(all.find("behaviors.excite.times_s[2] = 4: expected finite times >= 0 that increase (previous 5)"),
+              std::string::npos) << all;
+    EXPECT_NE(all.find("behaviors.excite.values = 2 rows: expected one row per time (3)"), std::string::npos) << all;
+    EXPECT_NE(all.find("behaviors.excite.interpolation = cubic: expected hold or linear"), std::string::npos) << all;
+  }
+}
+
 TEST(Behaviors, RequestsAllocateNothing) {
   PathFollowingBehavior path("p", settings({Vector3(30, 0, 2), Vector3(30, 30, 3)}));
   DepthBehavior depth("d", 6.0, 0.5, 0.2);
   PeriodicSurfacingBehavior surf("s", 20.0, 4.0, 0.0, 0.0, 0.3);
+  std::vector<double> times, values;
+  for (int k = 0; k < 50; ++k) {
+    times.push_back(2.0 * k);
+    values.push_back(0.1 * k);
+    values.push_back(std::sin(k));
+  }
+  SetpointScheduleBehavior steps("e", {Dof::u, Dof::yaw}, times, values,
+                                 SetpointScheduleBehavior::Interpolation::hold);
+  SetpointScheduleBehavior ramps("f", {Dof::u, Dof::yaw}, times, values,
+                                 SetpointScheduleBehavior::Interpolation::linear);
+  steps.activate(input(Vector12::Zero(), 0, 0));
+  ramps.activate(input(Vector12::Zero(), 0, 0));
   Kinematic v;
   path.activate(input(v.x, 0, 0));
   depth.activate(input(v.x, 0, 0));
@@ -358,6 +445,8 @@ TEST(Behaviors, RequestsAllocateNothing) {
     o = BehaviorOutput{};
     depth.request(in, o);
     surf.request(in, o);
+    steps.request(in, o);
+    ramps.request(in, o);
     o = BehaviorOutput{};
     path.request(in, o);
     v.step(o, 0.05);

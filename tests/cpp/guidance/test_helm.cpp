@@ -294,7 +294,7 @@ TEST(Registry, NamesUnknownMissingAndBadParameters) {
               std::string::npos);
   }
   for (const char* t : {"altitude", "depth", "hold_position", "path_following", "periodic_surfacing",
-                        "sensor_timeout", "teleoperation", "timer"}) {
+                        "sensor_timeout", "setpoint_schedule", "teleoperation", "timer"}) {
     EXPECT_TRUE(reg.contains(t)) << t;
   }
 }

@@ -246,6 +246,36 @@ class PathFollowingBehavior : public Behavior {
   bool have_goal_ = false;
 };
 
+/// `setpoint_schedule`: a timed table of setpoints for `dofs` (an excitation manoeuvre for system
+/// identification: steps, PRBS, multisines; `mvp-gnc excite` writes them). Row k holds the
+/// setpoints of every DOF (SI units, rad; pose DOFs NED / ZYX Euler, velocities FRD) from
+/// `times_s[k]` (s since the state was entered; increasing, the first >= 0). `interpolation`: `hold`
+/// (each row until the next: steps) or `linear` (angles along the shorter way). Before the first
+/// time the first row is set; from the last time on, the last row, and the status is done
+/// ("schedule complete"). Parameters: dofs (names), times_s [t0, t1, ...], values [[v, ...], ...]
+/// (one row per time, one column per DOF), interpolation (hold). Sets its dofs.
+class SetpointScheduleBehavior : public Behavior {
+ public:
+  enum class Interpolation : std::uint8_t { hold, linear };
+  /// `order`: the table's columns (DOFs, no repeats); `values`: times.size() rows × order.size()
+  /// columns, row-major. Throws InputError when the shapes disagree or a time is out of order.
+  SetpointScheduleBehavior(std::string name, std::vector<Dof> order, std::vector<double> times_s,
+                           std::vector<double> values, Interpolation interpolation);
+  void activate(const BehaviorInput& in) noexcept override;
+  void request(const BehaviorInput& in, BehaviorOutput& out) noexcept override;
+
+  std::size_t rows() const noexcept { return times_.size(); }
+  /// Time of the last row (when it is done), s after entering the state.
+  double duration_s() const noexcept { return times_.back(); }
+  Interpolation interpolation() const noexcept { return interpolation_; }
+
+ private:
+  std::vector<Dof> order_;
+  std::vector<double> times_, values_;  // sized at construction
+  Interpolation interpolation_;
+  std::size_t cursor_ = 0;  // the row in force at the last request
+};
+
 /// Builds the built-in behaviors by type (used by builtin_registry()).
 void register_builtin_behaviors(class BehaviorRegistry& registry);
 
