@@ -589,10 +589,40 @@ def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
                    _valid(grid, gaps), str(path), None, [(a - origin, b - origin) for a, b in gaps], notes)
 
 
-def read_log(path: PathLike, vehicle: Any, mapping: Optional[Mapping_] = None, **kwargs: Any) -> Signals:
-    """read_mapped when a mapping is given, else read_project_log (kwargs: state, wrench)."""
+def saturate_wrench(sig: Signals, vehicle: Any) -> Signals:
+    """``sig`` with its commanded body wrench limited to what the vehicle's thrusters give: each
+    sample allocated by the vehicle's allocator (body DOFs u..r, the thrusters' force limits, slew
+    limits at the log's period) and replaced by the wrench achieved. A wrench the thrusters can
+    give comes back unchanged. The note says how many samples were limited.
+
+    sig: Signals (wrench (N, 6) body X Y Z K M N, N and N m); vehicle: the mvp_gnc.Vehicle whose
+    thruster layout and limits are the logged vehicle's. Returns a new Signals."""
+    from .. import Allocator
+
+    alloc = Allocator(vehicle)
+    tau = np.zeros(12)
+    out = np.empty_like(sig.wrench)
+    for k in range(len(sig)):
+        tau[6:] = sig.wrench[k]
+        out[k] = np.asarray(alloc.allocate(tau, list(VELOCITY), dt=sig.dt_s).wrench_achieved)[6:]
+    scale = np.maximum(np.max(np.abs(sig.wrench), axis=0), 1e-9)
+    limited = np.any(np.abs(out - sig.wrench) > 1e-3 * scale, axis=1)
+    notes = list(sig.notes) + [f"wrench saturated from the vehicle's thrusters ({vehicle.name}): "
+                               f"{100.0 * float(np.mean(limited)):.1f} % of the samples limited"]
+    return dataclasses.replace(sig, wrench=out, notes=notes)
+
+
+def read_log(path: PathLike, vehicle: Any, mapping: Optional[Mapping_] = None, *, saturate: bool = False,
+             **kwargs: Any) -> Signals:
+    """read_mapped when a mapping is given (then ``saturate``: :func:`saturate_wrench` with
+    ``vehicle``), else read_project_log (kwargs: state, wrench; its commands already pass through
+    the thrust curves' limits)."""
     if mapping is not None:
-        return read_mapped(path, mapping)
+        sig = read_mapped(path, mapping)
+        return saturate_wrench(sig, vehicle) if saturate else sig
+    if saturate:
+        raise LogError(f"{path}: saturate = True: applies to a logged commanded wrench (a mapped log); "
+                       "a project log's thruster commands already give the limited wrench")
     return read_project_log(path, vehicle, **kwargs)
 
 

@@ -26,9 +26,12 @@ def _identify(args: argparse.Namespace) -> int:
 def _identify_checked(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(args.vehicle)
     mapping = _logs.load_mapping(args.map) if args.map else None
-    signals = [_logs.read_log(p, vehicle, mapping, **({} if mapping else
-                                                        {"state": "true" if args.truth else "est",
-                                                         "wrench": args.wrench}))
+    if args.saturate and mapping is None:
+        raise ValueError("--saturate: applies to a logged commanded wrench (--map); a project log's "
+                         "thruster commands already give the limited wrench")
+    signals = [_logs.read_log(p, vehicle, mapping, saturate=args.saturate,
+                              **({} if mapping else {"state": "true" if args.truth else "est",
+                                                     "wrench": args.wrench}))
                for p in args.logs]
     for s in signals:
         if s.gaps:
@@ -164,6 +167,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--wrench", choices=("commands", "achieved"), default="commands",
                    help="project logs: input from the thruster commands through the thrust curves "
                    "(default) or from tau_achieved")
+    p.add_argument("--saturate", action="store_true",
+                   help="--map logs: limit the logged commanded wrench to what the vehicle file's "
+                   "thrusters give (its allocator and force limits); only when the file's thrusters are "
+                   "the logged vehicle's")
     p.add_argument("--bias", action="store_true", help="fit a constant wrench bias per DOF")
     p.add_argument("--holdout", type=float, default=0.25, help="fraction of chunks held back (0.25)")
     p.add_argument("--chunk-s", type=float, default=20.0, help="chunk length, s (20)")

@@ -365,3 +365,44 @@ def test_bag_paths_and_formats(tmp_path):
         logs.read_mapped(tmp_path / "notes.txt", logs.load_mapping(_bag_mapping()))
     with pytest.raises(logs.LogError, match=r"mapping.format = ulog: expected one of rostopic_csv, rosbag"):
         logs.load_mapping(_bag_mapping(format="ulog"))
+
+
+# ---- saturation of a logged commanded wrench ----------------------------------------------------
+
+def test_saturate_wrench_limits_to_what_the_thrusters_give(tmp_path):
+    from mvp_gnc.tuning import excite
+
+    v = mvp_gnc.load_vehicle(str(EXAMPLES / "bluerov2_heavy" / "vehicle.yaml"))
+    lo, hi = excite.wrench_limits(v, "u")
+    n = 40
+    t = np.arange(n) * 0.05
+    wrench = np.zeros((n, 6))
+    wrench[:, 0] = np.linspace(-3 * abs(lo), 3 * hi, n)   # surge: far past both limits at the ends
+    wrench[:, 5] = 1.0                                    # a yaw moment the thrusters give easily
+    sig = logs.Signals(t, np.zeros((n, 6)), np.zeros((n, 6)), wrench, np.ones(n, bool), "test")
+    out = logs.saturate_wrench(sig, v)
+    assert out.wrench[0, 0] == pytest.approx(lo, rel=0.02) and out.wrench[-1, 0] == pytest.approx(hi, rel=0.02)
+    inside = (wrench[:, 0] > 0.9 * lo) & (wrench[:, 0] < 0.9 * hi)
+    assert inside.sum() > 5
+    np.testing.assert_allclose(out.wrench[inside], wrench[inside], atol=1e-3)  # feasible: unchanged
+    assert np.all(out.wrench[:, 0] >= lo - 1e-6) and np.all(out.wrench[:, 0] <= hi + 1e-6)
+    frac = float(np.mean(~inside))
+    assert any("% of the samples limited" in n_ for n_ in out.notes)
+    assert sig.wrench is wrench and np.all(sig.wrench == wrench)  # the input is left alone
+    # Through read_log with a mapping, and refused for a project log (its commands are limited already).
+    nav = _write_rostopic(tmp_path)
+    m = logs.load_mapping(_mapping())
+    s = logs.read_log(nav, v, m, saturate=True)
+    assert s.notes[-1].startswith("wrench saturated from the vehicle's thrusters (bluerov2_heavy)")
+    with pytest.raises(logs.LogError, match=r"saturate = True: applies to a logged commanded wrench"):
+        logs.read_log(tmp_path / "log.csv", v, None, saturate=True)
+    assert 0 < frac < 1
+
+
+def test_identify_cli_refuses_saturate_for_a_project_log(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "mvp_gnc", "identify", str(tmp_path / "log.csv"), "--vehicle",
+                           str(EXAMPLES / "alpha" / "vehicle.yaml"), "--saturate"], capture_output=True, text=True)
+    assert proc.returncode == 1 and "--saturate: applies to a logged commanded wrench (--map)" in proc.stderr
