@@ -258,11 +258,19 @@ def read_project_log(path: PathLike, vehicle: Any, *, state: str = "est", wrench
         vel = np.column_stack([np.interp(grid, t, vel[:, j]) for j in range(6)])
     tau = np.column_stack([_cell_mean(grid, t, tau[:, j]) for j in range(6)])
     gaps = _gaps(t, GAP_FACTOR)
-    mode = None
-    if "mode" in table and table["mode"].dtype == object and len(grid) == len(t):
-        mode = table["mode"]
+    mode = hold_labels(grid, t, table["mode"]) if "mode" in table else None
     notes = [f"state from {state}.* columns", f"wrench from {wrench}"]
     return Signals(grid - t[0], pose, vel, tau, _valid(grid, gaps), where, mode, gaps, notes)
+
+
+def hold_labels(grid: np.ndarray, t: np.ndarray, labels: np.ndarray) -> np.ndarray:
+    """(N,) object array: at each grid time the last label logged at or before it (the first one
+    before the first message); numbers as their text (``3.0`` -> ``"3"``)."""
+    labels = np.asarray(labels)
+    if labels.dtype != object:
+        labels = np.array([f"{x:g}" for x in labels.astype(float)], dtype=object)
+    k = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, len(t) - 1)
+    return labels[k].astype(object)
 
 
 def _valid(grid: np.ndarray, gaps: Sequence) -> np.ndarray:
@@ -280,6 +288,8 @@ _FRAMES = {"position": ("ned",), "attitude": ("euler_zyx", "quaternion"), "veloc
 #: Fields of a signal in a given frame when that is not _SIGNALS' count (a quaternion x, y, z, w).
 _FRAME_FIELDS = {("attitude", "quaternion"): 4}
 _TOP_KEYS = {"format", "time", "time_unit", "rate_Hz", "gap_factor", "streams", "signals"}
+#: The optional control-mode signal of a mapping: {stream, field} (text or a number per message).
+MODE = "mode"
 _TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 #: Mapping formats and the keys of one stream in each (docs/log_readers.md).
 _FORMATS = {"rostopic_csv": ("file", {"file", "time", "retime"}),
@@ -363,10 +373,18 @@ def load_mapping(spec: Union[PathLike, Mapping[str, Any]]) -> Mapping_:
     parsed = {}
     for name, s in signals.items():
         path = f"{where}.signals.{name}"
-        if name not in _SIGNALS:
-            raise LogError(f"{path} = {s!r}: unknown signal (expected {', '.join(_SIGNALS)})")
+        if name not in _SIGNALS and name != MODE:
+            raise LogError(f"{path} = {s!r}: unknown signal (expected {', '.join(_SIGNALS)}, {MODE})")
         if not isinstance(s, Mapping):
             raise LogError(f"{path} = {s!r}: expected {{stream, fields, frame}}")
+        if name == MODE:
+            if set(s) != {"stream", "field"} or not isinstance(s.get("field"), str):
+                raise LogError(f"{path} = {dict(s)!r}: expected {{stream, field}} (one field: the mode)")
+            if s["stream"] not in parsed_streams:
+                raise LogError(f"{path}.stream = {s['stream']!r}: unknown stream "
+                               f"(streams: {', '.join(parsed_streams)})")
+            parsed[name] = {"stream": s["stream"], "fields": [s["field"]], "frame": "label"}
+            continue
         if name == "rates" and "derive" in s:
             if s["derive"] != "attitude" or set(s) != {"derive"}:
                 raise LogError(f"{path}.derive = {s.get('derive')!r}: expected 'attitude' (alone)")
@@ -497,6 +515,9 @@ def _bag_streams(path: PathLike, mapping: Mapping_) -> tuple:
                                                     f"streams.{s}.time", msgtype), mapping.time_unit))
                     for f, field_where in needed[s].items():
                         v = _field(msg, f, f"{labels[s]}: {field_where}", msgtype)
+                        if field_where.startswith(f"{mapping.source}.signals.{MODE}."):
+                            cols[f].append(str(v))
+                            continue
                         try:
                             cols[f].append(float(v))
                         except (TypeError, ValueError):
@@ -505,7 +526,8 @@ def _bag_streams(path: PathLike, mapping: Mapping_) -> tuple:
                 if not stamps:
                     raise LogError(f"{labels[s]}: {mapping.source}.streams.{s}.topic = {topic}: no messages")
                 time_col = "receipt" if spec["time"] == RECEIPT else spec["time"]
-                table = {f: np.asarray(c, dtype=float) for f, c in cols.items()}
+                table = {f: np.asarray(c, dtype=object if c and isinstance(c[0], str) else float)
+                         for f, c in cols.items()}
                 table[time_col] = np.asarray(stamps, dtype=float)
                 tables[s] = table
                 times[s] = _time(table, time_col, 1.0, labels[s])
@@ -585,8 +607,17 @@ def read_mapped(path: PathLike, mapping: Mapping_) -> Signals:
     wrench = np.column_stack([_cell_mean(grid, t, tau[:, j]) for j in range(6)])
     notes.append("wrench: commanded, held between messages (cell means)")
     pose = np.column_stack([position, attitude])
+    mode = None
+    if MODE in mapping.signals:
+        spec = mapping.signals[MODE]
+        s = spec["stream"]
+        f = spec["fields"][0]
+        if f not in tables[s]:
+            _column(tables[s], f, f"{labels[s]}: {mapping.source}.signals.{MODE}.field")
+        mode = hold_labels(grid, times[s], tables[s][f])
+        notes.append("mode: the last logged mode at each sample (held between messages)")
     return Signals(grid - origin, pose, np.column_stack([velocity, rates]), wrench,
-                   _valid(grid, gaps), str(path), None, [(a - origin, b - origin) for a, b in gaps], notes)
+                   _valid(grid, gaps), str(path), mode, [(a - origin, b - origin) for a, b in gaps], notes)
 
 
 def saturate_wrench(sig: Signals, vehicle: Any) -> Signals:

@@ -37,7 +37,8 @@ def _identify_checked(args: argparse.Namespace) -> int:
         if s.gaps:
             print(f"{s.source}: {len(s.gaps)} gap(s), longest {max(b - a for a, b in s.gaps):.2f} s "
                   f"(samples inside are not used)")
-    rules = SegmentRules(holdout=args.holdout, chunk_s=args.chunk_s, min_segment_s=args.min_segment_s)
+    rules = SegmentRules(holdout=args.holdout, chunk_s=args.chunk_s, min_segment_s=args.min_segment_s,
+                         modes=tuple(args.mode) if args.mode else None)
     options = {"fit_bias": args.bias, "shoot_s": args.shoot_s, "fit_lag": not args.fixed_lag,
                "fit_delay": not args.fixed_delay}
     if args.lag_s is not None:
@@ -171,6 +172,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="--map logs: limit the logged commanded wrench to what the vehicle file's "
                    "thrusters give (its allocator and force limits); only when the file's thrusters are "
                    "the logged vehicle's")
+    p.add_argument("--mode", action="append",
+                   help="use only samples in this logged control mode (repeatable); segments always "
+                   "split where the logged mode changes")
     p.add_argument("--bias", action="store_true", help="fit a constant wrench bias per DOF")
     p.add_argument("--holdout", type=float, default=0.25, help="fraction of chunks held back (0.25)")
     p.add_argument("--chunk-s", type=float, default=20.0, help="chunk length, s (20)")

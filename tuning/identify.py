@@ -12,7 +12,9 @@ centred on it, every DOF's commanded wrench has a standard deviation of at least
 noise level; excited runs of at least ``min_segment_s`` (gaps excluded, ``pad_s`` kept clear of a
 log's start and of gaps for the input delay) are cut into chunks of ``chunk_s``; every k-th chunk
 (k = round(1 / holdout)) is held back for validation and never seen by the fit (with fewer than k
-chunks the last one; with a single chunk its last ``holdout`` fraction).
+chunks the last one; with a single chunk its last ``holdout`` fraction). Where the log has a control
+mode (``Signals.mode``), segments (automatic or given) end where it changes and start again
+``pad_s`` after (the switch's transient), and ``modes`` keeps only the samples in those modes.
 
 NRMSE per DOF on the held-back chunks: RMS(predicted - measured) / std(measured), the prediction an
 open-loop simulation of the identified model over each chunk from its measured initial velocity
@@ -56,6 +58,7 @@ class SegmentRules:
     chunk_s: float = 20.0
     holdout: float = 0.25
     pad_s: float = 1.0
+    modes: Optional[tuple] = None  # control modes whose samples are used (None: all)
 
 
 @dataclasses.dataclass
@@ -150,6 +153,26 @@ def _runs(mask: np.ndarray) -> list:
     return out
 
 
+def mode_mask(sig: Signals, rules: SegmentRules) -> np.ndarray:
+    """(N,) bool: samples usable for their mode: in ``rules.modes`` (when given) and not within
+    ``pad_s`` after a change of the logged mode, and the first sample of a mode is never joined to
+    the last of the one before (segments split there). All True for a log without a mode."""
+    n = len(sig)
+    ok = np.ones(n, dtype=bool)
+    if sig.mode is None:
+        if rules.modes:
+            raise LogError(f"{sig.source}: mode = (not logged): rules.modes = {list(rules.modes)} needs a "
+                           "logged control mode (a project log's mode column, a mapping's mode signal)")
+        return ok
+    mode = np.asarray(sig.mode, dtype=object)
+    if rules.modes:
+        ok &= np.isin(mode, list(rules.modes))
+    pad = max(1, int(math.ceil(rules.pad_s / sig.dt_s)))
+    for c in np.nonzero(mode[1:] != mode[:-1])[0] + 1:
+        ok[c:c + pad] = False
+    return ok
+
+
 def select_segments(sig: Signals, dofs: Sequence[str], rules: SegmentRules) -> list:
     """Excited runs of ``sig`` for ``dofs`` (module docstring), as [begin, end) sample ranges."""
     n = len(sig)
@@ -169,7 +192,7 @@ def select_segments(sig: Signals, dofs: Sequence[str], rules: SegmentRules) -> l
     blocked[:pad] = True
     for k in invalid:
         blocked[k:k + pad + 1] = True
-    mask &= ~blocked
+    mask &= ~blocked & mode_mask(sig, rules)
     return [(b, e) for b, e in _runs(mask) if (e - b) * dt >= rules.min_segment_s]
 
 
@@ -274,7 +297,13 @@ def identify(signals: Sequence[Signals], vehicle: Any, groups: Sequence[Sequence
         segs = []
         for li, s in enumerate(signals):
             if segments is not None:
-                local = [(int(round(a / s.dt_s)), min(len(s), int(round(b / s.dt_s)))) for a, b in segments[li]]
+                usable = mode_mask(s, rules)
+                local = []
+                for a, b in segments[li]:
+                    b0, e0 = int(round(a / s.dt_s)), min(len(s), int(round(b / s.dt_s)))
+                    inside = np.zeros(len(s), dtype=bool)
+                    inside[b0:e0] = True
+                    local += _runs(inside & usable)
             else:
                 local = select_segments(s, dofs, rules)
             segs += [(b + int(offsets[li]), e + int(offsets[li])) for b, e in local]

@@ -406,3 +406,49 @@ def test_identify_cli_refuses_saturate_for_a_project_log(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "mvp_gnc", "identify", str(tmp_path / "log.csv"), "--vehicle",
                            str(EXAMPLES / "alpha" / "vehicle.yaml"), "--saturate"], capture_output=True, text=True)
     assert proc.returncode == 1 and "--saturate: applies to a logged commanded wrench (--map)" in proc.stderr
+
+
+# ---- control mode --------------------------------------------------------------------------------
+
+def test_mode_signal_in_a_mapping_is_held_between_messages(tmp_path):
+    nav = _write_rostopic(tmp_path)
+    text = (tmp_path / "nav_1.csv").read_text().splitlines()
+    out = [text[0] + ",field.mode"] + [row + ("," + ("auto" if k < 80 else "manual")) for k, row in enumerate(text[1:])]
+    (tmp_path / "nav_1.csv").write_text("\n".join(out) + "\n")
+    m = logs.load_mapping(_mapping(signals__mode={"stream": "nav", "field": "field.mode"}))
+    s = logs.read_mapped(nav, m)
+    assert s.mode is not None and len(s.mode) == len(s)
+    assert list(s.mode[:80]) == ["auto"] * 80 and set(s.mode[81:]) == {"manual"}
+    with pytest.raises(logs.LogError, match=r"mapping.signals.mode = .*: expected \{stream, field\}"):
+        logs.load_mapping(_mapping(signals__mode={"stream": "nav", "fields": ["field.mode"]}))
+    with pytest.raises(logs.LogError, match=r"signals.mode.field = field.modus: no such column"):
+        logs.read_mapped(nav, logs.load_mapping(_mapping(signals__mode={"stream": "nav", "field": "field.modus"})))
+    # Numbers as text: 2.0 -> "2".
+    assert list(logs.hold_labels(np.array([0.0, 1.5, 3.0]), np.array([0.0, 1.0, 2.0]), np.array([1.0, 2.0, 3.0]))) == ["1", "2", "3"]
+
+
+def test_mode_topic_in_a_bag(tmp_path):
+    pytest.importorskip("rosbags")
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    bag = _write_bag(tmp_path, "mcap")
+    # A second bag with the same topics and a /mode topic (std_msgs/String).
+    store = get_typestore(Stores.LATEST)
+    String = store.types["std_msgs/msg/String"]
+    from rosbags.highlevel import AnyReader
+    out = tmp_path / "with_mode"
+    with AnyReader([bag], default_typestore=store) as reader, Writer(out, version=8, storage_plugin=StoragePlugin.MCAP) as w:
+        conns = {c.topic: w.add_connection(c.topic, c.msgtype, typestore=store) for c in reader.connections}
+        for conn, t_ns, raw in reader.messages():
+            w.write(conns[conn.topic], t_ns, raw)
+        mc = w.add_connection("/mode", "std_msgs/msg/String", typestore=store)
+        for k, name in enumerate(["stabilize", "velocity", "velocity", "depth_hold"]):
+            w.write(mc, int((BAG_T0 + 2.5 * k) * 1e9), store.serialize_cdr(String(data=name), "std_msgs/msg/String"))
+    spec = _bag_mapping()
+    spec["streams"]["mode"] = {"topic": "/mode"}
+    spec["signals"]["mode"] = {"stream": "mode", "field": "data"}
+    s = logs.read_mapped(out, logs.load_mapping(spec))
+    # The grid starts where every stream has begun (the mode's first message at 0 s).
+    assert s.mode[0] == "stabilize" and s.mode[np.argmin(abs(s.time_s - 3.0))] == "velocity"
+    assert s.mode[np.argmin(abs(s.time_s - 7.6))] == "depth_hold"

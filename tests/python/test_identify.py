@@ -168,3 +168,37 @@ def test_bad_input_names_the_field(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "mvp_gnc", "identify", str(tmp_path / "none.csv"),
                            "--vehicle", str(EXAMPLES / "alpha" / "vehicle.yaml")], capture_output=True, text=True)
     assert proc.returncode == 1 and "file = " in proc.stderr and "expected an existing log file" in proc.stderr
+
+
+def test_segments_split_where_the_logged_mode_changes(tmp_path):
+    v, path = _log_csv(tmp_path, "bluerov2_heavy", seed=6, duration_s=120.0)
+    sig = logs.read_project_log(path, v)
+    assert sig.mode is not None and set(sig.mode) >= {"velocity"}
+    rules = tuning.SegmentRules()
+    base = tuning.select_segments(sig, ["u"], rules)
+    assert base and max(e - b for b, e in base) * sig.dt_s > 60  # one long excited run
+    # The same log with the mode renamed for 10 s in the middle of the longest run.
+    import dataclasses
+    b, e = max(base, key=lambda r: r[1] - r[0])
+    mid = (b + e) // 2
+    mode = np.array(sig.mode, dtype=object)
+    mode[mid:mid + 200] = "hold"
+    marked = dataclasses.replace(sig, mode=mode)
+    segs = tuning.select_segments(marked, ["u"], rules)
+    pad = int(round(rules.pad_s / sig.dt_s))
+    assert len(segs) > len(base)
+    for s0, s1 in segs:  # no segment crosses a change, none starts within pad_s after one
+        assert len(set(mode[s0:s1])) == 1
+        assert not any(c <= s0 < c + pad for c in (mid, mid + 200))
+    only = tuning.select_segments(marked, ["u"], dataclasses.replace(rules, modes=("velocity",)))
+    assert all(set(mode[s0:s1]) == {"velocity"} for s0, s1 in only)
+    hold = tuning.select_segments(marked, ["u"], dataclasses.replace(rules, modes=("hold",), min_segment_s=5.0))
+    assert hold and all(set(mode[s0:s1]) == {"hold"} for s0, s1 in hold)
+    # Given segments are split too.
+    ident_segments = [[(b * sig.dt_s, e * sig.dt_s)]]
+    ident = tuning.identify([marked], v, [["u"]], segments=ident_segments)
+    chunks = ident.groups[0].fit_segments + ident.groups[0].validation_segments
+    assert all(len(set(mode[c0:c1])) == 1 for c0, c1 in chunks)
+    no_mode = dataclasses.replace(sig, mode=None)
+    with pytest.raises(logs.LogError, match=r"mode = \(not logged\): rules.modes = \['velocity'\]"):
+        tuning.select_segments(no_mode, ["u"], dataclasses.replace(rules, modes=("velocity",)))
