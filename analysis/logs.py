@@ -217,7 +217,8 @@ def read_project_log(path: PathLike, vehicle: Any, *, state: str = "est", wrench
 
     state: ``"est"`` (what a real vehicle logs: the navigation estimate, the default) or ``"true"``
     (the simulator's truth; only when told). wrench: ``"commands"`` (the logged thruster commands
-    through each thruster's thrust curve and the thruster geometry, fixed thrusters) or
+    through each thruster's thrust curve and the thruster geometry; an articulated thruster's
+    direction from its logged servo setpoint through the servo's speed, :func:`servo_angles`) or
     ``"achieved"`` (the ``tau_achieved`` body rows). The commands are held over each control cycle
     (module docstring: cell means). vehicle: the ``mvp_gnc.Vehicle`` that flew the log.
     """
@@ -241,15 +242,17 @@ def read_project_log(path: PathLike, vehicle: Any, *, state: str = "est", wrench
         tau = np.column_stack([_column(table, f"tau_achieved.{d}", where) for d in VELOCITY])
     else:
         tau = np.zeros((len(t), 6))
-        for k, th in enumerate(vehicle.thrusters):
-            if th.kind.name != "fixed":
-                raise LogError(f"{where}: thrusters[{k}] = {th.name} (articulated): wrench='commands' "
-                               "handles fixed thrusters; use wrench='achieved'")
+        period = float(np.median(np.diff(t)))
+        for th in vehicle.thrusters:
             u = _column(table, f"command.{th.name}", where)
             force = np.asarray(ThrustCurve(th.thrust_curve).force(u), dtype=float)
-            d = np.asarray(th.direction, dtype=float)
             r = np.asarray(th.pose.position_m, dtype=float)
-            tau += np.outer(force, np.concatenate([d, np.cross(r, d)]))
+            if th.articulation is None:
+                d = np.broadcast_to(np.asarray(th.direction, dtype=float), (len(t), 3))
+            else:
+                angles = servo_angles(_column(table, f"servo_rad.{th.name}", where), th.articulation, period)
+                d = articulated_directions(th, angles)
+            tau += force[:, None] * np.column_stack([d, np.cross(r, d)])
     dt = float(np.median(np.diff(t)))
     grid = t[0] + dt * np.arange(len(t))
     if np.max(np.abs(grid - t)) > 1e-6 * max(1.0, dt):  # not uniform: resample
@@ -271,6 +274,32 @@ def hold_labels(grid: np.ndarray, t: np.ndarray, labels: np.ndarray) -> np.ndarr
         labels = np.array([f"{x:g}" for x in labels.astype(float)], dtype=object)
     k = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, len(t) - 1)
     return labels[k].astype(object)
+
+
+def servo_angles(setpoints_rad: np.ndarray, articulation: Any, period_s: float, start_rad: float = 0.0) -> np.ndarray:
+    """The servo's angle at the middle of each control cycle (rad) from the logged setpoints (held
+    over each cycle, clamped into the angle limits): it moves toward them at its speed, from
+    ``start_rad`` (the simulator starts its servos at 0), as the simulator's servo model does."""
+    lim = articulation.angle_limits_rad
+    lo, hi = float(lim.min), float(lim.max)
+    speed = float(articulation.speed_rad_s)
+    step = speed * period_s if math.isfinite(speed) and speed > 0 else math.inf
+    a = min(max(float(start_rad), lo), hi)
+    out = np.empty(len(setpoints_rad))
+    for k, s in enumerate(np.clip(np.asarray(setpoints_rad, dtype=float), lo, hi)):
+        out[k] = a + min(max(s - a, -step / 2), step / 2)
+        a += min(max(s - a, -step), step)
+    return out
+
+
+def articulated_directions(thruster: Any, angles_rad: np.ndarray) -> np.ndarray:
+    """(n, 3) body-frame thrust directions of an articulated thruster at servo angles α (rad):
+    d = R_base Rot(a, α) x̂ (Rodrigues; a the servo axis in the base frame, R_base the mounting)."""
+    a = np.asarray(thruster.articulation.axis, dtype=float).reshape(3)
+    x = np.array([1.0, 0.0, 0.0])
+    c, s = np.cos(angles_rad)[:, None], np.sin(angles_rad)[:, None]
+    v = x * c + np.cross(a, x) * s + a * float(a @ x) * (1.0 - c)
+    return v @ np.asarray(thruster.pose.rotation, dtype=float).T
 
 
 def _valid(grid: np.ndarray, gaps: Sequence) -> np.ndarray:

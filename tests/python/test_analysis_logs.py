@@ -452,3 +452,30 @@ def test_mode_topic_in_a_bag(tmp_path):
     # The grid starts where every stream has begun (the mode's first message at 0 s).
     assert s.mode[0] == "stabilize" and s.mode[np.argmin(abs(s.time_s - 3.0))] == "velocity"
     assert s.mode[np.argmin(abs(s.time_s - 7.6))] == "depth_hold"
+
+
+def test_articulated_thrusters_commands_through_the_servo_angles(tmp_path):
+    """An articulated vehicle's thruster commands and servo setpoints through the curves, the servo
+    speed and the mounting give the allocator's achieved wrench (what wrench='achieved' reads)."""
+    v = mvp_gnc.load_vehicle(str(EXAMPLES / "articulated_auv" / "vehicle.yaml"))
+    arts = [th for th in v.thrusters if th.articulation is not None]
+    assert arts
+    for th in arts:  # at servo angle 0 the direction is the thruster's own
+        np.testing.assert_allclose(logs.articulated_directions(th, np.zeros(1))[0], th.direction, atol=1e-12)
+    # The servo model: toward the setpoint at its speed, clamped into its limits, mid-cycle angles.
+    a = arts[0].articulation
+    w = a.speed_rad_s
+    ang = logs.servo_angles(np.full(5, 10.0), a, 0.05)
+    np.testing.assert_allclose(ang, np.minimum(w * 0.05 * (np.arange(5) + 0.5), a.angle_limits_rad.max))
+    from mvp_gnc import sim
+    events = [sim.Event(0.0, "flight5", {"u": 0.0, "z": 2.0}), sim.Event(2.0, None, {"u": 0.6}),
+              sim.Event(10.0, None, {"z": 3.0, "yaw": 0.6}), sim.Event(20.0, None, {"u": 0.2, "yaw": -0.3})]
+    log = sim.run(v, 30.0, events=events, mode="flight5", navigation="ekf", nav_seed=2)
+    path = log.to_csv(tmp_path / "log.csv")
+    cmd = logs.read_project_log(path, v)
+    ach = logs.read_project_log(path, v, wrench="achieved")
+    for j in range(6):
+        scale = np.max(np.abs(ach.wrench[:, j]))
+        if scale > 0.5:
+            rms = np.sqrt(np.mean((cmd.wrench[:, j] - ach.wrench[:, j]) ** 2))
+            assert rms < 0.05 * scale, (logs.VELOCITY[j], rms, scale)

@@ -202,3 +202,25 @@ def test_segments_split_where_the_logged_mode_changes(tmp_path):
     no_mode = dataclasses.replace(sig, mode=None)
     with pytest.raises(logs.LogError, match=r"mode = \(not logged\): rules.modes = \['velocity'\]"):
         tuning.select_segments(no_mode, ["u"], dataclasses.replace(rules, modes=("velocity",)))
+
+
+def test_articulated_vehicle_identified_from_its_thruster_commands(tmp_path):
+    """The articulated AUV's excitation mission flown, read from its commands and servo setpoints
+    (not tau_achieved): surge inertia and damping force within 5 % of the simulator's."""
+    from mvp_gnc import missions
+    from mvp_gnc.tuning import excite
+
+    vfile = EXAMPLES / "articulated_auv" / "vehicle.yaml"
+    path, ex = excite.write_excitation_mission(vfile, ["u"], tmp_path / "excite.yaml", signal="steps",
+                                               duration_s=200.0, seed=3, mode="flight5")
+    log = missions.run_mission(path, navigation="ekf", nav_seed=3).log
+    v = mvp_gnc.load_vehicle(str(vfile))
+    sig = logs.read_project_log(log.to_csv(tmp_path / "log.csv"), v)
+    assert "wrench from commands" in sig.notes
+    m = tuning.identify([sig], v, [["u"]]).groups[0].result.model
+    want = figures.truth(v, "u")
+    assert m.inertia[0] == pytest.approx(want["inertia"], rel=0.05)
+    lo, hi = ex.levels["u"]
+    for s in (0.5 * hi, 0.9 * hi):
+        assert tuning.damping_force(m.linear_damping[0], m.quadratic_damping[0], s) == pytest.approx(
+            tuning.damping_force(want["linear_damping"], want["quadratic_damping"], s), rel=0.05), s
