@@ -1,7 +1,6 @@
-"""Sim-to-sim figures of the identification: logs made by the project's simulator flying the
-excitation mission ``mvp-gnc excite`` writes (closed loop, the helm's setpoint_schedule of random
-setpoint steps, sensor noise and the EKF on), identified from the estimated state and the thruster
-commands, compared with the simulator's own parameters.
+"""Sim-to-sim figures of the identification: logs made by the project's simulator (closed loop,
+sensor noise and the EKF on, random setpoint steps), identified from the estimated state and the
+thruster commands, compared with the simulator's own parameters.
 
 ``python -m mvp_gnc.tuning.figures [--seeds 10]`` prints, per vehicle and DOF, the worst relative
 error over the seeds of the inertia and of the damping force at two speeds, and the time per fit;
@@ -14,7 +13,7 @@ import argparse
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -22,37 +21,35 @@ from .. import load_vehicle
 from ..analysis.logs import VELOCITY, read_project_log
 from .identify import damping_force, identify
 
-#: Per vehicle: the DOFs the excitation mission steps and their setpoint ranges (SI, rad; checked
-#: against the vehicle's limits by the writer), the groups identified and the two speeds at which the
-#: damping force is compared.
+#: Per vehicle: the velocity-capable control mode, the DOFs stepped (setpoint ranges, SI) and the
+#: two speeds at which the damping force is compared.
 CASES = {
-    "alpha": {"steps": {"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}, "groups": [["u"], ["r"]],
+    "alpha": {"mode": "flight", "hold": {"z": 3.0, "pitch": 0.0},
+              "steps": {"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}, "groups": [["u"], ["r"]],
               "speeds": {"u": (0.5, 1.2), "r": (0.2, 0.4)}},
-    "bluerov2_heavy": {"steps": {"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3), "r": (-0.5, 0.5)},
+    "bluerov2_heavy": {"mode": "velocity", "hold": {"roll": 0.0, "pitch": 0.0},
+                       "steps": {"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3), "r": (-0.5, 0.5)},
                        "groups": [["u"], ["v"], ["w"], ["r"]],
                        "speeds": {"u": (0.2, 0.5), "v": (0.15, 0.3), "w": (0.1, 0.25), "r": (0.15, 0.4)}},
 }
 
 
-def excitation_log(vehicle: Any, case: dict, seed: int, duration_s: float = 240.0, hold_s: float = 6.0,
-                   signal: str = "steps"):
-    """The simulator's log of the excitation mission (tuning.excite) of ``case``: setpoint steps of
-    its DOFs every ~``hold_s`` (random levels in each range, independent between DOFs, seed
-    ``seed``), EKF navigation on the vehicle's simulated sensors (seed ``seed``). vehicle: its YAML
-    file, or a loaded Vehicle (saved to a temporary file for the mission to name)."""
-    from .. import save_vehicle
-    from ..missions import run_mission
-    from .excite import write_excitation_mission
+def excitation_log(vehicle, case: dict, seed: int, duration_s: float = 240.0, hold_s: float = 6.0):
+    """A closed-loop log with random setpoint steps every ``hold_s`` (uniform levels in each DOF's
+    range, independent between DOFs), EKF navigation with the vehicle's sensors (seed ``seed``)."""
+    from .. import sim
 
-    with tempfile.TemporaryDirectory() as d:
-        vehicle_file = vehicle
-        if not isinstance(vehicle, (str, Path)):
-            vehicle_file = Path(d) / "vehicle.yaml"
-            save_vehicle(vehicle, vehicle_file)
-        path, _ = write_excitation_mission(vehicle_file, list(case["steps"]), Path(d) / "excite.yaml",
-                                           signal=signal, duration_s=duration_s, hold_s=hold_s, seed=seed,
-                                           ranges=case["steps"])
-        return run_mission(path, navigation="ekf", nav_seed=seed).log
+    rng = np.random.default_rng(seed)
+    events = [sim.Event(0.0, case["mode"], dict(case["hold"]))]
+    t = 2.0
+    while t < duration_s:
+        h = float(rng.uniform(0.6, 1.4) * hold_s)
+        events.append(sim.Event(t, None, {d: float(rng.uniform(*r)) for d, r in case["steps"].items()}))
+        t += h
+    state = np.zeros(12)
+    state[2] = case["hold"].get("z", 3.0)
+    return sim.run(vehicle, duration_s, events=events, mode=case["mode"], initial_state=state,
+                   navigation="ekf", nav_seed=seed)
 
 
 def truth(vehicle, dof: str) -> dict:
@@ -66,12 +63,11 @@ def truth(vehicle, dof: str) -> dict:
 
 def sim_to_sim(name: str, seeds: Sequence[int], examples: Path, duration_s: float = 240.0) -> list:
     """Rows (seed, dof, inertia error, damping errors at the two speeds, sigmas, seconds)."""
-    vehicle_file = examples / name / "vehicle.yaml"
-    vehicle = load_vehicle(str(vehicle_file))
+    vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
     case = CASES[name]
     rows = []
     for seed in seeds:
-        log = excitation_log(vehicle_file, case, seed, duration_s)
+        log = excitation_log(vehicle, case, seed, duration_s)
         with tempfile.TemporaryDirectory() as d:
             sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
         ident = identify([sig], vehicle, case["groups"])
@@ -97,7 +93,7 @@ def timing(examples: Path, duration_s: float = 600.0) -> None:
     """Prints the time of one DOF's fit (one sweep) from a ``duration_s`` log of each vehicle."""
     for name, dof in (("alpha", "u"), ("bluerov2_heavy", "w")):
         vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
-        log = excitation_log(examples / name / "vehicle.yaml", CASES[name], 7, duration_s)
+        log = excitation_log(vehicle, CASES[name], 7, duration_s)
         with tempfile.TemporaryDirectory() as d:
             sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
         g = identify([sig], vehicle, [[dof]], passes=1).groups[0]
