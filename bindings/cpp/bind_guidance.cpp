@@ -116,7 +116,8 @@ void bind_guidance(py::module_& m) {
   py::class_<BehaviorInput>(m, "BehaviorInput", R"doc(
 What a behavior sees each cycle: state (12,) = x y z roll pitch yaw (NED m, ZYX Euler rad) then
 u v w p q r (FRD body m/s, rad/s); time_s (mission clock, s); dt_s (control period, s);
-state_time_s (time in the helm's current state, s); altitude_m (above the seabed, m; NaN unknown).
+state_time_s (time in the helm's current state, s); altitude_m (above the seabed, m; NaN unknown);
+position_std_m (horizontal 1-sigma of the navigation estimate, m; 0 unknown).
 )doc")
       .def(py::init<>())
       .def_property("state", [](const BehaviorInput& i) { return Vector12(i.state); },
@@ -126,6 +127,7 @@ state_time_s (time in the helm's current state, s); altitude_m (above the seabed
       .def_readwrite("dt_s", &BehaviorInput::dt_s)
       .def_readwrite("state_time_s", &BehaviorInput::state_time_s)
       .def_readwrite("altitude_m", &BehaviorInput::altitude_m)
+      .def_readwrite("position_std_m", &BehaviorInput::position_std_m)
       .def_property_readonly("last_setpoint", [](const BehaviorInput& i) { return Vector12(i.last_setpoint); },
                              "(12,) the helm's setpoints of the previous cycle (valid when has_last_setpoint).")
       .def_readonly("has_last_setpoint", &BehaviorInput::has_last_setpoint)
@@ -191,6 +193,7 @@ request() becomes a failed status with the exception text as reason.
       .def_property_readonly("cross_track_m", &PathFollowingBehavior::cross_track_m)
       .def_property_readonly("lookahead_m", &PathFollowingBehavior::lookahead_m)
       .def_property_readonly("acceptance_radius_m", [](const PathFollowingBehavior& b) { return b.settings().acceptance_radius_m; })
+      .def_property_readonly("final_acceptance_sigma", [](const PathFollowingBehavior& b) { return b.settings().final_acceptance_sigma; })
       .def_property_readonly("lookahead_max_m", [](const PathFollowingBehavior& b) { return b.settings().lookahead_max_m; })
       .def_property_readonly("points", [](const PathFollowingBehavior& b) {
              Eigen::MatrixXd p(static_cast<Eigen::Index>(b.points().size()), 3);
@@ -499,16 +502,38 @@ hook : callable
         return std::string("SensorFault('") + to_string(f.sensor) + "', " + to_string(f.kind) +
                ", from_s=" + format_number(f.from_s) + ", to_s=" + format_number(f.to_s) + ")";
       });
-  py::class_<MissionFaults>(m, "MissionFaults", "The faults a simulated mission injects (simulation.faults).")
-      .def(py::init([](std::vector<ThrusterFault> thrusters, std::vector<SensorFault> sensors) {
-             return MissionFaults{std::move(thrusters), std::move(sensors)};
+  py::class_<MotorLinkFault>(m, "MotorLinkFault",
+                             "The motor-controller link carrying nothing either way from from_s until to_s (s from the "
+                             "start; simulation only): the board keeps its last commands for its channel timeout (3 s), "
+                             "then neutral; the loop declares the link lost after 0.4 s without telemetry, goes to the "
+                             "helm's fail state and holds thrust at zero.")
+      .def(py::init([](const py::object& from_s, const py::object& to_s) {
+             MotorLinkFault f;
+             f.from_s = py_args::number(from_s, "from_s");
+             f.to_s = py_args::number(to_s, "to_s");
+             check_fault_window("MotorLinkFault", f.from_s, f.to_s);
+             return f;
            }),
-           py::arg("thrusters") = std::vector<ThrusterFault>{}, py::arg("sensors") = std::vector<SensorFault>{})
+           py::arg("from_s") = 0.0, py::arg("to_s") = kInf)
+      .def_readonly("from_s", &MotorLinkFault::from_s)
+      .def_readonly("to_s", &MotorLinkFault::to_s)
+      .def("__repr__", [](const MotorLinkFault& f) {
+        return "MotorLinkFault(from_s=" + format_number(f.from_s) + ", to_s=" + format_number(f.to_s) + ")";
+      });
+  py::class_<MissionFaults>(m, "MissionFaults", "The faults a simulated mission injects (simulation.faults).")
+      .def(py::init([](std::vector<ThrusterFault> thrusters, std::vector<SensorFault> sensors,
+                       std::vector<MotorLinkFault> motor_link) {
+             return MissionFaults{std::move(thrusters), std::move(sensors), std::move(motor_link)};
+           }),
+           py::arg("thrusters") = std::vector<ThrusterFault>{}, py::arg("sensors") = std::vector<SensorFault>{},
+           py::arg("motor_link") = std::vector<MotorLinkFault>{})
       .def_readonly("thrusters", &MissionFaults::thrusters)
       .def_readonly("sensors", &MissionFaults::sensors)
+      .def_readonly("motor_link", &MissionFaults::motor_link)
       .def("__repr__", [](const MissionFaults& f) {
         return "MissionFaults(" + std::to_string(f.thrusters.size()) + " thruster, " +
-               std::to_string(f.sensors.size()) + " sensor faults)";
+               std::to_string(f.sensors.size()) + " sensor, " + std::to_string(f.motor_link.size()) +
+               " motor link faults)";
       });
 
   py::class_<MountErrors>(m, "MountErrors", R"doc(

@@ -30,6 +30,10 @@ behaviors:
     lookahead_gamma_per_m: 0.5
     integral_gain: 0.3
     acceptance_radius_m: 4.0          # start the turn 4 m before the corner
+    # The last waypoint (no turn follows to bring the vehicle closer) counts as reached only with
+    # the estimate within 4 m - 2 sigma of its navigation: a drifted estimate 3.9 m from it is not
+    # proof that the vehicle truly came within 4 m.
+    final_acceptance_sigma: 2.0
     timeout_s: 600.0
     pitch_assist_max_rad: 0.25        # pitch along the leg's slope: no depth lag on the ramps
     yaw_rate_max_rad_s: 0.15

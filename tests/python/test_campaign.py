@@ -170,6 +170,24 @@ def test_a_raising_run_is_recorded_and_the_campaign_goes_on(tmp_path):
     assert s["outcomes"]["error"]["runs"] == int(bad.sum())
 
 
+def test_a_drawn_motor_link_loss_is_a_safe_abort(tmp_path):
+    # Half the runs lose the motor link for 2-4 s somewhere in the dive: the loop declares it lost
+    # 0.4 s later and the watchdog sends the helm to its fail state; thrust stays at zero.
+    doc = {**SMALL, "runs": 4, "duration_s": 50.0, "dispersions": {}, "faults": {
+        "motor_link": [{"probability": 0.5, "at_s": {"uniform": [35.0, 40.0]}, "duration_s": {"uniform": [2.0, 4.0]}}]}}
+    c = cp.load_campaign(_write(tmp_path, doc))
+    df = cp.run_campaign(c, tmp_path / "out", workers=1, progress=False)
+    lost = df["p_motor_link_fault0_at_s"].notna()
+    assert 0 < lost.sum() < len(df), df["p_motor_link_fault0_at_s"].tolist()
+    for _, r in df[lost].iterrows():
+        assert r["outcome"] == "safe_abort" and r["trip"] == "motor link lost", r["reason"]
+        assert r["trip_time_s"] == pytest.approx(r["p_motor_link_fault0_at_s"] + 0.4, abs=0.051)
+        assert 2.0 <= r["p_motor_link_fault0_to_s"] - r["p_motor_link_fault0_at_s"] <= 4.0
+    assert (df.loc[~lost, "trip"] == "").all()
+    s = cp.summarise(df, c, tmp_path / "out")
+    assert any(line.startswith("p_motor_link_fault0_at_s: drawn in") for line in s["shared"]), s["shared"]
+
+
 def test_resume_runs_only_what_is_missing(small, tmp_path):
     c, df, _ = small
     out = tmp_path / "resume"
@@ -263,6 +281,8 @@ def test_cli_runs_one_run_alone_and_the_campaign(small, tmp_path, capsys):
     ({"faults": {"sensors": [{"sensor": "sonar"}]}}, r"faults.sensors\[0\].sensor = sonar"),
     ({"faults": {"sensors": [{"sensor": "gps", "offset": 1.0}]}}, r"faults.sensors\[0\]"),
     ({"faults": {"pumps": []}}, "faults.pumps = \\[\\]: unknown key"),
+    ({"faults": {"motor_link": [{"at": 3}]}}, r"faults.motor_link\[0\].at = 3: unknown key"),
+    ({"faults": {"motor_link": [{"probability": -0.1}]}}, r"faults.motor_link\[0\].probability = -0.1"),
     ({"goals": {"cross_track_rms": 1}}, "goals.cross_track_rms = 1: unknown key"),
     ({"figures": ["energy"]}, r"figures\[0\] = energy: expected one of"),
     ({"mission_overrides": {"health": {"fail_state": "nowhere"}}}, "health.fail_state = nowhere"),
@@ -271,3 +291,19 @@ def test_strict_campaign_file(tmp_path, change, message):
     with pytest.raises(mvp_gnc.ConfigError, match=message):
         cp.load_campaign(_write(tmp_path, {**SMALL, **change}))
 
+
+
+def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint():
+    # Run 165 of examples/campaigns/articulated_survey.yaml (0.38 m/s towards 46 deg): its estimate
+    # came within the 4 m acceptance radius of the last waypoint while 1.8 m off the truth (sigma
+    # 0.8 m), so it believed 5/5 reached, stopped there, and truly came no closer than 4.04 m (4/5).
+    # With final_acceptance_sigma 2 the vehicle goes on until its estimate is within 4 m - 2 sigma.
+    c = cp.load_campaign(ROOT / "examples/campaigns/articulated_survey.yaml")
+    res = cp.simulate(c, 165)
+    s = res.summary
+    assert s["waypoints_reached_belief"] == s["waypoints_total"] == 5
+    assert s["waypoints_reached"] == 5, s["waypoints_reached"]
+    x = res.log.raw["state"]
+    closest = float(np.min(np.hypot(x[:, 0] - 90.0, x[:, 1] - 0.0)))
+    assert closest < 4.0, closest          # truly inside the radius (3.84 m; before: 4.04 m)
+    assert s["final_state"] == "finished" and s["outcome"] == "completed"

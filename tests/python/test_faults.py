@@ -182,3 +182,35 @@ def test_cli_fault_option(tmp_path, capsys):
         with pytest.raises(ValueError, match=message):
             cli.parse_faults([bad], mvp_gnc.MissionFaults()) if "nope" not in bad else \
                 missions.run_mission(mission, duration_s=1.0, faults=cli.parse_faults([bad], mvp_gnc.MissionFaults()))
+
+
+def test_motor_link_loss_sends_the_helm_to_its_fail_state_and_holds_thrust_at_zero(tmp_path):
+    # The articulated survey loses its motor controller's link at 100 s for 5 s: the board keeps the
+    # last commands for 3 s, then neutral; the loop hears no telemetry for 0.4 s, trips the watchdog
+    # ("motor link lost": the helm to surface) and holds thrust at zero, also once the link is back.
+    path = _variant(tmp_path, "articulated_auv", {"faults": {"motor_link": [{"from_s": 100.0, "to_s": 105.0}]}},
+                    {"fail_state": "surface"})
+    m = missions.load_mission(path)
+    links = m.simulation["faults"].motor_link
+    assert [(f.from_s, f.to_s) for f in links] == [(100.0, 105.0)]
+    res = missions.run_mission(m)
+    s = res.summary
+    assert s["health"]["trip"] == "motor link lost"
+    assert s["health"]["trip_time_s"] == pytest.approx(100.4, abs=1e-6)
+    assert s["health"]["thrust_stopped"] == "motor link lost: thrust held at zero"
+    watchdog = [h for h in s["transitions"] if h[3] == "watchdog"]
+    assert len(watchdog) == 1 and watchdog[0][2] == "surface" and watchdog[0][4] == "motor link lost"
+    assert s["outcome"] == "failed: motor link lost" and s["health"]["thruster_failures"] == []
+    raw = res.log.raw
+    t = raw["time_s"]
+    assert np.all(raw["command"][t >= 100.4 - 1e-9] == 0.0)
+    actual = np.abs(raw["thrust_actual_N"])
+    assert actual[(t > 100.5) & (t < 102.9)].max() > 0.1      # the board holds the last commands
+    assert actual[t > 105.0].max() < 1e-3                     # then neutral, and nothing after
+    # The mission file's window is checked like the others'.
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(path.read_text().replace("to_s: 105.0", "to_s: 99.0"))
+    with pytest.raises(mvp_gnc.ConfigError, match=r"simulation.faults.motor_link\[0\].to_s = 99"):
+        missions.load_mission(bad)
+    with pytest.raises(ValueError, match="MotorLinkFault.to_s = 1: must be > from_s"):
+        mvp_gnc.MotorLinkFault(from_s=2.0, to_s=1.0)

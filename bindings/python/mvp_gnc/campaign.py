@@ -3,9 +3,9 @@
 
 A campaign file (YAML, strict: docs/campaigns.md) names a mission, the dispersions (current speed
 and direction, the navigation's initial uncertainty, sensor seeds and presets, the plant's mass and
-damping), the faults (a thruster failing at a fixed or a random time, sensor dropout windows, each
-with a probability), the number of runs and the seed. Run ``i`` draws its parameters from
-``numpy.random.SeedSequence(seed, spawn_key=(i, crc32(name)))`` (one stream per parameter: adding a
+damping), the faults (a thruster failing at a fixed or a random time, sensor dropout windows, a
+motor-link loss, each with a probability), the number of runs and the seed. Run ``i`` draws its
+parameters from ``numpy.random.SeedSequence(seed, spawn_key=(i, crc32(name)))`` (one stream per parameter: adding a
 dispersion leaves the others' draws as they were), so a run is the same wherever it executes: in
 this process, in a local process pool or on a Dask worker.
 
@@ -116,6 +116,13 @@ class SensorFaultSpec:
 
 
 @dataclasses.dataclass(frozen=True)
+class MotorLinkFaultSpec:
+    probability: float
+    at_s: Distribution
+    duration_s: Distribution | None  # None: until the end
+
+
+@dataclasses.dataclass(frozen=True)
 class Campaign:
     """A loaded campaign file (:func:`load_campaign`). ``mission_text`` is the mission document
     (overrides merged), loaded from ``mission_base`` (its directory) in every run."""
@@ -135,6 +142,7 @@ class Campaign:
     sensor_seed: str  # random | run
     thruster_faults: tuple[ThrusterFaultSpec, ...]
     sensor_faults: tuple[SensorFaultSpec, ...]
+    motor_link_faults: tuple[MotorLinkFaultSpec, ...]
     figures: tuple[str, ...]
     track_every_s: float
     digest: str  # of the campaign and mission texts: a resume must continue the same campaign
@@ -303,15 +311,21 @@ def load_campaign(path: str | Path) -> Campaign:
         if d is not None and d.kind in ("constant", "uniform") and min(d.args) <= -100.0:
             raise _err(f"dispersions.{k}", list(d.args), "expected percentages > -100")
 
-    faults_doc = _mapping(doc.get("faults", {}), "faults", ("thrusters", "sensors"))
-    t_specs, s_specs = [], []
-    for kind in ("thrusters", "sensors"):
+    faults_doc = _mapping(doc.get("faults", {}), "faults", ("thrusters", "sensors", "motor_link"))
+    t_specs, s_specs, l_specs = [], [], []
+    for kind in ("thrusters", "sensors", "motor_link"):
         items = faults_doc.get(kind, [])
         if not isinstance(items, list):
             raise _err(f"faults.{kind}", items, "expected a list")
         for i, item in enumerate(items):
             p = f"faults.{kind}[{i}]"
-            if kind == "thrusters":
+            if kind == "motor_link":
+                item = _mapping(item, p, ("probability", "at_s", "duration_s"))
+                l_specs.append(MotorLinkFaultSpec(
+                    _number(item.get("probability", 1.0), f"{p}.probability", low=0.0, high=1.0),
+                    _distribution(item.get("at_s", 0.0), f"{p}.at_s"),
+                    _distribution(item["duration_s"], f"{p}.duration_s") if "duration_s" in item else None))
+            elif kind == "thrusters":
                 item = _mapping(item, p, ("thruster", "probability", "at_s", "duration_s"), ("thruster",))
                 names = item["thruster"]
                 names = [names] if isinstance(names, str) else names
@@ -351,7 +365,7 @@ def load_campaign(path: str | Path) -> Campaign:
     digest = hashlib.sha256((text + "\n--\n" + mission_text).encode("utf-8")).hexdigest()[:16]
     return Campaign(doc["name"], str(path.resolve()), str(mission_path), mission_text, str(mission_path.parent),
                         runs, seed, navigation, duration, goals, envelope, dispersions, sensor_seed,
-                    tuple(t_specs), tuple(s_specs), tuple(figures), track_every, digest)
+                    tuple(t_specs), tuple(s_specs), tuple(l_specs), tuple(figures), track_every, digest)
 
 
 # --------------------------------------------------------------------------- one run
@@ -373,6 +387,8 @@ def parameter_columns(campaign: Campaign) -> list[tuple[str, str]]:
                  (f"p_thruster_fault{i}_to_s", "float")]
     for i, _ in enumerate(campaign.sensor_faults):
         cols += [(f"p_sensor_fault{i}_from_s", "float"), (f"p_sensor_fault{i}_to_s", "float")]
+    for i, _ in enumerate(campaign.motor_link_faults):
+        cols += [(f"p_motor_link_fault{i}_at_s", "float"), (f"p_motor_link_fault{i}_to_s", "float")]
     return cols
 
 
@@ -416,11 +432,18 @@ def draw(campaign: Campaign, index: int) -> dict[str, Any]:
         t1 = t0 + float(f.duration_s.draw(rng)) if f.duration_s is not None else math.inf
         p[f"p_sensor_fault{i}_from_s"] = t0 if hit else math.nan
         p[f"p_sensor_fault{i}_to_s"] = t1 if hit else math.nan
+    for i, f in enumerate(campaign.motor_link_faults):
+        rng = _rng(campaign, index, f"motor_link_fault{i}")
+        hit = rng.uniform() < f.probability
+        t0 = float(f.at_s.draw(rng))
+        t1 = t0 + float(f.duration_s.draw(rng)) if f.duration_s is not None else math.inf
+        p[f"p_motor_link_fault{i}_at_s"] = t0 if hit else math.nan
+        p[f"p_motor_link_fault{i}_to_s"] = t1 if hit else math.nan
     return p
 
 
 def _faults(campaign: Campaign, p: dict[str, Any]) -> Any:
-    thrusters, sensors = [], []
+    thrusters, sensors, links = [], [], []
     for i, _ in enumerate(campaign.thruster_faults):
         if p[f"p_thruster_fault{i}"]:
             thrusters.append(_core.ThrusterFault(p[f"p_thruster_fault{i}"], from_s=max(0.0, p[f"p_thruster_fault{i}_at_s"]),
@@ -430,7 +453,11 @@ def _faults(campaign: Campaign, p: dict[str, Any]) -> Any:
         if t0 == t0:
             off = None if f.offset is None else (f.offset[0] if len(f.offset) == 1 else list(f.offset))
             sensors.append(_core.SensorFault(f.sensor, from_s=max(0.0, t0), to_s=p[f"p_sensor_fault{i}_to_s"], offset=off))
-    return _core.MissionFaults(thrusters=thrusters, sensors=sensors)
+    for i, _ in enumerate(campaign.motor_link_faults):
+        t0 = p[f"p_motor_link_fault{i}_at_s"]
+        if t0 == t0:
+            links.append(_core.MotorLinkFault(from_s=max(0.0, t0), to_s=p[f"p_motor_link_fault{i}_to_s"]))
+    return _core.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
 
 
 def _mission(campaign: Campaign) -> Any:

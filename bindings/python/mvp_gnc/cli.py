@@ -225,10 +225,11 @@ _SENSOR_TYPES = ("imu", "dvl", "depth", "gps", "ahrs", "usbl")
 
 def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.MissionFaults":
     """``--fault`` values added to the mission's own faults: ``TARGET@FROM[-TO][+OFFSET]`` where
-    TARGET is a thruster's name or a sensor type (imu, dvl, depth, gps, ahrs, usbl), FROM and TO
-    are s from the start (TO omitted: until the end), and OFFSET (sensors only) makes it a
-    corruption instead of an outage: ``depth@200-260+0.5``, ``dvl@100+0.1,0,0``."""
-    thrusters, sensors = list(base.thrusters), list(base.sensors)
+    TARGET is a thruster's name, a sensor type (imu, dvl, depth, gps, ahrs, usbl) or
+    ``motor_link`` (the motor controller's link carries nothing), FROM and TO are s from the start
+    (TO omitted: until the end), and OFFSET (sensors only) makes it a corruption instead of an
+    outage: ``depth@200-260+0.5``, ``dvl@100+0.1,0,0``, ``motor_link@120-125``."""
+    thrusters, sensors, links = list(base.thrusters), list(base.sensors), list(base.motor_link)
     for spec in specs:
         target, at, window = spec.partition("@")
         window, plus, offset = window.partition("+")
@@ -242,15 +243,17 @@ def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.Missio
         if not at or not target:
             raise ValueError(f"--fault = {spec}: expected TARGET@FROM[-TO][+OFFSET] (e.g. sway_bow@100, "
                              "dvl@100-160, depth@200-260+0.5)")
-        if target in _SENSOR_TYPES:
+        if target == "motor_link" and off is None:
+            links.append(_core.MotorLinkFault(from_s=t0, to_s=t1))
+        elif target in _SENSOR_TYPES:
             value = None if off is None else (off[0] if len(off) == 1 else off)
             sensors.append(_core.SensorFault(target, from_s=t0, to_s=t1, offset=value))
         elif off is not None:
             raise ValueError(f"--fault = {spec}: an offset applies to a sensor ({', '.join(_SENSOR_TYPES)}), "
-                             f"not to thruster {target}")
+                             f"not to {'the motor link' if target == 'motor_link' else 'thruster ' + target}")
         else:
             thrusters.append(_core.ThrusterFault(target, from_s=t0, to_s=t1))
-    return _core.MissionFaults(thrusters=thrusters, sensors=sensors)
+    return _core.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
 
 
 def mission_summary_text(s: dict) -> str:
@@ -317,7 +320,8 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fault", action="append", default=[], metavar="TARGET@FROM[-TO][+OFFSET]",
                    help="inject a fault besides the mission's simulation.faults (repeatable): a thruster "
                    "by name gives no thrust (sway_bow@100), a sensor type drops out (dvl@100-160) or, with "
-                   "+OFFSET, is corrupted (depth@200-260+0.5; docs/missions.md)")
+                   "+OFFSET, is corrupted (depth@200-260+0.5), motor_link loses the motor controller's link "
+                   "(motor_link@120-125; docs/missions.md)")
     p.add_argument("--sensors", action="store_true",
                    help="also write the raw sensor streams (sensor_imu.csv, sensor_dvl.csv, ..., "
                    "sensors.json; docs/log_format.md): the input of mvp-gnc calibrate-sensors")

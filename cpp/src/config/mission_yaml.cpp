@@ -273,6 +273,12 @@ void read_faults(Map& sim, MissionFaults& faults, Issues& issues) {
     f.finish();
     faults.sensors.push_back(s);
   });
+  each("motor_link", [&](Map& f) {
+    MotorLinkFault l;
+    read_window(f, l.from_s, l.to_s, issues);
+    f.finish();
+    faults.motor_link.push_back(l);
+  });
   all.finish();
 }
 

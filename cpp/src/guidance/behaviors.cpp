@@ -307,7 +307,12 @@ void PathFollowingBehavior::request(const BehaviorInput& in, BehaviorOutput& out
     geometry(p);
     // Switch: reached (acceptance sphere) or overshoot (past the end plane); at most one per cycle.
     const Vector3& b = points_[static_cast<std::size_t>(segment_) + 1];
-    const bool reached = (p - b).norm() <= s_.acceptance_radius_m;
+    // The last waypoint: no turn follows that would bring the true track closer, so the estimate
+    // must be within the radius by a margin of its own uncertainty.
+    const double radius = segment_ == last && s_.final_acceptance_sigma > 0.0
+                              ? s_.acceptance_radius_m - s_.final_acceptance_sigma * std::max(0.0, in.position_std_m)
+                              : s_.acceptance_radius_m;
+    const bool reached = (p - b).norm() <= radius;
     const bool overshoot = !reached && along_ >= length_;
     if (reached || overshoot) {
       reached ? ++reached_ : ++missed_;
@@ -503,6 +508,9 @@ void register_builtin_behaviors(BehaviorRegistry& r) {
                                         "waypoint reached within this distance (3D), m", Range::positive);
     s.timeout_s = p.number_or("timeout_s", s.timeout_s, "failed after this long, s", Range::positive);
     s.fail_on_overshoot = p.boolean_or("fail_on_overshoot", false, "fail when a waypoint is overshot");
+    s.final_acceptance_sigma = p.number_or("final_acceptance_sigma", s.final_acceptance_sigma,
+                                           "the last waypoint is reached within acceptance_radius_m minus this many "
+                                           "navigation position sigmas (0 = off)", Range::non_negative);
     s.pitch_assist_max_rad = p.number_or("pitch_assist_max_rad", 0.0, "pitch assist bound, rad (0 = off)", Range::non_negative);
     s.yaw_rate_max_rad_s = p.number_or("yaw_rate_max_rad_s", s.yaw_rate_max_rad_s, "heading reference rate limit, rad/s", Range::positive);
     s.depth_rate_max_m_s = p.number_or("depth_rate_max_m_s", s.depth_rate_max_m_s, "depth reference rate limit, m/s", Range::positive);

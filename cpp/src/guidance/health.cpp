@@ -11,6 +11,7 @@ void HealthWatchdog::reset() noexcept {
 
 const char* HealthWatchdog::check(const HealthInput& in) noexcept {
   const HealthConfig& c = config_;
+  if (in.motor_link_lost) return "motor link lost";
   if (in.thruster_failed && c.thruster_failure) return "thruster failure";
 
   const bool outside = std::abs(in.state[index(Dof::roll)]) > c.max_roll_pitch_rad ||

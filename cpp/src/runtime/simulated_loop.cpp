@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "mvp/core/error.hpp"
+#include "mvp/runtime/mcu_protocol.hpp"
 #include "mvp/simulation/random.hpp"
 
 namespace mvp {
@@ -126,6 +127,15 @@ FaultInjector::FaultInjector(const Vehicle& vehicle, const MissionFaults& faults
                                        [&](const SensorConfig& c) { return c.type == sf.sensor; }))
       throw InputError(path + ".sensor", to_string(sf.sensor), "the vehicle has no such sensor");
   }
+  for (std::size_t i = 0; i < f.motor_link.size(); ++i)
+    check_fault_window("simulation.faults.motor_link[" + std::to_string(i) + "]", f.motor_link[i].from_s,
+                       f.motor_link[i].to_s);
+}
+
+double FaultInjector::link_down_for_s(double t) const noexcept {
+  for (const MotorLinkFault& f : faults_.motor_link)
+    if (t >= f.from_s - 1e-9 && t < f.to_s - 1e-9) return std::max(0.0, t - f.from_s);
+  return kNaN;
 }
 
 void FaultInjector::apply_thrusters(Simulator& simulator) noexcept {
@@ -224,6 +234,10 @@ SimulatedLoop::SimulatedLoop(const Vehicle& vehicle, SimulatedLoopSettings setti
       loop_(sensor_vehicle_, settings_.loop),
       faults_(vehicle, settings_.faults, settings_.loop.navigation ? &sensor_vehicle_ : nullptr) {
   log_.thrusters = static_cast<int>(vehicle.thrusters.size());
+  if (!(settings_.link_timeout_s > 0.0 && std::isfinite(settings_.link_timeout_s)))
+    throw InputError("link_timeout_s", format_number(settings_.link_timeout_s), "must be > 0 and finite");
+  zero_commands_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vehicle.thrusters.size()));
+  hold_servos_ = Eigen::VectorXd::Constant(zero_commands_.size(), kNaN);
   physics_dt_s_ = simulated_plant_settings(settings_).dt_s;
   physics_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.loop.control_rate_Hz * physics_dt_s_))));
   // Builds the sensors once here, so that bad specs fail at construction.
@@ -411,12 +425,22 @@ void SimulatedLoop::run_rows(int rows, const std::vector<LoopEvent>& events) noe
       loop_.apply(events[next_event++]);
     }
     faults_.apply_thrusters(simulator_);
+    // A motor-link loss: nothing crosses (no telemetry, no commands); the host notices after
+    // link_timeout_s without a report.
+    const double link_down_s = faults_.link_down_for_s(t0 + t);
+    const bool link_down = !std::isnan(link_down_s);
     // The thrusters' telemetry: the force each gives now (what an ESC's RPM report tells).
-    loop_.report_thrust(simulator_.state().thruster_forces_N, t0 + t);
+    if (!link_down) loop_.report_thrust(simulator_.state().thruster_forces_N, t0 + t);
+    else if (link_down_s >= settings_.link_timeout_s - 1e-9) loop_.motor_link_lost(t0 + t);
     const Vector12 truth = simulator_.dof_state();
     const CycleOutput& c = nav ? loop_.step(t0 + t) : loop_.step(t0 + t, truth);
     const AllocationResult& alloc = *c.allocation;
-    simulator_.set_commands(alloc.commands, alloc.servo_angles_rad);
+    if (!link_down) {
+      simulator_.set_commands(alloc.commands, alloc.servo_angles_rad);
+    } else if (link_down_s >= mcu::kChannelTimeout_s - 1e-9) {
+      // The board's channel timeout: thrusters to neutral, servos where they are (NaN: hold).
+      simulator_.set_commands(zero_commands_, hold_servos_);
+    }  // else the board keeps the last commands it received
 
     const auto row = static_cast<std::size_t>(log.rows);
     if (nav) {

@@ -64,6 +64,15 @@ void VehicleLoop::set_helm(std::shared_ptr<Helm> helm) noexcept {
   health_trip_time_s_ = kNaN;
 }
 
+void VehicleLoop::motor_link_lost(double time_s) noexcept {
+  if (link_lost_) return;
+  link_lost_ = true;
+  stopped_reason_ = "motor link lost: thrust held at zero";
+  stopped_time_s_ = time_s;
+  // With the watchdog on, its first check trips at the next step (the trip is logged as such).
+  if (helm_ && !watchdog_.enabled()) helm_->fail("motor link lost");
+}
+
 void VehicleLoop::set_thruster_health(int j, bool healthy, double time_s) noexcept {
   if (j < 0 || j >= static_cast<int>(declared_failed_.size())) return;
   const auto k = static_cast<std::size_t>(j);
@@ -148,6 +157,7 @@ void VehicleLoop::reset(const Vector12& state, const Eigen::VectorXd& servo_angl
   last_thrust_report_s_ = kNaN;
   failures_.clear();
   stopped_reason_ = nullptr;
+  link_lost_ = false;
   stopped_time_s_ = kNaN;
   if (settings_.navigation) start_filter();  // a fresh, uninitialised filter
 }
@@ -252,20 +262,23 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
   cycle_rejections_ = 0;
   out.helm = nullptr;
   out.health = nullptr;
+  double position_std_m = 0.0;
+  if (navigation_initialised()) {
+    const Eigen::Matrix2d p = ekf_->covariance().block<2, 2>(0, 0);
+    // Larger eigenvalue of the symmetric 2×2 horizontal position covariance.
+    const double mean = 0.5 * (p(0, 0) + p(1, 1));
+    const double diff = 0.5 * (p(0, 0) - p(1, 1));
+    position_std_m = std::sqrt(std::max(0.0, mean + std::hypot(diff, p(0, 1))));
+  }
   if (helm_ && watchdog_.enabled() && !health_trip_) {  // one trip per run: the fail state's own
                                                         // transitions (e.g. surfaced → done) stand
     HealthInput in;
     in.time_s = time_s;
     in.state = state;
-    if (navigation_initialised()) {
-      const Eigen::Matrix2d p = ekf_->covariance().block<2, 2>(0, 0);
-      // Larger eigenvalue of the symmetric 2×2 horizontal position covariance.
-      const double mean = 0.5 * (p(0, 0) + p(1, 1));
-      const double diff = 0.5 * (p(0, 0) - p(1, 1));
-      in.position_std_m = std::sqrt(std::max(0.0, mean + std::hypot(diff, p(0, 1))));
-    }
+    in.position_std_m = position_std_m;
     in.has_progress = helm_->started() && helm_->output().progress >= 0;
     in.thruster_failed = !failures_.empty();
+    in.motor_link_lost = link_lost_;
     if (const char* why = watchdog_.check(in)) {
       health_trip_ = why;
       health_trip_time_s_ = time_s;
@@ -277,6 +290,8 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
     guidance_.state = state;
     guidance_.time_s = time_s;
     guidance_.dt_s = dt_;
+    // NaN (a poisoned filter) is the watchdog's to report; the behaviors then see no margin.
+    guidance_.position_std_m = std::isfinite(position_std_m) ? position_std_m : 0.0;
     guidance_.altitude_m = std::isfinite(settings_.seabed_depth_m)
                                ? settings_.seabed_depth_m - state[index(Dof::z)]
                                : std::numeric_limits<double>::quiet_NaN();

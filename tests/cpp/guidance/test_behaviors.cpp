@@ -258,6 +258,54 @@ TEST(PathFollowing, OvershootTimeoutAndSmoothHeadingAtSwitches) {
   EXPECT_GT(prev, 1.2);  // it did turn toward the new leg (east, ψ ≈ π/2 − atan(0.5/Δ))
 }
 
+// The last waypoint with final_acceptance_sigma: reached only within the radius minus k·σ of the
+// estimate (an estimate 3.9 m from it with σ = 0.8 m is not sure to be within 4 m); the turns at
+// the others still start at the plain radius; off (0) it is the plain radius everywhere.
+TEST(PathFollowing, LastWaypointNeedsTheNavigationMarginOthersTurnAtTheRadius) {
+  auto s = settings({Vector3(20, 0, 2), Vector3(20, 20, 2)});
+  s.acceptance_radius_m = 4.0;
+  s.final_acceptance_sigma = 2.0;
+  PathFollowingBehavior path("p", s);
+  Vector12 x = Vector12::Zero();
+  x[index(Dof::z)] = 2.0;
+  path.activate(input(x, 0, 0));
+  auto at = [&](double north, double east, double sigma) {
+    x[index(Dof::x)] = north;
+    x[index(Dof::y)] = east;
+    BehaviorInput in = input(x, 1, 1);
+    in.position_std_m = sigma;
+    BehaviorOutput o;
+    path.request(in, o);
+    return o;
+  };
+  at(16.1, 0.0, 0.8);                 // 3.9 m before the corner: the turn starts (plain radius)
+  EXPECT_EQ(path.segment(), 1);
+  BehaviorOutput o = at(20.0, 16.1, 0.8);   // 3.9 m from the last waypoint, σ 0.8 m: not yet
+  EXPECT_EQ(o.status, BehaviorStatus::running);
+  EXPECT_EQ(path.waypoints_reached(), 1);
+  o = at(20.0, 17.5, 0.8);            // 2.5 m: 2.5 + 1.6 > 4
+  EXPECT_EQ(o.status, BehaviorStatus::running);
+  o = at(20.0, 17.7, 0.8);            // 2.3 m: 2.3 + 1.6 <= 4
+  EXPECT_EQ(o.status, BehaviorStatus::done);
+  EXPECT_EQ(path.waypoints_reached(), 2);
+  EXPECT_EQ(path.waypoints_missed(), 0);
+
+  s.final_acceptance_sigma = 0.0;     // off: the plain radius, whatever the σ
+  PathFollowingBehavior plain("plain", s);
+  x.setZero();
+  x[index(Dof::z)] = 2.0;
+  plain.activate(input(x, 0, 0));
+  for (const auto& [north, east] : {std::pair{16.1, 0.0}, std::pair{20.0, 16.1}}) {
+    x[index(Dof::x)] = north;
+    x[index(Dof::y)] = east;
+    BehaviorInput in = input(x, 1, 1);
+    in.position_std_m = 0.8;
+    plain.request(in, (o = BehaviorOutput{}));
+  }
+  EXPECT_EQ(o.status, BehaviorStatus::done);
+  EXPECT_EQ(plain.waypoints_reached(), 2);
+}
+
 TEST(Behaviors, DepthAltitudeSurfacingSensorTimeoutTeleopHoldTimer) {
   Vector12 x = Vector12::Zero();
   x[index(Dof::z)] = 1.0;

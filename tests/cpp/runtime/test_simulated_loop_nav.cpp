@@ -113,6 +113,65 @@ TEST_P(SimulatedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
 INSTANTIATE_TEST_SUITE_P(Examples, SimulatedLoopNav,
                          ::testing::Values("alpha", "articulated_auv", "bluerov2_heavy"));
 
+// A motor-link loss from 5 s to 12 s while holding depth: the plant keeps the last commands for
+// the board's channel timeout (3 s), then neutral; the loop hears no telemetry, declares the link
+// lost after link_timeout_s (0.4 s) and holds thrust at zero from then on, also after the link is
+// back; a rerun is the same run and allocates nothing.
+TEST(SimulatedLoopFaults, MotorLinkLossHoldsThenStopsThrustAllocationFree) {
+  const Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
+  SimulatedLoopSettings settings;
+  settings.loop.control_rate_Hz = 20.0;
+  settings.faults.motor_link.push_back(MotorLinkFault{5.0, 12.0});
+  SimulatedLoop loop(v, settings);
+  Vector12 initial = Vector12::Zero();
+  initial[index(Dof::z)] = 2.0;
+  const int mode = mode_with(v, Dof::z, Dof::yaw);
+  LoopEvent hold;
+  hold.mode = mode;
+  hold.dofs = v.control_modes[static_cast<std::size_t>(mode)].dofs;
+  hold.setpoint = initial;
+  LoopEvent deeper;  // a new depth during the loss: its commands never reach the plant
+  deeper.time_s = 4.0;
+  deeper.dofs = {Dof::z};
+  deeper.setpoint[index(Dof::z)] = 3.0;
+  const std::vector<LoopEvent> events{hold, deeper};
+  loop.reset(initial);
+  const LoopLog first = loop.run(20.0, events);
+  EXPECT_TRUE(loop.vehicle_loop().motor_link_was_lost());
+  ASSERT_NE(loop.vehicle_loop().thrust_stopped(), nullptr);
+  EXPECT_STREQ(loop.vehicle_loop().thrust_stopped(), "motor link lost: thrust held at zero");
+  EXPECT_NEAR(loop.vehicle_loop().thrust_stopped_time_s(), 5.4, 1e-9);  // 0.4 s after the loss
+  loop.reset(initial);
+  long allocations = 0;
+  {
+    test::AllocationCounter counter;
+    loop.run(20.0, events);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  const LoopLog& log = loop.log();
+  ASSERT_EQ(log.state, first.state);
+  const int nt = log.thrusters;
+  double before = 0.0, held = 0.0, after_timeout = 0.0, loop_after = 0.0;
+  for (int k = 0; k < log.rows; ++k) {
+    const double t = log.time_s[static_cast<std::size_t>(k)];
+    for (int j = 0; j < nt; ++j) {
+      const auto cell = static_cast<std::size_t>(k * nt + j);
+      const double actual = std::abs(log.thrust_actual_N[cell]);
+      if (t > 4.5 && t < 5.0) before = std::max(before, actual);
+      if (t > 5.5 && t < 7.9) held = std::max(held, actual);
+      if (t > 10.0) after_timeout = std::max(after_timeout, actual);
+      if (t >= 5.4 + 1e-9) loop_after = std::max(loop_after, std::abs(log.command[cell]));
+    }
+  }
+  EXPECT_GT(before, 0.5);          // it was working: the dive to 3 m asks for thrust
+  EXPECT_GT(held, 0.5);            // the board keeps the last commands for 3 s …
+  EXPECT_LT(after_timeout, 1e-3);  // … then neutral, and the loop sends nothing after the link is back
+  EXPECT_EQ(loop_after, 0.0);      // the loop's own output is zero from the detection on
+  std::printf("motor link loss 5-12 s: max |thrust| before %.2f N, held %.2f N, after the channel "
+              "timeout %.2g N\n", before, held, after_timeout);
+}
+
 TEST(SimulatedLoopNavSettings, BadSettingsNameTheField) {
   const Vehicle v = load_vehicle(kSource + "/examples/alpha/vehicle.yaml");
   SimulatedLoopSettings s;

@@ -12,7 +12,7 @@ from . import calibration
 from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MotorLinkFault', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -2671,7 +2671,8 @@ class BehaviorInput:
     """
     What a behavior sees each cycle: state (12,) = x y z roll pitch yaw (NED m, ZYX Euler rad) then
     u v w p q r (FRD body m/s, rad/s); time_s (mission clock, s); dt_s (control period, s);
-    state_time_s (time in the helm's current state, s); altitude_m (above the seabed, m; NaN unknown).
+    state_time_s (time in the helm's current state, s); altitude_m (above the seabed, m; NaN unknown);
+    position_std_m (horizontal 1-sigma of the navigation estimate, m; 0 unknown).
     """
     def __init__(self) -> None:
         ...
@@ -2699,6 +2700,12 @@ class BehaviorInput:
         """
         (12,) the helm's setpoints of the previous cycle (valid when has_last_setpoint).
         """
+    @property
+    def position_std_m(self) -> float:
+        ...
+    @position_std_m.setter
+    def position_std_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
     def state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -2787,6 +2794,9 @@ class PathFollowingBehavior(Behavior):
         ...
     @property
     def cross_track_m(self) -> float:
+        ...
+    @property
+    def final_acceptance_sigma(self) -> float:
         ...
     @property
     def lookahead_m(self) -> float:
@@ -3051,13 +3061,30 @@ class SensorFault:
     @property
     def to_s(self) -> float:
         ...
+class MotorLinkFault:
+    """
+    The motor-controller link carrying nothing either way from from_s until to_s (s from the start; simulation only): the board keeps its last commands for its channel timeout (3 s), then neutral; the loop declares the link lost after 0.4 s without telemetry, goes to the helm's fail state and holds thrust at zero.
+    """
+    def __init__(self, from_s: typing.Any = 0.0, to_s: typing.Any = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def from_s(self) -> float:
+        ...
+    @property
+    def to_s(self) -> float:
+        ...
 class MissionFaults:
     """
     The faults a simulated mission injects (simulation.faults).
     """
-    def __init__(self, thrusters: collections.abc.Sequence[ThrusterFault] = [], sensors: collections.abc.Sequence[SensorFault] = []) -> None:
+    def __init__(self, thrusters: collections.abc.Sequence[ThrusterFault] = [], sensors: collections.abc.Sequence[SensorFault] = [], motor_link: collections.abc.Sequence[MotorLinkFault] = []) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    @property
+    def motor_link(self) -> list[MotorLinkFault]:
         ...
     @property
     def sensors(self) -> list[SensorFault]:

@@ -58,11 +58,21 @@ bool sensor_fault_offset_allowed(SensorType type) noexcept;
 /// `path`.from_s or `path`.to_s.
 void check_fault_window(const std::string& path, double from_s, double to_s);
 
+/// The motor-controller link carrying nothing either way from from_s until to_s (s from the start;
+/// simulation only): the cable pulled. The board holds its last commands for its channel timeout
+/// (mcu::kChannelTimeout_s), then neutral; the host hears no telemetry and, after the link timeout
+/// (MotorLinkConfig::link_timeout_s), declares the link lost.
+struct MotorLinkFault {
+  double from_s = 0.0;
+  double to_s = kInf;
+};
+
 /// The faults a simulated mission injects (`simulation.faults:`; the vehicle program ignores them).
 struct MissionFaults {
   std::vector<ThrusterFault> thrusters;
   std::vector<SensorFault> sensors;
-  bool empty() const noexcept { return thrusters.empty() && sensors.empty(); }
+  std::vector<MotorLinkFault> motor_link;
+  bool empty() const noexcept { return thrusters.empty() && sensors.empty() && motor_link.empty(); }
 };
 
 /// Mounting errors of the simulated sensors (`simulation.mount_errors:`; simulation only): the true

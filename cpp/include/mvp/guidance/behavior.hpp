@@ -31,6 +31,9 @@ struct BehaviorInput {
   double state_time_s = 0.0;  ///< time since the helm entered its current state, s (set by the helm)
   /// Height above the seabed, m (NaN: unknown, no altimeter fix).
   double altitude_m = std::numeric_limits<double>::quiet_NaN();
+  /// Horizontal position 1σ of the navigation estimate, m (√ of the larger eigenvalue of its 2×2
+  /// covariance; 0: unknown or exact, e.g. flying on the truth).
+  double position_std_m = 0.0;
   /// The helm's setpoints of the previous cycle (DOF order), whoever set them: a behavior that
   /// rate-limits a reference starts its ramp there, so a change of owner is continuous. Valid when
   /// has_last_setpoint (the helm sets it; a behavior driven directly sees false).

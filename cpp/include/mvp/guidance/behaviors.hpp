@@ -174,6 +174,10 @@ class TeleoperationBehavior : public Behavior {
 /// The segment switches when the vehicle is within `acceptance_radius_m` (3D) of p_{k+1} (reached)
 /// or has passed the plane through p_{k+1} normal to the segment (overshoot: missed, and failed
 /// when `fail_on_overshoot`). Done after the last waypoint; failed after `timeout_s` in the state.
+/// The last waypoint, where no turn follows to bring the vehicle closer, counts as reached only
+/// when the estimate is within acceptance_radius_m − final_acceptance_sigma · position_std_m of it
+/// (BehaviorInput::position_std_m): the vehicle goes on along the leg until it is that sure, or
+/// passes the end plane (missed). 0 (the default) keeps the plain radius.
 /// ψ_d, z_d and θ_d pass through SmoothReference filters (bandwidth `reference_bandwidth_rad_s`;
 /// rates ≤ `yaw_rate_max_rad_s`, `depth_rate_max_m_s`, `pitch_rate_max_rad_s`; accelerations ≤
 /// `yaw_accel_max_rad_s2`, `depth_accel_max_m_s2`, `pitch_accel_max_rad_s2`), z_d with the leg's
@@ -201,6 +205,8 @@ class PathFollowingBehavior : public Behavior {
     double timeout_s = std::numeric_limits<double>::infinity();
     bool from_start = true;
     bool fail_on_overshoot = false;
+    /// The last waypoint is reached within acceptance_radius_m − this × the position 1σ, m/m.
+    double final_acceptance_sigma = 0.0;
     double pitch_assist_max_rad = 0.0;
     double yaw_rate_max_rad_s = 0.15;
     double depth_rate_max_m_s = 0.3;

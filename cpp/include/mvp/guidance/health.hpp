@@ -3,6 +3,7 @@
 // against the envelope of a mission's `health:` block (config/helm_config.hpp HealthConfig) and says
 // which check tripped, if any. The vehicle loop (runtime/vehicle_loop.hpp) feeds it and moves the
 // helm to its fail state (Helm::fail) with that reason. The checks, first tripped first reported:
+//   - motor link lost: the host hears nothing from the motor controller (always on);
 //   - thruster failure: a thruster was detected failed (when health.thruster_failure);
 //   - attitude envelope: |roll| or |pitch| beyond max_roll_pitch_rad for attitude_for_s;
 //   - depth envelope: z beyond max_depth_m;
@@ -23,6 +24,7 @@ struct HealthInput {
   double position_std_m = 0.0;        ///< horizontal position 1σ, m (0 without a filter)
   bool has_progress = false;          ///< a behavior reports progress (a path is being followed)
   bool thruster_failed = false;       ///< a thruster is known failed
+  bool motor_link_lost = false;       ///< the motor controller's link is lost (no thrust can be commanded)
 };
 
 class HealthWatchdog {

@@ -77,7 +77,14 @@ struct SimulatedLoopSettings {
   /// thrusters give no thrust over their window; a sensor's outage drops its samples, an offset
   /// shifts them, before the vehicle loop sees them. The vehicle loop is not told: it finds out
   /// from the thrusters' telemetry (VehicleLoop::report_thrust, every cycle) and the filter's checks.
+  /// A motor-link loss window carries nothing either way: the plant keeps the last commands for
+  /// the board's channel timeout (mcu::kChannelTimeout_s, then neutral), no telemetry arrives, and
+  /// after link_timeout_s without it the loop is told the link is lost (VehicleLoop::motor_link_lost:
+  /// the helm's fail state, thrust held at zero from then on, as the vehicle program does).
   MissionFaults faults{};
+  /// No thruster telemetry for this long in a motor-link loss: the link is lost, s (the vehicle
+  /// program's MotorLinkConfig::link_timeout_s default).
+  double link_timeout_s = 0.4;
   /// Plant model error (Monte Carlo campaigns): the simulated body's mass, inertia and displaced
   /// volume (so its trim is kept) are the vehicle's times plant_mass_scale, its linear and quadratic
   /// damping times plant_damping_scale; the vehicle loop (feed-forward, allocator, filter) keeps the
@@ -150,6 +157,9 @@ class FaultInjector {
   void apply_thrusters(Simulator& simulator) noexcept;
   /// Drops or shifts the readings of sensors in a fault window at time_s.
   void apply_sensors(double time_s, SensorReadings& readings) const noexcept;
+  /// How long the motor link has been down at time_s, s (in a motor_link window: time since its
+  /// start; NaN while the link is up).
+  double link_down_for_s(double time_s) const noexcept;
 
  private:
   MissionFaults faults_;
@@ -218,6 +228,8 @@ class SimulatedLoop {
   std::vector<int> recorded_cycle_;
   int cycles_since_reset_ = 0;
   EkfInitialState nav_start_;
+  Eigen::VectorXd zero_commands_;  ///< the board's neutral after its channel timeout (sized at construction)
+  Eigen::VectorXd hold_servos_;    ///< NaN per thruster: every servo holds where it is
   int physics_steps_ = 1;       ///< RK4 steps per control cycle
   double physics_dt_s_ = 0.001;
 

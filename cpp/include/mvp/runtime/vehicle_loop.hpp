@@ -170,6 +170,12 @@ class VehicleLoop {
   /// A thruster's health as the vehicle reports it (an ESC fault flag): false stops its use at once.
   /// noexcept; an index out of range is ignored.
   void set_thruster_health(int thruster, bool healthy, double time_s) noexcept;
+  /// The motor link is lost (the host heard nothing from the board for its link timeout): the
+  /// helm goes to its fail state (the watchdog's first check, "motor link lost"; Helm::fail when the
+  /// watchdog is off) and the loop holds thrust at zero for the rest of the run (thrust_stopped), as
+  /// the vehicle program holds it until an operator resumes. noexcept; later calls do nothing.
+  void motor_link_lost(double time_s) noexcept;
+  bool motor_link_was_lost() const noexcept { return link_lost_; }
   /// Thrusters declared failed, in order (at most one entry per thruster while it stays failed).
   const std::vector<ThrusterFailure>& thruster_failures() const noexcept { return failures_; }
   /// The watchdog's trip since reset() or set_helm (the check's reason, or nullptr) and its time.
@@ -242,6 +248,7 @@ class VehicleLoop {
   std::vector<ThrusterFailure> failures_;  ///< capacity: one per thruster
   AllocationResult stopped_;               ///< the output while thrust is stopped (sized at construction)
   const char* stopped_reason_ = nullptr;
+  bool link_lost_ = false;  ///< motor_link_lost since reset()
   double stopped_time_s_ = kNaN;
   std::string end_state_;
   double end_after_s_ = 0.0;
