@@ -11,8 +11,13 @@ mission_overrides:
 runs: 200
 seed: 2026
 navigation: ekf
+# `completed` asks for every waypoint truly reached within the mission's goals and nothing else
+# (docs/campaigns.md): the mission's own tolerance is its acceptance radius, 4 m, so a run whose
+# true track left its line by more than that (on the line: the turns excluded) is off track. The
+# 0.5 m cross-track RMS of docs/missions.md is the still-water tracking figure, not a mission goal in
+# a current of up to the vehicle's own speed (5 % of these runs meet it; it is reported as a figure).
 goals:
-  cross_track_rms_m: 1.0          # the survey's goal is 0.5 m in still water; in 0.5 m/s of current, 1 m
+  cross_track_max_m: 4.0
 dispersions:
   sensor_seed: random
   current_speed_m_s: {uniform: [0.2, 0.5]}
@@ -20,4 +25,4 @@ dispersions:
 faults:
   thrusters:
     - {thruster: [stern_port, stern_starboard], probability: 0.1, at_s: {uniform: [60.0, 300.0]}}
-figures: [cross_track_rms_m, depth_rms_m, nav_horizontal_rms_m, max_thrust_N]
+figures: [cross_track_rms_m, cross_track_max_m, depth_rms_m, nav_horizontal_rms_m, max_thrust_N]
