@@ -1,10 +1,20 @@
 """A calibration run for the sensors' mountings, as a mission (docs/missions.md) the simulator and the
-vehicle's helm run: at the surface (GNSS fixes) a box clockwise and a figure-eight (turns both ways,
-at a second speed: speed changes and turns observe the DVL time offset and lever arms), a dive along
-three sides of a box at depth (dives and climbs observe the DVL pitch and the depth scale; the fixes
-before and after it tie a long dead-reckoned stretch: the path at depth is open), and a last box at
-the surface, counter-clockwise at the second speed. For
-``mvp-gnc calibrate-sensors``; written by ``mvp-gnc calibration-mission``.
+vehicle's helm run. What each part observes (docs/sensor_calibration.md, "The calibration run"):
+
+1. turns in place at the surface (surge 0, the heading stepped round ``spin_turns`` times): the
+   antenna swings about the centre of gravity with no DVL velocity, so the GNSS lever arm is seen
+   apart from the DVL time offset (which at speed looks like a lever arm along the track);
+2. a box clockwise and a figure-eight (turns both ways, at the second speed) at the surface:
+   yaw and scale (the DVL's displacement against the fixes), the lever arm at speed;
+3. an open yo-yo at depth (east from the start, legs between ``depth_m`` and ``yoyo_top_m``, the
+   speed alternating from leg to leg), surfacing at its far end: the depth sensor sees the DVL's
+   vertical velocity, so the pitch, the depth scale and, from the body velocity's changes while
+   pitched, the time offset; the fixes before the dive and after the surfacing tie one long
+   dead-reckoned displacement (yaw and scale);
+4. the return west at the surface, a last box counter-clockwise at the second speed and a second
+   set of turns in place.
+
+For ``mvp-gnc calibrate-sensors``; written by ``mvp-gnc calibration-mission``.
 
 Frames: waypoints in local NED metres about the mission's datum (x north, y east, z down).
 """
@@ -43,10 +53,16 @@ def _eight(radius_m: float, z: float, centre: tuple, points_per_loop: int = 12) 
     return out
 
 
-def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = None, *, leg_m: float = 60.0,
-                        radius_m: float = 12.0, depth_m: float = 5.0, speed_m_s: float = 0.8,
+#: Heading steps of a turn in place, rad (four per turn).
+SPIN_STEP_RAD = math.pi / 2
+
+
+def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = None, *, leg_m: float = 80.0,
+                        radius_m: float = 12.0, depth_m: float = 8.0, speed_m_s: float = 0.8,
                         second_speed_m_s: float = 0.5, surface_z_m: float = 0.1, wait_s: float = 20.0,
-                        datum: tuple = (55.7, 12.6, 0.0)) -> dict:
+                        spin_turns: int = 4, spin_step_s: float = 15.0, yoyo_legs: int = 24,
+                        yoyo_leg_m: float = 25.0, yoyo_top_m: Optional[float] = None,
+                        fast_speed_m_s: float = 1.0, datum: tuple = (55.7, 12.6, 0.0)) -> dict:
     """The calibration mission as a dict (and written to ``out_path`` as YAML when given).
 
     Parameters
@@ -56,13 +72,26 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     leg_m, radius_m : float
         Box leg and figure-eight loop radius, m.
     depth_m : float
-        Depth of the box at depth, m (NED z of the path).
+        The yo-yo's deep end, m (NED z).
     speed_m_s, second_speed_m_s : float
-        Surge speeds: the boxes at the first, the figure-eight at the second, m/s.
+        Surge speeds: the first box and the return at the first, the figure-eight and the last
+        box at the second, m/s.
     surface_z_m : float
         Depth held at the surface (awash: the GNSS antenna above the water), m.
     wait_s : float
         Wait at the start for GNSS fixes, s.
+    spin_turns : int
+        Full turns in place at the surface, at the start and again at the end (0: none).
+    spin_step_s : float
+        Time held at each 90° heading step of a turn in place, s.
+    yoyo_legs, yoyo_leg_m : int, float
+        Legs of the yo-yo (0: none; at least 1 for the dive) and the horizontal length of each,
+        m; the legs alternate between ``depth_m`` and ``yoyo_top_m`` and their speed between
+        ``fast_speed_m_s`` and ``second_speed_m_s``.
+    yoyo_top_m : float, optional
+        The yo-yo's shallow end, m (default a quarter of ``depth_m``).
+    fast_speed_m_s : float
+        Surge speed of the yo-yo's fast legs, m/s.
     datum : (lat_deg, lon_deg, h_m)
         The mission's datum (the simulator's GPS datum is its own: 55.7, 12.6, 0).
 
@@ -71,75 +100,105 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     dict
         The mission document.
     """
+    top = 0.25 * depth_m if yoyo_top_m is None else yoyo_top_m
     for name, v in (("leg_m", leg_m), ("radius_m", radius_m), ("depth_m", depth_m), ("speed_m_s", speed_m_s),
-                    ("second_speed_m_s", second_speed_m_s)):
+                    ("second_speed_m_s", second_speed_m_s), ("spin_step_s", spin_step_s),
+                    ("yoyo_leg_m", yoyo_leg_m), ("yoyo_top_m", top), ("fast_speed_m_s", fast_speed_m_s)):
         if not (v > 0 and math.isfinite(v)):
             raise ValueError(f"{name} = {v}: must be > 0 and finite")
+    for name, n, least in (("spin_turns", spin_turns, 0), ("yoyo_legs", yoyo_legs, 1)):
+        if int(n) != n or n < least:
+            raise ValueError(f"{name} = {n}: must be a whole number >= {least}")
+    if not top < depth_m:
+        raise ValueError(f"yoyo_top_m = {top}: must be < depth_m ({depth_m})")
     vehicle = Path(vehicle_path).resolve()
     base = Path(out_path).resolve().parent if out_path is not None else Path.cwd()
     rel = os.path.relpath(vehicle, base)
     follow = {"lookahead_min_m": 3.0, "lookahead_max_m": 6.0, "acceptance_radius_m": 3.0,
               "yaw_rate_max_rad_s": 0.2, "depth_rate_max_m_s": 0.3, "pitch_assist_max_rad": 0.2,
               "timeout_s": 1200.0}
-    legs = 4 * leg_m
-    eight_len = 4 * math.pi * radius_m
-    dive_len = 3.5 * leg_m
+    z0 = float(surface_z_m)
+    n_legs = int(yoyo_legs)
+    far = float(n_legs * yoyo_leg_m)  # the yo-yo runs east from the start; the return comes back at the surface
+    waypoints = {
+        "surface_box": {"frame": "ned", "points": _box(leg_m, z0, True)},
+        "surface_eight": {"frame": "ned", "points": _eight(radius_m, z0, (0.0, 0.0))},
+    }
+    behaviors: dict = {"wait_for_fixes": {"type": "timer", "duration_s": float(wait_s)},
+                       "spin_step": {"type": "timer", "duration_s": float(spin_step_s)},
+                       "box": {"type": "path_following", "waypoints": "surface_box",
+                               "surge_speed_m_s": float(speed_m_s), **follow},
+                       "eight": {"type": "path_following", "waypoints": "surface_eight",
+                                 "surge_speed_m_s": float(second_speed_m_s), **follow}}
+    order: list = []  # (state name, state body) in flight order
+
+    def spin(prefix: str) -> None:
+        for k in range(4 * int(spin_turns)):
+            yaw = math.remainder(SPIN_STEP_RAD * (k + 1), 2 * math.pi)
+            order.append((f"{prefix}_{k}", {"mode": "flight",
+                                            "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": round(yaw, 6)},
+                                            "behaviors": {"spin_step": {"priority": 1}}}))
+
+    def follow_state(name: str, behavior: str) -> None:
+        order.append((name, {"mode": "flight", "behaviors": {behavior: {"priority": 10}}}))
+
+    order.append(("start", {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": 0.0},
+                            "behaviors": {"wait_for_fixes": {"priority": 1}}}))
+    spin("spin")
+    follow_state("surface_box", "box")
+    follow_state("figure_eight", "eight")
+    # The yo-yo is open (east from the start, surfacing at its far end): the fixes before the dive
+    # and after the surfacing bracket one long dead-reckoned displacement, which a closed path
+    # at depth would cancel.
+    for k in range(n_legs):
+        z = float(depth_m if k % 2 == 0 else top) if k < n_legs - 1 else z0
+        waypoints[f"yoyo_{k}"] = {"frame": "ned", "points": [[0.0, float((k + 1) * yoyo_leg_m), z]]}
+        behaviors[f"yoyo_{k}"] = {"type": "path_following", "waypoints": f"yoyo_{k}", **follow,
+                                  "surge_speed_m_s": float(fast_speed_m_s if k % 2 == 0 else second_speed_m_s)}
+        follow_state(f"yoyo_{k}", f"yoyo_{k}")
+    waypoints["surface_return"] = {"frame": "ned", "points": [[0.0, far, z0], [0.0, 0.0, z0]]}
+    behaviors["return"] = {"type": "path_following", "waypoints": "surface_return",
+                           "surge_speed_m_s": float(speed_m_s), **follow}
+    follow_state("surface_return", "return")
+    waypoints["return_box"] = {"frame": "ned", "points": _box(leg_m, z0, False)}
+    behaviors["last_box"] = {"type": "path_following", "waypoints": "return_box",
+                             "surge_speed_m_s": float(second_speed_m_s), **follow}
+    follow_state("last_box", "last_box")
+    spin("spin_end")
+    behaviors["stop"] = {"type": "timer", "duration_s": 10.0}
+    order.append(("finished", {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": z0},
+                               "behaviors": {"stop": 1}}))
+    states: dict = {}
+    for (name, body), (nxt, _) in zip(order[:-1], order[1:]):
+        body["behaviors"] = {b: dict(e, on_done=nxt, on_failed=nxt) for b, e in body["behaviors"].items()}
+        body["transitions"] = [nxt]
+        states[name] = body
+    states["finished"] = order[-1][1]
+
+    yoyo_s = sum(math.hypot(yoyo_leg_m, depth_m - top) / (fast_speed_m_s if k % 2 == 0 else second_speed_m_s)
+                 for k in range(n_legs))
+    expected_s = (wait_s + 2 * 4 * spin_turns * spin_step_s
+                  + 1.3 * (4 * leg_m / speed_m_s + 4 * math.pi * radius_m / second_speed_m_s + yoyo_s
+                           + far / speed_m_s + 4 * leg_m / second_speed_m_s + 2 * depth_m / 0.3))
     doc = {
         "name": f"{vehicle.stem}_sensor_calibration",
         "vehicle": rel,
         "datum": {"lat_deg": float(datum[0]), "lon_deg": float(datum[1]), "h_m": float(datum[2])},
-        "waypoints": {
-            "surface_box": {"frame": "ned", "points": _box(leg_m, surface_z_m, True)},
-            "surface_eight": {"frame": "ned", "points": _eight(radius_m, surface_z_m, (0.0, 0.0))},
-            # Open at depth (from the start to 1.5 legs east): the fixes before and after the dive
-            # bracket a long dead-reckoned displacement, which a closed box would cancel.
-            "depth_box": {"frame": "ned", "points": [[0.0, 0.0, float(depth_m)], [float(leg_m), 0.0, float(depth_m)],
-                                                     [float(leg_m), 1.5 * leg_m, float(depth_m)],
-                                                     [0.0, 1.5 * leg_m, float(depth_m)]]},
-            "return_box": {"frame": "ned", "points": _box(leg_m, surface_z_m, False, (0.0, 1.5 * leg_m))},
-        },
-        "behaviors": {
-            "wait_for_fixes": {"type": "timer", "duration_s": float(wait_s)},
-            "box": {"type": "path_following", "waypoints": "surface_box", "surge_speed_m_s": float(speed_m_s), **follow},
-            "eight": {"type": "path_following", "waypoints": "surface_eight",
-                      "surge_speed_m_s": float(second_speed_m_s), **follow},
-            "dive_box": {"type": "path_following", "waypoints": "depth_box", "surge_speed_m_s": float(speed_m_s), **follow},
-            "last_box": {"type": "path_following", "waypoints": "return_box",
-                         "surge_speed_m_s": float(second_speed_m_s), **follow},
-            "stop": {"type": "timer", "duration_s": 10.0},
-        },
-        "states": {
-            "start": {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": float(surface_z_m), "yaw": 0.0},
-                      "behaviors": {"wait_for_fixes": {"priority": 1, "on_done": "surface_box"}},
-                      "transitions": ["surface_box"]},
-            "surface_box": {"mode": "flight", "behaviors": {"box": {"priority": 10, "on_done": "figure_eight",
-                                                                    "on_failed": "figure_eight"}},
-                            "transitions": ["figure_eight"]},
-            "figure_eight": {"mode": "flight", "behaviors": {"eight": {"priority": 10, "on_done": "depth_box",
-                                                                       "on_failed": "depth_box"}},
-                             "transitions": ["depth_box"]},
-            "depth_box": {"mode": "flight", "behaviors": {"dive_box": {"priority": 10, "on_done": "last_box",
-                                                                       "on_failed": "last_box"}},
-                          "transitions": ["last_box"]},
-            "last_box": {"mode": "flight", "behaviors": {"last_box": {"priority": 10, "on_done": "finished",
-                                                                      "on_failed": "finished"}},
-                         "transitions": ["finished"]},
-            "finished": {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": float(surface_z_m)},
-                         "behaviors": {"stop": 1}},
-        },
+        "waypoints": waypoints,
+        "behaviors": behaviors,
+        "states": states,
         "initial": "start",
         "simulation": {
-            "duration_s": float(round(wait_s + 1.6 * (legs / speed_m_s + eight_len / second_speed_m_s
-                                                       + dive_len / speed_m_s + legs / second_speed_m_s
-                                                       + 2 * depth_m / 0.3) + 60.0)),
+            "duration_s": float(round(1.2 * expected_s + 60.0)),
             "control_rate_Hz": 20.0, "physics_rate_Hz": 500.0,
-            "initial_state": {"z": float(surface_z_m)}, "slew_limits": False,
+            "initial_state": {"z": z0}, "slew_limits": False,
             "end_state": "finished", "end_after_s": 5.0,
         },
     }
     if out_path is not None:
-        head = ("# Sensor calibration run (mvp-gnc calibration-mission): boxes and a figure-eight at the surface\n"
-                "# (GNSS), a box at depth; fly it with the raw sensor streams logged, then\n"
+        head = ("# Sensor calibration run (mvp-gnc calibration-mission): turns in place, a box and a figure-eight\n"
+                "# at the surface (GNSS), an open yo-yo at depth, the return, a box and turns in place at the\n"
+                "# surface; fly it with the raw sensor streams logged, then\n"
                 "#   mvp-gnc calibrate-sensors RUN_DIR --vehicle VEHICLE.yaml\n"
                 "# Simulated mounting errors can be added under simulation.mount_errors (docs/missions.md).\n")
         Path(out_path).write_text(head + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None), encoding="utf-8")

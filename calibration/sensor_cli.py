@@ -50,14 +50,31 @@ def _calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+#: calibration-mission's options: argparse name -> calibration_mission keyword (defaults live there).
+_MISSION_OPTIONS = {"leg": "leg_m", "radius": "radius_m", "depth": "depth_m", "speed": "speed_m_s",
+                    "second_speed": "second_speed_m_s", "spin_turns": "spin_turns", "yoyo_legs": "yoyo_legs"}
+
+
+def _mission_defaults() -> dict:
+    import inspect
+
+    from .maneuver import calibration_mission
+
+    params = inspect.signature(calibration_mission).parameters
+    return {k: params[k].default for k in _MISSION_OPTIONS.values()}
+
+
 def _mission(args: argparse.Namespace) -> int:
     from .maneuver import calibration_mission, path_length_m
 
-    doc = calibration_mission(args.vehicle, args.out, leg_m=args.leg, radius_m=args.radius, depth_m=args.depth,
-                              speed_m_s=args.speed, second_speed_m_s=args.second_speed)
-    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path (boxes {args.leg:g} m, figure-eight radius "
-          f"{args.radius:g} m, box at {args.depth:g} m), up to {doc['simulation']['duration_s']:.0f} s; run it with "
-          f"mvp-gnc sim {args.out} --out RUN --sensors, then mvp-gnc calibrate-sensors RUN --vehicle {args.vehicle}")
+    given = {k: getattr(args, a) for a, k in _MISSION_OPTIONS.items() if getattr(args, a) is not None}
+    doc = calibration_mission(args.vehicle, args.out, **given)
+    o = {k: given.get(k, v) for k, v in _mission_defaults().items()}
+    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path ({o['spin_turns']} turns in place, box "
+          f"{o['leg_m']:g} m, figure-eight radius {o['radius_m']:g} m, {o['yoyo_legs']} yo-yo legs down to "
+          f"{o['depth_m']:g} m, the return, a box, {o['spin_turns']} turns in place), up to "
+          f"{doc['simulation']['duration_s']:.0f} s; run it with mvp-gnc sim {args.out} --out RUN --sensors, then "
+          f"mvp-gnc calibrate-sensors RUN --vehicle {args.vehicle}")
     return 0
 
 
@@ -86,14 +103,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_calibrate)
 
     q = subparsers.add_parser(
-        "calibration-mission", help="write a sensor calibration run (boxes, figure-eight, a box at depth)",
-        description="Write a mission (docs/missions.md) that observes the sensors' mountings: a box and a "
-        "figure-eight at the surface (GNSS), a box at depth, a last box at the surface.")
+        "calibration-mission", help="write a sensor calibration run (turns in place, boxes, figure-eight, yo-yo)",
+        description="Write a mission (docs/missions.md) that observes the sensors' mountings: turns in place, a box "
+        "and a figure-eight at the surface (GNSS), an open yo-yo at depth at alternating speeds, the return and a "
+        "box at the surface, turns in place (docs/sensor_calibration.md).")
     q.add_argument("vehicle", help="vehicle YAML")
     q.add_argument("--out", required=True, help="mission YAML to write")
-    q.add_argument("--leg", type=float, default=60.0, help="box leg, m (60)")
-    q.add_argument("--radius", type=float, default=12.0, help="figure-eight loop radius, m (12)")
-    q.add_argument("--depth", type=float, default=5.0, help="depth of the box at depth, m (5)")
-    q.add_argument("--speed", type=float, default=0.8, help="surge speed of the boxes, m/s (0.8)")
-    q.add_argument("--second-speed", type=float, default=0.5, help="surge speed of the figure-eight and last box, m/s (0.5)")
+    d = _mission_defaults()
+    for flag, key, unit, what in (("--leg", "leg_m", "m", "box leg"), ("--radius", "radius_m", "m", "figure-eight loop radius"),
+                                  ("--depth", "depth_m", "m", "deep end of the yo-yo"),
+                                  ("--speed", "speed_m_s", "m/s", "surge speed of the first box and the return"),
+                                  ("--second-speed", "second_speed_m_s", "m/s",
+                                   "surge speed of the figure-eight, the last box and the yo-yo's slow legs"),
+                                  ("--spin-turns", "spin_turns", "", "turns in place at the start and again at the end"),
+                                  ("--yoyo-legs", "yoyo_legs", "", "legs of the yo-yo at depth")):
+        q.add_argument(flag, type=type(d[key]), default=None, help=f"{what}{', ' + unit if unit else ''} ({d[key]:g})")
     q.set_defaults(func=_mission)

@@ -63,7 +63,8 @@ ADVICE = {
     "dvl.lever_arm_x": "the fixes see only its difference from the antenna's: measure it on the drawing",
     "dvl.lever_arm_y": "the fixes see only its difference from the antenna's: measure it on the drawing",
     "dvl.lever_arm_z": "roll and pitch rates (nearly unobservable level: measure it on the drawing)",
-    "dvl.time_offset": "speed changes and tight turns (the velocity's direction changes quickly)",
+    "dvl.time_offset": ("changes of the body velocity the depth sensor sees: a yo-yo at alternating speeds (a "
+                        "steady turn does not change the DVL's reading, so it does not observe the offset)"),
     "lever_arm_x": "turns at the surface (the antenna swings about the centre of gravity)",
     "lever_arm_y": "turns at the surface (the antenna swings about the centre of gravity)",
     "lever_arm_z": "pitch and roll at the surface, and GNSS heights (weak: measure it on the drawing)",

@@ -229,7 +229,7 @@ Returns a ThrustFit. Raises ValueError naming the problem on bad input.
          const py::list& references, const py::object& depth_time_s, const py::object& depth_m, double depth_noise_m,
          const py::object& depth_lever_arm_m, const py::dict& estimate, const RobustLoss loss, double loss_scale,
          double surface_z_m, double max_time_offset_s, double max_dvl_gap_s, int min_fixes,
-         double heading_noise_rad, double knot_spacing_s) {
+         double heading_noise_rad, double knot_spacing_s, double depth_window_s) {
         AttitudeTrack att;
         att.time_s = py_args::dynamic_vector(attitude_time_s, "attitude_time_s");
         const long na = static_cast<long>(att.time_s.size());
@@ -281,6 +281,7 @@ Returns a ThrustFit. Raises ValueError naming the problem on bad input.
         o.max_dvl_gap_s = max_dvl_gap_s;
         o.min_fixes = min_fixes;
         o.knot_spacing_s = knot_spacing_s;
+        o.depth_window_s = depth_window_s;
         bool* flags[] = {&o.dvl_rotation, &o.dvl_scale, &o.dvl_lever_arm, &o.dvl_time_offset,
                          &o.reference_lever_arm, &o.depth_offset, &o.depth_scale, &o.vertical_lever_arms};
         const char* keys[] = {"dvl_rotation", "dvl_scale", "dvl_lever_arm", "dvl_time_offset",
@@ -313,6 +314,7 @@ Returns a ThrustFit. Raises ValueError naming the problem on bad input.
       py::arg("loss") = RobustLoss::huber, py::arg("loss_scale") = 3.0, py::arg("surface_z_m") = 0.0,
       py::arg("max_time_offset_s") = 1.0, py::arg("max_dvl_gap_s") = 2.0, py::arg("min_fixes") = 20,
       py::arg("heading_noise_rad") = 0.0035, py::arg("knot_spacing_s") = 10.0,
+      py::arg("depth_window_s") = SensorCalibrationOptions{}.depth_window_s,
       R"doc(
 Batch calibration of the DVL mounting (rotation error on SO(3), scale, lever arm, time offset), the
 position references' lever arms and the depth sensor's zero offset and scale, with Ceres

@@ -30,10 +30,12 @@ ERRORS = dict(dvl_rpy_rad=(0.5 * DEG, 1.0 * DEG, 2.0 * DEG), dvl_scale=0.01, dvl
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A short calibration run (boxes of 25 m) of ALPHA with the check's mounting errors (docs/sensor_calibration.md)."""
+    """A short calibration run (boxes of 25 m, one turn in place, six yo-yo legs) of ALPHA with the
+    check's mounting errors (docs/sensor_calibration.md)."""
     work = tmp_path_factory.mktemp("calrun")
     res, streams = simulate_calibration_run(ALPHA, MountErrors(**ERRORS), seed=1, work_dir=work,
-                                            leg_m=25.0, radius_m=8.0, depth_m=3.0)
+                                            leg_m=25.0, radius_m=8.0, depth_m=4.0, spin_turns=1, yoyo_legs=6,
+                                            yoyo_leg_m=15.0)
     return res, streams, work
 
 
@@ -175,10 +177,25 @@ def test_bad_input_too_few_fixes_and_no_motion(run):
 
 
 def test_calibration_mission_loads_and_covers_turns_both_ways(tmp_path):
-    doc = calibration_mission(ALPHA, tmp_path / "cal.yaml", leg_m=30.0)
+    doc = calibration_mission(ALPHA, tmp_path / "cal.yaml", leg_m=30.0, spin_turns=1, yoyo_legs=4)
     m = mvp_gnc.load_mission(tmp_path / "cal.yaml")
-    assert m.states == ["start", "surface_box", "figure_eight", "depth_box", "last_box", "finished"]
+    assert m.states == (["start"] + [f"spin_{k}" for k in range(4)] + ["surface_box", "figure_eight"]
+                        + [f"yoyo_{k}" for k in range(4)] + ["surface_return", "last_box"]
+                        + [f"spin_end_{k}" for k in range(4)] + ["finished"])
     eight = np.asarray(doc["waypoints"]["surface_eight"]["points"])
     assert eight[:, 1].max() > 15 and eight[:, 1].min() < -15  # loops east and west of the start
+    # Turns in place: surge 0, the heading held at each quarter in turn, ending where it started.
+    yaws = [doc["states"][f"spin_{k}"]["hold"]["yaw"] for k in range(4)]
+    assert yaws == pytest.approx([math.pi / 2, math.pi, -math.pi / 2, 0.0])
+    assert all(doc["states"][f"spin_{k}"]["hold"]["u"] == 0.0 for k in range(4))
+    # The yo-yo alternates deep / shallow and fast / slow, runs east and surfaces at its far end.
+    legs = [doc["waypoints"][f"yoyo_{k}"]["points"][0] for k in range(4)]
+    assert [p[2] for p in legs] == [8.0, 2.0, 8.0, 0.1]
+    assert [doc["behaviors"][f"yoyo_{k}"]["surge_speed_m_s"] for k in range(4)] == [1.0, 0.5, 1.0, 0.5]
+    assert [p[1] for p in legs] == [25.0, 50.0, 75.0, 100.0]
     with pytest.raises(ValueError, match="leg_m = -1: must be > 0"):
         calibration_mission(ALPHA, None, leg_m=-1)
+    with pytest.raises(ValueError, match="yoyo_legs = 0: must be a whole number >= 1"):
+        calibration_mission(ALPHA, None, yoyo_legs=0)
+    with pytest.raises(ValueError, match=r"yoyo_top_m = 9: must be < depth_m \(8.0\)"):
+        calibration_mission(ALPHA, None, yoyo_top_m=9)

@@ -143,39 +143,73 @@ class DeadReckoning {
   std::vector<int> seg_, segment_start_;
 };
 
-/// The dead-reckoned displacement (integral of the CG velocity) as a function of the parameters.
-template <typename T>
-Eigen::Matrix<T, 3, 1> displacement(const Mat3x21& C, const Mat3x21& F, const Matrix3& Rf, const T* qe,
-                                    const T* s, const T* rd, const T* delta, double delta0) {
-  const Eigen::Map<const Eigen::Quaternion<T>> q(qe);
-  const Eigen::Matrix<T, 3, 3> Rm = Rf.cast<T>() * q.toRotationMatrix();
-  Eigen::Matrix<T, 9, 1> m;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) m[3 * a + b] = Rm(a, b);
-  const T eps = delta[0] - T(delta0);
-  const Eigen::Matrix<T, 3, 9> Cf = C.block<3, 9>(0, 0).cast<T>();
-  const Eigen::Matrix<T, 3, 9> Cg = C.block<3, 9>(0, 9).cast<T>();
-  const Eigen::Matrix<T, 3, 9> Ff = F.block<3, 9>(0, 0).cast<T>();
-  const Eigen::Matrix<T, 3, 3> Ch = C.block<3, 3>(0, 18).cast<T>();
-  const Eigen::Matrix<T, 3, 1> r(rd[0], rd[1], rd[2]);
-  return (Cf * m - eps * (Cg * m) + eps * (Ff * m)) / (T(1.0) + s[0]) - Ch * r;
-}
+/// The dead-reckoned displacement (integral of the CG velocity) is linear in the DVL's true mount
+/// R_m = R_f R_q, its lever arm r_d and, to first order, in ε = δ − δ₀:
+///   P = (C_f m − ε C_g m + ε F_f m) / (1 + s) − C_h r_d,   m = vec(R_m) (row-major),
+/// so each residual keeps only the rows it needs of A = C_f and B = F_f − C_g with R_f folded in
+/// (A m = A' vec(R_q)): the Jacobians then cost a few dozen operations per residual instead of
+/// the 3 × 21 integrals cast to Jets (the fit's time was in them).
+template <int Rows>
+struct Displacement {
+  Eigen::Matrix<double, Rows, 9> A, B;  // against vec(R_q), row-major
+  Eigen::Matrix<double, Rows, 3> H;     // C_h: against r_d
+
+  static Displacement from(const Mat3x21& C, const Mat3x21& F, const Matrix3& Rf, int first_row) {
+    Displacement d;
+    const Eigen::Matrix<double, Rows, 9> a = C.block<Rows, 9>(first_row, 0);
+    const Eigen::Matrix<double, Rows, 9> b = F.block<Rows, 9>(first_row, 0) - C.block<Rows, 9>(first_row, 9);
+    // A'(i, 3c + b) = Σ_a A(i, 3a + b) R_f(a, c)
+    for (int i = 0; i < Rows; ++i)
+      for (int c = 0; c < 3; ++c)
+        for (int bb = 0; bb < 3; ++bb) {
+          double sa = 0.0, sb = 0.0;
+          for (int aa = 0; aa < 3; ++aa) {
+            sa += a(i, 3 * aa + bb) * Rf(aa, c);
+            sb += b(i, 3 * aa + bb) * Rf(aa, c);
+          }
+          d.A(i, 3 * c + bb) = sa;
+          d.B(i, 3 * c + bb) = sb;
+        }
+    d.H = C.block<Rows, 3>(first_row, 18);
+    return d;
+  }
+  Displacement operator-(const Displacement& o) const {
+    Displacement d;
+    d.A = A - o.A;
+    d.B = B - o.B;
+    d.H = H - o.H;
+    return d;
+  }
+  template <typename T>
+  Eigen::Matrix<T, Rows, 1> operator()(const T* qe, const T* s, const T* rd, const T* delta, double delta0) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(qe);
+    const Eigen::Matrix<T, 3, 3> Rq = q.toRotationMatrix();
+    Eigen::Matrix<T, 9, 1> m;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) m[3 * a + b] = Rq(a, b);
+    const T eps = delta[0] - T(delta0);
+    const Eigen::Matrix<T, Rows, 1> am = A.template cast<T>() * m;
+    const Eigen::Matrix<T, Rows, 1> bm = B.template cast<T>() * m;
+    const Eigen::Matrix<T, 3, 1> r(rd[0], rd[1], rd[2]);
+    return (am + eps * bm) / (T(1.0) + s[0]) - H.template cast<T>() * r;
+  }
+};
 
 struct FixResidual {
-  Mat3x21 C, F;
-  Matrix3 Rf, R;   // the DVL's file mount; the attitude at the fix
-  Vector3 ref;
+  Displacement<2> P;              // north, east
+  Eigen::Matrix<double, 2, 3> R;  // the attitude at the fix, its north and east rows
+  Eigen::Vector2d ref;
   double sigma, delta0;
   double a = 0.0;  // weight of the later knot of the dead-reckoning error (linear between knots)
   template <typename T>
   bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* ra, const T* p0,
                   const T* b0, const T* b1, T* r) const {
-    const Eigen::Matrix<T, 3, 1> P = displacement(C, F, Rf, qe, s, rd, delta, delta0);
+    const Eigen::Matrix<T, 2, 1> p = P(qe, s, rd, delta, delta0);
     const Eigen::Matrix<T, 3, 1> arm(ra[0], ra[1], ra[2]);
-    const Eigen::Matrix<T, 3, 1> lever = R.cast<T>() * arm;
+    const Eigen::Matrix<T, 2, 1> lever = R.cast<T>() * arm;
     for (int i = 0; i < 2; ++i) {
       const T walk = T(1.0 - a) * b0[i] + T(a) * b1[i];
-      r[i] = (p0[i] + P[i] + lever[i] + walk - T(ref[i])) / T(sigma);
+      r[i] = (p0[i] + p[i] + lever[i] + walk - T(ref[i])) / T(sigma);
     }
     return true;
   }
@@ -193,16 +227,13 @@ struct WalkPrior {
 };
 
 struct DepthWindowResidual {
-  Mat3x21 Ca, Fa, Cb, Fb;
-  Matrix3 Rf, Ra, Rb;
-  Vector3 port;
+  Displacement<1> dP;  // the vertical displacement over the window (end minus start)
+  double lever;        // (R_b r_p − R_a r_p)_z, m
   double dd, sigma, delta0;
   template <typename T>
   bool operator()(const T* qe, const T* s, const T* rd, const T* delta, const T* k, T* r) const {
-    const Eigen::Matrix<T, 3, 1> Pa = displacement(Ca, Fa, Rf, qe, s, rd, delta, delta0);
-    const Eigen::Matrix<T, 3, 1> Pb = displacement(Cb, Fb, Rf, qe, s, rd, delta, delta0);
-    const double lever = (Rb * port - Ra * port).z();
-    r[0] = (T(dd) - (T(1.0) + k[0]) * (Pb[2] - Pa[2] + T(lever))) / T(sigma);
+    const Eigen::Matrix<T, 1, 1> dz = dP(qe, s, rd, delta, delta0);
+    r[0] = (T(dd) - (T(1.0) + k[0]) * (dz[0] + T(lever))) / T(sigma);
     return true;
   }
 };
@@ -307,7 +338,8 @@ Data linearise(const AttitudeTrack& attitude, const AttitudeInterpolator& att, c
       const double t = ref.time_s[j];
       const int seg = dr.at(t + delta0, C, F);
       if (seg < 0 || !att.at(t, R, w)) continue;
-      FixResidual fr{C, F, Rf, R, ref.position_ned_m.row(j).transpose(), ref.horizontal_std_m[j], delta0};
+      FixResidual fr{Displacement<2>::from(C, F, Rf, 0), R.topRows<2>(),
+                     ref.position_ned_m.row(j).head<2>().transpose(), ref.horizontal_std_m[j], delta0};
       d.fixes.push_back(fr);
       d.fix_source.push_back(static_cast<int>(s));
       d.fix_segment.push_back(seg);
@@ -391,7 +423,8 @@ Data linearise(const AttitudeTrack& attitude, const AttitudeInterpolator& att, c
         const double var = 2.0 * depth->noise_m * depth->noise_m +
                            (dvl.noise_m_s * dvl.noise_m_s +
                             std::pow(speed * attitude.roll_pitch_noise_rad, 2)) * dt * T;
-        d.windows.push_back(DepthWindowResidual{Ca, Fa, Cb, Fb, Rf, Ra, Rb, depth->lever_arm_m,
+        d.windows.push_back(DepthWindowResidual{Displacement<1>::from(Cb, Fb, Rf, 2) - Displacement<1>::from(Ca, Fa, Rf, 2),
+                                                (Rb * depth->lever_arm_m - Ra * depth->lever_arm_m).z(),
                                                 depth->depth_m[j] - depth->depth_m[i], std::sqrt(var), delta0});
         d.window_time.push_back(td[j]);
       }
@@ -555,6 +588,8 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
         throw InputError(path + ".horizontal_std_m[" + std::to_string(j) + "]", format_number(r.horizontal_std_m[j]), "must be > 0");
   }
   const bool want_depth = o.depth_offset || o.depth_scale;
+  if (!(o.depth_window_s > 0.0 && std::isfinite(o.depth_window_s)))
+    throw InputError("depth_window_s", format_number(o.depth_window_s), "must be > 0 and finite, s");
   if (depth) {
     need_rows(depth->depth_m.rows(), depth->time_s.size(), 1, 1, "depth.depth_m");
     need_increasing(depth->time_s, "depth.time_s");

@@ -101,7 +101,10 @@ struct SensorCalibrationOptions {
   double max_time_offset_s = 1.0;   ///< bound on |δ|, s
   double max_scale = 0.2;           ///< bound on |s| and |k|
   double max_dvl_gap_s = 2.0;       ///< a longer gap in the DVL data ends a segment, s
-  double depth_window_s = 2.0;      ///< length of each depth window, s
+  /// Length of each depth window, s: what the pitch and the depth scale do to a window grows with
+  /// its length, the noise of its two depth samples does not, until the dead reckoning's own noise
+  /// (q T) takes over (near 10 s for a 1 cm sensor and a 0.01 m/s DVL at 5 Hz).
+  double depth_window_s = 10.0;
   double min_fixes = 20;            ///< fewer fixes (in all): InputError
   int time_offset_iterations = 4;   ///< re-linearisations about the last δ
   /// Knots of the dead-reckoning error's random walk (north, east) every this many seconds of
