@@ -206,11 +206,17 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
 
 
 def path_length_m(doc: dict) -> float:
-    """Total length of the mission's waypoint lists, m (a check of what the run covers)."""
+    """Length of the path through the mission's waypoint lists in their order, each joined to the
+    end of the one before (path following starts from where the vehicle is: a yo-yo leg is one
+    point), m (a check of what the run covers)."""
     total = 0.0
+    last = None
     for w in doc["waypoints"].values():
         p = np.asarray(w["points"], dtype=float)
+        if last is not None:
+            p = np.vstack([last, p])
         total += float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        last = p[-1]
     return total
 
 

@@ -19,7 +19,7 @@ from mvp_gnc import MountErrors, load_vehicle
 from mvp_gnc import cli as mvp_cli
 from mvp_gnc.analysis import logs
 from mvp_gnc.calibration import CalibrationInputError, calibrate_sensors, calibration_mission, write_vehicle
-from mvp_gnc.calibration.maneuver import simulate_calibration_run
+from mvp_gnc.calibration.maneuver import path_length_m, simulate_calibration_run
 
 ROOT = Path(__file__).resolve().parents[2]
 ALPHA = ROOT / "examples" / "alpha" / "vehicle.yaml"
@@ -193,6 +193,11 @@ def test_calibration_mission_loads_and_covers_turns_both_ways(tmp_path):
     assert [p[2] for p in legs] == [8.0, 2.0, 8.0, 0.1]
     assert [doc["behaviors"][f"yoyo_{k}"]["surge_speed_m_s"] for k in range(4)] == [1.0, 0.5, 1.0, 0.5]
     assert [p[1] for p in legs] == [25.0, 50.0, 75.0, 100.0]
+    # The path: box 120 m, figure-eight 2 x 2 pi 12 m (chords), four yo-yo legs 25 m across (down
+    # 7.9 m, up 6, down 6, up 7.9 to the surface), the 100 m return, box 120 m.
+    eight = 24 * 2 * 12.0 * math.sin(math.pi / 12)
+    yoyo = 2 * math.hypot(25.0, 7.9) + 2 * math.hypot(25.0, 6.0)
+    assert path_length_m(doc) == pytest.approx(120 + eight + yoyo + 100 + 120, abs=0.01)
     with pytest.raises(ValueError, match="leg_m = -1: must be > 0"):
         calibration_mission(ALPHA, None, leg_m=-1)
     with pytest.raises(ValueError, match="yoyo_legs = 0: must be a whole number >= 1"):
