@@ -17,6 +17,17 @@ from conftest import EXAMPLES
 TARTAN_MAP = EXAMPLES / "tartan" / "map.yaml"
 
 
+def _with_changes(spec: dict, changes: dict) -> dict:
+    """``spec`` with each ``a__b__c`` key of ``changes`` set at spec[a][b][c]."""
+    for path, value in changes.items():
+        node = spec
+        keys = path.split("__")
+        for k in keys[:-1]:
+            node = node[k]
+        node[keys[-1]] = value
+    return spec
+
+
 def _tartan(shared_data: Path) -> Path:
     d = shared_data / "logs" / "tartan_auv_sysid"
     if not d.is_dir():
@@ -111,13 +122,7 @@ def _mapping(**changes):
             "wrench": {"stream": "cmd", "fields": ["field.force.x", "field.force.y", "field.force.z",
                                                    "field.torque.x", "field.torque.y", "field.torque.z"]},
         }}
-    for path, value in changes.items():
-        node = spec
-        keys = path.split("__")
-        for k in keys[:-1]:
-            node = node[k]
-        node[keys[-1]] = value
-    return spec
+    return _with_changes(spec, changes)
 
 
 def test_rostopic_files_the_test_writes(tmp_path):
@@ -296,13 +301,7 @@ def _bag_mapping(**changes) -> dict:
             "wrench": {"stream": "cmd", "fields": [f"wrench.force.{c}" for c in "xyz"]
                        + [f"wrench.torque.{c}" for c in "xyz"]},
         }}
-    for path, value in changes.items():
-        node = spec
-        keys = path.split("__")
-        for k in keys[:-1]:
-            node = node[k]
-        node[keys[-1]] = value
-    return spec
+    return _with_changes(spec, changes)
 
 
 @pytest.mark.parametrize("kind", ["ros1", "sqlite3", "mcap"])

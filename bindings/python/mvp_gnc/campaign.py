@@ -426,20 +426,22 @@ def draw(campaign: Campaign, index: int) -> dict[str, Any]:
         p[f"p_thruster_fault{i}_at_s"] = at if hit else math.nan
         p[f"p_thruster_fault{i}_to_s"] = to if hit else math.nan
     for i, f in enumerate(campaign.sensor_faults):
-        rng = _rng(campaign, index, f"sensor_fault{i}")
-        hit = rng.uniform() < f.probability
-        t0 = float(f.from_s.draw(rng))
-        t1 = t0 + float(f.duration_s.draw(rng)) if f.duration_s is not None else math.inf
-        p[f"p_sensor_fault{i}_from_s"] = t0 if hit else math.nan
-        p[f"p_sensor_fault{i}_to_s"] = t1 if hit else math.nan
+        t0, t1 = _drawn_window(_rng(campaign, index, f"sensor_fault{i}"), f.probability, f.from_s, f.duration_s)
+        p[f"p_sensor_fault{i}_from_s"], p[f"p_sensor_fault{i}_to_s"] = t0, t1
     for i, f in enumerate(campaign.motor_link_faults):
-        rng = _rng(campaign, index, f"motor_link_fault{i}")
-        hit = rng.uniform() < f.probability
-        t0 = float(f.at_s.draw(rng))
-        t1 = t0 + float(f.duration_s.draw(rng)) if f.duration_s is not None else math.inf
-        p[f"p_motor_link_fault{i}_at_s"] = t0 if hit else math.nan
-        p[f"p_motor_link_fault{i}_to_s"] = t1 if hit else math.nan
+        t0, t1 = _drawn_window(_rng(campaign, index, f"motor_link_fault{i}"), f.probability, f.at_s, f.duration_s)
+        p[f"p_motor_link_fault{i}_at_s"], p[f"p_motor_link_fault{i}_to_s"] = t0, t1
     return p
+
+
+def _drawn_window(rng: np.random.Generator, probability: float, start: Any,
+                  duration: Any) -> tuple[float, float]:
+    """A fault window's start and end, s, or (NaN, NaN) when it does not happen: whether it happens,
+    its start and its duration drawn in that order from the fault's own stream."""
+    hit = rng.uniform() < probability
+    t0 = float(start.draw(rng))
+    t1 = t0 + float(duration.draw(rng)) if duration is not None else math.inf
+    return (t0, t1) if hit else (math.nan, math.nan)
 
 
 def _faults(campaign: Campaign, p: dict[str, Any]) -> Any:
