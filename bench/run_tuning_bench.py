@@ -32,9 +32,8 @@ sys.path.insert(0, str(HERE))
 
 import mvp_gnc  # noqa: E402
 from mvp_gnc import tuning  # noqa: E402
-from mvp_gnc.analysis.logs import read_project_log  # noqa: E402
 from mvp_gnc.tuning import autotune as at  # noqa: E402
-from mvp_gnc.tuning.figures import CASES, excitation_log  # noqa: E402
+from mvp_gnc.tuning.figures import CASES, excitation_signals  # noqa: E402
 
 #: (vehicle, mode, settling bound s): docs/control_figures.md.
 MODES = (("alpha", "flight", 30.0), ("bluerov2_heavy", "hold6", 10.0), ("bluerov2_heavy", "velocity", 10.0))
@@ -45,9 +44,7 @@ def identified_vehicle(name: str, seed: int, duration_s: float, workdir: Path):
     path = ROOT / "examples" / name / "vehicle.yaml"
     true = mvp_gnc.load_vehicle(str(path))
     case = CASES[name]
-    log = excitation_log(true, case, seed, duration_s)
-    sig = read_project_log(log.to_csv(workdir / f"{name}.csv"), true)
-    ident = tuning.identify([sig], true, case["groups"])
+    ident = tuning.identify(excitation_signals(path, case, seed, duration_s), true, case["groups"])
     target = workdir / f"{name}_identified.yaml"
     target.write_bytes(path.read_bytes())
     tuning.write_vehicle(ident, target)

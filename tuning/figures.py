@@ -1,5 +1,6 @@
-"""Sim-to-sim figures of the identification: logs made by the project's simulator (closed loop,
-sensor noise and the EKF on, random setpoint steps), identified from the estimated state and the
+"""Sim-to-sim figures of the identification: logs made by the project's simulator flying the
+excitation missions of ``mvp-gnc excite`` (closed loop, sensor noise and the EKF on, random setpoint
+steps), identified from the estimated state and the
 thruster commands, compared with the simulator's own parameters.
 
 ``python -m mvp_gnc.tuning.figures [--seeds 10]`` prints, per vehicle and DOF, the worst relative
@@ -13,7 +14,7 @@ import argparse
 import tempfile
 import time
 from pathlib import Path
-from typing import Sequence
+from typing import Sequence, Union
 
 import numpy as np
 
@@ -21,35 +22,49 @@ from .. import load_vehicle
 from ..analysis.logs import VELOCITY, read_project_log
 from .identify import damping_force, identify
 
-#: Per vehicle: the velocity-capable control mode, the DOFs stepped (setpoint ranges, SI) and the
-#: two speeds at which the damping force is compared.
+#: Per vehicle: the control mode, the excitation missions flown (per mission, the DOFs stepped and
+#: their setpoint ranges, SI), the DOF groups identified and the two speeds at which the damping
+#: force is compared. BlueROV2's yaw flies a mission of its own: its yaw damping at 0.15 rad/s
+#: (0.034 N m) is a quarter of the Munk moment (Y_vdot - X_udot) u v at u v = 0.2 m^2/s^2, so with
+#: surge and sway stepped at the same time a 0.4 % error in the fitted surge inertia moves the yaw
+#: damping force by 10 % (seed 2 of the one-mission design). Excite weakly damped DOFs alone.
 CASES = {
-    "alpha": {"mode": "flight", "hold": {"z": 3.0, "pitch": 0.0},
-              "steps": {"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}, "groups": [["u"], ["r"]],
-              "speeds": {"u": (0.5, 1.2), "r": (0.2, 0.4)}},
-    "bluerov2_heavy": {"mode": "velocity", "hold": {"roll": 0.0, "pitch": 0.0},
-                       "steps": {"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3), "r": (-0.5, 0.5)},
+    "alpha": {"mode": "flight", "missions": [{"u": (0.2, 1.6), "yaw": (-1.2, 1.2)}],
+              "groups": [["u"], ["r"]], "speeds": {"u": (0.5, 1.2), "r": (0.2, 0.4)}},
+    "bluerov2_heavy": {"mode": "velocity",
+                       "missions": [{"u": (-0.5, 0.7), "v": (-0.4, 0.4), "w": (-0.3, 0.3)}, {"r": (-0.5, 0.5)}],
                        "groups": [["u"], ["v"], ["w"], ["r"]],
                        "speeds": {"u": (0.2, 0.5), "v": (0.15, 0.3), "w": (0.1, 0.25), "r": (0.15, 0.4)}},
 }
 
 
-def excitation_log(vehicle, case: dict, seed: int, duration_s: float = 240.0, hold_s: float = 6.0):
-    """A closed-loop log with random setpoint steps every ``hold_s`` (uniform levels in each DOF's
-    range, independent between DOFs), EKF navigation with the vehicle's sensors (seed ``seed``)."""
-    from .. import sim
+def excitation_logs(vehicle_file: Union[str, Path], case: dict, seed: int, duration_s: float = 240.0,
+                    hold_s: float = 6.0) -> list:
+    """The logs of the case's excitation missions, each written by :mod:`mvp_gnc.tuning.excite`
+    (``steps`` of its DOFs within its ranges, levels drawn with ``seed``, held 0.6-1.4 x ``hold_s``
+    for ``duration_s`` s) and flown by the simulator as a vehicle flies it: the helm's
+    ``setpoint_schedule``, EKF navigation on the vehicle's simulated sensors (mission k seeded
+    ``seed + 100 k``). One SimulatedLoop log per mission, in the order of ``case["missions"]``."""
+    from .. import missions
+    from .excite import write_excitation_mission
 
-    rng = np.random.default_rng(seed)
-    events = [sim.Event(0.0, case["mode"], dict(case["hold"]))]
-    t = 2.0
-    while t < duration_s:
-        h = float(rng.uniform(0.6, 1.4) * hold_s)
-        events.append(sim.Event(t, None, {d: float(rng.uniform(*r)) for d, r in case["steps"].items()}))
-        t += h
-    state = np.zeros(12)
-    state[2] = case["hold"].get("z", 3.0)
-    return sim.run(vehicle, duration_s, events=events, mode=case["mode"], initial_state=state,
-                   navigation="ekf", nav_seed=seed)
+    out = []
+    with tempfile.TemporaryDirectory() as d:
+        for k, ranges in enumerate(case["missions"]):
+            path, _ = write_excitation_mission(vehicle_file, list(ranges), Path(d) / f"excite_{k}.yaml",
+                                               signal="steps", seed=seed, ranges=ranges, mode=case["mode"],
+                                               duration_s=duration_s, hold_s=hold_s)
+            out.append(missions.run_mission(path, navigation="ekf", nav_seed=seed + 100 * k).log)
+    return out
+
+
+def excitation_signals(vehicle_file: Union[str, Path], case: dict, seed: int, duration_s: float = 240.0) -> list:
+    """:func:`excitation_logs` read as a vehicle's logs (the estimate and the thruster commands,
+    through the project's CSV): one Signals per mission, for ``identify``."""
+    vehicle = load_vehicle(str(vehicle_file))
+    with tempfile.TemporaryDirectory() as d:
+        return [read_project_log(log.to_csv(Path(d) / f"log_{k}.csv"), vehicle)
+                for k, log in enumerate(excitation_logs(vehicle_file, case, seed, duration_s))]
 
 
 def truth(vehicle, dof: str) -> dict:
@@ -63,14 +78,12 @@ def truth(vehicle, dof: str) -> dict:
 
 def sim_to_sim(name: str, seeds: Sequence[int], examples: Path, duration_s: float = 240.0) -> list:
     """Rows (seed, dof, inertia error, damping errors at the two speeds, sigmas, seconds)."""
-    vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
+    vehicle_file = examples / name / "vehicle.yaml"
+    vehicle = load_vehicle(str(vehicle_file))
     case = CASES[name]
     rows = []
     for seed in seeds:
-        log = excitation_log(vehicle, case, seed, duration_s)
-        with tempfile.TemporaryDirectory() as d:
-            sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
-        ident = identify([sig], vehicle, case["groups"])
+        ident = identify(excitation_signals(vehicle_file, case, seed, duration_s), vehicle, case["groups"])
         for g in ident.groups:
             m = g.result.model
             for k, dof in enumerate(g.dofs):
@@ -92,11 +105,9 @@ def sim_to_sim(name: str, seeds: Sequence[int], examples: Path, duration_s: floa
 def timing(examples: Path, duration_s: float = 600.0) -> None:
     """Prints the time of one DOF's fit (one sweep) from a ``duration_s`` log of each vehicle."""
     for name, dof in (("alpha", "u"), ("bluerov2_heavy", "w")):
-        vehicle = load_vehicle(str(examples / name / "vehicle.yaml"))
-        log = excitation_log(vehicle, CASES[name], 7, duration_s)
-        with tempfile.TemporaryDirectory() as d:
-            sig = read_project_log(log.to_csv(Path(d) / "log.csv"), vehicle)
-        g = identify([sig], vehicle, [[dof]], passes=1).groups[0]
+        vehicle_file = examples / name / "vehicle.yaml"
+        sig = excitation_signals(vehicle_file, CASES[name], 7, duration_s)[0]  # the mission that steps dof
+        g = identify([sig], load_vehicle(str(vehicle_file)), [[dof]], passes=1).groups[0]
         fitted = sum(e - b for b, e in g.fit_segments) * sig.dt_s
         print(f"{name} {dof}: {g.seconds:.2f} s to fit {fitted:.0f} s of a {duration_s:.0f} s log "
               f"({g.result.iterations} iterations), held-out NRMSE {g.nrmse_validation[dof]:.4f}")
@@ -119,7 +130,8 @@ def main(argv=None) -> int:
     for name in a.vehicles.split(","):
         t0 = time.perf_counter()
         rows = sim_to_sim(name, range(a.seeds), examples, a.duration)
-        print(f"{name}: {a.seeds} seeds, {a.duration:.0f} s logs ({time.perf_counter() - t0:.0f} s)")
+        print(f"{name}: {a.seeds} seeds, {len(CASES[name]['missions'])} excitation mission(s) of {a.duration:.0f} s "
+              f"each ({time.perf_counter() - t0:.0f} s)")
         v = load_vehicle(str(examples / name / "vehicle.yaml"))
         for dof in dict.fromkeys(r["dof"] for r in rows):
             rr = [r for r in rows if r["dof"] == dof]

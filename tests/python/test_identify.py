@@ -26,10 +26,12 @@ from mvp_gnc.tuning import figures
 from conftest import EXAMPLES
 
 
-def _log_csv(tmp_path: Path, name: str, seed: int, duration_s: float = 240.0) -> tuple:
-    v = mvp_gnc.load_vehicle(str(EXAMPLES / name / "vehicle.yaml"))
-    log = figures.excitation_log(v, figures.CASES[name], seed, duration_s)
-    return v, log.to_csv(tmp_path / f"{name}_{seed}.csv")
+def _log_csvs(tmp_path: Path, name: str, seed: int, duration_s: float = 240.0) -> tuple:
+    """(true vehicle, [CSV per excitation mission of figures.CASES[name]])."""
+    vfile = EXAMPLES / name / "vehicle.yaml"
+    paths = [log.to_csv(tmp_path / f"{name}_{seed}_{k}.csv")
+             for k, log in enumerate(figures.excitation_logs(vfile, figures.CASES[name], seed, duration_s))]
+    return mvp_gnc.load_vehicle(str(vfile)), paths
 
 
 def _perturbed(tmp_path: Path, name: str, factors: dict) -> Path:
@@ -58,10 +60,10 @@ def _perturbed(tmp_path: Path, name: str, factors: dict) -> Path:
       ("added_mass", 5): 1.8}),
 ])
 def test_recovers_the_simulators_parameters_from_noisy_closed_loop_logs(tmp_path, name, groups, factors):
-    truth_vehicle, path = _log_csv(tmp_path, name, seed=1)
+    truth_vehicle, paths = _log_csvs(tmp_path, name, seed=1)
     start = mvp_gnc.load_vehicle(str(_perturbed(tmp_path, name, factors)))
-    sig = logs.read_project_log(path, truth_vehicle)  # est.* and command.*: what a vehicle logs
-    ident = tuning.identify([sig], start, groups)
+    sigs = [logs.read_project_log(p, truth_vehicle) for p in paths]  # est.* and command.*: what a vehicle logs
+    ident = tuning.identify(sigs, start, groups)
     case = figures.CASES[name]
     for g in ident.groups:
         m = g.result.model
@@ -84,8 +86,8 @@ def test_recovers_the_simulators_parameters_from_noisy_closed_loop_logs(tmp_path
 def test_bluerov_zero_linear_terms_are_reported_with_sigma(tmp_path):
     """BlueROV2's published linear sway and yaw damping are 0: a relative error means nothing there;
     the fit gives them within a few sigma of 0 and the correlation with the quadratic term."""
-    v, path = _log_csv(tmp_path, "bluerov2_heavy", seed=2)
-    ident = tuning.identify([logs.read_project_log(path, v)], v, [["v"], ["r"]])
+    v, paths = _log_csvs(tmp_path, "bluerov2_heavy", seed=2)
+    ident = tuning.identify([logs.read_project_log(p, v) for p in paths], v, [["v"], ["r"]])
     for g in ident.groups:
         names = list(g.result.names)
         d = g.dofs[0]
@@ -97,7 +99,7 @@ def test_bluerov_zero_linear_terms_are_reported_with_sigma(tmp_path):
 
 
 def test_cli_writes_the_vehicle_and_the_report(tmp_path):
-    _, path = _log_csv(tmp_path, "alpha", seed=4, duration_s=160.0)
+    _, (path,) = _log_csvs(tmp_path, "alpha", seed=4, duration_s=160.0)
     start = _perturbed(tmp_path, "alpha", {("added_mass", 0): 4.0})
     before = start.read_text()
     report = tmp_path / "report"
@@ -126,7 +128,7 @@ def test_cli_writes_the_vehicle_and_the_report(tmp_path):
 def test_identifies_one_dof_from_ten_minutes_quickly(tmp_path):
     """The figure: one DOF from 10 min of log; the fit's own time is reported (no wall-clock limit
     asserted on a shared machine; the number is in docs/identification.md)."""
-    v, path = _log_csv(tmp_path, "alpha", seed=5, duration_s=600.0)
+    v, (path,) = _log_csvs(tmp_path, "alpha", seed=5, duration_s=600.0)
     ident = tuning.identify([logs.read_project_log(path, v)], v, [["u"]])
     g = ident.groups[0]
     assert g.seconds > 0
@@ -171,12 +173,13 @@ def test_bad_input_names_the_field(tmp_path):
 
 
 def test_segments_split_where_the_logged_mode_changes(tmp_path):
-    v, path = _log_csv(tmp_path, "bluerov2_heavy", seed=6, duration_s=120.0)
-    sig = logs.read_project_log(path, v)
+    v, paths = _log_csvs(tmp_path, "bluerov2_heavy", seed=6, duration_s=120.0)
+    sig = logs.read_project_log(paths[0], v)  # the surge, sway and heave mission
     assert sig.mode is not None and set(sig.mode) >= {"velocity"}
     rules = tuning.SegmentRules()
     base = tuning.select_segments(sig, ["u"], rules)
-    assert base and max(e - b for b, e in base) * sig.dt_s > 60  # one long excited run
+    # A precondition: a run long enough to rename 10 s in its middle with the pads on both sides.
+    assert base and max(e - b for b, e in base) * sig.dt_s > 30
     # The same log with the mode renamed for 10 s in the middle of the longest run.
     import dataclasses
     b, e = max(base, key=lambda r: r[1] - r[0])
