@@ -4,6 +4,8 @@
 # into build/py, which later runs reuse.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+# Runs one step and prints its wall time, so that a slow set-up shows where it spent it.
+timed() { local t0=$SECONDS; "$@"; echo "   ($((SECONDS - t0)) s)"; }
 
 APT_PACKAGES=(
   build-essential pkg-config          # compiler, pkg-config (Ipopt, GeographicLib)
@@ -22,8 +24,8 @@ for p in "${APT_PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "== installing Debian packages: ${missing[*]}"
-  $SUDO apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  timed $SUDO apt-get update -q
+  timed $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
 if [ "$MVP_NEED_VENV" = 1 ] && [ ! -x "$PY" ]; then
@@ -36,13 +38,13 @@ fi
 echo "== pip ($("$PY" --version))"
 "$PY" -m pip install -q --disable-pip-version-check -c requirements/constraints.txt pip
 echo "== Python requirements"
-"$PY" -m pip install -q -c requirements/constraints.txt -r requirements/build.txt -r requirements/test.txt
+timed "$PY" -m pip install -q -c requirements/constraints.txt -r requirements/build.txt -r requirements/test.txt
 
 echo "== building and installing mvp_gnc ($MVP_BUILD_DIR)"
-"$PY" -m pip install -q "${MVP_PIP_BUILD_ARGS[@]}" .
+timed "$PY" -m pip install -q "${MVP_PIP_BUILD_ARGS[@]}" .
 
 # The bench peers, once: DAQP's C replay driver against the sources of its pinned sdist (only DAQP
 # is taken as source; the tools pip reads its metadata with come as wheels). A later run finds it
 # built and does nothing; the benches and their smoke tests only use what this step built.
 echo "== bench peers (build/bench-peers)"
-"$PY" bench/setup_peers.py
+timed "$PY" bench/setup_peers.py
