@@ -184,7 +184,3 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fixed-lag", action="store_true", help="hold the lag at --lag-s")
     p.add_argument("--fixed-delay", action="store_true", help="hold the input delay at 0")
     p.set_defaults(func=_identify)
-    from .autotune import HAVE_AUTOTUNE
-    if HAVE_AUTOTUNE:  # built with NLopt
-        from .tune_cli import register as register_tune
-        register_tune(subparsers)

@@ -28,6 +28,32 @@ def test_help_lists_check() -> None:
     assert sub.returncode == 0 and "VEHICLE" not in sub.stderr and "vehicle" in sub.stdout
 
 
+def test_every_command_is_listed_even_where_its_part_of_the_build_is_off(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """A build without Ceres (or NLopt, OpenCV) still lists identify, excite, tune, fit-thrust ...;
+    each says what it needs when run, and a missing Python package is named the same way."""
+    from mvp_gnc import _core, cli
+
+    full = set(cli.build_parser()._subparsers._group_actions[0].choices)
+    monkeypatch.setattr(_core, "HAVE_TUNING", False)
+    monkeypatch.setattr(_core, "HAVE_CALIBRATION", False)
+    parser = cli.build_parser()
+    assert set(parser._subparsers._group_actions[0].choices) == full
+    assert {"identify", "excite", "tune", "fit-thrust", "calibrate-sensors"} <= full
+    assert "(unavailable here: needs mvp_gnc built with Ceres" in parser.format_help()
+    assert main(["identify", "log.csv", "--vehicle", "v.yaml"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: mvp-gnc identify needs mvp_gnc built with Ceres (Debian: libceres-dev)")
+    assert main(["fit-thrust", "T200.csv", "--thruster", "bow"]) == 1  # the stand-in takes any arguments
+    assert "mvp-gnc fit-thrust needs mvp_gnc built with Ceres" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # --help explains
+        main(["tune", "--help"])
+    assert "mvp-gnc tune needs mvp_gnc built with Ceres and NLopt" in " ".join(capsys.readouterr().out.split())
+    monkeypatch.setattr(cli, "_OPTIONAL", [(("gone",), ".no_such_module", lambda: True, "-")])
+    assert main(["gone"]) == 1
+    assert "mvp-gnc gone needs the Python package mvp_gnc.no_such_module" in capsys.readouterr().err
+
+
 def test_no_command_prints_help_and_fails(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([]) == 2
     assert "usage: mvp-gnc" in capsys.readouterr().out

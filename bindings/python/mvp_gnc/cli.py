@@ -329,38 +329,61 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_sim)
 
 
+#: Commands that need an optional part of the build: (commands, the module that registers them,
+#: whether this build has that part, what it needs). Without it the commands are still listed and
+#: each says what is missing when it runs, so none goes silently missing from ``mvp-gnc --help``.
+_OPTIONAL: list[tuple[tuple[str, ...], str, Callable[[], bool], str]] = [
+    (("fit-thrust", "calibration-mission", "calibrate-sensors"), ".calibration.cli",
+     lambda: bool(getattr(_core, "HAVE_CALIBRATION", False)), "Ceres (Debian: libceres-dev)"),
+    (("identify", "excite"), ".tuning.cli",
+     lambda: bool(getattr(_core, "HAVE_TUNING", False)), "Ceres (Debian: libceres-dev)"),
+    (("tune",), ".tuning.tune_cli",
+     lambda: bool(getattr(_core, "HAVE_TUNING", False)) and bool(getattr(_core.tuning, "HAVE_AUTOTUNE", False)),
+     "Ceres and NLopt (Debian: libceres-dev, libnlopt-cxx-dev)"),
+    (("color-correct",), ".analysis.colour_cli",
+     lambda: bool(getattr(_core, "HAVE_IMAGING", False)), "OpenCV (Debian: libopencv-imgproc-dev and friends)"),
+    (("mosaic",), ".analysis.mosaic_cli",
+     lambda: bool(getattr(_core, "HAVE_IMAGING", False)) and hasattr(_core.imaging, "build_mosaic"),
+     "OpenCV and Ceres (Debian: libopencv-stitching-dev, libceres-dev)"),
+]
+
+
+def _unavailable(command: str, why: str) -> Callable[[argparse._SubParsersAction], None]:
+    """A stand-in for ``command`` when this installation cannot run it: listed in ``--help``, and
+    when run an error saying ``why`` (exit 1)."""
+
+    def run(args: argparse.Namespace) -> int:
+        print(f"error: mvp-gnc {command} {why}", file=sys.stderr)
+        return 1
+
+    def register(sub: argparse._SubParsersAction) -> None:
+        p = sub.add_parser(command, help=f"(unavailable here: {why.split(';')[0]})",
+                           description=f"mvp-gnc {command} {why}")
+        p.add_argument("args", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+        p.set_defaults(func=run)
+    return register
+
+
 def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
-    registrars: list[Callable[[argparse._SubParsersAction], None]] = [_register_check]
-    if hasattr(_core, "SimulatedLoop"):
-        registrars.append(_register_step)
-    if hasattr(_core, "load_mission"):
-        registrars.append(_register_sim)
-    from . import nav_consistency, nav_drift, navigation_data
-    registrars.append(navigation_data.register)
-    if hasattr(_core, "load_mission"):
-        registrars.append(nav_drift.register)
-    registrars.append(nav_consistency.register)
-    if hasattr(_core, "load_mission"):
-        from . import campaign
-        registrars.append(campaign.register)
-    try:  # offline tools that need optional components
-        from .calibration import cli as calibration_cli
-    except ImportError:
-        pass
-    else:
-        registrars.append(calibration_cli.register)
-    try:
-        from .tuning import cli as tuning_cli
-    except ImportError:
-        pass
-    else:
-        registrars.append(tuning_cli.register)
-    if getattr(_core, "HAVE_IMAGING", False):
-        from .analysis import colour_cli
-        registrars.append(colour_cli.register)
-        if hasattr(_core.imaging, "build_mosaic"):  # imaging built with Ceres
-            from .analysis import mosaic_cli
-            registrars.append(mosaic_cli.register)
+    import importlib
+
+    from . import campaign, nav_consistency, nav_drift, navigation_data
+    registrars: list[Callable[[argparse._SubParsersAction], None]] = [
+        _register_check, _register_step, _register_sim, navigation_data.register, nav_drift.register,
+        nav_consistency.register, campaign.register]
+    for commands, module, available, needs in _OPTIONAL:
+        why = None
+        if not available():
+            why = (f"needs mvp_gnc built with {needs}; this build has it off (bash scripts/setup.sh "
+                   "installs the Debian packages and rebuilds)")
+        else:
+            try:
+                registrars.append(importlib.import_module(module, __package__).register)
+            except ImportError as err:  # a Python package that the commands' module imports
+                why = (f"needs the Python package {err.name or err}, which is not installed "
+                       "(pip install -r requirements/test.txt, or that package alone)")
+        if why:
+            registrars += [_unavailable(c, why) for c in commands]
     return registrars
 
 
