@@ -25,11 +25,13 @@ from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataErro
 from .maneuver import calibration_mission
 from .sensors import (CalibrationInputError, SensorCalibration, calibrate_sensors, dead_reckon,
                       mount_updates, plot_report, prepare_inputs, write_vehicle)
+from .tracks import TrackAlignmentResult, TrackInputError, align_track_file, plot_alignment
 from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_section,
                       update_vehicle_sensor_mounts, update_vehicle_thruster, write_curve_yaml)
 
 __all__ = [
-    "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "SensorCalibration", "calibrate_sensors",
+    "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "TrackAlignmentResult", "TrackInputError",
+    "align_track_file", "plot_alignment", "SensorCalibration", "calibrate_sensors",
     "calibration_mission", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
     "update_vehicle_sensor_mounts", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",

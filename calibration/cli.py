@@ -266,7 +266,7 @@ def _spinner(enabled: bool, what: str):
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Adds the ``fit-thrust`` subcommand."""
+    """Adds ``fit-thrust``, then ``calibrate-sensors``, ``calibration-mission`` and ``align-tracks``."""
     p = subparsers.add_parser(
         "fit-thrust", help="fit a thrust curve from bench data (CSV/xlsx) into the vehicle config",
         description="Fit a monotone thrust curve F(u) (N of the normalised command u in [-1, 1]) "
@@ -317,5 +317,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--no-progress", action="store_true", help="no progress output")
     p.set_defaults(func=_fit_thrust)
-    from . import sensor_cli
+    from . import sensor_cli, tracks
     sensor_cli.register(subparsers)
+    tracks.register(subparsers)

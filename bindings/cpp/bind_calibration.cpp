@@ -8,6 +8,7 @@
 
 #include "mvp/calibration/sensor_calibration.hpp"
 #include "mvp/calibration/thrust_fit.hpp"
+#include "mvp/calibration/track_alignment.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
@@ -322,6 +323,82 @@ position references' lever arms and the depth sensor's zero offset and scale, wi
 these arrays from sensor streams. Returns a dict of the estimates, per-parameter σ, correlations
 and residuals before/after. Raises ValueError naming what is missing on bad input.
 )doc");
+
+  py::class_<TrackAlignmentOptions>(m, "TrackAlignmentOptions", "Settings of align_tracks().")
+      .def(py::init<>())
+      .def_readwrite("estimate_time_offset", &TrackAlignmentOptions::estimate_time_offset,
+                     "estimate the time offset (timed tracks only)")
+      .def_readwrite("max_time_offset_s", &TrackAlignmentOptions::max_time_offset_s,
+                     "|time offset| searched and bounded, s")
+      .def_readwrite("max_track_gap_s", &TrackAlignmentOptions::max_track_gap_s,
+                     "a fix is used where the track's samples around it are at most this far apart, s")
+      .def_readwrite("loss", &TrackAlignmentOptions::loss, "robust loss on each fix")
+      .def_readwrite("loss_scale", &TrackAlignmentOptions::loss_scale, "robust-loss scale, units of sigma")
+      .def_readwrite("noise_m", &TrackAlignmentOptions::noise_m,
+                     "1 sigma of a fix per axis, m; 0: estimated from the residuals (MAD)")
+      .def_readwrite("outlier_sigmas", &TrackAlignmentOptions::outlier_sigmas,
+                     "a residual beyond this many sigma after the fit is an outlier")
+      .def_readwrite("min_pairs", &TrackAlignmentOptions::min_pairs, "fewest fixes overlapping the track");
+
+  py::class_<TrackAlignment>(m, "TrackAlignment", R"doc(
+The similarity and time offset that carry a track onto a reference (see align_tracks): reference =
+scale * R(rotation) * track(t + time_offset) + translation, rotation positive clockwise seen from
+above (about NED +z), north, east in m.
+)doc")
+      .def_readonly("rotation_rad", &TrackAlignment::rotation_rad, "track frame -> reference frame, rad")
+      .def_readonly("scale", &TrackAlignment::scale)
+      .def_readonly("translation_m", &TrackAlignment::translation_m, "(2,) north, east, m")
+      .def_readonly("time_offset_s", &TrackAlignment::time_offset_s,
+                    "the track's stamp minus the reference's clock, s (0 when not estimated)")
+      .def_readonly("time_offset_estimated", &TrackAlignment::time_offset_estimated)
+      .def_readonly("rotation_std_rad", &TrackAlignment::rotation_std_rad)
+      .def_readonly("scale_std", &TrackAlignment::scale_std)
+      .def_readonly("translation_std_m", &TrackAlignment::translation_std_m, "(2,) m")
+      .def_readonly("time_offset_std_s", &TrackAlignment::time_offset_std_s)
+      .def_readonly("correlation", &TrackAlignment::correlation, "(5, 5) of rotation, scale, north, east, time offset")
+      .def_readonly("noise_m", &TrackAlignment::noise_m, "the fix sigma used (given or estimated), m")
+      .def_readonly("chi2_scale", &TrackAlignment::chi2_scale, "factor applied to the covariance (>= 1)")
+      .def_readonly("pairs", &TrackAlignment::pairs, "fixes used (overlapping the track)")
+      .def_readonly("outliers", &TrackAlignment::outliers)
+      .def_readonly("rms_before_m", &TrackAlignment::rms_before_m, "residual RMS of the tracks as logged, m")
+      .def_readonly("rms_after_m", &TrackAlignment::rms_after_m, "residual RMS over the inliers after, m")
+      .def_readonly("median_after_m", &TrackAlignment::median_after_m)
+      .def_readonly("residual_m", &TrackAlignment::residual_m, "(reference rows,) |residual| after, m; NaN: unused")
+      .def_readonly("outlier", &TrackAlignment::outlier, "(reference rows,) 1 for an outlier")
+      .def_readonly("iterations", &TrackAlignment::iterations)
+      .def_readonly("termination", &TrackAlignment::termination);
+
+  m.def(
+      "align_tracks",
+      [](const py::object& track_ne_m, const py::object& reference_ne_m, const py::object& track_time_s,
+         const py::object& reference_time_s, const TrackAlignmentOptions& options) {
+        HorizontalTrack track, ref;
+        track.ne_m = rows_of(track_ne_m, "track_ne_m", -1, 2);
+        ref.ne_m = rows_of(reference_ne_m, "reference_ne_m", -1, 2);
+        if (!track_time_s.is_none())
+          track.time_s = py_args::dynamic_vector(track_time_s, "track_time_s", static_cast<long>(track.ne_m.rows()));
+        if (!reference_time_s.is_none())
+          ref.time_s = py_args::dynamic_vector(reference_time_s, "reference_time_s", static_cast<long>(ref.ne_m.rows()));
+        py::gil_scoped_release release;
+        return align_tracks(track, ref, options);
+      },
+      py::arg("track_ne_m"), py::arg("reference_ne_m"), py::arg("track_time_s") = py::none(),
+      py::arg("reference_time_s") = py::none(), py::arg("options") = TrackAlignmentOptions(), R"doc(
+2-D track-to-track alignment with Ceres (mvp/calibration/track_alignment.hpp): the rotation, scale,
+translation and time offset that carry the track onto the reference, robust to outlying fixes,
+with the 1 sigma of each.
+
+track_ne_m: (n, 2) north, east, m; reference_ne_m: (m, 2) north, east, m (the fixes);
+track_time_s, reference_time_s: (n,), (m,) strictly increasing, s, on clocks within
+options.max_time_offset_s of each other, or both None (then row k pairs with row k). Returns a
+TrackAlignment. Raises ValueError naming the field on bad input. mvp_gnc.calibration.align_tracks
+reads them from a CSV.
+)doc");
+
+  m.def("apply_alignment",
+        [](const TrackAlignment& a, const py::object& ne_m) { return apply_alignment(a, rows_of(ne_m, "ne_m", -1, 2)); },
+        py::arg("alignment"), py::arg("ne_m"),
+        "(n, 2) north, east in the reference's frame, m, of (n, 2) track positions.");
 
   m.def("bernstein_to_monomial", &bernstein_to_monomial, py::arg("bernstein"),
         "Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.");

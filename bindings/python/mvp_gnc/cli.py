@@ -333,7 +333,7 @@ def _register_sim(sub: argparse._SubParsersAction) -> None:
 #: whether this build has that part, what it needs). Without it the commands are still listed and
 #: each says what is missing when it runs, so none goes silently missing from ``mvp-gnc --help``.
 _OPTIONAL: list[tuple[tuple[str, ...], str, Callable[[], bool], str]] = [
-    (("fit-thrust", "calibration-mission", "calibrate-sensors"), ".calibration.cli",
+    (("fit-thrust", "calibrate-sensors", "calibration-mission", "align-tracks"), ".calibration.cli",
      lambda: bool(getattr(_core, "HAVE_CALIBRATION", False)), "Ceres (Debian: libceres-dev)"),
     (("identify", "excite"), ".tuning.cli",
      lambda: bool(getattr(_core, "HAVE_TUNING", False)), "Ceres (Debian: libceres-dev)"),

@@ -179,8 +179,8 @@ void ThrustCurve::init(const std::string& path) {
       const double end = sigma > 0 ? command_max_ : command_min_;
       bool good = true;
       for (std::size_t i = 0; i < pc.knots.size(); ++i) {
-        const double k = pc.knots[i];
-        if (!std::isfinite(k) || (i > 0 && !((k - pc.knots[i - 1]) * sigma > 0.0))) {
+        const double knot = pc.knots[i];
+        if (!std::isfinite(knot) || (i > 0 && !((knot - pc.knots[i - 1]) * sigma > 0.0))) {
           add(kp + ".knots", list_text(pc.knots),
               std::string("finite commands moving away from neutral (") +
                   (sigma > 0 ? "increasing" : "decreasing") + ")");

@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
 
+#include "fit_support.hpp"
 #include "mvp/core/error.hpp"
 
 namespace mvp {
@@ -102,15 +103,7 @@ class LinearBlock final : public ceres::CostFunction {
   const double* w_;
 };
 
-std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
-  switch (loss) {
-    case RobustLoss::huber: return std::make_unique<ceres::HuberLoss>(scale);
-    case RobustLoss::cauchy: return std::make_unique<ceres::CauchyLoss>(scale);
-    case RobustLoss::soft_l1: return std::make_unique<ceres::SoftLOneLoss>(scale);
-    case RobustLoss::none: break;
-  }
-  return nullptr;
-}
+using fit_support::make_loss;
 
 double robust(const ceres::LossFunction* loss, double r) {
   if (loss == nullptr) return r * r;
@@ -585,11 +578,11 @@ ThrustBranchFit fit_branch(const Samples& S, double sign, double extent, int p,
     });
     auto degrees_for = [&](Layout& C) {  // each piece: the CV degree, capped by its samples
       C.degrees.clear();
-      for (int q = 0; q < C.pieces(); ++q) {
+      for (int pc = 0; pc < C.pieces(); ++pc) {
         int count = 0;
         for (int i : order) {
           const double a = N.a[static_cast<std::size_t>(i)];
-          if (a > C.piece_lo(q) && a <= C.piece_hi(q)) ++count;
+          if (a > C.piece_lo(pc) && a <= C.piece_hi(pc)) ++count;
         }
         if (count < kMinPieceSamples) return false;
         C.degrees.push_back(std::clamp(count - 1, 1, L.n));
@@ -666,8 +659,8 @@ ThrustBranchFit fit_branch(const Samples& S, double sign, double extent, int p,
     B.knots.push_back(L.extent);
     double c = ev.result.delta[0];
     int off = 1;
-    for (int q = 0; q < L.pieces(); ++q) {
-      const int d = L.degrees[static_cast<std::size_t>(q)];
+    for (int pc = 0; pc < L.pieces(); ++pc) {
+      const int d = L.degrees[static_cast<std::size_t>(pc)];
       std::vector<double> piece{c * fs};
       for (int l = 0; l < d; ++l) {
         c += ev.result.delta[off + l];

@@ -7,7 +7,7 @@ import mvp_gnc._core
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'calibrate_sensors', 'fit_thrust_curve']
+__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'TrackAlignment', 'TrackAlignmentOptions', 'align_tracks', 'apply_alignment', 'bernstein_to_monomial', 'calibrate_sensors', 'fit_thrust_curve']
 class RobustLoss:
     """
     Robust loss of the thrust fit.
@@ -466,6 +466,185 @@ class ThrustFit:
         """
         Distinct data voltages, V.
         """
+class TrackAlignmentOptions:
+    """
+    Settings of align_tracks().
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def estimate_time_offset(self) -> bool:
+        """
+        estimate the time offset (timed tracks only)
+        """
+    @estimate_time_offset.setter
+    def estimate_time_offset(self, arg0: bool) -> None:
+        ...
+    @property
+    def loss(self) -> RobustLoss:
+        """
+        robust loss on each fix
+        """
+    @loss.setter
+    def loss(self, arg0: RobustLoss) -> None:
+        ...
+    @property
+    def loss_scale(self) -> float:
+        """
+        robust-loss scale, units of sigma
+        """
+    @loss_scale.setter
+    def loss_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_time_offset_s(self) -> float:
+        """
+        |time offset| searched and bounded, s
+        """
+    @max_time_offset_s.setter
+    def max_time_offset_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_track_gap_s(self) -> float:
+        """
+        a fix is used where the track's samples around it are at most this far apart, s
+        """
+    @max_track_gap_s.setter
+    def max_track_gap_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_pairs(self) -> int:
+        """
+        fewest fixes overlapping the track
+        """
+    @min_pairs.setter
+    def min_pairs(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def noise_m(self) -> float:
+        """
+        1 sigma of a fix per axis, m; 0: estimated from the residuals (MAD)
+        """
+    @noise_m.setter
+    def noise_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_sigmas(self) -> float:
+        """
+        a residual beyond this many sigma after the fit is an outlier
+        """
+    @outlier_sigmas.setter
+    def outlier_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackAlignment:
+    """
+    The similarity and time offset that carry a track onto a reference (see align_tracks): reference =
+    scale * R(rotation) * track(t + time_offset) + translation, rotation positive clockwise seen from
+    above (about NED +z), north, east in m.
+    """
+    @property
+    def chi2_scale(self) -> float:
+        """
+        factor applied to the covariance (>= 1)
+        """
+    @property
+    def correlation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[5, 5]"]:
+        """
+        (5, 5) of rotation, scale, north, east, time offset
+        """
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def median_after_m(self) -> float:
+        ...
+    @property
+    def noise_m(self) -> float:
+        """
+        the fix sigma used (given or estimated), m
+        """
+    @property
+    def outlier(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        """
+        (reference rows,) 1 for an outlier
+        """
+    @property
+    def outliers(self) -> int:
+        ...
+    @property
+    def pairs(self) -> int:
+        """
+        fixes used (overlapping the track)
+        """
+    @property
+    def residual_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (reference rows,) |residual| after, m; NaN: unused
+        """
+    @property
+    def rms_after_m(self) -> float:
+        """
+        residual RMS over the inliers after, m
+        """
+    @property
+    def rms_before_m(self) -> float:
+        """
+        residual RMS of the tracks as logged, m
+        """
+    @property
+    def rotation_rad(self) -> float:
+        """
+        track frame -> reference frame, rad
+        """
+    @property
+    def rotation_std_rad(self) -> float:
+        ...
+    @property
+    def scale(self) -> float:
+        ...
+    @property
+    def scale_std(self) -> float:
+        ...
+    @property
+    def termination(self) -> str:
+        ...
+    @property
+    def time_offset_estimated(self) -> bool:
+        ...
+    @property
+    def time_offset_s(self) -> float:
+        """
+        the track's stamp minus the reference's clock, s (0 when not estimated)
+        """
+    @property
+    def time_offset_std_s(self) -> float:
+        ...
+    @property
+    def translation_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        (2,) north, east, m
+        """
+    @property
+    def translation_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        (2,) m
+        """
+def align_tracks(track_ne_m: typing.Any, reference_ne_m: typing.Any, track_time_s: typing.Any = None, reference_time_s: typing.Any = None, options: TrackAlignmentOptions = ...) -> TrackAlignment:
+    """
+    2-D track-to-track alignment with Ceres (mvp/calibration/track_alignment.hpp): the rotation, scale,
+    translation and time offset that carry the track onto the reference, robust to outlying fixes,
+    with the 1 sigma of each.
+    
+    track_ne_m: (n, 2) north, east, m; reference_ne_m: (m, 2) north, east, m (the fixes);
+    track_time_s, reference_time_s: (n,), (m,) strictly increasing, s, on clocks within
+    options.max_time_offset_s of each other, or both None (then row k pairs with row k). Returns a
+    TrackAlignment. Raises ValueError naming the field on bad input. mvp_gnc.calibration.align_tracks
+    reads them from a CSV.
+    """
+def apply_alignment(alignment: TrackAlignment, ne_m: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    (n, 2) north, east in the reference's frame, m, of (n, 2) track positions.
+    """
 def bernstein_to_monomial(bernstein: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> list[float]:
     """
     Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.
