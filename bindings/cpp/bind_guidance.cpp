@@ -93,6 +93,7 @@ py::dict output_dict(const Helm& helm) {
   d["state"] = helm.state_name();
   d["mode"] = o.mode;
   d["progress"] = o.progress;
+  d["cross_track_m"] = o.cross_track_m;
   d["transitioned"] = o.transitioned;
   py::dict sp, owners;
   for (Dof dof : o.dofs.to_vector()) {
@@ -137,7 +138,9 @@ position_std_m (horizontal 1-sigma of the navigation estimate, m; 0 unknown).
 
   py::class_<BehaviorOutput>(m, "BehaviorOutput", R"doc(
 A behavior's proposal for one cycle: set(dof, value) per DOF it sets (SI units, rad; only DOFs the
-behavior declared count), status (BehaviorStatus) and reason (text), progress (an index, -1 none).
+behavior declared count), status (BehaviorStatus) and reason (text), progress (an index, -1 none),
+cross_track_m (m, positive to starboard of the followed leg while on its line; NaN: none — the health
+watchdog's corridor judges it).
 )doc")
       .def(py::init<>())
       .def("set", [](BehaviorOutput& o, const std::string& dof, double value) {
@@ -153,7 +156,8 @@ behavior declared count), status (BehaviorStatus) and reason (text), progress (a
       .def_readwrite("status", &BehaviorOutput::status)
       .def_property("reason", [](const BehaviorOutput& o) { return std::string(o.reason); },
                     [](BehaviorOutput& o, const std::string& r) { o.reason = intern(r); })
-      .def_readwrite("progress", &BehaviorOutput::progress);
+      .def_readwrite("progress", &BehaviorOutput::progress)
+      .def_readwrite("cross_track_m", &BehaviorOutput::cross_track_m);
 
   py::class_<Behavior, PyBehavior, py::smart_holder>(m, "Behavior", R"doc(
 Base class of guidance behaviors. Subclass it in Python:
@@ -191,6 +195,12 @@ request() becomes a failed status with the exception text as reason.
       .def_property_readonly("waypoints_reached", &PathFollowingBehavior::waypoints_reached)
       .def_property_readonly("waypoints_missed", &PathFollowingBehavior::waypoints_missed)
       .def_property_readonly("cross_track_m", &PathFollowingBehavior::cross_track_m)
+      .def_property_readonly("on_line", &PathFollowingBehavior::on_line,
+                             "On the active leg's line: along-track in [line_start_fraction · length, length − "
+                             "acceptance_radius_m] (the part the corridor and the track figures judge).")
+      .def_property_readonly_static("line_start_fraction", [](const py::object&) {
+             return PathFollowingBehavior::kLineStartFraction;
+           }, "A leg's line starts this fraction of its length along it (the turn onto it excluded).")
       .def_property_readonly("lookahead_m", &PathFollowingBehavior::lookahead_m)
       .def_property_readonly("acceptance_radius_m", [](const PathFollowingBehavior& b) { return b.settings().acceptance_radius_m; })
       .def_property_readonly("final_acceptance_sigma", [](const PathFollowingBehavior& b) { return b.settings().final_acceptance_sigma; })
@@ -633,6 +643,9 @@ depth_offset_m: zero offset added to the pressure sensor's depth, m.)doc")
              d["stall_s"] = h.stall_s;
              d["stall_distance_m"] = h.stall_distance_m;
              d["max_position_std_m"] = h.max_position_std_m;
+             d["max_cross_track_m"] = h.max_cross_track_m;
+             d["cross_track_for_s"] = h.cross_track_for_s;
+             d["cross_track_sigma"] = h.cross_track_sigma;
              d["thruster_failure"] = h.thruster_failure;
              return d;
            }, "The vehicle-health watchdog (docs/missions.md, health); fail_state '' = off.")

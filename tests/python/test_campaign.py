@@ -293,12 +293,27 @@ def test_strict_campaign_file(tmp_path, change, message):
 
 
 
-def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint():
+SURVEY_CAMPAIGN = ROOT / "examples/campaigns/articulated_survey.yaml"
+
+
+def _survey_campaign(tmp: Path, corridor: bool) -> "cp.Campaign":
+    """The survey campaign as the example has it, or (corridor=False) with the health block's
+    cross-track corridor taken out (the watchdog as it was before the corridor)."""
+    doc = yaml.safe_load(SURVEY_CAMPAIGN.read_text())
+    doc["mission"] = str((SURVEY_CAMPAIGN.parent / doc["mission"]).resolve())
+    if not corridor:
+        doc["mission_overrides"]["health"] = {"fail_state": "surface"}
+    return cp.load_campaign(_write(tmp, doc, "survey_campaign.yaml"))
+
+
+def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint(tmp_path):
     # Run 165 of examples/campaigns/articulated_survey.yaml (0.38 m/s towards 46 deg): its estimate
     # came within the 4 m acceptance radius of the last waypoint while 1.8 m off the truth (sigma
     # 0.8 m), so it believed 5/5 reached, stopped there, and truly came no closer than 4.04 m (4/5).
     # With final_acceptance_sigma 2 the vehicle goes on until its estimate is within 4 m - 2 sigma.
-    c = cp.load_campaign(ROOT / "examples/campaigns/articulated_survey.yaml")
+    # That is checked without the corridor: with it, this run leaves its line (4.97 m, truth) and
+    # aborts in the corridor first (below).
+    c = _survey_campaign(tmp_path, corridor=False)
     res = cp.simulate(c, 165)
     s = res.summary
     assert s["waypoints_reached_belief"] == s["waypoints_total"] == 5
@@ -307,3 +322,45 @@ def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint():
     closest = float(np.min(np.hypot(x[:, 0] - 90.0, x[:, 1] - 0.0)))
     assert closest < 4.0, closest          # truly inside the radius (3.84 m; before: 4.04 m)
     assert s["final_state"] == "finished" and s["outcome"] == "completed"
+    assert cp.classify(s, res.log.raw, c) == ("unsafe", f"completed outside the goals: cross_track_max_m "
+                                                        f"{s['cross_track_max_m']:.3g} > 4")
+    with_corridor = cp.simulate(cp.load_campaign(SURVEY_CAMPAIGN), 165)
+    assert with_corridor.summary["health"]["trip"] == "cross-track corridor"
+
+
+def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_path):
+    # Run 18 (a 0.49 m/s current towards 50 deg, no fault), the worst of the 18 unsafe runs before the
+    # corridor (its worst-run command: mvp-gnc campaign examples/campaigns/articulated_survey.yaml
+    # --run 18 --out DIR): every waypoint truly reached, the helm in `finished`, but the current
+    # carried it 7.1 m off the second leg's line (truth) while it went on and reported success.
+    before = _survey_campaign(tmp_path, corridor=False)
+    res = cp.simulate(before, 18)
+    s = res.summary
+    assert s["outcome"] == "completed" and s["waypoints_reached"] == 5 and s["health"]["trip"] is None
+    assert s["cross_track_max_m"] > 7.0, s["cross_track_max_m"]
+    assert cp.classify(s, res.log.raw, before)[0] == "unsafe"
+
+    # With the corridor (4 m, the campaign's goal, judged on the estimate + 2 sigma for 2 s): the
+    # watchdog sends it to the surface as it leaves its line, with the check's reason in the history.
+    after = cp.load_campaign(SURVEY_CAMPAIGN)
+    assert after.mission_text != before.mission_text
+    res = cp.simulate(after, 18)
+    s = res.summary
+    outcome, reason = cp.classify(s, res.log.raw, after)
+    assert outcome == "safe_abort" and reason.startswith("watchdog: cross-track corridor at "), reason
+    trip = s["health"]["trip_time_s"]
+    assert 97.0 <= trip <= 101.0, trip      # the line starts 25 % along the leg: 7 m off there already
+    watchdog = [h for h in s["transitions"] if h[3] == "watchdog"]
+    assert watchdog == [[pytest.approx(trip, abs=0.06), "survey", "surface", "watchdog", "cross-track corridor"]]
+    # The trip is judged on the estimate: in the cycle before (the last on the path, the helm then
+    # surfaces), its cross-track error + 2 sigma is beyond 4 m.
+    raw = res.log.raw
+    k = int(np.searchsorted(raw["time_s"], trip - 1e-9)) - 1
+    assert raw["helm_progress"][k] == 1   # the second leg, east: the current (towards 50 deg) across it
+    helm = res.helm
+    path = next(b for b in helm.behaviors if isinstance(b, mvp_gnc.PathFollowingBehavior))
+    a, b = np.asarray(path.points)[raw["helm_progress"][k]], np.asarray(path.points)[raw["helm_progress"][k] + 1]
+    alpha = math.atan2(b[1] - a[1], b[0] - a[0])
+    rel = raw["nav_state"][k, :2] - a[:2]
+    e_est = -rel[0] * math.sin(alpha) + rel[1] * math.cos(alpha)
+    assert abs(e_est) + 2.0 * float(np.max(raw["nav_position_std_m"][k, :2])) > 4.0, e_est

@@ -58,6 +58,19 @@ def test_faults_load_and_bad_faults_name_the_field(tmp_path):
     p.write_text(base + "\nhealth: {fail_state: nowhere}\n")
     with pytest.raises(mvp_gnc.ConfigError, match="health.fail_state = nowhere"):
         missions.load_mission(p)
+    # The cross-track corridor: off (inf) unless given; its numbers checked with the field named.
+    assert m.health["max_cross_track_m"] == float("inf") and m.health["cross_track_for_s"] == 5.0
+    assert m.health["cross_track_sigma"] == 0.0
+    p.write_text(base + "\nhealth: {fail_state: surface, max_cross_track_m: 3.5, cross_track_for_s: 2, "
+                 "cross_track_sigma: 1.5}\n")
+    h = missions.load_mission(p).health
+    assert (h["max_cross_track_m"], h["cross_track_for_s"], h["cross_track_sigma"]) == (3.5, 2.0, 1.5)
+    for text, message in {"max_cross_track_m: 0": "health.max_cross_track_m = 0: must be > 0",
+                          "cross_track_for_s: -1": "health.cross_track_for_s = -1: must be > 0",
+                          "cross_track_sigma: -0.5": "health.cross_track_sigma = -0.5: must be >= 0"}.items():
+        p.write_text(base + f"\nhealth: {{fail_state: surface, {text}}}\n")
+        with pytest.raises(mvp_gnc.ConfigError, match=message):
+            missions.load_mission(p)
     # A thruster the vehicle does not have is caught when the loop is built.
     path = _variant(tmp_path, "alpha", {"faults": {"thrusters": [{"thruster": "nope"}]}}, None)
     with pytest.raises(ValueError, match=r"simulation.faults.thrusters\[0\].thruster = nope"):

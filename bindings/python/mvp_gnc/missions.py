@@ -313,7 +313,8 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
 
     Per segment of each path-following behavior: rows where it owns yaw and the segment is active;
     "on the line" = those with along-track position in [25 % of the leg, leg − acceptance radius]
-    (the turn onto the leg excluded). cross-track error = signed horizontal distance to the leg;
+    (the turn onto the leg excluded; PathFollowingBehavior.on_line, the part the health
+    watchdog's cross-track corridor judges on the estimate). cross-track error = signed horizontal distance to the leg;
     depth error = z − the leg's depth at the along-track position, on the line and only where the
     path has owned z for ``recover_s`` (a periodic surfacing above it takes z; its dive back is not
     line tracking). Thrust change = the largest per-cycle |Δ allocated force| over thrusters; "at
@@ -389,7 +390,8 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
             frac = np.clip(along / length, 0.0, 1.0) if length > 1e-9 else np.ones_like(along)
             zref = a[2] + frac * (c[2] - a[2])
             derr = x[rows, 2] - zref
-            on = (along >= 0.25 * length) & (along <= length - b.acceptance_radius_m)
+            # the behavior's own line (PathFollowingBehavior.on_line): what its corridor judges
+            on = (along >= PathFollowingBehavior.line_start_fraction * length) & (along <= length - b.acceptance_radius_m)
             idx = np.flatnonzero(rows)
             on_z = on & steady[idx]
             online_all[idx[on_z]] = True

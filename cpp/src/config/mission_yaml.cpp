@@ -349,6 +349,12 @@ void read_health(Map& top, Mission& m, Issues& issues) {
   positive("stall_s", c.stall_s, 1.0, "progress stall time, s");
   positive("stall_distance_m", c.stall_distance_m, 1.0, "distance that counts as progress, m");
   positive("max_position_std_m", c.max_position_std_m, 1.0, "navigation horizontal position 1-sigma bound, m");
+  positive("max_cross_track_m", c.max_cross_track_m, 1.0, "cross-track corridor half-width on a leg's line, m");
+  positive("cross_track_for_s", c.cross_track_for_s, 1.0, "time beyond the corridor before tripping, s");
+  if (auto v = h.number("cross_track_sigma", false, "corridor margin, in navigation position 1-sigma")) {
+    if (*v >= 0.0 && std::isfinite(*v)) c.cross_track_sigma = *v;
+    else issues.error(h.at("cross_track_sigma"), format_number(*v), "must be >= 0 and finite: corridor margin, in navigation position 1-sigma");
+  }
   c.thruster_failure = h.boolean("thruster_failure", false, "a detected thruster failure trips the watchdog").value_or(true);
   if (!c.fail_state.empty() && !m.helm.states.empty() &&
       std::none_of(m.helm.states.begin(), m.helm.states.end(),

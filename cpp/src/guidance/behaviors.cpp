@@ -331,6 +331,7 @@ void PathFollowingBehavior::request(const BehaviorInput& in, BehaviorOutput& out
     }
   }
   out.progress = segment_;
+  out.cross_track_m = on_line() ? e_ : kNaN;
   const double dt = in.dt_s;
   if (in.has_last_setpoint) {  // continue from what was commanded, whoever commanded it
     follow_owner(yaw_ref_, yaw_out_, yaw_seen_, in.last_setpoint[index(Dof::yaw)], dt);

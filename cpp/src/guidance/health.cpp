@@ -1,11 +1,13 @@
 #include "mvp/guidance/health.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mvp {
 
 void HealthWatchdog::reset() noexcept {
   attitude_since_s_ = kNaN;
+  corridor_since_s_ = kNaN;
   anchor_time_s_ = kNaN;
 }
 
@@ -26,6 +28,16 @@ const char* HealthWatchdog::check(const HealthInput& in) noexcept {
   if (in.state[index(Dof::z)] > c.max_depth_m) return "depth envelope";
   if (in.position_std_m > c.max_position_std_m || std::isnan(in.position_std_m))
     return "navigation uncertainty";
+
+  // NaN cross-track (no leg, or off the line) and a NaN σ (reported above) leave the corridor unjudged.
+  const double sigma = std::isfinite(in.position_std_m) ? std::max(0.0, in.position_std_m) : 0.0;
+  const bool off_corridor = std::abs(in.cross_track_m) + c.cross_track_sigma * sigma > c.max_cross_track_m;
+  if (!off_corridor) {
+    corridor_since_s_ = kNaN;
+  } else if (std::isnan(corridor_since_s_)) {
+    corridor_since_s_ = in.time_s;
+  }
+  if (off_corridor && in.time_s - corridor_since_s_ >= c.cross_track_for_s) return "cross-track corridor";
 
   const double x = in.state[index(Dof::x)], y = in.state[index(Dof::y)];
   if (!in.has_progress || std::isnan(anchor_time_s_) ||

@@ -309,6 +309,7 @@ const HelmOutput& Helm::step(const BehaviorInput& input) noexcept {
   out_.mode = st.mode;
   out_.dofs = st.dofs;
   out_.progress = -1;
+  out_.cross_track_m = kNaN;
   out_.owner.fill(kOwnerNone);
   DofSet owned;
   for (const Slot& s : st.slots) {
@@ -316,7 +317,10 @@ const HelmOutput& Helm::step(const BehaviorInput& input) noexcept {
     BehaviorOutput& r = requests_[static_cast<std::size_t>(s.behavior)];
     r = BehaviorOutput{};
     b.request(in, r);
-    if (out_.progress < 0 && r.progress >= 0) out_.progress = r.progress;
+    if (out_.progress < 0 && r.progress >= 0) {
+      out_.progress = r.progress;
+      out_.cross_track_m = r.cross_track_m;
+    }
     for (Dof d : kAllDofs) {
       if (!r.dofs.contains(d) || !b.dofs().contains(d) || !st.dofs.contains(d) || owned.contains(d)) continue;
       const double v = r.setpoint[index(d)];

@@ -277,6 +277,7 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
     in.state = state;
     in.position_std_m = position_std_m;
     in.has_progress = helm_->started() && helm_->output().progress >= 0;
+    in.cross_track_m = helm_->started() ? helm_->output().cross_track_m : kNaN;
     in.thruster_failed = !failures_.empty();
     in.motor_link_lost = link_lost_;
     if (const char* why = watchdog_.check(in)) {

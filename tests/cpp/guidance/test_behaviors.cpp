@@ -306,6 +306,40 @@ TEST(PathFollowing, LastWaypointNeedsTheNavigationMarginOthersTurnAtTheRadius) {
   EXPECT_EQ(plain.waypoints_reached(), 2);
 }
 
+// The cross-track error the behavior reports for the health watchdog's corridor: only on the leg's
+// line, along-track in [25 % of the leg, leg − acceptance radius] (the turn onto it and the
+// approach to its end excluded), NaN elsewhere and once finished.
+TEST(PathFollowing, ReportsCrossTrackOnlyOnTheLine) {
+  auto s = settings({Vector3(40, 0, 2), Vector3(40, 40, 2)});
+  s.acceptance_radius_m = 4.0;
+  PathFollowingBehavior path("p", s);
+  Vector12 x = Vector12::Zero();
+  x[index(Dof::z)] = 2.0;
+  path.activate(input(x, 0, 0));
+  auto at = [&](double north, double east) {
+    x[index(Dof::x)] = north;
+    x[index(Dof::y)] = east;
+    BehaviorOutput o;
+    path.request(input(x, 1, 1), o);
+    return o;
+  };
+  EXPECT_TRUE(std::isnan(at(9.9, 3.0).cross_track_m));    // 24.75 % along: still the turn onto it
+  EXPECT_FALSE(path.on_line());
+  EXPECT_NEAR(path.cross_track_m(), 3.0, 1e-12);          // the behavior's own e is still there
+  EXPECT_NEAR(at(10.0, 3.0).cross_track_m, 3.0, 1e-12);   // 25 %: on the line, 3 m to starboard
+  EXPECT_TRUE(path.on_line());
+  EXPECT_NEAR(at(35.9, -4.5).cross_track_m, -4.5, 1e-12); // 4.1 m before the end: on the line
+  EXPECT_TRUE(std::isnan(at(36.5, -4.5).cross_track_m));  // within the last acceptance radius
+  // The next leg (east, 40 m): its own line, cross-track positive to its starboard (south).
+  BehaviorOutput o = at(38.0, 0.0);  // within 4 m of the corner: switched
+  EXPECT_EQ(path.segment(), 1);
+  EXPECT_TRUE(std::isnan(o.cross_track_m));  // 0 m along the new leg
+  EXPECT_NEAR(at(35.0, 20.0).cross_track_m, 5.0, 1e-12);
+  at(40.0, 39.0);                              // the last waypoint: done
+  EXPECT_TRUE(std::isnan(at(40.0, 20.0).cross_track_m));
+  EXPECT_FALSE(path.on_line());
+}
+
 TEST(Behaviors, DepthAltitudeSurfacingSensorTimeoutTeleopHoldTimer) {
   Vector12 x = Vector12::Zero();
   x[index(Dof::z)] = 1.0;

@@ -280,5 +280,47 @@ TEST(VehicleLoop, WatchdogMovesTheHelmToItsFailStateOnceAllocationFree) {
   EXPECT_STREQ(last.reason, "attitude envelope");
 }
 
+// The corridor judges the cross-track error the path behavior computes on the state the loop is
+// given (the estimate on a vehicle): 5 m off the first leg of ALPHA's lawnmower for 5 s, with a
+// 4 m corridor, sends the helm to its fail state with the check's reason, allocation-free.
+TEST(VehicleLoop, CrossTrackCorridorTripsOnTheLoopsStateAllocationFree) {
+  Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
+  mission.helm.health.fail_state = "surface";
+  mission.helm.health.max_cross_track_m = 4.0;
+  mission.helm.health.cross_track_for_s = 5.0;
+  const Vehicle vehicle = load_mission_vehicle(mission);
+  VehicleLoop loop(vehicle);
+  loop.set_helm(build_helm(mission, vehicle));
+  Vector12 state = mission.simulation.initial_state;
+  loop.reset(state);
+  const double dt = loop.period_s();
+  loop.step(0.0, state);  // the helm starts in gps_fix
+  ASSERT_TRUE(loop.request("survey").accepted);
+  loop.step(dt, state);   // enters survey: the first leg runs from here (0, 0) north to (40, 0)
+  ASSERT_EQ(loop.helm()->state_name(), "survey");
+  state[index(Dof::y)] = 5.0;  // 5 m east of the leg (starboard), moving north at 0.5 m/s
+  long allocations = 0;
+  double tripped_at = kNaN;
+  {
+    test::AllocationCounter counter;
+    for (int k = 2; k <= 2 + static_cast<int>(7.0 / dt); ++k) {
+      state[index(Dof::x)] = 20.0 + 0.5 * k * dt;
+      loop.step(k * dt, state);
+      if (std::isnan(tripped_at) && loop.health_trip()) tripped_at = k * dt;
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  ASSERT_NE(loop.health_trip(), nullptr);
+  EXPECT_STREQ(loop.health_trip(), "cross-track corridor");
+  // Cycle 2 is the first with the vehicle on the line (the watchdog reads the helm's last output):
+  // off the corridor from cycle 3, tripped 5 s later.
+  EXPECT_NEAR(tripped_at, 3.0 * dt + 5.0, dt + 1e-9);
+  EXPECT_NEAR(loop.health_trip_time_s(), tripped_at, 1e-12);
+  EXPECT_EQ(loop.helm()->state_name(), "surface");
+  EXPECT_EQ(loop.helm()->history().back().cause, TransitionCause::watchdog);
+  EXPECT_STREQ(loop.helm()->history().back().reason, "cross-track corridor");
+}
+
 }  // namespace
 }  // namespace mvp

@@ -2729,7 +2729,9 @@ class BehaviorInput:
 class BehaviorOutput:
     """
     A behavior's proposal for one cycle: set(dof, value) per DOF it sets (SI units, rad; only DOFs the
-    behavior declared count), status (BehaviorStatus) and reason (text), progress (an index, -1 none).
+    behavior declared count), status (BehaviorStatus) and reason (text), progress (an index, -1 none),
+    cross_track_m (m, positive to starboard of the followed leg while on its line; NaN: none — the health
+    watchdog's corridor judges it).
     """
     reason: str
     status: BehaviorStatus
@@ -2739,6 +2741,12 @@ class BehaviorOutput:
         """
         Propose `value` for `dof` this cycle.
         """
+    @property
+    def cross_track_m(self) -> float:
+        ...
+    @cross_track_m.setter
+    def cross_track_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
     def progress(self) -> int:
         ...
@@ -2789,6 +2797,7 @@ class PathFollowingBehavior(Behavior):
     """
     Integral LOS path following (guidance/behaviors.hpp).
     """
+    line_start_fraction: typing.ClassVar[float] = 0.25
     @property
     def acceptance_radius_m(self) -> float:
         ...
@@ -2804,6 +2813,11 @@ class PathFollowingBehavior(Behavior):
     @property
     def lookahead_max_m(self) -> float:
         ...
+    @property
+    def on_line(self) -> bool:
+        """
+        On the active leg's line: along-track in [line_start_fraction · length, length − acceptance_radius_m] (the part the corridor and the track figures judge).
+        """
     @property
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """

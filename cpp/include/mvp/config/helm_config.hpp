@@ -40,6 +40,12 @@ struct HealthConfig {
   double stall_s = 60.0;               ///< progress stall: moved less than stall_distance_m …
   double stall_distance_m = 1.0;       ///< … in stall_s while a behavior reports progress, m
   double max_position_std_m = 5.0;     ///< navigation: horizontal position 1σ bound, m
+  /// Cross-track corridor: the estimate's |cross-track error| on a leg's line (PathFollowingBehavior
+  /// ::on_line: the part the track figures judge) plus cross_track_sigma × its horizontal position
+  /// 1σ beyond this half-width, m (inf: no corridor) …
+  double max_cross_track_m = kInf;
+  double cross_track_for_s = 5.0;      ///< … for this long, s
+  double cross_track_sigma = 0.0;      ///< the margin of the navigation's own uncertainty, in 1σ
   bool thruster_failure = true;        ///< a thruster detected failed trips the watchdog
 };
 

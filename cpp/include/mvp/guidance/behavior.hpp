@@ -48,6 +48,10 @@ struct BehaviorOutput {
   BehaviorStatus status = BehaviorStatus::running;
   const char* reason = "";  ///< why done / failed (static text)
   int progress = -1;        ///< a behavior-defined progress index (path following: the segment)
+  /// Path following: the cross-track error to the active leg, m (positive to starboard of it), while
+  /// on the leg's line (PathFollowingBehavior::on_line); NaN otherwise. The health watchdog's
+  /// corridor judges it.
+  double cross_track_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Behavior {

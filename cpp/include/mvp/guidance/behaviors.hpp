@@ -188,9 +188,14 @@ class TeleoperationBehavior : public Behavior {
 /// Parameters: waypoints [[x, y, z], ...] (NED, m), surge_speed_m_s, lookahead_min_m,
 /// lookahead_max_m, lookahead_gamma_per_m, integral_gain (σ, 1), acceptance_radius_m, timeout_s,
 /// from_start (first segment from the position on activation; default true), pitch_assist_max_rad.
-/// Sets u z pitch yaw; progress = the active segment.
+/// Sets u z pitch yaw; progress = the active segment; cross_track_m = e while on the leg's line:
+/// along-track s in [kLineStartFraction · L_k, L_k − acceptance_radius_m] (the turn onto the leg
+/// and the approach to its end, where the next turn starts, excluded), the same part of the leg
+/// the track figures (cross-track RMS and max) are measured on.
 class PathFollowingBehavior : public Behavior {
  public:
+  /// The line of a leg starts this fraction of its length along it (the turn onto it excluded).
+  static constexpr double kLineStartFraction = 0.25;
   struct Settings {
     std::vector<Vector3> waypoints;  ///< NED, m
     double surge_speed_m_s = 1.0;
@@ -230,6 +235,10 @@ class PathFollowingBehavior : public Behavior {
   double cross_track_m() const noexcept { return e_; }
   double along_track_m() const noexcept { return along_; }
   double lookahead_m() const noexcept { return delta_; }
+  /// On the active leg's line (see the class comment), as of the last request; false once finished.
+  bool on_line() const noexcept {
+    return !finished_ && along_ >= kLineStartFraction * length_ && along_ <= length_ - s_.acceptance_radius_m;
+  }
   /// Segment end points in use (the start position first when from_start).
   const std::vector<Vector3>& points() const noexcept { return points_; }
 

@@ -53,6 +53,7 @@ struct HelmOutput {
   int state = 0;                         ///< index into the helm's states
   std::array<int, kNumDofs> owner{};     ///< per DOF: behavior index or kOwner*
   int progress = -1;  ///< progress of the highest priority behavior that reports one
+  double cross_track_m = kNaN;  ///< that behavior's cross-track error on its line, m (NaN: none)
   bool transitioned = false;  ///< a transition happened during this step
 };
 
