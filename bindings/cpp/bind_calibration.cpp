@@ -70,6 +70,10 @@ py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::st
   d["depth_window_time_s"] = r.depth_window_time_s;
   d["depth_window_before_m"] = r.depth_window_before_m;
   d["depth_window_after_m"] = r.depth_window_after_m;
+  d["depth_window_sigma_m"] = r.depth_window_sigma_m;
+  d["chi2_fixes"] = r.chi2_fixes;
+  d["chi2_windows"] = r.chi2_windows;
+  d["chi2_zeros"] = r.chi2_zeros;
   d["depth_zero_time_s"] = r.depth_zero_time_s;
   d["depth_zero_before_m"] = r.depth_zero_before_m;
   d["depth_zero_after_m"] = r.depth_zero_after_m;

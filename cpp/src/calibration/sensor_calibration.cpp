@@ -81,12 +81,17 @@ Mat39 outer(const Matrix3& A, const Vector3& v) {
 }
 
 /// Cumulative integrals over each segment of DVL data, in stamp time u, with the attitude taken at
-/// the true time u − δ₀:  f = R ⊗ v_d,  g = R[ω]× ⊗ v_d,  h = R[ω]×.
+/// the true time u − δ₀:  f = R ⊗ v_d,  g = R[ω]× ⊗ v_d,  h = R[ω]×. The integral of h is exact
+/// without the gyro: ∫ R [ω]× dt = ∫ Ṙ dt = R(t) − R(t₀), so the lever arm's velocity ω × r_d
+/// integrates to the change of R r_d, free of the gyro's bias (a turn-on bias of 1e-3 rad/s on
+/// the DVL's 0.3 m lever arm is 0.3 mm/s, which the pitch would take for forward speed leaking
+/// into vertical: 0.02° at 0.75 m/s); g (the time offset's Jacobian only) keeps the gyro's ω.
 class DeadReckoning {
  public:
   DeadReckoning(const DvlTrack& dvl, const AttitudeInterpolator& att, double delta0, double max_gap_s) {
     Matrix3 R;
     Vector3 w;
+    Matrix3 R_start = Matrix3::Identity();
     for (Eigen::Index k = 0; k < dvl.time_s.size(); ++k) {
       const double u = dvl.time_s[k];
       if (!att.at(u - delta0, R, w)) continue;
@@ -100,9 +105,11 @@ class DeadReckoning {
       if (start) {
         segment_start_.push_back(static_cast<int>(u_.size()));
         cum_.push_back(Mat3x21::Zero());
+        R_start = R;
       } else {
         const double dt = u - u_.back();
         cum_.push_back(cum_.back() + 0.5 * dt * (f_.back() + s));
+        cum_.back().block<3, 3>(0, 18) = R - R_start;  // exact: ∫ R [ω]× dt = R − R₀
       }
       u_.push_back(u);
       f_.push_back(s);
@@ -129,6 +136,8 @@ class DeadReckoning {
     const Mat3x21 slope = (f_[k + 1] - f_[k]) / h;
     C = cum_[k] + d * f_[k] + 0.5 * d * d * slope;
     F = f_[k] + d * slope;
+    // R − R₀ between the samples: linear (its chord error in 0.2 s of a 0.2 rad/s turn is 5e-4 of r_d).
+    C.block<3, 3>(0, 18) = cum_[k].block<3, 3>(0, 18) + (d / h) * (cum_[k + 1].block<3, 3>(0, 18) - cum_[k].block<3, 3>(0, 18));
     return seg_[k];
   }
   /// Median DVL sample interval, s.
@@ -748,6 +757,21 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
     if (!p.IsParameterBlockConstant(blk) && !knot) n_free += p.ParameterBlockTangentSize(blk);
   }
   out.variance_factor = m > n_free ? chi2 / (m - n_free) : 1.0;
+  auto group_chi2 = [&](const std::vector<ceres::ResidualBlockId>& ids) {
+    double c2 = 0.0;
+    int mm = 0;
+    for (auto id : ids) {
+      const Eigen::VectorXd r = block_residual(p, id);
+      c2 += r.squaredNorm();
+      mm += static_cast<int>(r.size());
+    }
+    return mm > 0 ? c2 / mm : std::numeric_limits<double>::quiet_NaN();
+  };
+  out.chi2_fixes = group_chi2(b.fix_ids);
+  out.chi2_windows = group_chi2(b.window_ids);
+  out.chi2_zeros = group_chi2(b.zero_ids);
+  out.depth_window_sigma_m.resize(static_cast<Eigen::Index>(data.windows.size()));
+  for (std::size_t i = 0; i < data.windows.size(); ++i) out.depth_window_sigma_m[static_cast<Eigen::Index>(i)] = data.windows[i].sigma;
   const double inflate = std::max(1.0, out.variance_factor);
 
   // ---- covariance of the calibration blocks (tangent space), the p₀ marginalised

@@ -155,6 +155,10 @@ struct SensorCalibrationResult {
   Eigen::VectorXi fix_source;    ///< which PositionFixes
   // Per depth window: its end time, the residual before and after (m).
   Eigen::VectorXd depth_window_time_s, depth_window_before_m, depth_window_after_m;
+  Eigen::VectorXd depth_window_sigma_m;  ///< each window's modelled 1σ, m
+  /// The reduced χ² of each group of residuals at the solution: fixes, depth windows, depth zeros
+  /// (each ≈ 1 when its noise model is right; NaN for an empty group).
+  double chi2_fixes = 0.0, chi2_windows = 0.0, chi2_zeros = 0.0;
   Eigen::VectorXd depth_zero_time_s, depth_zero_before_m, depth_zero_after_m;
   int segments = 0;
   int iterations = 0;
