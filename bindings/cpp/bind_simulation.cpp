@@ -578,7 +578,20 @@ dict or None
           return field_dict(earth_magnetic_field(GeodeticPosition{lat_deg, lon_deg, h_m}, year));
         },
         py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("year"),
-        "magnetic_model_field where its data is installed, else default_magnetic_field() (the simulator's field).");
+        R"doc(magnetic_model_field where its data is installed, else default_magnetic_field() (the simulator's field).
+
+Parameters
+----------
+lat_deg, lon_deg, h_m : float
+    WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+year : float
+    Decimal year.
+
+Returns
+-------
+dict
+    field_ned_T (3,) T, declination_rad, inclination_rad, total_T, source (which of the two).
+)doc");
 
   m.def("sensor_truth",
         [](const PySimulator& p) {

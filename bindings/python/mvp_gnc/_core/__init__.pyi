@@ -3623,6 +3623,18 @@ def dvl_settings(sensor: Sensor) -> DvlSettings:
 def earth_magnetic_field(lat_deg: typing.SupportsFloat | typing.SupportsIndex, lon_deg: typing.SupportsFloat | typing.SupportsIndex, h_m: typing.SupportsFloat | typing.SupportsIndex, year: typing.SupportsFloat | typing.SupportsIndex) -> dict:
     """
     magnetic_model_field where its data is installed, else default_magnetic_field() (the simulator's field).
+    
+    Parameters
+    ----------
+    lat_deg, lon_deg, h_m : float
+        WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+    year : float
+        Decimal year.
+    
+    Returns
+    -------
+    dict
+        field_ned_T (3,) T, declination_rad, inclination_rad, total_T, source (which of the two).
     """
 def euler_from_quaternion(quaternion_wxyz: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
