@@ -187,8 +187,7 @@ def _sim(args: argparse.Namespace) -> int:
              ("summary.json", lambda p: missions.write_summary(s, p))]
     if args.sensors:
         from .analysis.logs import write_sensor_streams
-        steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"],
-                                                                            res.readings.get("magnetic_field"))))
+        steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"])))
     if not args.no_plots:
         steps.append(("path3d.png, actuators.png, states.png", lambda p: plot_mission(res, out)))
     files = write_outputs(out, steps, progress=not args.json)
