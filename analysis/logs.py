@@ -715,6 +715,7 @@ SENSOR_STREAMS = {
     "gps": ("time_s", "lat_deg", "lon_deg", "alt_m", "horizontal_std_m", "vertical_std_m"),
     "ahrs": ("time_s", "roll", "pitch", "yaw", "std_roll", "std_pitch", "std_yaw"),
     "usbl": ("time_s", "north", "east", "down", "std_m"),
+    "magnetometer": ("time_s", "mx_T", "my_T", "mz_T", "std_T"),
 }
 #: Where a stream's array columns go in the CSV (stream key -> CSV columns).
 _STREAM_ARRAYS = {
@@ -722,6 +723,7 @@ _STREAM_ARRAYS = {
     "dvl": {"velocity": ("vx", "vy", "vz"), "std": ("std_x", "std_y", "std_z")},
     "ahrs": {"rpy": ("roll", "pitch", "yaw"), "std": ("std_roll", "std_pitch", "std_yaw")},
     "usbl": {"position": ("north", "east", "down")},
+    "magnetometer": {"field": ("mx_T", "my_T", "mz_T")},
 }
 
 
@@ -730,12 +732,16 @@ class SensorStreams:
     """Raw sensor streams of one run: ``streams[name][column]`` numpy arrays (names of
     :data:`SENSOR_STREAMS`; array columns as ``SimulatedLoop.recorded_readings`` gives them:
     imu gyro/accel (n, 3), dvl velocity/std (n, 3) and valid (n,) bool, ahrs rpy/std (n, 3), usbl
-    position (n, 3)). datum: (lat_deg, lon_deg, h_m) the geodetic origin of the NED frame and the
-    sea surface's ellipsoid height (None when the log does not say); source: the files read."""
+    position (n, 3), magnetometer field (n, 3) T in its frame). datum: (lat_deg, lon_deg, h_m) the
+    geodetic origin of the NED frame and the sea surface's ellipsoid height (None when the log does
+    not say); source: the files read; magnetic_field: the Earth's field the log says the
+    magnetometer saw (a simulated run's: field_ned_T, declination_rad, inclination_rad, total_T,
+    source), None when it does not say."""
 
     streams: dict
     datum: Optional[tuple] = None
     source: str = ""
+    magnetic_field: Optional[dict] = None
 
     def has(self, name: str) -> bool:
         s = self.streams.get(name)
@@ -751,10 +757,12 @@ class SensorStreams:
 
 
 def write_sensor_streams(readings: Mapping[str, Mapping[str, np.ndarray]], out_dir: PathLike,
-                         datum: Optional[Sequence[float]] = None) -> list:
+                         datum: Optional[Sequence[float]] = None,
+                         magnetic_field: Optional[Mapping] = None) -> list:
     """Writes ``SimulatedLoop.recorded_readings()`` (or the same layout) as ``sensor_<stream>.csv``
-    files (one per stream with samples) and ``sensors.json`` (the datum: lat_deg, lon_deg, h_m)
-    under ``out_dir``; returns the paths written."""
+    files (one per stream with samples) and ``sensors.json`` (the datum: lat_deg, lon_deg, h_m; and
+    the Earth's magnetic field the magnetometer saw, when given: ``readings["magnetic_field"]`` of
+    a simulated run) under ``out_dir``; returns the paths written."""
     import json
 
     out = Path(out_dir)
@@ -777,8 +785,11 @@ def write_sensor_streams(readings: Mapping[str, Mapping[str, np.ndarray]], out_d
         np.savetxt(path, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
         files.append(path)
     meta = out / "sensors.json"
-    meta.write_text(json.dumps({"datum": list(map(float, datum)) if datum is not None else None,
-                                "streams": [p.name for p in files]}, indent=2) + "\n")
+    doc = {"datum": list(map(float, datum)) if datum is not None else None, "streams": [p.name for p in files]}
+    if magnetic_field is not None:
+        doc["magnetic_field"] = {k: (np.asarray(v, dtype=float).tolist() if k == "field_ned_T" else
+                                     v if k == "source" else float(v)) for k, v in magnetic_field.items()}
+    meta.write_text(json.dumps(doc, indent=2) + "\n")
     files.append(meta)
     return files
 
@@ -793,6 +804,7 @@ def read_sensor_streams(paths: Union[PathLike, Sequence[PathLike]]) -> SensorStr
         paths = [paths]
     files: dict = {name: [] for name in SENSOR_STREAMS}
     datum = None
+    field = None
     sources = []
     for p in map(Path, paths):
         if p.is_dir():
@@ -803,9 +815,11 @@ def read_sensor_streams(paths: Union[PathLike, Sequence[PathLike]]) -> SensorStr
             if (p / "sensors.json").is_file():
                 meta = json.loads((p / "sensors.json").read_text())
                 datum = tuple(meta["datum"]) if meta.get("datum") else datum
+                field = meta.get("magnetic_field") or field
         elif p.name == "sensors.json" and p.is_file():
             meta = json.loads(p.read_text())
             datum = tuple(meta["datum"]) if meta.get("datum") else datum
+            field = meta.get("magnetic_field") or field
             continue
         else:
             found = [p]
@@ -844,4 +858,6 @@ def read_sensor_streams(paths: Union[PathLike, Sequence[PathLike]]) -> SensorStr
         streams[name] = s
     if not streams:
         raise LogError(f"logs = {', '.join(map(str, paths))}: no sensor streams found")
-    return SensorStreams(streams, datum, ", ".join(sources))
+    if field is not None:
+        field = dict(field, field_ned_T=np.asarray(field["field_ned_T"], dtype=float))
+    return SensorStreams(streams, datum, ", ".join(sources), field)

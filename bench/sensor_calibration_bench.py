@@ -2,10 +2,14 @@
 (ALPHA, its presets' white noise; the presets' per-run constant errors off so that the injected ones
 are the only ones) with the mounting errors injected into the simulated sensors — DVL yaw 2°, pitch
 1°, roll 0.5°, scale +1 %, GNSS lever arm off by 0.15 m (x), depth offset 0.2 m, DVL time offset
-0.15 s — then ``calibrate_sensors`` on the raw streams, per seed. Prints, per parameter, the worst
-error over the seeds against the goal, and how many seeds have the error within 3σ (and 2σ); then the
-dead-reckoning drift without GPS (DVL + attitude, over the whole run, final horizontal error / distance
-travelled) with the file's mounts, the calibrated ones and the true ones.
+0.15 s, the magnetometer's hard iron 30 % of the Earth's field and soft iron 10 % (the spectral norm
+of W − I) and its mount off by (0.5, −1, 2)° — then ``calibrate_sensors`` (dvl, gnss, depth, mag) on
+the raw streams, per seed. Prints, per parameter, the worst error over the seeds against the goal,
+and how many seeds have the error within 3σ (and 2σ); then the dead-reckoning drift without GPS (DVL
++ attitude, over the whole run, final horizontal error / distance travelled) with the file's mounts,
+the calibrated ones and the true ones; then the magnetometer's heading error against the true
+heading: the calibration's own (the calibrated model applied to the noise-free field, the true
+tilt) and per sample (the noisy samples, the AHRS's roll and pitch), RMS per seed, worst of the seeds.
 
     python bench/sensor_calibration_bench.py --seeds 20 [--json out.json]
 """
@@ -26,7 +30,21 @@ DEG = math.pi / 180.0
 
 #: The injected errors (the calibration check of docs/sensor_calibration.md) and the goals: parameter -> (truth, goal on |error|).
 INJECTED = {"dvl_rpy_rad": (0.5 * DEG, 1.0 * DEG, 2.0 * DEG), "dvl_scale": 0.01, "dvl_time_offset_s": 0.15,
-            "gps_lever_arm_m": (0.15, 0.0, 0.0), "depth_offset_m": 0.2}
+            "gps_lever_arm_m": (0.15, 0.0, 0.0), "depth_offset_m": 0.2,
+            # the magnetometer: hard iron 30 % of the field (direction fixed), soft iron of spectral norm 0.1
+            "mag_hard_iron_fraction": 0.30, "mag_hard_iron_direction": (0.6, -0.5, 0.62),
+            "mag_soft_iron": ((0.0811, 0.0405, -0.027), (0.0405, -0.0676, 0.0338), (-0.027, 0.0338, 0.0541)),
+            "mag_rpy_rad": (0.5 * DEG, -1.0 * DEG, 2.0 * DEG)}
+#: The goal on the magnetometer's heading error after calibration, RMS, worst over the seeds.
+HEADING_GOAL_RAD = 0.5 * DEG
+
+
+def mag_hard_iron_T() -> np.ndarray:
+    from mvp_gnc import _core
+
+    f = _core.earth_magnetic_field(55.7, 12.6, 0.0, _core.SIMULATED_MAGNETIC_EPOCH)["total_T"]
+    d = np.asarray(INJECTED["mag_hard_iron_direction"], dtype=float)
+    return INJECTED["mag_hard_iron_fraction"] * f * d / np.linalg.norm(d)
 
 
 def truths(vehicle) -> dict:
@@ -41,7 +59,18 @@ def truths(vehicle) -> dict:
             "dvl.lever_arm_x": (dvl[0], None), "dvl.lever_arm_y": (dvl[1], None), "dvl.lever_arm_z": (dvl[2], None),
             "gps.lever_arm_x": (gps[0] + arm[0], 0.03), "gps.lever_arm_y": (gps[1] + arm[1], 0.03),
             "gps.lever_arm_z": (gps[2] + arm[2], None), "depth.offset": (INJECTED["depth_offset_m"], 0.02),
-            "depth.scale": (0.0, None)}
+            "depth.scale": (0.0, None), **mag_truths()}
+
+
+def mag_truths() -> dict:
+    h = mag_hard_iron_T()
+    d = np.asarray(INJECTED["mag_soft_iron"], dtype=float)
+    out = {f"magnetometer.hard_iron_{a}": (float(h[i]), None) for i, a in enumerate("xyz")}
+    for name, (i, j) in zip(("xx", "yy", "zz", "xy", "xz", "yz"), ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+        out[f"magnetometer.soft_iron_{name}"] = (float(d[i, j]), None)
+    for i, a in enumerate(("roll", "pitch", "yaw")):
+        out[f"magnetometer.{a}"] = (INJECTED["mag_rpy_rad"][i], None)
+    return out
 
 
 def drift(res, inputs: dict, **mounting) -> float:
@@ -67,13 +96,17 @@ def one_seed(seed: int, vehicle_path: Path) -> dict:
 
     errors = MountErrors(dvl_rpy_rad=INJECTED["dvl_rpy_rad"], dvl_scale=INJECTED["dvl_scale"],
                          dvl_time_offset_s=INJECTED["dvl_time_offset_s"], gps_lever_arm_m=INJECTED["gps_lever_arm_m"],
-                         depth_offset_m=INJECTED["depth_offset_m"])
+                         depth_offset_m=INJECTED["depth_offset_m"], mag_rpy_rad=INJECTED["mag_rpy_rad"],
+                         mag_hard_iron_T=mag_hard_iron_T(), mag_soft_iron=np.asarray(INJECTED["mag_soft_iron"]))
     vehicle = load_vehicle(str(vehicle_path))
     t0 = time.perf_counter()
     res, streams = simulate_calibration_run(vehicle_path, errors, seed=seed)
     t_sim = time.perf_counter() - t0
     t0 = time.perf_counter()
-    cal = calibrate_sensors(streams, vehicle)
+    from mvp_gnc import _core
+
+    # The magnetic model (where installed) at the simulator's epoch, so that both see one field.
+    cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
     t_cal = time.perf_counter() - t0
     truth = truths(vehicle)
     out = {"seed": seed, "sim_s": t_sim, "calibrate_s": t_cal, "log_s": float(res.log.raw["time_s"][-1]),
@@ -91,7 +124,41 @@ def one_seed(seed: int, vehicle_path: Path) -> dict:
                                         lever_arm_m=(est["dvl.lever_arm_x"], est["dvl.lever_arm_y"], est["dvl.lever_arm_z"]))
     out["drift_true_pct"] = drift(res, inputs, rpy_error_rad=INJECTED["dvl_rpy_rad"], scale=INJECTED["dvl_scale"],
                                   time_offset_s=INJECTED["dvl_time_offset_s"], lever_arm_m=tuple(s_dvl.mount.position_m))
+    out.update(heading_errors(res, streams, cal, vehicle))
     return out
+
+
+def heading_errors(res, streams, cal, vehicle) -> dict:
+    """The magnetometer's heading error against the true heading, RMS (rad): the calibration's own
+    (the noise-free field of the true mount, iron and attitude, corrected with the estimates and
+    levelled with the true roll and pitch) before and after, and per sample (the recorded samples
+    levelled with the AHRS's roll and pitch, as the vehicle would) after."""
+    from mvp_gnc.calibration import heading_from_magnetometer
+    from mvp_gnc.calibration.sensors import _sensor, rotation_from_rpy, rpy_from_rotation
+
+    g = cal.magnetometer
+    t = np.asarray(g["time_s"])
+    raw = res.log.raw
+    rpy_true = np.column_stack([np.interp(t, raw["time_s"], np.unwrap(raw["state"][:, 3 + j])) for j in range(3)])
+    r_true = rotation_from_rpy(rpy_true)
+    s_mag = _sensor(vehicle, "magnetometer")
+    r_mount = s_mag.mount.rotation @ rotation_from_rpy(INJECTED["mag_rpy_rad"])[0]
+    w = np.eye(3) + np.asarray(INJECTED["mag_soft_iron"])
+    b_ned = np.asarray(streams.magnetic_field["field_ned_T"])
+    clean = np.einsum("ij,njk,k->ni", w @ r_mount.T, np.transpose(r_true, (0, 2, 1)), b_ned) + mag_hard_iron_T()
+    d = g["reference"]["declination_rad"]
+    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    rms = lambda a: float(np.sqrt(np.mean(wrap(a) ** 2)))  # noqa: E731
+    after = heading_from_magnetometer(clean, rpy_true, g["correction"], g["hard_iron_T"], g["mount_rpy_rad"], d)
+    before = heading_from_magnetometer(clean, rpy_true, np.eye(3), np.zeros(3), s_mag.mount.rpy, d)
+    ahrs_rpy = np.column_stack([np.interp(t, streams.streams["ahrs"]["time_s"],
+                                          np.unwrap(streams.streams["ahrs"]["rpy"][:, j])) for j in range(3)])
+    s_ahrs = _sensor(vehicle, "ahrs")
+    body = rpy_from_rotation(rotation_from_rpy(ahrs_rpy) @ s_ahrs.mount.rotation.T)
+    noisy = heading_from_magnetometer(g["raw_T"], body, g["correction"], g["hard_iron_T"], g["mount_rpy_rad"], d)
+    return {"heading_calibration_before_rad": rms(before - rpy_true[:, 2]),
+            "heading_calibration_after_rad": rms(after - rpy_true[:, 2]),
+            "heading_sample_after_rad": rms(noisy - rpy_true[:, 2])}
 
 
 def report(runs: list, vehicle) -> str:
@@ -99,7 +166,8 @@ def report(runs: list, vehicle) -> str:
     n = len(runs)
     unit = {"rad": (1 / DEG, "deg")}
     lines = [f"sensor calibration, {n} seeds (ALPHA, calibration mission, injected: DVL roll/pitch/yaw 0.5/1/2 deg, "
-             "scale +1 %, GNSS lever arm +0.15 m x, depth offset 0.2 m, DVL time offset 0.15 s)",
+             "scale +1 %, GNSS lever arm +0.15 m x, depth offset 0.2 m, DVL time offset 0.15 s; magnetometer hard "
+             "iron 30 % of the field, soft iron 10 %, mount 0.5/-1/2 deg)",
              f"  log {np.mean([r['log_s'] for r in runs]):.0f} s per run; calibration {np.mean([r['calibrate_s'] for r in runs]):.2f} s "
              f"mean, {max(r['calibrate_s'] for r in runs):.2f} s worst",
              f"  {'parameter':<17} {'worst |error|':>14} {'goal':>9} {'mean sigma':>11} {'<=3 sigma':>10} {'<=2 sigma':>10}  verdict"]
@@ -109,8 +177,12 @@ def report(runs: list, vehicle) -> str:
         if errs.size == 0 or not np.any(sig > 0):  # held at the file's value (not estimated)
             lines.append(f"  {name:<17} {'held at the file value (not estimated by default)':>50}")
             continue
-        if name.startswith("dvl.") and name[4:] in ("roll", "pitch", "yaw"):
+        if name.split(".")[-1] in ("roll", "pitch", "yaw"):
             f, u = 1 / DEG, "deg"
+        elif ".hard_iron_" in name:
+            f, u = 1e6, "uT"
+        elif ".soft_iron_" in name:
+            f, u = 100.0, "%"
         elif name.endswith("scale"):
             f, u = 100.0, "%"
         elif name.endswith("time_offset"):
@@ -132,6 +204,18 @@ def report(runs: list, vehicle) -> str:
                  f"{np.mean(d['drift_true_pct']):.3f} % ({np.max(d['drift_true_pct']):.3f})")
     ratio = (np.mean(d["drift_calibrated_pct"]) - np.mean(d["drift_true_pct"])) / np.mean(d["drift_true_pct"])
     lines.append(f"    calibrated vs true mounts: {100 * ratio:+.0f} % (goal: within 10 %)")
+    if all("heading_calibration_after_rad" in r for r in runs):
+        h = {k: np.degrees([r[k] for r in runs]) for k in ("heading_calibration_before_rad", "heading_calibration_after_rad",
+                                                            "heading_sample_after_rad")}
+        worst = float(np.max(h["heading_calibration_after_rad"]))
+        lines.append("  magnetometer heading error vs the true heading, RMS over each run, mean (worst of the seeds):")
+        lines.append(f"    calibration's own (noise-free field, true tilt): uncalibrated {np.mean(h['heading_calibration_before_rad']):.2f} deg "
+                     f"({np.max(h['heading_calibration_before_rad']):.2f}), calibrated {np.mean(h['heading_calibration_after_rad']):.3f} deg "
+                     f"({worst:.3f}): goal < {np.degrees(HEADING_GOAL_RAD):.1f} deg worst: "
+                     + ("goal met" if worst < np.degrees(HEADING_GOAL_RAD) else "OVER goal"))
+        lines.append(f"    per sample (the noisy samples levelled with the AHRS's roll and pitch), calibrated "
+                     f"{np.mean(h['heading_sample_after_rad']):.2f} deg ({np.max(h['heading_sample_after_rad']):.2f}): "
+                     "the sensors' white noise, which a filter averages")
     return "\n".join(lines)
 
 

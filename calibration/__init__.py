@@ -1,5 +1,6 @@
 """Calibration tools of mvp-gnc: thrust curves fitted from manufacturer bench data, and the sensors'
-mountings (DVL rotation, scale, lever arm, time offset; GNSS lever arm; depth zero) from logs
+mountings (DVL rotation, scale, lever arm, time offset; GNSS lever arm; depth zero; the
+magnetometer's hard and soft iron and mount) from logs
 (``calibrate_sensors``, docs/sensor_calibration.md; CLI ``mvp-gnc calibrate-sensors``).
 
 >>> from mvp_gnc import calibration as cal
@@ -23,15 +24,17 @@ from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataErro
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
                       read_thrust_data, read_thrust_xlsx, table_from_arrays)
 from .maneuver import calibration_mission
-from .sensors import (CalibrationInputError, SensorCalibration, calibrate_sensors, dead_reckon,
-                      mount_updates, plot_report, prepare_inputs, write_vehicle)
+from .sensors import (CalibrationInputError, SensorCalibration, calibrate_magnetometer, calibrate_sensors,
+                      dead_reckon, heading_from_magnetometer, magnetic_reference, mount_updates,
+                      plot_magnetometer, plot_report, prepare_inputs, write_vehicle)
 from .tracks import TrackAlignmentResult, TrackInputError, align_track_file, plot_alignment
 from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_section,
                       update_vehicle_sensor_mounts, update_vehicle_thruster, write_curve_yaml)
 
 __all__ = [
-    "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "TrackAlignmentResult", "TrackInputError",
-    "align_track_file", "plot_alignment", "SensorCalibration", "calibrate_sensors",
+    "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "SensorCalibration", "calibrate_magnetometer",
+    "calibrate_sensors", "heading_from_magnetometer", "magnetic_reference", "plot_magnetometer",
+    "TrackAlignmentResult", "TrackInputError", "align_track_file", "plot_alignment",
     "calibration_mission", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
     "update_vehicle_sensor_mounts", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",

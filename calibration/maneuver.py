@@ -4,6 +4,9 @@ vehicle's helm run. What each part observes (docs/sensor_calibration.md, "The ca
 1. turns in place at the surface (surge 0, the heading stepped round ``spin_turns`` times): the
    antenna swings about the centre of gravity with no DVL velocity, so the GNSS lever arm is seen
    apart from the DVL time offset (which at speed looks like a lever arm along the track);
+   Then turns in place at depth at a nose-up and a nose-down pitch (``mag_pitch_rad``): the
+   magnetometer's field sweeps a cone about the vertical in a level turn, so its vertical hard
+   and soft iron terms need turns at several pitch angles;
 2. a box clockwise and a figure-eight (turns both ways, at the second speed) at the surface:
    yaw and scale (the DVL's displacement against the fixes), the lever arm at speed;
 3. an open yo-yo at depth (east from the start, legs between ``depth_m`` and ``yoyo_top_m``, the
@@ -61,7 +64,8 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
                         second_speed_m_s: float = 0.5, surface_z_m: float = 0.1, wait_s: float = 20.0,
                         spin_turns: int = 4, spin_step_s: float = 15.0, yoyo_legs: int = 24,
                         yoyo_leg_m: float = 25.0, yoyo_top_m: Optional[float] = None,
-                        fast_speed_m_s: float = 1.0, datum: tuple = (55.7, 12.6, 0.0)) -> dict:
+                        fast_speed_m_s: float = 1.0, datum: tuple = (55.7, 12.6, 0.0),
+                        mag_turns: int = 1, mag_pitch_rad: float = 0.3, mag_depth_m: float = 3.0) -> dict:
     """The calibration mission as a dict (and written to ``out_path`` as YAML when given).
 
     Parameters
@@ -93,6 +97,11 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
         Surge speed of the yo-yo's fast legs, m/s.
     datum : (lat_deg, lon_deg, h_m)
         The mission's datum (the simulator's GPS datum is its own: 55.7, 12.6, 0).
+    mag_turns : int
+        Full turns in place at depth at each of +``mag_pitch_rad`` and −``mag_pitch_rad`` (the
+        magnetometer's vertical terms; 0: none).
+    mag_pitch_rad, mag_depth_m : float
+        The pitch held in those turns, rad (0 < it < 0.6), and their depth, m.
 
     Returns
     -------
@@ -105,7 +114,11 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
                     ("yoyo_leg_m", yoyo_leg_m), ("yoyo_top_m", top), ("fast_speed_m_s", fast_speed_m_s)):
         if not (v > 0 and math.isfinite(v)):
             raise ValueError(f"{name} = {v}: must be > 0 and finite")
-    for name, n, least in (("spin_turns", spin_turns, 0), ("yoyo_legs", yoyo_legs, 1)):
+    if not (0 < mag_pitch_rad < 0.6 and math.isfinite(mag_pitch_rad)):
+        raise ValueError(f"mag_pitch_rad = {mag_pitch_rad}: must be in (0, 0.6) rad")
+    if not (mag_depth_m > 0 and math.isfinite(mag_depth_m)):
+        raise ValueError(f"mag_depth_m = {mag_depth_m}: must be > 0 and finite")
+    for name, n, least in (("spin_turns", spin_turns, 0), ("yoyo_legs", yoyo_legs, 1), ("mag_turns", mag_turns, 0)):
         if int(n) != n or n < least:
             raise ValueError(f"{name} = {n}: must be a whole number >= {least}")
     if not top < depth_m:
@@ -131,11 +144,11 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
                                  "surge_speed_m_s": float(second_speed_m_s), **follow}}
     order: list = []  # (state name, state body) in flight order
 
-    def spin(prefix: str) -> None:
-        for k in range(4 * int(spin_turns)):
+    def spin(prefix: str, turns: int = int(spin_turns), pitch: float = 0.0, z: float = z0) -> None:
+        for k in range(4 * turns):
             yaw = math.remainder(SPIN_STEP_RAD * (k + 1), 2 * math.pi)
             order.append((f"{prefix}_{k}", {"mode": "flight",
-                                            "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": round(yaw, 6)},
+                                            "hold": {"pitch": float(pitch), "u": 0.0, "z": float(z), "yaw": round(yaw, 6)},
                                             "behaviors": {"spin_step": {"priority": 1}}}))
 
     def follow_state(name: str, behavior: str) -> None:
@@ -144,6 +157,9 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     order.append(("start", {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": 0.0},
                             "behaviors": {"wait_for_fixes": {"priority": 1}}}))
     spin("spin")
+    if int(mag_turns) > 0:  # pitched turns at depth for the magnetometer's vertical terms
+        spin("mag_up", int(mag_turns), float(mag_pitch_rad), float(mag_depth_m))
+        spin("mag_down", int(mag_turns), -float(mag_pitch_rad), float(mag_depth_m))
     follow_state("surface_box", "box")
     follow_state("figure_eight", "eight")
     # The yo-yo is open (east from the start, surfacing at its far end): the fixes before the dive
@@ -176,7 +192,7 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
 
     yoyo_s = sum(math.hypot(yoyo_leg_m, depth_m - top) / (fast_speed_m_s if k % 2 == 0 else second_speed_m_s)
                  for k in range(n_legs))
-    expected_s = (wait_s + 2 * 4 * spin_turns * spin_step_s
+    expected_s = (wait_s + 2 * 4 * spin_turns * spin_step_s + 2 * 4 * mag_turns * spin_step_s
                   + 1.3 * (4 * leg_m / speed_m_s + 4 * math.pi * radius_m / second_speed_m_s + yoyo_s
                            + far / speed_m_s + 4 * leg_m / second_speed_m_s + 2 * depth_m / 0.3))
     doc = {
@@ -243,4 +259,5 @@ def simulate_calibration_run(vehicle_path: PathLike, mount_errors: object = None
                                mount_errors=mount_errors if mount_errors is not None else MountErrors())
     readings = dict(res.readings)
     datum = readings.pop("datum")
-    return res, SensorStreams(readings, tuple(datum), f"simulated calibration run (seed {seed})")
+    field = readings.pop("magnetic_field", None)
+    return res, SensorStreams(readings, tuple(datum), f"simulated calibration run (seed {seed})", field)

@@ -19,7 +19,8 @@ def _calibrate(args: argparse.Namespace) -> int:
     try:
         streams = read_sensor_streams(args.logs)
         res = calibrate_sensors(streams, args.vehicle, only, surface_height_m=args.surface_height,
-                                loss=args.loss, min_fixes=args.min_fixes)
+                                loss=args.loss, min_fixes=args.min_fixes, declination_rad=args.declination,
+                                year=args.year)
     except (LogError, CalibrationInputError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -52,7 +53,8 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 #: calibration-mission's options: argparse name -> calibration_mission keyword (defaults live there).
 _MISSION_OPTIONS = {"leg": "leg_m", "radius": "radius_m", "depth": "depth_m", "speed": "speed_m_s",
-                    "second_speed": "second_speed_m_s", "spin_turns": "spin_turns", "yoyo_legs": "yoyo_legs"}
+                    "second_speed": "second_speed_m_s", "spin_turns": "spin_turns", "yoyo_legs": "yoyo_legs",
+                    "mag_turns": "mag_turns", "mag_pitch": "mag_pitch_rad"}
 
 
 def _mission_defaults() -> dict:
@@ -70,7 +72,8 @@ def _mission(args: argparse.Namespace) -> int:
     given = {k: getattr(args, a) for a, k in _MISSION_OPTIONS.items() if getattr(args, a) is not None}
     doc = calibration_mission(args.vehicle, args.out, **given)
     o = {k: given.get(k, v) for k, v in _mission_defaults().items()}
-    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path ({o['spin_turns']} turns in place, box "
+    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path ({o['spin_turns']} turns in place, "
+          f"{o['mag_turns']} at each of +/-{o['mag_pitch_rad']:g} rad pitch at depth, box "
           f"{o['leg_m']:g} m, figure-eight radius {o['radius_m']:g} m, {o['yoyo_legs']} yo-yo legs down to "
           f"{o['depth_m']:g} m, the return, a box, {o['spin_turns']} turns in place), up to "
           f"{doc['simulation']['duration_s']:.0f} s; run it with mvp-gnc sim {args.out} --out RUN --sensors, then "
@@ -80,17 +83,23 @@ def _mission(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Adds ``calibrate-sensors`` and ``calibration-mission``."""
+    from .sensors import DEFAULT_GROUPS
+
     p = subparsers.add_parser(
-        "calibrate-sensors", help="DVL mounting, scale and time offset, GNSS lever arm, depth zero from logs",
+        "calibrate-sensors",
+        help="DVL mounting, scale and time offset, GNSS lever arm, depth zero, magnetometer iron and mount from logs",
         description="Batch calibration (Ceres) of the DVL's mounting rotation (SO(3)), scale factor, lever arm and "
         "time offset, the GNSS antenna's (USBL transponder's) lever arm and the pressure sensor's zero offset and "
-        "scale, from raw sensor streams (mvp-gnc sim --sensors; docs/log_format.md) against the GNSS/USBL fixes "
+        "scale, and (--only mag) the magnetometer's hard and soft iron (a positive-definite ellipsoid fit), its "
+        "mount rotation and heading correction, from raw sensor streams (mvp-gnc sim --sensors; docs/log_format.md) against the GNSS/USBL fixes "
         "and the AHRS attitude. Prints a summary first, estimates with 1-sigma, residuals before/after and an "
         "observability report; writes the observed mounts into the vehicle file in place (or --out) with a comment "
         "saying where they came from. docs/sensor_calibration.md.")
     p.add_argument("logs", nargs="+", help="run directories with sensor_<stream>.csv (or those files)")
     p.add_argument("--vehicle", required=True, help="the vehicle YAML the logs were recorded with")
-    p.add_argument("--only", default="dvl,gnss,depth", help="parameter groups: dvl, gnss, depth (default all)")
+    p.add_argument("--only", default=",".join(DEFAULT_GROUPS),
+                   help="parameter groups: dvl, gnss, depth (the default), mag (the magnetometer: add it, e.g. "
+                   "dvl,gnss,depth,mag, or alone), dvl-lever-arm, vertical")
     p.add_argument("--out", help="write the updated vehicle YAML here (default: in place)")
     p.add_argument("--report", metavar="DIR", help="write summary.json, summary.txt, tracks.png, residuals.png here")
     p.add_argument("--dry-run", action="store_true", help="do not write the vehicle file")
@@ -99,6 +108,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="sea surface height above the WGS84 ellipsoid, m (for the depth zero when the log has no datum)")
     p.add_argument("--loss", default="huber", choices=["none", "huber", "cauchy", "soft_l1"], help="robust loss (huber)")
     p.add_argument("--min-fixes", type=int, default=20, help="fewest fixes while the DVL has bottom lock (20)")
+    p.add_argument("--declination", type=float, default=None,
+                   help="magnetic declination, rad, east of true north + (mag: overrides GeographicLib's model; "
+                   "needed when its data is not installed and the log does not state its field)")
+    p.add_argument("--year", type=float, default=None, help="decimal year for the magnetic model (default: now)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_calibrate)
 
@@ -116,6 +129,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                   ("--second-speed", "second_speed_m_s", "m/s",
                                    "surge speed of the figure-eight, the last box and the yo-yo's slow legs"),
                                   ("--spin-turns", "spin_turns", "", "turns in place at the start and again at the end"),
-                                  ("--yoyo-legs", "yoyo_legs", "", "legs of the yo-yo at depth")):
+                                  ("--yoyo-legs", "yoyo_legs", "", "legs of the yo-yo at depth"),
+                                  ("--mag-turns", "mag_turns", "",
+                                   "turns in place at depth at each of +/- the magnetometer pitch"),
+                                  ("--mag-pitch", "mag_pitch_rad", "rad",
+                                   "pitch of the magnetometer's turns (its vertical iron terms)")):
         q.add_argument(flag, type=type(d[key]), default=None, help=f"{what}{', ' + unit if unit else ''} ({d[key]:g})")
     q.set_defaults(func=_mission)

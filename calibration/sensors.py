@@ -1,7 +1,8 @@
 """Sensor-offset calibration from raw sensor streams: the DVL's mounting rotation, scale factor,
-lever arm and time offset, the GNSS antenna's (or USBL transponder's) lever arm, and the pressure
-sensor's zero offset and scale, by batch least squares in C++ (Ceres; the model and its residuals
-are in ``mvp/calibration/sensor_calibration.hpp``), after Kinsey & Whitcomb (IEEE JOE 2007).
+lever arm and time offset, the GNSS antenna's (or USBL transponder's) lever arm, the pressure
+sensor's zero offset and scale, and the magnetometer's hard and soft iron, mount rotation and
+heading correction, by batch least squares in C++ (Ceres; the models and their residuals are in
+``mvp/calibration/sensor_calibration.hpp``), after Kinsey & Whitcomb (IEEE JOE 2007) for the DVL.
 
 >>> from mvp_gnc.analysis import logs
 >>> from mvp_gnc import calibration as cal, load_vehicle
@@ -13,7 +14,9 @@ Frames and units: NED world, FRD body; angles rad (reports in degrees); the DVL'
 R_e is about the DVL's own axes (its true mount is the file's followed by R_e); the time offset is
 the DVL's stamp minus the true time of its velocity, s; the DVL scale error s makes it read
 (1 + s) times the true velocity; the depth zero offset b and scale k make the sensor read
-(1 + k) · depth + b (depth from pressure with the vehicle's water density and 101325 Pa).
+(1 + k) · depth + b (depth from pressure with the vehicle's water density and 101325 Pa); the
+magnetometer reads m = W R_mᵀ Rᵀ B + h (T, its frame): W the soft iron (positive definite), h the
+hard iron; its heading is tilt-compensated with the attitude's roll and pitch, declination added.
 
 Every estimated parameter has a weak prior about the vehicle file's value, so a parameter the log
 cannot observe comes out with σ close to its prior σ: the observability report says so (and which
@@ -46,6 +49,8 @@ GROUPS = {
     # the vertical components hardly at all (sensor_calibration.hpp).
     "dvl-lever-arm": ("dvl_lever_arm",),
     "vertical": ("vertical_lever_arms",),
+    # The magnetometer's own fit (calibrate_magnetometer): no flag of the DVL fit.
+    "mag": (),
 }
 DEFAULT_GROUPS = ("dvl", "gnss", "depth")
 #: A parameter is "not observed" when its σ is above this fraction of its prior σ, "weak" above
@@ -70,7 +75,23 @@ ADVICE = {
     "lever_arm_z": "pitch and roll at the surface, and GNSS heights (weak: measure it on the drawing)",
     "depth.offset": "time at the surface with GNSS heights (limited by the GNSS vertical noise)",
     "depth.scale": "dives over a larger depth range",
+    "magnetometer.hard_iron_x": "turns in place (a full turn sweeps the field through the sensor's x and y)",
+    "magnetometer.hard_iron_y": "turns in place (a full turn sweeps the field through the sensor's x and y)",
+    "magnetometer.hard_iron_z": "turns at several pitch angles (a level turn does not sweep the vertical axis)",
+    "magnetometer.soft_iron_xx": "turns in place",
+    "magnetometer.soft_iron_yy": "turns in place",
+    "magnetometer.soft_iron_xy": "turns in place",
+    "magnetometer.soft_iron_zz": "turns at several pitch angles (a level turn cannot observe the vertical terms)",
+    "magnetometer.soft_iron_xz": "turns at several pitch angles (a level turn cannot observe the vertical terms)",
+    "magnetometer.soft_iron_yz": "turns at several pitch angles (a level turn cannot observe the vertical terms)",
+    "magnetometer.roll": "turns in place with an attitude reference",
+    "magnetometer.pitch": "turns in place with an attitude reference",
+    "magnetometer.yaw": "turns in place with a heading reference (its yaw is relative to the attitude source's)",
+    "magnetometer.inclination": "turns at several pitch angles",
 }
+#: The Earth's field where neither GeographicLib's model nor the log says: the magnetometer's fit
+#: then needs the declination given (the intensity only scales W, the inclination is estimated).
+MAG_GROUP = "mag"
 
 
 class CalibrationInputError(ValueError):
@@ -96,6 +117,12 @@ def _sensor(vehicle: Any, kind: str) -> Any:
 
 
 # ---- inputs -------------------------------------------------------------------------------------
+
+def _body_attitude(ahrs: dict, s_ahrs: Any) -> tuple:
+    """(time_s, rpy (n, 3), R (n, 3, 3)) of the body from the AHRS stream, its mount applied
+    (R_body = R_ahrs · R_mountᵀ)."""
+    r_body = rotation_from_rpy(ahrs["rpy"]) @ s_ahrs.mount.rotation.T
+    return np.asarray(ahrs["time_s"], dtype=float), rpy_from_rotation(r_body), r_body
 
 def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GROUPS,
                    surface_height_m: Optional[float] = None) -> dict:
@@ -123,11 +150,7 @@ def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GRO
         missing = "ahrs" if s_ahrs is None else "dvl"
         raise CalibrationInputError(f"vehicle {vehicle.name}: sensors.{missing} = (missing): expected a "
                                     f"{missing} sensor entry with its mount")
-    # Attitude of the body.
-    r_mount = s_ahrs.mount.rotation
-    r_body = rotation_from_rpy(ahrs["rpy"]) @ r_mount.T
-    rpy = rpy_from_rotation(r_body)
-    t_att = np.asarray(ahrs["time_s"], dtype=float)
+    t_att, rpy, r_body = _body_attitude(ahrs, s_ahrs)
     imu = streams.streams.get("imu")
     s_imu = _sensor(vehicle, "imu")
     if imu is not None and len(imu["time_s"]) > 1 and s_imu is not None:
@@ -205,6 +228,126 @@ def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GRO
     return inputs
 
 
+def magnetic_reference(streams: Any, declination_rad: Optional[float] = None, year: Optional[float] = None) -> dict:
+    """The Earth's field the magnetometer is calibrated against: GeographicLib's MagneticModel at
+    the log's datum where its data is installed, else the field the log states (a simulated run's
+    ``sensors.json``, or its streams' ``magnetic_field``), with ``declination_rad`` given overriding
+    the declination. Returns a dict
+    (declination_rad, inclination_rad or None, total_T or None, source). Raises
+    :class:`CalibrationInputError` when nothing gives the declination."""
+    import datetime
+
+    if year is None:
+        now = datetime.datetime.now(datetime.timezone.utc)
+        year = now.year + (now.timetuple().tm_yday - 1) / 365.25
+    ref = None
+    if streams.datum is not None:
+        model = _core.magnetic_model_field(float(streams.datum[0]), float(streams.datum[1]), float(streams.datum[2]),
+                                           float(year))
+        if model is not None:
+            ref = {k: model[k] for k in ("declination_rad", "inclination_rad", "total_T", "source")}
+    if ref is None and streams.magnetic_field is not None:
+        f = streams.magnetic_field
+        ref = {"declination_rad": float(f["declination_rad"]), "inclination_rad": float(f["inclination_rad"]),
+               "total_T": float(f["total_T"]), "source": f"the log's field ({f.get('source', '?')})"}
+    if declination_rad is not None:
+        if not math.isfinite(declination_rad):
+            raise CalibrationInputError(f"declination = {declination_rad}: expected a finite angle, rad")
+        base = ref or {"inclination_rad": None, "total_T": None}
+        ref = dict(base, declination_rad=float(declination_rad),
+                   source=f"given (declination {declination_rad:+.4f} rad)"
+                   + (f"; inclination and intensity from {ref['source']}" if ref else ""))
+    if ref is None:
+        raise CalibrationInputError(
+            f"{streams.source}: declination = (not given): GeographicLib's magnetic model data is not installed "
+            "(or the log has no datum) and the log does not state its field; give it (--declination RAD, east "
+            "of true north positive)")
+    return ref
+
+
+def calibrate_magnetometer(streams: Any, vehicle: Any, declination_rad: Optional[float] = None,
+                           year: Optional[float] = None, loss: str = "huber", loss_scale: float = 3.0) -> dict:
+    """The magnetometer's hard and soft iron (an ellipsoid fit, positive definite), its mount
+    rotation to the body through the attitude source and the heading correction
+    (``mvp/calibration/sensor_calibration.hpp``), from the magnetometer and AHRS streams.
+
+    Parameters
+    ----------
+    streams : mvp_gnc.analysis.logs.SensorStreams
+        With magnetometer (field (n, 3) T, its frame) and ahrs streams.
+    vehicle : mvp_gnc.Vehicle
+        Its magnetometer entry (mount, noise) and AHRS entry (mount, noise).
+    declination_rad : float, optional
+        Given declination, rad (east of true north positive): overrides the model's.
+    year : float, optional
+        Decimal year for GeographicLib's model (default: now).
+    loss, loss_scale : str, float
+        Robust loss and its scale in σ.
+
+    Returns
+    -------
+    dict
+        The C++ result (parameters, hard_iron_T, soft_iron, correction, mount_rpy_rad, headings
+        before / after / of the attitude, ...) with ``reference`` (the field used and its source)
+        and the heading RMS against the attitude source before and after (rad).
+    """
+    from ..analysis.logs import LogError
+
+    try:
+        mag = streams.require("magnetometer", "the magnetometer's calibration (hard and soft iron, its mount)")
+        ahrs = streams.require("ahrs", "the magnetometer's rotation to the body and its tilt-compensated heading")
+    except LogError as err:
+        raise CalibrationInputError(str(err)) from None
+    s_mag, s_ahrs = _sensor(vehicle, "magnetometer"), _sensor(vehicle, "ahrs")
+    if s_mag is None or s_ahrs is None:
+        missing = "magnetometer" if s_mag is None else "ahrs"
+        raise CalibrationInputError(f"vehicle {vehicle.name}: sensors.{missing} = (missing): expected a {missing} "
+                                    "sensor entry with its mount")
+    ref = magnetic_reference(streams, declination_rad, year)
+    field = np.asarray(mag["field"], dtype=float)
+    total = ref["total_T"] if ref["total_T"] is not None else float(np.median(np.linalg.norm(field, axis=1)))
+    incl_known = ref["inclination_rad"] is not None
+    t_att, rpy, _ = _body_attitude(ahrs, s_ahrs)
+    spec = _core.ahrs_settings(s_ahrs)
+    losses = {"none": _core.calibration.RobustLoss.none, "huber": _core.calibration.RobustLoss.huber,
+              "cauchy": _core.calibration.RobustLoss.cauchy, "soft_l1": _core.calibration.RobustLoss.soft_l1}
+    try:
+        out = _core.calibration.calibrate_magnetometer(
+            t_att, rpy, max(float(spec.attitude_noise_rad), 1e-4), max(float(spec.heading_noise_rad), 1e-4),
+            np.asarray(mag["time_s"], dtype=float), field,
+            max(float(_core.magnetometer_settings(s_mag).noise_T), 1e-9), np.asarray(s_mag.mount.rpy),
+            float(total), float(ref["declination_rad"]),
+            float(ref["inclination_rad"]) if incl_known else 1.0, prior_inclination_rad=0.1 if incl_known else 1.0,
+            loss=losses[loss], loss_scale=float(loss_scale))
+    except ValueError as err:
+        raise CalibrationInputError(f"{streams.source}: {err}") from None
+    out["reference"] = dict(ref, total_T=float(total),
+                            total_source=ref["source"] if ref["total_T"] is not None else "the median |m| of the log")
+
+    def rms(a):
+        return float(np.sqrt(np.mean(np.asarray(a) ** 2)))
+
+    wrap = lambda a: (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    out["heading_rms_before_rad"] = rms(wrap(out["heading_before_rad"] - out["heading_reference_rad"]))
+    out["heading_rms_after_rad"] = rms(wrap(out["heading_after_rad"] - out["heading_reference_rad"]))
+    return out
+
+
+def heading_from_magnetometer(field_T: np.ndarray, rpy_rad: np.ndarray, correction: np.ndarray,
+                              hard_iron_T: np.ndarray, mount_rpy_rad: Sequence[float],
+                              declination_rad: float) -> np.ndarray:
+    """Tilt-compensated true heading (rad) of magnetometer samples: c = M (m − h) in the sensor's
+    frame, b = R_mount c in the body frame, levelled with the attitude's roll and pitch, declination
+    added (as ``calibrate_magnetometer`` computes it). field_T: (n, 3) T; rpy_rad: (n, 3) the body's
+    roll, pitch (yaw unused); correction: (3, 3) M = W⁻¹; hard_iron_T: (3,) T."""
+    field = np.asarray(field_T, dtype=float).reshape(-1, 3)
+    rpy = np.asarray(rpy_rad, dtype=float).reshape(-1, 3)
+    c = (field - np.asarray(hard_iron_T, dtype=float)) @ np.asarray(correction, dtype=float).T
+    b = c @ rotation_from_rpy(np.asarray(mount_rpy_rad, dtype=float))[0].T
+    level = np.einsum("nij,nj->ni", rotation_from_rpy(np.column_stack([rpy[:, 0], rpy[:, 1], np.zeros(len(rpy))])), b)
+    return (np.arctan2(-level[:, 1], level[:, 0]) + declination_rad + np.pi) % (2 * np.pi) - np.pi
+
+
 # ---- the result ---------------------------------------------------------------------------------
 
 @dataclasses.dataclass
@@ -213,16 +356,19 @@ class SensorCalibration:
 
     parameters: one dict per scalar parameter (name, unit, nominal: the file's value, estimate,
     std: posterior 1σ, prior_std, estimated, status: fixed | observed | weak | not observed);
-    correlation: (p, p); raw: the C++ result dict (residuals before/after, tracks); findings: the
-    observability report's lines; vehicle: the vehicle it was run for."""
+    correlation: (p, p); raw: the DVL fit's C++ result dict (residuals before/after, tracks; None
+    when only the magnetometer was calibrated); findings: the observability report's lines;
+    vehicle: the vehicle it was run for; magnetometer: :func:`calibrate_magnetometer`'s dict (None
+    when not asked for)."""
 
     parameters: list
     correlation: np.ndarray
-    raw: dict
+    raw: Optional[dict]
     findings: list
     vehicle_name: str
     only: tuple
     sources: str = ""
+    magnetometer: Optional[dict] = None
 
     def parameter(self, name: str) -> dict:
         for p in self.parameters:
@@ -231,12 +377,22 @@ class SensorCalibration:
         raise KeyError(name)
 
     def residual_rms(self) -> dict:
-        """Horizontal fix residual RMS (m) and depth-window residual RMS (m) before and after."""
+        """Horizontal fix residual RMS (m) and depth-window residual RMS (m) before and after; the
+        magnetometer's radius RMS (T) and heading RMS against the attitude source (rad)."""
+        out = {}
+        if self.magnetometer is not None:
+            g = self.magnetometer
+            out.update({"mag_radius_rms_before_T": float(g["radius_rms_before_T"]),
+                        "mag_radius_rms_after_T": float(g["radius_rms_after_T"]),
+                        "mag_heading_rms_before_rad": g["heading_rms_before_rad"],
+                        "mag_heading_rms_after_rad": g["heading_rms_after_rad"]})
+        if self.raw is None:
+            return out
         r = self.raw
         ref = r["fix_reference_ne"]
         # (a fix outside the DVL data once shifted by the estimated time offset is NaN after)
-        out = {"fix_rms_before_m": float(np.sqrt(np.nanmean(np.sum((r["fix_before_ne"] - ref) ** 2, axis=1)))),
-               "fix_rms_after_m": float(np.sqrt(np.nanmean(np.sum((r["fix_after_ne"] - ref) ** 2, axis=1))))}
+        out.update({"fix_rms_before_m": float(np.sqrt(np.nanmean(np.sum((r["fix_before_ne"] - ref) ** 2, axis=1)))),
+                    "fix_rms_after_m": float(np.sqrt(np.nanmean(np.sum((r["fix_after_ne"] - ref) ** 2, axis=1))))})
         # The track's error without the fixes' white noise: residuals averaged over 30 s bins.
         t = r["fix_time_s"]
         bins = np.floor((t - t[0]) / 30.0).astype(int)
@@ -255,22 +411,40 @@ class SensorCalibration:
     def summary_text(self) -> str:
         """A short human summary first (what changed, how well determined), then the table."""
         rms = self.residual_rms()
-        lines = [f"sensor calibration of {self.vehicle_name} ({', '.join(self.only)}): "
-                 f"{len(self.raw['fix_time_s'])} fixes in {self.raw['segments']} DVL segment(s); dead-reckoned track "
-                 f"vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> {rms['track_rms_after_m']:.2f} m "
-                 f"(each fix: {rms['fix_rms_before_m']:.2f} -> {rms['fix_rms_after_m']:.2f} m)"
+        lines = [f"sensor calibration of {self.vehicle_name} ({', '.join(self.only)})"
+                 + (f": {len(self.raw['fix_time_s'])} fixes in {self.raw['segments']} DVL segment(s); dead-reckoned "
+                    f"track vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> "
+                    f"{rms['track_rms_after_m']:.2f} m (each fix: {rms['fix_rms_before_m']:.2f} -> "
+                    f"{rms['fix_rms_after_m']:.2f} m)" if self.raw is not None else "")
                  + (f"; depth-window RMS {100 * rms['depth_window_rms_before_m']:.1f} -> "
                     f"{100 * rms['depth_window_rms_after_m']:.1f} cm" if "depth_window_rms_before_m" in rms else "")]
+        if self.magnetometer is not None:
+            g = self.magnetometer
+            lines.append(f"  magnetometer: {len(g['time_s'])} samples; |field| - F RMS "
+                         f"{1e6 * rms['mag_radius_rms_before_T']:.2f} -> {1e6 * rms['mag_radius_rms_after_T']:.2f} uT; "
+                         f"tilt-compensated heading vs the attitude source RMS "
+                         f"{math.degrees(rms['mag_heading_rms_before_rad']):.2f} -> "
+                         f"{math.degrees(rms['mag_heading_rms_after_rad']):.2f} deg")
+            ref = g["reference"]
+            lines.append(f"  declination {math.degrees(ref['declination_rad']):+.2f} deg from {ref['source']}; "
+                         f"intensity {1e6 * ref['total_T']:.1f} uT from {ref['total_source']}")
         observed = [p for p in self.parameters if p["status"] == "observed"]
         poor = [p for p in self.parameters if p["status"] in ("weak", "not observed")]
         lines.append("  determined: " + (", ".join(f"{p['name']} {_value(p)}" for p in observed) or "nothing"))
         if poor:
             lines.append("  poorly determined (reported with their sigma, not written): "
                          + ", ".join(f"{p['name']} ({p['status']})" for p in poor))
-        if not self.raw["converged"]:
-            lines.append("  WARNING: the solver did not converge: " + self.raw["message"])
-        lines.append(f"  variance factor (reduced chi^2) {self.raw['variance_factor']:.2f}"
-                     + (" (sigmas scaled up by it)" if self.raw["variance_factor"] > 1 else ""))
+        if self.raw is not None:
+            if not self.raw["converged"]:
+                lines.append("  WARNING: the solver did not converge: " + self.raw["message"])
+            lines.append(f"  variance factor (reduced chi^2) {self.raw['variance_factor']:.2f}"
+                         + (" (sigmas scaled up by it)" if self.raw["variance_factor"] > 1 else ""))
+        if self.magnetometer is not None:
+            g = self.magnetometer
+            if not g["converged"]:
+                lines.append("  WARNING: the magnetometer's solver did not converge: " + g["message"])
+            lines.append(f"  magnetometer variance factors (reduced chi^2): ellipsoid {g['variance_factor_ellipsoid']:.2f}, "
+                         f"rotation {g['variance_factor_rotation']:.2f} (sigmas scaled up by those above 1)")
         lines.append("")
         lines.append(f"  {'parameter':<20} {'file':>10} {'estimate':>12} {'1 sigma':>10} {'prior':>8}  status")
         for p in self.parameters:
@@ -286,13 +460,23 @@ class SensorCalibration:
         return "\n".join(lines)
 
     def to_json(self) -> dict:
-        return {"vehicle": self.vehicle_name, "only": list(self.only), "sources": self.sources,
-                "parameters": self.parameters, "residuals": self.residual_rms(),
-                "variance_factor": self.raw["variance_factor"], "segments": self.raw["segments"],
-                "fixes": int(len(self.raw["fix_time_s"])), "converged": bool(self.raw["converged"]),
-                "findings": self.findings,
-                "correlation": {"names": [p["name"] for p in self.parameters],
-                                "matrix": np.round(self.correlation, 4).tolist()}}
+        out = {"vehicle": self.vehicle_name, "only": list(self.only), "sources": self.sources,
+               "parameters": self.parameters, "residuals": self.residual_rms(), "findings": self.findings,
+               "correlation": {"names": [p["name"] for p in self.parameters],
+                               "matrix": np.round(self.correlation, 4).tolist()}}
+        if self.raw is not None:
+            out.update({"variance_factor": self.raw["variance_factor"], "segments": self.raw["segments"],
+                        "fixes": int(len(self.raw["fix_time_s"])), "converged": bool(self.raw["converged"])})
+        if self.magnetometer is not None:
+            g = self.magnetometer
+            out["magnetometer"] = {
+                "samples": int(len(g["time_s"])), "hard_iron_T": np.asarray(g["hard_iron_T"]).tolist(),
+                "soft_iron": np.asarray(g["soft_iron"]).tolist(), "correction": np.asarray(g["correction"]).tolist(),
+                "mount_rpy_rad": np.asarray(g["mount_rpy_rad"]).tolist(), "inclination_rad": float(g["inclination_rad"]),
+                "reference": g["reference"], "converged": bool(g["converged"]),
+                "variance_factor_ellipsoid": float(g["variance_factor_ellipsoid"]),
+                "variance_factor_rotation": float(g["variance_factor_rotation"])}
+        return out
 
 
 def _display(p: dict) -> tuple:
@@ -303,7 +487,13 @@ def _display(p: dict) -> tuple:
         return 100.0, "%"
     if p["unit"] == "s":
         return 1000.0, "ms"
+    if p["unit"] == "T":
+        return 1e6, "uT"
     return 100.0, "cm"
+
+
+def _list_text(values: Any, digits: int = 9) -> str:
+    return "[" + ", ".join(f"{float(v):.{digits}g}" for v in np.asarray(values, dtype=float).ravel()) + "]"
 
 
 def _value(p: dict) -> str:
@@ -348,7 +538,8 @@ def _advice(name: str) -> str:
 
 def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GROUPS, *,
                       surface_height_m: Optional[float] = None, loss: str = "huber", loss_scale: float = 3.0,
-                      max_time_offset_s: float = 1.0, min_fixes: int = 20) -> SensorCalibration:
+                      max_time_offset_s: float = 1.0, min_fixes: int = 20,
+                      declination_rad: Optional[float] = None, year: Optional[float] = None) -> SensorCalibration:
     """Calibrates the sensors' mountings from raw streams.
 
     Parameters
@@ -365,7 +556,8 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
         default, ``dvl-lever-arm`` (the DVL's horizontal lever arm: the fixes see only its
         difference from the antenna's, so it rests on its prior) and ``vertical`` (the vertical
         components of the lever arms estimated too: on a level vehicle they trade off against the
-        depth zero).
+        depth zero); ``mag``: the magnetometer's hard and soft iron, mount rotation and heading
+        correction (:func:`calibrate_magnetometer`; needs only its stream and the AHRS's).
     surface_height_m : float, optional
         The sea surface's height in the GNSS height datum (above the WGS84 ellipsoid), m; the
         depth zero offset needs it when the log's ``sensors.json`` has no datum.
@@ -375,6 +567,12 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
         Bound on the DVL time offset, s.
     min_fixes : int
         Fewer fixes while the DVL has bottom lock is an error.
+    declination_rad : float, optional
+        The magnetic declination, rad (east of true north +), for ``mag``: GeographicLib's model
+        at the log's datum where its data is installed, else this, else the log's own statement
+        (:func:`magnetic_reference`; the report says which).
+    year : float, optional
+        Decimal year for the magnetic model (default: now).
 
     Returns
     -------
@@ -388,22 +586,41 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
     """
     if isinstance(vehicle, (str, Path)):
         vehicle = load_vehicle(str(vehicle))
-    inputs = prepare_inputs(streams, vehicle, only, surface_height_m)
-    inputs.pop("datum")
+    only = tuple(only)
+    unknown = [g for g in only if g not in GROUPS]
+    if unknown or not only:
+        raise CalibrationInputError(f"only = {','.join(only) or '(empty)'}: expected a comma list of "
+                                    f"{', '.join(GROUPS)}")
     losses = {"none": _core.calibration.RobustLoss.none, "huber": _core.calibration.RobustLoss.huber,
               "cauchy": _core.calibration.RobustLoss.cauchy, "soft_l1": _core.calibration.RobustLoss.soft_l1}
     if loss not in losses:
         raise CalibrationInputError(f"loss = {loss}: expected one of {', '.join(losses)}")
-    try:
-        raw = _core.calibration.calibrate_sensors(**inputs, loss=losses[loss], loss_scale=float(loss_scale),
-                                                  max_time_offset_s=float(max_time_offset_s),
-                                                  min_fixes=int(min_fixes))
-    except ValueError as err:
-        raise CalibrationInputError(f"{streams.source}: {err}") from None
-    params = [dict(p) for p in raw["parameters"]]
-    corr = np.asarray(raw["correlation"])
+    raw = None
+    params: list = []
+    corr = np.zeros((0, 0))
+    dvl_groups = tuple(g for g in only if g != MAG_GROUP)
+    if dvl_groups:
+        inputs = prepare_inputs(streams, vehicle, dvl_groups, surface_height_m)
+        inputs.pop("datum")
+        try:
+            raw = _core.calibration.calibrate_sensors(**inputs, loss=losses[loss], loss_scale=float(loss_scale),
+                                                      max_time_offset_s=float(max_time_offset_s),
+                                                      min_fixes=int(min_fixes))
+        except ValueError as err:
+            raise CalibrationInputError(f"{streams.source}: {err}") from None
+        params = [dict(p) for p in raw["parameters"]]
+        corr = np.asarray(raw["correlation"])
+    mag = None
+    if MAG_GROUP in only:
+        mag = calibrate_magnetometer(streams, vehicle, declination_rad, year, loss, loss_scale)
+        m_corr = np.asarray(mag["correlation"])
+        both = np.eye(len(params) + len(m_corr))
+        both[:len(params), :len(params)] = corr
+        both[len(params):, len(params):] = m_corr
+        params += [dict(p) for p in mag["parameters"]]
+        corr = both
     findings = _observability(params, corr)
-    return SensorCalibration(params, corr, raw, findings, vehicle.name, tuple(only), streams.source)
+    return SensorCalibration(params, corr, raw, findings, vehicle.name, only, streams.source, mag)
 
 
 # ---- writing the vehicle file ---------------------------------------------------------------------
@@ -414,6 +631,15 @@ def mount_updates(result: SensorCalibration, vehicle: Any) -> dict:
     not enough: only ``observed``)."""
     ok = {p["name"]: p for p in result.parameters if p["status"] == "observed"}
     out = {}
+    s_mag = _sensor(vehicle, "magnetometer")
+    if s_mag is not None and result.magnetometer is not None:
+        err = np.array([ok[f"magnetometer.{a}"]["estimate"] if f"magnetometer.{a}" in ok else 0.0
+                        for a in ("roll", "pitch", "yaw")])
+        if np.any(err != 0.0):
+            r = s_mag.mount.rotation @ rotation_from_rpy(err)[0]
+            out[s_mag.name] = {"position_m": np.asarray(s_mag.mount.position_m), "rpy_rad": rpy_from_rotation(r)[0]}
+    if result.raw is None:
+        return out
     s_dvl = _sensor(vehicle, "dvl")
     pos = np.array(s_dvl.mount.position_m, dtype=float)
     err = np.zeros(3)
@@ -458,18 +684,30 @@ def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Option
     updates = mount_updates(result, vehicle)
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     rms = result.residual_rms()
-    head = [f"mount from mvp-gnc calibrate-sensors, {when}, logs: {', '.join(map(str, logs)) or result.sources}",
-            f"dead-reckoned track vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> "
-            f"{rms['track_rms_after_m']:.2f} m"]
+    head = [f"mount from mvp-gnc calibrate-sensors, {when}, logs: {', '.join(map(str, logs)) or result.sources}"]
     comments = {}
     for name in updates:
         kind = next(str(s.type).split(".")[-1] for s in vehicle.sensors if s.name == name)
         lines = list(head)
+        if kind == "magnetometer":
+            g = result.magnetometer
+            lines.append(f"tilt-compensated heading vs the attitude source RMS "
+                         f"{math.degrees(rms['mag_heading_rms_before_rad']):.2f} deg -> "
+                         f"{math.degrees(rms['mag_heading_rms_after_rad']):.2f} deg; declination "
+                         f"{g['reference']['declination_rad']:+.5f} rad from {g['reference']['source']}")
+            lines.append("hard_iron_T = " + _list_text(g["hard_iron_T"]) + ", correction M = W^-1 (rows) = "
+                         + "; ".join(_list_text(row, 6) for row in np.asarray(g["correction"]))
+                         + " (not in the vehicle file: apply c = M (m - h) in the driver)")
+        else:
+            lines.append(f"dead-reckoned track vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> "
+                         f"{rms['track_rms_after_m']:.2f} m")
         for p in result.parameters:
             if p["name"].startswith(kind + ".") and p["estimated"]:
                 note = "" if p["status"] == "observed" else f" ({p['status']}: not applied)"
-                if p["name"] in ("dvl.scale", "dvl.time_offset"):
+                if p["name"] in ("dvl.scale", "dvl.time_offset") or ".hard_iron_" in p["name"] or ".soft_iron_" in p["name"]:
                     note = " (not in the vehicle file: apply it in the driver)"
+                if p["name"] == "magnetometer.inclination":
+                    note = " (the Earth's field, not a mount)"
                 lines.append(f"{p['name']} = {_value(p)}{note}")
         comments[name] = lines
     if updates:
@@ -479,9 +717,67 @@ def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Option
 
 # ---- plots --------------------------------------------------------------------------------------
 
+def plot_magnetometer(result: SensorCalibration, out_dir: PathLike) -> Path:
+    """``magnetometer.png``: the magnetometer's samples before (raw, with the fitted ellipsoid's
+    outline) and after calibration (on the sphere of the field's intensity) in the sensor frame's
+    three planes, µT, and its heading error against the attitude source before / after."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    g = result.magnetometer
+    raw, cal = 1e6 * np.asarray(g["raw_T"]), 1e6 * np.asarray(g["calibrated_T"])
+    h = 1e6 * np.asarray(g["hard_iron_T"])
+    w = np.asarray(g["soft_iron"])
+    f = 1e6 * g["reference"]["total_T"]
+    fig, axes = plt.subplots(2, 3, figsize=(12, 7.5))
+    step = max(1, len(raw) // 4000)
+    # The fitted ellipsoid's outline in each plane: h + W (F u) for unit u on the great circle there.
+    a = np.linspace(0, 2 * np.pi, 200)
+    for k, (i, j) in enumerate(((0, 1), (0, 2), (1, 2))):
+        ax = axes[0, k]
+        ax.plot(raw[::step, i], raw[::step, j], ".", ms=1.5, color="tab:red", alpha=0.4, label="raw")
+        ax.plot(cal[::step, i], cal[::step, j], ".", ms=1.5, color="tab:blue", alpha=0.4, label="calibrated")
+        u = np.zeros((len(a), 3))
+        u[:, i], u[:, j] = np.cos(a), np.sin(a)
+        ell = h + (f * u) @ w.T
+        ax.plot(ell[:, i], ell[:, j], "-", color="darkred", lw=1, label="fitted ellipsoid (section)")
+        ax.plot(f * np.cos(a), f * np.sin(a), "-", color="navy", lw=1, label=f"sphere |B| = {f:.1f} uT")
+        ax.set_xlabel(f"m_{'xyz'[i]}, uT")
+        ax.set_ylabel(f"m_{'xyz'[j]}, uT")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        if k == 0:
+            ax.legend(fontsize=7, loc="best")
+    ax = axes[1, 0]
+    ax.remove()
+    ax = fig.add_subplot(2, 3, (4, 6))
+    t = np.asarray(g["time_s"])
+    wrap = lambda x: (x + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    for key, colour, label in (("heading_before_rad", "tab:red", "before"), ("heading_after_rad", "tab:blue", "after")):
+        e = np.degrees(wrap(np.asarray(g[key]) - np.asarray(g["heading_reference_rad"])))
+        ax.plot(t[::step], e[::step], ".", ms=1.5, color=colour, alpha=0.5,
+                label=f"{label}: RMS {np.sqrt(np.mean(e ** 2)):.2f} deg")
+    ax.set_xlabel("time, s")
+    ax.set_ylabel("magnetic heading - attitude heading, deg")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.suptitle(f"{result.vehicle_name}: magnetometer before / after calibration (hard iron "
+                 f"{np.linalg.norm(h):.1f} uT, soft iron |W - I| {np.linalg.norm(w - np.eye(3), 2):.3f})")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "magnetometer.png"
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_report(result: SensorCalibration, out_dir: PathLike) -> list:
     """``tracks.png`` (the dead-reckoned track before/after against the fixes) and ``residuals.png``
-    (horizontal fix residuals and depth-window residuals before/after) under ``out_dir``."""
+    (horizontal fix residuals and depth-window residuals before/after) under ``out_dir`` when the
+    DVL was calibrated; ``magnetometer.png`` (:func:`plot_magnetometer`) when the magnetometer was."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -489,6 +785,9 @@ def plot_report(result: SensorCalibration, out_dir: PathLike) -> list:
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    extra = [plot_magnetometer(result, out)] if result.magnetometer is not None else []
+    if result.raw is None:
+        return extra
     r = result.raw
     ref, before, after = r["fix_reference_ne"], r["fix_before_ne"], r["fix_after_ne"]
     seg = r["fix_segment"]
@@ -542,7 +841,7 @@ def plot_report(result: SensorCalibration, out_dir: PathLike) -> list:
     fig.tight_layout()
     fig.savefig(residuals, dpi=120)
     plt.close(fig)
-    return [tracks, residuals]
+    return [tracks, residuals] + extra
 
 
 # ---- dead reckoning (for the drift figure) ------------------------------------------------------

@@ -27,7 +27,8 @@ ARRAY_PARAMETERS = frozenset("""
     current_ned_m_s depth_lever_arm_m depth_m depth_time_s dvl_mount_position_m dvl_mount_rpy_rad
     dvl_rpy_rad dvl_time_s dvl_velocity_m_s f force_N frame_i frame_j gains geodetic
     gps_lever_arm_m image initial_angles_rad initial_attitude_std_rad initial_position_std_m
-    initial_velocity_std_m_s lb ned_m position position_m position_std_m previous_forces_N
+    initial_velocity_std_m_s lb mag_field_T mag_hard_iron_T mag_mount_rpy_rad mag_rpy_rad mag_soft_iron
+    mag_time_s ned_m position position_m position_std_m previous_forces_N
     prior_ij quaternion_wxyz rotation rpy rpy_rad servo_angles_rad servo_setpoints setpoint
     specific_force_m_s2 state std_m_s std_rad tau_desired time_s ub valid velocity_m_s
     velocity_std_m_s voltage_V wrenches

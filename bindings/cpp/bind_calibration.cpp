@@ -30,10 +30,9 @@ Eigen::MatrixXd rows_of(const py::handle& obj, const std::string& name, long n, 
   return m;
 }
 
-py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::string>& ref_names) {
-  py::dict d;
+py::list parameter_list(const std::vector<CalibrationParameter>& parameters) {
   py::list params;
-  for (const auto& p : r.parameters) {
+  for (const auto& p : parameters) {
     py::dict one;
     one["name"] = p.name;
     one["unit"] = p.unit;
@@ -44,7 +43,12 @@ py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::st
     one["estimated"] = p.estimated;
     params.append(one);
   }
-  d["parameters"] = params;
+  return params;
+}
+
+py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::string>& ref_names) {
+  py::dict d;
+  d["parameters"] = parameter_list(r.parameters);
   d["correlation"] = r.correlation;
   const Quaternion& q = r.dvl_mount_orientation;
   d["dvl_mount_rpy_rad"] = Vector3(euler_from_quaternion(q));
@@ -67,6 +71,10 @@ py::dict result_dict(const SensorCalibrationResult& r, const std::vector<std::st
   d["depth_window_time_s"] = r.depth_window_time_s;
   d["depth_window_before_m"] = r.depth_window_before_m;
   d["depth_window_after_m"] = r.depth_window_after_m;
+  d["depth_window_sigma_m"] = r.depth_window_sigma_m;
+  d["chi2_fixes"] = r.chi2_fixes;
+  d["chi2_windows"] = r.chi2_windows;
+  d["chi2_zeros"] = r.chi2_zeros;
   d["depth_zero_time_s"] = r.depth_zero_time_s;
   d["depth_zero_before_m"] = r.depth_zero_before_m;
   d["depth_zero_after_m"] = r.depth_zero_after_m;
@@ -399,6 +407,79 @@ reads them from a CSV.
         [](const TrackAlignment& a, const py::object& ne_m) { return apply_alignment(a, rows_of(ne_m, "ne_m", -1, 2)); },
         py::arg("alignment"), py::arg("ne_m"),
         "(n, 2) north, east in the reference's frame, m, of (n, 2) track positions.");
+
+  m.def(
+      "calibrate_magnetometer",
+      [](const py::object& attitude_time_s, const py::object& attitude_rpy_rad, double attitude_noise_rad,
+         double heading_noise_rad, const py::object& mag_time_s, const py::object& mag_field_T, double mag_noise_T,
+         const py::object& mag_mount_rpy_rad, double field_T, double declination_rad, double inclination_rad,
+         double prior_inclination_rad, bool rotation, const RobustLoss loss, double loss_scale, int min_samples) {
+        AttitudeTrack att;
+        att.time_s = py_args::dynamic_vector(attitude_time_s, "attitude_time_s");
+        const long na = static_cast<long>(att.time_s.size());
+        att.rpy_rad = rows_of(attitude_rpy_rad, "attitude_rpy_rad", na, 3);
+        att.rate_rad_s = Eigen::MatrixXd::Zero(na, 3);  // not used by the magnetometer's fit
+        att.roll_pitch_noise_rad = attitude_noise_rad;
+        att.heading_noise_rad = heading_noise_rad;
+        MagnetometerTrack mag;
+        mag.time_s = py_args::dynamic_vector(mag_time_s, "mag_time_s");
+        mag.field_T = rows_of(mag_field_T, "mag_field_T", static_cast<long>(mag.time_s.size()), 3);
+        mag.noise_T = mag_noise_T;
+        mag.mount = Pose::from_rpy(Vector3::Zero(), py_args::vector<3>(mag_mount_rpy_rad, "mag_mount_rpy_rad"));
+        MagnetometerCalibrationOptions o;
+        o.field_T = field_T;
+        o.declination_rad = declination_rad;
+        o.inclination_rad = inclination_rad;
+        o.prior_inclination_rad = prior_inclination_rad;
+        o.rotation = rotation;
+        o.loss = loss;
+        o.loss_scale = loss_scale;
+        o.min_samples = min_samples;
+        MagnetometerCalibrationResult r;
+        {
+          py::gil_scoped_release release;
+          r = calibrate_magnetometer(att, mag, o);
+        }
+        py::dict d;
+        d["parameters"] = parameter_list(r.parameters);
+        d["correlation"] = r.correlation;
+        d["hard_iron_T"] = Vector3(r.hard_iron_T);
+        d["soft_iron"] = Matrix3(r.soft_iron);
+        d["correction"] = Matrix3(r.correction);
+        d["mount_rpy_rad"] = Vector3(euler_from_quaternion(r.mount_orientation));
+        d["mount_error_rpy_rad"] = Vector3(r.mount_error_rpy_rad);
+        d["inclination_rad"] = r.inclination_rad;
+        d["time_s"] = r.time_s;
+        d["raw_T"] = r.raw_T;
+        d["calibrated_T"] = r.calibrated_T;
+        d["heading_before_rad"] = r.heading_before_rad;
+        d["heading_after_rad"] = r.heading_after_rad;
+        d["heading_reference_rad"] = r.heading_reference_rad;
+        d["radius_rms_before_T"] = r.radius_rms_before_T;
+        d["radius_rms_after_T"] = r.radius_rms_after_T;
+        d["variance_factor_ellipsoid"] = r.variance_factor_ellipsoid;
+        d["variance_factor_rotation"] = r.variance_factor_rotation;
+        d["converged"] = r.converged;
+        d["message"] = r.message;
+        return d;
+      },
+      py::arg("attitude_time_s"), py::arg("attitude_rpy_rad"), py::arg("attitude_noise_rad"),
+      py::arg("heading_noise_rad"), py::arg("mag_time_s"), py::arg("mag_field_T"), py::arg("mag_noise_T"),
+      py::arg("mag_mount_rpy_rad"), py::arg("field_T"), py::arg("declination_rad"), py::arg("inclination_rad"),
+      py::arg("prior_inclination_rad") = MagnetometerCalibrationOptions{}.prior_inclination_rad,
+      py::arg("rotation") = MagnetometerCalibrationOptions{}.rotation, py::arg("loss") = RobustLoss::huber,
+      py::arg("loss_scale") = MagnetometerCalibrationOptions{}.loss_scale,
+      py::arg("min_samples") = MagnetometerCalibrationOptions{}.min_samples,
+      R"doc(
+The magnetometer's calibration (mvp/calibration/sensor_calibration.hpp): the ellipsoid (hard iron h
+and a positive-definite soft iron W, Ceres) and the mount rotation to the body through the attitude
+source (declination given, inclination estimated). Use mvp_gnc.calibration.calibrate_sensors with
+only=("mag",), which builds these arrays from sensor streams. Returns a dict: parameters (with σ),
+correlation, hard_iron_T (3,), soft_iron (3, 3), correction (3, 3) = W⁻¹, mount_rpy_rad,
+mount_error_rpy_rad, inclination_rad, per sample time_s, raw_T and calibrated_T (n, 3) T, the
+tilt-compensated heading before / after and the attitude's (rad), the radius RMS before / after
+(T), the stages' reduced χ², converged, message. Raises ValueError naming what is missing.
+)doc");
 
   m.def("bernstein_to_monomial", &bernstein_to_monomial, py::arg("bernstein"),
         "Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.");

@@ -109,7 +109,7 @@ void bind_config(py::module_& m) {
   py::enum_<SensorType>(m, "SensorType")
       .value("imu", SensorType::imu).value("dvl", SensorType::dvl).value("depth", SensorType::depth)
       .value("gps", SensorType::gps).value("ahrs", SensorType::ahrs).value("usbl", SensorType::usbl)
-      .value("camera", SensorType::camera);
+      .value("camera", SensorType::camera).value("magnetometer", SensorType::magnetometer);
   py::class_<SensorConfig>(m, "Sensor", "A sensor and its mount in the body frame.")
       .def_readonly("name", &SensorConfig::name)
       .def_readonly("type", &SensorConfig::type)

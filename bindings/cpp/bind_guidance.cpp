@@ -552,10 +552,22 @@ simulation only: the navigation filter keeps the file's mountings). dvl_rpy_rad:
 (rad) of the true DVL mount after the file's (R_true = R_file · Rz Ry Rx); dvl_scale: added to the
 DVL's scale-factor error (0.01 = +1 %); dvl_time_offset_s: stamp minus true time of each DVL
 velocity, s (> 0: stamped late); gps_lever_arm_m: true antenna minus the file's, body frame, m;
-depth_offset_m: zero offset added to the pressure sensor's depth, m.)doc")
+depth_offset_m: zero offset added to the pressure sensor's depth, m; mag_rpy_rad: roll, pitch, yaw
+of the true magnetometer mount after the file's; mag_hard_iron_T: hard iron added to the unit's,
+its frame, T; mag_soft_iron: (3, 3) symmetric soft-iron deviation added to the unit's (W = I + D).)doc")
       .def(py::init([](const py::object& dvl_rpy_rad, double dvl_scale, double dvl_time_offset_s,
-                       const py::object& gps_lever_arm_m, double depth_offset_m) {
+                       const py::object& gps_lever_arm_m, double depth_offset_m, const py::object& mag_rpy_rad,
+                       const py::object& mag_hard_iron_T, const py::object& mag_soft_iron) {
              MountErrors e;
+             e.mag_rpy_rad = py_args::vector<3>(mag_rpy_rad, "mag_rpy_rad");
+             e.mag_hard_iron_T = py_args::vector<3>(mag_hard_iron_T, "mag_hard_iron_T");
+             if (!mag_soft_iron.is_none()) {
+               const Matrix3 d = py_args::matrix<3, 3>(mag_soft_iron, "mag_soft_iron");
+               if (!d.allFinite() || !d.isApprox(d.transpose(), 1e-12) || !(d.cwiseAbs().maxCoeff() < 0.5))
+                 throw InputError("mag_soft_iron", "(not symmetric, not finite or an entry >= 0.5)",
+                                  "expected a symmetric (3, 3) deviation with entries in (-0.5, 0.5)");
+               e.mag_soft_iron = d;
+             }
              e.dvl_rpy_rad = py_args::vector<3>(dvl_rpy_rad, "dvl_rpy_rad");
              e.dvl_scale = dvl_scale;
              e.dvl_time_offset_s = dvl_time_offset_s;
@@ -571,19 +583,25 @@ depth_offset_m: zero offset added to the pressure sensor's depth, m.)doc")
            }),
            py::arg("dvl_rpy_rad") = py::make_tuple(0.0, 0.0, 0.0), py::arg("dvl_scale") = 0.0,
            py::arg("dvl_time_offset_s") = 0.0, py::arg("gps_lever_arm_m") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("depth_offset_m") = 0.0)
+           py::arg("depth_offset_m") = 0.0, py::arg("mag_rpy_rad") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("mag_hard_iron_T") = py::make_tuple(0.0, 0.0, 0.0), py::arg("mag_soft_iron") = py::none())
       .def_property_readonly("dvl_rpy_rad", [](const MountErrors& e) { return Vector3(e.dvl_rpy_rad); })
       .def_readonly("dvl_scale", &MountErrors::dvl_scale)
       .def_readonly("dvl_time_offset_s", &MountErrors::dvl_time_offset_s)
       .def_property_readonly("gps_lever_arm_m", [](const MountErrors& e) { return Vector3(e.gps_lever_arm_m); })
       .def_readonly("depth_offset_m", &MountErrors::depth_offset_m)
+      .def_property_readonly("mag_rpy_rad", [](const MountErrors& e) { return Vector3(e.mag_rpy_rad); })
+      .def_property_readonly("mag_hard_iron_T", [](const MountErrors& e) { return Vector3(e.mag_hard_iron_T); })
+      .def_property_readonly("mag_soft_iron", [](const MountErrors& e) { return Matrix3(e.mag_soft_iron); })
       .def("any", &MountErrors::any, "Whether any error is non-zero.")
       .def("__repr__", [](const MountErrors& e) {
         return "MountErrors(dvl_rpy_rad=[" + format_number(e.dvl_rpy_rad.x()) + ", " + format_number(e.dvl_rpy_rad.y()) +
                ", " + format_number(e.dvl_rpy_rad.z()) + "], dvl_scale=" + format_number(e.dvl_scale) +
                ", dvl_time_offset_s=" + format_number(e.dvl_time_offset_s) + ", gps_lever_arm_m=[" +
                format_number(e.gps_lever_arm_m.x()) + ", " + format_number(e.gps_lever_arm_m.y()) + ", " +
-               format_number(e.gps_lever_arm_m.z()) + "], depth_offset_m=" + format_number(e.depth_offset_m) + ")";
+               format_number(e.gps_lever_arm_m.z()) + "], depth_offset_m=" + format_number(e.depth_offset_m) +
+               (e.mag_rpy_rad.isZero(0.0) && e.mag_hard_iron_T.isZero(0.0) && e.mag_soft_iron.isZero(0.0)
+                    ? std::string() : ", magnetometer errors") + ")";
       });
 
   py::class_<Mission>(m, "Mission", "A mission file (docs/missions.md), loaded strictly.")

@@ -60,8 +60,9 @@ py::dict log_dict(const LoopLog& log) {
 
 /// The recorded raw sensor samples as numpy columns per stream.
 py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
-  std::size_t n[6] = {0, 0, 0, 0, 0, 0};
+  std::size_t n[7] = {0, 0, 0, 0, 0, 0, 0};
   for (const SensorReadings& r : rec) {
+    n[6] += r.has_magnetometer;
     n[0] += r.has_imu;
     n[1] += r.has_dvl;
     n[2] += r.has_depth;
@@ -79,7 +80,8 @@ py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
                       gps_h = vec(n[3]), gps_v = vec(n[3]);
   py::array_t<double> ahrs_t = vec(n[4]), ahrs_rpy = mat(n[4]), ahrs_s = mat(n[4]);
   py::array_t<double> usbl_t = vec(n[5]), usbl_p = mat(n[5]), usbl_s = vec(n[5]);
-  std::size_t k[6] = {0, 0, 0, 0, 0, 0};
+  py::array_t<double> mag_t = vec(n[6]), mag_b = mat(n[6]), mag_s = vec(n[6]);
+  std::size_t k[7] = {0, 0, 0, 0, 0, 0, 0};
   auto row3 = [](py::array_t<double>& a, std::size_t i, const Vector3& v) {
     auto m = a.mutable_unchecked<2>();
     for (int j = 0; j < 3; ++j) m(static_cast<py::ssize_t>(i), j) = v[j];
@@ -127,8 +129,14 @@ py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
       set(usbl_s, k[5], std::sqrt(std::max(0.0, r.position.covariance_m2.trace() / 3.0)));
       ++k[5];
     }
+    if (r.has_magnetometer) {
+      set(mag_t, k[6], r.magnetometer.time_s);
+      row3(mag_b, k[6], r.magnetometer.field_T);
+      set(mag_s, k[6], r.magnetometer.std_T);
+      ++k[6];
+    }
   }
-  py::dict d, imu, dvl, depth, gps, ahrs, usbl;
+  py::dict d, imu, dvl, depth, gps, ahrs, usbl, mag;
   imu["time_s"] = imu_t; imu["gyro"] = imu_w; imu["accel"] = imu_f;
   dvl["time_s"] = dvl_t; dvl["velocity"] = dvl_v; dvl["valid"] = dvl_ok; dvl["std"] = dvl_s;
   depth["time_s"] = dep_t; depth["pressure_Pa"] = dep_p; depth["std_Pa"] = dep_s;
@@ -136,13 +144,16 @@ py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
   gps["horizontal_std_m"] = gps_h; gps["vertical_std_m"] = gps_v;
   ahrs["time_s"] = ahrs_t; ahrs["rpy"] = ahrs_rpy; ahrs["std"] = ahrs_s;
   usbl["time_s"] = usbl_t; usbl["position"] = usbl_p; usbl["std_m"] = usbl_s;
+  mag["time_s"] = mag_t; mag["field"] = mag_b; mag["std_T"] = mag_s;
   d["imu"] = imu; d["dvl"] = dvl; d["depth"] = depth; d["gps"] = gps; d["ahrs"] = ahrs; d["usbl"] = usbl;
+  d["magnetometer"] = mag;
   return d;
 }
 
 }  // namespace
 
 void bind_runtime(py::module_& m) {
+  m.attr("SIMULATED_MAGNETIC_EPOCH") = kSimulatedMagneticEpoch;
   // The keyword defaults are those of the settings structs, so that they live in one place.
   const SimulatedLoopSettings d{};
   const SimulatedNavigationSettings& dn = d.navigation;
@@ -260,7 +271,8 @@ samples at its own times in its own frame, as {stream: {column: array}}: imu (ti
 rad/s, accel (n, 3) m/s², IMU frame); dvl (time_s, velocity (n, 3) m/s DVL frame, valid (n,) bool:
 bottom lock and every axis valid, std (n, 3) m/s); depth (time_s, pressure_Pa, std_Pa); gps
 (time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
-(n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
+(n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m);
+magnetometer (time_s, field (n, 3) T in its frame, std_T). time_s is
 each sample's stamp (a DVL time offset included), s.
 
 Returns

@@ -435,6 +435,17 @@ A50, ±1.01 % long-term) or `dvl_0p2` (0.2 %-class, Teledyne RDI Workhorse Navig
       .def_readwrite("range_noise_fraction", &UsblSettings::range_noise_fraction, "1σ fraction of the slant range.")
       .def_readwrite("latency_s", &UsblSettings::latency_s, "Delivery delay after the stamp, s.");
   mount_properties(usbl);
+  py::class_<MagnetometerSettings> mag(m, "MagnetometerSettings",
+                                       "3-axis magnetometer settings (T): white noise per axis, and the 1σ of the "
+                                       "per-run hard iron (per axis) and soft iron (each symmetric entry); "
+                                       "MagnetometerSettings.preset('mems').");
+  mag.def(py::init([](const py::kwargs& kw) { return settings_from(MagnetometerSettings{}, kw, "magnetometer"); }))
+      .def_static("preset", &MagnetometerSettings::preset, py::arg("name"))
+      .def_readwrite("rate_Hz", &MagnetometerSettings::rate_Hz, "Hz.")
+      .def_readwrite("noise_T", &MagnetometerSettings::noise_T, "White noise per axis per sample, 1σ, T.")
+      .def_readwrite("hard_iron_T", &MagnetometerSettings::hard_iron_T, "1σ per axis of the per-run hard iron, T.")
+      .def_readwrite("soft_iron", &MagnetometerSettings::soft_iron, "1σ of each soft-iron entry (deviation from I).");
+  mount_properties(mag);
 
   m.def("imu_settings", &imu_settings, py::arg("sensor"), R"doc(ImuSettings of a vehicle's imu sensor (preset, then specs).
 
@@ -507,6 +518,79 @@ Returns
 -------
 UsblSettings
     Its noise, rate and mounting as the simulator and the filter use them.
+)doc");
+
+  m.def("magnetometer_settings", &magnetometer_settings, py::arg("sensor"),
+        R"doc(MagnetometerSettings of a vehicle's magnetometer sensor (preset, then specs).
+
+Parameters
+----------
+sensor : Sensor
+    A vehicle's sensor of type magnetometer (Vehicle.sensors).
+
+Returns
+-------
+MagnetometerSettings
+    Its noise, per-run iron figures, rate and mounting as the simulator uses them.
+)doc");
+  auto field_dict = [](const EarthMagneticField& f) {
+    py::dict d;
+    d["field_ned_T"] = Eigen::Vector3d(f.field_ned_T);
+    d["declination_rad"] = f.declination_rad;
+    d["inclination_rad"] = f.inclination_rad;
+    d["total_T"] = f.total_T;
+    d["source"] = f.source;
+    return d;
+  };
+  m.def("magnetic_model_field",
+        [field_dict](double lat_deg, double lon_deg, double h_m, double year) -> py::object {
+          const auto f = magnetic_model_field(GeodeticPosition{lat_deg, lon_deg, h_m}, year);
+          if (!f) return py::none();
+          return field_dict(*f);
+        },
+        py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("year"),
+        R"doc(The Earth's main field from GeographicLib's MagneticModel (its default model and data path, or
+$GEOGRAPHICLIB_MAGNETIC_PATH), or None when its data is not installed.
+
+Parameters
+----------
+lat_deg, lon_deg, h_m : float
+    WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+year : float
+    Decimal year.
+
+Returns
+-------
+dict or None
+    field_ned_T (3,) T, declination_rad (east of true north +), inclination_rad (down +),
+    total_T, source.
+)doc");
+  m.def("given_magnetic_field",
+        [field_dict](double d, double i, double f, const std::string& source) {
+          return field_dict(given_magnetic_field(d, i, f, source));
+        },
+        py::arg("declination_rad"), py::arg("inclination_rad"), py::arg("total_T"), py::arg("source") = "given",
+        "The field of a given declination, inclination (rad) and intensity (T), as magnetic_model_field's dict.");
+  m.def("default_magnetic_field", [field_dict]() { return field_dict(default_magnetic_field()); },
+        "The simulator's field where GeographicLib's magnetic model data is not installed (dict as magnetic_model_field).");
+  m.def("earth_magnetic_field",
+        [field_dict](double lat_deg, double lon_deg, double h_m, double year) {
+          return field_dict(earth_magnetic_field(GeodeticPosition{lat_deg, lon_deg, h_m}, year));
+        },
+        py::arg("lat_deg"), py::arg("lon_deg"), py::arg("h_m"), py::arg("year"),
+        R"doc(magnetic_model_field where its data is installed, else default_magnetic_field() (the simulator's field).
+
+Parameters
+----------
+lat_deg, lon_deg, h_m : float
+    WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+year : float
+    Decimal year.
+
+Returns
+-------
+dict
+    field_ned_T (3,) T, declination_rad, inclination_rad, total_T, source (which of the two).
 )doc");
 
   m.def("sensor_truth",

@@ -136,6 +136,11 @@ sensors:
     specs: {horizontal_noise_m: 1.5, vertical_noise_m: 3.0}   # assumed: a small GNSS receiver
     mount: {frame: base_link, position_m: [-0.10, 0.0, 0.30], rpy_rad: [3.141592653589793, 0.0, 0.0]}  # body (-0.20, 0, -0.20): antenna on a mast, 0.12 m above the hull top
     rate_Hz: 5.0
+  - name: mag
+    type: magnetometer
+    preset: mems   # assumed figures (sensor_settings.hpp): 0.1 uT noise, 2 uT hard iron, 2 % soft iron per run
+    mount: {frame: base_link, position_m: [0.35, 0.0, 0.10], rpy_rad: [3.141592653589793, 0.0, 0.0]}   # body (0.25, 0, 0): in the nose, away from the thrusters (assumed)
+    rate_Hz: 10.0
 
 # PID gains: MVP's ALPHA values (p / i / d, integral limit = +/- value); output = force (N) or moment (N m).
 # Retuning them: step responses in the simulator (`mvp-gnc step`, notebooks/step_response.ipynb);

@@ -22,8 +22,12 @@ tools        mvp_gnc.calibration (thrust-curve fits), mvp_gnc.analysis (underwat
 """
 
 from ._core import (
+    MagnetometerSettings,
     UsblModel,
     UsblSettings,
+    earth_magnetic_field,
+    magnetic_model_field,
+    magnetometer_settings,
     usbl_settings,
     ahrs_settings,
     depth_settings,
@@ -108,8 +112,12 @@ from ._core import (
 )
 
 __all__ = [
+    "MagnetometerSettings",
     "UsblModel",
     "UsblSettings",
+    "earth_magnetic_field",
+    "magnetic_model_field",
+    "magnetometer_settings",
     "usbl_settings",
     "ahrs_settings",
     "depth_settings",

@@ -187,7 +187,8 @@ def _sim(args: argparse.Namespace) -> int:
              ("summary.json", lambda p: missions.write_summary(s, p))]
     if args.sensors:
         from .analysis.logs import write_sensor_streams
-        steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"])))
+        steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"],
+                                                                            res.readings.get("magnetic_field"))))
     if not args.no_plots:
         steps.append(("path3d.png, actuators.png, states.png", lambda p: plot_mission(res, out)))
     files = write_outputs(out, steps, progress=not args.json)

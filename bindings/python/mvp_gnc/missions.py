@@ -296,6 +296,8 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
     if nav_options.get("record_readings"):
         readings = loop.recorded_readings()
         readings["datum"] = loop.datum
+        # The Earth's field the simulated magnetometer saw (the model's where installed, else the default).
+        readings["magnetic_field"] = _core.earth_magnetic_field(*loop.datum, _core.SIMULATED_MAGNETIC_EPOCH)
     return MissionResult(mission, vehicle, helm, log, wall, summary, readings)
 
 

@@ -3,11 +3,16 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
+#include "fit_support.hpp"
 #include "mvp/core/error.hpp"
 
 namespace mvp {
@@ -18,22 +23,8 @@ using Mat3x21 = Eigen::Matrix<double, 3, 21>;  // [f (3×9) | g (3×9) | h (3×3
 
 // ---- input checks ------------------------------------------------------------------------------
 
-void need_increasing(const Eigen::VectorXd& t, const std::string& path) {
-  for (Eigen::Index i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i]))
-      throw InputError(path + "[" + std::to_string(i) + "]", format_number(t[i]), "expected finite times, s");
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw InputError(path + "[" + std::to_string(i) + "]", format_number(t[i]),
-                       "expected strictly increasing times (previous " + format_number(t[i - 1]) + " s)");
-  }
-}
-
-void need_rows(Eigen::Index rows, Eigen::Index expected, Eigen::Index cols, Eigen::Index expected_cols,
-               const std::string& path) {
-  if (rows != expected || cols != expected_cols)
-    throw InputError(path, "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")",
-                     "expected shape (" + std::to_string(expected) + ", " + std::to_string(expected_cols) + ")");
-}
+using fit_support::need_increasing;
+using fit_support::need_rows;
 
 // ---- the attitude source at any time ---------------------------------------------------------------
 
@@ -77,12 +68,17 @@ Mat39 outer(const Matrix3& A, const Vector3& v) {
 }
 
 /// Cumulative integrals over each segment of DVL data, in stamp time u, with the attitude taken at
-/// the true time u − δ₀:  f = R ⊗ v_d,  g = R[ω]× ⊗ v_d,  h = R[ω]×.
+/// the true time u − δ₀:  f = R ⊗ v_d,  g = R[ω]× ⊗ v_d,  h = R[ω]×. The integral of h is exact
+/// without the gyro: ∫ R [ω]× dt = ∫ Ṙ dt = R(t) − R(t₀), so the lever arm's velocity ω × r_d
+/// integrates to the change of R r_d, free of the gyro's bias (a turn-on bias of 1e-3 rad/s on
+/// the DVL's 0.3 m lever arm is 0.3 mm/s, which the pitch would take for forward speed leaking
+/// into vertical: 0.02° at 0.75 m/s); g (the time offset's Jacobian only) keeps the gyro's ω.
 class DeadReckoning {
  public:
   DeadReckoning(const DvlTrack& dvl, const AttitudeInterpolator& att, double delta0, double max_gap_s) {
     Matrix3 R;
     Vector3 w;
+    Matrix3 R_start = Matrix3::Identity();
     for (Eigen::Index k = 0; k < dvl.time_s.size(); ++k) {
       const double u = dvl.time_s[k];
       if (!att.at(u - delta0, R, w)) continue;
@@ -96,9 +92,11 @@ class DeadReckoning {
       if (start) {
         segment_start_.push_back(static_cast<int>(u_.size()));
         cum_.push_back(Mat3x21::Zero());
+        R_start = R;
       } else {
         const double dt = u - u_.back();
         cum_.push_back(cum_.back() + 0.5 * dt * (f_.back() + s));
+        cum_.back().block<3, 3>(0, 18) = R - R_start;  // exact: ∫ R [ω]× dt = R − R₀
       }
       u_.push_back(u);
       f_.push_back(s);
@@ -125,6 +123,8 @@ class DeadReckoning {
     const Mat3x21 slope = (f_[k + 1] - f_[k]) / h;
     C = cum_[k] + d * f_[k] + 0.5 * d * d * slope;
     F = f_[k] + d * slope;
+    // R − R₀ between the samples: linear (its chord error in 0.2 s of a 0.2 rad/s turn is 5e-4 of r_d).
+    C.block<3, 3>(0, 18) = cum_[k].block<3, 3>(0, 18) + (d / h) * (cum_[k + 1].block<3, 3>(0, 18) - cum_[k].block<3, 3>(0, 18));
     return seg_[k];
   }
   /// Median DVL sample interval, s.
@@ -273,15 +273,7 @@ struct VectorPrior {
   }
 };
 
-std::unique_ptr<ceres::LossFunction> loss_of(RobustLoss loss, double scale) {
-  switch (loss) {
-    case RobustLoss::huber: return std::make_unique<ceres::HuberLoss>(scale);
-    case RobustLoss::cauchy: return std::make_unique<ceres::CauchyLoss>(scale);
-    case RobustLoss::soft_l1: return std::make_unique<ceres::SoftLOneLoss>(scale);
-    case RobustLoss::none: break;
-  }
-  return nullptr;
-}
+using fit_support::make_loss;
 
 /// The parameter blocks.
 struct Unknowns {
@@ -445,7 +437,7 @@ Built build(Data& data, Unknowns& x, const DvlTrack& dvl, const std::vector<Posi
   ceres::Problem::Options po;
   b.problem = std::make_unique<ceres::Problem>(po);
   ceres::Problem& p = *b.problem;
-  auto loss = [&]() { return loss_of(o.loss, o.loss_scale).release(); };
+  auto loss = [&]() { return make_loss(o.loss, o.loss_scale).release(); };
   if (x.knots.size() != data.knot_segment.size()) x.knots.assign(data.knot_segment.size(), Eigen::Vector2d::Zero());
   for (std::size_t i = 0; i < data.fixes.size(); ++i) {
     auto* cost = new ceres::AutoDiffCostFunction<FixResidual, 2, 4, 1, 3, 1, 3, 2, 2, 2>(new FixResidual(data.fixes[i]));
@@ -542,6 +534,23 @@ ceres::Solver::Summary solve(ceres::Problem& p, int max_iterations = 100) {
   ceres::Solver::Summary summary;
   ceres::Solve(so, &p, &summary);
   return summary;
+}
+
+ceres::Covariance::Options covariance_options() {
+  ceres::Covariance::Options co;
+  // Sparse QR where Ceres has a sparse library (the priors keep the problem full rank), else SVD.
+  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    co.algorithm_type = ceres::SPARSE_QR;
+    co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+    co.algorithm_type = ceres::SPARSE_QR;
+    co.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  } else {
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-14;
+  }
+  return co;
 }
 
 /// Raw (not robustified) whitened residuals of one block.
@@ -727,6 +736,21 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
     if (!p.IsParameterBlockConstant(blk) && !knot) n_free += p.ParameterBlockTangentSize(blk);
   }
   out.variance_factor = m > n_free ? chi2 / (m - n_free) : 1.0;
+  auto group_chi2 = [&](const std::vector<ceres::ResidualBlockId>& ids) {
+    double c2 = 0.0;
+    int mm = 0;
+    for (auto id : ids) {
+      const Eigen::VectorXd r = block_residual(p, id);
+      c2 += r.squaredNorm();
+      mm += static_cast<int>(r.size());
+    }
+    return mm > 0 ? c2 / mm : std::numeric_limits<double>::quiet_NaN();
+  };
+  out.chi2_fixes = group_chi2(b.fix_ids);
+  out.chi2_windows = group_chi2(b.window_ids);
+  out.chi2_zeros = group_chi2(b.zero_ids);
+  out.depth_window_sigma_m.resize(static_cast<Eigen::Index>(data.windows.size()));
+  for (std::size_t i = 0; i < data.windows.size(); ++i) out.depth_window_sigma_m[static_cast<Eigen::Index>(i)] = data.windows[i].sigma;
   const double inflate = std::max(1.0, out.variance_factor);
 
   // ---- covariance of the calibration blocks (tangent space), the p₀ marginalised
@@ -747,20 +771,7 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
   for (const auto& bl : cov_blocks) nt += bl.size;
   Eigen::MatrixXd cov_t = Eigen::MatrixXd::Zero(nt, nt);
   if (nt > 0) {
-    ceres::Covariance::Options co;
-    // Sparse QR where Ceres has a sparse library (the priors keep the problem full rank), else SVD.
-    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
-      co.algorithm_type = ceres::SPARSE_QR;
-      co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-      co.algorithm_type = ceres::SPARSE_QR;
-      co.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    } else {
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
-      co.min_reciprocal_condition_number = 1e-14;
-    }
-    ceres::Covariance covariance(co);
+    ceres::Covariance covariance(covariance_options());
     std::vector<const double*> ptrs;
     for (const auto& bl : cov_blocks) ptrs.push_back(bl.ptr);
     std::vector<std::pair<const double*, const double*>> pairs;
@@ -866,6 +877,364 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
     solve(*a.problem, 20);
     record_fixes(a, data, out.fix_after_ne);
   }
+  return out;
+}
+
+// ---- the magnetometer ------------------------------------------------------------------------------
+
+namespace {
+
+/// M = L Lᵀ from l = (log L00, log L11, log L22, L10, L20, L21): positive definite for any l.
+template <typename T>
+Eigen::Matrix<T, 3, 3> spd_from(const T* l) {
+  Eigen::Matrix<T, 3, 3> L = Eigen::Matrix<T, 3, 3>::Zero();
+  L(0, 0) = ceres::exp(l[0]);
+  L(1, 1) = ceres::exp(l[1]);
+  L(2, 2) = ceres::exp(l[2]);
+  L(1, 0) = l[3];
+  L(2, 0) = l[4];
+  L(2, 1) = l[5];
+  return L * L.transpose();
+}
+
+/// |M (m − h)| − 1 over σ, all in units of the field's intensity F.
+struct EllipsoidResidual {
+  Vector3 m;
+  double sigma;
+  template <typename T>
+  bool operator()(const T* h, const T* l, T* r) const {
+    const Eigen::Matrix<T, 3, 1> d(T(m.x()) - h[0], T(m.y()) - h[1], T(m.z()) - h[2]);
+    const Eigen::Matrix<T, 3, 1> c = spd_from(l) * d;
+    r[0] = (ceres::sqrt(c.squaredNorm() + T(1e-30)) - T(1.0)) / T(sigma);
+    return true;
+  }
+};
+
+/// The calibrated field c = M (m − h) (units of F) against R_eᵀ A B(D, I), A = R_fᵀ R_kᵀ,
+/// whitened by S⁻¹: the ellipsoid and the rotation together, through the attitude.
+struct DirectionResidual {
+  Vector3 m;
+  Matrix3 A;
+  Matrix3 whiten;
+  double declination;
+  template <typename T>
+  bool operator()(const T* h, const T* l, const T* qe, const T* incl, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(qe);
+    const T ci = ceres::cos(incl[0]);
+    const Eigen::Matrix<T, 3, 1> b(ci * T(std::cos(declination)), ci * T(std::sin(declination)), ceres::sin(incl[0]));
+    const Eigen::Matrix<T, 3, 1> pred = q.conjugate() * (A.cast<T>() * b);
+    const Eigen::Matrix<T, 3, 1> d(T(m.x()) - h[0], T(m.y()) - h[1], T(m.z()) - h[2]);
+    const Eigen::Matrix<T, 3, 1> e = spd_from(l) * d - pred;
+    const Eigen::Matrix<T, 3, 1> w = whiten.cast<T>() * e;
+    for (int i = 0; i < 3; ++i) r[i] = w[i];
+    return true;
+  }
+};
+
+/// The covariance of the given blocks in their tangent spaces (NaN when rank deficient).
+Eigen::MatrixXd block_covariance(ceres::Problem& p, const std::vector<const double*>& blocks, int size) {
+  ceres::Covariance covariance(covariance_options());
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    for (std::size_t j = i; j < blocks.size(); ++j) pairs.emplace_back(blocks[i], blocks[j]);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(size, size);
+  if (!covariance.Compute(pairs, &p)) return Eigen::MatrixXd::Constant(size, size, std::numeric_limits<double>::quiet_NaN());
+  covariance.GetCovarianceMatrixInTangentSpace(blocks, full.data());
+  return full;
+}
+
+/// Reduced χ² of some residual blocks, n_free parameters subtracted.
+double reduced_chi2(ceres::Problem& p, const std::vector<ceres::ResidualBlockId>& ids, int n_free) {
+  double chi2 = 0.0;
+  int m = 0;
+  for (auto id : ids) {
+    const Eigen::VectorXd r = block_residual(p, id);
+    chi2 += r.squaredNorm();
+    m += static_cast<int>(r.size());
+  }
+  return m > n_free ? chi2 / (m - n_free) : 1.0;
+}
+
+/// The tilt-compensated heading of a body-frame field b with the attitude's roll and pitch, D added.
+double magnetic_heading(const Vector3& b_body, double roll, double pitch, double declination) {
+  const Vector3 level = Eigen::AngleAxisd(pitch, Vector3::UnitY()) * (Eigen::AngleAxisd(roll, Vector3::UnitX()) * b_body);
+  return wrap_angle(std::atan2(-level.y(), level.x()) + declination);
+}
+
+/// The start: the linear least squares m_k = G b_k + h with b_k = R_kᵀ B the field in the body
+/// frame from the attitude (G = W R_mᵀ, 12 unknowns, convex: no local minimum), then W = (G Gᵀ)^½
+/// (the symmetric positive-definite polar factor) and R_mᵀ = W⁻¹ G. An ellipsoid fit alone started
+/// from the mean or an algebraic quadric can settle in a wrong minimum when the samples cover a
+/// cap of the sphere only (the field 19.5° off the vertical at I = 70.5°, a few tens of degrees of
+/// pitch). False when the solve is degenerate.
+bool attitude_aided_start(const std::vector<Vector3>& m, const std::vector<Vector3>& b, Vector3& h, Matrix3& M,
+                          Matrix3& Rm) {
+  const auto n = static_cast<Eigen::Index>(m.size());
+  Eigen::MatrixXd X(n, 4), Y(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    X.row(k) << b[static_cast<std::size_t>(k)].transpose(), 1.0;
+    Y.row(k) = m[static_cast<std::size_t>(k)].transpose();
+  }
+  const Eigen::MatrixXd coef = X.colPivHouseholderQr().solve(Y);  // (4, 3)
+  if (!coef.allFinite()) return false;
+  const Matrix3 G = coef.topRows<3>().transpose();
+  h = coef.row(3).transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3> es(G * G.transpose());
+  const Vector3 ev = es.eigenvalues();
+  if (!(ev.minCoeff() > 1e-6)) return false;
+  const Matrix3 W = es.eigenvectors() * ev.cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  M = W.inverse();
+  const Eigen::JacobiSVD<Matrix3> svd(G.transpose() * M, Eigen::ComputeFullU | Eigen::ComputeFullV);  // ≈ R_m
+  Rm = svd.matrixU() * svd.matrixV().transpose();
+  if (Rm.determinant() < 0.0) return false;
+  return h.allFinite() && M.allFinite();
+}
+
+}  // namespace
+
+MagnetometerCalibrationResult calibrate_magnetometer(const AttitudeTrack& attitude, const MagnetometerTrack& mag,
+                                                     const MagnetometerCalibrationOptions& o) {
+  const Eigen::Index na = attitude.time_s.size();
+  if (na < 2) throw InputError("attitude.time_s", std::to_string(na) + " samples", "expected an attitude source (AHRS) with at least 2 samples");
+  need_rows(attitude.rpy_rad.rows(), na, attitude.rpy_rad.cols(), 3, "attitude.rpy_rad");
+  need_rows(attitude.rate_rad_s.rows(), na, attitude.rate_rad_s.cols(), 3, "attitude.rate_rad_s");
+  need_increasing(attitude.time_s, "attitude.time_s");
+  const Eigen::Index nm = mag.time_s.size();
+  need_rows(mag.field_T.rows(), nm, mag.field_T.cols(), 3, "magnetometer.field_T");
+  need_increasing(mag.time_s, "magnetometer.time_s");
+  if (!mag.field_T.allFinite()) throw InputError("magnetometer.field_T", "(not finite)", "expected finite fields, T");
+  if (!(mag.noise_T > 0.0 && std::isfinite(mag.noise_T)))
+    throw InputError("magnetometer.noise_T", format_number(mag.noise_T), "must be > 0 and finite, T");
+  if (!(o.field_T > 0.0 && std::isfinite(o.field_T)))
+    throw InputError("field_T", format_number(o.field_T), "must be > 0 and finite: the Earth's field intensity, T");
+  if (!std::isfinite(o.declination_rad))
+    throw InputError("declination_rad", format_number(o.declination_rad), "must be finite, rad");
+  const AttitudeInterpolator att(attitude);
+  const double F = o.field_T;
+  const Matrix3 Rf = mag.mount.rotation();
+
+  MagnetometerCalibrationResult out;
+  std::vector<double> t;
+  std::vector<Vector3> m;  // units of F
+  std::vector<Matrix3> R;
+  std::vector<Vector3> rpy;
+  {
+    Matrix3 Rk;
+    Vector3 w;
+    for (Eigen::Index k = 0; k < nm; ++k) {
+      if (!att.at(mag.time_s[k], Rk, w)) continue;
+      t.push_back(mag.time_s[k]);
+      m.push_back(mag.field_T.row(k).transpose() / F);
+      R.push_back(Rk);
+      rpy.push_back(euler_from_quaternion(Quaternion(Rk)));
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(t.size());
+  if (n < o.min_samples)
+    throw InputError("magnetometer", std::to_string(n) + " samples inside the attitude data",
+                     "expected at least " + std::to_string(o.min_samples) + " magnetometer samples while the AHRS reports");
+
+  // ---- stage 1: the ellipsoid, from the attitude-aided linear start
+  const Vector3 b_nom(std::cos(o.inclination_rad) * std::cos(o.declination_rad),
+                      std::cos(o.inclination_rad) * std::sin(o.declination_rad), std::sin(o.inclination_rad));
+  Vector3 h0;
+  Matrix3 M0, Rm0 = Rf;
+  std::vector<Vector3> b_body(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < b_body.size(); ++i) b_body[i] = R[i].transpose() * b_nom;
+  if (!attitude_aided_start(m, b_body, h0, M0, Rm0)) {
+    Rm0 = Rf;
+    h0.setZero();
+    for (const auto& x : m) h0 += x;
+    h0 /= static_cast<double>(n);
+    double ms = 0.0;
+    for (const auto& x : m) ms += (x - h0).squaredNorm();
+    M0 = Matrix3::Identity() / std::sqrt(ms / static_cast<double>(n));
+  }
+  double h[3] = {h0.x(), h0.y(), h0.z()};
+  double l[6];
+  {
+    const Matrix3 L = Eigen::LLT<Matrix3>(M0).matrixL();
+    l[0] = std::log(L(0, 0));
+    l[1] = std::log(L(1, 1));
+    l[2] = std::log(L(2, 2));
+    l[3] = L(1, 0);
+    l[4] = L(2, 0);
+    l[5] = L(2, 1);
+  }
+  const double sigma_c = mag.noise_T / F;
+  ceres::Problem p1;
+  std::vector<ceres::ResidualBlockId> ids1;
+  for (const auto& x : m)
+    ids1.push_back(p1.AddResidualBlock(new ceres::AutoDiffCostFunction<EllipsoidResidual, 1, 3, 6>(
+                                           new EllipsoidResidual{x, sigma_c}),
+                                       make_loss(o.loss, o.loss_scale).release(), h, l));
+  // Weak priors about the nominal (no hard iron, M = I): an unobserved term keeps its prior's σ.
+  p1.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<3>, 3, 3>(new VectorPrior<3>{Vector3::Zero(), 2.0}), nullptr, h);
+  p1.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<6>, 6, 6>(
+                          new VectorPrior<6>{Eigen::Matrix<double, 6, 1>::Zero(), 0.3}), nullptr, l);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.function_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary s1;
+  ceres::Solve(so, &p1, &s1);
+  out.variance_factor_ellipsoid = reduced_chi2(p1, ids1, 9);
+  Eigen::MatrixXd cov1 = block_covariance(p1, {h, l}, 9) * std::max(1.0, out.variance_factor_ellipsoid);
+  const Matrix3 M = spd_from(l);
+  out.correction = M;
+  out.soft_iron = M.inverse();
+  out.hard_iron_T = Vector3(h[0], h[1], h[2]) * F;
+
+  // ---- stage 2: the rotation to the body and the inclination
+  double qe[4] = {0.0, 0.0, 0.0, 1.0};
+  {
+    const Quaternion q0(Matrix3(Rf.transpose() * Rm0));
+    qe[0] = q0.x();
+    qe[1] = q0.y();
+    qe[2] = q0.z();
+    qe[3] = q0.w();
+  }
+  double incl = o.inclination_rad;
+  std::vector<Vector3> c(static_cast<std::size_t>(n));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    c[i] = M * (m[i] - Vector3(h[0], h[1], h[2]));
+  }
+  Eigen::MatrixXd cov2 = Eigen::MatrixXd::Zero(13, 13);
+  ceres::Solver::Summary s2;
+  if (o.rotation) {
+    ceres::Problem p2;
+    std::vector<ceres::ResidualBlockId> ids2;
+    const Matrix3 S_euler = Vector3(attitude.roll_pitch_noise_rad * attitude.roll_pitch_noise_rad,
+                                    attitude.roll_pitch_noise_rad * attitude.roll_pitch_noise_rad,
+                                    attitude.heading_noise_rad * attitude.heading_noise_rad).asDiagonal();
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Matrix3 A = Rf.transpose() * R[i].transpose();
+      // The attitude's error δ (body axes) moves Rᵀ B by [Rᵀ B]× δ; δ = E(φ, θ) (δφ, δθ, δψ) from the
+      // Euler angles' noise (the Euler-rate map), so a heading error at a steep pitch is not taken
+      // for one about the body's z; the sensor's noise is white.
+      const double sf = std::sin(rpy[i].x()), cf = std::cos(rpy[i].x());
+      const double st = std::sin(rpy[i].y()), ct = std::cos(rpy[i].y());
+      Matrix3 E;
+      E << 1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct;
+      const Matrix3 S_att = E * S_euler * E.transpose();
+      const Matrix3 J = Rf.transpose() * skew(R[i].transpose() * b_nom);
+      const Matrix3 S = sigma_c * sigma_c * Matrix3::Identity() + J * S_att * J.transpose();
+      const Matrix3 Lc = Eigen::LLT<Matrix3>(S).matrixL();
+      const Matrix3 whiten = Lc.inverse();
+      ids2.push_back(p2.AddResidualBlock(new ceres::AutoDiffCostFunction<DirectionResidual, 3, 3, 6, 4, 1>(
+                                             new DirectionResidual{m[i], A, whiten, o.declination_rad}),
+                                         make_loss(o.loss, o.loss_scale).release(), h, l, qe, &incl));
+    }
+    p2.SetManifold(qe, new ceres::EigenQuaternionManifold);
+    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<RotationPrior, 3, 4>(new RotationPrior{o.prior_rotation_rad}), nullptr, qe);
+    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<1>, 1, 1>(
+                            new VectorPrior<1>{Eigen::Matrix<double, 1, 1>::Constant(o.inclination_rad), o.prior_inclination_rad}),
+                        nullptr, &incl);
+    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<3>, 3, 3>(new VectorPrior<3>{Vector3::Zero(), 2.0}), nullptr, h);
+    p2.AddResidualBlock(new ceres::AutoDiffCostFunction<VectorPrior<6>, 6, 6>(
+                            new VectorPrior<6>{Eigen::Matrix<double, 6, 1>::Zero(), 0.3}), nullptr, l);
+    ceres::Solve(so, &p2, &s2);
+    out.variance_factor_rotation = reduced_chi2(p2, ids2, 13);
+    cov2 = block_covariance(p2, {h, l, qe, &incl}, 13) * std::max(1.0, out.variance_factor_rotation);
+    // The joint fit refines the iron too: the field after it.
+    const Matrix3 Mj = spd_from(l);
+    for (Eigen::Index k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = Mj * (m[static_cast<std::size_t>(k)] - Vector3(h[0], h[1], h[2]));
+  }
+  out.correction = spd_from(l);
+  out.soft_iron = out.correction.inverse();
+  out.hard_iron_T = Vector3(h[0], h[1], h[2]) * F;
+  out.converged = s1.IsSolutionUsable() && (!o.rotation || s2.IsSolutionUsable());
+  out.message = "ellipsoid: " + s1.BriefReport() + (o.rotation ? " | rotation: " + s2.BriefReport() : std::string());
+  const Quaternion qhat = Quaternion(qe[3], qe[0], qe[1], qe[2]).normalized();
+  out.mount_error_rpy_rad = euler_from_quaternion(qhat);
+  out.mount_orientation = (mag.mount.orientation * qhat).normalized();
+  out.inclination_rad = incl;
+
+  // ---- the reported parameters: hard iron (T), W − I, the mount error's roll pitch yaw, I
+  std::vector<CalibrationParameter> params;
+  const char* axis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i)
+    params.push_back({std::string("magnetometer.hard_iron_") + axis[i], "T", 0.0, out.hard_iron_T[i], 0.0, 2.0 * F, true});
+  const int wi[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  const char* wn[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (int j = 0; j < 6; ++j)
+    params.push_back({std::string("magnetometer.soft_iron_") + wn[j], "1", 0.0,
+                      out.soft_iron(wi[j][0], wi[j][1]) - (wi[j][0] == wi[j][1] ? 1.0 : 0.0), 0.0, 0.3, true});
+  params.push_back({"magnetometer.roll", "rad", 0.0, out.mount_error_rpy_rad.x(), 0.0, o.prior_rotation_rad, o.rotation});
+  params.push_back({"magnetometer.pitch", "rad", 0.0, out.mount_error_rpy_rad.y(), 0.0, o.prior_rotation_rad, o.rotation});
+  params.push_back({"magnetometer.yaw", "rad", 0.0, out.mount_error_rpy_rad.z(), 0.0, o.prior_rotation_rad, o.rotation});
+  params.push_back({"magnetometer.inclination", "rad", o.inclination_rad, incl, 0.0, o.prior_inclination_rad, o.rotation});
+  // J: the 13 reported parameters against (h, l) and (δq, I).
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(13, 13);
+  J.block<3, 3>(0, 0) = F * Matrix3::Identity();
+  {
+    const double step = 1e-6;
+    for (int j = 0; j < 6; ++j) {
+      double lp[6], lm[6];
+      std::copy(l, l + 6, lp);
+      std::copy(l, l + 6, lm);
+      lp[j] += step;
+      lm[j] -= step;
+      const Matrix3 d = (Matrix3(spd_from(lp).inverse()) - Matrix3(spd_from(lm).inverse())) / (2.0 * step);
+      for (int e = 0; e < 6; ++e) J(3 + e, 3 + j) = d(wi[e][0], wi[e][1]);
+    }
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+      dv[j] = step;
+      const Quaternion dp(std::cos(step), std::sin(step) * dv.x() / step, std::sin(step) * dv.y() / step, std::sin(step) * dv.z() / step);
+      const Quaternion dm = dp.conjugate();
+      Vector3 diff = euler_from_quaternion((dp * qhat).normalized()) - euler_from_quaternion((dm * qhat).normalized());
+      for (int i = 0; i < 3; ++i) diff[i] = wrap_angle(diff[i]);
+      J.block(9, 9 + j, 3, 1) = diff / (2.0 * step);
+    }
+    J(12, 12) = 1.0;
+  }
+  Eigen::MatrixXd cov_t = Eigen::MatrixXd::Zero(13, 13);
+  if (o.rotation) {
+    cov_t = cov2;  // the joint fit's (ellipsoid and rotation through the attitude)
+  } else {
+    cov_t.topLeftCorner(9, 9) = cov1;
+  }
+  const Eigen::MatrixXd cov = J * cov_t * J.transpose();
+  out.correlation = Eigen::MatrixXd::Identity(13, 13);
+  for (Eigen::Index i = 0; i < 13; ++i) {
+    auto& pp = params[static_cast<std::size_t>(i)];
+    pp.std = pp.estimated ? std::sqrt(std::max(0.0, cov(i, i))) : 0.0;
+  }
+  for (Eigen::Index i = 0; i < 13; ++i)
+    for (Eigen::Index j = 0; j < 13; ++j) {
+      const double si = params[static_cast<std::size_t>(i)].std, sj = params[static_cast<std::size_t>(j)].std;
+      if (i != j && si > 0.0 && sj > 0.0) out.correlation(i, j) = cov(i, j) / (si * sj);
+    }
+  out.parameters = std::move(params);
+
+  // ---- per sample: the field before and after, the heading before / after / of the attitude
+  out.time_s = Eigen::Map<const Eigen::VectorXd>(t.data(), n);
+  out.raw_T.resize(n, 3);
+  out.calibrated_T.resize(n, 3);
+  out.heading_before_rad.resize(n);
+  out.heading_after_rad.resize(n);
+  out.heading_reference_rad.resize(n);
+  const Matrix3 Rm = out.mount_orientation.toRotationMatrix();
+  double rb = 0.0, ra = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    out.raw_T.row(k) = (m[i] * F).transpose();
+    out.calibrated_T.row(k) = (c[i] * F).transpose();
+    rb += std::pow(m[i].norm() - 1.0, 2);
+    ra += std::pow(c[i].norm() - 1.0, 2);
+    out.heading_before_rad[k] = magnetic_heading(Rf * m[i], rpy[i].x(), rpy[i].y(), o.declination_rad);
+    out.heading_after_rad[k] = magnetic_heading(Rm * c[i], rpy[i].x(), rpy[i].y(), o.declination_rad);
+    out.heading_reference_rad[k] = rpy[i].z();
+  }
+  out.radius_rms_before_T = F * std::sqrt(rb / static_cast<double>(n));
+  out.radius_rms_after_T = F * std::sqrt(ra / static_cast<double>(n));
   return out;
 }
 

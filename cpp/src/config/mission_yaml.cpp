@@ -282,7 +282,8 @@ void read_faults(Map& sim, MissionFaults& faults, Issues& issues) {
   all.finish();
 }
 
-/// `mount_errors: {dvl: {rpy_deg, scale, time_offset_s}, gps: {lever_arm_m}, depth: {offset_m}}`.
+/// `mount_errors: {dvl: {rpy_deg, scale, time_offset_s}, gps: {lever_arm_m}, depth: {offset_m},
+/// magnetometer: {rpy_deg, hard_iron_T, soft_iron: [xx, yy, zz, xy, xz, yz]}}`.
 void read_mount_errors(Map& sim, MountErrors& e, Issues& issues) {
   if (!sim.has("mount_errors")) return;
   Map all(sim.get("mount_errors"), sim.at("mount_errors"), issues);
@@ -314,6 +315,26 @@ void read_mount_errors(Map& sim, MountErrors& e, Issues& issues) {
       if (auto v = g.numbers("lever_arm_m", false, 3, "true antenna minus the file's, body frame, m")) {
         e.gps_lever_arm_m = Vector3((*v)[0], (*v)[1], (*v)[2]);
         if (!e.gps_lever_arm_m.allFinite()) issues.error(g.at("lever_arm_m"), "non-finite", "expected 3 finite numbers, m");
+      }
+      g.finish();
+    }
+  }
+  if (all.has("magnetometer")) {
+    Map g(all.get("magnetometer"), all.at("magnetometer"), issues);
+    if (g.ok()) {
+      if (auto v = g.numbers("rpy_deg", false, 3, "roll, pitch, yaw of the true mount after the file's, degrees")) {
+        for (int i = 0; i < 3; ++i) e.mag_rpy_rad[i] = (*v)[static_cast<std::size_t>(i)] * kPi / 180.0;
+        if (!e.mag_rpy_rad.allFinite()) issues.error(g.at("rpy_deg"), "non-finite", "expected 3 finite angles, degrees");
+      }
+      if (auto v = g.numbers("hard_iron_T", false, 3, "hard iron added to the unit's, sensor frame, T")) {
+        e.mag_hard_iron_T = Vector3((*v)[0], (*v)[1], (*v)[2]);
+        if (!e.mag_hard_iron_T.allFinite()) issues.error(g.at("hard_iron_T"), "non-finite", "expected 3 finite numbers, T");
+      }
+      if (auto v = g.numbers("soft_iron", false, 6, "symmetric soft-iron deviation added to the unit's: xx, yy, zz, xy, xz, yz")) {
+        const auto& a = *v;
+        e.mag_soft_iron << a[0], a[3], a[4], a[3], a[1], a[5], a[4], a[5], a[2];
+        if (!e.mag_soft_iron.allFinite() || !(e.mag_soft_iron.cwiseAbs().maxCoeff() < 0.5))
+          issues.error(g.at("soft_iron"), "(out of range)", "expected 6 finite entries each in (-0.5, 0.5)");
       }
       g.finish();
     }

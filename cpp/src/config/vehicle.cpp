@@ -21,13 +21,15 @@ const char* to_string(SensorType type) noexcept {
     case SensorType::ahrs: return "ahrs";
     case SensorType::usbl: return "usbl";
     case SensorType::camera: return "camera";
+    case SensorType::magnetometer: return "magnetometer";
   }
   return "?";
 }
 
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept {
   for (SensorType t : {SensorType::imu, SensorType::dvl, SensorType::depth, SensorType::gps,
-                       SensorType::ahrs, SensorType::usbl, SensorType::camera}) {
+                       SensorType::ahrs, SensorType::usbl, SensorType::camera,
+                       SensorType::magnetometer}) {
     if (name == to_string(t)) return t;
   }
   return std::nullopt;
@@ -52,6 +54,9 @@ const std::vector<std::string>& sensor_spec_names(SensorType type) {
   // the radial (k1, k2, k3) and tangential (p1, p2) distortion coefficients.
   static const std::vector<std::string> camera = {"width_px", "height_px", "fx_px", "fy_px",
                                                   "cx_px", "cy_px", "k1", "k2", "p1", "p2", "k3"};
+  // A 3-axis magnetometer: white noise per axis (T), and the 1σ of its per-run hard iron (T, per
+  // axis) and soft iron (each entry of the symmetric deviation from identity).
+  static const std::vector<std::string> magnetometer = {"noise_T", "hard_iron_T", "soft_iron"};
   switch (type) {
     case SensorType::imu: return imu;
     case SensorType::dvl: return dvl;
@@ -60,6 +65,7 @@ const std::vector<std::string>& sensor_spec_names(SensorType type) {
     case SensorType::ahrs: return ahrs;
     case SensorType::usbl: return usbl;
     case SensorType::camera: return camera;
+    case SensorType::magnetometer: return magnetometer;
   }
   return imu;
 }
@@ -68,11 +74,13 @@ const std::vector<std::string>& sensor_preset_names(SensorType type) {
   static const std::vector<std::string> imu = {"mems", "tactical"};
   static const std::vector<std::string> dvl = {"a50", "dvl_0p2"};
   static const std::vector<std::string> ahrs = {"mems"};
+  static const std::vector<std::string> magnetometer = {"mems"};
   static const std::vector<std::string> none;
   switch (type) {
     case SensorType::imu: return imu;
     case SensorType::dvl: return dvl;
     case SensorType::ahrs: return ahrs;
+    case SensorType::magnetometer: return magnetometer;
     default: return none;
   }
 }

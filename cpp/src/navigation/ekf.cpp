@@ -213,6 +213,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
       }
       case SensorType::usbl: aiding(NavSensor::position, c); break;
       case SensorType::camera: break;  // not a navigation aid here (the photomosaics use it)
+      case SensorType::magnetometer: break;  // the heading comes from the AHRS; the raw field is calibrated offline
     }
   }
   return s;

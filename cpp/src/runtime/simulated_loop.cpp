@@ -79,6 +79,10 @@ Vehicle simulated_sensor_vehicle(const Vehicle& vehicle, const SimulatedLoopSett
       if (c.type == SensorType::dvl) zero(c, "scale_error");
       if (c.type == SensorType::ahrs) zero(c, "heading_bias_rad");
       if (c.type == SensorType::depth) zero(c, "bias_m");
+      if (c.type == SensorType::magnetometer) {
+        zero(c, "hard_iron_T");
+        zero(c, "soft_iron");
+      }
     }
   }
   if (!first(SensorType::imu))
@@ -174,6 +178,7 @@ void FaultInjector::apply_sensors(double t, SensorReadings& r) const noexcept {
         if (outage) r.has_position = false;
         else r.position.position += f.offset;
         break;
+      case SensorType::magnetometer: r.has_magnetometer = false; break;  // outages only
       case SensorType::camera: break;  // not simulated (mission faults never name it)
     }
   }
@@ -188,6 +193,9 @@ SensorSuiteSettings simulated_sensor_settings(const Vehicle& vehicle, const Simu
   suite.datum = settings.loop.datum;
   suite.seed = settings.navigation.seed;
   suite.mount_errors = settings.mount_errors;
+  // The Earth's field at the datum: GeographicLib's model where its data is installed, else the
+  // default field (sensors/geodesy.hpp); a fixed epoch, so that a run does not depend on the date.
+  suite.environment.magnetic_field_ned_T = earth_magnetic_field(settings.loop.datum, kSimulatedMagneticEpoch).field_ned_T;
   return suite;
 }
 
@@ -269,7 +277,7 @@ void SimulatedLoop::navigate() noexcept {
   sensors_->poll(simulator_, readings_);
   faults_.apply_sensors(simulator_.state().time_s, readings_);
   loop_.fuse(readings_);
-  if (settings_.record_readings && readings_.any()) {
+  if (settings_.record_readings && (readings_.any() || readings_.has_magnetometer)) {
     try {  // the recording may allocate (it grows with the run); a full memory ends it, not the run
       recorded_.push_back(readings_);
       recorded_cycle_.push_back(cycles_since_reset_);

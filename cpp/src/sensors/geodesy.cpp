@@ -1,8 +1,10 @@
 #include "mvp/sensors/geodesy.hpp"
 
 #include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/MagneticModel.hpp>
 
 #include <cmath>
+#include <exception>
 
 #include "mvp/core/error.hpp"
 
@@ -71,6 +73,63 @@ GeodeticPosition LocalNed::to_geodetic(const Vector3& ned_m) const {
                      "must be finite");
   }
   return out;
+}
+
+std::optional<EarthMagneticField> magnetic_model_field(const GeodeticPosition& p, double year) {
+  check_geodetic("position.", p.lat_deg, p.lon_deg, p.h_m);
+  if (!std::isfinite(year)) throw InputError("year", format_number(year), "must be a finite decimal year");
+  try {
+    const std::string name = GeographicLib::MagneticModel::DefaultMagneticName();
+    const GeographicLib::MagneticModel model(name);
+    double be = 0.0, bn = 0.0, bu = 0.0;  // nT, east north up
+    model(year, p.lat_deg, p.lon_deg, p.h_m, be, bn, bu);
+    EarthMagneticField f;
+    f.field_ned_T = Vector3(bn, be, -bu) * 1e-9;
+    f.total_T = f.field_ned_T.norm();
+    f.declination_rad = std::atan2(f.field_ned_T.y(), f.field_ned_T.x());
+    f.inclination_rad = std::atan2(f.field_ned_T.z(), f.field_ned_T.head<2>().norm());
+    f.source = "GeographicLib MagneticModel " + model.MagneticModelName() + " (" + model.MagneticModelDirectory() +
+               "), year " + format_number(year);
+    return f;
+  } catch (const std::exception&) {  // GeographicErr: the model's files are not there
+    return std::nullopt;
+  }
+}
+
+EarthMagneticField given_magnetic_field(double d, double i, double total_T, const std::string& source) {
+  if (!std::isfinite(d)) throw InputError("declination_rad", format_number(d), "must be finite");
+  if (!(std::isfinite(i) && std::fabs(i) <= kPi / 2))
+    throw InputError("inclination_rad", format_number(i), "must be in [-pi/2, pi/2]");
+  if (!(std::isfinite(total_T) && total_T > 0.0))
+    throw InputError("total_T", format_number(total_T), "must be > 0 and finite, T");
+  EarthMagneticField f;
+  f.declination_rad = d;
+  f.inclination_rad = i;
+  f.total_T = total_T;
+  f.field_ned_T = total_T * Vector3(std::cos(i) * std::cos(d), std::cos(i) * std::sin(d), std::sin(i));
+  f.source = source;
+  return f;
+}
+
+namespace {
+constexpr double kDefaultDeclination_rad = 5.0 * kDegToRad, kDefaultInclination_rad = 70.5 * kDegToRad,
+                 kDefaultIntensity_T = 50.5e-6;
+}  // namespace
+
+Vector3 default_magnetic_field_ned_T() noexcept {
+  const double d = kDefaultDeclination_rad, i = kDefaultInclination_rad;
+  return kDefaultIntensity_T * Vector3(std::cos(i) * std::cos(d), std::cos(i) * std::sin(d), std::sin(i));
+}
+
+EarthMagneticField default_magnetic_field() {
+  return given_magnetic_field(kDefaultDeclination_rad, kDefaultInclination_rad, kDefaultIntensity_T,
+                              "given (GeographicLib's magnetic model data not installed): the simulator's default "
+                              "field, D = +5 deg, I = 70.5 deg, F = 50.5 uT");
+}
+
+EarthMagneticField earth_magnetic_field(const GeodeticPosition& p, double year) {
+  if (auto f = magnetic_model_field(p, year)) return *f;
+  return default_magnetic_field();
 }
 
 }  // namespace mvp

@@ -102,6 +102,17 @@ AhrsSettings AhrsSettings::preset(const std::string& name) {
   return s;
 }
 
+MagnetometerSettings MagnetometerSettings::preset(const std::string& name) {
+  if (name != "mems") throw InputError("magnetometer.preset", name, "expected mems");
+  // Assumed (no datasheet figure): a MEMS magnetometer's white noise of 0.1 µT (1 mG) per sample,
+  // a per-run stray field of 2 µT per axis and 2 % soft iron from the vehicle's own iron.
+  MagnetometerSettings s;
+  s.noise_T = 0.1e-6;
+  s.hard_iron_T = 2.0e-6;
+  s.soft_iron = 0.02;
+  return s;
+}
+
 // ---- validation ---------------------------------------------------------------------------------
 
 std::vector<ConfigIssue> ImuSettings::validate(const std::string& p) const {
@@ -182,6 +193,18 @@ std::vector<ConfigIssue> UsblSettings::validate(const std::string& p) const {
   return out;
 }
 
+std::vector<ConfigIssue> MagnetometerSettings::validate(const std::string& p) const {
+  std::vector<ConfigIssue> out;
+  need_positive(out, p + ".rate_Hz", rate_Hz);
+  need_pose(out, p, mount);
+  need_nonnegative(out, p + ".noise_T", noise_T);
+  need(out, p + ".hard_iron_T", hard_iron_T, std::isfinite(hard_iron_T) && hard_iron_T >= 0.0 && hard_iron_T < 1e-3,
+       "must be in [0, 1e-3) T (the Earth's field is ~5e-5 T)");
+  need(out, p + ".soft_iron", soft_iron, std::isfinite(soft_iron) && soft_iron >= 0.0 && soft_iron < 0.2,
+       "must be in [0, 0.2): 1-sigma of each soft-iron entry");
+  return out;
+}
+
 // ---- from the vehicle config ---------------------------------------------------------------------
 
 ResolvedSensor<ImuSettings> resolve_imu(const SensorConfig& c) {
@@ -245,11 +268,23 @@ ResolvedSensor<UsblSettings> resolve_usbl(const SensorConfig& c) {
   });
 }
 
+ResolvedSensor<MagnetometerSettings> resolve_magnetometer(const SensorConfig& c) {
+  return resolve<MagnetometerSettings>(c, SensorType::magnetometer, &MagnetometerSettings::preset,
+                                       [](MagnetometerSettings& s, const std::string& n, double v) {
+    if (n == "noise_T") s.noise_T = v;
+    else if (n == "hard_iron_T") s.hard_iron_T = v;
+    else if (n == "soft_iron") s.soft_iron = v;
+    else return false;
+    return true;
+  });
+}
+
 ImuSettings imu_settings(const SensorConfig& c) { return checked(resolve_imu(c), c); }
 DvlSettings dvl_settings(const SensorConfig& c) { return checked(resolve_dvl(c), c); }
 DepthSettings depth_settings(const SensorConfig& c) { return checked(resolve_depth(c), c); }
 GpsSettings gps_settings(const SensorConfig& c) { return checked(resolve_gps(c), c); }
 AhrsSettings ahrs_settings(const SensorConfig& c) { return checked(resolve_ahrs(c), c); }
 UsblSettings usbl_settings(const SensorConfig& c) { return checked(resolve_usbl(c), c); }
+MagnetometerSettings magnetometer_settings(const SensorConfig& c) { return checked(resolve_magnetometer(c), c); }
 
 }  // namespace mvp

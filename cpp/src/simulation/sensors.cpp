@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "mvp/simulation/simulator.hpp"
 
 namespace mvp {
@@ -378,6 +380,49 @@ bool UsblModel::poll(const SensorTruth& t, PositionFix& out) noexcept {
   return false;
 }
 
+MagnetometerModel::MagnetometerModel(const MagnetometerSettings& settings, const SensorEnvironment& environment,
+                                     std::uint64_t seed, const Vector3& extra_hard_iron_T,
+                                     const Matrix3& extra_soft_iron)
+    : settings_(settings),
+      field_ned_T_(environment.magnetic_field_ned_T),
+      rng_(seed),
+      clock_((throw_if_any(settings.validate()), settings.rate_Hz)) {
+  std::vector<ConfigIssue> issues;
+  if (!field_ned_T_.allFinite())
+    issues.push_back({"environment.magnetic_field_ned_T", "(not finite)", "expected 3 finite numbers, T"});
+  if (!extra_hard_iron_T.allFinite())
+    issues.push_back({"mount_errors.magnetometer.hard_iron_T", "(not finite)", "expected 3 finite numbers, T"});
+  if (!extra_soft_iron.allFinite() || !extra_soft_iron.isApprox(extra_soft_iron.transpose(), 1e-12))
+    issues.push_back({"mount_errors.magnetometer.soft_iron", "(not symmetric or not finite)",
+                      "expected a finite symmetric deviation"});
+  throw_if_any(std::move(issues));
+  Matrix3 d = Matrix3::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) d(i, j) = d(j, i) = settings_.soft_iron * rng_.normal();
+  soft_ = Matrix3::Identity() + d + extra_soft_iron;
+  hard_ = settings_.hard_iron_T * normal3(rng_) + extra_hard_iron_T;
+  const double smallest = Eigen::SelfAdjointEigenSolver<Matrix3>(soft_).eigenvalues().minCoeff();
+  if (!(smallest >= 0.2))
+    throw ConfigError("mount_errors.magnetometer.soft_iron", format_number(smallest),
+                      "the soft iron I + D must stay positive definite (smallest eigenvalue >= 0.2)");
+  soft_rt_ = soft_ * settings_.mount.rotation().transpose();
+}
+
+Status MagnetometerModel::sample(const SensorTruth& t, MagnetometerSample& out) noexcept {
+  if (!finite(t)) return Status::fallback;
+  clock_.advance(t.time_s);
+  const Vector3 body = t.orientation.conjugate() * field_ned_T_;
+  out.time_s = t.time_s;
+  out.field_T = soft_rt_ * body + hard_ + settings_.noise_T * normal3(rng_);
+  out.std_T = std::max(settings_.noise_T, 1e-9);
+  return Status::ok;
+}
+
+bool MagnetometerModel::poll(const SensorTruth& t, MagnetometerSample& out) noexcept {
+  if (!clock_.due(t.time_s)) return false;
+  return sample(t, out) == Status::ok;
+}
+
 HeadingMeasurement heading_of(const AttitudeMeasurement& a) noexcept {
   HeadingMeasurement h;
   h.time_s = a.time_s;
@@ -392,6 +437,8 @@ SensorSuite::SensorSuite(const Vehicle& vehicle, const SensorSuiteSettings& sett
   std::vector<ConfigIssue> issues;
   if (!errors.dvl_rpy_rad.allFinite())
     issues.push_back({"mount_errors.dvl.rpy_deg", "(not finite)", "expected 3 finite angles"});
+  if (!errors.mag_rpy_rad.allFinite())
+    issues.push_back({"mount_errors.magnetometer.rpy_deg", "(not finite)", "expected 3 finite angles"});
   if (!errors.gps_lever_arm_m.allFinite())
     issues.push_back({"mount_errors.gps.lever_arm_m", "(not finite)", "expected 3 finite numbers, m"});
   for (std::size_t k = 0; k < vehicle.sensors.size(); ++k) {
@@ -426,6 +473,13 @@ SensorSuite::SensorSuite(const Vehicle& vehicle, const SensorSuiteSettings& sett
         case SensorType::usbl:
           if (usbl_.empty()) usbl_.emplace_back(usbl_settings(c), settings.environment, seed);
           break;
+        case SensorType::magnetometer:
+          if (mag_.empty()) {
+            MagnetometerSettings m = magnetometer_settings(c);
+            m.mount.orientation = (m.mount.orientation * quaternion_from_euler(errors.mag_rpy_rad)).normalized();
+            mag_.emplace_back(m, settings.environment, seed, errors.mag_hard_iron_T, errors.mag_soft_iron);
+          }
+          break;
         case SensorType::camera: break;  // images are not simulated in the loop
       }
     } catch (const ConfigError& e) {
@@ -446,6 +500,7 @@ void SensorSuite::poll(const SensorTruth& t, SensorReadings& out) noexcept {
   out.has_gps = !gps_.empty() && gps_.front().poll(t, out.gps, out.gps_status, &out.gps_reason);
   out.has_attitude = !ahrs_.empty() && ahrs_.front().poll(t, out.attitude);
   out.has_position = !usbl_.empty() && usbl_.front().poll(t, out.position);
+  out.has_magnetometer = !mag_.empty() && mag_.front().poll(t, out.magnetometer);
 }
 
 }  // namespace mvp

@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
 #include <string>
 
 #include "mvp/calibration/sensor_calibration.hpp"
@@ -191,6 +194,160 @@ TEST(SensorCalibration, BadInputNamesWhatIsMissing) {
   back.time_s[5] = back.time_s[4];
   EXPECT_NE(message([&] { calibrate_sensors(run.attitude, back, {run.gps}, &run.depth); }).find("dvl.time_s[5]"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace mvp
+
+// ---- the magnetometer ------------------------------------------------------------------------------
+
+namespace mvp {
+namespace {
+
+struct MagRun {
+  AttitudeTrack attitude;
+  MagnetometerTrack mag;
+};
+
+/// An Earth field (near Copenhagen): declination 5°, inclination 70.5°, 50.5 µT.
+struct Field {
+  double declination_rad = 5.0 * kDeg, inclination_rad = 70.5 * kDeg, total_T = 50.5e-6;
+  Vector3 field_ned_T = total_T * Vector3(std::cos(inclination_rad) * std::cos(declination_rad),
+                                          std::cos(inclination_rad) * std::sin(declination_rad),
+                                          std::sin(inclination_rad));
+};
+Field given_field() { return Field{}; }
+
+/// Turns in place (yaw rate 0.2 rad/s) at the given pitches in turn, 10 Hz magnetometer, 50 Hz
+/// attitude with white noise; the magnetometer reads W R_mᵀ Rᵀ B + h + n.
+MagRun mag_run(const Matrix3& W, const Vector3& h, const Vector3& mount_error_rpy, const std::vector<double>& pitches,
+               unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Vector3 B = given_field().field_ned_T;
+  MagRun run;
+  run.mag.noise_T = 0.1e-6;
+  run.mag.mount = Pose::from_rpy(Vector3(0.2, 0.0, 0.0), Vector3(kPi, 0.0, 0.0));
+  const Matrix3 Rm = run.mag.mount.rotation() * rotation_from_euler(mount_error_rpy);
+  run.attitude.roll_pitch_noise_rad = 0.2 * kDeg;
+  run.attitude.heading_noise_rad = 0.5 * kDeg;
+  std::vector<double> at, mt;
+  std::vector<Vector3> arpy, mf;
+  const double per = 2.0 * kPi / 0.2;  // one turn per pitch
+  const int steps = static_cast<int>(pitches.size() * per / 0.02);
+  for (int k = 0; k < steps; ++k) {
+    const double t = 0.02 * k;
+    const double theta = pitches[std::min(pitches.size() - 1, static_cast<std::size_t>(t / per))];
+    const Vector3 rpy(0.02 * std::sin(0.5 * t), theta, wrap_angle(0.2 * t));
+    at.push_back(t);
+    arpy.push_back(rpy + Vector3(run.attitude.roll_pitch_noise_rad * n01(rng), run.attitude.roll_pitch_noise_rad * n01(rng),
+                                 run.attitude.heading_noise_rad * n01(rng)));
+    if (k % 5 == 0) {
+      const Matrix3 R = rotation_from_euler(rpy);
+      mt.push_back(t);
+      mf.push_back(W * Rm.transpose() * R.transpose() * B + h +
+                   run.mag.noise_T * Vector3(n01(rng), n01(rng), n01(rng)));
+    }
+  }
+  run.attitude.time_s = Eigen::Map<Eigen::VectorXd>(at.data(), static_cast<Eigen::Index>(at.size()));
+  run.attitude.rpy_rad.resize(static_cast<Eigen::Index>(at.size()), 3);
+  run.attitude.rate_rad_s = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(at.size()), 3);
+  for (std::size_t i = 0; i < at.size(); ++i) run.attitude.rpy_rad.row(static_cast<Eigen::Index>(i)) = arpy[i].transpose();
+  run.mag.time_s = Eigen::Map<Eigen::VectorXd>(mt.data(), static_cast<Eigen::Index>(mt.size()));
+  run.mag.field_T.resize(static_cast<Eigen::Index>(mt.size()), 3);
+  for (std::size_t i = 0; i < mt.size(); ++i) run.mag.field_T.row(static_cast<Eigen::Index>(i)) = mf[i].transpose();
+  return run;
+}
+
+const CalibrationParameter& param(const MagnetometerCalibrationResult& r, const std::string& name) {
+  for (const auto& p : r.parameters)
+    if (p.name == name) return p;
+  throw std::runtime_error("no parameter " + name);
+}
+
+TEST(MagnetometerCalibration, RecoversHardAndSoftIronAndTheMountWithHonestSigma) {
+  const Field field = given_field();
+  Matrix3 D;
+  D << 0.0811, 0.0405, -0.027, 0.0405, -0.0676, 0.0338, -0.027, 0.0338, 0.0541;  // spectral norm 0.1
+  const Matrix3 W = Matrix3::Identity() + D;
+  const Vector3 h = 0.3 * field.total_T * Vector3(0.6, -0.5, 0.62).normalized();  // 30 % of the field
+  const Vector3 err(0.5 * kDeg, -1.0 * kDeg, 2.0 * kDeg);
+  const MagRun run = mag_run(W, h, err, {0.0, 0.35, -0.35}, 7);
+  MagnetometerCalibrationOptions o;
+  o.field_T = field.total_T;
+  o.declination_rad = field.declination_rad;
+  o.inclination_rad = field.inclination_rad + 0.02;  // the prior's centre a little off
+  const MagnetometerCalibrationResult r = calibrate_magnetometer(run.attitude, run.mag, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  // W positive definite by construction, and the estimates within 3σ of the truth, σ small.
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix3>(r.soft_iron).eigenvalues().minCoeff(), 0.0);
+  const char* axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const auto& p = param(r, std::string("magnetometer.hard_iron_") + axes[i]);
+    EXPECT_LE(std::fabs(p.estimate - h[i]), 3.0 * p.std + 1e-12) << p.name;
+    EXPECT_LT(p.std, 0.1e-6) << p.name;
+  }
+  const int wi[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  const char* wn[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (int j = 0; j < 6; ++j) {
+    const auto& p = param(r, std::string("magnetometer.soft_iron_") + wn[j]);
+    EXPECT_LE(std::fabs(p.estimate - D(wi[j][0], wi[j][1])), 3.0 * p.std + 1e-12) << p.name;
+    EXPECT_LT(p.std, 0.005) << p.name;
+  }
+  const char* rot[3] = {"magnetometer.roll", "magnetometer.pitch", "magnetometer.yaw"};
+  for (int i = 0; i < 3; ++i) {
+    const auto& p = param(r, rot[i]);
+    EXPECT_LE(std::fabs(p.estimate - err[i]), 3.0 * p.std + 1e-12) << p.name;
+    EXPECT_LT(p.std, 0.05 * kDeg) << p.name;
+  }
+  EXPECT_NEAR(r.inclination_rad, field.inclination_rad, 3.0 * param(r, "magnetometer.inclination").std + 1e-12);
+  // The heading correction: the raw heading is degrees off, the calibrated one within the noise.
+  auto rms_err = [&](const Eigen::VectorXd& hd) {
+    double s = 0.0;
+    for (Eigen::Index k = 0; k < hd.size(); ++k) s += std::pow(wrap_angle(hd[k] - r.heading_reference_rad[k]), 2);
+    return std::sqrt(s / static_cast<double>(hd.size()));
+  };
+  EXPECT_GT(rms_err(r.heading_before_rad), 5.0 * kDeg);
+  EXPECT_LT(rms_err(r.heading_after_rad), 1.5 * kDeg);  // the attitude's 0.5° heading and 0.2° tilt noise
+  EXPECT_GT(r.radius_rms_before_T, 5e-6);
+  EXPECT_LT(r.radius_rms_after_T, 0.3e-6);
+}
+
+TEST(MagnetometerCalibration, LevelTurnsLeaveTheVerticalTermsUnobserved) {
+  const Field field = given_field();
+  const Vector3 h(10e-6, -5e-6, 8e-6);
+  const MagRun level = mag_run(Matrix3::Identity(), h, Vector3::Zero(), {0.0, 0.0}, 3);
+  MagnetometerCalibrationOptions o;
+  o.field_T = field.total_T;
+  o.declination_rad = field.declination_rad;
+  o.inclination_rad = field.inclination_rad;
+  const MagnetometerCalibrationResult r = calibrate_magnetometer(level.attitude, level.mag, o);
+  // The horizontal terms are pinned by the turn, the vertical ones rest on their priors.
+  EXPECT_LT(param(r, "magnetometer.hard_iron_x").std, 0.1e-6);
+  EXPECT_LT(param(r, "magnetometer.soft_iron_xx").std, 0.01);
+  const auto& zz = param(r, "magnetometer.soft_iron_zz");
+  const auto& hz = param(r, "magnetometer.hard_iron_z");
+  EXPECT_GT(zz.std / zz.prior_std, 0.1) << zz.std;
+  EXPECT_GT(hz.std, 20.0 * param(r, "magnetometer.hard_iron_x").std) << hz.std;
+}
+
+TEST(MagnetometerCalibration, BadInputNamesWhatIsMissing) {
+  const MagRun run = mag_run(Matrix3::Identity(), Vector3::Zero(), Vector3::Zero(), {0.0}, 1);
+  MagnetometerCalibrationOptions o;
+  MagnetometerTrack few = run.mag;
+  few.time_s = run.mag.time_s.head(10);
+  few.field_T = run.mag.field_T.topRows(10);
+  try {
+    calibrate_magnetometer(run.attitude, few, o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("magnetometer = 10 samples inside the attitude data"), std::string::npos) << e.what();
+  }
+  MagnetometerTrack bad = run.mag;
+  bad.noise_T = 0.0;
+  EXPECT_THROW(calibrate_magnetometer(run.attitude, bad, o), InputError);
+  o.field_T = -1.0;
+  EXPECT_THROW(calibrate_magnetometer(run.attitude, run.mag, o), InputError);
 }
 
 }  // namespace

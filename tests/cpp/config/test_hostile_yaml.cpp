@@ -15,6 +15,7 @@
 #include "mvp/config/vehicle_yaml.hpp"
 #include "mvp/sensors/aiding_spec.hpp"
 #include "mvp/sensors/imu_spec.hpp"
+#include "mvp/sensors/sensor_settings.hpp"
 
 namespace mvp {
 namespace {
@@ -240,6 +241,8 @@ TEST(HostileYaml, SensorPresetNamesAreTheDatasheetPresets) {
   for (const auto& n : sensor_preset_names(SensorType::imu)) EXPECT_NO_THROW(ImuSpec::preset(n)) << n;
   for (const auto& n : sensor_preset_names(SensorType::dvl)) EXPECT_NO_THROW(DvlSpec::preset(n)) << n;
   for (const auto& n : sensor_preset_names(SensorType::ahrs)) EXPECT_NO_THROW(AhrsSpec::preset(n)) << n;
+  for (const auto& n : sensor_preset_names(SensorType::magnetometer))
+    EXPECT_NO_THROW(MagnetometerSettings::preset(n)) << n;
   EXPECT_THROW(ImuSpec::preset("navy"), InputError);
   EXPECT_EQ(sensor_preset_names(SensorType::depth).size(), 0u);
 }

@@ -2,7 +2,9 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "mvp/core/error.hpp"
@@ -107,6 +109,36 @@ TEST(LocalNed, BadInputThrowsTypedErrorsNamingTheField) {
   Vector3 out = Vector3::Constant(3.0);
   EXPECT_FALSE(ned.try_to_ned(-90.5, 0.0, 0.0, out));
   EXPECT_EQ(out, Vector3::Constant(3.0));
+}
+
+TEST(MagneticField, GivenFieldHasItsDeclinationInclinationAndIntensity) {
+  const EarthMagneticField f = given_magnetic_field(5.0 * kDeg, 70.5 * kDeg, 50.5e-6);
+  EXPECT_NEAR(f.field_ned_T.norm(), 50.5e-6, 1e-18);
+  EXPECT_NEAR(std::atan2(f.field_ned_T.y(), f.field_ned_T.x()), 5.0 * kDeg, 1e-12);
+  EXPECT_NEAR(std::atan2(f.field_ned_T.z(), f.field_ned_T.head<2>().norm()), 70.5 * kDeg, 1e-12);
+  EXPECT_EQ(f.source, "given");
+  EXPECT_THROW(given_magnetic_field(0.0, 2.0, 50e-6), InputError);
+  EXPECT_THROW(given_magnetic_field(0.0, 1.0, 0.0), InputError);
+  const EarthMagneticField d = default_magnetic_field();
+  EXPECT_NEAR(d.declination_rad, 5.0 * kDeg, 1e-15);
+  EXPECT_NE(d.source.find("not installed"), std::string::npos);
+}
+
+TEST(MagneticField, WithoutTheModelsDataTheDefaultFieldIsUsed) {
+  // GeographicLib reads its magnetic models from $GEOGRAPHICLIB_MAGNETIC_PATH first: an empty
+  // directory there has none, so the model is absent and the default field stands in.
+  const auto dir = std::filesystem::temp_directory_path() / "mvp_no_magnetic_models";
+  std::filesystem::create_directories(dir);
+  const char* old = std::getenv("GEOGRAPHICLIB_MAGNETIC_PATH");
+  const std::string saved = old ? old : "";
+  ::setenv("GEOGRAPHICLIB_MAGNETIC_PATH", dir.c_str(), 1);
+  const auto model = magnetic_model_field(GeodeticPosition{55.7, 12.6, 0.0}, 2025.0);
+  const EarthMagneticField f = earth_magnetic_field(GeodeticPosition{55.7, 12.6, 0.0}, 2025.0);
+  if (old) ::setenv("GEOGRAPHICLIB_MAGNETIC_PATH", saved.c_str(), 1);
+  else ::unsetenv("GEOGRAPHICLIB_MAGNETIC_PATH");
+  EXPECT_FALSE(model.has_value());
+  EXPECT_EQ(f.source, default_magnetic_field().source);
+  EXPECT_THROW(magnetic_model_field(GeodeticPosition{95.0, 0.0, 0.0}, 2025.0), InputError);
 }
 
 }  // namespace

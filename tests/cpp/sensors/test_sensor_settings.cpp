@@ -66,6 +66,31 @@ TEST(SensorSettings, SettingsFromTheVehicleConfigPresetThenSpecs) {
   EXPECT_EQ(dvl_settings(d).scale_error, 0.0101);
 }
 
+TEST(SensorSettings, MagnetometerPresetSpecsAndRanges) {
+  SensorConfig c;
+  c.name = "mag";
+  c.type = SensorType::magnetometer;
+  c.rate_Hz = 10.0;
+  c.preset = "mems";
+  c.specs = {{"noise_T", 2e-7}};
+  const MagnetometerSettings s = magnetometer_settings(c);
+  EXPECT_EQ(s.noise_T, 2e-7);
+  EXPECT_EQ(s.hard_iron_T, MagnetometerSettings::preset("mems").hard_iron_T);
+  EXPECT_EQ(s.soft_iron, 0.02);
+  c.preset = "";
+  c.specs = {{"soft_iron", 0.3}, {"hard_iron_T", 0.01}};
+  try {
+    magnetometer_settings(c);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 2u) << e.what();
+    EXPECT_EQ(e.issues()[0].to_string(),
+              "sensors.mag.hard_iron_T = 0.01: must be in [0, 1e-3) T (the Earth's field is ~5e-5 T)");
+    EXPECT_EQ(e.issues()[1].path, "sensors.mag.soft_iron");
+  }
+  EXPECT_THROW(MagnetometerSettings::preset("fluxgate"), InputError);
+}
+
 TEST(SensorSettings, ResolvedEntrySaysWhichFiguresItGivesWithoutRangeChecks) {
   SensorConfig c;
   c.name = "dvl0";

@@ -413,6 +413,59 @@ TEST(AhrsModel, HeadingBiasAcrossSeedsAndNoise) {
   EXPECT_NEAR(s.rpy_rad.z(), 1.5, 1e-12);
 }
 
+TEST(MagnetometerModel, ReadsSoftAndHardIronOfTheRotatedFieldWithItsNoise) {
+  SensorEnvironment env;
+  env.magnetic_field_ned_T = Vector3(17e-6, 1.5e-6, 47e-6);
+  MagnetometerSettings cfg;  // noise-free, no per-run iron
+  cfg.mount = Pose::from_rpy(Vector3::Zero(), Vector3(0.0, 0.0, 0.5));
+  Matrix3 d;
+  d << 0.08, 0.04, -0.03, 0.04, -0.07, 0.03, -0.03, 0.03, 0.05;
+  const Vector3 h(15e-6, -12e-6, 9e-6);
+  MagnetometerModel mag(cfg, env, 1, h, d);
+  const Vector3 rpy(0.1, -0.3, 2.0);
+  MagnetometerSample s;
+  ASSERT_EQ(mag.sample(at_rest(0.0, rpy), s), Status::ok);
+  const Matrix3 R = quaternion_from_euler(rpy).toRotationMatrix();
+  const Vector3 want = (Matrix3::Identity() + d) * cfg.mount.rotation().transpose() * R.transpose() * env.magnetic_field_ned_T + h;
+  expect_near3(s.field_T, want, 1e-18);
+  EXPECT_TRUE(mag.soft_iron().isApprox(Matrix3::Identity() + d, 1e-15));
+
+  // The preset's white noise and per-run hard iron (1σ 2 µT per axis over many units).
+  const MagnetometerSettings mems = MagnetometerSettings::preset("mems");
+  std::vector<double> hx, noise;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) hx.push_back(MagnetometerModel(mems, env, seed).hard_iron_T().x());
+  EXPECT_NEAR(rms(hx) / mems.hard_iron_T, 1.0, 0.12);
+  MagnetometerModel unit(mems, env, 3);
+  MagnetometerSample first;
+  ASSERT_EQ(unit.sample(at_rest(0.0), first), Status::ok);
+  for (int k = 1; k < 5000; ++k) {
+    ASSERT_EQ(unit.sample(at_rest(0.1 * k), s), Status::ok);
+    noise.push_back(s.field_T.y() - first.field_T.y());
+  }
+  EXPECT_NEAR(stddev(noise) / (std::sqrt(2.0) * mems.noise_T), 1.0, 0.05);  // the difference of two samples
+  EXPECT_EQ(s.std_T, mems.noise_T);
+
+  // A soft iron that is not positive definite, or not symmetric, is refused.
+  EXPECT_THROW(MagnetometerModel(cfg, env, 1, Vector3::Zero(), Matrix3::Identity() * -0.9), ConfigError);
+  Matrix3 skewed = Matrix3::Zero();
+  skewed(0, 1) = 0.1;
+  EXPECT_THROW(MagnetometerModel(cfg, env, 1, Vector3::Zero(), skewed), ConfigError);
+}
+
+TEST(SensorSuite, MagnetometerMountErrorsReachTheModel) {
+  Vehicle v = load_vehicle(std::string(MVP_SOURCE_DIR) + "/examples/alpha/vehicle.yaml");
+  SensorSuiteSettings cfg;
+  cfg.mount_errors.mag_rpy_rad = Vector3(0.0, 0.0, 0.1);
+  cfg.mount_errors.mag_hard_iron_T = Vector3(1e-5, 0.0, 0.0);
+  SensorSuite with(v, cfg);
+  SensorSuite without(v, SensorSuiteSettings{});
+  ASSERT_NE(with.magnetometer(), nullptr);
+  EXPECT_NEAR(with.magnetometer()->hard_iron_T().x() - without.magnetometer()->hard_iron_T().x(), 1e-5, 1e-18);
+  const Quaternion extra = without.magnetometer()->settings().mount.orientation.conjugate() *
+                           with.magnetometer()->settings().mount.orientation;
+  EXPECT_NEAR(euler_from_quaternion(extra).z(), 0.1, 1e-12);
+}
+
 TEST(UsblModel, FixesAreDeliveredLateWithRangeDependentNoise) {
   UsblSettings cfg;
   cfg.rate_Hz = 1.0;
@@ -603,6 +656,8 @@ TEST(SensorModels, SamplingAllocatesNothing) {
   DepthModel depth(DepthSettings{}, SensorEnvironment{}, 3);
   GpsModel gps(GpsSettings{}, LocalNed(10.0, 20.0, 0.0), 4);
   AhrsModel ahrs(AhrsSettings::preset("mems"), 5);
+  MagnetometerModel mag(MagnetometerSettings::preset("mems"), SensorEnvironment{}, 6);
+  MagnetometerSample ms;
   ImuSample is;
   DvlMeasurement ds;
   DepthMeasurement ps;
@@ -620,6 +675,7 @@ TEST(SensorModels, SamplingAllocatesNothing) {
       if (depth.poll(t, ps)) sink += ps.pressure_Pa;
       if (gps.poll(t, gs, st)) sink += gs.lat_deg;
       if (ahrs.poll(t, as)) sink += as.rpy_rad.z();
+      if (mag.poll(t, ms)) sink += ms.field_T.x();
       sim.step(0.005);
     }
     allocations = counter.count();
@@ -648,7 +704,8 @@ TEST(SensorSuite, SamplesEveryVehicleSensorAtItsRateAllocationFree) {
   ASSERT_NE(suite.imu(), nullptr);
   ASSERT_NE(suite.dvl(), nullptr);
   ASSERT_NE(suite.gps(), nullptr);
-  int n_imu = 0, n_dvl = 0, n_depth = 0, n_gps = 0, n_att = 0, n_pos = 0, dvl_ok = 0, gps_ok = 0;
+  ASSERT_NE(suite.magnetometer(), nullptr);
+  int n_imu = 0, n_dvl = 0, n_depth = 0, n_gps = 0, n_att = 0, n_pos = 0, n_mag = 0, dvl_ok = 0, gps_ok = 0;
   SensorReadings r;
   long allocations = 0;
   {
@@ -661,6 +718,7 @@ TEST(SensorSuite, SamplesEveryVehicleSensorAtItsRateAllocationFree) {
       n_gps += r.has_gps;
       n_att += r.has_attitude;
       n_pos += r.has_position;
+      n_mag += r.has_magnetometer;
       if (r.has_dvl && r.dvl_status == Status::ok) ++dvl_ok;
       if (r.has_gps && r.gps_status == Status::ok) ++gps_ok;
       sim.step(0.001);
@@ -676,6 +734,7 @@ TEST(SensorSuite, SamplesEveryVehicleSensorAtItsRateAllocationFree) {
   EXPECT_EQ(n_dvl, static_cast<int>(2.0 * rate(SensorType::dvl)));
   EXPECT_EQ(n_depth, static_cast<int>(2.0 * rate(SensorType::depth)));
   EXPECT_EQ(n_att, static_cast<int>(2.0 * rate(SensorType::ahrs)));
+  EXPECT_EQ(n_mag, static_cast<int>(2.0 * rate(SensorType::magnetometer)));
   EXPECT_EQ(n_dvl, dvl_ok);  // 20 m above the seafloor, no dropouts configured: always locked
   EXPECT_GE(n_gps, 1);
   EXPECT_EQ(gps_ok, 0);      // 20 m down

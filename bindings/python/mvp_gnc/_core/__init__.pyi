@@ -12,7 +12,7 @@ from . import calibration
 from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'Mission', 'MissionFaults', 'MotorLinkFault', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'depth_settings', 'dvl_settings', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'MagnetometerSettings', 'Mission', 'MissionFaults', 'MotorLinkFault', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'SIMULATED_MAGNETIC_EPOCH', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'default_magnetic_field', 'depth_settings', 'dvl_settings', 'earth_magnetic_field', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'given_magnetic_field', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'magnetic_model_field', 'magnetometer_settings', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -810,6 +810,8 @@ class SensorType:
       usbl
     
       camera
+    
+      magnetometer
     """
     __members__: typing.ClassVar[dict[str, SensorType]]
     ahrs: typing.ClassVar[SensorType]
@@ -818,6 +820,7 @@ class SensorType:
     dvl: typing.ClassVar[SensorType]
     gps: typing.ClassVar[SensorType]
     imu: typing.ClassVar[SensorType]
+    magnetometer: typing.ClassVar[SensorType]
     usbl: typing.ClassVar[SensorType]
     @typing.overload
     def __eq__(self, other: SensorType) -> bool:
@@ -2485,6 +2488,68 @@ class UsblSettings:
     @rate_Hz.setter
     def rate_Hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class MagnetometerSettings:
+    """
+    3-axis magnetometer settings (T): white noise per axis, and the 1σ of the per-run hard iron (per axis) and soft iron (each symmetric entry); MagnetometerSettings.preset('mems').
+    """
+    @staticmethod
+    def preset(name: str) -> MagnetometerSettings:
+        ...
+    def __init__(self, **kwargs) -> None:
+        ...
+    @property
+    def hard_iron_T(self) -> float:
+        """
+        1σ per axis of the per-run hard iron, T.
+        """
+    @hard_iron_T.setter
+    def hard_iron_T(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mount(self) -> Pose:
+        """
+        Pose in the body frame.
+        """
+    @property
+    def mount_position_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) sensor origin in the body frame (FRD, about the CG), m.
+        """
+    @mount_position_m.setter
+    def mount_position_m(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def mount_rpy_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) ZYX roll, pitch, yaw of the sensor frame in the body frame, rad.
+        """
+    @mount_rpy_rad.setter
+    def mount_rpy_rad(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def noise_T(self) -> float:
+        """
+        White noise per axis per sample, 1σ, T.
+        """
+    @noise_T.setter
+    def noise_T(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rate_Hz(self) -> float:
+        """
+        Hz.
+        """
+    @rate_Hz.setter
+    def rate_Hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def soft_iron(self) -> float:
+        """
+        1σ of each soft-iron entry (deviation from I).
+        """
+    @soft_iron.setter
+    def soft_iron(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ImuModel:
     """
     Simulated IMU (equations in simulation/sensors.hpp).
@@ -3113,9 +3178,11 @@ class MountErrors:
     (rad) of the true DVL mount after the file's (R_true = R_file · Rz Ry Rx); dvl_scale: added to the
     DVL's scale-factor error (0.01 = +1 %); dvl_time_offset_s: stamp minus true time of each DVL
     velocity, s (> 0: stamped late); gps_lever_arm_m: true antenna minus the file's, body frame, m;
-    depth_offset_m: zero offset added to the pressure sensor's depth, m.
+    depth_offset_m: zero offset added to the pressure sensor's depth, m; mag_rpy_rad: roll, pitch, yaw
+    of the true magnetometer mount after the file's; mag_hard_iron_T: hard iron added to the unit's,
+    its frame, T; mag_soft_iron: (3, 3) symmetric soft-iron deviation added to the unit's (W = I + D).
     """
-    def __init__(self, dvl_rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dvl_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, dvl_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, gps_lever_arm_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), depth_offset_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, dvl_rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dvl_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, dvl_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, gps_lever_arm_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), depth_offset_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, mag_rpy_rad: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), mag_hard_iron_T: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), mag_soft_iron: numpy.typing.ArrayLike = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -3137,6 +3204,15 @@ class MountErrors:
         ...
     @property
     def gps_lever_arm_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def mag_hard_iron_T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def mag_rpy_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def mag_soft_iron(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         ...
 class Mission:
     """
@@ -3248,7 +3324,8 @@ class SimulatedLoop:
         rad/s, accel (n, 3) m/s², IMU frame); dvl (time_s, velocity (n, 3) m/s DVL frame, valid (n,) bool:
         bottom lock and every axis valid, std (n, 3) m/s); depth (time_s, pressure_Pa, std_Pa); gps
         (time_s, lat_deg, lon_deg, alt_m, horizontal_std_m, vertical_std_m; fixes only); ahrs (time_s, rpy
-        (n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m). time_s is
+        (n, 3) rad of the AHRS frame, std (n, 3)); usbl (time_s, position (n, 3) NED m, std_m);
+        magnetometer (time_s, field (n, 3) T in its frame, std_T). time_s is
         each sample's stamp (a DVL time offset included), s.
         
         Returns
@@ -3525,6 +3602,10 @@ def chi_square_quantile(dof: typing.SupportsInt | typing.SupportsIndex, probabil
     float
         x with P(χ²_dof ≤ x) = probability.
     """
+def default_magnetic_field() -> dict:
+    """
+    The simulator's field where GeographicLib's magnetic model data is not installed (dict as magnetic_model_field).
+    """
 def depth_settings(sensor: Sensor) -> DepthSettings:
     """
     DepthSettings of a vehicle's depth sensor.
@@ -3552,6 +3633,22 @@ def dvl_settings(sensor: Sensor) -> DvlSettings:
     -------
     DvlSettings
         Its noise, rate and mounting as the simulator and the filter use them.
+    """
+def earth_magnetic_field(lat_deg: typing.SupportsFloat | typing.SupportsIndex, lon_deg: typing.SupportsFloat | typing.SupportsIndex, h_m: typing.SupportsFloat | typing.SupportsIndex, year: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+    """
+    magnetic_model_field where its data is installed, else default_magnetic_field() (the simulator's field).
+    
+    Parameters
+    ----------
+    lat_deg, lon_deg, h_m : float
+        WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+    year : float
+        Decimal year.
+    
+    Returns
+    -------
+    dict
+        field_ned_T (3,) T, declination_rad, inclination_rad, total_T, source (which of the two).
     """
 def euler_from_quaternion(quaternion_wxyz: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
@@ -3596,6 +3693,10 @@ def euler_rate_matrix(rpy: numpy.typing.ArrayLike, min_cos_pitch: typing.Support
     -------
     tuple of (numpy.ndarray, bool)
         T, shape (3, 3), and whether the pitch guard acted.
+    """
+def given_magnetic_field(declination_rad: typing.SupportsFloat | typing.SupportsIndex, inclination_rad: typing.SupportsFloat | typing.SupportsIndex, total_T: typing.SupportsFloat | typing.SupportsIndex, source: str = 'given') -> dict:
+    """
+    The field of a given declination, inclination (rad) and intensity (T), as magnetic_model_field's dict.
     """
 def gps_settings(sensor: Sensor) -> GpsSettings:
     """
@@ -3682,6 +3783,38 @@ def load_vehicle_string(text: str, source: str = '<string>') -> Vehicle:
     -------
     Vehicle
         As load_vehicle(); ConfigError on violations.
+    """
+def magnetic_model_field(lat_deg: typing.SupportsFloat | typing.SupportsIndex, lon_deg: typing.SupportsFloat | typing.SupportsIndex, h_m: typing.SupportsFloat | typing.SupportsIndex, year: typing.SupportsFloat | typing.SupportsIndex) -> typing.Any:
+    """
+    The Earth's main field from GeographicLib's MagneticModel (its default model and data path, or
+    $GEOGRAPHICLIB_MAGNETIC_PATH), or None when its data is not installed.
+    
+    Parameters
+    ----------
+    lat_deg, lon_deg, h_m : float
+        WGS84 latitude and longitude (degrees) and height above the ellipsoid (m).
+    year : float
+        Decimal year.
+    
+    Returns
+    -------
+    dict or None
+        field_ned_T (3,) T, declination_rad (east of true north +), inclination_rad (down +),
+        total_T, source.
+    """
+def magnetometer_settings(sensor: Sensor) -> MagnetometerSettings:
+    """
+    MagnetometerSettings of a vehicle's magnetometer sensor (preset, then specs).
+    
+    Parameters
+    ----------
+    sensor : Sensor
+        A vehicle's sensor of type magnetometer (Vehicle.sensors).
+    
+    Returns
+    -------
+    MagnetometerSettings
+        Its noise, per-run iron figures, rate and mounting as the simulator uses them.
     """
 def parse_dof(name: str) -> Dof:
     """
@@ -3810,4 +3943,5 @@ HAVE_TUNING: bool = True
 MAX_CONFIG_FILE_BYTES: int = 4194304
 MAX_CURVE_PIECES: int = 4
 MIN_COS_PITCH: float = 0.008726535498373935
+SIMULATED_MAGNETIC_EPOCH: float = 2025.0
 __version__: str = '0.1.0'

@@ -8,6 +8,7 @@ import numpy
 import numpy.typing
 import typing
 __all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'TrackAlignment', 'TrackAlignmentOptions', 'align_tracks', 'apply_alignment', 'bernstein_to_monomial', 'calibrate_sensors', 'fit_thrust_curve']
+__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'calibrate_magnetometer', 'calibrate_sensors', 'fit_thrust_curve']
 class RobustLoss:
     """
     Robust loss of the thrust fit.
@@ -648,6 +649,17 @@ def apply_alignment(alignment: TrackAlignment, ne_m: typing.Any) -> typing.Annot
 def bernstein_to_monomial(bernstein: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> list[float]:
     """
     Bernstein coefficients on [0, 1] -> monomial coefficients, low -> high.
+    """
+def calibrate_magnetometer(attitude_time_s: numpy.typing.ArrayLike, attitude_rpy_rad: numpy.typing.ArrayLike, attitude_noise_rad: typing.SupportsFloat | typing.SupportsIndex, heading_noise_rad: typing.SupportsFloat | typing.SupportsIndex, mag_time_s: numpy.typing.ArrayLike, mag_field_T: numpy.typing.ArrayLike, mag_noise_T: typing.SupportsFloat | typing.SupportsIndex, mag_mount_rpy_rad: numpy.typing.ArrayLike, field_T: typing.SupportsFloat | typing.SupportsIndex, declination_rad: typing.SupportsFloat | typing.SupportsIndex, inclination_rad: typing.SupportsFloat | typing.SupportsIndex, prior_inclination_rad: typing.SupportsFloat | typing.SupportsIndex = 0.1, rotation: bool = True, loss: RobustLoss = ..., loss_scale: typing.SupportsFloat | typing.SupportsIndex = 3.0, min_samples: typing.SupportsInt | typing.SupportsIndex = 100) -> dict:
+    """
+    The magnetometer's calibration (mvp/calibration/sensor_calibration.hpp): the ellipsoid (hard iron h
+    and a positive-definite soft iron W, Ceres) and the mount rotation to the body through the attitude
+    source (declination given, inclination estimated). Use mvp_gnc.calibration.calibrate_sensors with
+    only=("mag",), which builds these arrays from sensor streams. Returns a dict: parameters (with σ),
+    correlation, hard_iron_T (3,), soft_iron (3, 3), correction (3, 3) = W⁻¹, mount_rpy_rad,
+    mount_error_rpy_rad, inclination_rad, per sample time_s, raw_T and calibrated_T (n, 3) T, the
+    tilt-compensated heading before / after and the attitude's (rad), the radius RMS before / after
+    (T), the stages' reduced χ², converged, message. Raises ValueError naming what is missing.
     """
 def calibrate_sensors(attitude_time_s: numpy.typing.ArrayLike, attitude_rpy_rad: numpy.typing.ArrayLike, attitude_rate_rad_s: numpy.typing.ArrayLike, attitude_noise_rad: typing.SupportsFloat | typing.SupportsIndex, dvl_time_s: numpy.typing.ArrayLike, dvl_velocity_m_s: numpy.typing.ArrayLike, dvl_noise_m_s: typing.SupportsFloat | typing.SupportsIndex, dvl_mount_position_m: numpy.typing.ArrayLike, dvl_mount_rpy_rad: numpy.typing.ArrayLike, references: list, depth_time_s: numpy.typing.ArrayLike = None, depth_m: numpy.typing.ArrayLike = None, depth_noise_m: typing.SupportsFloat | typing.SupportsIndex = 0.01, depth_lever_arm_m: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), estimate: dict = {}, loss: RobustLoss = ..., loss_scale: typing.SupportsFloat | typing.SupportsIndex = 3.0, surface_z_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_time_offset_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dvl_gap_s: typing.SupportsFloat | typing.SupportsIndex = 2.0, min_fixes: typing.SupportsInt | typing.SupportsIndex = 20, heading_noise_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0035, knot_spacing_s: typing.SupportsFloat | typing.SupportsIndex = 10.0, depth_window_s: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict:
     """

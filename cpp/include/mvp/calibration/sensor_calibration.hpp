@@ -155,6 +155,10 @@ struct SensorCalibrationResult {
   Eigen::VectorXi fix_source;    ///< which PositionFixes
   // Per depth window: its end time, the residual before and after (m).
   Eigen::VectorXd depth_window_time_s, depth_window_before_m, depth_window_after_m;
+  Eigen::VectorXd depth_window_sigma_m;  ///< each window's modelled 1σ, m
+  /// The reduced χ² of each group of residuals at the solution: fixes, depth windows, depth zeros
+  /// (each ≈ 1 when its noise model is right; NaN for an empty group).
+  double chi2_fixes = 0.0, chi2_windows = 0.0, chi2_zeros = 0.0;
   Eigen::VectorXd depth_zero_time_s, depth_zero_before_m, depth_zero_after_m;
   int segments = 0;
   int iterations = 0;
@@ -169,5 +173,80 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
                                           const std::vector<PositionFixes>& references,
                                           const DepthTrack* depth,
                                           const SensorCalibrationOptions& options = {});
+
+// ---- the magnetometer ------------------------------------------------------------------------------
+//
+// A 3-axis magnetometer reads m = W R_mᵀ Rᵀ B_ned + h + n (sensor frame, T): W the soft iron
+// (symmetric positive definite: the vehicle's soft iron as the sensor sees it), h the hard iron,
+// R_m = R_f R_e its true mount (the file's followed by the error R_e), R the attitude, B_ned the
+// Earth's field. Two stages:
+//   1. the ellipsoid: c = M (m − h) lies on the sphere |c| = F (the field's intensity), with
+//      M = W⁻¹ = L Lᵀ, L lower triangular with exp() on its diagonal, so M is positive definite by
+//      construction; residual (|M (m_k − h)| − F) / σ_n per sample, a robust loss. It needs the
+//      field in several directions of the sensor frame: a level turn sweeps only a cone about the
+//      vertical, so W's vertical row and h_z need turns at several pitch (or roll) angles. Weak
+//      priors (h about 0 with 2F per axis, M about F/rms|m − h₀| · I with 0.3 per entry of L) keep
+//      an unobserved term regular, with σ ≈ its prior's.
+//      Its start is the attitude-aided linear least squares m_k = G R_kᵀ B + h (convex), W the
+//      symmetric positive-definite polar factor of G: an ellipsoid fit alone, started from the
+//      mean or an algebraic quadric, can settle in a wrong minimum when the samples cover a cap of
+//      the sphere only (the field 19.5° off the vertical at I = 70.5°).
+//   2. the rotation to the body (through the attitude source, its own mount applied), jointly with
+//      the ellipsoid's h and L: c_k = M (m_k − h) against R_eᵀ R_fᵀ R_kᵀ B(D, I) with the
+//      declination D given (GeographicLib's model or the user's) and the inclination I estimated;
+//      each residual whitened by the magnetometer's noise and the attitude's (roll/pitch and
+//      heading 1σ) mapped through the field. The attitude pins what the ellipsoid alone cannot
+//      (its vertical terms from a level turn); the reported σ are this joint fit's.
+// The heading correction: the magnetometer's tilt-compensated heading (roll and pitch from the
+// attitude source) ψ_m = atan2(−b_y, b_x) + D of b = Ry(θ) Rx(φ) R_m c, before (the file's mount,
+// no iron correction) and after, against the attitude source's heading.
+// Covariances: ceres::Covariance of each stage, scaled by its reduced χ² when above 1.
+
+/// A magnetometer's raw samples, in its own frame.
+struct MagnetometerTrack {
+  Eigen::VectorXd time_s;   ///< (n) strictly increasing, s
+  Eigen::MatrixXd field_T;  ///< (n, 3) sensor frame, T
+  double noise_T = 1e-7;    ///< 1σ per axis, T (> 0)
+  Pose mount;               ///< the vehicle file's mount (body frame)
+};
+
+struct MagnetometerCalibrationOptions {
+  double field_T = 50e-6;         ///< the Earth's field intensity F (the sphere's radius), T (> 0)
+  double declination_rad = 0.0;   ///< D, east of true north positive
+  double inclination_rad = 1.2;   ///< I: the start and the prior's centre, rad
+  double prior_inclination_rad = 0.1;  ///< 1σ of the inclination's prior (wide when I is not known)
+  bool rotation = true;           ///< stage 2 (the mount rotation against the attitude)
+  RobustLoss loss = RobustLoss::huber;
+  double loss_scale = 3.0;        ///< in σ of each residual
+  double prior_rotation_rad = 0.17;  ///< per axis (~10°)
+  int min_samples = 100;          ///< fewer magnetometer samples inside the attitude data: InputError
+};
+
+struct MagnetometerCalibrationResult {
+  Vector3 hard_iron_T = Vector3::Zero();           ///< h, sensor frame, T
+  Matrix3 soft_iron = Matrix3::Identity();         ///< W (symmetric positive definite)
+  Matrix3 correction = Matrix3::Identity();        ///< M = W⁻¹: c = M (m − h)
+  Quaternion mount_orientation = Quaternion::Identity();  ///< R_f R_e: the new mount
+  Vector3 mount_error_rpy_rad = Vector3::Zero();
+  double inclination_rad = 0.0;
+  /// magnetometer.hard_iron_{x,y,z} (T), magnetometer.soft_iron_{xx,yy,zz,xy,xz,yz} (W − I; the
+  /// prior σ given is about that of the prior on L), magnetometer.roll, .pitch, .yaw (R_e),
+  /// magnetometer.inclination (rad): estimates with σ and prior σ.
+  std::vector<CalibrationParameter> parameters;
+  Eigen::MatrixXd correlation;
+  Eigen::VectorXd time_s;                  ///< the samples used (inside the attitude data), s
+  Eigen::MatrixXd raw_T, calibrated_T;     ///< (n, 3) m and M (m − h), sensor frame, T
+  /// Tilt-compensated heading (declination applied) before and after, and the attitude's, rad.
+  Eigen::VectorXd heading_before_rad, heading_after_rad, heading_reference_rad;
+  double radius_rms_before_T = 0.0, radius_rms_after_T = 0.0;  ///< RMS of |m − h| − F: h = 0, M = I vs calibrated
+  double variance_factor_ellipsoid = 1.0, variance_factor_rotation = 1.0;
+  bool converged = false;
+  std::string message;
+};
+
+/// The two-stage magnetometer calibration above. Throws InputError for shapes, times, a noise not
+/// > 0, F not > 0, or fewer than min_samples samples inside the attitude data.
+MagnetometerCalibrationResult calibrate_magnetometer(const AttitudeTrack& attitude, const MagnetometerTrack& mag,
+                                                     const MagnetometerCalibrationOptions& options = {});
 
 }  // namespace mvp

@@ -87,9 +87,17 @@ struct MountErrors {
   double dvl_time_offset_s = 0.0;
   Vector3 gps_lever_arm_m = Vector3::Zero();  ///< true antenna = the file's + this (body frame), m
   double depth_offset_m = 0.0;     ///< zero offset added to the pressure sensor's depth, m
+  /// The magnetometer's true mount rotation is the file's followed by these (roll, pitch, yaw, rad),
+  /// as for the DVL; its hard iron gains mag_hard_iron_T (sensor frame, T) and its soft iron
+  /// W = I + D gains mag_soft_iron (symmetric; I + D_drawn + mag_soft_iron must stay positive
+  /// definite).
+  Vector3 mag_rpy_rad = Vector3::Zero();
+  Vector3 mag_hard_iron_T = Vector3::Zero();
+  Matrix3 mag_soft_iron = Matrix3::Zero();
   bool any() const noexcept {
     return !dvl_rpy_rad.isZero(0.0) || dvl_scale != 0.0 || dvl_time_offset_s != 0.0 ||
-           !gps_lever_arm_m.isZero(0.0) || depth_offset_m != 0.0;
+           !gps_lever_arm_m.isZero(0.0) || depth_offset_m != 0.0 || !mag_rpy_rad.isZero(0.0) ||
+           !mag_hard_iron_T.isZero(0.0) || !mag_soft_iron.isZero(0.0);
   }
 };
 

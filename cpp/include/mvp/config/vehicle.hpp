@@ -110,14 +110,17 @@ struct Hydrodynamics {
 };
 
 /// The sensor kinds a vehicle file may list. `camera` is for the offline tools (photomosaics): the
-/// navigation filter and the simulator ignore it.
-enum class SensorType { imu, dvl, depth, gps, ahrs, usbl, camera };
+/// navigation filter and the simulator ignore it. `magnetometer` (a 3-axis magnetometer) is
+/// simulated and calibrated (hard and soft iron, its mount); the navigation filter takes its
+/// heading from the AHRS, not from it.
+enum class SensorType { imu, dvl, depth, gps, ahrs, usbl, camera, magnetometer };
 /// Number of SensorType values (arrays indexed by type).
-inline constexpr std::size_t kNumSensorTypes = 7;
+inline constexpr std::size_t kNumSensorTypes = 8;
 const char* to_string(SensorType type) noexcept;
-/// The type a name (imu, dvl, depth, gps, ahrs, usbl, camera) stands for; nullopt for any other name.
+/// The type a name (imu, dvl, depth, gps, ahrs, usbl, camera, magnetometer) stands for; nullopt
+/// for any other name.
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept;
-constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs, usbl or camera";
+constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs, usbl, camera or magnetometer";
 
 struct SensorConfig {
   std::string name;

@@ -47,7 +47,7 @@ struct SimulatedNavigationSettings {
   /// DVL `a50` / `dvl_0p2`, AHRS `mems` or `none` (drop the AHRS: heading from the gyro alone).
   std::string imu_preset, dvl_preset, ahrs_preset;
   /// false: the sensors' per-run constant errors are set to 0 (DVL scale error, AHRS heading bias,
-  /// depth bias), in the simulated sensors and so in the filter (EkfSettings::from_vehicle reads the
+  /// depth bias, magnetometer hard and soft iron), in the simulated sensors and so in the filter (EkfSettings::from_vehicle reads the
   /// same entries: those states then stay at 0), leaving white noise and the IMU biases.
   bool sensor_constant_errors = true;
   /// 1σ of the initial estimate (initialisation truth): NED position, m; NED velocity, m/s; attitude
@@ -140,7 +140,10 @@ Vehicle simulated_plant_vehicle(const Vehicle& vehicle, const SimulatedLoopSetti
 /// The vehicle whose sensors are simulated and whose filter runs: the presets overridden as the
 /// navigation settings say (navigation on; the vehicle as it is otherwise).
 Vehicle simulated_sensor_vehicle(const Vehicle& vehicle, const SimulatedLoopSettings& settings);
-/// The sensor models' environment, datum and seed for a loop's settings.
+/// The decimal year at which the simulated magnetometer's Earth field is taken (a fixed epoch).
+inline constexpr double kSimulatedMagneticEpoch = 2025.0;
+/// The sensor models' environment (the Earth's magnetic field at the datum and that epoch
+/// included), datum and seed for a loop's settings.
 SensorSuiteSettings simulated_sensor_settings(const Vehicle& vehicle, const SimulatedLoopSettings& settings);
 /// The filter's start for initialisation truth: the true pose and velocity plus an error drawn
 /// from the stated 1σ with the navigation seed (the same draw for the same seed).

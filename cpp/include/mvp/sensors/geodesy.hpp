@@ -11,6 +11,9 @@
 //                    down = (−cφ0 cλ0, −cφ0 sλ0, −sφ0).
 // (GeographicLib::LocalCartesian gives the same point in ENU: east, north, up.)
 
+#include <optional>
+#include <string>
+
 #include "mvp/core/types.hpp"
 
 namespace mvp {
@@ -57,5 +60,34 @@ class LocalNed {
   Vector3 origin_ecef_;
   Matrix3 ecef_to_ned_;
 };
+
+/// The Earth's main magnetic field at a place: NED components (T), declination D (rad, east of
+/// true north positive), inclination I (rad, down from horizontal), total intensity F (T), and
+/// where it came from: B = F (cos I cos D, cos I sin D, sin I).
+struct EarthMagneticField {
+  Vector3 field_ned_T = Vector3::Zero();
+  double declination_rad = 0.0, inclination_rad = 0.0, total_T = 0.0;
+  std::string source;  ///< "GeographicLib MagneticModel <name> (<path>), year Y" or "given ..."
+};
+
+/// GeographicLib's MagneticModel (its default model, e.g. wmm2020, read from its default data
+/// directory or $GEOGRAPHICLIB_MAGNETIC_PATH) at a point and a decimal year; nullopt when the
+/// model's data is not installed. Setup code (reads files; allocates).
+std::optional<EarthMagneticField> magnetic_model_field(const GeodeticPosition& position, double year);
+
+/// A field from a given declination and inclination (rad) and total intensity (T). Throws
+/// InputError for non-finite values, |I| > π/2 or F <= 0.
+EarthMagneticField given_magnetic_field(double declination_rad, double inclination_rad, double total_T,
+                                        const std::string& source = "given");
+
+/// The field the simulated magnetometer sees when the model's data is not installed: about the
+/// WMM's at the simulator's default datum (55.7 N, 12.6 E, near Copenhagen, 2025): D = +5°,
+/// I = 70.5°, F = 50.5 µT.
+EarthMagneticField default_magnetic_field();
+/// default_magnetic_field()'s NED components, T (noexcept, no allocation: a settings default).
+Vector3 default_magnetic_field_ned_T() noexcept;
+
+/// The model's field where its data is installed, else default_magnetic_field().
+EarthMagneticField earth_magnetic_field(const GeodeticPosition& position, double year);
 
 }  // namespace mvp

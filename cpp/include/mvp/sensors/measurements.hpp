@@ -88,19 +88,29 @@ struct PositionFix {
 /// What one poll of the vehicle's sensors produced (the simulated SensorSuite or the drivers): a flag
 /// per sensor type (a sample arrived since the last poll) and its outcome. The vehicle loop fuses it
 /// (runtime/vehicle_loop.hpp VehicleLoop::fuse).
+/// A 3-axis magnetometer sample in the sensor's own frame, as it reads (hard and soft iron in it).
+struct MagnetometerSample {
+  double time_s = 0.0;
+  Vector3 field_T = Vector3::Zero();  ///< magnetic flux density, sensor frame, T
+  double std_T = 1e-7;                ///< 1σ per axis of the white noise, T (> 0)
+};
+
 struct SensorReadings {
   bool has_imu = false, has_dvl = false, has_depth = false, has_gps = false, has_attitude = false;
   bool has_position = false;  ///< a USBL fix was delivered (stamped latency_s earlier)
+  bool has_magnetometer = false;
   ImuSample imu;
   DvlMeasurement dvl;
   DepthMeasurement depth;
   GpsFix gps;
   AttitudeMeasurement attitude;
   PositionFix position;
+  MagnetometerSample magnetometer;
   Status dvl_status = Status::ok, gps_status = Status::ok;  ///< rejected: no lock / no fix
   const char* dvl_reason = "";
   const char* gps_reason = "";
-  /// Whether any sensor delivered a sample.
+  /// Whether any sensor the navigation fuses delivered a sample (the magnetometer's samples are
+  /// recorded for its calibration, not fused: has_magnetometer alone is not counted).
   bool any() const noexcept {
     return has_imu || has_dvl || has_depth || has_gps || has_attitude || has_position;
   }

@@ -73,6 +73,23 @@ struct UsblSettings {
   std::vector<ConfigIssue> validate(const std::string& prefix = "usbl") const;
 };
 
+/// A 3-axis magnetometer (T, sensor frame): m = W R_mᵀ Rᵀ B_ned + h + n, with W = I + D the soft
+/// iron (D symmetric) and h the hard iron, both of the vehicle's own iron as the sensor sees them;
+/// hard_iron_T and soft_iron are the 1σ of a per-run draw (simulation/sensors.hpp), the unit's
+/// figures on top of which a calibration estimates W and h.
+struct MagnetometerSettings {
+  double rate_Hz = 10.0;     ///< Hz (> 0)
+  Pose mount;                ///< magnetometer frame in the body frame
+  double noise_T = 0.0;      ///< white noise per axis per sample, 1σ, T
+  double hard_iron_T = 0.0;  ///< 1σ per axis of the per-run hard iron h, T
+  double soft_iron = 0.0;    ///< 1σ of each entry of the symmetric soft-iron deviation D (< 0.2)
+
+  /// `mems` (assumed figures of a MEMS magnetometer: 0.1 µT noise, 2 µT hard iron, 2 % soft
+  /// iron); throws InputError on another name.
+  static MagnetometerSettings preset(const std::string& name);
+  std::vector<ConfigIssue> validate(const std::string& prefix = "magnetometer") const;
+};
+
 /// A vehicle `sensors[i]` entry resolved, without range checks: its preset (if any), then its `specs`
 /// on top, its mount and rate; which figures the entry gave; and the names it got wrong.
 template <class Settings>
@@ -99,6 +116,7 @@ ResolvedSensor<DepthSettings> resolve_depth(const SensorConfig& config);
 ResolvedSensor<GpsSettings> resolve_gps(const SensorConfig& config);
 ResolvedSensor<AhrsSettings> resolve_ahrs(const SensorConfig& config);
 ResolvedSensor<UsblSettings> resolve_usbl(const SensorConfig& config);
+ResolvedSensor<MagnetometerSettings> resolve_magnetometer(const SensorConfig& config);
 
 /// Settings from a vehicle's `sensors[i]` entry, resolved as above and range-checked. Throws
 /// ConfigError (every violation, paths `sensors.<name>...`) when the type does not match, a name is
@@ -109,5 +127,6 @@ DepthSettings depth_settings(const SensorConfig& config);
 GpsSettings gps_settings(const SensorConfig& config);
 AhrsSettings ahrs_settings(const SensorConfig& config);
 UsblSettings usbl_settings(const SensorConfig& config);
+MagnetometerSettings magnetometer_settings(const SensorConfig& config);
 
 }  // namespace mvp

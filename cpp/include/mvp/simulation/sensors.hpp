@@ -36,6 +36,10 @@
 //          the antenna depth (p + R r)_z ≤ max_depth_m (it must be at, or above, the surface).
 //   USBL   transponder position p + R r (NED) + n, σ = √(σ₀² + (k ρ)²) with ρ the slant range from the
 //          topside transceiver, delivered latency_s after its stamp (UsblModel below).
+//   MAG    m = W R_mᵀ Rᵀ B_ned + h + n (T, sensor frame): B_ned the environment's Earth field
+//          (sensors/geodesy.hpp earth_magnetic_field), W = I + D the soft iron (D symmetric, each
+//          entry ~ N(0, soft_iron²) per run, plus the mount error's), h the hard iron (per axis
+//          ~ N(0, hard_iron_T²) per run, plus the mount error's); W must stay positive definite.
 //   AHRS   the sensor frame's attitude R R_m, reported as ZYX Euler angles with noise on roll and
 //          pitch (attitude_noise_rad) and on yaw (heading_noise_rad) plus a heading bias b_ψ; its
 //          reported yaw σ is the whole budget √(heading_noise² + heading_bias²).
@@ -95,6 +99,8 @@ struct SensorEnvironment {
   double water_density_kg_m3 = 1025.0;      ///< for the pressure reading, kg/m³ (> 0)
   double atmospheric_pressure_Pa = 101325.0;  ///< at the surface, Pa (≥ 0)
   Vector3 usbl_transceiver_ned_m = Vector3::Zero();  ///< topside USBL head, NED, m
+  /// The Earth's magnetic field the magnetometer sees, NED, T (default_magnetic_field()).
+  Vector3 magnetic_field_ned_T = default_magnetic_field_ned_T();
 };
 
 // ---- models ----------------------------------------------------------------------------------
@@ -252,6 +258,32 @@ class AhrsModel {
   double heading_bias_ = 0.0;
 };
 
+class MagnetometerModel {
+ public:
+  /// extra_hard_iron_T, extra_soft_iron: added to the drawn hard iron and soft-iron deviation (a
+  /// known error, simulation only). Throws ConfigError for non-finite extras, a non-symmetric
+  /// soft iron, or W = I + D not positive definite (smallest eigenvalue below 0.2).
+  MagnetometerModel(const MagnetometerSettings& settings, const SensorEnvironment& environment,
+                    std::uint64_t seed, const Vector3& extra_hard_iron_T = Vector3::Zero(),
+                    const Matrix3& extra_soft_iron = Matrix3::Zero());
+  Status sample(const SensorTruth& truth, MagnetometerSample& out) noexcept;
+  bool poll(const SensorTruth& truth, MagnetometerSample& out) noexcept;
+  const SensorClock& clock() const noexcept { return clock_; }
+  const MagnetometerSettings& settings() const noexcept { return settings_; }
+  /// The true soft iron W (I + D) and hard iron h (sensor frame, T) of this unit.
+  const Matrix3& soft_iron() const noexcept { return soft_; }
+  const Vector3& hard_iron_T() const noexcept { return hard_; }
+
+ private:
+  MagnetometerSettings settings_;
+  Vector3 field_ned_T_;
+  Matrix3 soft_rt_;  // W R_mᵀ
+  Random rng_;
+  SensorClock clock_;
+  Matrix3 soft_ = Matrix3::Identity();
+  Vector3 hard_ = Vector3::Zero();
+};
+
 /// USBL position fixes of the transponder (p + R r), NED, isotropic noise
 /// σ = √(position_noise_m² + (range_noise_fraction · slant range)²) per axis (the range from the
 /// topside transceiver), stamped when taken and DELIVERED latency_s later (as a topside computes and
@@ -286,11 +318,12 @@ struct SensorSuiteSettings {
   GeodeticPosition datum{55.7, 12.6, 0.0};  ///< WGS84 origin of the simulator's NED frame
   std::uint64_t seed = 0;                   ///< each sensor draws from its own stream of this seed
   /// The true mountings' departure from the vehicle file's (config/mission.hpp MountErrors): the
-  /// DVL rotation, scale and time offset, the GPS antenna lever arm, the depth zero offset.
+  /// DVL rotation, scale and time offset, the GPS antenna lever arm, the depth zero offset, the
+  /// magnetometer's rotation, hard and soft iron.
   MountErrors mount_errors{};
 };
 
-/// The first imu, dvl, depth, gps, ahrs and usbl sensor of a vehicle (as EkfSettings::from_vehicle takes
+/// The first imu, dvl, depth, gps, ahrs, usbl and magnetometer sensor of a vehicle (as EkfSettings::from_vehicle takes
 /// them), each built from its `preset` and `specs` (imu_settings(), ...), sampled together from the
 /// simulator. Sensors the vehicle lacks are absent (has_x stays false). Sensor k of the vehicle
 /// list draws from the stream splitmix64(seed + k), so adding a sensor does not change the others.
@@ -309,6 +342,7 @@ class SensorSuite {
   const GpsModel* gps() const noexcept { return gps_.empty() ? nullptr : &gps_.front(); }
   const AhrsModel* ahrs() const noexcept { return ahrs_.empty() ? nullptr : &ahrs_.front(); }
   const UsblModel* usbl() const noexcept { return usbl_.empty() ? nullptr : &usbl_.front(); }
+  const MagnetometerModel* magnetometer() const noexcept { return mag_.empty() ? nullptr : &mag_.front(); }
 
  private:
   // Zero or one of each (vectors only to hold types without default constructors).
@@ -318,6 +352,7 @@ class SensorSuite {
   std::vector<GpsModel> gps_;
   std::vector<AhrsModel> ahrs_;
   std::vector<UsblModel> usbl_;
+  std::vector<MagnetometerModel> mag_;
 };
 
 /// The yaw of an attitude measurement as a heading measurement (for a filter fusing heading only).
