@@ -897,36 +897,63 @@ Eigen::Matrix<T, 3, 3> spd_from(const T* l) {
   return L * L.transpose();
 }
 
-/// |M (m − h)| − 1 over σ, all in units of the field's intensity F.
+/// |M (m − h)| − 1 over its σ, all in units of the field's intensity F. The sensor's noise is white
+/// in m, so |c| = |M (m − h)| has the noise σ |Mᵀ ĉ| (ĉ = c / |c|, first order): whitening by σ alone
+/// would reward a small M (a large soft iron) with a smaller residual and bias the fit toward it
+/// along every weakly observed direction.
 struct EllipsoidResidual {
   Vector3 m;
   double sigma;
   template <typename T>
   bool operator()(const T* h, const T* l, T* r) const {
     const Eigen::Matrix<T, 3, 1> d(T(m.x()) - h[0], T(m.y()) - h[1], T(m.z()) - h[2]);
-    const Eigen::Matrix<T, 3, 1> c = spd_from(l) * d;
-    r[0] = (ceres::sqrt(c.squaredNorm() + T(1e-30)) - T(1.0)) / T(sigma);
+    const Eigen::Matrix<T, 3, 3> M = spd_from(l);
+    const Eigen::Matrix<T, 3, 1> c = M * d;
+    const T norm = ceres::sqrt(c.squaredNorm() + T(1e-30));
+    const Eigen::Matrix<T, 3, 1> g = M.transpose() * (c / norm);
+    r[0] = (norm - T(1.0)) / (T(sigma) * ceres::sqrt(g.squaredNorm() + T(1e-30)));
     return true;
   }
 };
 
-/// The calibrated field c = M (m − h) (units of F) against R_eᵀ A B(D, I), A = R_fᵀ R_kᵀ,
-/// whitened by S⁻¹: the ellipsoid and the rotation together, through the attitude.
+/// The raw field m against the model W R_eᵀ R_fᵀ R_kᵀ B(D, I) + h (units of F; W = M⁻¹), whitened
+/// by S^-½: the ellipsoid and the rotation together, through the attitude. The residual is in m,
+/// where the sensor's white noise is, so the soft iron does not scale the residual it is judged by;
+/// S is the sensor's noise plus the attitude's (S_att, body axes) mapped through the field as the
+/// parameters give it, J = W R_eᵀ R_fᵀ [R_kᵀ B]×: with S fixed at the start the fit would be an
+/// ordinary least squares on a noisy regressor (the attitude), biased toward a smaller response to
+/// it, which is the inclination and the horizontal scale.
 struct DirectionResidual {
   Vector3 m;
-  Matrix3 A;
-  Matrix3 whiten;
+  Matrix3 Rf_t, Rk_t;  // R_fᵀ, R_kᵀ
+  Matrix3 S_att;
+  double sigma2;  // the sensor's noise variance, units of F²
   double declination;
   template <typename T>
   bool operator()(const T* h, const T* l, const T* qe, const T* incl, T* r) const {
+    using M3 = Eigen::Matrix<T, 3, 3>;
+    using V3 = Eigen::Matrix<T, 3, 1>;
     const Eigen::Map<const Eigen::Quaternion<T>> q(qe);
     const T ci = ceres::cos(incl[0]);
-    const Eigen::Matrix<T, 3, 1> b(ci * T(std::cos(declination)), ci * T(std::sin(declination)), ceres::sin(incl[0]));
-    const Eigen::Matrix<T, 3, 1> pred = q.conjugate() * (A.cast<T>() * b);
-    const Eigen::Matrix<T, 3, 1> d(T(m.x()) - h[0], T(m.y()) - h[1], T(m.z()) - h[2]);
-    const Eigen::Matrix<T, 3, 1> e = spd_from(l) * d - pred;
-    const Eigen::Matrix<T, 3, 1> w = whiten.cast<T>() * e;
-    for (int i = 0; i < 3; ++i) r[i] = w[i];
+    const V3 b(ci * T(std::cos(declination)), ci * T(std::sin(declination)), ceres::sin(incl[0]));
+    const V3 body = Rk_t.cast<T>() * b;
+    const M3 W = spd_from(l).inverse();
+    const M3 G = W * q.conjugate().toRotationMatrix() * Rf_t.cast<T>();  // body field to m
+    const V3 d(T(m.x()) - h[0], T(m.y()) - h[1], T(m.z()) - h[2]);
+    const V3 e = d - G * body;
+    M3 sk;
+    sk << T(0.0), -body.z(), body.y(), body.z(), T(0.0), -body.x(), -body.y(), body.x(), T(0.0);
+    const M3 J = G * sk;
+    const M3 S = M3::Identity() * T(sigma2) + J * S_att.cast<T>() * J.transpose();
+    // S = L Lᵀ (3 × 3 Cholesky), r = L⁻¹ e.
+    const T l00 = ceres::sqrt(S(0, 0));
+    const T l10 = S(1, 0) / l00, l20 = S(2, 0) / l00;
+    const T l11 = ceres::sqrt(S(1, 1) - l10 * l10);
+    const T l21 = (S(2, 1) - l20 * l10) / l11;
+    const T l22 = ceres::sqrt(S(2, 2) - l20 * l20 - l21 * l21);
+    r[0] = e[0] / l00;
+    r[1] = (e[1] - l10 * r[0]) / l11;
+    r[2] = (e[2] - l20 * r[0] - l21 * r[1]) / l22;
     return true;
   }
 };
@@ -1114,7 +1141,6 @@ MagnetometerCalibrationResult calibrate_magnetometer(const AttitudeTrack& attitu
                                     attitude.heading_noise_rad * attitude.heading_noise_rad).asDiagonal();
     for (Eigen::Index k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      const Matrix3 A = Rf.transpose() * R[i].transpose();
       // The attitude's error δ (body axes) moves Rᵀ B by [Rᵀ B]× δ; δ = E(φ, θ) (δφ, δθ, δψ) from the
       // Euler angles' noise (the Euler-rate map), so a heading error at a steep pitch is not taken
       // for one about the body's z; the sensor's noise is white.
@@ -1123,12 +1149,8 @@ MagnetometerCalibrationResult calibrate_magnetometer(const AttitudeTrack& attitu
       Matrix3 E;
       E << 1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct;
       const Matrix3 S_att = E * S_euler * E.transpose();
-      const Matrix3 J = Rf.transpose() * skew(R[i].transpose() * b_nom);
-      const Matrix3 S = sigma_c * sigma_c * Matrix3::Identity() + J * S_att * J.transpose();
-      const Matrix3 Lc = Eigen::LLT<Matrix3>(S).matrixL();
-      const Matrix3 whiten = Lc.inverse();
-      ids2.push_back(p2.AddResidualBlock(new ceres::AutoDiffCostFunction<DirectionResidual, 3, 3, 6, 4, 1>(
-                                             new DirectionResidual{m[i], A, whiten, o.declination_rad}),
+      ids2.push_back(p2.AddResidualBlock(new ceres::AutoDiffCostFunction<DirectionResidual, 3, 3, 6, 4, 1>(new DirectionResidual{
+                                             m[i], Rf.transpose(), R[i].transpose(), S_att, sigma_c * sigma_c, o.declination_rad}),
                                          make_loss(o.loss, o.loss_scale).release(), h, l, qe, &incl));
     }
     p2.SetManifold(qe, new ceres::EigenQuaternionManifold);

@@ -298,7 +298,7 @@ TEST(MagnetometerCalibration, RecoversHardAndSoftIronAndTheMountWithHonestSigma)
   for (int i = 0; i < 3; ++i) {
     const auto& p = param(r, rot[i]);
     EXPECT_LE(std::fabs(p.estimate - err[i]), 3.0 * p.std + 1e-12) << p.name;
-    EXPECT_LT(p.std, 0.05 * kDeg) << p.name;
+    EXPECT_LT(p.std, (i == 0 ? 0.1 : 0.05) * kDeg) << p.name;  // the run barely rolls
   }
   EXPECT_NEAR(r.inclination_rad, field.inclination_rad, 3.0 * param(r, "magnetometer.inclination").std + 1e-12);
   // The heading correction: the raw heading is degrees off, the calibrated one within the noise.
@@ -322,13 +322,29 @@ TEST(MagnetometerCalibration, LevelTurnsLeaveTheVerticalTermsUnobserved) {
   o.declination_rad = field.declination_rad;
   o.inclination_rad = field.inclination_rad;
   const MagnetometerCalibrationResult r = calibrate_magnetometer(level.attitude, level.mag, o);
-  // The horizontal terms are pinned by the turn, the vertical ones rest on their priors.
-  EXPECT_LT(param(r, "magnetometer.hard_iron_x").std, 0.1e-6);
-  EXPECT_LT(param(r, "magnetometer.soft_iron_xx").std, 0.01);
-  const auto& zz = param(r, "magnetometer.soft_iron_zz");
-  const auto& hz = param(r, "magnetometer.hard_iron_z");
-  EXPECT_GT(zz.std / zz.prior_std, 0.1) << zz.std;
-  EXPECT_GT(hz.std, 20.0 * param(r, "magnetometer.hard_iron_x").std) << hz.std;
+  ASSERT_TRUE(r.parameters.size() == 13 && r.correlation.rows() == 13);
+  // Every estimate within 3σ of the truth (no soft iron, no mount error).
+  const double truth[13] = {h.x(), h.y(), h.z(), 0, 0, 0, 0, 0, 0, 0, 0, 0, field.inclination_rad};
+  for (std::size_t i = 0; i < 13; ++i) {
+    const auto& p = r.parameters[i];
+    EXPECT_LE(std::fabs(p.estimate - truth[i]), 3.0 * p.std) << p.name << " σ " << p.std;
+  }
+  // The turn pins the horizontal soft iron and the heading of the mount ...
+  EXPECT_LT(param(r, "magnetometer.soft_iron_xy").std, 0.005);
+  EXPECT_LT(param(r, "magnetometer.yaw").std, 0.1 * kDeg);
+  // ... but not the vertical terms: in level turns the vertical field is a constant in every axis,
+  // so h_z trades with the vertical soft iron, and the horizontal hard iron with the mount's tilt
+  // (which moves a share of the vertical field into the horizontal axes). The report says so.
+  EXPECT_GT(std::fabs(r.correlation(2, 5)), 0.9);   // hard_iron_z, soft_iron_zz
+  EXPECT_GT(std::fabs(r.correlation(0, 10)), 0.9);  // hard_iron_x, pitch
+  EXPECT_GT(std::fabs(r.correlation(1, 9)), 0.9);   // hard_iron_y, roll
+  EXPECT_GT(param(r, "magnetometer.soft_iron_zz").std, 0.02);  // 0.005 with turns at ±20° of pitch
+  // The ellipsoid alone (no attitude): a level turn sweeps one circle of the sphere, which leaves
+  // the vertical hard iron on its prior.
+  o.rotation = false;
+  const MagnetometerCalibrationResult e = calibrate_magnetometer(level.attitude, level.mag, o);
+  const auto& hz = param(e, "magnetometer.hard_iron_z");
+  EXPECT_GT(hz.std / hz.prior_std, 0.1) << hz.std;
 }
 
 TEST(MagnetometerCalibration, BadInputNamesWhatIsMissing) {

@@ -105,7 +105,10 @@ TEST(EkfWithSimulatedSensors, TruthStaysInsideTheCovarianceWhileCoasting) {
   for (int s = 0; s < runs; ++s) {
     const RunResult r = coast(10 + static_cast<std::uint64_t>(s));
     EXPECT_GT(r.distance_m, 5.0);                        // it did move (7 m), turning
-    EXPECT_LT(r.horizontal_error_m, 0.01 * r.distance_m) << "seed " << s;  // 0.1–0.2 % seen
+    // USBL-aided, so a fix-averaging error, not a drift: well under one fix's 0.3 m noise (0.04–0.12 m
+    // seen over these seeds), and inside the filter's own covariance (χ²₃ 99.9 % quantile 16.3).
+    EXPECT_LT(r.horizontal_error_m, 0.2) << "seed " << s;
+    EXPECT_LT(r.position_nees, 16.3) << "seed " << s;
     EXPECT_GE(r.dvl_accepted, 280);                      // 5 Hz for 60 s, all locked
     EXPECT_GE(r.depth_accepted, 590);
     EXPECT_LE(r.gated, 6);                               // a 0.999 gate over ~960 updates

@@ -442,7 +442,7 @@ TEST(MagnetometerModel, ReadsSoftAndHardIronOfTheRotatedFieldWithItsNoise) {
     ASSERT_EQ(unit.sample(at_rest(0.1 * k), s), Status::ok);
     noise.push_back(s.field_T.y() - first.field_T.y());
   }
-  EXPECT_NEAR(stddev(noise) / (std::sqrt(2.0) * mems.noise_T), 1.0, 0.05);  // the difference of two samples
+  EXPECT_NEAR(stddev(noise) / mems.noise_T, 1.0, 0.05);  // less the first sample, a constant offset
   EXPECT_EQ(s.std_T, mems.noise_T);
 
   // A soft iron that is not positive definite, or not symmetric, is refused.

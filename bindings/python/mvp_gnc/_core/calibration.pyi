@@ -7,8 +7,7 @@ import mvp_gnc._core
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'TrackAlignment', 'TrackAlignmentOptions', 'align_tracks', 'apply_alignment', 'bernstein_to_monomial', 'calibrate_sensors', 'fit_thrust_curve']
-__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'bernstein_to_monomial', 'calibrate_magnetometer', 'calibrate_sensors', 'fit_thrust_curve']
+__all__: list[str] = ['MIN_INCREMENT', 'RobustLoss', 'ThrustBranchFit', 'ThrustFit', 'ThrustFitOptions', 'ThrustObjective', 'TrackAlignment', 'TrackAlignmentOptions', 'align_tracks', 'apply_alignment', 'bernstein_to_monomial', 'calibrate_magnetometer', 'calibrate_sensors', 'fit_thrust_curve']
 class RobustLoss:
     """
     Robust loss of the thrust fit.

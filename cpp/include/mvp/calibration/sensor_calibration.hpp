@@ -182,7 +182,8 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
 // Earth's field. Two stages:
 //   1. the ellipsoid: c = M (m − h) lies on the sphere |c| = F (the field's intensity), with
 //      M = W⁻¹ = L Lᵀ, L lower triangular with exp() on its diagonal, so M is positive definite by
-//      construction; residual (|M (m_k − h)| − F) / σ_n per sample, a robust loss. It needs the
+//      construction; residual (|M (m_k − h)| − F) / (σ_n |Mᵀ ĉ_k|) per sample (the sensor's noise
+//      carried through M, so the fit is not drawn to a small M), a robust loss. It needs the
 //      field in several directions of the sensor frame: a level turn sweeps only a cone about the
 //      vertical, so W's vertical row and h_z need turns at several pitch (or roll) angles. Weak
 //      priors (h about 0 with 2F per axis, M about F/rms|m − h₀| · I with 0.3 per entry of L) keep
@@ -192,11 +193,13 @@ SensorCalibrationResult calibrate_sensors(const AttitudeTrack& attitude, const D
 //      mean or an algebraic quadric, can settle in a wrong minimum when the samples cover a cap of
 //      the sphere only (the field 19.5° off the vertical at I = 70.5°).
 //   2. the rotation to the body (through the attitude source, its own mount applied), jointly with
-//      the ellipsoid's h and L: c_k = M (m_k − h) against R_eᵀ R_fᵀ R_kᵀ B(D, I) with the
-//      declination D given (GeographicLib's model or the user's) and the inclination I estimated;
-//      each residual whitened by the magnetometer's noise and the attitude's (roll/pitch and
-//      heading 1σ) mapped through the field. The attitude pins what the ellipsoid alone cannot
-//      (its vertical terms from a level turn); the reported σ are this joint fit's.
+//      the ellipsoid's h and L: m_k against W R_eᵀ R_fᵀ R_kᵀ B(D, I) + h with the declination D
+//      given (GeographicLib's model or the user's) and the inclination I estimated; each residual
+//      in the sensor's frame, whitened by the magnetometer's noise plus the attitude's (roll/pitch
+//      and heading 1σ) mapped through the field at the current estimate (with a fixed mapping
+//      the attitude's noise would bias the fit like a noisy regressor). The attitude pins what the
+//      ellipsoid alone cannot; what a level turn leaves (h_z against W_zz, the horizontal hard
+//      iron against the mount's tilt) shows as σ and correlation. The reported σ are this fit's.
 // The heading correction: the magnetometer's tilt-compensated heading (roll and pitch from the
 // attitude source) ψ_m = atan2(−b_y, b_x) + D of b = Ry(θ) Rx(φ) R_m c, before (the file's mount,
 // no iron correction) and after, against the attitude source's heading.
