@@ -11,7 +11,11 @@ the calibrated ones and the true ones; then the magnetometer's heading error aga
 heading: the calibration's own (the calibrated model applied to the noise-free field, the true
 tilt) and per sample (the noisy samples, the AHRS's roll and pitch), RMS per seed, worst of the seeds.
 
-    python bench/sensor_calibration_bench.py --seeds 20 [--json out.json]
+    python bench/sensor_calibration_bench.py --seeds 20 [--json out.json] [--gnss-noise H,V]
+
+``--gnss-noise H,V`` flies the same run with another GNSS receiver (1σ horizontal and vertical
+white noise, m; ALPHA's file has 1.5 and 3.0): the GNSS lever arm and the depth offset are read
+against the fixes, so their σ scale with the receiver's noise (an RTK receiver: 0.02,0.04).
 """
 
 from __future__ import annotations
@@ -87,6 +91,29 @@ def drift(res, inputs: dict, **mounting) -> float:
     travelled = float(np.sum(step[keep]))
     err = np.hypot(*(start + p[-1, :2] - end))
     return 100.0 * float(err) / travelled
+
+
+def with_gnss_noise(vehicle_path: Path, noise: str) -> Path:
+    """A copy of the vehicle file (in a temporary directory: a vehicle file names no other file)
+    whose GNSS entries have the given ``H,V`` noise (m)."""
+    import tempfile
+
+    import yaml
+
+    try:
+        h, v = (float(x) for x in noise.split(","))
+    except ValueError:
+        raise SystemExit(f"--gnss-noise = {noise!r}: expected H,V in metres, e.g. 0.02,0.04") from None
+    doc = yaml.safe_load(vehicle_path.read_text())
+    gps = [s for s in doc.get("sensors", []) if s.get("type") == "gps"]
+    if not gps:
+        raise SystemExit(f"{vehicle_path}: no GNSS (type: gps) in sensors")
+    for s in gps:
+        s.pop("preset", None)
+        s["specs"] = {**s.get("specs", {}), "horizontal_noise_m": h, "vertical_noise_m": v}
+    out = Path(tempfile.mkdtemp(prefix="mvp-cal-bench-")) / f"{vehicle_path.stem}_gnss_{h:g}_{v:g}.yaml"
+    out.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return out
 
 
 def one_seed(seed: int, vehicle_path: Path) -> dict:
@@ -226,7 +253,11 @@ def main(argv=None) -> int:
     ap.add_argument("--vehicle", default=str(ROOT / "examples/alpha/vehicle.yaml"))
     ap.add_argument("--json", help="write the per-seed results here")
     ap.add_argument("--from-json", help="print the report of results written by --json (no runs)")
+    ap.add_argument("--gnss-noise", metavar="H,V",
+                    help="the GNSS receiver's 1σ horizontal,vertical noise, m (default: the vehicle file's)")
     args = ap.parse_args(argv)
+    if args.gnss_noise:
+        args.vehicle = str(with_gnss_noise(Path(args.vehicle), args.gnss_noise))
     from mvp_gnc import load_vehicle
 
     if args.from_json:
