@@ -13,6 +13,9 @@ tilt) and per sample (the noisy samples, the AHRS's roll and pitch), RMS per see
 
     python bench/sensor_calibration_bench.py --seeds 20 [--json out.json] [--gnss-noise H,V]
 
+``--timing`` times the calibration (dvl, gnss, depth, mag) of each 30 min window of one seed's log
+(the time goal: a 30 min log in under 10 s).
+
 ``--gnss-noise H,V`` flies the same run with another GNSS receiver (1σ horizontal and vertical
 white noise, m; ALPHA's file has 1.5 and 3.0): the GNSS lever arm and the depth offset are read
 against the fixes, so their σ scale with the receiver's noise (an RTK receiver: 0.02,0.04).
@@ -116,15 +119,49 @@ def with_gnss_noise(vehicle_path: Path, noise: str) -> Path:
     return out
 
 
+def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0) -> str:
+    """The wall time of ``calibrate_sensors`` (dvl, gnss, depth, mag) on each whole window of
+    window_s of one seed's calibration log (the streams cut to the window)."""
+    import os
+
+    from mvp_gnc import _core, load_vehicle
+    from mvp_gnc.analysis.logs import SensorStreams
+    from mvp_gnc.calibration import calibrate_sensors
+    from mvp_gnc.calibration.maneuver import simulate_calibration_run
+
+    _, streams = simulate_calibration_run(vehicle_path, injected_errors(), seed=seed)
+    vehicle = load_vehicle(str(vehicle_path))
+    end = max(float(d["time_s"][-1]) for d in streams.streams.values() if len(d["time_s"]))
+    lines = [f"calibration time per {window_s / 60:.0f} min window (seed {seed}, dvl+gnss+depth+mag; "
+             f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs at the start):"]
+    a = 0.0
+    while a + window_s <= end:
+        cut = {k: {kk: vv[(d["time_s"] >= a) & (d["time_s"] < a + window_s)] for kk, vv in d.items()}
+               for k, d in streams.streams.items()}
+        w = SensorStreams(cut, streams.datum, f"{streams.source} [{a:.0f}, {a + window_s:.0f}) s", streams.magnetic_field)
+        t0 = time.perf_counter()
+        calibrate_sensors(w, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
+        lines.append(f"  [{a:.0f}, {a + window_s:.0f}) s: {time.perf_counter() - t0:.2f} s (goal < 10 s)")
+        a += window_s
+    return "\n".join(lines)
+
+
+def injected_errors():
+    """The injected errors as a ``mvp_gnc.MountErrors``."""
+    from mvp_gnc import MountErrors
+
+    return MountErrors(dvl_rpy_rad=INJECTED["dvl_rpy_rad"], dvl_scale=INJECTED["dvl_scale"],
+                       dvl_time_offset_s=INJECTED["dvl_time_offset_s"], gps_lever_arm_m=INJECTED["gps_lever_arm_m"],
+                       depth_offset_m=INJECTED["depth_offset_m"], mag_rpy_rad=INJECTED["mag_rpy_rad"],
+                       mag_hard_iron_T=mag_hard_iron_T(), mag_soft_iron=np.asarray(INJECTED["mag_soft_iron"]))
+
+
 def one_seed(seed: int, vehicle_path: Path) -> dict:
-    from mvp_gnc import MountErrors, load_vehicle
+    from mvp_gnc import load_vehicle
     from mvp_gnc.calibration import calibrate_sensors, prepare_inputs
     from mvp_gnc.calibration.maneuver import simulate_calibration_run
 
-    errors = MountErrors(dvl_rpy_rad=INJECTED["dvl_rpy_rad"], dvl_scale=INJECTED["dvl_scale"],
-                         dvl_time_offset_s=INJECTED["dvl_time_offset_s"], gps_lever_arm_m=INJECTED["gps_lever_arm_m"],
-                         depth_offset_m=INJECTED["depth_offset_m"], mag_rpy_rad=INJECTED["mag_rpy_rad"],
-                         mag_hard_iron_T=mag_hard_iron_T(), mag_soft_iron=np.asarray(INJECTED["mag_soft_iron"]))
+    errors = injected_errors()
     vehicle = load_vehicle(str(vehicle_path))
     t0 = time.perf_counter()
     res, streams = simulate_calibration_run(vehicle_path, errors, seed=seed)
@@ -253,6 +290,8 @@ def main(argv=None) -> int:
     ap.add_argument("--vehicle", default=str(ROOT / "examples/alpha/vehicle.yaml"))
     ap.add_argument("--json", help="write the per-seed results here")
     ap.add_argument("--from-json", help="print the report of results written by --json (no runs)")
+    ap.add_argument("--timing", action="store_true",
+                    help="time the calibration of each 30 min window of one seed's log (--first-seed), no figures")
     ap.add_argument("--gnss-noise", metavar="H,V",
                     help="the GNSS receiver's 1σ horizontal,vertical noise, m (default: the vehicle file's)")
     args = ap.parse_args(argv)
@@ -260,6 +299,9 @@ def main(argv=None) -> int:
         args.vehicle = str(with_gnss_noise(Path(args.vehicle), args.gnss_noise))
     from mvp_gnc import load_vehicle
 
+    if args.timing:
+        print(timing(args.first_seed, Path(args.vehicle)))
+        return 0
     if args.from_json:
         print(report(json.loads(Path(args.from_json).read_text()), load_vehicle(args.vehicle)))
         return 0
