@@ -252,14 +252,35 @@ TEST(VehicleLoop, ThrusterTelemetryDeclaresAFailureAfterItsTimeAndTheAllocatorDr
   EXPECT_FALSE(loop.allocator().failed(strongest));
 }
 
-TEST(VehicleLoop, WatchdogMovesTheHelmToItsFailStateOnceAllocationFree) {
+/// ALPHA's survey, its health block's fail state `surface` and the rest of the block as `health`
+/// sets it.
+Mission alpha_survey(void (*health)(HealthConfig&)) {
   Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
   mission.helm.health.fail_state = "surface";
-  const Vehicle vehicle = load_mission_vehicle(mission);
-  VehicleLoop loop(vehicle);
-  loop.set_helm(build_helm(mission, vehicle));
-  Vector12 state = mission.simulation.initial_state;
-  loop.reset(state);
+  if (health) health(mission.helm.health);
+  return mission;
+}
+
+/// That mission's helm in a VehicleLoop reset to the mission's start.
+struct AlphaSurveyLoop {
+  explicit AlphaSurveyLoop(void (*health)(HealthConfig&) = nullptr)
+      : mission(alpha_survey(health)),
+        vehicle(load_mission_vehicle(mission)),
+        loop(vehicle),
+        state(mission.simulation.initial_state) {
+    loop.set_helm(build_helm(mission, vehicle));
+    loop.reset(state);
+  }
+  Mission mission;
+  const Vehicle vehicle;
+  VehicleLoop loop;
+  Vector12 state;
+};
+
+TEST(VehicleLoop, WatchdogMovesTheHelmToItsFailStateOnceAllocationFree) {
+  AlphaSurveyLoop survey;
+  VehicleLoop& loop = survey.loop;
+  Vector12& state = survey.state;
   const double dt = loop.period_s();
   loop.step(0.0, state);  // the helm starts
   ASSERT_EQ(loop.helm()->state_name(), "gps_fix");
@@ -284,15 +305,12 @@ TEST(VehicleLoop, WatchdogMovesTheHelmToItsFailStateOnceAllocationFree) {
 // given (the estimate on a vehicle): 5 m off the first leg of ALPHA's lawnmower for 5 s, with a
 // 4 m corridor, sends the helm to its fail state with the check's reason, allocation-free.
 TEST(VehicleLoop, CrossTrackCorridorTripsOnTheLoopsStateAllocationFree) {
-  Mission mission = load_mission(kSource + "/examples/alpha/survey.yaml");
-  mission.helm.health.fail_state = "surface";
-  mission.helm.health.max_cross_track_m = 4.0;
-  mission.helm.health.cross_track_for_s = 5.0;
-  const Vehicle vehicle = load_mission_vehicle(mission);
-  VehicleLoop loop(vehicle);
-  loop.set_helm(build_helm(mission, vehicle));
-  Vector12 state = mission.simulation.initial_state;
-  loop.reset(state);
+  AlphaSurveyLoop survey([](HealthConfig& h) {
+    h.max_cross_track_m = 4.0;
+    h.cross_track_for_s = 5.0;
+  });
+  VehicleLoop& loop = survey.loop;
+  Vector12& state = survey.state;
   const double dt = loop.period_s();
   loop.step(0.0, state);  // the helm starts in gps_fix
   ASSERT_TRUE(loop.request("survey").accepted);
