@@ -28,6 +28,19 @@ int mode_with(const Vehicle& v, Dof a, Dof b) {
   return mode;
 }
 
+/// Runs the loop from `initial` twice with the same events: returns the first run's log, and the
+/// heap allocations of the second in `allocations` (loop.log() then holds the second run).
+LoopLog run_twice(SimulatedLoop& loop, const Vector12& initial, double duration_s,
+                  const std::vector<LoopEvent>& events, long& allocations) {
+  loop.reset(initial);
+  LoopLog first = loop.run(duration_s, events);
+  loop.reset(initial);
+  test::AllocationCounter counter;
+  loop.run(duration_s, events);
+  allocations = counter.count();
+  return first;
+}
+
 class SimulatedLoopNav : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SimulatedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
@@ -57,15 +70,8 @@ TEST_P(SimulatedLoopNav, FliesTheStepOnTheEstimateAllocationFree) {
   step.setpoint[index(Dof::yaw)] = kPi / 2.0;
   const std::vector<LoopEvent> events{hold, step};
 
-  loop.reset(initial);
-  const LoopLog first = loop.run(40.0, events);
-  loop.reset(initial);
-  long allocations = 0;
-  {
-    test::AllocationCounter counter;
-    loop.run(40.0, events);
-    allocations = counter.count();
-  }
+  long allocations = -1;
+  const LoopLog first = run_twice(loop, initial, 40.0, events, allocations);
   EXPECT_EQ(allocations, 0);
   const LoopLog& log = loop.log();
   ASSERT_TRUE(log.navigation);
@@ -135,20 +141,13 @@ TEST(SimulatedLoopFaults, MotorLinkLossHoldsThenStopsThrustAllocationFree) {
   deeper.dofs = {Dof::z};
   deeper.setpoint[index(Dof::z)] = 3.0;
   const std::vector<LoopEvent> events{hold, deeper};
-  loop.reset(initial);
-  const LoopLog first = loop.run(20.0, events);
+  long allocations = -1;
+  const LoopLog first = run_twice(loop, initial, 20.0, events, allocations);
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(loop.vehicle_loop().motor_link_was_lost());
   ASSERT_NE(loop.vehicle_loop().thrust_stopped(), nullptr);
   EXPECT_STREQ(loop.vehicle_loop().thrust_stopped(), "motor link lost: thrust held at zero");
   EXPECT_NEAR(loop.vehicle_loop().thrust_stopped_time_s(), 5.4, 1e-9);  // 0.4 s after the loss
-  loop.reset(initial);
-  long allocations = 0;
-  {
-    test::AllocationCounter counter;
-    loop.run(20.0, events);
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0);
   const LoopLog& log = loop.log();
   ASSERT_EQ(log.state, first.state);
   const int nt = log.thrusters;
