@@ -13,11 +13,6 @@ namespace mvp {
 namespace {
 
 constexpr int kN = kNavErrorStates;
-// Rows selected by a mask: capacity 3, no heap.
-using VectorM = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-using MatrixM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-using MatrixMxN = Eigen::Matrix<double, Eigen::Dynamic, kN, 0, 3, kN>;
-using MatrixNxM = Eigen::Matrix<double, kN, Eigen::Dynamic, 0, kN, 3>;
 
 constexpr int kP = static_cast<int>(NavBlock::position), kV = static_cast<int>(NavBlock::velocity),
               kTh = static_cast<int>(NavBlock::attitude), kBg = static_cast<int>(NavBlock::gyro_bias),
@@ -61,6 +56,64 @@ ResolvedSensor<Settings> known_preset(ResolvedSensor<Settings> r, const SensorCo
 std::string vec_text(const Vector3& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
          "]";
+}
+
+// The maths of one correction on the M rows idx[0..M) of a 3-row model, on fixed-size blocks (no
+// heap, no general matrix-product kernel): S = H P Hᵀ + R, the NIS rᵀ S⁻¹ r into `out` (its gate
+// already set), and when it passes the gate (or gating is off) the error dx = K r and the Joseph-form
+// covariance P_new. Returns the rejection reason, or nullptr.
+template <int M>
+const char* kalman_step(const NavErrorMatrix& P, const int* idx, const Vector3& residual,
+                        const NavJacobian& H, const Matrix3& Rz, bool gating, UpdateResult& out,
+                        NavErrorVector& dx, NavErrorMatrix& P_new) noexcept {
+  using VecM = Eigen::Matrix<double, M, 1>;
+  using MatM = Eigen::Matrix<double, M, M>;
+  using MatMxN = Eigen::Matrix<double, M, kN>;
+  using MatNxM = Eigen::Matrix<double, kN, M>;
+  VecM r;
+  MatMxN Hs;
+  MatM Rs;
+  for (int a = 0; a < M; ++a) {
+    r(a) = residual(idx[a]);
+    Hs.row(a) = H.row(idx[a]);
+    for (int b = 0; b < M; ++b) Rs(a, b) = Rz(idx[a], idx[b]);
+  }
+  if (!r.allFinite() || !Hs.allFinite()) return kNotFinite;
+  // An aiding model touches few states (DVL 10 of the 18 columns, GPS 6, depth 5, attitude 4):
+  // P Hᵀ and H P Hᵀ summed over H's non-zero columns only, each a column of P (contiguous).
+  int cols[kN];
+  int nc = 0;
+  for (int j = 0; j < kN; ++j)
+    if ((Hs.col(j).array() != 0.0).any()) cols[nc++] = j;
+  MatNxM PHt = MatNxM::Zero();
+  for (int c = 0; c < nc; ++c) PHt.noalias() += P.col(cols[c]) * Hs.col(cols[c]).transpose();
+  MatM S = MatM::Zero();
+  for (int c = 0; c < nc; ++c) S.noalias() += Hs.col(cols[c]) * PHt.row(cols[c]);
+  S += Rs;
+  const Eigen::LLT<MatM> llt(S);
+  if (llt.info() != Eigen::Success) return kSingular;
+  const VecM Sr = llt.solve(r);
+  out.mahalanobis_sq = r.dot(Sr);
+  if (gating && !(out.mahalanobis_sq <= out.gate)) return kGated;
+  // S⁻¹ column by column (vector solves: unrolled at M ≤ 3), then Kᵀ = S⁻¹ (P Hᵀ)ᵀ.
+  MatM S_inv;
+  for (int a = 0; a < M; ++a) S_inv.col(a) = llt.solve(MatM::Identity().col(a));
+  const MatMxN Kt = S_inv * PHt.transpose();
+  const MatNxM K = Kt.transpose();
+  dx.noalias() = PHt * Sr;
+  // Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ, expanded: P − K (H P) − (K H P)ᵀ + K S Kᵀ, which is
+  // P − K Uᵀ − U Kᵀ with U = P Hᵀ − ½ K S: one symmetric rank-2M update [K U] [U K]ᵀ of N × 2M
+  // blocks (a lazy product: the general kernel costs more than the flops at these sizes). Like the
+  // factored form it is first-order insensitive to errors in K; the caller symmetrises.
+  Eigen::Matrix<double, kN, 2 * M> left, right;
+  left.template leftCols<M>() = K;
+  left.template rightCols<M>() = PHt;
+  left.template rightCols<M>().noalias() -= 0.5 * K * S;
+  right.template leftCols<M>() = left.template rightCols<M>();
+  right.template rightCols<M>() = K;
+  P_new = P;
+  P_new.noalias() -= left.lazyProduct(right.transpose());
+  return nullptr;
 }
 
 }  // namespace
@@ -449,43 +502,24 @@ UpdateResult Ekf::correct(const Vector3& residual, const NavJacobian& H, const M
   int m = 0;
   for (int i = 0; i < 3; ++i)
     if (use[static_cast<std::size_t>(i)]) idx[m++] = i;
-  UpdateResult out;
   if (m == 0) return {Status::rejected, kNoAxis};
-  VectorM r(m);
-  MatrixMxN Hs(m, kN);
-  MatrixM Rs(m, m);
-  for (int a = 0; a < m; ++a) {
-    r(a) = residual(idx[a]);
-    Hs.row(a) = H.row(idx[a]);
-    for (int b = 0; b < m; ++b) Rs(a, b) = Rz(idx[a], idx[b]);
-  }
-  if (!r.allFinite() || !Hs.allFinite()) return {Status::rejected, kNotFinite};
-  const MatrixNxM PHt = x_.P * Hs.transpose();
-  MatrixM S = Hs * PHt;
-  S += Rs;
-  const Eigen::LLT<MatrixM> llt(S);
-  if (llt.info() != Eigen::Success) return {Status::rejected, kSingular};
-  const VectorM Sr = llt.solve(r);
+  NavErrorVector dx;
+  NavErrorMatrix P;
+  UpdateResult out;
   out.dimension = m;
-  out.mahalanobis_sq = r.dot(Sr);
   out.gate = gates_[static_cast<std::size_t>(m)];
-  if (settings_.gating && !(out.mahalanobis_sq <= out.gate)) {
+  const char* rejected = nullptr;
+  switch (m) {
+    case 1: rejected = kalman_step<1>(x_.P, idx, residual, H, Rz, settings_.gating, out, dx, P); break;
+    case 2: rejected = kalman_step<2>(x_.P, idx, residual, H, Rz, settings_.gating, out, dx, P); break;
+    default: rejected = kalman_step<3>(x_.P, idx, residual, H, Rz, settings_.gating, out, dx, P); break;
+  }
+  if (rejected == kGated) {
     out.status = Status::rejected;
     out.reason = kGated;
     return out;
   }
-  const MatrixMxN Kt = llt.solve(PHt.transpose());  // Kᵀ = S⁻¹ H P
-  const MatrixNxM K = Kt.transpose();
-  const NavErrorVector dx = PHt * Sr;
-  // Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ, associated so that only rank-m products appear:
-  // M = P − K (H P), then M − (M Hᵀ) Kᵀ. Same sum of positive semi-definite terms, ~10× fewer flops.
-  NavErrorMatrix M = x_.P;
-  M.noalias() -= K * PHt.transpose();
-  const MatrixNxM MHt = M * Hs.transpose();
-  NavErrorMatrix P = M;
-  P.noalias() -= MHt * Kt;
-  const MatrixMxN RKt = Rs * Kt;
-  P.noalias() += K * RKt;
+  if (rejected) return {Status::rejected, rejected};  // not fused: no dimension, no NIS
   if (!dx.allFinite() || !P.allFinite()) {
     out.status = Status::rejected;
     out.reason = kStateNotFinite;

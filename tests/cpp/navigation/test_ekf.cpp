@@ -994,6 +994,8 @@ TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
   ImuSample imu;
   imu.specific_force_m_s2 = Vector3(0, 0, -kGravity);
   DvlMeasurement dvl;
+  DvlMeasurement dvl2;  // one axis invalid: the 2-row correction (every measurement size is covered)
+  dvl2.valid = {{true, false, true}};
   DepthMeasurement depth;
   depth.pressure_Pa = 101325.0;
   GpsFix gps;
@@ -1015,6 +1017,10 @@ TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
       dvl.time_s = depth.time_s = gps.time_s = att.time_s = hd.time_s = pos.time_s = t;
       ok += ekf.update_dvl(dvl).status == Status::ok;
       ok += ekf.update_depth(depth).status == Status::ok;
+      if (k % 10 == 5) {
+        dvl2.time_s = t;
+        ok += ekf.update_dvl(dvl2).status == Status::ok;
+      }
       if (k % 10 == 0) {
         ok += ekf.update_gps(gps).status == Status::ok;
         ok += ekf.update_attitude(att).status == Status::ok;
@@ -1029,7 +1035,7 @@ TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
     allocations = counter.count();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_GT(ok, 600 * 3 + 60 * 4);
+  EXPECT_GT(ok, 600 * 3 + 60 * 5);
 }
 
 TEST(Ekf, SettingsValidationReportsEveryViolation) {
