@@ -203,9 +203,19 @@ Record record(const mvp::Vehicle& vehicle, const mvp::Mission& mission, mvp::Sim
 constexpr int kStages = 5;  // EKF predicts, EKF updates + state12, helm, controller, allocator
 const char* kStageNames[kStages] = {"EKF predict", "EKF updates", "helm", "controller", "allocator"};
 
+// One cycle's call of Allocator::allocate, as the loop made it.
+struct AllocateCall {
+  mvp::Vector12 tau;
+  mvp::DofSet dofs;
+  mvp::Vector3 rpy;
+  int qp_iterations = 0;
+  Eigen::VectorXd commands;  // what it returned
+};
+
 struct Timings {
   std::vector<std::vector<double>> cycle;                 // [pass][cycle], µs
   std::vector<std::vector<std::array<double, kStages>>> stage;  // [pass][cycle][stage], µs
+  std::vector<AllocateCall> allocate_calls;               // [cycle], from the first instrumented pass
   bool identical = true;
 };
 
@@ -258,6 +268,7 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
         e = Clock::now();
         const mvp::AllocationResult& al = gnc.allocator.allocate(out.tau, out.dofs, state.segment<3>(3), dt);
         f = Clock::now();
+        if (pass == 1) t.allocate_calls.push_back({out.tau, out.dofs, state.segment<3>(3), al.qp_iterations, al.commands});
         gnc.controller.feedback(al.wrench_achieved);
         const auto g = Clock::now();
         st[k] = {predict_us, update_us + us(s0, c), us(c, d), us(d, e) + us(f, g), us(e, f)};
@@ -278,6 +289,44 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
     else t.cycle.push_back(std::move(cyc));
   }
   return t;
+}
+
+// The allocator alone: the loop's allocate() calls replayed back to back through a fresh allocator
+// (started as the loop's), each timed; a cycle's time is its median over the passes. With
+// `fixed_attitude` every call takes the first cycle's attitude instead (as bench_allocate's
+// sequences do): the QP's H (world-frame rows) then changes only with the servo angles.
+struct AllocatorAlone {
+  std::vector<double> per_cycle_us;
+  double mean_iterations = 0.0;
+  bool identical = true;  // the commands equal the loop's call's (not checked at a fixed attitude)
+};
+
+AllocatorAlone allocator_alone(const mvp::Vehicle& vehicle, const mvp::SimulatedLoopSettings& s,
+                               const Record& rec, const std::vector<AllocateCall>& calls, int passes,
+                               bool fixed_attitude) {
+  const double dt = 1.0 / s.loop.control_rate_Hz;
+  std::vector<std::vector<double>> times(calls.size());
+  AllocatorAlone a;
+  long iterations = 0;
+  for (int pass = -1; pass < passes; ++pass) {
+    mvp::Allocator allocator(vehicle, s.loop.allocator);
+    allocator.reset();
+    allocator.set_servo_angles(rec.servo0);
+    for (std::size_t k = 0; k < calls.size(); ++k) {
+      const AllocateCall& c = calls[k];
+      const mvp::Vector3& rpy = fixed_attitude ? calls[0].rpy : c.rpy;
+      const auto t0 = Clock::now();
+      const mvp::AllocationResult& al = allocator.allocate(c.tau, c.dofs, rpy, dt);
+      const auto t1 = Clock::now();
+      if (pass < 0) continue;
+      times[k].push_back(us(t0, t1));
+      if (pass == 0) iterations += al.qp_iterations;
+      if (!fixed_attitude) a.identical = a.identical && al.commands == c.commands;
+    }
+  }
+  for (const auto& v : times) a.per_cycle_us.push_back(median(v));
+  a.mean_iterations = calls.empty() ? 0.0 : static_cast<double>(iterations) / static_cast<double>(calls.size());
+  return a;
 }
 
 struct Row {
@@ -414,6 +463,23 @@ int main(int argc, char** argv) {
         };
         for (const Row& r : table) print_row(r, goal_case);
         print_row(total, false);
+        {
+          // Where the allocator's time in the loop comes from (the same calls, alone and at a fixed attitude).
+          std::vector<double> in_loop(per_stage.size());
+          double loop_iterations = 0.0;
+          for (std::size_t k = 0; k < per_stage.size(); ++k) in_loop[k] = per_stage[k][kStages - 1];
+          for (const AllocateCall& c : t.allocate_calls) loop_iterations += c.qp_iterations;
+          loop_iterations /= std::max<std::size_t>(1, t.allocate_calls.size());
+          const AllocatorAlone alone = allocator_alone(vehicle, s, rec, t.allocate_calls, passes, false);
+          const AllocatorAlone fixed = allocator_alone(vehicle, s, rec, t.allocate_calls, passes, true);
+          ok = ok && alone.identical;
+          std::printf("  allocate(), median / p99 us (QP iterations per call): in the loop %.2f / %.2f (%.2f); "
+                      "alone, back to back on the loop's inputs %.2f / %.2f (%.2f; same commands: %s); "
+                      "alone at a fixed attitude %.2f / %.2f (%.2f)\n",
+                      median(in_loop), percentile(in_loop, 0.99), loop_iterations, median(alone.per_cycle_us),
+                      percentile(alone.per_cycle_us, 0.99), alone.mean_iterations, alone.identical ? "yes" : "NO",
+                      median(fixed.per_cycle_us), percentile(fixed.per_cycle_us, 0.99), fixed.mean_iterations);
+        }
         if (goal_case) {
           std::printf("  goal (p99 <= %.0f us on every cycle type at 100 Hz, articulated AUV): %s "
                       "(worst p99 %.2f us)\n", goal_us, worst_p99 <= goal_us ? "MET" : "MISSED", worst_p99);
