@@ -17,7 +17,9 @@
 // instrumented ones (a read between stages: the breakdown, on the loop's stage objects driven in
 // VehicleLoop's order, checked against the log the same way). A cycle's time is its median over the
 // passes; median and p99 are then taken over the cycles of a type. The simulated loop's logging
-// (truth, NEES) is not the vehicle's work and is left out.
+// (truth, NEES) is not the vehicle's work and is left out. 3. The allocator line: the allocate()
+// calls of an instrumented pass replayed through a fresh allocator back to back (same commands,
+// checked) and at a fixed attitude, beside its in-loop figure, with the QP iterations per call.
 //
 //   bench_gnc_cycle [MISSION.yaml ...] [--passes P] [--duration S] [--control-hz F]
 //   bench_gnc_cycle --smoke     both example missions, 20 s, 2 passes (part of the test command)
