@@ -16,9 +16,9 @@ forward and reverse branches apart, and with data at several voltages a surface 
 written into the vehicle config as a ``voltage_table``. CLI: ``mvp-gnc fit-thrust``.
 """
 
-from .fit import (MVP_T200_POLYNOMIAL, RobustLoss, ThrustCurveFit, ThrustFit, ThrustFitOptions,
+from .fit import (CURRENT_TOLERANCE_A, MVP_T200_POLYNOMIAL, RobustLoss, ThrustCurveFit, ThrustFit, ThrustFitOptions,
                   ThrustObjective, ThrustTableFit, fit_thrust, fit_thrust_table,
-                  make_options, polynomial_force, table_voltages)
+                  current_table, make_options, polynomial_force, table_voltages, with_current)
 from .metrics import curve_figures, data_dead_band, figures_frame, polyfit_curve
 from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataError,
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
@@ -43,4 +43,5 @@ __all__ = [
     "format_curve_block", "make_options", "normalize_command_unit", "normalize_force_unit",
     "polyfit_curve", "polynomial_force", "read_thrust_csv", "read_thrust_data", "read_thrust_xlsx",
     "table_from_arrays", "table_voltages", "update_vehicle_section", "update_vehicle_thruster", "write_curve_yaml",
+    "CURRENT_TOLERANCE_A", "current_table", "with_current",
 ]

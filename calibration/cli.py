@@ -13,7 +13,7 @@ from typing import Optional
 
 import numpy as np
 
-from .fit import (MVP_T200_POLYNOMIAL, branch_degrees, fit_thrust, fit_thrust_table,
+from .fit import (MVP_T200_POLYNOMIAL, branch_degrees, fit_thrust, fit_thrust_table, with_current,
                   polynomial_force)
 from .metrics import curve_figures, figures_frame, runtime_usable
 from .readers import CommandMapping, read_thrust_data
@@ -144,6 +144,8 @@ def _fit_thrust_checked(args: argparse.Namespace) -> int:
                 spec.shapes[0].voltage_V = float(args.voltage)
         degrees = [f"{branch_degrees(fit.fit.forward)}/{branch_degrees(fit.fit.reverse)}"] * \
             max(1, len(volts))
+    # The supply current against command (a power model), where the data have a current column.
+    spec = with_current(spec, table)
     # The command's own unit, for the dead-band error: PWM µs, the --command-range unit, or u.
     if command_range is not None:
         unit, half = (mapping.unit or "cmd"), mapping.half_range_us

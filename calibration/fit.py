@@ -18,7 +18,7 @@ from typing import Optional, Sequence
 import numpy as np
 import pandas as pd
 
-from .. import ThrustCurve, ThrustCurveSpec
+from .. import ThrustCurve, ThrustCurveCurrent, ThrustCurveSpec
 from .._core import calibration as _cal
 
 ThrustFit = _cal.ThrustFit
@@ -337,3 +337,109 @@ def polynomial_force(coefficients: Sequence[float], command) -> np.ndarray:
 
 #: MVP's published T200 polynomial (force N of command u in [-1, 1], low -> high degree).
 MVP_T200_POLYNOMIAL = (0.06165, 20.32, 9.632, 93.05, -2.856, -74.1)
+
+
+#: Largest error (A) the written current table may have against the bench rows it replaces.
+CURRENT_TOLERANCE_A = 0.05
+
+
+def _simplify(u: np.ndarray, i: np.ndarray, tolerance_A: float) -> tuple:
+    """The fewest rows (greedy, the ends kept) whose linear interpolation is within
+    ``tolerance_A`` of every dropped row."""
+    keep, a, n = [0], 0, len(u)
+    while a < n - 1:
+        b = a + 1
+        while b + 1 < n:
+            seg = slice(a + 1, b + 1)
+            chord = i[a] + (i[b + 1] - i[a]) * (u[seg] - u[a]) / (u[b + 1] - u[a])
+            if np.max(np.abs(chord - i[seg])) > tolerance_A:
+                break
+            b += 1
+        keep.append(b)
+        a = b
+    return u[keep], i[keep]
+
+
+def current_table(table: pd.DataFrame, voltage_V: float = math.nan,
+                  tolerance_A: float = CURRENT_TOLERANCE_A) -> Optional[ThrustCurveCurrent]:
+    """The supply current against command at one voltage, for a thrust-curve shape's ``current``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A thrust table (:mod:`.readers`) with its ``current_A`` column (A).
+    voltage_V : float
+        The shape's voltage, V: a data voltage takes its rows; between data voltages the current
+        is interpolated linearly in V at each command (beyond them: the nearest voltage's); NaN
+        takes the data's only voltage (or the data without one).
+    tolerance_A : float
+        Rows are dropped where linear interpolation between the kept ones is within this of
+        them, A (the 201-row T200 tables keep a few tens).
+
+    Returns
+    -------
+    ThrustCurveCurrent or None
+        Commands (normalised, increasing; repeated commands averaged) and currents (A); None when
+        the table has no current column or no current at that voltage.
+    """
+    if "current_A" not in table or not table["current_A"].notna().any():
+        return None
+    t = table[table["current_A"].notna()]
+    volts = sorted(set(t["voltage_V"].dropna().tolist()))
+
+    def at(v: float) -> pd.Series:
+        rows = t if math.isnan(v) else t[t["voltage_V"] == v]
+        return rows.groupby("command")["current_A"].mean().sort_index()
+
+    if not volts:
+        series = at(math.nan)
+    elif math.isnan(voltage_V):
+        if len(volts) > 1:
+            raise ValueError(f"voltage_V = nan: expected the shape's voltage (the data have currents "
+                             f"at {volts} V)")
+        series = at(volts[0])
+    else:
+        v = min(max(float(voltage_V), volts[0]), volts[-1])
+        hit = [w for w in volts if math.isclose(w, v)]
+        if hit:
+            series = at(hit[0])
+        else:
+            k = int(np.searchsorted(volts, v))
+            lo, hi = at(volts[k - 1]), at(volts[k])
+            grid = np.union1d(lo.index.to_numpy(), hi.index.to_numpy())
+            w = (v - volts[k - 1]) / (volts[k] - volts[k - 1])
+            series = pd.Series((1 - w) * np.interp(grid, lo.index, lo.to_numpy())
+                               + w * np.interp(grid, hi.index, hi.to_numpy()), index=grid)
+    if len(series) < 2:
+        return None
+    u, i = _simplify(series.index.to_numpy(dtype=float), series.to_numpy(dtype=float), tolerance_A)
+    return ThrustCurveCurrent([float(x) for x in u], [float(x) for x in i])
+
+
+def with_current(spec: ThrustCurveSpec, table: pd.DataFrame,
+                 tolerance_A: float = CURRENT_TOLERANCE_A) -> ThrustCurveSpec:
+    """``spec`` with each shape's ``current`` table from the thrust table's current column
+    (:func:`current_table` at the shape's voltage); ``spec`` unchanged when the data have none.
+
+    Parameters
+    ----------
+    spec : ThrustCurveSpec
+        A fitted curve block.
+    table : pandas.DataFrame
+        The thrust table it was fitted from.
+    tolerance_A : float
+        As for :func:`current_table`, A.
+
+    Returns
+    -------
+    ThrustCurveSpec
+    """
+    shapes = list(spec.shapes)
+    tables = [current_table(table, sh.voltage_V, tolerance_A) for sh in shapes]
+    if any(c is None for c in tables):
+        return spec
+    for sh, c in zip(shapes, tables):
+        sh.current = c
+    spec.shapes = shapes
+    return spec
+

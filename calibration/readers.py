@@ -6,6 +6,7 @@ Every reader returns a :class:`pandas.DataFrame` in one form, a *thrust table*::
     pwm_us     the PWM pulse width in µs where the data gave PWM (NaN otherwise)
     force_N    static force in N (negative in reverse)
     voltage_V  supply voltage in V (NaN where unknown)
+    current_A  supply current in A (NaN where the data have no current column: ``Current (A)``)
     source     file (and sheet) each row came from
 
 Units are read from the column headers (``Force (Kg f)``, ``thrust_lbs``, ``PWM (µs)``...) or named by
@@ -45,6 +46,9 @@ _COMMAND_ALIASES = {
 _FORCE_NAMES = ("force", "thrust")
 _COMMAND_NAMES = ("pwm", "command", "input", "throttle", "signal", "u")
 _VOLTAGE_NAMES = ("voltage", "volt", "v")
+_CURRENT_NAMES = ("current", "amps", "amp")
+#: A per unit of each current unit a header may name.
+CURRENT_UNITS = {"a": 1.0, "amp": 1.0, "amps": 1.0, "ma": 1e-3}
 
 
 class ThrustDataError(ValueError):
@@ -193,8 +197,10 @@ def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
                       voltage_V: Union[None, float, Sequence[float]] = None,
                       command_unit: str = "normalized", force_unit: str = "N",
                       mapping: Optional[CommandMapping] = None, source: str = "arrays",
-                      command_range: Optional[Sequence[float]] = None) -> pd.DataFrame:
-    """A thrust table from arrays: command (PWM µs or normalised), force (in ``force_unit``).
+                      command_range: Optional[Sequence[float]] = None,
+                      current_A: Optional[Sequence[float]] = None) -> pd.DataFrame:
+    """A thrust table from arrays: command (PWM µs or normalised), force (in ``force_unit``),
+    optionally the supply current (A, >= 0) at each row.
 
     ``command_range`` ``(low, high)``: the data's command is in another unit (a command voltage
     −5..+5 V, say), mapped linearly to u in [-1, 1]; ``command_unit`` is then only its label.
@@ -227,8 +233,18 @@ def table_from_arrays(command: Sequence[float], force: Sequence[float], *,
         u, pwm = c, np.full(c.size, np.nan)
     v = np.full(c.size, np.nan) if voltage_V is None else np.broadcast_to(
         np.asarray(voltage_V, dtype=float), c.shape).copy()
+    i = np.full(c.size, np.nan)
+    if current_A is not None:
+        i = np.asarray(current_A, dtype=float).ravel()
+        if i.size != c.size:
+            raise _issue(f"{source}: current_A", f"{i.size} values",
+                         f"expected as many as command ({c.size})")
+        bad = ~(np.isfinite(i) & (i >= 0.0))
+        if np.any(bad):
+            raise _issue(f"{source}: current_A[{int(np.argmax(bad))}]", f"{i[np.argmax(bad)]:g}",
+                         "expected a finite supply current >= 0 A")
     return pd.DataFrame({"command": u, "pwm_us": pwm, "force_N": f, "voltage_V": v,
-                         "source": source})
+                         "current_A": i, "source": source})
 
 
 def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], where: str, *,
@@ -255,6 +271,8 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
     fc = _find_column(header, _FORCE_NAMES, force_column, "force", where, key="force_column")
     vc = _find_column(header, _VOLTAGE_NAMES, voltage_column, "voltage", where,
                       required=voltage_column is not None, key="voltage_column", taken=(cc, fc))
+    ic = None if headerless else _find_column(header, _CURRENT_NAMES, None, "current", where,
+                                              required=False, taken=(cc, fc, vc))
     cols = {c: i for i, c in enumerate(header)}
     for r, row in enumerate(rows):
         if len([x for x in row if x not in (None, "")]) and len(row) < len(header):
@@ -306,8 +324,16 @@ def _table_from_rows(header: Sequence[str], rows: Sequence[Sequence[object]], wh
     if np.any(~np.isnan(volts) & ~(volts > 0)):
         raise _issue(f"{where}: column {(vc or 'voltage').strip()!r}", f"{volts.min():g}",
                      "expected supply voltages > 0 V")
+    current = None
+    if ic is not None:  # the supply current (a power model), in A or mA as the header says
+        unit = (_header_unit(ic) or "A").strip().lower()
+        if unit not in CURRENT_UNITS:
+            raise _issue(f"{where}: column {ic.strip()!r}", unit,
+                         "expected a current in A or mA (e.g. 'Current (A)')")
+        current = column(ic) * CURRENT_UNITS[unit]
     return table_from_arrays(command, force, voltage_V=volts, command_unit=cu, force_unit=fu,
-                             mapping=mapping, source=where, command_range=command_range)
+                             mapping=mapping, source=where, command_range=command_range,
+                             current_A=current)
 
 
 def read_thrust_csv(path: PathLike, *, command_column: Optional[ColumnKey] = None,

@@ -52,6 +52,10 @@ def _shape_lines(shape, with_voltage: bool) -> list:
     out.append(f"dead_band: {_list([shape.dead_band_min, shape.dead_band_max])}")
     if not with_voltage and not math.isnan(shape.voltage_V):
         out.append(f"voltage_V: {_num(shape.voltage_V)}")
+    if not shape.current.empty():  # supply current against command at this voltage (A)
+        out.append("current:")
+        out.append(f"  command: {_list(shape.current.command)}")
+        out.append(f"  current_A: {_list(shape.current.current_A)}")
     return out
 
 
@@ -291,7 +295,7 @@ def _same_spec(a: ThrustCurveSpec, b: ThrustCurveSpec) -> bool:
                 and s.forward_pieces == t.forward_pieces and s.reverse_pieces == t.reverse_pieces
                 and list(s.coefficients) == list(t.coefficients)
                 and s.dead_band_min == t.dead_band_min and s.dead_band_max == t.dead_band_max
-                and eq(s.voltage_V, t.voltage_V)):
+                and eq(s.voltage_V, t.voltage_V) and s.current == t.current):
             return False
     return True
 

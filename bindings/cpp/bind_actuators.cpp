@@ -32,6 +32,25 @@ moving away from 0 make the branch monotone; consecutive pieces share their end 
       .def("empty", &ThrustCurvePieces::empty, "True when not used.")
       .def("__eq__", [](const ThrustCurvePieces& a, const ThrustCurvePieces& b) { return a == b; });
 
+  py::class_<ThrustCurveCurrent>(m, "ThrustCurveCurrent", R"doc(
+Supply current against command at one voltage (YAML: ``current: {command, current_A}``), from a
+bench table's current column: linear between rows, held at the end rows.
+)doc")
+      .def(py::init<>())
+      .def(py::init([](std::vector<double> command, std::vector<double> current_A) {
+             ThrustCurveCurrent c;
+             c.command = std::move(command);
+             c.current_A = std::move(current_A);
+             return c;
+           }),
+           py::arg("command"), py::arg("current_A"))
+      .def_readwrite("command", &ThrustCurveCurrent::command,
+                     "Commands (normalised), strictly increasing.")
+      .def_readwrite("current_A", &ThrustCurveCurrent::current_A,
+                     "Supply current at each command, A.")
+      .def("empty", &ThrustCurveCurrent::empty, "True when not given.")
+      .def("__eq__", [](const ThrustCurveCurrent& a, const ThrustCurveCurrent& b) { return a == b; });
+
   py::class_<ThrustCurveShape>(m, "ThrustCurveShape",
                                "A thrust curve at one supply voltage, as in the vehicle YAML.")
       .def(py::init<>())
@@ -45,7 +64,9 @@ moving away from 0 make the branch monotone; consecutive pieces share their end 
                      "Reverse branch as pieces (instead of the polynomial; empty: not used).")
       .def_readwrite("dead_band_min", &ThrustCurveShape::dead_band_min, "Command, <= 0.")
       .def_readwrite("dead_band_max", &ThrustCurveShape::dead_band_max, "Command, >= 0.")
-      .def_readwrite("voltage_V", &ThrustCurveShape::voltage_V, "Supply voltage, V (nan: unstated).");
+      .def_readwrite("voltage_V", &ThrustCurveShape::voltage_V, "Supply voltage, V (nan: unstated).")
+      .def_readwrite("current", &ThrustCurveShape::current,
+                     "Supply current against command at voltage_V (empty: no power model).");
 
   py::class_<ThrustCurveSpec>(m, "ThrustCurveSpec", "The `thrust_curve` block of a thruster.")
       .def(py::init<>())
@@ -152,6 +173,41 @@ Returns
 float or numpy.ndarray
     dF/du, N per unit command (0 inside the dead band).
 )doc")
+      .def("current_A",
+           [](const ThrustCurve& c, const py::object& u) {
+             return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.current_A(x); });
+           },
+           py::arg("command"), R"doc(Supply current the thruster draws at a command.
+
+Parameters
+----------
+command : float or array_like
+    Normalised command u (clamped to the command range).
+
+Returns
+-------
+float or numpy.ndarray
+    Current, A: the shape's current table interpolated linearly in u (and between the two nearest
+    voltages of a voltage-aware curve); NaN when the curve has no current table (has_current).
+)doc")
+      .def("power_W",
+           [](const ThrustCurve& c, const py::object& u) {
+             return py_args::map_scalar_or_array(u, "command", [&c](double x) { return c.power_W(x); });
+           },
+           py::arg("command"), R"doc(Electrical power the thruster draws at a command.
+
+Parameters
+----------
+command : float or array_like
+    Normalised command u.
+
+Returns
+-------
+float or numpy.ndarray
+    current_A(u) times the curve's voltage (voltage_V), W; NaN without a current table or a voltage.
+)doc")
+      .def_property_readonly("has_current", &ThrustCurve::has_current,
+                             "True when the curve carries current tables (a power model).")
       .def("command", &ThrustCurve::command, py::arg("force_N"), R"doc(The command for a force request.
 
 Parameters

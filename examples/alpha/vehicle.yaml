@@ -72,6 +72,11 @@ hydrodynamics:
 # Thruster poses: MVP's ALPHA configuration, in the URDF base_link (z-up). Positive thrust acts along
 # each pose's +x. Body-frame values below were checked with examples/tools/check_thruster_directions.py.
 # Slew limits are omitted (unlimited): no measured ESC ramp data.
+# T200 power model (thrust_curve.current, docs/vehicle_config.md): Blue Robotics' bench current
+# (Sept 2019) at 14.8 V, the 4S battery's nominal voltage, where MVP's T200 force fit lies
+# (-36.4 .. 48.5 N; the bench gives -34.5 .. 44.4 N at 14 V, -39.9 .. 51.4 N at 16 V): T200_14V.csv
+# and T200_16V.csv interpolated in V at each PWM, thinned to 49 rows within 0.05 A, rounded to mA:
+#   calibration.current_table(calibration.read_thrust_data([T200_14V.csv, T200_16V.csv]), 14.8)
 thrusters:
   - name: surge
     kind: fixed
@@ -88,6 +93,8 @@ thrusters:
     pose: {frame: base_link, position_m: [0.57635, 0.0, 0.105], rpy_rad: [0.0, 0.0, 1.5707963267948966]}
     thrust_curve:
       coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+      voltage_V: 14.8
+      current: {command: [-1, -0.99, -0.98, -0.94, -0.93, -0.92, -0.85, -0.81, -0.8, -0.79, -0.75, -0.74, -0.72, -0.64, -0.58, -0.5, -0.47, -0.44, -0.38, -0.32, -0.24, -0.17, -0.06, 0.12, 0.18, 0.24, 0.25, 0.26, 0.3, 0.32, 0.34, 0.38, 0.42, 0.51, 0.59, 0.65, 0.71, 0.72, 0.74, 0.76, 0.77, 0.79, 0.82, 0.88, 0.94, 0.96, 0.98, 0.99, 1], current_A: [22.143, 22.098, 21.794, 19.618, 19.192, 18.598, 15.178, 13.392, 13.056, 12.56, 11.132, 10.852, 10.122, 7.504, 5.816, 4.1, 3.46, 3.02, 1.98, 1.28, 0.564, 0.2, 0, 0.046, 0.24, 0.64, 0.74, 0.74, 1.08, 1.36, 1.54, 2.02, 2.696, 4.34, 6.16, 7.92, 9.906, 10.12, 10.836, 11.468, 11.89, 12.556, 13.714, 16.416, 19.3, 20.4, 21.354, 21.734, 21.746]}
     limits_N: {min: -35.0, max: 35.0}
   - name: heave_bow
     kind: fixed
@@ -96,6 +103,8 @@ thrusters:
     pose: {frame: base_link, position_m: [0.48735, 0.0, 0.089], rpy_rad: [0.0, 1.5707963267948966, 0.0]}
     thrust_curve:
       coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+      voltage_V: 14.8
+      current: {command: [-1, -0.99, -0.98, -0.94, -0.93, -0.92, -0.85, -0.81, -0.8, -0.79, -0.75, -0.74, -0.72, -0.64, -0.58, -0.5, -0.47, -0.44, -0.38, -0.32, -0.24, -0.17, -0.06, 0.12, 0.18, 0.24, 0.25, 0.26, 0.3, 0.32, 0.34, 0.38, 0.42, 0.51, 0.59, 0.65, 0.71, 0.72, 0.74, 0.76, 0.77, 0.79, 0.82, 0.88, 0.94, 0.96, 0.98, 0.99, 1], current_A: [22.143, 22.098, 21.794, 19.618, 19.192, 18.598, 15.178, 13.392, 13.056, 12.56, 11.132, 10.852, 10.122, 7.504, 5.816, 4.1, 3.46, 3.02, 1.98, 1.28, 0.564, 0.2, 0, 0.046, 0.24, 0.64, 0.74, 0.74, 1.08, 1.36, 1.54, 2.02, 2.696, 4.34, 6.16, 7.92, 9.906, 10.12, 10.836, 11.468, 11.89, 12.556, 13.714, 16.416, 19.3, 20.4, 21.354, 21.734, 21.746]}
     # +/-40 N kept as in MVP's ALPHA config although this T200 fit only spans -36.4 ... +48.5 N:
     # the loader warns that -40 N is unreachable; that warning is intended.
     limits_N: {min: -40.0, max: 40.0}
@@ -106,6 +115,8 @@ thrusters:
     pose: {frame: base_link, position_m: [-0.28045, 0.0, 0.089], rpy_rad: [0.0, 1.5707963267948966, 0.0]}
     thrust_curve:
       coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]   # Blue Robotics T200 fit (N)
+      voltage_V: 14.8
+      current: {command: [-1, -0.99, -0.98, -0.94, -0.93, -0.92, -0.85, -0.81, -0.8, -0.79, -0.75, -0.74, -0.72, -0.64, -0.58, -0.5, -0.47, -0.44, -0.38, -0.32, -0.24, -0.17, -0.06, 0.12, 0.18, 0.24, 0.25, 0.26, 0.3, 0.32, 0.34, 0.38, 0.42, 0.51, 0.59, 0.65, 0.71, 0.72, 0.74, 0.76, 0.77, 0.79, 0.82, 0.88, 0.94, 0.96, 0.98, 0.99, 1], current_A: [22.143, 22.098, 21.794, 19.618, 19.192, 18.598, 15.178, 13.392, 13.056, 12.56, 11.132, 10.852, 10.122, 7.504, 5.816, 4.1, 3.46, 3.02, 1.98, 1.28, 0.564, 0.2, 0, 0.046, 0.24, 0.64, 0.74, 0.74, 1.08, 1.36, 1.54, 2.02, 2.696, 4.34, 6.16, 7.92, 9.906, 10.12, 10.836, 11.468, 11.89, 12.556, 13.714, 16.416, 19.3, 20.4, 21.354, 21.734, 21.746]}
     limits_N: {min: -40.0, max: 40.0}   # same intended warning as heave_bow
 
 # Sensor mounts -- ESTIMATES (plausible places, not measured), given in base_link. The mounts with

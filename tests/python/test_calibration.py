@@ -163,7 +163,9 @@ def test_in_place_update_keeps_other_bytes(tmp_path, fit12):
     before = v.read_text()
     new = cal.update_vehicle_thruster(v, "t3_rear_stbd", fit12.spec())
     assert new == v.read_text()
-    key = "    thrust_curve: {coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]}\n"
+    # One of the eight identical T200 blocks (force fit, voltage, bench current), up to limits_N.
+    start = before.index("    thrust_curve:\n      coefficients: [0.06165")
+    key = before[start:before.index("    limits_N:", start)]
     # Exactly one (the third) of the eight identical blocks is replaced.
     assert before.count(key) == 8 and new.count(key) == 7
     i = before.index("name: t3_rear_stbd")

@@ -238,6 +238,21 @@ def test_report_rates_percentiles_worst_runs_and_plots(small):
     assert "95 % Wilson" in text and "worst runs:" in text
 
 
+def test_energy_is_missing_with_its_reason_on_a_vehicle_without_current_tables(small):
+    import dataclasses
+
+    c, df, tmp = small
+    ok = df[df["outcome"] != "error"]
+    assert len(ok) and ok["energy_Wh"].isna().all() and ok["peak_current_A"].isna().all()
+    # The articulated AUV's bow thrusters are T200s with the bench current; its stern ones have none.
+    assert ok["energy_missing"].str.endswith("no current table in the thrust curve of stern_port, stern_starboard").all()
+    s = cp.summarise(df, dataclasses.replace(c, figures=c.figures + ("energy_Wh", "peak_current_A")), tmp)
+    for f in ("energy_Wh", "peak_current_A"):
+        assert s["percentiles"][f]["runs"] == 0
+        assert s["percentiles"][f]["missing"].startswith("no current table in the thrust curve of stern_port")
+    assert "energy_Wh                missing: no current table" in cp.format_summary(s)
+
+
 def test_wilson_interval():
     lo, hi = cp.wilson(0, 200)
     assert lo == 0.0 and hi == pytest.approx(0.01884, abs=1e-4)   # the "rule of three" neighbourhood

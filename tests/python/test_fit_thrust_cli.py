@@ -25,6 +25,13 @@ DATA = REPO / "tests" / "data" / "thrusters"
 VEHICLE = REPO / "examples" / "bluerov2_heavy" / "vehicle.yaml"
 
 
+def t200_block(text: str) -> str:
+    """One of the BlueROV2 file's eight identical T200 thrust-curve blocks (force fit, voltage and
+    bench current), up to its thruster's limits_N line."""
+    start = text.index("    thrust_curve:\n      coefficients: [0.06165")
+    return text[start:text.index("    limits_N:", start)]
+
+
 def test_help(capsys):
     with pytest.raises(SystemExit) as e:
         main(["fit-thrust", "--help"])
@@ -48,11 +55,10 @@ def test_writes_curve_yaml_and_plot(tmp_path, capsys):
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
     # The block as is, under a thruster of a vehicle file, loads.
     src = VEHICLE.read_text()
-    old = "thrust_curve: {coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]}"
     body = out.read_text().split("thrust_curve:\n", 1)[1]
     new_block = "thrust_curve:\n" + "".join("    " + ln + "\n" for ln in body.splitlines())
     v = tmp_path / "v.yaml"
-    v.write_text(src.replace("    " + old + "\n", "    " + new_block, 1))
+    v.write_text(src.replace(t200_block(src), "    " + new_block, 1))
     curve = mvp_gnc.load_vehicle(str(v)).thrusters[0].curve()
     u = np.linspace(-1, 1, 1001)
     assert np.all(np.diff(curve.force(u)) >= 0)
@@ -77,7 +83,7 @@ def test_in_place_update_keeps_rest_byte_identical(tmp_path, capsys):
     assert main(["fit-thrust", str(DATA / "T200_16V.csv"), "--vehicle", str(v),
                  "--thruster", "t5_front_stbd_vert"]) == 0
     after = v.read_bytes()
-    line = b"    thrust_curve: {coefficients: [0.06165, 20.32, 9.632, 93.05, -2.856, -74.1]}\n"
+    line = t200_block(before.decode("utf-8")).encode("utf-8")
     start = before.index(line, before.index(b"name: t5_front_stbd_vert"))
     end = start + len(line)
     tail = before[end:]

@@ -42,6 +42,7 @@ import numpy as np
 
 from . import _core
 from ._core import ConfigError
+from .sim import thruster_energy
 
 # Figures of one run (name -> unit, description); the campaign's `figures` picks the reported ones.
 FIGURES: dict[str, tuple[str, str]] = {
@@ -52,6 +53,8 @@ FIGURES: dict[str, tuple[str, str]] = {
     "nav_horizontal_rms_m": ("m", "navigation horizontal error RMS (EKF vs truth)"),
     "nav_horizontal_max_m": ("m", "largest navigation horizontal error (EKF vs truth)"),
     "max_thrust_N": ("N", "largest |thrust| of any thruster"),
+    "energy_Wh": ("Wh", "thrusters' electrical energy (current tables at their voltage; NaN without)"),
+    "peak_current_A": ("A", "largest total thruster current in a control cycle (NaN without current tables)"),
     "max_roll_pitch_deg": ("deg", "largest |roll| or |pitch| (truth)"),
     "max_depth_m": ("m", "deepest point (truth)"),
     "waypoints_reached": ("", "waypoints the true track reached"),
@@ -555,7 +558,10 @@ def run_one(campaign: Campaign, index: int) -> dict[str, Any]:
         figures = {k: s.get(k, math.nan) for k in FIGURES if k in s}
         figures["max_roll_pitch_deg"] = float(np.degrees(np.max(np.abs(x[:, 3:5]))))
         figures["max_depth_m"] = float(np.max(x[:, 2]))
+        energy = thruster_energy(res.log, res.vehicle)
+        figures["energy_Wh"], figures["peak_current_A"] = energy["energy_Wh"], energy["peak_current_A"]
         row.update({k: float(figures.get(k, math.nan)) for k in FIGURES})
+        row["energy_missing"] = energy["energy_missing"]
         row["waypoints_total"] = float(s["waypoints_total"])
         outcome, reason = classify(s, raw, campaign)
         h = s["health"]
@@ -584,6 +590,7 @@ def _schema(campaign: Campaign) -> Any:
     fields += [pa.field(f, pa.float64()) for f in FIGURES]
     fields += [pa.field("waypoints_total", pa.float64())]
     fields += [pa.field(n, pa.string()) for n in ("outcome", "reason", "final_state", "trip")]
+    fields += [pa.field("energy_missing", pa.string())]
     fields += [pa.field("trip_time_s", pa.float64()), pa.field("detected_failures", pa.string()),
                pa.field("error", pa.string()),
                pa.field("track_x_m", pa.list_(pa.float32())), pa.field("track_y_m", pa.list_(pa.float32())),
@@ -812,6 +819,10 @@ def summarise(df: "Any", campaign: Campaign, out: str | Path, worst: int = 5) ->
         pct[f] = ({"p5": float(np.percentile(v, 5)), "p50": float(np.percentile(v, 50)),
                    "p95": float(np.percentile(v, 95)), "max": float(np.max(v)), "runs": int(v.size)}
                   if v.size else {"runs": 0})
+        if f in ("energy_Wh", "peak_current_A") and n and not v.size:  # no power model: say why
+            why = df.loc[df["outcome"] != "error", "energy_missing"]
+            pct[f]["missing"] = str(why[why != ""].iloc[0]) if (why != "").any() else "no run measured it"
+
     order = df.assign(_sev=df["outcome"].map(_SEVERITY), _ct=-df["cross_track_rms_m"].fillna(np.inf)) \
         .sort_values(["_sev", "_ct", "run"]) if n else df
     worst_rows = [{"run": int(r["run"]), "outcome": r["outcome"], "reason": r["reason"],
@@ -880,6 +891,8 @@ def format_summary(s: dict[str, Any]) -> str:
         lines.append(f"  {o:<10} {r['runs']:>5}  {figure(100 * r['rate'], '%')} "
                      f"(95 % Wilson {figure(100 * lo, digits=2)} .. {figure(100 * hi, digits=2)} %)")
     for f, p in s["percentiles"].items():
+        if p.get("missing"):
+            lines.append(f"  {f:<24} missing: {p['missing']}")
         if p.get("runs"):
             unit = FIGURES[f][0]
             lines.append(f"  {f:<24} p5 {figure(p['p5'], unit)}, median {figure(p['p50'], unit)}, "

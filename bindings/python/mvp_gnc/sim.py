@@ -320,3 +320,57 @@ def nav_error(log: SimLog) -> dict[str, float]:
         "nav_updates_accepted": int(r["nav_accepted"][-1]),
         "nav_updates_rejected": int(r["nav_rejected"][-1]),
     }
+
+
+def thruster_energy(log: SimLog, vehicle: Vehicle) -> dict[str, Any]:
+    """Electrical energy and peak current of the thrusters over a run, from their thrust curves'
+    current tables (the bench table's current against command, ``thrust_curve`` ``current``).
+
+    Each thruster draws ``ThrustCurve.current_A(u)`` for the command u the allocator sent it in a
+    control cycle (the ESC's input, held for the cycle), at the curve's voltage
+    (``ThrustCurve.voltage_V``: the table's voltage, or a voltage table's nominal voltage); the
+    vehicle file declares no bus voltage of its own. Power = Σ over thrusters of current × voltage;
+    energy = Σ over cycles of power × the cycle's length (the last row: the median cycle).
+
+    Parameters
+    ----------
+    log : SimLog
+        A run's log (its ``command`` columns).
+    vehicle : Vehicle
+        The vehicle that flew it.
+
+    Returns
+    -------
+    dict
+        ``energy_Wh`` (Wh), ``peak_current_A`` (A, the largest total over thrusters in a cycle),
+        ``mean_power_W`` (W) and ``energy_missing``: '' when measured, else why they are NaN (the
+        thrusters without a current table, or without a voltage). Never 0 for "no model".
+    """
+    nan = float("nan")
+    curves = [(t.name, t.curve()) for t in vehicle.thrusters]
+    no_table = [n for n, c in curves if not c.has_current]
+    no_volt = [n for n, c in curves if c.has_current and not np.isfinite(c.voltage_V)]
+    if no_table or no_volt:
+        why = []
+        if no_table:
+            why.append("no current table in the thrust curve of " + ", ".join(no_table))
+        if no_volt:
+            why.append("no voltage_V (the current table's voltage) for " + ", ".join(no_volt))
+        return {"energy_Wh": nan, "peak_current_A": nan, "mean_power_W": nan, "energy_missing": "; ".join(why)}
+    u = np.asarray(log.raw["command"], dtype=float)
+    t = np.asarray(log.raw["time_s"], dtype=float)
+    if len(t) == 0:
+        return {"energy_Wh": nan, "peak_current_A": nan, "mean_power_W": nan, "energy_missing": "empty log"}
+    current = np.zeros(len(t))
+    power = np.zeros(len(t))
+    for j, (_, c) in enumerate(curves):
+        current += np.asarray(c.current_A(u[:, j]), dtype=float)
+        power += np.asarray(c.power_W(u[:, j]), dtype=float)
+    dt = np.empty(len(t))
+    dt[:-1] = np.diff(t)
+    dt[-1] = float(np.median(dt[:-1])) if len(t) > 1 else 0.0
+    duration = float(np.sum(dt))
+    energy_J = float(np.sum(power * dt))
+    return {"energy_Wh": energy_J / 3600.0, "peak_current_A": float(np.max(current)),
+            "mean_power_W": energy_J / duration if duration > 0 else nan, "energy_missing": ""}
+

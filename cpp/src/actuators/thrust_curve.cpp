@@ -35,7 +35,7 @@ bool ThrustCurveShape::operator==(const ThrustCurveShape& o) const {
   return coefficients == o.coefficients && forward == o.forward && reverse == o.reverse &&
          forward_pieces == o.forward_pieces && reverse_pieces == o.reverse_pieces &&
          dead_band_min == o.dead_band_min && dead_band_max == o.dead_band_max &&
-         same_double(voltage_V, o.voltage_V);
+         same_double(voltage_V, o.voltage_V) && current == o.current;
 }
 
 bool ThrustCurveSpec::operator==(const ThrustCurveSpec& o) const {
@@ -277,6 +277,43 @@ void ThrustCurve::init(const std::string& path) {
       add(sp + ".voltage_V", format_number(in.voltage_V), "must be a voltage > 0 V");
     }
   }
+  // Current tables: on every shape or on none; rows of commands rising within the command range.
+  has_current_ = !spec_.shapes.front().current.empty();
+  for (std::size_t k = 0; k < n; ++k) {
+    const ThrustCurveCurrent& c = spec_.shapes[k].current;
+    const std::string cp =
+        (table ? path + ".voltage_table[" + std::to_string(k) + "]" : path) + ".current";
+    if (c.empty() != !has_current_) {
+      add(cp, c.empty() ? "(missing)" : "(given)",
+          "every voltage_table entry needs a current table, or none (entry 0 " +
+              std::string(has_current_ ? "has one" : "has none") + ")");
+      continue;
+    }
+    if (c.empty()) continue;
+    if (c.command.size() < 2 || c.current_A.size() != c.command.size()) {
+      add(cp + ".current_A", std::to_string(c.current_A.size()) + " values",
+          "as many as command (" + std::to_string(c.command.size()) + "), at least 2");
+      continue;
+    }
+    for (std::size_t i = 0; i < c.command.size(); ++i) {
+      const double u = c.command[i];
+      if (!std::isfinite(u) || u < command_min_ - 1e-12 || u > command_max_ + 1e-12 ||
+          (i > 0 && !(u > c.command[i - 1]))) {
+        add(cp + ".command[" + std::to_string(i) + "]", format_number(u),
+            "finite commands, strictly increasing, within the command range [" +
+                format_number(command_min_) + ", " + format_number(command_max_) + "]");
+        break;
+      }
+    }
+    for (std::size_t i = 0; i < c.current_A.size(); ++i) {
+      const double a = c.current_A[i];
+      if (!(std::isfinite(a) && a >= 0.0 && a <= kMaxConfigMagnitude)) {
+        add(cp + ".current_A[" + std::to_string(i) + "]", format_number(a),
+            "a finite current >= 0 A");
+        break;
+      }
+    }
+  }
   if (!issues.empty()) throw ConfigError(std::move(issues));
 
   // Each shape must rise away from its dead band, or the branch it defines gives no thrust.
@@ -488,6 +525,34 @@ ThrustCommand ThrustCurve::command(double force_N) const noexcept {
   out.saturated = std::abs(out.force_N - force_N) > 1e-9;
   out.status = out.saturated ? Status::saturated : Status::ok;
   return out;
+}
+
+namespace {
+// Linear interpolation of a current table at u, held at the end rows (binary search: no allocation).
+double table_current(const ThrustCurveCurrent& c, double u) noexcept {
+  const auto& x = c.command;
+  const auto& y = c.current_A;
+  if (u <= x.front()) return y.front();
+  if (u >= x.back()) return y.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), u) - x.begin());
+  const std::size_t lo = hi - 1;
+  const double s = (u - x[lo]) / (x[hi] - x[lo]);
+  return (1.0 - s) * y[lo] + s * y[hi];
+}
+}  // namespace
+
+double ThrustCurve::current_A(double command) const noexcept {
+  if (!has_current_ || std::isnan(command)) return std::numeric_limits<double>::quiet_NaN();
+  const double u = std::clamp(command, command_min_, command_max_);
+  // The active voltage's mix: fwd_ and rev_ share the shapes a, b and the weight w.
+  const double ia = table_current(spec_.shapes[static_cast<std::size_t>(fwd_.a)].current, u);
+  if (fwd_.w == 0.0) return ia;
+  const double ib = table_current(spec_.shapes[static_cast<std::size_t>(fwd_.b)].current, u);
+  return (1.0 - fwd_.w) * ia + fwd_.w * ib;
+}
+
+double ThrustCurve::power_W(double command) const noexcept {
+  return current_A(command) * voltage_V_;
 }
 
 Status ThrustCurve::set_voltage(double voltage_V) noexcept {

@@ -215,6 +215,22 @@ std::optional<ThrustCurveShape> read_shape(Map& m, bool in_table) {
     ok = false;
   }
   if (auto v = m.number("voltage_V", in_table, "supply voltage of this curve, V")) shape.voltage_V = *v;
+  if (m.has("current")) {  // supply current against command at this voltage: {command, current_A}
+    Map c(m.get("current"), m.at("current"), m.issues());
+    if (!c.ok()) {
+      ok = false;
+    } else {
+      auto u = c.numbers("command", true, -1, "commands of the current table, increasing");
+      auto a = c.numbers("current_A", true, -1, "supply current at each command, A");
+      c.finish();
+      if (u && a) {
+        shape.current.command = *u;
+        shape.current.current_A = *a;
+      } else {
+        ok = false;
+      }
+    }
+  }
   if (!ok) return std::nullopt;
   return shape;
 }
@@ -232,7 +248,7 @@ std::optional<ThrustCurveSpec> read_thrust_curve(Map& parent, const std::string&
     ok = false;
   }
   if (m.has("voltage_table")) {
-    for (const char* k : {"coefficients", "forward", "reverse", "dead_band", "voltage_V"}) {
+    for (const char* k : {"coefficients", "forward", "reverse", "dead_band", "voltage_V", "current"}) {
       if (m.has(k)) {
         m.issues().error(m.at(k), render(m.get(k)),
                          "not beside voltage_table: give it in each voltage_table entry");
@@ -243,7 +259,7 @@ std::optional<ThrustCurveSpec> read_thrust_curve(Map& parent, const std::string&
     if (!table.IsSequence() || table.size() < 2) {
       m.issues().error(m.at("voltage_table"), render(table),
                        "a list of at least 2 entries {voltage_V, coefficients | forward/reverse, "
-                       "dead_band}");
+                       "dead_band, current}");
       ok = false;
     } else {
       for (std::size_t i = 0; i < table.size(); ++i) {
@@ -918,6 +934,14 @@ void emit_shape(YAML::Emitter& out, const ThrustCurveShape& s, bool with_voltage
   emit_list(out, std::vector<double>{s.dead_band_min, s.dead_band_max});
   if (with_voltage || !std::isnan(s.voltage_V)) {
     out << YAML::Key << "voltage_V" << YAML::Value << Num{s.voltage_V};
+  }
+  if (!s.current.empty()) {
+    out << YAML::Key << "current" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "command" << YAML::Value;
+    emit_list(out, s.current.command);
+    out << YAML::Key << "current_A" << YAML::Value;
+    emit_list(out, s.current.current_A);
+    out << YAML::EndMap;
   }
 }
 

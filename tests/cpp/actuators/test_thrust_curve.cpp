@@ -275,6 +275,129 @@ TEST(ThrustCurve, RealTimeCallsAllocateNothing) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+// Current tables: a few rows of the T200's 16 V bench table (A against u = (PWM - 1500) / 400).
+ThrustCurveCurrent t200_16v_rows(double scale = 1.0) {
+  ThrustCurveCurrent c;
+  c.command = {-1.0, -0.09, 0.0, 0.09, 0.5, 1.0};
+  c.current_A = {24.3 * scale, 0.0, 0.0, 0.0, 6.1 * scale, 24.0 * scale};
+  return c;
+}
+
+TEST(ThrustCurve, CurrentIsTheTableInterpolatedAndPowerItTimesTheVoltage) {
+  ThrustCurveSpec spec = spec_with(kT200);
+  EXPECT_FALSE(ThrustCurve(spec).has_current());
+  EXPECT_TRUE(std::isnan(ThrustCurve(spec).current_A(0.5)));  // no model: NaN, never 0
+  EXPECT_TRUE(std::isnan(ThrustCurve(spec).power_W(0.5)));
+  spec.shapes[0].current = t200_16v_rows();
+  spec.shapes[0].voltage_V = 16.0;
+  const ThrustCurve curve(spec);
+  EXPECT_TRUE(curve.has_current());
+  EXPECT_DOUBLE_EQ(curve.current_A(0.5), 6.1);                      // on a row
+  EXPECT_NEAR(curve.current_A(0.75), 0.5 * (6.1 + 24.0), 1e-12);     // halfway between rows
+  EXPECT_NEAR(curve.current_A(0.2), 6.1 * (0.2 - 0.09) / (0.5 - 0.09), 1e-12);
+  EXPECT_NEAR(curve.current_A(-0.5), 24.3 * (0.5 - 0.09) / (1.0 - 0.09), 1e-12);
+  EXPECT_DOUBLE_EQ(curve.current_A(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(curve.current_A(3.0), 24.0);   // clamped to the command range
+  EXPECT_TRUE(std::isnan(curve.current_A(std::nan(""))));
+  EXPECT_NEAR(curve.power_W(0.75), 16.0 * 15.05, 1e-12);
+  // Without a voltage the current is known, the power is not.
+  spec.shapes[0].voltage_V = std::nan("");
+  EXPECT_DOUBLE_EQ(ThrustCurve(spec).current_A(0.5), 6.1);
+  EXPECT_TRUE(std::isnan(ThrustCurve(spec).power_W(0.5)));
+}
+
+TEST(ThrustCurve, VoltageTableInterpolatesTheCurrent) {
+  ThrustCurveSpec spec;
+  for (double v : {12.0, 16.0}) {
+    ThrustCurveShape s;
+    s.coefficients = kT200;
+    s.voltage_V = v;
+    s.current = t200_16v_rows(v / 16.0);
+    spec.shapes.push_back(s);
+  }
+  spec.shapes[0].current.command = {-1.0, 0.0, 1.0};  // the tables need not share their rows
+  spec.shapes[0].current.current_A = {18.0, 0.0, 18.0};
+  ThrustCurve curve(spec);
+  EXPECT_DOUBLE_EQ(curve.current_A(0.5), 9.0);  // 12 V entry until a voltage is set
+  EXPECT_DOUBLE_EQ(curve.power_W(0.5), 9.0 * 12.0);
+  ASSERT_EQ(curve.set_voltage(14.0), Status::ok);
+  EXPECT_NEAR(curve.current_A(0.5), 0.5 * (9.0 + 6.1), 1e-12);  // halfway between the entries
+  EXPECT_NEAR(curve.power_W(0.5), 14.0 * curve.current_A(0.5), 1e-12);
+  ASSERT_EQ(curve.set_voltage(16.0), Status::ok);
+  EXPECT_DOUBLE_EQ(curve.current_A(0.5), 6.1);
+}
+
+TEST(ThrustCurve, BadCurrentTablesNameTheField) {
+  auto message = [](const ThrustCurveSpec& spec) {
+    try {
+      ThrustCurve c(spec, "thrusters[1].thrust_curve");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto with = [](ThrustCurveCurrent c) {
+    ThrustCurveSpec spec = spec_with(kT200);
+    spec.shapes[0].current = std::move(c);
+    return spec;
+  };
+  ThrustCurveCurrent c = t200_16v_rows();
+  c.current_A[4] = -6.1;
+  EXPECT_NE(message(with(c)).find("thrusters[1].thrust_curve.current.current_A[4] = -6.1: a finite "
+                                  "current >= 0 A"),
+            std::string::npos);
+  c = t200_16v_rows();
+  c.current_A[5] = std::nan("");
+  EXPECT_NE(message(with(c)).find("current.current_A[5] = nan"), std::string::npos);
+  c = t200_16v_rows();
+  std::swap(c.command[3], c.command[4]);
+  EXPECT_NE(message(with(c)).find("thrusters[1].thrust_curve.current.command[4] = 0.09: finite "
+                                  "commands, strictly increasing"),
+            std::string::npos);
+  c = t200_16v_rows();
+  c.command[5] = 1.5;
+  EXPECT_NE(message(with(c)).find("current.command[5] = 1.5"), std::string::npos);
+  c = t200_16v_rows();
+  c.current_A.pop_back();
+  EXPECT_NE(message(with(c)).find("current.current_A = 5 values: as many as command (6)"),
+            std::string::npos);
+  ThrustCurveCurrent one;
+  one.command = {0.0};
+  one.current_A = {0.0};
+  EXPECT_NE(message(with(one)).find("at least 2"), std::string::npos);
+  // A voltage table: on every entry or on none.
+  ThrustCurveSpec table = spec_with(kT200);
+  table.shapes.push_back(table.shapes[0]);
+  table.shapes[0].voltage_V = 12.0;
+  table.shapes[1].voltage_V = 16.0;
+  table.shapes[0].current = t200_16v_rows();
+  EXPECT_NE(message(table).find("voltage_table[1].current = (missing): every voltage_table entry "
+                                "needs a current table, or none"),
+            std::string::npos);
+}
+
+TEST(ThrustCurve, CurrentCallsAllocateNothing) {
+  ThrustCurveSpec spec;
+  for (double v : {12.0, 16.0}) {
+    ThrustCurveShape s;
+    s.coefficients = kT200;
+    s.voltage_V = v;
+    s.current = t200_16v_rows(v / 16.0);
+    spec.shapes.push_back(s);
+  }
+  ThrustCurve curve(spec);
+  double sink = 0.0;
+  test::AllocationCounter counter;
+  for (int k = 0; k < 2000; ++k) {
+    const double u = -1.0 + 0.001 * k;
+    sink += curve.current_A(u) + curve.power_W(u);
+    if (k % 100 == 0) sink += static_cast<double>(curve.set_voltage(12.0 + k * 0.002));
+  }
+  const long allocations = counter.count();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
 // A piecewise forward branch (two pieces joined at u = 0.6) and a one-piece reverse branch.
 ThrustCurveShape piecewise_shape(double scale = 1.0) {
   ThrustCurveShape s;

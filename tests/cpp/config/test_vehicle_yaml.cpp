@@ -163,6 +163,62 @@ thrusters:
   }
 }
 
+TEST(VehicleYaml, CurrentTablesLoadRoundTripAndAreStrict) {
+  const std::string head = R"(
+name: power
+body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
+       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
+hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
+                quadratic_damping: [1, 1, 1, 1, 1, 1]}
+thrusters:
+  - name: a
+    kind: fixed
+    pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]}
+    limits_N: {min: -20, max: 20}
+    thrust_curve:
+)";
+  const std::string table = R"(      voltage_table:
+        - {voltage_V: 12, coefficients: [0, 20], current: {command: [-1, 0, 1], current_A: [17, 0, 17]}}
+        - {voltage_V: 16, coefficients: [0, 25], current: {command: [-1, 0, 0.5, 1], current_A: [24, 0, 6, 24]}}
+)";
+  const Vehicle v = load_vehicle_from_string(head + table);
+  const ThrustCurveSpec& spec = v.thrusters[0].thrust_curve;
+  ASSERT_EQ(spec.shapes.size(), 2u);
+  EXPECT_EQ(spec.shapes[1].current.command, (std::vector<double>{-1.0, 0.0, 0.5, 1.0}));
+  EXPECT_EQ(spec.shapes[1].current.current_A, (std::vector<double>{24.0, 0.0, 6.0, 24.0}));
+  ThrustCurve curve(spec);
+  ASSERT_EQ(curve.set_voltage(14.0), Status::ok);
+  EXPECT_NEAR(curve.current_A(0.5), 0.5 * (8.5 + 6.0), 1e-12);
+  const std::string text = vehicle_to_yaml(v);
+  const Vehicle again = load_vehicle_from_string(text);
+  EXPECT_TRUE(again == v) << text;
+  EXPECT_EQ(vehicle_to_yaml(again), text);
+  auto error = [&](const std::string& body) {
+    try {
+      load_vehicle_from_string(head + body);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string what = error("      coefficients: [0, 20]\n      voltage_V: 16\n"
+                           "      current: {command: [-1, 1], current_A: [24, -3]}\n");
+  EXPECT_NE(what.find("thrusters[0].thrust_curve.current.current_A[1] = -3: a finite current >= 0 A"),
+            std::string::npos) << what;
+  what = error("      coefficients: [0, 20]\n      current: {command: [-1, 1], amps: [24, 24]}\n");
+  EXPECT_NE(what.find("thrusters[0].thrust_curve.current.amps = [24, 24]: unknown key"),
+            std::string::npos) << what;
+  EXPECT_NE(what.find("thrusters[0].thrust_curve.current.current_A = (missing)"), std::string::npos)
+      << what;
+  what = error("      coefficients: [0, 20]\n      current: {command: [1, -1], current_A: [24, 24]}\n");
+  EXPECT_NE(what.find("thrusters[0].thrust_curve.current.command[1] = -1: finite commands, strictly "
+                      "increasing"),
+            std::string::npos) << what;
+  what = error("      current: {command: [-1, 1], current_A: [24, 24]}\n" + table);
+  EXPECT_NE(what.find("thrusters[0].thrust_curve.current"), std::string::npos) << what;
+  EXPECT_NE(what.find("not beside voltage_table"), std::string::npos) << what;
+}
+
 // A camera sensor: intrinsics and distortion in its specs, the optical frame's pose as its mount.
 const std::string kCameraHead = R"(
 name: cam

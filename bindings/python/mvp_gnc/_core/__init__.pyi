@@ -12,7 +12,7 @@ from . import calibration
 from . import tuning
 from . import reference
 from . import imaging
-__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'MagnetometerSettings', 'Mission', 'MissionFaults', 'MotorLinkFault', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'SIMULATED_MAGNETIC_EPOCH', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'default_magnetic_field', 'depth_settings', 'dvl_settings', 'earth_magnetic_field', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'given_magnetic_field', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'magnetic_model_field', 'magnetometer_settings', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
+__all__: list[str] = ['AhrsModel', 'AhrsSettings', 'AllocationResult', 'Allocator', 'AllocatorSettings', 'AltitudeBehavior', 'AntiWindup', 'Articulation', 'Behavior', 'BehaviorInput', 'BehaviorOutput', 'BehaviorParams', 'BehaviorStatus', 'ConfigError', 'ConfigIssue', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'ControlMode', 'ControlOutput', 'Controller', 'ControllerSettings', 'DEFAULT_CONTROL_RATE_HZ', 'DEFAULT_PHYSICS_RATE_HZ', 'DEFAULT_THRUSTER_TIME_CONSTANT_S', 'DOF_NAMES', 'DenseQpSolver', 'DepthBehavior', 'DepthModel', 'DepthSettings', 'Dof', 'DvlModel', 'DvlSettings', 'GpsModel', 'GpsSettings', 'HAVE_CALIBRATION', 'HAVE_IMAGING', 'HAVE_REFERENCE', 'HAVE_TUNING', 'Helm', 'HoldPositionBehavior', 'Hull', 'HullShape', 'Hydrodynamics', 'ImuModel', 'ImuSettings', 'Limits', 'MAX_CONFIG_FILE_BYTES', 'MAX_CURVE_PIECES', 'MIN_COS_PITCH', 'MagnetometerSettings', 'Mission', 'MissionFaults', 'MotorLinkFault', 'MountErrors', 'PathFollowingBehavior', 'PeriodicSurfacingBehavior', 'Pid', 'PidGains', 'PidOutput', 'PidSettings', 'Pose', 'QpSettings', 'QpStatus', 'RigidBody', 'SIMULATED_MAGNETIC_EPOCH', 'Sensor', 'SensorEnvironment', 'SensorFault', 'SensorTimeoutBehavior', 'SensorType', 'SimState', 'SimulatedLoop', 'Simulator', 'SimulatorSettings', 'Status', 'TeleoperationBehavior', 'ThrustCommand', 'ThrustCurve', 'ThrustCurveCurrent', 'ThrustCurvePieces', 'ThrustCurveShape', 'ThrustCurveSpec', 'Thruster', 'ThrusterFault', 'ThrusterKind', 'TimerBehavior', 'UsblModel', 'UsblSettings', 'Vehicle', 'ahrs_settings', 'behavior_types', 'calibration', 'chi_square_quantile', 'default_magnetic_field', 'depth_settings', 'dvl_settings', 'earth_magnetic_field', 'euler_from_quaternion', 'euler_from_rotation', 'euler_rate_matrix', 'given_magnetic_field', 'gps_settings', 'imaging', 'imu_settings', 'load_mission', 'load_mission_from_string', 'load_vehicle', 'load_vehicle_string', 'magnetic_model_field', 'magnetometer_settings', 'navigation', 'parse_dof', 'quaternion_from_euler', 'read_config_file', 'reference', 'register_behavior', 'rotation_from_euler', 'save_vehicle', 'sensor_truth', 'tuning', 'usbl_settings', 'wrap_angle']
 class ConfigIssue:
     """
     One configuration error or warning: `path = value: expected`.
@@ -231,6 +231,40 @@ class ThrustCurvePieces:
     @knots.setter
     def knots(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
         ...
+class ThrustCurveCurrent:
+    """
+    Supply current against command at one voltage (YAML: ``current: {command, current_A}``), from a
+    bench table's current column: linear between rows, held at the end rows.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ThrustCurveCurrent) -> bool:
+        ...
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, command: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], current_A: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    def empty(self) -> bool:
+        """
+        True when not given.
+        """
+    @property
+    def command(self) -> list[float]:
+        """
+        Commands (normalised), strictly increasing.
+        """
+    @command.setter
+    def command(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def current_A(self) -> list[float]:
+        """
+        Supply current at each command, A.
+        """
+    @current_A.setter
+    def current_A(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
 class ThrustCurveShape:
     """
     A thrust curve at one supply voltage, as in the vehicle YAML.
@@ -244,6 +278,14 @@ class ThrustCurveShape:
         """
     @coefficients.setter
     def coefficients(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def current(self) -> ThrustCurveCurrent:
+        """
+        Supply current against command at voltage_V (empty: no power model).
+        """
+    @current.setter
+    def current(self, arg0: ThrustCurveCurrent) -> None:
         ...
     @property
     def dead_band_max(self) -> float:
@@ -434,6 +476,21 @@ class ThrustCurve:
         tuple of numpy.ndarray, each shape (n,)
             Commands, achieved forces (N) and saturated flags.
         """
+    def current_A(self, command: numpy.typing.ArrayLike) -> typing.Any:
+        """
+        Supply current the thruster draws at a command.
+        
+        Parameters
+        ----------
+        command : float or array_like
+            Normalised command u (clamped to the command range).
+        
+        Returns
+        -------
+        float or numpy.ndarray
+            Current, A: the shape's current table interpolated linearly in u (and between the two nearest
+            voltages of a voltage-aware curve); NaN when the curve has no current table (has_current).
+        """
     def force(self, command: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64] | float:
         """
         Force for a command.
@@ -447,6 +504,20 @@ class ThrustCurve:
         -------
         float or numpy.ndarray
             F(u), N (same shape as command; 0 inside the dead band and at u = 0).
+        """
+    def power_W(self, command: numpy.typing.ArrayLike) -> typing.Any:
+        """
+        Electrical power the thruster draws at a command.
+        
+        Parameters
+        ----------
+        command : float or array_like
+            Normalised command u.
+        
+        Returns
+        -------
+        float or numpy.ndarray
+            current_A(u) times the curve's voltage (voltage_V), W; NaN without a current table or a voltage.
         """
     def set_voltage(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex) -> Status:
         """
@@ -484,6 +555,11 @@ class ThrustCurve:
     def dead_band(self) -> tuple[float, float]:
         """
         (min, max) commands of the dead band at the current voltage.
+        """
+    @property
+    def has_current(self) -> bool:
+        """
+        True when the curve carries current tables (a power model).
         """
     @property
     def max_force_N(self) -> float:

@@ -36,7 +36,15 @@
 // weighted sum of two branches rising away from neutral rises too, so monotone entries give a
 // monotone curve at every voltage.
 //
-// force(), command() and set_voltage() allocate nothing and throw nothing (real-time safe).
+// Supply current: a shape may carry the current the thruster draws against the command at its
+// voltage (a bench table's current column, ThrustCurveCurrent). current_A(u) interpolates the table
+// linearly in u (held at its end rows outside it) and, on a voltage-aware curve, between the two
+// nearest voltages with the force's weight; power_W(u) is that current times the curve's voltage
+// (the shape's voltage_V, or the voltage set_voltage() chose). Either every shape has a table or
+// none; without one both return NaN (not 0: no model is not no current).
+//
+// force(), command(), current_A(), power_W() and set_voltage() allocate nothing and throw nothing
+// (real-time safe).
 
 #include <array>
 #include <limits>
@@ -65,6 +73,18 @@ struct ThrustCurvePieces {
   }
 };
 
+/// Current drawn against the command at one supply voltage (YAML: `current: {command, current_A}`).
+/// Empty: not given.
+struct ThrustCurveCurrent {
+  std::vector<double> command;    ///< commands, strictly increasing, within the command range
+  std::vector<double> current_A;  ///< supply current at each command, A (>= 0)
+
+  bool empty() const { return command.empty() && current_A.empty(); }
+  bool operator==(const ThrustCurveCurrent& o) const {
+    return command == o.command && current_A == o.current_A;
+  }
+};
+
 /// The curve at one supply voltage, as written in the vehicle YAML.
 struct ThrustCurveShape {
   /// One polynomial for both directions, coefficients low → high degree (N per uⁱ). Either this or
@@ -78,6 +98,8 @@ struct ThrustCurveShape {
   double dead_band_min = 0.0;   ///< command; ≤ 0
   double dead_band_max = 0.0;   ///< command; ≥ 0
   double voltage_V = std::numeric_limits<double>::quiet_NaN();  ///< supply voltage (NaN: unstated)
+  /// Supply current against command at voltage_V (empty: no power model).
+  ThrustCurveCurrent current;
 
   bool operator==(const ThrustCurveShape& o) const;
 };
@@ -131,6 +153,13 @@ class ThrustCurve {
   double dead_band_max() const noexcept { return fwd_.u_near; }
   double command_min() const noexcept { return command_min_; }
   double command_max() const noexcept { return command_max_; }
+
+  /// True when the shapes carry current tables (current_A and power_W are then finite).
+  bool has_current() const noexcept { return has_current_; }
+  /// Supply current (A) at command u (clamped to the command range); NaN without current tables.
+  double current_A(double command) const noexcept;
+  /// Electrical power (W): current_A(u) × voltage_V(); NaN without current tables or a voltage.
+  double power_W(double command) const noexcept;
 
   bool voltage_aware() const noexcept { return num_shapes_ > 1; }
   /// Current supply voltage (NaN for a plain curve without one).
@@ -186,6 +215,7 @@ class ThrustCurve {
   int num_shapes_ = 0;
   double voltage_V_ = std::numeric_limits<double>::quiet_NaN();
   Branch fwd_, rev_;
+  bool has_current_ = false;
 };
 
 /// Horner evaluation of Σ cᵢ uⁱ and its derivative.
