@@ -198,27 +198,60 @@ def _start_state(start: Mapping[str, float]) -> np.ndarray:
     return state
 
 
-def run_step(case: StepCase) -> Any:
-    """The closed-loop step response of ``case`` (mvp_gnc.sim.StepResult)."""
-    import mvp_gnc.sim as sim
+def _step_task(case: StepCase) -> tuple[str, str, dict[str, Any]]:
     kwargs: dict[str, Any] = {}
     if case.start:
         kwargs["initial_state"] = _start_state(case.start)
         kwargs["setpoints"] = dict(case.start)
-    return sim.step_response(vehicle(case.vehicle), mode=case.mode, dof=case.dof, step=case.step,
-                             duration_s=case.duration_s, step_time_s=case.step_time_s, **kwargs)
+    return ("step_response", str(EXAMPLES / case.vehicle / "vehicle.yaml"),
+            dict(mode=case.mode, dof=case.dof, step=case.step, duration_s=case.duration_s,
+                 step_time_s=case.step_time_s, **kwargs))
+
+
+def run_steps(cases: Sequence[StepCase], *, workers: int | None = 1, scheduler: str | None = None,
+              progress: bool = False) -> list[Any]:
+    """The closed-loop step responses of ``cases`` (mvp_gnc.sim.StepResult each, in order), run on
+    the campaign engine (mvp_gnc.campaign.map_runs: ``workers`` local processes, 1 = here, or the
+    Dask cluster at ``scheduler``); the same figures wherever they ran."""
+    import mvp_gnc.sim as sim
+    from mvp_gnc.campaign import map_runs
+    return map_runs(sim.run_task, [_step_task(c) for c in cases], workers=workers, scheduler=scheduler,
+                    progress=progress, desc="steps")
+
+
+def run_step(case: StepCase) -> Any:
+    """The closed-loop step response of ``case`` (mvp_gnc.sim.StepResult)."""
+    return run_steps([case])[0]
+
+
+def _current_task(case: CurrentCase) -> tuple[str, str, dict[str, Any]]:
+    import mvp_gnc.sim as sim
+    from mvp_gnc import DOF_NAMES
+    state = _start_state(case.start)
+    dofs = vehicle(case.vehicle).mode(case.mode).dofs
+    hold = {d: float(state[DOF_NAMES.index(d)]) for d in dofs}
+    return ("run", str(EXAMPLES / case.vehicle / "vehicle.yaml"),
+            dict(duration_s=case.duration_s, mode=case.mode, events=[sim.Event(0.0, case.mode, hold)],
+                 initial_state=state, current_ned_m_s=case.current_ned_m_s))
+
+
+def run_currents(cases: Sequence[CurrentCase], *, workers: int | None = 1, scheduler: str | None = None,
+                 progress: bool = False) -> list[dict[str, float]]:
+    """The figures of each of ``cases`` (run_current's), run on the campaign engine as run_steps."""
+    import mvp_gnc.sim as sim
+    from mvp_gnc.campaign import map_runs
+    logs = map_runs(sim.run_task, [_current_task(c) for c in cases], workers=workers, scheduler=scheduler,
+                    progress=progress, desc="currents")
+    return [_current_figures(c, log) for c, log in zip(cases, logs)]
 
 
 def run_current(case: CurrentCase) -> dict[str, float]:
     """Figures of ``case``: max |Δz| (m), max |Δyaw| and |Δu| over the last 30 s, final drift."""
-    import mvp_gnc.sim as sim
-    from mvp_gnc import DOF_NAMES
-    v = vehicle(case.vehicle)
+    return run_currents([case])[0]
+
+
+def _current_figures(case: CurrentCase, log: Any) -> dict[str, float]:
     state = _start_state(case.start)
-    dofs = v.mode(case.mode).dofs
-    hold = {d: float(state[DOF_NAMES.index(d)]) for d in dofs}
-    log = sim.run(v, case.duration_s, mode=case.mode, events=[sim.Event(0.0, case.mode, hold)],
-                  initial_state=state, current_ned_m_s=case.current_ned_m_s)
     t = log.time_s
     late = t >= t[-1] - 30.0
     u_target = float(case.start.get("u", 0.0))
@@ -387,14 +420,16 @@ def plot_vehicle(vehicle_name: str, results: Sequence[tuple[StepCase, Any]], pat
     return path
 
 
-def generate(write_plots: bool = False) -> str:
-    """The generated part of docs/control_figures.md (and, optionally, the plots)."""
+def generate(write_plots: bool = False, workers: int | None = 1, scheduler: str | None = None) -> str:
+    """The generated part of docs/control_figures.md (and, optionally, the plots); the runs go to
+    the campaign engine (run_steps)."""
+    engine = dict(workers=workers, scheduler=scheduler)
     parts: list[str] = []
     vehicles = list(dict.fromkeys(c.vehicle for c in STEP_CASES))
     for name in vehicles:
         v = vehicle(name)
         cases = [c for c in STEP_CASES if c.vehicle == name]
-        results = [(c, run_step(c)) for c in cases]
+        results = list(zip(cases, run_steps(cases, **engine)))
         parts.append(f"### {name}\n\n{v.description}\n")
         parts.append("Step responses:\n\n" + step_table(results) + "\n")
         misses = [c for c in cases if c.known_miss]
@@ -402,7 +437,7 @@ def generate(write_plots: bool = False) -> str:
             parts.append("Known misses:\n\n" + "\n".join(f"- `{c.id}`: {c.known_miss}." for c in misses) + "\n")
         currents = [c for c in CURRENT_CASES if c.vehicle == name]
         parts.append("Depth in a 0.2 m/s current (90 s; the vehicle heads north, yaw 0):\n\n"
-                     + current_table([(c, run_current(c)) for c in currents]) + "\n")
+                     + current_table(list(zip(currents, run_currents(currents, **engine)))) + "\n")
         uncovered = [(mode, why) for (veh, mode), why in UNCOVERED_MODES.items() if veh == name]
         if uncovered:
             parts.append("Modes without figures:\n\n" + "\n".join(f"- `{m}`: {why}." for m, why in uncovered) + "\n")
@@ -453,13 +488,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--case", help="run one step case by id (see --list) and write log, plot, summary")
     p.add_argument("--out", default="out/case", help="output directory of --case")
     p.add_argument("--list", action="store_true", help="list the case ids")
+    from mvp_gnc.campaign import add_engine_arguments
+    add_engine_arguments(p)
     args = p.parse_args(argv)
     if args.list:
         print("\n".join([c.id for c in STEP_CASES] + [c.id for c in CURRENT_CASES]))
         return 0
     if args.case:
         return _one_case(args.case, Path(args.out))
-    text = generate(write_plots=args.write)
+    text = generate(write_plots=args.write, workers=args.workers, scheduler=args.scheduler)
     if args.write:
         write_doc(text)
         print(f"wrote {DOC.relative_to(ROOT)} and {FIGURES.relative_to(ROOT)}/*.png")

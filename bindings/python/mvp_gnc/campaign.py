@@ -680,50 +680,129 @@ def _check_out(out: Path, campaign: Campaign, resume: bool) -> set[int]:
     return set(int(r) for r in df["run"]) if len(df) else set()
 
 
-def _local(campaign: Campaign, todo: list[int], workers: int, emit: Callable[[dict], None]) -> None:
-    """Runs in a pool of ``workers`` processes; a pool broken by a dead worker is replaced and its
-    unfinished runs are submitted again."""
+def _local(task: Callable[[Any], Any], args: list[Any], workers: int, emit: Callable[[Any], None]) -> None:
+    """``emit(task(a))`` for each a in ``args`` in a pool of ``workers`` processes (1: in this
+    process, in order); a pool broken by a dead worker is replaced and its unfinished tasks are
+    submitted again. ``task`` and ``args`` must pickle (a module-level function, or a partial of one)."""
     import concurrent.futures as cf
     import multiprocessing
 
     if workers == 1:
-        for i in todo:
-            emit(run_one(campaign, i))
+        for a in args:
+            emit(task(a))
         return
-    left = list(todo)
+    left = list(range(len(args)))
     for _attempt in range(5):
         done: set[int] = set()
         ctx = multiprocessing.get_context("spawn")
         try:
             with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                futures = {pool.submit(run_one, campaign, i): i for i in left}
+                futures = {pool.submit(task, args[k]): k for k in left}
                 for fut in cf.as_completed(futures):
                     row = fut.result()
                     done.add(futures[fut])
                     emit(row)
             return
         except cf.process.BrokenProcessPool:
-            left = [i for i in left if i not in done]
+            left = [k for k in left if k not in done]
             print(f"campaign: a worker process died; resubmitting {len(left)} run(s)", file=sys.stderr)
     raise RuntimeError(f"campaign: the process pool broke 5 times; {len(left)} run(s) not done (--resume continues)")
 
 
-def _dask(campaign: Campaign, todo: list[int], scheduler: str, emit: Callable[[dict], None]) -> None:
-    """Runs on the Dask cluster at ``scheduler``: one task per run, keyed by the campaign's digest
-    and the run; a task lost with its worker is redone by the scheduler."""
+def _dask(task: Callable[[Any], Any], args: list[Any], keys: list[str], scheduler: str,
+          emit: Callable[[Any], None]) -> None:
+    """Runs ``task(a)`` for each a in ``args`` on the Dask cluster at ``scheduler``, one task each
+    keyed ``<key>-<token>``; a task lost with its worker is redone by the scheduler."""
     import uuid
 
     from dask.distributed import Client, as_completed
 
-    # The campaign goes with each task (a few kB): a worker restarted after a loss needs nothing
-    # scattered before. The token keeps two runs of one campaign on one cluster apart.
+    # The task carries what it needs (a campaign: a few kB): a worker restarted after a loss needs
+    # nothing scattered before. The token keeps two runs of one campaign on one cluster apart.
     token = uuid.uuid4().hex[:8]
     with Client(scheduler, timeout="30s") as client:
-        futures = [client.submit(run_one, campaign, i, key=f"campaign-{campaign.digest}-{token}-{i}", pure=False)
-                   for i in todo]
+        futures = [client.submit(task, a, key=f"{k}-{token}", pure=False) for a, k in zip(args, keys)]
         for fut in as_completed(futures):
             emit(fut.result())
             fut.release()
+
+
+def _indexed(fn: Callable[[Any], Any], job: tuple[int, Any]) -> tuple[int, Any]:
+    return job[0], fn(job[1])
+
+
+def _indexed_remote(fn: Callable[[Any], Any], job: tuple[int, Any]) -> tuple[int, Any]:
+    """:func:`_indexed` in a worker process: an error that does not pickle (a ConfigError, from C++)
+    comes back as a ValueError (or RuntimeError) with its text instead of a pickling error."""
+    import pickle
+
+    try:
+        return _indexed(fn, job)
+    except Exception as err:
+        try:
+            pickle.loads(pickle.dumps(err))
+        except Exception:
+            kind = ValueError if isinstance(err, ValueError) else RuntimeError
+            raise kind(str(err)) from None
+        raise
+
+
+def map_runs(fn: Callable[[Any], Any], items: Sequence[Any], *, workers: int | None = 1,
+             scheduler: str | None = None, progress: bool = False, desc: str = "runs") -> list[Any]:
+    """``[fn(item) for item in items]`` on the campaign engine: in this process, a local process
+    pool or a Dask cluster, as :func:`run_campaign` runs a campaign's runs.
+
+    The seeded studies (``nav-drift``, ``nav-consistency``, the control figures) run their runs
+    with it: each run is a function of its item alone, so the results are the same wherever they
+    execute.
+
+    Parameters
+    ----------
+    fn : callable
+        One run; it and the items must pickle for a pool or Dask (a module-level function).
+    items : sequence
+        The runs' arguments.
+    workers : int, optional
+        Local processes (1, the default: in this process, in order; None: one per core).
+    scheduler : str, optional
+        A Dask scheduler's address, ``tcp://HOST:PORT``: run there instead.
+    progress : bool
+        A progress bar on stderr.
+    desc : str
+        The bar's label.
+
+    Returns
+    -------
+    list
+        ``fn(item)`` for each item, in the items' order. A run that raises stops the map with its
+        error (a study has no partial result).
+    """
+    import functools
+    import os
+
+    from tqdm import tqdm
+
+    items = list(items)
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers = {workers}: expected >= 1")
+    results: list[Any] = [None] * len(items)
+    bar = tqdm(total=len(items), unit="run", desc=desc, disable=not progress, file=sys.stderr)
+
+    def emit(pair: tuple[int, Any]) -> None:
+        results[pair[0]] = pair[1]
+        bar.update(1)
+
+    in_process = not scheduler and workers == 1
+    task = functools.partial(_indexed if in_process else _indexed_remote, fn)
+    jobs = list(enumerate(items))
+    try:
+        if scheduler:
+            _dask(task, jobs, [f"study-{desc}-{i}" for i in range(len(jobs))], scheduler, emit)
+        else:
+            _local(task, jobs, workers or os.cpu_count() or 1, emit)
+    finally:
+        bar.close()
+    return results
 
 
 def run_campaign(campaign: Campaign, out: str | Path, *, workers: int | None = None,
@@ -752,6 +831,7 @@ def run_campaign(campaign: Campaign, out: str | Path, *, workers: int | None = N
     pandas.DataFrame
         The table (:func:`read_results`).
     """
+    import functools
     import os
 
     from tqdm import tqdm
@@ -771,10 +851,11 @@ def run_campaign(campaign: Campaign, out: str | Path, *, workers: int | None = N
 
     try:
         if todo:
+            task = functools.partial(run_one, campaign)
             if scheduler:
-                _dask(campaign, todo, scheduler, emit)
+                _dask(task, todo, [f"campaign-{campaign.digest}-{i}" for i in todo], scheduler, emit)
             else:
-                _local(campaign, todo, workers or os.cpu_count() or 1, emit)
+                _local(task, todo, workers or os.cpu_count() or 1, emit)
     finally:
         writer.flush()
         bar.close()
@@ -1076,14 +1157,27 @@ def register(sub: Any) -> None:
                        "writes summary.json, report.txt, histograms.png, figures_vs_parameters.png, tracks.png.")
     p.add_argument("file", help="campaign YAML file")
     p.add_argument("--out", required=True, help="output directory")
-    where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core; "
-                       "1 runs in this process)")
-    where.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                       help="run on the Dask cluster of this scheduler (needs dask.distributed)")
+    add_engine_arguments(p)
     p.add_argument("--resume", action="store_true", help="continue the campaign in OUT: run only the runs not in it")
     p.add_argument("--run", type=int, default=None, metavar="N",
                    help="run only run N, alone, and write its log, summary and plots to OUT")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
+
+
+def add_engine_arguments(p: Any) -> None:
+    """Adds ``--workers N | --scheduler ADDR`` to a command: where a campaign's or a study's runs
+    go (the campaign engine's local pool, default one process per core, or a Dask cluster).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None,
+                       help="local worker processes (default: one per core; 1 runs in this process)")
+    where.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                       help="run on the Dask cluster of this scheduler (needs dask.distributed)")
+

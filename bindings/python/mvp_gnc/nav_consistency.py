@@ -27,6 +27,14 @@ from typing import Any
 import numpy as np
 
 
+def _one_job(job: tuple) -> dict[str, Any]:
+    """One run in a worker: the vehicle comes as its canonical YAML (a Vehicle does not pickle)."""
+    from ._core import load_vehicle_string
+
+    text, *rest = job
+    return _one(load_vehicle_string(text), *rest)
+
+
 def _one(vehicle: Any, seed: int, duration_s: float, sample_s: float, presets: dict[str, Any]) -> dict[str, Any]:
     from .sim import Event, run
 
@@ -52,17 +60,26 @@ def _one(vehicle: Any, seed: int, duration_s: float, sample_s: float, presets: d
 
 def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, sample_s: float = 10.0,
                 imu_preset: str = "", dvl_preset: str = "", sensor_constant_errors: bool = True,
-                progress: bool = True) -> dict[str, Any]:
+                progress: bool = True, workers: int | None = 1, scheduler: str | None = None) -> dict[str, Any]:
     """The runs and the figures: anees with its 95 % bounds, nis_mean with its bounds, and whether
     each lies inside (``nees_ok``, ``nis_ok``). sensor_constant_errors=False zeroes the sensors'
-    constant errors (DVL scale error, AHRS heading bias, depth bias), and so the filter's states of them."""
+    constant errors (DVL scale error, AHRS heading bias, depth bias), and so the filter's states of them.
+    The runs (seed 0 .. runs - 1) go through the campaign engine (:func:`mvp_gnc.campaign.map_runs`):
+    ``workers`` local processes (1: in this process; None: one per core) or the Dask cluster at
+    ``scheduler``, with the same figures wherever they ran."""
     from scipy.stats import chi2
-    from tqdm import tqdm
+
+    from .campaign import map_runs
 
     presets: dict[str, Any] = {k: v for k, v in (("imu_preset", imu_preset), ("dvl_preset", dvl_preset)) if v}
     presets["sensor_constant_errors"] = bool(sensor_constant_errors)
-    out = [_one(vehicle, s, duration_s, sample_s, presets)
-           for s in tqdm(range(runs), disable=not progress, unit="run", desc="nav-consistency")]
+    if workers == 1 and not scheduler:  # in this process: the Vehicle as given
+        out = map_runs(lambda s: _one(vehicle, s, duration_s, sample_s, presets), range(runs),
+                       progress=progress, desc="nav-consistency")
+    else:
+        text = vehicle.to_yaml()
+        out = map_runs(_one_job, [(text, s, duration_s, sample_s, presets) for s in range(runs)],
+                       workers=workers, scheduler=scheduler, progress=progress, desc="nav-consistency")
     nees = np.concatenate([o["nees"] for o in out])
     nk = nees.size
     anees = float(np.mean(nees))
@@ -91,7 +108,7 @@ def _run(args: argparse.Namespace) -> int:
     res = monte_carlo(load_vehicle(str(path)), runs=args.runs, duration_s=args.duration,
                       sample_s=args.sample, imu_preset=args.imu_preset or "",
                       dvl_preset=args.dvl_preset or "", sensor_constant_errors=not args.white_sensors,
-                      progress=not args.no_progress)
+                      progress=not args.no_progress, workers=args.workers, scheduler=args.scheduler)
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
@@ -154,5 +171,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="zero the sensors' constant errors (DVL scale error, AHRS heading bias, depth "
                    "bias), in the sensors and so in the filter's states")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    from .campaign import add_engine_arguments
+
+    add_engine_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

@@ -139,19 +139,28 @@ def fly(vehicle: str | Path, path: str, imu: str, dvl: str, seed: int, *, distan
     }
 
 
+def _fly_job(job: tuple[tuple, dict[str, Any]]) -> dict[str, Any]:
+    return fly(*job[0], **job[1])
+
+
 def study(vehicle: str | Path, *, seeds: int = 20, distance_m: float = 1000.0,
           pairs: Iterable[tuple[str, str]] = PAIRS, paths: Sequence[str] = PATHS,
-          speed_m_s: float = 1.0, align_heading_deg: float = 0.1, progress: bool = True
-          ) -> tuple["Any", list[dict[str, Any]]]:
-    """Every (path, pair, seed) run; returns (per-pair summary DataFrame, the runs)."""
-    import pandas as pd
-    from tqdm import tqdm
+          speed_m_s: float = 1.0, align_heading_deg: float = 0.1, progress: bool = True,
+          workers: int | None = 1, scheduler: str | None = None) -> tuple["Any", list[dict[str, Any]]]:
+    """Every (path, pair, seed) run; returns (per-pair summary DataFrame, the runs).
 
-    jobs = [(p, imu, dvl, s) for p in paths for (imu, dvl) in pairs for s in range(seeds)]
-    runs = []
-    for p, imu, dvl, s in tqdm(jobs, disable=not progress, unit="run", desc="nav-drift"):
-        runs.append(fly(vehicle, p, imu, dvl, s, distance_m=distance_m, speed_m_s=speed_m_s,
-                        align_heading_deg=align_heading_deg))
+    The runs go through the campaign engine (:func:`mvp_gnc.campaign.map_runs`): ``workers``
+    local processes (1: in this process; None: one per core) or the Dask cluster at
+    ``scheduler``; each run is a function of its (path, pair, seed), so the figures are the same
+    wherever they ran.
+    """
+    import pandas as pd
+
+    from .campaign import map_runs
+
+    kw = dict(distance_m=distance_m, speed_m_s=speed_m_s, align_heading_deg=align_heading_deg)
+    jobs = [((vehicle, p, imu, dvl, s), kw) for p in paths for (imu, dvl) in pairs for s in range(seeds)]
+    runs = map_runs(_fly_job, jobs, workers=workers, scheduler=scheduler, progress=progress, desc="nav-drift")
     df = pd.DataFrame([{k: v for k, v in r.items() if k != "curve"} for r in runs])
     summary = (df.groupby(["path", "imu", "dvl"], sort=False)
                .agg(runs=("seed", "size"), distance_m=("distance_m", "mean"),
@@ -217,7 +226,7 @@ def _run(args: argparse.Namespace) -> int:
         raise ValueError(f"--vehicle = {vehicle}: no such file")
     summary, runs = study(vehicle, seeds=args.seeds, distance_m=args.distance, pairs=pairs, paths=paths,
                           speed_m_s=args.speed, align_heading_deg=args.align_heading_deg,
-                          progress=not args.no_progress)
+                          progress=not args.no_progress, workers=args.workers, scheduler=args.scheduler)
     import pandas as pd
 
     from .describe import figure, verdict
@@ -264,5 +273,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="1σ heading after the tactical IMU's GPS-aided alignment, deg (default 0.1)")
     p.add_argument("--plot", default="", help="write the error-vs-distance figure to this PNG")
     p.add_argument("--csv", default="", help="write the summary table to this CSV")
+    from .campaign import add_engine_arguments
+
+    add_engine_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
+

@@ -374,3 +374,36 @@ def thruster_energy(log: SimLog, vehicle: Vehicle) -> dict[str, Any]:
     return {"energy_Wh": energy_J / 3600.0, "peak_current_A": float(np.max(current)),
             "mean_power_W": energy_J / duration if duration > 0 else nan, "energy_missing": ""}
 
+
+def run_task(task: tuple[str, str, dict[str, Any]]) -> Any:
+    """One study run as a task of the campaign engine (:func:`mvp_gnc.campaign.map_runs`):
+    ``(what, vehicle file, keyword arguments)`` -> :func:`run` (a SimLog) or
+    :func:`step_response` (a StepResult) of the vehicle in that file.
+
+    The task and its result pickle (a Vehicle and a SimulatedLoop do not): the vehicle is loaded
+    from its file in the worker, and the log comes back without its loop (``log.loop`` None).
+
+    Parameters
+    ----------
+    task : tuple of (str, str, dict)
+        ``what`` ('run' or 'step_response'), the vehicle YAML's path, the function's keywords (for
+        'run' also ``duration_s``).
+
+    Returns
+    -------
+    SimLog or StepResult
+    """
+    from ._core import load_vehicle
+
+    what, vehicle_file, kwargs = task
+    vehicle = load_vehicle(str(vehicle_file))
+    if what == "run":
+        kw = dict(kwargs)
+        log = run(vehicle, kw.pop("duration_s"), **kw)
+        log.loop = None
+        return log
+    if what == "step_response":
+        res = step_response(vehicle, **kwargs)
+        res.log.loop = None
+        return res
+    raise ValueError(f"task = {what}: expected run or step_response")
