@@ -343,6 +343,25 @@ def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint(tmp_path
     assert with_corridor.summary["health"]["trip"] == "cross-track corridor"
 
 
+def test_the_held_out_campaigns_unsafe_run_is_a_navigation_error_beyond_the_margin():
+    # Run 108 of examples/campaigns/articulated_survey_heldout_seed7.yaml (0.32 m/s towards 313 deg,
+    # no fault), the one unsafe run of the held-out check (docs/campaigns.md): every waypoint
+    # reached, but truly 4.16 m off the last leg, while the estimate stayed nearer the line than
+    # the corridor's 4 m - 2 sigma: its error across the leg was beyond 2 sigma.
+    c = cp.load_campaign(ROOT / "examples/campaigns/articulated_survey_heldout_seed7.yaml")
+    assert c.seed == 7 and c.runs == 200
+    res = cp.simulate(c, 108)
+    s = res.summary
+    assert s["health"]["trip"] is None and s["waypoints_reached"] == 5
+    assert cp.classify(s, res.log.raw, c) == ("unsafe", "completed outside the goals: cross_track_max_m 4.16 > 4")
+    raw = res.log.raw
+    t = raw["time_s"]
+    k = int(np.argmin(np.abs(t - 256.7)))          # on the last leg, (60, 0) -> (90, 0): cross-track = east
+    true_e, est_e, sigma_e = raw["state"][k, 1], raw["nav_state"][k, 1], raw["nav_position_std_m"][k, 1]
+    assert true_e < -4.0 < est_e - 2.0 * sigma_e, (true_e, est_e, sigma_e)
+    assert abs(est_e - true_e) > 2.5 * sigma_e
+
+
 def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_path):
     # Run 18 (a 0.49 m/s current towards 50 deg, no fault), the worst of the 18 unsafe runs before the
     # corridor (its worst-run command: mvp-gnc campaign examples/campaigns/articulated_survey.yaml

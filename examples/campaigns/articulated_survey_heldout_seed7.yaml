@@ -1,0 +1,33 @@
+# The articulated survey (examples/articulated_auv/survey.yaml) under a 0.2-0.5 m/s current from any
+# direction, a drawn sensor-noise seed per run, and a 10 % chance that one of the two stern
+# thrusters fails for good somewhere in the survey (60-300 s: the survey runs from 30 s to about
+# 380 s). The survey gets a health block, so a failure the vehicle detects sends it to the surface,
+# and so does leaving its corridor: the campaign's goal below (4 m off the line, on the truth),
+# judged on the estimate with 2 sigma of the navigation's own uncertainty as margin
+# (docs/missions.md, the cross-track corridor), for 2 s.
+# The held-out check of the corridor: articulated_survey.yaml with another seed (7; the corridor was
+# chosen on seed 2026's runs) and its own name (the name is part of each run's seed, docs/campaigns.md).
+# Run it: mvp-gnc campaign examples/campaigns/articulated_survey_heldout_seed7.yaml --out out/heldout7
+# Schema: docs/campaigns.md.
+name: articulated_survey_heldout_seed7
+mission: ../articulated_auv/survey.yaml
+mission_overrides:
+  health: {fail_state: surface, max_cross_track_m: 4.0, cross_track_sigma: 2.0, cross_track_for_s: 2.0}
+runs: 200
+seed: 7
+navigation: ekf
+# `completed` asks for every waypoint truly reached within the mission's goals and nothing else
+# (docs/campaigns.md): the mission's own tolerance is its acceptance radius, 4 m, so a run whose
+# true track left its line by more than that (on the line: the turns excluded) is off track. The
+# 0.5 m cross-track RMS of docs/missions.md is the still-water tracking figure, not a mission goal in
+# a current of up to the vehicle's own speed (5 % of these runs meet it; it is reported as a figure).
+goals:
+  cross_track_max_m: 4.0
+dispersions:
+  sensor_seed: random
+  current_speed_m_s: {uniform: [0.2, 0.5]}
+  current_direction_deg: {uniform: [0.0, 360.0]}
+faults:
+  thrusters:
+    - {thruster: [stern_port, stern_starboard], probability: 0.1, at_s: {uniform: [60.0, 300.0]}}
+figures: [cross_track_rms_m, cross_track_max_m, depth_rms_m, nav_horizontal_rms_m, max_thrust_N]
