@@ -3,14 +3,15 @@
 # thrusters fails for good somewhere in the survey (60-300 s: the survey runs from 30 s to about
 # 380 s). The survey gets a health block, so a failure the vehicle detects sends it to the surface,
 # and so does leaving its corridor: the campaign's goal below (4 m off the line, on the truth),
-# judged on the estimate with 2 sigma of the navigation's own uncertainty as margin
-# (docs/missions.md, the cross-track corridor), for 2 s.
+# judged on the estimate with 3 sigma of the navigation's own uncertainty as margin
+# (docs/missions.md, the cross-track corridor), for 2 s. At 2 sigma one run in 200 of a held-out
+# seed got through with its navigation error across the leg at 2.6 sigma (docs/campaigns.md).
 # Run it: mvp-gnc campaign examples/campaigns/articulated_survey.yaml --out out/campaign
 # Schema: docs/campaigns.md.
 name: articulated_survey_current_stern_failure
 mission: ../articulated_auv/survey.yaml
 mission_overrides:
-  health: {fail_state: surface, max_cross_track_m: 4.0, cross_track_sigma: 2.0, cross_track_for_s: 2.0}
+  health: {fail_state: surface, max_cross_track_m: 4.0, cross_track_sigma: 3.0, cross_track_for_s: 2.0}
 runs: 200
 seed: 2026
 navigation: ekf

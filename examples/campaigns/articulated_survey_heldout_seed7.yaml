@@ -3,16 +3,19 @@
 # thrusters fails for good somewhere in the survey (60-300 s: the survey runs from 30 s to about
 # 380 s). The survey gets a health block, so a failure the vehicle detects sends it to the surface,
 # and so does leaving its corridor: the campaign's goal below (4 m off the line, on the truth),
-# judged on the estimate with 2 sigma of the navigation's own uncertainty as margin
-# (docs/missions.md, the cross-track corridor), for 2 s.
-# The held-out check of the corridor: articulated_survey.yaml with another seed (7; the corridor was
-# chosen on seed 2026's runs) and its own name (the name is part of each run's seed, docs/campaigns.md).
+# judged on the estimate with 3 sigma of the navigation's own uncertainty as margin
+# (docs/missions.md, the cross-track corridor), for 2 s. At 2 sigma one run in 200 of a held-out
+# seed got through with its navigation error across the leg at 2.6 sigma (docs/campaigns.md).
+# A check of the corridor on another seed: articulated_survey.yaml with seed 7 (each run's draws come
+# from the seed and the run's index, docs/campaigns.md) and its own name. Its one unsafe run at a
+# 2 sigma margin moved the margin to 3 sigma; seed 11 (articulated_survey_heldout_seed11.yaml) is the
+# check after that.
 # Run it: mvp-gnc campaign examples/campaigns/articulated_survey_heldout_seed7.yaml --out out/heldout7
 # Schema: docs/campaigns.md.
 name: articulated_survey_heldout_seed7
 mission: ../articulated_auv/survey.yaml
 mission_overrides:
-  health: {fail_state: surface, max_cross_track_m: 4.0, cross_track_sigma: 2.0, cross_track_for_s: 2.0}
+  health: {fail_state: surface, max_cross_track_m: 4.0, cross_track_sigma: 3.0, cross_track_for_s: 2.0}
 runs: 200
 seed: 7
 navigation: ekf

@@ -311,13 +311,17 @@ def test_strict_campaign_file(tmp_path, change, message):
 SURVEY_CAMPAIGN = ROOT / "examples/campaigns/articulated_survey.yaml"
 
 
-def _survey_campaign(tmp: Path, corridor: bool) -> "cp.Campaign":
-    """The survey campaign as the example has it, or (corridor=False) with the health block's
-    cross-track corridor taken out (the watchdog as it was before the corridor)."""
-    doc = yaml.safe_load(SURVEY_CAMPAIGN.read_text())
-    doc["mission"] = str((SURVEY_CAMPAIGN.parent / doc["mission"]).resolve())
+def _survey_campaign(tmp: Path, corridor: bool, sigma: float | None = None,
+                     path: Path = SURVEY_CAMPAIGN) -> "cp.Campaign":
+    """A survey campaign as the example file has it, or (corridor=False) with the health block's
+    cross-track corridor taken out (the watchdog as it was before the corridor), or with the
+    corridor's navigation margin set to ``sigma``."""
+    doc = yaml.safe_load(path.read_text())
+    doc["mission"] = str((path.parent / doc["mission"]).resolve())
     if not corridor:
         doc["mission_overrides"]["health"] = {"fail_state": "surface"}
+    elif sigma is not None:
+        doc["mission_overrides"]["health"]["cross_track_sigma"] = sigma
     return cp.load_campaign(_write(tmp, doc, "survey_campaign.yaml"))
 
 
@@ -343,12 +347,13 @@ def test_run_165_of_the_survey_campaign_truly_reaches_the_last_waypoint(tmp_path
     assert with_corridor.summary["health"]["trip"] == "cross-track corridor"
 
 
-def test_the_held_out_campaigns_unsafe_run_is_a_navigation_error_beyond_the_margin():
+def test_the_held_out_campaigns_unsafe_run_is_a_navigation_error_beyond_the_margin(tmp_path):
     # Run 108 of examples/campaigns/articulated_survey_heldout_seed7.yaml (0.32 m/s towards 313 deg,
-    # no fault), the one unsafe run of the held-out check (docs/campaigns.md): every waypoint
-    # reached, but truly 4.16 m off the last leg, while the estimate stayed nearer the line than
-    # the corridor's 4 m - 2 sigma: its error across the leg was beyond 2 sigma.
-    c = cp.load_campaign(ROOT / "examples/campaigns/articulated_survey_heldout_seed7.yaml")
+    # no fault), the one unsafe run of that seed with a 2 sigma corridor (docs/campaigns.md): every
+    # waypoint reached, but truly 4.16 m off the last leg, while the estimate stayed nearer the line
+    # than the corridor's 4 m - 2 sigma: its error across the leg was beyond 2 sigma.
+    held_out = ROOT / "examples/campaigns/articulated_survey_heldout_seed7.yaml"
+    c = _survey_campaign(tmp_path, corridor=True, sigma=2.0, path=held_out)
     assert c.seed == 7 and c.runs == 200
     res = cp.simulate(c, 108)
     s = res.summary
@@ -360,6 +365,13 @@ def test_the_held_out_campaigns_unsafe_run_is_a_navigation_error_beyond_the_marg
     true_e, est_e, sigma_e = raw["state"][k, 1], raw["nav_state"][k, 1], raw["nav_position_std_m"][k, 1]
     assert true_e < -4.0 < est_e - 2.0 * sigma_e, (true_e, est_e, sigma_e)
     assert abs(est_e - true_e) > 2.5 * sigma_e
+
+    # The file's 3 sigma margin: the same run aborts in the corridor, before the last leg.
+    c3 = cp.load_campaign(held_out)
+    res = cp.simulate(c3, 108)
+    outcome, reason = cp.classify(res.summary, res.log.raw, c3)
+    assert outcome == "safe_abort" and reason.startswith("watchdog: cross-track corridor at "), reason
+    assert res.summary["health"]["trip_time_s"] < 240.0      # the last leg starts at ~245 s
 
 
 def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_path):
@@ -374,7 +386,7 @@ def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_
     assert s["cross_track_max_m"] > 7.0, s["cross_track_max_m"]
     assert cp.classify(s, res.log.raw, before)[0] == "unsafe"
 
-    # With the corridor (4 m, the campaign's goal, judged on the estimate + 2 sigma for 2 s): the
+    # With the corridor (4 m, the campaign's goal, judged on the estimate + 3 sigma for 2 s): the
     # watchdog sends it to the surface as it leaves its line, with the check's reason in the history.
     after = cp.load_campaign(SURVEY_CAMPAIGN)
     assert after.mission_text != before.mission_text
@@ -387,7 +399,7 @@ def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_
     watchdog = [h for h in s["transitions"] if h[3] == "watchdog"]
     assert watchdog == [[pytest.approx(trip, abs=0.06), "survey", "surface", "watchdog", "cross-track corridor"]]
     # The trip is judged on the estimate: in the cycle before (the last on the path, the helm then
-    # surfaces), its cross-track error + 2 sigma is beyond 4 m.
+    # surfaces), its cross-track error + 3 sigma is beyond 4 m.
     raw = res.log.raw
     k = int(np.searchsorted(raw["time_s"], trip - 1e-9)) - 1
     assert raw["helm_progress"][k] == 1   # the second leg, east: the current (towards 50 deg) across it
@@ -397,4 +409,4 @@ def test_the_worst_unsafe_run_of_the_survey_campaign_aborts_in_the_corridor(tmp_
     alpha = math.atan2(b[1] - a[1], b[0] - a[0])
     rel = raw["nav_state"][k, :2] - a[:2]
     e_est = -rel[0] * math.sin(alpha) + rel[1] * math.cos(alpha)
-    assert abs(e_est) + 2.0 * float(np.max(raw["nav_position_std_m"][k, :2])) > 4.0, e_est
+    assert abs(e_est) + 3.0 * float(np.max(raw["nav_position_std_m"][k, :2])) > 4.0, e_est
