@@ -1,6 +1,14 @@
-"""Offline analysis tools of mvp-gnc (``mvp_gnc.analysis``, after a dive); each tool is its own
-submodule.
+"""Offline analysis tools of mvp-gnc (``mvp_gnc.analysis``, after a dive or over many simulated
+runs); each tool is its own submodule, imported on use (none is imported here but the colour and
+mosaic entry points, so that ``import mvp_gnc`` pulls neither matplotlib nor pandas).
 
+nav_drift        dead-reckoning drift of the EKF without position fixes, over IMU/DVL presets and
+                 seeds (CLI ``mvp-gnc nav-drift``)
+nav_consistency  NEES/NIS of the EKF over seeded Monte Carlo runs (CLI ``mvp-gnc nav-consistency``)
+navigation_data  real acoustic fixes fused with the constant-velocity filter and compared with the
+                 vendor's track (CLI ``mvp-gnc nav-fixes``)
+metrics  step-response figures (rise, overshoot, settling, steady-state error, max thrust)
+plots    matplotlib figures of a step response and of a mission (``mvp-gnc step`` / ``sim``)
 logs     log readers (the project's own CSV/Parquet logs, ``rostopic echo -p`` CSV, ROS 1 / ROS 2 bags
          and MCAP through rosbags) with a mapping YAML, alignment onto one time base, gap reports
          (``mvp_gnc.analysis.logs``)

@@ -5,7 +5,7 @@ every later run with (the runs are deterministic: same code, same numbers).
 * both example surveys: ``mvp-gnc sim examples/<vehicle>/survey.yaml --out DIR --no-plots``, its
   summary.json as ``survey_<vehicle>.json``;
 * every step response of docs/control_figures.md (its ``mvp-gnc step ...`` lines, which
-  scripts/control_figures.py writes): ``mvp-gnc step ... --out DIR``, its summary.json as
+  mvp_gnc.analysis.control_figures writes): ``mvp-gnc step ... --out DIR``, its summary.json as
   ``step_<vehicle>_<mode>_<dof>_<step>.json``, listed with its command in ``steps.json``.
 
 Run from the repository root with mvp_gnc installed:  python scripts/make_golden.py

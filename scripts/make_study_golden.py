@@ -17,7 +17,6 @@ Regenerate only when a change of the numbers is intended, and say so in the comm
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -37,11 +36,10 @@ CONTROL_CURRENTS = 1  # the first current case
 
 
 def control_figures_module():
-    spec = importlib.util.spec_from_file_location("control_figures", ROOT / "scripts" / "control_figures.py")
-    cf = importlib.util.module_from_spec(spec)
-    sys.modules["control_figures"] = cf
-    spec.loader.exec_module(cf)
-    return cf
+    """The control-figures study (it finds the example vehicles from the working directory: the
+    repository root)."""
+    from mvp_gnc.analysis import control_figures
+    return control_figures
 
 
 def _digest(a: np.ndarray) -> str:
@@ -49,7 +47,7 @@ def _digest(a: np.ndarray) -> str:
 
 
 def nav_drift_case(**engine) -> dict:
-    from mvp_gnc import nav_drift
+    from mvp_gnc.analysis import nav_drift
 
     summary, runs = nav_drift.study(ALPHA, seeds=NAV_DRIFT["seeds"], distance_m=NAV_DRIFT["distance_m"],
                                     pairs=[tuple(p) for p in NAV_DRIFT["pairs"]], paths=NAV_DRIFT["paths"],
@@ -62,7 +60,8 @@ def nav_drift_case(**engine) -> dict:
 
 
 def nav_consistency_case(**engine) -> dict:
-    from mvp_gnc import load_vehicle, nav_consistency
+    from mvp_gnc import load_vehicle
+    from mvp_gnc.analysis import nav_consistency
 
     return nav_consistency.monte_carlo(load_vehicle(str(ALPHA)), progress=False, **NAV_CONSISTENCY, **engine)
 

@@ -1,24 +1,25 @@
 """Closed-loop figures of every example vehicle in every control mode it is actuated for:
-each step case of scripts/control_figures.py meets its bounds (settling time, overshoot, steady-state
+each step case of mvp_gnc.analysis.control_figures meets its bounds (settling time, overshoot, steady-state
 error) with numbers, the mode's other DOFs are held meanwhile, depth stays within ±5 cm in a 0.2 m/s
-current from ahead, astern and the beam, and docs/control_figures.md is the script's output."""
+current from ahead, astern and the beam, and docs/control_figures.md is the study's output."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import re
-import sys
 
 import numpy as np
 import pytest
 
 from conftest import REPO
 
-_spec = importlib.util.spec_from_file_location("control_figures", REPO / "scripts" / "control_figures.py")
-cf = importlib.util.module_from_spec(_spec)
-sys.modules["control_figures"] = cf
-_spec.loader.exec_module(cf)  # type: ignore[union-attr]
+from mvp_gnc.analysis import control_figures as cf
+
+
+@pytest.fixture(autouse=True)
+def _in_the_checkout(monkeypatch):
+    """The study flies the checkout's example vehicles, found from the working directory."""
+    monkeypatch.chdir(REPO)
 
 
 def _step_params() -> list:

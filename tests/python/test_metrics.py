@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mvp_gnc.metrics import step_metrics
+from mvp_gnc.analysis.metrics import step_metrics
 
 
 def second_order(t: np.ndarray, zeta: float, wn: float) -> np.ndarray:

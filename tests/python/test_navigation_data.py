@@ -1,4 +1,4 @@
-"""The acoustic-fix study tool (mvp_gnc.navigation_data, `mvp-gnc nav-fixes`): on data this test
+"""The acoustic-fix study tool (mvp_gnc.analysis.navigation_data, `mvp-gnc nav-fixes`): on data this test
 makes (a known track, known noise, a known vendor lag, injected outliers) the figures must come
 out as constructed; on the real Water Linked log they must stay within the bounds stated here."""
 
@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 import mvp_gnc
-from mvp_gnc import navigation_data as nd
+from mvp_gnc.analysis import navigation_data as nd
 from mvp_gnc.cli import main
 
 LOG = Path("logs") / "dtu_bluerov2_ugps" / "waterlinked_raw_and_filtered.csv"

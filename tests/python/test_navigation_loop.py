@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import mvp_gnc
-from mvp_gnc import missions, nav_consistency, nav_drift
+from mvp_gnc import missions
+from mvp_gnc.analysis import nav_consistency, nav_drift
 from mvp_gnc import sim as msim
 from mvp_gnc.cli import main
 

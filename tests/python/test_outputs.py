@@ -16,7 +16,7 @@ import mvp_gnc
 from mvp_gnc import missions, sim
 from mvp_gnc.cli import build_parser, main
 from mvp_gnc.describe import figure
-from mvp_gnc.plots import MIN_SPAN, mission_figures, response_figure
+from mvp_gnc.analysis.plots import MIN_SPAN, mission_figures, response_figure
 
 from conftest import EXAMPLES
 
@@ -259,7 +259,7 @@ def test_mission_verdict_hints_when_a_waypoint_is_missed() -> None:
 
 
 def test_nav_consistency_outside_says_what_it_means() -> None:
-    from mvp_gnc.nav_consistency import format_summary
+    from mvp_gnc.analysis.nav_consistency import format_summary
 
     res = {"runs": 5, "nees_samples": 55, "anees": 4.2, "anees_per_dof": 1.4,
            "nees_bounds": [2.4, 3.7], "nees_ok": False, "nis_mean": 1.0, "nis_bounds": [0.95, 1.05],
@@ -307,7 +307,7 @@ def test_nav_fixes_summary_defines_calm_and_gives_a_verdict(tmp_path, capsys) ->
 
 
 def test_nav_fixes_tracks_figure_labelled(tmp_path) -> None:
-    from mvp_gnc import navigation_data as nd
+    from mvp_gnc.analysis import navigation_data as nd
 
     table = nd.load_waterlinked(_synthetic_waterlinked(tmp_path / "wl.csv"))
     fig = nd.tracks_figure(table, nd.compare(table))
@@ -323,7 +323,7 @@ def test_package_help_is_a_short_map_with_detail_one_level_down() -> None:
     assert len(lines) <= 25
     assert "help(mvp_gnc.<name>)" in doc
     for entry in ("load_vehicle", "Allocator", "mode_or_dofs", "step_response", "run_mission",
-                  "mvp_gnc.plots", "mvp_gnc.calibration"):
+                  "mvp_gnc.analysis.plots", "mvp_gnc.calibration"):
         assert entry in doc, entry
     params = mvp_gnc.Allocator.allocate.__doc__
     assert "Parameters\n----------" in params and "Returns\n-------" in params

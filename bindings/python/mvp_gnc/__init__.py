@@ -7,13 +7,14 @@ vehicle      load_vehicle(path) -> Vehicle (thrusters, body, sensors, control_mo
 thrust       Vehicle.thruster(name).curve() -> ThrustCurve (command(force_N), force(command))
 allocation   Allocator(vehicle).allocate(tau_desired, mode_or_dofs) -> AllocationResult
 control      Controller, Pid (PID per DOF with anti-windup), ControllerSettings
-simulation   mvp_gnc.sim.step_response / run (closed loop in C++) -> log; mvp_gnc.plots figures
+simulation   mvp_gnc.sim.step_response / run (closed loop in C++) -> log
 missions     run_mission(path) -> result with summary, log and helm (docs/missions.md)
 campaigns    mvp_gnc.campaign: Monte Carlo runs of a mission with dispersions and faults, local
              or on Dask (docs/campaigns.md)
-navigation   mvp_gnc.navigation (error-state EKF), ConstantVelocityFilter, mvp_gnc.navigation_data
-tools        mvp_gnc.calibration (thrust-curve fits), mvp_gnc.analysis (underwater colour
-             correction, image metrics), the ``mvp-gnc`` command line
+navigation   mvp_gnc.navigation (error-state EKF), ConstantVelocityFilter
+analysis     mvp_gnc.analysis: studies (nav_drift, nav_consistency, navigation_data), metrics,
+             mvp_gnc.analysis.plots figures, log readers, underwater colour correction, mosaics
+tools        mvp_gnc.calibration (thrust-curve fits), the ``mvp-gnc`` command line
 
 >>> import mvp_gnc
 >>> vehicle = mvp_gnc.load_vehicle("examples/alpha/vehicle.yaml")   # doctest: +SKIP

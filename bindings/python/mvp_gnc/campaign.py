@@ -1107,7 +1107,7 @@ def _run(args: Any) -> int:
     if args.run is not None:
         from .cli import mission_summary_text, write_outputs
         from .missions import write_summary
-        from .plots import plot_mission
+        from .analysis.plots import plot_mission
 
         p = draw(campaign, args.run)
         res = simulate(campaign, args.run)

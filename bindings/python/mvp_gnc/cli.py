@@ -68,7 +68,7 @@ def step_summary_text(summary: dict, duration_s: float) -> str:
 
 def _step(args: argparse.Namespace) -> int:
     from . import sim
-    from .plots import plot_response
+    from .analysis.plots import plot_response
 
     vehicle = load_vehicle(args.vehicle)
     out = Path(args.out)
@@ -149,7 +149,7 @@ def _register_step(sub: argparse._SubParsersAction) -> None:
 
 def _sim(args: argparse.Namespace) -> int:
     from . import missions
-    from .plots import plot_mission
+    from .analysis.plots import plot_mission
 
     operator = []
     for item in args.operator:
@@ -368,7 +368,8 @@ def _unavailable(command: str, why: str) -> Callable[[argparse._SubParsersAction
 def _registrars() -> list[Callable[[argparse._SubParsersAction], None]]:
     import importlib
 
-    from . import campaign, nav_consistency, nav_drift, navigation_data
+    from . import campaign
+    from .analysis import nav_consistency, nav_drift, navigation_data
     registrars: list[Callable[[argparse._SubParsersAction], None]] = [
         _register_check, _register_step, _register_sim, navigation_data.register, nav_drift.register,
         nav_consistency.register, campaign.register]

@@ -22,7 +22,7 @@ import numpy as np
 
 from ._core import (DEFAULT_CONTROL_RATE_HZ, DEFAULT_PHYSICS_RATE_HZ, DEFAULT_THRUSTER_TIME_CONSTANT_S,
                     DOF_NAMES, SimulatedLoop, Status, Vehicle, parse_dof)
-from .metrics import step_metrics
+from .analysis.metrics import step_metrics
 
 _STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
 

@@ -14,7 +14,7 @@
 // The scenarios are independent: they run on `threads` std::threads inside one evaluation (NLopt
 // evaluates serially).
 //
-// Figures per step (as mvp_gnc.metrics.step_metrics): ITAE = ∫ (t − t_step) |e(t)| / |Δ| dt (s², the
+// Figures per step (as mvp_gnc.analysis.metrics.step_metrics): ITAE = ∫ (t − t_step) |e(t)| / |Δ| dt (s², the
 // error normalised by the step), overshoot (% of the step), settling time in the 2 % band (NaN: never),
 // steady-state error = mean |e| over the last 10 % of the run; effort = ∫ mean_k (F_k / F_max,k)² dt (s).
 // Disturbance: ITAE of each mode DOF normalised by its step size, and the largest deviation of the

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from .. import _core
 
 DEFAULT_ACCELERATION_NOISE_M2_S3 = 0.2
 DEFAULT_DEPTH_STD_M = 0.2
@@ -315,7 +315,7 @@ def nis_verdict(figures: dict) -> tuple[bool, str]:
 def format_summary(figures: dict) -> str:
     """The human summary ``mvp-gnc nav-fixes`` prints first: counts, the vendor's lag and the RMS
     differences, the calm stretch, and a verdict on the filter's consistency (NIS)."""
-    from .describe import figure, verdict
+    from ..describe import figure, verdict
 
     f = figures
     ok, hint = nis_verdict(f)

@@ -101,7 +101,7 @@ def fly(vehicle: str | Path, path: str, imu: str, dvl: str, seed: int, *, distan
     """One run: the final horizontal error (m), the distance travelled (m, true), their ratio (%),
     the mean estimated heading error (deg) and the part of the error it explains, and the error vs
     distance curve (``curve``: distance_m, error_m arrays)."""
-    from . import missions
+    from .. import missions
 
     vehicle = Path(vehicle)
     points = path_points(path, distance_m)
@@ -156,7 +156,7 @@ def study(vehicle: str | Path, *, seeds: int = 20, distance_m: float = 1000.0,
     """
     import pandas as pd
 
-    from .campaign import map_runs
+    from ..campaign import map_runs
 
     kw = dict(distance_m=distance_m, speed_m_s=speed_m_s, align_heading_deg=align_heading_deg)
     jobs = [((vehicle, p, imu, dvl, s), kw) for p in paths for (imu, dvl) in pairs for s in range(seeds)]
@@ -229,7 +229,7 @@ def _run(args: argparse.Namespace) -> int:
                           progress=not args.no_progress, workers=args.workers, scheduler=args.scheduler)
     import pandas as pd
 
-    from .describe import figure, verdict
+    from ..describe import figure, verdict
     print(f"dead-reckoning drift without GPS: final horizontal error / distance travelled, mean of "
           f"{args.seeds} seeded run(s) over {figure(args.distance, 'm')}")
     goal = summary[(summary["imu"] == "tactical") & (summary["dvl"] == "dvl_0p2")]
@@ -273,7 +273,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="1σ heading after the tactical IMU's GPS-aided alignment, deg (default 0.1)")
     p.add_argument("--plot", default="", help="write the error-vs-distance figure to this PNG")
     p.add_argument("--csv", default="", help="write the summary table to this CSV")
-    from .campaign import add_engine_arguments
+    from ..campaign import add_engine_arguments
 
     add_engine_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

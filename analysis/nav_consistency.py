@@ -29,14 +29,14 @@ import numpy as np
 
 def _one_job(job: tuple) -> dict[str, Any]:
     """One run in a worker: the vehicle comes as its canonical YAML (a Vehicle does not pickle)."""
-    from ._core import load_vehicle_string
+    from .._core import load_vehicle_string
 
     text, *rest = job
     return _one(load_vehicle_string(text), *rest)
 
 
 def _one(vehicle: Any, seed: int, duration_s: float, sample_s: float, presets: dict[str, Any]) -> dict[str, Any]:
-    from .sim import Event, run
+    from ..sim import Event, run
 
     modes = [m.name for m in vehicle.control_modes]
     mode = "flight" if "flight" in modes else modes[0]
@@ -69,7 +69,7 @@ def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, samp
     ``scheduler``, with the same figures wherever they ran."""
     from scipy.stats import chi2
 
-    from .campaign import map_runs
+    from ..campaign import map_runs
 
     presets: dict[str, Any] = {k: v for k, v in (("imu_preset", imu_preset), ("dvl_preset", dvl_preset)) if v}
     presets["sensor_constant_errors"] = bool(sensor_constant_errors)
@@ -100,7 +100,7 @@ def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, samp
 def _run(args: argparse.Namespace) -> int:
     import json
 
-    from ._core import load_vehicle
+    from .._core import load_vehicle
 
     path = Path(args.vehicle)
     if not path.is_file():
@@ -124,7 +124,7 @@ def _side(value: float, bounds: list[float]) -> str:
 def format_summary(res: dict[str, Any]) -> str:
     """What ``mvp-gnc nav-consistency`` prints: ANEES and NIS with their 95 % bounds, a verdict and,
     when a figure is outside its bounds, what it means and what to try."""
-    from .describe import figure, verdict
+    from ..describe import figure, verdict
 
     nees, nis = _side(res["anees"], res["nees_bounds"]), _side(res["nis_mean"], res["nis_bounds"])
     lo, hi = res["nees_bounds"]
@@ -171,7 +171,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="zero the sensors' constant errors (DVL scale error, AHRS heading bias, depth "
                    "bias), in the sensors and so in the filter's states")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
-    from .campaign import add_engine_arguments
+    from ..campaign import add_engine_arguments
 
     add_engine_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
