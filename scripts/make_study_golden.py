@@ -36,8 +36,7 @@ CONTROL_CURRENTS = 1  # the first current case
 
 
 def control_figures_module():
-    """The control-figures study (it finds the example vehicles from the working directory: the
-    repository root)."""
+    """The control-figures study (it flies the checkout's example vehicles: run from inside it)."""
     from mvp_gnc.analysis import control_figures
     return control_figures
 

@@ -18,8 +18,8 @@ from mvp_gnc.analysis import control_figures as cf
 
 @pytest.fixture(autouse=True)
 def _in_the_checkout(monkeypatch):
-    """The study flies the checkout's example vehicles, found from the working directory."""
-    monkeypatch.chdir(REPO)
+    """The study flies this checkout's example vehicles, wherever the package is installed."""
+    monkeypatch.setenv("MVP_GNC_REPO", str(REPO))
 
 
 def _step_params() -> list:

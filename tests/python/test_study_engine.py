@@ -47,6 +47,6 @@ def test_nav_consistency_on_the_pool_equals_its_old_loop(golden_script):
 
 
 def test_control_figures_on_the_pool_equal_their_old_loop(golden_script, monkeypatch):
-    monkeypatch.chdir(REPO)  # the study flies the checkout's example vehicles
+    monkeypatch.setenv("MVP_GNC_REPO", str(REPO))  # the study flies this checkout's example vehicles
     cf = golden_script.control_figures_module()
     assert golden_script.control_case(cf, workers=2) == GOLDEN["control"]
