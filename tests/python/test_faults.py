@@ -180,7 +180,7 @@ def test_faults_from_python_override_the_mission(tmp_path):
 
 
 def test_cli_fault_option(tmp_path, capsys):
-    from mvp_gnc import cli
+    from mvp_gnc import cli, sim_cli
 
     mission = str(ROOT / "examples/alpha/survey.yaml")
     assert cli.main(["sim", mission, "--out", str(tmp_path), "--no-plots", "--duration", "45",
@@ -193,8 +193,8 @@ def test_cli_fault_option(tmp_path, capsys):
                          ("heave_bow@1+2", "an offset applies to a sensor"),
                          ("nope@1", r"simulation.faults.thrusters\[0\].thruster = nope")):
         with pytest.raises(ValueError, match=message):
-            cli.parse_faults([bad], mvp_gnc.MissionFaults()) if "nope" not in bad else \
-                missions.run_mission(mission, duration_s=1.0, faults=cli.parse_faults([bad], mvp_gnc.MissionFaults()))
+            sim_cli.parse_faults([bad], mvp_gnc.MissionFaults()) if "nope" not in bad else \
+                missions.run_mission(mission, duration_s=1.0, faults=sim_cli.parse_faults([bad], mvp_gnc.MissionFaults()))
 
 
 def test_motor_link_loss_sends_the_helm_to_its_fail_state_and_holds_thrust_at_zero(tmp_path):

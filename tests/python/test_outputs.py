@@ -96,7 +96,7 @@ def test_step_cli_summary_first_rounded_with_units_and_verdict(tmp_path, capsys)
 
 
 def test_step_verdict_names_the_way_out_when_it_does_not_settle() -> None:
-    from mvp_gnc.cli import step_summary_text
+    from mvp_gnc.step_cli import step_summary_text
 
     s = {"vehicle": "v", "mode": "flight", "dof": "yaw", "initial": 0.0, "target": 1.0,
          "step_time_s": 2.0, "rise_time_s": float("nan"), "overshoot_percent": 0.0,
@@ -247,7 +247,7 @@ def test_sim_cli_summary_first_and_names_what_it_writes(short_mission, tmp_path,
 
 
 def test_mission_verdict_hints_when_a_waypoint_is_missed() -> None:
-    from mvp_gnc.cli import mission_summary_text
+    from mvp_gnc.sim_cli import mission_summary_text
 
     s = {"mission": "m", "vehicle": "v", "waypoints_reached": 1, "waypoints_total": 3,
          "final_state": "survey", "time_s": 40.0, "cross_track_rms_m": 0.1234567,

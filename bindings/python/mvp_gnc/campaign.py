@@ -1105,7 +1105,8 @@ def _run(args: Any) -> int:
     campaign = load_campaign(args.file)
     out = Path(args.out)
     if args.run is not None:
-        from .cli import mission_summary_text, write_outputs
+        from .cli import write_outputs
+        from .sim_cli import mission_summary_text
         from .missions import write_summary
         from .analysis.plots import plot_mission
 

@@ -1,13 +1,16 @@
-"""Readable summaries of a vehicle (what ``mvp-gnc check`` prints)."""
+"""Readable summaries of a vehicle, and the ``mvp-gnc check`` command that prints them."""
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
+import sys
 from typing import Any
 
 import numpy as np
 
-from ._core import ThrusterKind, Vehicle
+from ._core import ConfigError, ThrusterKind, Vehicle, load_vehicle
 
 
 def _vec(v: Any, digits: int = 3) -> str:
@@ -193,3 +196,32 @@ def format_vehicle(vehicle: Vehicle) -> str:
         lines.append(f"  warnings ({len(s['warnings'])}):")
         lines.extend(f"    {w}" for w in s["warnings"])
     return "\n".join(lines)
+
+
+def _check(args: argparse.Namespace) -> int:
+    try:
+        vehicle = load_vehicle(args.vehicle)
+    except ConfigError as err:
+        issues = getattr(err, "issues", None) or [str(err)]
+        print(f"{args.vehicle}: {len(issues)} error(s)", file=sys.stderr)
+        for issue in issues:
+            print(f"  {issue}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(vehicle_summary(vehicle), indent=2))
+    else:
+        print(vehicle_headline(vehicle, args.vehicle))
+        print(format_vehicle(vehicle))
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """The ``mvp-gnc check`` subcommand."""
+    p = sub.add_parser("check", help="validate a vehicle YAML and describe it",
+                       description="Validate a vehicle file strictly and print a summary: "
+                       "thrusters and their poses in the body frame (FRD about the CG), limits, "
+                       "the force range each thrust curve can give, control modes and warnings. "
+                       "Exits 1 listing every error when the file is invalid.")
+    p.add_argument("vehicle", help="vehicle YAML file")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=_check)
