@@ -16,7 +16,7 @@ import mvp_gnc
 from mvp_gnc import missions, sim
 from mvp_gnc.cli import build_parser, main
 from mvp_gnc.describe import figure
-from mvp_gnc.plots import MIN_SPAN, mission_figures, response_figure
+from mvp_gnc.analysis.plots import MIN_SPAN, mission_figures, response_figure
 
 from conftest import EXAMPLES
 
@@ -96,7 +96,7 @@ def test_step_cli_summary_first_rounded_with_units_and_verdict(tmp_path, capsys)
 
 
 def test_step_verdict_names_the_way_out_when_it_does_not_settle() -> None:
-    from mvp_gnc.cli import step_summary_text
+    from mvp_gnc.step_cli import step_summary_text
 
     s = {"vehicle": "v", "mode": "flight", "dof": "yaw", "initial": 0.0, "target": 1.0,
          "step_time_s": 2.0, "rise_time_s": float("nan"), "overshoot_percent": 0.0,
@@ -247,7 +247,7 @@ def test_sim_cli_summary_first_and_names_what_it_writes(short_mission, tmp_path,
 
 
 def test_mission_verdict_hints_when_a_waypoint_is_missed() -> None:
-    from mvp_gnc.cli import mission_summary_text
+    from mvp_gnc.sim_cli import mission_summary_text
 
     s = {"mission": "m", "vehicle": "v", "waypoints_reached": 1, "waypoints_total": 3,
          "final_state": "survey", "time_s": 40.0, "cross_track_rms_m": 0.1234567,
@@ -259,7 +259,7 @@ def test_mission_verdict_hints_when_a_waypoint_is_missed() -> None:
 
 
 def test_nav_consistency_outside_says_what_it_means() -> None:
-    from mvp_gnc.nav_consistency import format_summary
+    from mvp_gnc.analysis.nav_consistency import format_summary
 
     res = {"runs": 5, "nees_samples": 55, "anees": 4.2, "anees_per_dof": 1.4,
            "nees_bounds": [2.4, 3.7], "nees_ok": False, "nis_mean": 1.0, "nis_bounds": [0.95, 1.05],
@@ -307,7 +307,7 @@ def test_nav_fixes_summary_defines_calm_and_gives_a_verdict(tmp_path, capsys) ->
 
 
 def test_nav_fixes_tracks_figure_labelled(tmp_path) -> None:
-    from mvp_gnc import navigation_data as nd
+    from mvp_gnc.analysis import navigation_data as nd
 
     table = nd.load_waterlinked(_synthetic_waterlinked(tmp_path / "wl.csv"))
     fig = nd.tracks_figure(table, nd.compare(table))
@@ -323,7 +323,7 @@ def test_package_help_is_a_short_map_with_detail_one_level_down() -> None:
     assert len(lines) <= 25
     assert "help(mvp_gnc.<name>)" in doc
     for entry in ("load_vehicle", "Allocator", "mode_or_dofs", "step_response", "run_mission",
-                  "mvp_gnc.plots", "mvp_gnc.calibration"):
+                  "mvp_gnc.analysis.plots", "mvp_gnc.calibration"):
         assert entry in doc, entry
     params = mvp_gnc.Allocator.allocate.__doc__
     assert "Parameters\n----------" in params and "Returns\n-------" in params
