@@ -365,18 +365,16 @@ def survey_summary(mission: Mission, vehicle: Any, helm: Any, log: Any, wall_tim
         # depth and thrust on the line also need the path to own z, and to have owned it for
         # `recover_s` (a surfacing behavior above it takes z: its dive back is not line tracking)
         owns_z = raw["helm_owner"][:, 2] == bi
-        last_lost = -np.inf
-        steady = np.zeros(n, dtype=bool)
-        for k in range(n):
-            if not owns_z[k]:
-                last_lost = t[k]
-            steady[k] = owns_z[k] and t[k] - last_lost >= recover_s
-        prev = None
-        for k in range(n):
-            if mine[k]:
-                if prev is not None and progress[k] != prev:
-                    switch_rows[k:k + int(round(3.0 / dt))] = True
-                prev = progress[k]
+        # the time z was last not the path's, at each row (time increases: a running maximum)
+        last_lost = np.maximum.accumulate(np.where(owns_z, -np.inf, t))
+        steady = owns_z & (t - last_lost >= recover_s)
+        # the 3 s from each row where this path's segment changed (its own rows, in order)
+        own = np.flatnonzero(mine)
+        starts = own[1:][progress[own[1:]] != progress[own[:-1]]]
+        edges = np.zeros(n + 1, dtype=np.int64)
+        np.add.at(edges, starts, 1)
+        np.add.at(edges, np.minimum(starts + max(int(round(3.0 / dt)), 0), n), -1)
+        switch_rows |= np.cumsum(edges[:n]) > 0
         for s in range(len(pts) - 1):
             a, c = pts[s], pts[s + 1]
             rows = mine & (progress == s)

@@ -27,6 +27,24 @@ from .metrics import step_metrics
 _STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
 
 
+def _names(names: Sequence[str], codes: np.ndarray) -> np.ndarray:
+    """The text column of integer codes: ``names[code]`` (a negative code counts from the end), as
+    an object array, looked up in one numpy indexing."""
+    return np.asarray(list(names), dtype=object)[np.asarray(codes, dtype=np.intp)]
+
+
+def _status_names(codes: np.ndarray) -> np.ndarray:
+    """Status codes (``Status`` values) as their names."""
+    codes = np.asarray(codes, dtype=np.intp)
+    unknown = set(np.unique(codes).tolist()) - set(_STATUS)
+    if unknown:
+        raise ValueError(f"status = {sorted(unknown)[0]}: expected one of {sorted(_STATUS)}")
+    table = np.full(max(_STATUS) + 1, None, dtype=object)
+    for value, name in _STATUS.items():
+        table[value] = name
+    return table[codes]
+
+
 @dataclasses.dataclass
 class Event:
     """At ``time_s`` (s from the run's start): switch to ``mode`` (None keeps it) and set the
@@ -67,10 +85,10 @@ class SimLog:
         return self.raw["setpoint"][:, int(parse_dof(dof))]
 
     def columns(self) -> dict[str, np.ndarray]:
-        """The log as named columns, in the documented order."""
+        """The log as named columns, in the documented order: the C++ result's arrays (views, no
+        copies) and the text columns as object arrays looked up from their codes."""
         r = self.raw
-        cols: dict[str, Any] = {"time_s": r["time_s"],
-                                "mode": np.array([self.modes[i] for i in r["mode"]], dtype=object)}
+        cols: dict[str, Any] = {"time_s": r["time_s"], "mode": _names(self.modes, r["mode"])}
         for group, key in (("true", "state"), ("setpoint", "setpoint"),
                            ("tau_desired", "tau_desired"), ("tau_achieved", "tau_achieved")):
             for i, dof in enumerate(DOF_NAMES):
@@ -86,20 +104,21 @@ class SimLog:
             cols["nav.nees"] = r["nav_position_nees"]
             cols["nav.accepted"] = r["nav_accepted"]
             cols["nav.rejected"] = r["nav_rejected"]
-            cols["status.nav"] = np.array([_STATUS[int(s)] for s in r["nav_status"]], dtype=object)
-        cols["status.control"] = np.array([_STATUS[int(s)] for s in r["control_status"]], dtype=object)
-        cols["status.allocation"] = np.array([_STATUS[int(s)] for s in r["allocation_status"]], dtype=object)
+            cols["status.nav"] = _status_names(r["nav_status"])
+        cols["status.control"] = _status_names(r["control_status"])
+        cols["status.allocation"] = _status_names(r["allocation_status"])
         if self.helm_states and "helm_state" in r:
-            cols["helm.state"] = np.array([self.helm_states[i] if i >= 0 else "" for i in r["helm_state"]],
-                                          dtype=object)
+            codes = np.asarray(r["helm_state"])  # negative: no state (empty text)
+            cols["helm.state"] = _names(self.helm_states + [""],
+                                        np.where(codes >= 0, codes, len(self.helm_states)))
             cols["helm.progress"] = r["helm_progress"]
-            special = {-1: "last", -2: "hold", -3: ""}
+            # codes -1 last, -2 hold, -3 not in the mode (empty), then the owners by index
+            owners = self.owner_names + ["", "hold", "last"]
             for i, dof in enumerate(DOF_NAMES):
                 codes = r["helm_owner"][:, i]
                 if np.all(codes == -3):
                     continue
-                cols[f"owner.{dof}"] = np.array([self.owner_names[c] if c >= 0 else special[int(c)]
-                                                 for c in codes], dtype=object)
+                cols[f"owner.{dof}"] = _names(owners, codes)
         return cols
 
     def to_dataframe(self) -> "Any":
@@ -108,16 +127,19 @@ class SimLog:
         return pd.DataFrame(self.columns())
 
     def to_csv(self, path: str | Path) -> Path:
+        """Writes the columns as CSV: a header of the names, then one line per control cycle;
+        numbers as Python's ``repr(float(x))`` (the shortest text that reads back to the same
+        double: integer columns as ``3.0``), text as is, no quoting. Each column is formatted by
+        ``map(repr, ...)`` over its values and the lines joined by ``str.join``: no Python code runs
+        per row or per value."""
         path = Path(path)
         cols = self.columns()
-        names = list(cols)
+        text = [map(str, v.tolist()) if v.dtype == object else map(repr, np.asarray(v, dtype=np.float64).tolist())
+                for v in cols.values()]
         with path.open("w") as out:
-            out.write(",".join(names) + "\n")
-            n = len(cols["time_s"])
-            for k in range(n):
-                out.write(",".join(
-                    (repr(float(cols[c][k])) if cols[c].dtype != object else str(cols[c][k]))
-                    for c in names) + "\n")
+            out.write(",".join(cols) + "\n")
+            if len(cols["time_s"]):
+                out.write("\n".join(map(",".join, zip(*text))) + "\n")
         return path
 
     def to_parquet(self, path: str | Path) -> Path | None:
@@ -128,7 +150,8 @@ class SimLog:
         except ImportError:
             return None
         cols = self.columns()
-        table = pa.table({k: (v.tolist() if v.dtype == object else v) for k, v in cols.items()})
+        table = pa.table({k: (pa.array(v, type=pa.string()) if v.dtype == object else v)
+                          for k, v in cols.items()})
         pq.write_table(table, str(path))
         return Path(path)
 
