@@ -5,4 +5,4 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 bash scripts/setup.sh
 "$PY" -m mvp_gnc check examples/articulated_auv/vehicle.yaml
-"$PY" -m mvp_gnc sim examples/articulated_auv/survey.yaml --out out/survey
+"$PY" -m mvp_gnc sim examples/articulated_auv/survey.yaml --out out/survey --plots

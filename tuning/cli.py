@@ -115,7 +115,7 @@ def _excite(args: argparse.Namespace) -> int:
         return 1
     print(f"wrote {path}: {ex.signal} of {', '.join(ex.dofs)} in mode {ex.mode}, {len(ex.times_s)} rows, "
           f"{ex.duration_s:g} s; levels " + ", ".join(f"{d} {lo:.3g}..{hi:.3g}" for d, (lo, hi) in ex.levels.items()))
-    print(f"fly it: mvp-gnc sim {path} --out DIR; identify: mvp-gnc identify DIR/log.csv --vehicle "
+    print(f"fly it: mvp-gnc sim {path} --out DIR; identify: mvp-gnc identify DIR/log.parquet --vehicle "
           f"{args.vehicle} " + " ".join(f"--dofs {d}" for d in ex.identified_dofs()))
     return 0
 

@@ -4,6 +4,7 @@ numbers (the issue's goals on a short mission), and the `mvp-gnc sim` command.""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -155,7 +156,7 @@ def test_sim_cli_writes_log_summary_and_plots(tmp_path: Path) -> None:
     path = tmp_path / "short.yaml"
     path.write_text(SHORT.format(vehicle=(EXAMPLES / "articulated_auv" / "vehicle.yaml").resolve())
                     .replace("duration_s: 300", "duration_s: 40"))
-    assert main(["sim", str(path), "--out", str(tmp_path / "out")]) == 0
+    assert main(["sim", str(path), "--out", str(tmp_path / "out"), "--csv", "--plots"]) == 0
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     for key in ("waypoints_reached", "cross_track_rms_m", "cross_track_max_m", "depth_rms_m", "time_s",
                 "max_thrust_N", "servo_angle_range_rad", "real_time_factor",
@@ -166,6 +167,76 @@ def test_sim_cli_writes_log_summary_and_plots(tmp_path: Path) -> None:
         assert (tmp_path / "out" / name).stat().st_size > 1000
     df = mvp_gnc.sim.read_log(tmp_path / "out" / "log.csv")
     assert "owner.yaw" in df.columns and len(df) == 800
+    # The Parquet log holds the same table as the CSV (the CSV's numbers read back exactly).
+    pq = mvp_gnc.sim.read_log(tmp_path / "out" / "log.parquet")
+    assert list(pq.columns) == list(df.columns)
+    np.testing.assert_array_equal(pq["true.x"].to_numpy(), df["true.x"].to_numpy())
+    assert list(pq["owner.yaw"].fillna("")) == list(df["owner.yaw"].fillna(""))
+
+
+def test_sim_cli_defaults_write_parquet_and_summary_only(tmp_path: Path, capsys) -> None:
+    """Without --csv and --plots the command writes log.parquet and summary.json, nothing else,
+    and says so; --no-plots (the default spelled out) is accepted."""
+    path = tmp_path / "short.yaml"
+    path.write_text(SHORT.format(vehicle=(EXAMPLES / "articulated_auv" / "vehicle.yaml").resolve())
+                    .replace("duration_s: 300", "duration_s: 10"))
+    out = tmp_path / "out"
+    assert main(["sim", str(path), "--out", str(out), "--nav", "truth"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["log.parquet", "summary.json"]
+    wrote = [line for line in capsys.readouterr().out.splitlines() if line.startswith("  wrote ")]
+    assert len(wrote) == 1 and re.fullmatch(rf"  wrote {re.escape(str(out / 'log.parquet'))}( \([\d.]+ MB\))?, "
+                                            rf"{re.escape(str(out / 'summary.json'))}", wrote[0]), wrote
+    assert len(mvp_gnc.sim.read_log(out / "log.parquet")) == 200  # 10 s at 20 Hz
+    again = tmp_path / "again"
+    assert main(["sim", str(path), "--out", str(again), "--nav", "truth", "--no-plots"]) == 0
+    assert sorted(p.name for p in again.iterdir()) == ["log.parquet", "summary.json"]
+
+
+def _old_csv_lines(log: "mvp_gnc.sim.SimLog") -> list[str]:
+    """The log's CSV built value by value from the C++ result (the reference the vectorised
+    writer must equal): numbers as repr(float(x)), text columns from their codes."""
+    from mvp_gnc.sim import _STATUS
+    r = log.raw
+    special = {-1: "last", -2: "hold", -3: ""}
+    cols = log.columns()
+    lines = [",".join(cols)]
+    for k in range(len(r["time_s"])):
+        row = []
+        for name, col in cols.items():
+            if name == "mode":
+                row.append(log.modes[r["mode"][k]])
+            elif name.startswith("status."):
+                key = {"status.nav": "nav_status", "status.control": "control_status",
+                       "status.allocation": "allocation_status"}[name]
+                row.append(_STATUS[int(r[key][k])])
+            elif name == "helm.state":
+                row.append(log.helm_states[r["helm_state"][k]] if r["helm_state"][k] >= 0 else "")
+            elif name.startswith("owner."):
+                c = int(r["helm_owner"][k, mvp_gnc.DOF_NAMES.index(name[len("owner."):])])
+                row.append(log.owner_names[c] if c >= 0 else special[c])
+            else:
+                row.append(repr(float(col[k])))
+        lines.append(",".join(row))
+    return lines
+
+
+def test_log_csv_equals_the_value_by_value_reference(short_survey, tmp_path: Path) -> None:
+    """The CSV writer formats whole columns at once: the file is byte for byte the one built value
+    by value (every column kind: numbers, integer counters, modes, statuses, helm states, owners
+    by name and the declared hold)."""
+    cols = short_survey.log.columns()  # the whole survey on the truth: both states, every owner kind
+    assert set(cols["helm.state"]) == {"survey", "surface"}
+    assert set(np.concatenate([v for k, v in cols.items() if k.startswith("owner.")])) >= {"lines", "up", "hold"}
+    path = tmp_path / "short.yaml"  # and its start on the EKF: the navigation columns
+    path.write_text(SHORT.format(vehicle=(EXAMPLES / "articulated_auv" / "vehicle.yaml").resolve())
+                    .replace("duration_s: 300", "duration_s: 20"))
+    ekf = missions.run_mission(path, navigation="ekf").log
+    assert {"est.x", "nav.accepted", "nav.nees", "status.nav", "helm.progress"} <= set(ekf.columns())
+    for k, log in enumerate((short_survey.log, ekf)):
+        got = log.to_csv(tmp_path / f"log{k}.csv").read_text().splitlines()
+        want = _old_csv_lines(log)
+        assert len(got) == len(want) == len(log.time_s) + 1
+        assert got == want
 
 
 def test_sim_cli_help_and_bad_mission(tmp_path: Path, capsys) -> None:

@@ -158,7 +158,7 @@ def test_sim_cli_nav_flag(tmp_path: Path, capsys) -> None:
     ekf = json.loads((tmp_path / "e" / "summary.json").read_text())
     assert ekf["navigation"] == "ekf" and ekf["nav_horizontal_rms_m"] < 1.5  # seed 0 starts 1.2 m off
     assert "nav_horizontal_rms_m" in capsys.readouterr().out
-    df = msim.read_log(tmp_path / "e" / "log.csv")
+    df = msim.read_log(tmp_path / "e" / "log.parquet")
     assert "est.yaw" in df.columns
 
 

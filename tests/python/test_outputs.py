@@ -226,7 +226,7 @@ def test_mission_figures_titles_units_legend_of_the_shading_and_apart_labels(sho
 def test_sim_cli_summary_first_and_names_what_it_writes(short_mission, tmp_path, capsys) -> None:
     path, _ = short_mission
     out = tmp_path / "out"
-    assert main(["sim", str(path), "--out", str(out), "--nav", "truth"]) == 0
+    assert main(["sim", str(path), "--out", str(out), "--nav", "truth", "--csv", "--plots"]) == 0
     captured = capsys.readouterr()
     text = captured.out
     lines = text.splitlines()
@@ -241,7 +241,7 @@ def test_sim_cli_summary_first_and_names_what_it_writes(short_mission, tmp_path,
     assert text.index("wrote") < text.index("details:")
     assert not LONG_FLOAT.search(text), text
     assert "simulating" in captured.err
-    assert main(["sim", str(path), "--out", str(out), "--nav", "truth", "--no-plots", "--json"]) == 0
+    assert main(["sim", str(path), "--out", str(out), "--nav", "truth", "--csv", "--no-plots", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["waypoints_reached"] == 2 and str(out / "log.csv") in doc["files"]
 

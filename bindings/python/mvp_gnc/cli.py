@@ -149,7 +149,6 @@ def _register_step(sub: argparse._SubParsersAction) -> None:
 
 def _sim(args: argparse.Namespace) -> int:
     from . import missions
-    from .plots import plot_mission
 
     operator = []
     for item in args.operator:
@@ -182,14 +181,17 @@ def _sim(args: argparse.Namespace) -> int:
     s = res.summary
     if not args.json:
         print(mission_summary_text(s))
-    steps = [("log.csv", lambda p: res.log.to_csv(p)),
-             ("log.parquet", lambda p: res.log.to_parquet(p)),
-             ("summary.json", lambda p: missions.write_summary(s, p))]
+    # The log as Parquet (pyarrow), as CSV too on request or when pyarrow is missing.
+    steps = [("log.parquet", lambda p: res.log.to_parquet(p))]
+    if args.csv or not _have_pyarrow():
+        steps.append(("log.csv", lambda p: res.log.to_csv(p)))
+    steps.append(("summary.json", lambda p: missions.write_summary(s, p)))
     if args.sensors:
         from .analysis.logs import write_sensor_streams
         steps.append(("sensor_*.csv", lambda p: write_sensor_streams(res.readings, out, res.readings["datum"],
                                                                             res.readings.get("magnetic_field"))))
-    if not args.no_plots:
+    if args.plots:
+        from .plots import plot_mission
         steps.append(("path3d.png, actuators.png, states.png", lambda p: plot_mission(res, out)))
     files = write_outputs(out, steps, progress=not args.json)
     if args.json:
@@ -219,6 +221,11 @@ def _sim(args: argparse.Namespace) -> int:
         print(f"  operator at {a['time_s']:g} s -> {a['state']}: " +
               ("accepted" if a["accepted"] else f"refused ({a['reason']})"))
     return 0
+
+
+def _have_pyarrow() -> bool:
+    import importlib.util
+    return importlib.util.find_spec("pyarrow") is not None
 
 
 _SENSOR_TYPES = ("imu", "dvl", "depth", "gps", "ahrs", "usbl")
@@ -286,7 +293,7 @@ def mission_summary_text(s: dict) -> str:
     bad = (f"{total - reached} waypoint(s) NOT reached" if reached != total else
            f"ended in the fail state ({health['trip']})")
     lines.append("  " + verdict(ok, "every waypoint reached", bad,
-                                "run longer (--duration) or look at states.png and path3d.png: a "
+                                "run longer (--duration) or look at states.png and path3d.png (--plots): a "
                                 "behavior that timed out, or a mode that cannot hold the path"))
     return "\n".join(lines)
 
@@ -294,19 +301,24 @@ def mission_summary_text(s: dict) -> str:
 def _register_sim(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sim", help="simulate a mission (helm + closed loop)",
                        description="Run a mission YAML (docs/missions.md): the helm drives the "
-                       "controller, allocator and 6-DOF simulator. Writes log.csv (and log.parquet; "
-                       "docs/log_format.md, with helm columns), summary.json (waypoints_reached, "
+                       "controller, allocator and 6-DOF simulator. Writes log.parquet "
+                       "(docs/log_format.md, with helm columns; log.csv too with --csv, or instead "
+                       "when pyarrow is not installed), summary.json (waypoints_reached, "
                        "cross_track_rms_m / cross_track_max_m per segment, depth_rms_m, time_s, "
                        "max_thrust_N, servo_angle_range_rad, real_time_factor, thrust change peaks at "
                        "segment switches vs line tracking; with --nav ekf also the navigation error "
                        "against the true state: nav_horizontal_rms_m, nav_horizontal_final_m, "
                        "nav_depth_rms_m, nav_heading_rms_deg, nav_position_nees_mean, nav_nis_mean) "
-                       "and path3d.png, actuators.png, states.png. Prints a summary with a verdict first, "
-                       "then the details.")
+                       "and, with --plots, path3d.png, actuators.png, states.png. Prints a summary "
+                       "with a verdict first, then the details.")
     p.add_argument("mission", help="mission YAML file")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--duration", type=float, default=None, help="simulated seconds (default: the mission's)")
-    p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p.add_argument("--csv", action="store_true",
+                   help="also write the log as log.csv (default: log.parquet only)")
+    p.add_argument("--plots", action=argparse.BooleanOptionalAction, default=False,
+                   help="draw path3d.png, actuators.png, states.png (default: no figures; they "
+                   "take longer than the run)")
     p.add_argument("--operator", action="append", default=[], metavar="TIME_S:STATE",
                    help="operator transition request at that time (repeatable); refusals are "
                    "printed with their reason and listed in summary.json")
