@@ -107,3 +107,23 @@ def test_sensor_parser_bench_smoke() -> None:
     assert "a50 (mvp parse_a50" in text and "(5000 lines, 5000 parsed" in text, text
     assert "nmea (pynmea2 1.19.0" in text and "(60000 lines, 60000 parsed)" in text, text
     assert "a50 (Python json.loads" in text and "(5000 lines, 5000 parsed)" in text, text
+
+
+def test_sim_command_bench_smoke() -> None:
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "run_sim_command_bench.py"), "--smoke"],
+                         capture_output=True, text=True, timeout=SAFETY_TIMEOUT_S)
+    assert out.returncode == 0, out.stdout + out.stderr
+    text = out.stdout
+    for label in ("mvp-gnc --help (start-up)", "mvp-gnc sim (whole command, defaults)", "less the start-up",
+                  "the loop (summary.json", "--csv (log.csv too)", "--plots (+ figures)",
+                  "where one run's time goes", "write log.parquet", "write log.csv"):
+        assert label in text, (label, text)
+    doc = json.loads([l for l in text.splitlines() if l.startswith("json: ")][-1][len("json: "):])
+    # The defaults write the Parquet log and the summary, nothing else; every figure is positive and
+    # the goal line says what the ratio says.
+    assert doc["files"] == ["log.parquet", "summary.json"], doc
+    assert doc["help_s"] > 0 and doc["sim_s"] > 0 and doc["loop_s"] > 0, doc
+    assert doc["met"] == (doc["ratio"] <= doc["goal"] == 2.0), doc
+    assert f"goal <= 2x: {'YES' if doc['met'] else 'NO'}" in text, text
+    # One repetition is a harness check, and the goal line says it is not a measurement.
+    assert "fewer than 3 repetitions: not a measurement of the goal" in text, text
