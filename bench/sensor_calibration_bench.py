@@ -96,6 +96,26 @@ def drift(res, inputs: dict, **mounting) -> float:
     return 100.0 * float(err) / travelled
 
 
+def drift_through_written_file(res, streams, cal, vehicle_path: Path) -> float:
+    """drift() with the DVL mount and reading calibration of the vehicle file write_vehicle makes
+    from ``cal`` (a copy of ``vehicle_path``), loaded back."""
+    import shutil
+    import tempfile
+
+    from mvp_gnc import load_vehicle
+    from mvp_gnc.calibration import prepare_inputs, write_vehicle
+    from mvp_gnc.calibration.sensors import _sensor
+
+    with tempfile.TemporaryDirectory(prefix="mvp-cal-bench-") as tmp:
+        target = Path(tmp) / Path(vehicle_path).name
+        shutil.copy(vehicle_path, target)
+        write_vehicle(cal, target, logs=[streams.source])
+        written = load_vehicle(str(target))
+    c = _sensor(written, "dvl").calibration
+    return drift(res, prepare_inputs(streams, written, ("dvl",)), scale=c.scale_factor - 1.0,
+                 time_offset_s=c.time_offset_s)
+
+
 def with_gnss_noise(vehicle_path: Path, noise: str) -> Path:
     """A copy of the vehicle file (in a temporary directory: a vehicle file names no other file)
     whose GNSS entries have the given ``H,V`` noise (m)."""
@@ -188,6 +208,9 @@ def one_seed(seed: int, vehicle_path: Path) -> dict:
                                         lever_arm_m=(est["dvl.lever_arm_x"], est["dvl.lever_arm_y"], est["dvl.lever_arm_z"]))
     out["drift_true_pct"] = drift(res, inputs, rpy_error_rad=INJECTED["dvl_rpy_rad"], scale=INJECTED["dvl_scale"],
                                   time_offset_s=INJECTED["dvl_time_offset_s"], lever_arm_m=tuple(s_dvl.mount.position_m))
+    # The same through the vehicle file calibrate-sensors writes (observed values only: a weak one
+    # keeps the file's): its DVL mount and its `calibration` (scale factor, time offset), reloaded.
+    out["drift_written_pct"] = drift_through_written_file(res, streams, cal, vehicle_path)
     out.update(heading_errors(res, streams, cal, vehicle))
     return out
 
@@ -268,6 +291,11 @@ def report(runs: list, vehicle) -> str:
                  f"{np.mean(d['drift_true_pct']):.3f} % ({np.max(d['drift_true_pct']):.3f})")
     ratio = (np.mean(d["drift_calibrated_pct"]) - np.mean(d["drift_true_pct"])) / np.mean(d["drift_true_pct"])
     lines.append(f"    calibrated vs true mounts: {100 * ratio:+.0f} % (goal: within 10 %)")
+    if all("drift_written_pct" in r for r in runs):
+        w = np.array([r["drift_written_pct"] for r in runs])
+        lines.append(f"    through the written vehicle file (its DVL mount and calibration: observed values only): "
+                     f"{np.mean(w):.3f} % ({np.max(w):.3f}), "
+                     f"{100 * (np.mean(w) - np.mean(d['drift_true_pct'])) / np.mean(d['drift_true_pct']):+.0f} % vs true")
     if all("heading_calibration_after_rad" in r for r in runs):
         h = {k: np.degrees([r[k] for r in runs]) for k in ("heading_calibration_before_rad", "heading_calibration_after_rad",
                                                             "heading_sample_after_rad")}

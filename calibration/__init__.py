@@ -25,7 +25,7 @@ from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataErro
                       read_thrust_data, read_thrust_xlsx, table_from_arrays)
 from .maneuver import calibration_mission
 from .sensors import (CalibrationInputError, SensorCalibration, calibrate_magnetometer, calibrate_sensors,
-                      dead_reckon, heading_from_magnetometer, magnetic_reference, mount_updates,
+                      calibration_updates, dead_reckon, heading_from_magnetometer, magnetic_reference, mount_updates,
                       plot_magnetometer, plot_report, prepare_inputs, write_vehicle)
 from .tracks import TrackAlignmentResult, TrackInputError, align_track_file, plot_alignment
 from .yaml_io import (curve_block_lines, format_curve_block, update_vehicle_section,
@@ -35,7 +35,7 @@ __all__ = [
     "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "SensorCalibration", "calibrate_magnetometer",
     "calibrate_sensors", "heading_from_magnetometer", "magnetic_reference", "plot_magnetometer",
     "TrackAlignmentResult", "TrackInputError", "align_track_file", "plot_alignment",
-    "calibration_mission", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
+    "calibration_mission", "calibration_updates", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
     "update_vehicle_sensor_mounts", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",
     "ThrustTableFit", "curve_block_lines", "curve_figures", "data_dead_band", "figures_frame",

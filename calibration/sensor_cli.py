@@ -43,7 +43,11 @@ def _calibrate(args: argparse.Namespace) -> int:
         if written:
             files.append(Path(target))
             if not args.json:
-                print("wrote the mounts of " + ", ".join(written) + f" into {target}")
+                mounts = [n for n, u in written.items() if "position_m" in u]
+                readings = [f"{n} ({', '.join(u['calibration'])})" for n, u in written.items() if "calibration" in u]
+                what = ([f"the mounts of {', '.join(mounts)}"] if mounts else []) + (
+                    [f"the calibration of {', '.join(readings)}"] if readings else [])
+                print("wrote " + " and ".join(what) + f" into {target}")
         elif not args.json:
             print(f"nothing observed well enough to write: {target} left as it is")
     if files and not args.json:

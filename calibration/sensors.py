@@ -670,23 +670,53 @@ def mount_updates(result: SensorCalibration, vehicle: Any) -> dict:
     return out
 
 
+#: The fit's parameters that have a field in a sensor entry's ``calibration`` (docs/vehicle_config.md):
+#: parameter -> (sensor type, key, the key's value from the estimate, its rounding). The fit
+#: estimates each from the raw readings, so the value is the whole error, whatever the file held.
+CALIBRATION_FIELDS = {
+    "dvl.scale": ("dvl", "scale_factor", lambda s: 1.0 + s, 7),
+    "dvl.time_offset": ("dvl", "time_offset_s", lambda d: d, 5),
+    "depth.offset": ("depth", "zero_offset_m", lambda b: b, 5),
+}
+
+
+def calibration_updates(result: SensorCalibration, vehicle: Any) -> dict:
+    """The new reading calibrations: ``{sensor name: {"scale_factor": x, "time_offset_s": s,
+    "zero_offset_m": m}}`` (each key only where its parameter is ``observed``, as for the mounts:
+    weak and not observed ones are reported, not written). scale_factor: the DVL reads it times the
+    truth; time_offset_s: the DVL's stamp minus the true time, s; zero_offset_m: the pressure
+    sensor reads the depth plus it, m."""
+    out: dict = {}
+    for p in result.parameters:
+        if p["name"] not in CALIBRATION_FIELDS or p["status"] != "observed":
+            continue
+        kind, key, value, digits = CALIBRATION_FIELDS[p["name"]]
+        s = _sensor(vehicle, kind)
+        if s is not None:
+            out.setdefault(s.name, {})[key] = round(float(value(p["estimate"])), digits)
+    return out
+
+
 def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Optional[PathLike] = None,
                   logs: Sequence[str] = ()) -> dict:
-    """Writes the observed mounts into the vehicle YAML (in place, or ``out``), keeping the rest of
-    the file, with a comment above each changed sensor saying where the values came from (and
-    the scale, time offset and depth zero that the vehicle file has no field for). Returns the
-    updates written (:func:`mount_updates`)."""
+    """Writes the observed mounts and reading calibrations (the DVL's scale factor and time
+    offset, the pressure sensor's zero offset) into the vehicle YAML (in place, or ``out``),
+    keeping the rest of the file, with a comment above each changed sensor saying where the values
+    came from (and what the vehicle file has no field for). Returns the updates written:
+    ``{sensor name: {"position_m", "rpy_rad"} (mount_updates) and/or {"calibration": {...}}
+    (calibration_updates)}``."""
     import datetime
 
     from .yaml_io import update_vehicle_sensor_mounts
 
     vehicle = load_vehicle(str(vehicle_path))
     updates = mount_updates(result, vehicle)
+    readings = calibration_updates(result, vehicle)
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     rms = result.residual_rms()
     head = [f"mount from mvp-gnc calibrate-sensors, {when}, logs: {', '.join(map(str, logs)) or result.sources}"]
     comments = {}
-    for name in updates:
+    for name in list(updates) + [n for n in readings if n not in updates]:
         kind = next(str(s.type).split(".")[-1] for s in vehicle.sensors if s.name == name)
         lines = list(head)
         if kind == "magnetometer":
@@ -704,15 +734,20 @@ def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Option
         for p in result.parameters:
             if p["name"].startswith(kind + ".") and p["estimated"]:
                 note = "" if p["status"] == "observed" else f" ({p['status']}: not applied)"
-                if p["name"] in ("dvl.scale", "dvl.time_offset") or ".hard_iron_" in p["name"] or ".soft_iron_" in p["name"]:
+                if p["name"] in CALIBRATION_FIELDS and p["status"] == "observed":
+                    note = f" (calibration.{CALIBRATION_FIELDS[p['name']][1]})"
+                if p["name"] == "depth.scale" or ".hard_iron_" in p["name"] or ".soft_iron_" in p["name"]:
                     note = " (not in the vehicle file: apply it in the driver)"
                 if p["name"] == "magnetometer.inclination":
                     note = " (the Earth's field, not a mount)"
                 lines.append(f"{p['name']} = {_value(p)}{note}")
         comments[name] = lines
-    if updates:
-        update_vehicle_sensor_mounts(vehicle_path, updates, comments, out=out)
-    return updates
+    if updates or readings:
+        update_vehicle_sensor_mounts(vehicle_path, updates, comments, out=out, calibration=readings)
+    written = {name: dict(u) for name, u in updates.items()}
+    for name, r in readings.items():
+        written.setdefault(name, {})["calibration"] = r
+    return written
 
 
 # ---- plots --------------------------------------------------------------------------------------

@@ -300,15 +300,59 @@ def _same_spec(a: ThrustCurveSpec, b: ThrustCurveSpec) -> bool:
     return True
 
 
+def _calibration_edit(text: str, path: Path, name: str, item, entries: dict, values: dict):
+    """(start, end, replacement) that sets the keys ``values`` of sensor ``name``'s ``calibration``
+    mapping (a flow mapping, created after the entry's last key when absent; keys the entry had
+    and ``values`` does not name are kept)."""
+    items = {}
+    if "calibration" in entries:
+        k, v = entries["calibration"]
+        if not isinstance(v, yaml.MappingNode):
+            raise ValueError(f"{path}: sensors.{name}.calibration = (not a mapping): expected the mapping to update")
+        items = {kk.value: text[vv.start_mark.index:vv.end_mark.index].strip() for kk, vv in v.value}
+    for key, x in values.items():
+        items[key] = _num(float(x))
+    flow = "{" + ", ".join(f"{k}: {x}" for k, x in items.items()) + "}"
+    if "calibration" in entries:
+        v = entries["calibration"][1]
+        body = text[v.start_mark.index:v.end_mark.index]
+        lines = body.splitlines(keepends=True)  # a block value's end runs to the next token
+        while len(lines) > 1 and (not lines[-1].strip() or lines[-1].lstrip().startswith("#")):
+            lines.pop()
+        return v.start_mark.index, v.start_mark.index + len("".join(lines).rstrip("\r\n")), flow
+    if item.flow_style:  # `- {name: dvl, ...}`: before the closing brace
+        close = item.end_mark.index - 1
+        return close, close, f", calibration: {flow}"
+    # A block entry: a new line after the line of its last value (past a comment trailing it).
+    last_k, last_v = item.value[-1]
+    body = text[last_v.start_mark.index:last_v.end_mark.index]
+    lines = body.splitlines(keepends=True)
+    while len(lines) > 1 and (not lines[-1].strip() or lines[-1].lstrip().startswith("#")):
+        lines.pop()
+    end = last_v.start_mark.index + len("".join(lines).rstrip("\r\n"))
+    eol = text.find("\n", end)
+    eol = len(text) if eol < 0 else eol
+    if eol > 0 and text[eol - 1] == "\r":
+        eol -= 1
+    nl = "\r\n" if "\r\n" in text else "\n"
+    pad = " " * item.value[0][0].start_mark.column
+    return eol, eol, f"{nl}{pad}calibration: {flow}"
+
+
 def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Optional[dict] = None,
-                                 out: Optional[PathLike] = None) -> str:
+                                 out: Optional[PathLike] = None, calibration: Optional[dict] = None) -> str:
     """Replaces the mount of sensors of a vehicle YAML: ``mounts = {sensor name: {"position_m": (3,),
     "rpy_rad": (3,)}}`` (body frame, m and ZYX rad; a mount given as ``quaternion_wxyz`` is written
-    as one), keeping every other byte of the file. ``comments = {sensor name: [lines]}`` go in a
-    block (below a ``# --- written by mvp-gnc`` line, replacing an earlier such block) just above
-    that sensor's list entry. Writes ``out`` (default: in place) after the result loads with
-    ``mvp_gnc.load_vehicle`` with those mounts. Returns the text."""
+    as one), keeping every other byte of the file; ``calibration = {sensor name: {"scale_factor":
+    x, "time_offset_s": s, "zero_offset_m": m}}`` (any of them) sets those keys of the sensor's
+    ``calibration`` mapping (docs/vehicle_config.md), created when absent. ``comments = {sensor
+    name: [lines]}`` go in a block (below a ``# --- written by mvp-gnc`` line, replacing an earlier
+    such block) just above that sensor's list entry. Writes ``out`` (default: in place) after the
+    result loads with ``mvp_gnc.load_vehicle`` with those mounts and calibration values. Returns
+    the text."""
     import numpy as np
+
+    calibration = dict(calibration or {})
 
     path = Path(vehicle)
     text = path.read_bytes().decode("utf-8")
@@ -326,7 +370,11 @@ def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Opti
         entries = {k.value: (k, v) for k, v in item.value}
         name = getattr(entries.get("name", (None, None))[1], "value", None)
         names.append(name)
+        if name in calibration:
+            spans.append(_calibration_edit(text, path, name, item, entries, calibration[name]))
         if name not in mounts:
+            if comments and comments.get(name) and name in calibration:
+                inserts.append(_comment_insert(text, item, comments[name], nl))
             continue
         if "mount" not in entries or not isinstance(entries["mount"][1], yaml.MappingNode):
             raise ValueError(f"{path}: sensors.{name}.mount = (missing): expected a mount mapping to replace")
@@ -379,21 +427,8 @@ def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Opti
         else:
             raise ValueError(f"{path}: sensors.{name}.mount.rpy_rad = (missing): expected rpy_rad or quaternion_wxyz")
         if comments and comments.get(name):
-            start = item.start_mark.index
-            line_start = text.rfind("\n", 0, start) + 1
-            pad = " " * (len(text[line_start:start]) - len(text[line_start:start].lstrip(" ")))
-            before = text[:line_start].splitlines(keepends=True)
-            drop = 0
-            for i in range(len(before) - 1, -1, -1):
-                stripped = before[i].lstrip(" ")
-                if stripped.startswith(MARK):
-                    drop = len(before) - i
-                    break
-                if not stripped.startswith("#"):
-                    break
-            block = f"{pad}{MARK} (calibrate-sensors){nl}" + "".join(f"{pad}# {c}{nl}" for c in comments[name])
-            inserts.append((line_start, block, sum(len(b) for b in before[len(before) - drop:]) if drop else 0))
-    missing = [n for n in mounts if n not in names]
+            inserts.append(_comment_insert(text, item, comments[name], nl))
+    missing = [n for n in list(mounts) + list(calibration) if n not in names]
     if missing:
         raise ValueError(f"{path}: sensors = {missing}: expected sensors of the file ({names})")
     edits = [(s, e, rep) for s, e, rep in spans] + [(ls - drop, ls, block) for ls, block, drop in inserts]
@@ -408,6 +443,29 @@ def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Opti
                 if not np.allclose(s.mount.position_m, want, atol=1e-5):
                     raise ValueError(f"{path}: sensors.{s.name}.mount = (written): expected it to load back "
                                      "as the calibrated mount")
+            for key, x in calibration.get(s.name, {}).items():
+                if getattr(s.calibration, key) != float(x):
+                    raise ValueError(f"{path}: sensors.{s.name}.calibration.{key} = {getattr(s.calibration, key)}: "
+                                     f"expected it to load back as the calibrated {float(x)!r}")
 
     _write_checked(new, Path(out) if out is not None else path, check)
     return new
+
+
+def _comment_insert(text: str, item, comments: Sequence[str], nl: str):
+    """(line start, comment block, length of an earlier block there to drop) for a
+    ``# --- written by mvp-gnc (calibrate-sensors)`` block above a sensor's list entry."""
+    start = item.start_mark.index
+    line_start = text.rfind("\n", 0, start) + 1
+    pad = " " * (len(text[line_start:start]) - len(text[line_start:start].lstrip(" ")))
+    before = text[:line_start].splitlines(keepends=True)
+    drop = 0
+    for i in range(len(before) - 1, -1, -1):
+        stripped = before[i].lstrip(" ")
+        if stripped.startswith(MARK):
+            drop = len(before) - i
+            break
+        if not stripped.startswith("#"):
+            break
+    block = f"{pad}{MARK} (calibrate-sensors){nl}" + "".join(f"{pad}# {c}{nl}" for c in comments)
+    return line_start, block, sum(len(b) for b in before[len(before) - drop:]) if drop else 0

@@ -110,12 +110,33 @@ void bind_config(py::module_& m) {
       .value("imu", SensorType::imu).value("dvl", SensorType::dvl).value("depth", SensorType::depth)
       .value("gps", SensorType::gps).value("ahrs", SensorType::ahrs).value("usbl", SensorType::usbl)
       .value("camera", SensorType::camera).value("magnetometer", SensorType::magnetometer);
+  py::class_<ReadingCalibration>(m, "ReadingCalibration", R"doc(
+What a calibration found about a sensor's readings (a vehicle file sensor entry's ``calibration:``,
+written by ``mvp-gnc calibrate-sensors``); the navigation filter undoes them on every reading, the
+simulator's sensor models do not read them. Defaults: no correction.
+)doc")
+      .def(py::init<>())
+      .def_readwrite("scale_factor", &ReadingCalibration::scale_factor,
+                     "DVL: it reads scale_factor x the true velocity (1.01: +1 %), in [0.5, 1.5].")
+      .def_readwrite("time_offset_s", &ReadingCalibration::time_offset_s,
+                     "Stamp minus true time of each reading, s (> 0: stamped late), in [-1, 1].")
+      .def_readwrite("zero_offset_m", &ReadingCalibration::zero_offset_m,
+                     "Depth: it reads the true depth plus this, m, in [-10, 10].")
+      .def("is_default", &ReadingCalibration::is_default)
+      .def("__eq__", [](const ReadingCalibration& a, const ReadingCalibration& b) { return a == b; })
+      .def("__repr__", [](const ReadingCalibration& c) {
+        return "ReadingCalibration(scale_factor=" + format_number(c.scale_factor) +
+               ", time_offset_s=" + format_number(c.time_offset_s) +
+               ", zero_offset_m=" + format_number(c.zero_offset_m) + ")";
+      });
   py::class_<SensorConfig>(m, "Sensor", "A sensor and its mount in the body frame.")
       .def_readonly("name", &SensorConfig::name)
       .def_readonly("type", &SensorConfig::type)
       .def_readonly("mount", &SensorConfig::mount)
       .def_readonly("rate_Hz", &SensorConfig::rate_Hz)
       .def_readonly("preset", &SensorConfig::preset)
+      .def_readonly("calibration", &SensorConfig::calibration,
+                    "Corrections of its readings (ReadingCalibration; defaults: none).")
       .def_property_readonly("specs", [](const SensorConfig& s) {
         py::dict d;
         for (const auto& [k, v] : s.specs) d[k.c_str()] = v;

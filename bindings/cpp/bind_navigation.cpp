@@ -223,6 +223,9 @@ the ellipsoid in m. ValueError naming the field otherwise.
                     "Axes to fuse (3 bools): DVL x y z; GPS / position n e d; attitude roll pitch "
                     "yaw; depth and heading use the first.")
       .def_readonly("mount", &NavSensorSettings::mount, "Pose of the sensor in the body frame.")
+      .def_readwrite("calibration", &NavSensorSettings::calibration,
+                     "Corrections undone on each reading (ReadingCalibration: the stamp less "
+                     "time_offset_s, the DVL velocity / scale_factor, the depth - zero_offset_m).")
       .def("set_mount",
            [](NavSensorSettings& s, const py::object& position_m, const py::object& rpy_rad) {
              s.mount = Pose::from_rpy(py_args::vector<3>(position_m, "position_m"),

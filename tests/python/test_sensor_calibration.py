@@ -117,7 +117,8 @@ def test_write_vehicle_changes_the_observed_mounts_only_and_says_where_they_came
     shutil.copy(ALPHA, target)
     before = target.read_text()
     written = write_vehicle(calibration, target, logs=["run1"])
-    assert set(written) == {"dvl", "gps"}
+    assert set(written) == {"dvl", "gps", "depth"}
+    assert set(written["depth"]) == {"calibration"}  # its mount is not estimated
     after = target.read_text()
     v = load_vehicle(str(target))
     dvl = [s for s in v.sensors if s.name == "dvl"][0]
@@ -129,13 +130,54 @@ def test_write_vehicle_changes_the_observed_mounts_only_and_says_where_they_came
     assert math.degrees(math.atan2(err[1, 0], err[0, 0])) == pytest.approx(
         math.degrees(calibration.parameter("dvl.yaw")["estimate"]), abs=1e-4)
     assert "# --- written by mvp-gnc (calibrate-sensors)" in after and "logs: run1" in after
-    assert "dvl.scale = " in after and "apply it in the driver" in after
-    # Every line that is not a sensor's mount or the comment blocks is unchanged.
+    assert "dvl.scale = " in after and "(calibration.scale_factor)" in after
+    assert "depth.scale = " in after and "apply it in the driver" in after  # no field for the depth scale
+    # Every line that is not a sensor's mount, its new calibration or the comment blocks is unchanged.
     changed = [ln for ln in after.splitlines() if ln not in before.splitlines()]
-    assert all(ln.lstrip().startswith(("#", "mount:")) for ln in changed), changed
-    # A second write replaces the comment block instead of stacking another.
+    assert all(ln.lstrip().startswith(("#", "mount:", "calibration:")) for ln in changed), changed
+    assert sum(ln.lstrip().startswith("calibration:") for ln in changed) == 2  # dvl and depth
+    # A second write replaces the comment block instead of stacking another, and the calibration.
     write_vehicle(calibration, target, logs=["run2"])
-    assert target.read_text().count("written by mvp-gnc (calibrate-sensors)") == 2  # dvl and gps, once each
+    again = target.read_text()
+    assert again.count("written by mvp-gnc (calibrate-sensors)") == 3  # dvl, gps and depth, once each
+    assert again.count("calibration: {") == 2
+
+
+def test_calibrated_readings_go_into_the_vehicle_file_and_load_back(calibration, tmp_path):
+    """The DVL's scale factor and time offset and the depth sensor's zero offset, observed, are
+    written as the sensor entries' ``calibration`` and come back from the reloaded vehicle; the
+    injected truths (+1 %, 0.15 s, 0.2 m) within 3.5 sigma."""
+    target = tmp_path / "vehicle.yaml"
+    shutil.copy(ALPHA, target)
+    write_vehicle(calibration, target, logs=["run1"])
+    v = load_vehicle(str(target))
+    dvl = next(s for s in v.sensors if s.name == "dvl").calibration
+    depth = next(s for s in v.sensors if s.name == "depth").calibration
+    scale, offset, zero = (calibration.parameter(n) for n in ("dvl.scale", "dvl.time_offset", "depth.offset"))
+    assert all(p["status"] == "observed" for p in (scale, offset, zero))
+    assert dvl.scale_factor == pytest.approx(1.0 + scale["estimate"], abs=1e-7)
+    assert dvl.time_offset_s == pytest.approx(offset["estimate"], abs=1e-5)
+    assert depth.zero_offset_m == pytest.approx(zero["estimate"], abs=1e-5)
+    assert abs(dvl.scale_factor - 1.01) < 3.5 * scale["std"]
+    assert abs(dvl.time_offset_s - 0.15) < 3.5 * offset["std"]
+    assert abs(depth.zero_offset_m - 0.2) < 3.5 * zero["std"]
+    assert depth.scale_factor == 1.0 and dvl.zero_offset_m == 0.0  # the keys of the other type untouched
+    # The other sensors have none; the navigation filter takes them from the file.
+    assert all(s.calibration.is_default() for s in v.sensors if s.name not in ("dvl", "depth"))
+    from mvp_gnc import navigation
+
+    ekf = navigation.EkfSettings.from_vehicle(v)
+    assert ekf.sensor("dvl").calibration == dvl and ekf.sensor("depth").calibration == depth
+    # A weak or unobserved one is reported, not written: with the depth offset not observed, the
+    # file's zero offset stays.
+    import dataclasses
+
+    weak = dataclasses.replace(calibration, parameters=[dict(p, status="weak") if p["name"] == "depth.offset" else p
+                                                        for p in calibration.parameters])
+    shutil.copy(ALPHA, target)
+    written = write_vehicle(weak, target)
+    assert "depth" not in written and written["dvl"]["calibration"]["scale_factor"] == dvl.scale_factor
+    assert next(s for s in load_vehicle(str(target)).sensors if s.name == "depth").calibration.is_default()
 
 
 def test_cli_calibrate_sensors_report_and_bad_input(run, tmp_path, capsys):
@@ -324,3 +366,47 @@ def test_cli_only_mag_says_where_the_declination_came_from_and_bad_input(run, tm
     rc = mvp_cli.main(["calibrate-sensors", str(logdir), "--vehicle", str(ALPHA), "--only", "mag", "--dry-run",
                        "--declination", "0.0873"])
     assert rc == 2 and "stream magnetometer = (missing or empty)" in capsys.readouterr().err
+
+
+def test_reading_calibration_edit_keeps_the_entry_and_replaces_its_values(tmp_path):
+    """The in-place edit adds ``calibration`` to a block entry (after its last line, past a trailing
+    comment) and to a flow entry (before its brace), replaces the given keys of an existing one and
+    keeps the others; a bad value is refused with the loader's error, the file untouched."""
+    from mvp_gnc.calibration import update_vehicle_sensor_mounts
+
+    text = ALPHA.read_text().replace(
+        "  - name: imu\n    type: imu\n    preset: mems\n"
+        "    mount: {frame: base_link, position_m: [0.15, 0.0, 0.10], rpy_rad: [3.141592653589793, 0.0, 0.0]}   "
+        "# body (0.05, 0, 0): next to the CG\n    rate_Hz: 100.0\n",
+        "  - {name: imu, type: imu, preset: mems, mount: {frame: base_link, position_m: [0.15, 0.0, 0.10], "
+        "rpy_rad: [3.141592653589793, 0.0, 0.0]}, rate_Hz: 100.0}\n")
+    text = text.replace("    rate_Hz: 50.0\n", "    rate_Hz: 50.0   # the AHRS\n", 1)
+    assert "- {name: imu" in text and "# the AHRS" in text
+    target = tmp_path / "v.yaml"
+    target.write_text(text)
+    update_vehicle_sensor_mounts(target, {}, {"depth": ["zero from a test"]},
+                                 calibration={"dvl": {"scale_factor": 1.0125, "time_offset_s": 0.15},
+                                              "depth": {"zero_offset_m": 0.2}, "ahrs": {"time_offset_s": -0.02}})
+    after = target.read_text()
+    v = load_vehicle(str(target))
+    got = {s.name: s.calibration for s in v.sensors}
+    assert (got["dvl"].scale_factor, got["dvl"].time_offset_s) == (1.0125, 0.15)
+    assert got["depth"].zero_offset_m == 0.2 and got["ahrs"].time_offset_s == -0.02
+    assert got["imu"].is_default() and got["gps"].is_default()
+    assert "    rate_Hz: 50.0   # the AHRS\n    calibration: {time_offset_s: -0.02}\n" in after
+    assert "# zero from a test" in after
+    # The second edit replaces one key and keeps the other; the flow entry takes one before its brace.
+    update_vehicle_sensor_mounts(target, {}, calibration={"dvl": {"scale_factor": 0.995}, "gps": {"time_offset_s": 0.05}})
+    v = load_vehicle(str(target))
+    got = {s.name: s.calibration for s in v.sensors}
+    assert (got["dvl"].scale_factor, got["dvl"].time_offset_s) == (0.995, 0.15)
+    assert got["gps"].time_offset_s == 0.05
+    assert target.read_text().count("calibration: {") == 4
+    before = target.read_text()
+    with pytest.raises(mvp_gnc.ConfigError, match=r"calibration.scale_factor = 3: must be finite and in \[0.5, 1.5\]"):
+        update_vehicle_sensor_mounts(target, {}, calibration={"dvl": {"scale_factor": 3.0}})
+    assert target.read_text() == before
+    # The flow entry (the IMU takes no calibration key: the loader says so).
+    with pytest.raises(mvp_gnc.ConfigError, match="no calibration keys for a imu sensor"):
+        update_vehicle_sensor_mounts(target, {}, calibration={"imu": {"time_offset_s": 0.01}})
+    assert target.read_text() == before

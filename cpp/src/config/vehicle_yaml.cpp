@@ -681,6 +681,38 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
         sp.finish();
       }
     }
+    if (m.has("calibration") && ok) {
+      // What a calibration found about the readings (config/vehicle.hpp ReadingCalibration): the
+      // keys the type takes, each finite and in its range; absent keys keep "no correction".
+      const auto& keys = sensor_calibration_names(s.type);
+      if (keys.empty()) {
+        issues.error(m.at("calibration"), render(m.get("calibration")),
+                     std::string("no calibration keys for a ") + to_string(s.type) + " sensor");
+        ok = false;
+      } else {
+        Map cm(m.get("calibration"), m.at("calibration"), issues);
+        if (cm.ok()) {
+          std::string known;
+          for (const auto& n : keys) known += (known.empty() ? "" : ", ") + n;
+          for (const auto& name : keys) {
+            if (auto x = cm.number(name, false, "one of " + known + " (docs/vehicle_config.md)")) {
+              const Limits l = sensor_calibration_limits(name);
+              if (!(std::isfinite(*x) && l.contains(*x))) {
+                issues.error(cm.at(name), format_number(*x),
+                             "must be finite and in [" + format_number(l.min) + ", " + format_number(l.max) + "]");
+                ok = false;
+              }
+              if (name == "scale_factor") s.calibration.scale_factor = *x;
+              else if (name == "time_offset_s") s.calibration.time_offset_s = *x;
+              else if (name == "zero_offset_m") s.calibration.zero_offset_m = *x;
+            }
+          }
+          cm.finish();
+        } else {
+          ok = false;
+        }
+      }
+    }
     if (ok) {
       for (const auto& need : sensor_required_specs(s.type)) {
         const bool given = std::any_of(s.specs.begin(), s.specs.end(),
@@ -1053,6 +1085,17 @@ std::string vehicle_to_yaml(const Vehicle& v) {
       if (!s.specs.empty()) {
         out << YAML::Key << "specs" << YAML::Value << YAML::BeginMap;
         for (const auto& [key, value] : s.specs) out << YAML::Key << key << YAML::Value << Num{value};
+        out << YAML::EndMap;
+      }
+      if (!s.calibration.is_default()) {
+        const ReadingCalibration& c = s.calibration;
+        out << YAML::Key << "calibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        for (const auto& name : sensor_calibration_names(s.type)) {
+          const double x = name == "scale_factor" ? c.scale_factor
+                           : name == "time_offset_s" ? c.time_offset_s : c.zero_offset_m;
+          const double none = name == "scale_factor" ? 1.0 : 0.0;
+          if (x != none) out << YAML::Key << name << YAML::Value << Num{x};
+        }
         out << YAML::EndMap;
       }
       out << YAML::EndMap;

@@ -187,6 +187,8 @@ void EkfSettings::validate() const {
     check_pose(path + ".mount", sensors[static_cast<std::size_t>(i)].mount);
     const double t = sensors[static_cast<std::size_t>(i)].timeout_s;
     if (!positive_finite(t)) issues.push_back({path + ".timeout_s", format_number(t), "must be > 0"});
+    for (auto& issue : sensors[static_cast<std::size_t>(i)].calibration.validate(path + ".calibration"))
+      issues.push_back(std::move(issue));
   }
   if (!issues.empty()) throw ConfigError(std::move(issues));
 }
@@ -213,6 +215,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
   auto aiding = [&](NavSensor slot, const SensorConfig& c) {
     auto& a = s.sensor(slot);
     a.mount = c.mount;
+    a.calibration = c.calibration;
     if (c.rate_Hz > 0.0) a.timeout_s = std::max(1.0, 10.0 / c.rate_Hz);
   };
   std::array<bool, kNumSensorTypes> seen{};  // the first sensor of each type is the one the filter fuses
@@ -612,11 +615,13 @@ UpdateResult Ekf::fuse_dvl(const DvlMeasurement& m) noexcept {
   Vector3 h;
   NavJacobian H;
   dvl_model(h, H);
-  const auto& mask = settings_.sensor(NavSensor::dvl).mask;
+  const auto& dvl = settings_.sensor(NavSensor::dvl);
   std::array<bool, 3> use{};
-  for (std::size_t i = 0; i < 3; ++i) use[i] = mask[i] && m.valid[i];
-  const Matrix3 Rz = m.std_m_s.array().square().matrix().asDiagonal();
-  return correct(m.velocity_m_s - h, H, Rz, use);
+  for (std::size_t i = 0; i < 3; ++i) use[i] = dvl.mask[i] && m.valid[i];
+  // The calibrated scale undone: the unit reads scale_factor × its true velocity, noise included.
+  const double k = 1.0 / dvl.calibration.scale_factor;
+  const Matrix3 Rz = (k * m.std_m_s).array().square().matrix().asDiagonal();
+  return correct(k * m.velocity_m_s - h, H, Rz, use);
 }
 
 UpdateResult Ekf::fuse_depth(const DepthMeasurement& m) noexcept {
@@ -624,7 +629,8 @@ UpdateResult Ekf::fuse_depth(const DepthMeasurement& m) noexcept {
   NavJacobianRow H1;
   depth_model(h, H1);
   const double rho_g = settings_.water_density_kg_m3 * settings_.gravity_m_s2;
-  const double z = (m.pressure_Pa - settings_.atmospheric_pressure_Pa) / rho_g;
+  const double z = (m.pressure_Pa - settings_.atmospheric_pressure_Pa) / rho_g -
+                   settings_.sensor(NavSensor::depth).calibration.zero_offset_m;
   const double sd = m.std_Pa / rho_g;
   NavJacobian H = NavJacobian::Zero();
   H.row(0) = H1;

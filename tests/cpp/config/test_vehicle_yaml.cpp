@@ -279,5 +279,96 @@ TEST(VehicleYaml, CameraWithoutIntrinsicsNamesWhatIsMissing) {
             "sensors[0].specs.fx_px = 0: must be > 0");
 }
 
+// A vehicle with a DVL, a depth sensor and an IMU, each entry ending where a test adds keys.
+const std::string kReadingHead = R"(name: t
+body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
+       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
+hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
+                quadratic_damping: [1, 1, 1, 1, 1, 1]}
+thrusters:
+  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
+     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
+sensors:
+  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100}
+  - name: dvl
+    type: dvl
+    mount: {position_m: [-0.3, 0.0, 0.08], rpy_rad: [0.0, 0.0, 0.7]}
+    rate_Hz: 5
+)";
+const std::string kDepthEntry = R"(  - name: depth
+    type: depth
+    mount: {position_m: [-0.45, 0.0, 0.0]}
+    rate_Hz: 10
+)";
+
+std::string first_error(const std::string& yaml) {
+  try {
+    load_vehicle_from_string(yaml);
+  } catch (const ConfigError& e) {
+    return e.issues().front().to_string();
+  }
+  return "no error";
+}
+
+TEST(VehicleYaml, ReadingCalibrationLoadsDefaultsToNoneAndRoundTrips) {
+  const Vehicle plain = load_vehicle_from_string(kReadingHead + kDepthEntry);
+  for (const SensorConfig& c : plain.sensors) {
+    EXPECT_TRUE(c.calibration.is_default()) << c.name;
+    EXPECT_EQ(c.calibration.scale_factor, 1.0);
+  }
+  // Without a calibration the file is written as before (no key).
+  EXPECT_EQ(vehicle_to_yaml(plain).find("calibration"), std::string::npos);
+  const Vehicle v = load_vehicle_from_string(
+      kReadingHead + "    calibration: {scale_factor: 1.0101, time_offset_s: 0.1523}\n" + kDepthEntry +
+      "    calibration: {zero_offset_m: -0.2017}\n");
+  ASSERT_EQ(v.sensors.size(), 3u);
+  EXPECT_EQ(v.sensors[1].calibration.scale_factor, 1.0101);
+  EXPECT_EQ(v.sensors[1].calibration.time_offset_s, 0.1523);
+  EXPECT_EQ(v.sensors[1].calibration.zero_offset_m, 0.0);
+  EXPECT_EQ(v.sensors[2].calibration.zero_offset_m, -0.2017);
+  EXPECT_EQ(v.sensors[2].calibration.scale_factor, 1.0);
+  EXPECT_FALSE(v == plain);
+  const std::string text = vehicle_to_yaml(v);
+  EXPECT_NE(text.find("calibration: {scale_factor: 1.0101, time_offset_s: 0.1523}"), std::string::npos) << text;
+  EXPECT_NE(text.find("calibration: {zero_offset_m: -0.2017}"), std::string::npos) << text;
+  const Vehicle again = load_vehicle_from_string(text);
+  EXPECT_TRUE(again == v);
+  EXPECT_EQ(vehicle_to_yaml(again), text);
+}
+
+TEST(VehicleYaml, ReadingCalibrationRejectsBadValuesNamingFieldExpectedAndReceived) {
+  const std::string dvl = kReadingHead + "    calibration: ";
+  EXPECT_EQ(first_error(dvl + "{scale_factor: 2.0}\n"),
+            "sensors[1].calibration.scale_factor = 2: must be finite and in [0.5, 1.5]");
+  EXPECT_EQ(first_error(dvl + "{scale_factor: 0}\n"),
+            "sensors[1].calibration.scale_factor = 0: must be finite and in [0.5, 1.5]");
+  EXPECT_EQ(first_error(dvl + "{time_offset_s: .nan}\n").rfind(
+                "sensors[1].calibration.time_offset_s = .nan: expected a number", 0), 0u);
+  EXPECT_EQ(first_error(dvl + "{time_offset_s: -1.5}\n"),
+            "sensors[1].calibration.time_offset_s = -1.5: must be finite and in [-1, 1]");
+  // A key of another type (the depth zero on a DVL), a value that is not a number, not a mapping.
+  EXPECT_EQ(first_error(dvl + "{zero_offset_m: 0.2}\n").rfind(
+                "sensors[1].calibration.zero_offset_m = 0.2: unknown key (expected one of: ", 0), 0u);
+  EXPECT_EQ(first_error(dvl + "{scale_factor: fast}\n").rfind("sensors[1].calibration.scale_factor = fast", 0), 0u);
+  EXPECT_EQ(first_error(dvl + "1.01\n").rfind("sensors[1].calibration = 1.01: expected a mapping", 0), 0u);
+  EXPECT_EQ(first_error(kReadingHead + kDepthEntry + "    calibration: {zero_offset_m: 12}\n"),
+            "sensors[2].calibration.zero_offset_m = 12: must be finite and in [-10, 10]");
+  // The IMU is the clock the others are against: it takes none.
+  const std::string imu_with = R"(name: t
+body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
+       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
+hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
+                quadratic_damping: [1, 1, 1, 1, 1, 1]}
+thrusters:
+  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
+     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
+sensors:
+  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: {time_offset_s: 0.1}}
+)";
+  const std::string imu_error = first_error(imu_with);
+  EXPECT_EQ(imu_error.rfind("sensors[0].calibration = ", 0), 0u) << imu_error;
+  EXPECT_NE(imu_error.find(": no calibration keys for a imu sensor"), std::string::npos) << imu_error;
+}
+
 }  // namespace
 }  // namespace mvp

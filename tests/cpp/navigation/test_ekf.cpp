@@ -665,6 +665,79 @@ TEST(Ekf, LateMeasurementByReplayEqualsInOrderFusion) {
   EXPECT_GT((none.position() - in_order.position()).norm(), 0.1);
 }
 
+TEST(Ekf, ReadingCalibrationIsUndoneOnEveryReading) {
+  // Three filters over the same IMU: one fed true readings, one fed the readings of a DVL that reads
+  // 1.5 % fast and is stamped 0.123 s late and of a pressure sensor reading 0.2 m deep, told so by
+  // its calibration, and one fed those readings without it. The calibrated one must equal the first.
+  EkfSettings truth_settings = mems_settings();
+  truth_settings.sensor(NavSensor::dvl).mount = Pose{};  // the readings below are body velocities
+  EkfSettings calibrated_settings = truth_settings;
+  calibrated_settings.sensor(NavSensor::dvl).calibration.scale_factor = 1.015;
+  calibrated_settings.sensor(NavSensor::dvl).calibration.time_offset_s = 0.123;
+  calibrated_settings.sensor(NavSensor::depth).calibration.zero_offset_m = 0.2;
+  Ekf truth(truth_settings), calibrated(calibrated_settings), raw(truth_settings);
+  EkfInitialState init;
+  init.position_m = Vector3(0, 0, 5);
+  init.velocity_m_s = Vector3(1, 0, 0);
+  for (Ekf* e : {&truth, &calibrated, &raw}) e->initialise(init);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double rho_g = truth_settings.water_density_kg_m3 * truth_settings.gravity_m_s2;
+  for (int k = 1; k <= 300; ++k) {
+    ImuSample m;
+    m.time_s = 0.01 * k;
+    m.angular_rate_rad_s = Vector3(0.01 * n(rng), 0.01 * n(rng), 0.05 + 0.01 * n(rng));
+    m.specific_force_m_s2 = Vector3(0.02 * n(rng), 0.02 * n(rng), -kGravity + 0.02 * n(rng));
+    for (Ekf* e : {&truth, &calibrated, &raw}) e->predict(m);
+    if (k % 20 == 0) {  // a true reading at 0.123 s before this sample, delivered now
+      DvlMeasurement d;
+      d.time_s = m.time_s - 0.123;
+      d.velocity_m_s = Vector3(1.0 + 0.05 * n(rng), 0.02 * n(rng), 0.01 * n(rng));
+      d.std_m_s = Vector3::Constant(0.05);
+      const UpdateResult t = truth.update_dvl(d);
+      ASSERT_EQ(t.status, Status::ok) << t.reason;
+      DvlMeasurement off = d;
+      off.time_s = m.time_s;
+      off.velocity_m_s *= 1.015;
+      off.std_m_s *= 1.015;
+      const UpdateResult r = calibrated.update_dvl(off);
+      ASSERT_EQ(r.status, Status::ok) << r.reason;
+      EXPECT_TRUE(r.replayed);  // 0.123 s late by its true time
+      raw.update_dvl(off);
+    }
+    if (k % 10 == 5) {
+      DepthMeasurement p;
+      p.time_s = m.time_s;
+      p.pressure_Pa = truth_settings.atmospheric_pressure_Pa + rho_g * (5.0 + 0.01 * n(rng));
+      p.std_Pa = 0.01 * rho_g;
+      ASSERT_EQ(truth.update_depth(p).status, Status::ok);
+      p.pressure_Pa += 0.2 * rho_g;
+      ASSERT_EQ(calibrated.update_depth(p).status, Status::ok);
+      raw.update_depth(p);
+    }
+  }
+  EXPECT_LT((calibrated.position() - truth.position()).norm(), 1e-9);
+  EXPECT_LT((calibrated.velocity() - truth.velocity()).norm(), 1e-9);
+  EXPECT_LT((calibrated.covariance() - truth.covariance()).cwiseAbs().maxCoeff(), 1e-9);
+  // Uncorrected, the same readings put the filter 0.2 m deep and 1.5 % fast.
+  EXPECT_GT(std::abs(raw.position().z() - truth.position().z()), 0.1);
+  EXPECT_GT(std::abs(raw.velocity().x() - truth.velocity().x()), 0.01);
+  // The settings check the ranges the vehicle file holds them to.
+  EkfSettings bad = truth_settings;
+  bad.sensor(NavSensor::dvl).calibration.scale_factor = 2.0;
+  bad.sensor(NavSensor::depth).calibration.time_offset_s = std::nan("");
+  try {
+    Ekf e(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 2u);
+    EXPECT_EQ(e.issues()[0].to_string(),
+              "ekf.sensors.dvl.calibration.scale_factor = 2: must be finite and in [0.5, 1.5]");
+    EXPECT_EQ(e.issues()[1].to_string(),
+              "ekf.sensors.depth.calibration.time_offset_s = nan: must be finite and in [-1, 1] s");
+  }
+}
+
 TEST(Ekf, TooOldOrReplayOffIsRejectedNeverFusedAtTheWrongTime) {
   EkfSettings s;
   s.history_length = 50;
@@ -1006,17 +1079,29 @@ TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
   HeadingMeasurement hd;
   hd.heading_rad = att.rpy_rad.z();
   PositionFix pos;
+  // A calibrated DVL (stamped 0.15 s late: every reading fused by replay) and depth sensor.
+  EkfSettings sc = s;
+  sc.sensor(NavSensor::dvl).calibration.scale_factor = 1.01;
+  sc.sensor(NavSensor::dvl).calibration.time_offset_s = 0.15;
+  sc.sensor(NavSensor::depth).calibration.zero_offset_m = 0.2;
+  Ekf calibrated(sc);
+  calibrated.initialise(EkfInitialState{});
   long allocations = 0;
-  int ok = 0;
+  int ok = 0, calibrated_replayed = 0;
   {
     test::AllocationCounter counter;
     for (int k = 1; k <= 600; ++k) {  // wraps the IMU and measurement rings
       const double t = 0.01 * k;
       imu.time_s = t;
       ok += ekf.predict(imu).status == Status::ok;
+      calibrated.predict(imu);
       dvl.time_s = depth.time_s = gps.time_s = att.time_s = hd.time_s = pos.time_s = t;
       ok += ekf.update_dvl(dvl).status == Status::ok;
       ok += ekf.update_depth(depth).status == Status::ok;
+      if (k % 20 == 0) {
+        calibrated_replayed += calibrated.update_dvl(dvl).replayed;
+        calibrated.update_depth(depth);
+      }
       if (k % 10 == 5) {
         dvl2.time_s = t;
         ok += ekf.update_dvl(dvl2).status == Status::ok;
@@ -1036,6 +1121,8 @@ TEST(Ekf, PredictAndEveryUpdateAllocateNothing) {
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(ok, 600 * 3 + 60 * 5);
+  EXPECT_EQ(calibrated_replayed, 30);
+  EXPECT_EQ(calibrated.health(NavSensor::dvl).accepted, 30);
 }
 
 TEST(Ekf, SettingsValidationReportsEveryViolation) {

@@ -21,23 +21,36 @@ struct RunResult {
   double velocity_nees = 0.0;
   double horizontal_error_m = 0.0;
   double distance_m = 0.0;
+  Vector3 position_m = Vector3::Zero();  // the filter's, at the end
   long dvl_accepted = 0, depth_accepted = 0, gated = 0, usbl_replayed = 0;
 };
 
-RunResult coast(std::uint64_t seed) {
+struct CoastOptions {
+  bool usbl = true;                // USBL fixes (else dead reckoning on the DVL)
+  MountErrors errors{};            // the true sensors' departure from the file (simulator side)
+  ReadingCalibration dvl_calibration{};  // the vehicle file's DVL `calibration:` (filter side)
+};
+
+RunResult coast(std::uint64_t seed, const CoastOptions& options = {}) {
   Vehicle v = load_vehicle(std::string(MVP_SOURCE_DIR) + "/examples/alpha/vehicle.yaml");
   for (SensorConfig& c : v.sensors) {
     if (c.type == SensorType::imu) c.preset = "tactical";
-    if (c.type == SensorType::dvl) c.preset = "dvl_0p2";
+    if (c.type == SensorType::dvl) {
+      c.preset = "dvl_0p2";
+      c.calibration = options.dvl_calibration;
+    }
     if (c.type == SensorType::depth) c.specs = {{"noise_m", 0.01}};
   }
   // A USBL transponder whose fixes arrive 1.2 s late: the EKF must replay them at their stamps.
-  SensorConfig usbl;
-  usbl.name = "usbl";
-  usbl.type = SensorType::usbl;
-  usbl.rate_Hz = 1.0;
-  usbl.specs = {{"position_noise_m", 0.3}, {"range_noise_fraction", 0.005}, {"latency_s", 1.2}};
-  v.sensors.push_back(usbl);
+  if (options.usbl) {
+    SensorConfig usbl;
+    usbl.name = "usbl";
+    usbl.type = SensorType::usbl;
+    usbl.rate_Hz = 1.0;
+    usbl.specs = {{"position_noise_m", 0.3}, {"range_noise_fraction", 0.005}, {"latency_s", 1.2}};
+    v.sensors.push_back(usbl);
+  }
+  v = validated(v);  // the file as calibrate-sensors writes it: saved and loaded back
   Simulator sim(v);
   Vector12 s0 = Vector12::Zero();
   s0 << 0.0, 0.0, 20.0, 0.02, -0.03, 0.7, 0.8, 0.05, 0.0, 0.0, 0.0, 0.02;
@@ -46,6 +59,7 @@ RunResult coast(std::uint64_t seed) {
   cfg.environment.seafloor_depth_m = 45.0;
   cfg.environment.water_density_kg_m3 = v.body.water_density_kg_m3;
   cfg.seed = seed;
+  cfg.mount_errors = options.errors;
   SensorSuite suite(v, cfg);
 
   // The filter told what the sensors are by the same YAML entries (mounts, and the IMU's preset
@@ -91,6 +105,7 @@ RunResult coast(std::uint64_t seed) {
   out.position_nees = ep.dot(p.block<3, 3>(0, 0).ldlt().solve(ep));
   out.velocity_nees = ev.dot(p.block<3, 3>(3, 3).ldlt().solve(ev));
   out.horizontal_error_m = ep.head<2>().norm();
+  out.position_m = ekf.position();
   out.dvl_accepted = ekf.health(NavSensor::dvl).accepted;
   out.depth_accepted = ekf.health(NavSensor::depth).accepted;
   out.gated = ekf.health(NavSensor::dvl).rejected_gate + ekf.health(NavSensor::depth).rejected_gate +
@@ -121,6 +136,34 @@ TEST(EkfWithSimulatedSensors, TruthStaysInsideTheCovarianceWhileCoasting) {
   // E[NEES] = 3 each; the mean of 4 is χ²₁₂/4, 99.9 % below 32.9/4 = 8.2.
   EXPECT_LT(mean_pos_nees, 8.2);
   EXPECT_LT(mean_vel_nees, 8.2);
+}
+
+TEST(EkfWithSimulatedSensors, DvlReadingOnePercentFastWithItsCalibrationNavigatesLikeAPerfectOne) {
+  // Dead reckoning (no fixes) over the 60 s coast, three times on the same seeds: a perfect DVL; one
+  // reading 1 % fast (the simulator's injected error) with the vehicle file's `scale_factor: 1.01`;
+  // the same without it. The calibrated run must end where the perfect one does. The uncalibrated
+  // one ends 3 cm off over the 7 m the coast slows to rest in: under the 7 cm of 1 %, as the filter's
+  // scale state (the dvl_0p2's 0.2 % prior) takes up part of it from the IMU's view of the deceleration.
+  CoastOptions perfect;
+  perfect.usbl = false;
+  CoastOptions fast = perfect;
+  fast.errors.dvl_scale = 0.01;
+  CoastOptions calibrated = fast;
+  calibrated.dvl_calibration.scale_factor = 1.01;
+  for (std::uint64_t seed : {3u, 4u}) {
+    const RunResult p = coast(seed, perfect), c = coast(seed, calibrated), f = coast(seed, fast);
+    ASSERT_GT(p.distance_m, 5.0);
+    const double calibrated_off = (c.position_m - p.position_m).head<2>().norm();
+    const double fast_off = (f.position_m - p.position_m).head<2>().norm();
+    RecordProperty("calibrated_vs_perfect_m_" + std::to_string(seed), std::to_string(calibrated_off));
+    RecordProperty("uncalibrated_vs_perfect_m_" + std::to_string(seed), std::to_string(fast_off));
+    // The residual: the noise and the preset's own per-run scale draw divided by 1.01 instead of 1.
+    EXPECT_LT(calibrated_off, 0.002) << "seed " << seed;
+    EXPECT_LT(std::abs(c.horizontal_error_m - p.horizontal_error_m), 0.002) << "seed " << seed;
+    EXPECT_GT(fast_off, 0.3 * 0.01 * p.distance_m) << "seed " << seed;
+    EXPECT_LT(fast_off, 1.0 * 0.01 * p.distance_m) << "seed " << seed;
+    EXPECT_GT(fast_off, 10.0 * calibrated_off) << "seed " << seed;
+  }
 }
 
 }  // namespace

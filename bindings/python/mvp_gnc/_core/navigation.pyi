@@ -366,6 +366,14 @@ class NavSensorSettings:
         Mount: lever arm (3,) m and ZYX rpy (3,) rad in the body frame.
         """
     @property
+    def calibration(self) -> mvp_gnc._core.ReadingCalibration:
+        """
+        Corrections undone on each reading (ReadingCalibration: the stamp less time_offset_s, the DVL velocity / scale_factor, the depth - zero_offset_m).
+        """
+    @calibration.setter
+    def calibration(self, arg0: mvp_gnc._core.ReadingCalibration) -> None:
+        ...
+    @property
     def mask(self) -> tuple:
         """
         Axes to fuse (3 bools): DVL x y z; GPS / position n e d; attitude roll pitch yaw; depth and heading use the first.

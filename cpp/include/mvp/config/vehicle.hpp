@@ -122,6 +122,35 @@ const char* to_string(SensorType type) noexcept;
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept;
 constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs, usbl, camera or magnetometer";
 
+/// What a calibration found about a sensor's readings (a sensor entry's `calibration:`, written by
+/// `mvp-gnc calibrate-sensors`): the navigation filter undoes them on every reading
+/// (EkfSettings::from_vehicle). The simulator's sensor models do not read them: a simulated sensor's
+/// errors are the mission's `mount_errors` (config/mission.hpp), the truth the calibration finds.
+/// Defaults: no correction. Which keys a type takes: sensor_calibration_names().
+struct ReadingCalibration {
+  double scale_factor = 1.0;   ///< dvl: it reads scale_factor × the true velocity (1.01: +1 %)
+  /// Stamp minus true time of each reading, s (> 0: stamped late, e.g. on receipt); against the
+  /// IMU's clock.
+  double time_offset_s = 0.0;
+  double zero_offset_m = 0.0;  ///< depth: it reads the true depth plus this, m (the pressure zero)
+  bool is_default() const noexcept {
+    return scale_factor == 1.0 && time_offset_s == 0.0 && zero_offset_m == 0.0;
+  }
+  /// Every value out of its range (sensor_calibration_limits), paths `prefix.<key>`.
+  std::vector<ConfigIssue> validate(const std::string& prefix) const;
+  bool operator==(const ReadingCalibration& o) const {
+    return scale_factor == o.scale_factor && time_offset_s == o.time_offset_s &&
+           zero_offset_m == o.zero_offset_m;
+  }
+};
+/// Calibration keys a sensor type accepts: dvl `scale_factor`, `time_offset_s`; depth
+/// `zero_offset_m`, `time_offset_s`; gps, ahrs, usbl `time_offset_s`; none for the imu (the clock
+/// the others are against), camera and magnetometer.
+const std::vector<std::string>& sensor_calibration_names(SensorType type);
+/// The closed range of a calibration value: scale_factor [0.5, 1.5] (beyond: not a DVL),
+/// time_offset_s [-1, 1] s (the filter's replay history must hold it), zero_offset_m [-10, 10] m.
+Limits sensor_calibration_limits(const std::string& name);
+
 struct SensorConfig {
   std::string name;
   SensorType type = SensorType::imu;
@@ -131,9 +160,10 @@ struct SensorConfig {
   /// Named numeric specifications (noise densities, ...); the allowed names per type are listed in
   /// sensor_spec_names(); units are in the names.
   std::vector<std::pair<std::string, double>> specs;
+  ReadingCalibration calibration;  ///< corrections of its readings (defaults: none)
   bool operator==(const SensorConfig& o) const {
     return name == o.name && type == o.type && mount == o.mount && rate_Hz == o.rate_Hz &&
-           preset == o.preset && specs == o.specs;
+           preset == o.preset && specs == o.specs && calibration == o.calibration;
   }
 };
 /// Specification names a sensor type accepts.

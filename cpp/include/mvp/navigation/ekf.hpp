@@ -114,6 +114,11 @@ struct NavSensorSettings {
   /// attitude roll pitch yaw; depth and heading use mask[0].
   std::array<bool, 3> mask{{true, true, true}};
   double timeout_s = 5.0;                       ///< no accepted measurement for longer: unhealthy (> 0)
+  /// What a calibration found about the readings (the vehicle file's `calibration:`), undone on
+  /// each: every measurement is fused at its stamp minus time_offset_s (a positive offset makes it
+  /// late: fused by replay); the DVL's velocity (and its σ) divided by scale_factor; zero_offset_m
+  /// subtracted from the depth. Defaults: no correction.
+  ReadingCalibration calibration;
 };
 
 /// Filter settings. The IMU defaults are those of the `mems` preset (EkfSettings::preset("mems"),
@@ -339,9 +344,9 @@ class Ekf {
   UpdateResult submit(NavSensor sensor, Kind kind, M StoredMeasurement::*field, const M& m) noexcept {
     StoredMeasurement s;
     s.kind = kind;
-    s.time_s = m.time_s;
+    s.time_s = m.time_s - settings_.sensor(sensor).calibration.time_offset_s;  // the true time
     s.*field = m;
-    return record(sensor, handle(s), m.time_s);
+    return record(sensor, handle(s), s.time_s);
   }
   UpdateResult dispatch(const StoredMeasurement& m) noexcept;
   UpdateResult handle(StoredMeasurement& m) noexcept;
