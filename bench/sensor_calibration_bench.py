@@ -11,7 +11,14 @@ the calibrated ones and the true ones; then the magnetometer's heading error aga
 heading: the calibration's own (the calibrated model applied to the noise-free field, the true
 tilt) and per sample (the noisy samples, the AHRS's roll and pitch), RMS per seed, worst of the seeds.
 
-    python bench/sensor_calibration_bench.py --seeds 20 [--json out.json] [--gnss-noise H,V]
+    python bench/sensor_calibration_bench.py --seeds 20 [--json out.json] [--gnss-noise H,V] [--spin-turns N]
+
+``--spin-turns N`` flies the calibration mission with N turns in place at each end (default 4):
+the GNSS lever arm's σ falls as 1.5 m / √N_eff with every fix of a turn in place
+(docs/sensor_calibration.md: 24 turns for about 1.1 cm with ALPHA's receiver).
+
+The drift is also printed through the vehicle file ``write_vehicle`` writes (its DVL mount and
+``calibration``, observed values only), loaded back.
 
 ``--timing`` times the calibration (dvl, gnss, depth, mag) of each 30 min window of one seed's log
 (the time goal: a 30 min log in under 10 s).
@@ -29,6 +36,7 @@ import math
 import sys
 import time
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 
@@ -139,7 +147,7 @@ def with_gnss_noise(vehicle_path: Path, noise: str) -> Path:
     return out
 
 
-def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0) -> str:
+def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0, mission: Optional[dict] = None) -> str:
     """The wall time of ``calibrate_sensors`` (dvl, gnss, depth, mag) on each whole window of
     window_s of one seed's calibration log (the streams cut to the window)."""
     import os
@@ -149,7 +157,7 @@ def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0) -> str:
     from mvp_gnc.calibration import calibrate_sensors
     from mvp_gnc.calibration.maneuver import simulate_calibration_run
 
-    _, streams = simulate_calibration_run(vehicle_path, injected_errors(), seed=seed)
+    _, streams = simulate_calibration_run(vehicle_path, injected_errors(), seed=seed, **(mission or {}))
     vehicle = load_vehicle(str(vehicle_path))
     end = max(float(d["time_s"][-1]) for d in streams.streams.values() if len(d["time_s"]))
     lines = [f"calibration time per {window_s / 60:.0f} min window (seed {seed}, dvl+gnss+depth+mag; "
@@ -176,7 +184,7 @@ def injected_errors():
                        mag_hard_iron_T=mag_hard_iron_T(), mag_soft_iron=np.asarray(INJECTED["mag_soft_iron"]))
 
 
-def one_seed(seed: int, vehicle_path: Path) -> dict:
+def one_seed(seed: int, vehicle_path: Path, mission: Optional[dict] = None) -> dict:
     from mvp_gnc import load_vehicle
     from mvp_gnc.calibration import calibrate_sensors, prepare_inputs
     from mvp_gnc.calibration.maneuver import simulate_calibration_run
@@ -184,7 +192,7 @@ def one_seed(seed: int, vehicle_path: Path) -> dict:
     errors = injected_errors()
     vehicle = load_vehicle(str(vehicle_path))
     t0 = time.perf_counter()
-    res, streams = simulate_calibration_run(vehicle_path, errors, seed=seed)
+    res, streams = simulate_calibration_run(vehicle_path, errors, seed=seed, **(mission or {}))
     t_sim = time.perf_counter() - t0
     t0 = time.perf_counter()
     from mvp_gnc import _core
@@ -193,7 +201,7 @@ def one_seed(seed: int, vehicle_path: Path) -> dict:
     cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
     t_cal = time.perf_counter() - t0
     truth = truths(vehicle)
-    out = {"seed": seed, "sim_s": t_sim, "calibrate_s": t_cal, "log_s": float(res.log.raw["time_s"][-1]),
+    out = {"seed": seed, "mission": dict(mission or {}), "sim_s": t_sim, "calibrate_s": t_cal, "log_s": float(res.log.raw["time_s"][-1]),
            "params": {}, "residuals": cal.residual_rms()}
     for p in cal.parameters:
         if p["name"] in truth:
@@ -252,7 +260,8 @@ def report(runs: list, vehicle) -> str:
     truth = truths(vehicle)
     n = len(runs)
     unit = {"rad": (1 / DEG, "deg")}
-    lines = [f"sensor calibration, {n} seeds (ALPHA, calibration mission, injected: DVL roll/pitch/yaw 0.5/1/2 deg, "
+    options = ", ".join(f"{k}={v}" for k, v in runs[0].get("mission", {}).items()) or "defaults"
+    lines = [f"sensor calibration, {n} seeds (ALPHA, calibration mission ({options}), injected: DVL roll/pitch/yaw 0.5/1/2 deg, "
              "scale +1 %, GNSS lever arm +0.15 m x, depth offset 0.2 m, DVL time offset 0.15 s; magnetometer hard "
              "iron 30 % of the field, soft iron 10 %, mount 0.5/-1/2 deg)",
              f"  log {np.mean([r['log_s'] for r in runs]):.0f} s per run; calibration {np.mean([r['calibrate_s'] for r in runs]):.2f} s "
@@ -322,13 +331,17 @@ def main(argv=None) -> int:
                     help="time the calibration of each 30 min window of one seed's log (--first-seed), no figures")
     ap.add_argument("--gnss-noise", metavar="H,V",
                     help="the GNSS receiver's 1σ horizontal,vertical noise, m (default: the vehicle file's)")
+    ap.add_argument("--spin-turns", type=int,
+                    help="turns in place at the start and at the end of the calibration mission (default: "
+                         "calibration_mission's, 4; the GNSS lever arm's information grows with them)")
     args = ap.parse_args(argv)
+    mission = {} if args.spin_turns is None else {"spin_turns": args.spin_turns}
     if args.gnss_noise:
         args.vehicle = str(with_gnss_noise(Path(args.vehicle), args.gnss_noise))
     from mvp_gnc import load_vehicle
 
     if args.timing:
-        print(timing(args.first_seed, Path(args.vehicle)))
+        print(timing(args.first_seed, Path(args.vehicle), mission=mission))
         return 0
     if args.from_json:
         print(report(json.loads(Path(args.from_json).read_text()), load_vehicle(args.vehicle)))
@@ -336,7 +349,7 @@ def main(argv=None) -> int:
 
     runs = []
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        runs.append(one_seed(seed, Path(args.vehicle)))
+        runs.append(one_seed(seed, Path(args.vehicle), mission))
         r = runs[-1]
         print(f"seed {seed}: yaw err {r['params']['dvl.yaw']['error'] / DEG:+.3f} deg, time err "
               f"{1000 * r['params']['dvl.time_offset']['error']:+.1f} ms, sim {r['sim_s']:.0f} s, "

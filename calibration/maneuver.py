@@ -84,7 +84,10 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     wait_s : float
         Wait at the start for GNSS fixes, s.
     spin_turns : int
-        Full turns in place at the surface, at the start and again at the end (0: none).
+        Full turns in place at the surface, at the start and again at the end (0: none). Each
+        turn (60 s at the default step) adds 300 GNSS fixes at 5 Hz, each carrying the whole
+        information of a fix on the antenna's lever arm: with a 1.5 m receiver 24 turns bring its
+        σ to about 1.1 cm (docs/sensor_calibration.md).
     spin_step_s : float
         Time held at each 90° heading step of a turn in place, s.
     yoyo_legs, yoyo_leg_m : int, float
