@@ -279,8 +279,8 @@ TEST(VehicleYaml, CameraWithoutIntrinsicsNamesWhatIsMissing) {
             "sensors[0].specs.fx_px = 0: must be > 0");
 }
 
-// A vehicle with a DVL, a depth sensor and an IMU, each entry ending where a test adds keys.
-const std::string kReadingHead = R"(name: t
+// A one-thruster vehicle up to its sensor list, which a test fills.
+const std::string kUpToSensors = R"(name: t
 body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
        hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
 hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
@@ -289,7 +289,10 @@ thrusters:
   - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
      thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
 sensors:
-  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100}
+)";
+
+// A vehicle with a DVL, a depth sensor and an IMU, each entry ending where a test adds keys.
+const std::string kReadingHead = kUpToSensors + R"(  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100}
   - name: dvl
     type: dvl
     mount: {position_m: [-0.3, 0.0, 0.08], rpy_rad: [0.0, 0.0, 0.7]}
@@ -354,17 +357,8 @@ TEST(VehicleYaml, ReadingCalibrationRejectsBadValuesNamingFieldExpectedAndReceiv
   EXPECT_EQ(first_error(kReadingHead + kDepthEntry + "    calibration: {zero_offset_m: 12}\n"),
             "sensors[2].calibration.zero_offset_m = 12: must be finite and in [-10, 10]");
   // The IMU is the clock the others are against: it takes none.
-  const std::string imu_with = R"(name: t
-body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
-       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
-hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
-                quadratic_damping: [1, 1, 1, 1, 1, 1]}
-thrusters:
-  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
-     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
-sensors:
-  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: {time_offset_s: 0.1}}
-)";
+  const std::string imu_with =
+      kUpToSensors + "  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: {time_offset_s: 0.1}}\n";
   const std::string imu_error = first_error(imu_with);
   EXPECT_EQ(imu_error.rfind("sensors[0].calibration = ", 0), 0u) << imu_error;
   EXPECT_NE(imu_error.find(": no calibration keys for a imu sensor"), std::string::npos) << imu_error;
