@@ -139,6 +139,9 @@ struct Gnc {
     guidance.state = state;
     guidance.time_s = time_s;
     guidance.dt_s = dt;
+    // As VehicleLoop::step (a behavior's final acceptance can depend on it).
+    const double position_std_m = mvp::horizontal_position_std_m(ekf);
+    guidance.position_std_m = std::isfinite(position_std_m) ? position_std_m : 0.0;
     guidance.altitude_m = std::isfinite(seabed) ? seabed - state[mvp::index(mvp::Dof::z)]
                                                 : std::numeric_limits<double>::quiet_NaN();
     const mvp::HelmOutput& h = helm->step(guidance);
@@ -155,6 +158,8 @@ struct Record {
   std::vector<mvp::SensorReadings> polls;
   std::vector<std::size_t> first_poll;  // cycles + 1 entries: cycle k fuses [first[k], first[k + 1])
   std::vector<double> commands;         // cycles × thrusters, the allocator's commands
+  std::vector<double> thrust_N;         // cycles × thrusters, the thrusters' telemetry the loop was given
+  std::vector<mvp::ThrusterFailure> failures;  // what the loop declared failed from that telemetry
   std::vector<double> time_s;           // cycles, the cycle's time
   std::vector<int> predicts;
   std::vector<unsigned> updates;
@@ -182,6 +187,8 @@ Record record(const mvp::Vehicle& vehicle, const mvp::Mission& mission, mvp::Sim
   const mvp::LoopLog& log = loop.run_mission(duration_s);
   rec.cycles = log.rows;
   rec.commands = log.command;
+  rec.thrust_N = log.thrust_actual_N;  // the forces VehicleLoop::report_thrust got before each step
+  rec.failures = loop.vehicle_loop().thruster_failures();
   rec.time_s = log.time_s;
   rec.polls = loop.recorded_readings();
   const std::vector<int>& cycle_of = loop.recorded_cycles();
@@ -219,6 +226,9 @@ struct Timings {
   std::vector<std::vector<std::array<double, kStages>>> stage;  // [pass][cycle][stage], µs
   std::vector<AllocateCall> allocate_calls;               // [cycle], from the first instrumented pass
   bool identical = true;
+  // The first cycle whose commands differ from the log's (−1: none), VehicleLoop's passes and the
+  // stage objects' apart.
+  long first_diff_loop = -1, first_diff_stages = -1;
 };
 
 // 2. The recorded readings through a fresh VehicleLoop (plain passes) or fresh stage objects
@@ -232,6 +242,17 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
   const int nt = static_cast<int>(vehicle.thrusters.size());
   const auto cycles = static_cast<std::size_t>(rec.cycles);
   Timings t;
+  Eigen::VectorXd forces(nt);
+  auto telemetry = [&](std::size_t k) -> const Eigen::VectorXd& {
+    for (int j = 0; j < nt; ++j) forces[j] = rec.thrust_N[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+    return forces;
+  };
+  auto same_commands = [&](const mvp::AllocationResult& al, std::size_t k) {
+    bool same = true;
+    for (int j = 0; j < nt; ++j)
+      same = same && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+    return same;
+  };
   for (int pass = -1; pass < 2 * passes; ++pass) {  // -1: warm-up
     Gnc gnc(vehicle, mission, s, es);
     gnc.reset(mission.simulation.initial_state, rec.servo0);
@@ -246,6 +267,11 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
     std::size_t next = 0;
     for (std::size_t k = 0; k < cycles; ++k) {
       const std::size_t end = rec.first_poll[k + 1];
+      if (instrumented) {
+        // The thrusters the loop declared failed from their telemetry, at the cycle it did.
+        for (const mvp::ThrusterFailure& f : rec.failures)
+          if (f.time_s == rec.time_s[k]) gnc.allocator.set_failed(f.thruster, true);
+      }
       const auto a = Clock::now();
       Clock::time_point b = a, c, d, e, f;
       if (instrumented) {
@@ -275,17 +301,19 @@ Timings replay(const mvp::Vehicle& vehicle, const mvp::Mission& mission, const m
         const auto g = Clock::now();
         st[k] = {predict_us, update_us + us(s0, c), us(c, d), us(d, e) + us(f, g), us(e, f)};
         cyc[k] = us(a, g);
-        for (int j = 0; j < nt; ++j)
-          t.identical = t.identical && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+        if (!same_commands(al, k) && t.first_diff_stages < 0) t.first_diff_stages = static_cast<long>(k);
         continue;
       }
       for (; next < end; ++next) vl.fuse(rec.polls[next]);
+      // The thrusters' telemetry, as the simulated loop reports it before each step (failure
+      // detection: VehicleLoop::report_thrust).
+      vl.report_thrust(telemetry(k), rec.time_s[k]);
       const mvp::AllocationResult& al = *vl.step(rec.time_s[k]).allocation;
       const auto z = Clock::now();
       cyc[k] = us(a, z);
-      for (int j = 0; j < nt; ++j)
-        t.identical = t.identical && al.commands[j] == rec.commands[k * static_cast<std::size_t>(nt) + static_cast<std::size_t>(j)];
+      if (!same_commands(al, k) && t.first_diff_loop < 0) t.first_diff_loop = static_cast<long>(k);
     }
+    t.identical = t.first_diff_loop < 0 && t.first_diff_stages < 0;
     if (pass < 0) continue;
     if (instrumented) t.stage.push_back(std::move(st));
     else t.cycle.push_back(std::move(cyc));
@@ -453,6 +481,20 @@ int main(int argc, char** argv) {
                     rec.cycles, rec.cycles / hz, hz == mission.simulation.control_rate_Hz ? ", the mission's own rates" : "");
         std::printf("  replays (VehicleLoop; the stage objects) = the simulated loop's commands, bit for bit: %s\n",
                     t.identical ? "yes" : "NO");
+        if (!t.identical) {
+          auto at = [&](long k) {
+            return k < 0 ? std::string("same throughout")
+                         : "first differs at cycle " + std::to_string(k) + " (t = " +
+                               std::to_string(rec.time_s[static_cast<std::size_t>(k)]) + " s)";
+          };
+          std::printf("    VehicleLoop: %s; stage objects: %s\n", at(t.first_diff_loop).c_str(),
+                      at(t.first_diff_stages).c_str());
+        }
+        std::printf("  thruster failures the loop declared from the telemetry: %zu", rec.failures.size());
+        for (const mvp::ThrusterFailure& f : rec.failures)
+          std::printf(" [%s at %.2f s%s]", vehicle.thrusters[static_cast<std::size_t>(f.thruster)].name.c_str(),
+                      f.time_s, f.runaway ? ", runaway" : "");
+        std::printf("\n");
         std::printf("  %-34s %6s %8s %8s %8s  |", "cycle type", "cycles", "median", "p99", "max");
         for (const char* n : kStageNames) std::printf(" %11s", n);
         std::printf("   %s\n", goal_case ? "goal p99 <= 10" : "");

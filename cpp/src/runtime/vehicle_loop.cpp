@@ -31,6 +31,14 @@ void check_events(const Vehicle& vehicle, const std::vector<LoopEvent>& events) 
   }
 }
 
+double horizontal_position_std_m(const Ekf& ekf) noexcept {
+  const Eigen::Matrix2d p = ekf.covariance().block<2, 2>(0, 0);
+  // Larger eigenvalue of the symmetric 2×2 horizontal position covariance.
+  const double mean = 0.5 * (p(0, 0) + p(1, 1));
+  const double diff = 0.5 * (p(0, 0) - p(1, 1));
+  return std::sqrt(std::max(0.0, mean + std::hypot(diff, p(0, 1))));
+}
+
 VehicleLoop::VehicleLoop(const Vehicle& vehicle, VehicleLoopSettings settings)
     : vehicle_(vehicle),
       settings_(settings),
@@ -262,14 +270,7 @@ const CycleOutput& VehicleLoop::step(double time_s, const Vector12& state) noexc
   cycle_rejections_ = 0;
   out.helm = nullptr;
   out.health = nullptr;
-  double position_std_m = 0.0;
-  if (navigation_initialised()) {
-    const Eigen::Matrix2d p = ekf_->covariance().block<2, 2>(0, 0);
-    // Larger eigenvalue of the symmetric 2×2 horizontal position covariance.
-    const double mean = 0.5 * (p(0, 0) + p(1, 1));
-    const double diff = 0.5 * (p(0, 0) - p(1, 1));
-    position_std_m = std::sqrt(std::max(0.0, mean + std::hypot(diff, p(0, 1))));
-  }
+  const double position_std_m = navigation_initialised() ? horizontal_position_std_m(*ekf_) : 0.0;
   if (helm_ && watchdog_.enabled() && !health_trip_) {  // one trip per run: the fail state's own
                                                         // transitions (e.g. surfaced → done) stand
     HealthInput in;

@@ -262,4 +262,9 @@ class VehicleLoop {
 /// Throws InputError naming the event.
 void check_events(const Vehicle& vehicle, const std::vector<LoopEvent>& events);
 
+/// The filter's horizontal position 1σ the loop gives the helm and the watchdog
+/// (BehaviorInput::position_std_m), m: √ of the larger eigenvalue of the 2 × 2 north-east
+/// position covariance.
+double horizontal_position_std_m(const Ekf& ekf) noexcept;
+
 }  // namespace mvp
