@@ -98,9 +98,28 @@ def test_step_cli_writes_log_plot_and_summary(tmp_path: Path, capsys) -> None:
     for key in ("rise_time_s", "overshoot_percent", "settling_time_s", "steady_state_error", "max_thrust_N"):
         assert key in summary
     assert summary["dof"] == "z" and summary["settling_time_s"] <= 30.0
-    assert (out / "log.csv").stat().st_size > 0 and (out / "log.parquet").exists()
+    # Parquet by default, as mvp-gnc sim writes it; no CSV without --csv.
+    assert (out / "log.parquet").stat().st_size > 0 and not (out / "log.csv").exists()
     assert (out / "step.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "settling_time_s" in capsys.readouterr().out
+    parquet = sim.read_log(out / "log.parquet")
+    rows = round(40 * mvp_gnc._core.DEFAULT_CONTROL_RATE_HZ)  # one row per control cycle
+    assert len(parquet) == rows and parquet["true.z"].iloc[-1] == pytest.approx(3.0, abs=0.05)
+
+
+def test_step_cli_writes_the_csv_too_on_csv(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "step"
+    rc = main(["step", str(EXAMPLES / "alpha" / "vehicle.yaml"), "--mode", "flight", "--dof", "depth",
+               "--step", "1.0", "--out", str(out), "--duration", "5", "--csv", "--json"])
+    assert rc == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["files"][:2] == [str(out / "log.parquet"), str(out / "log.csv")]
+    parquet, csv = sim.read_log(out / "log.parquet"), sim.read_log(out / "log.csv")
+    rows = round(5 * mvp_gnc._core.DEFAULT_CONTROL_RATE_HZ)
+    assert list(csv.columns) == list(parquet.columns) and len(csv) == len(parquet) == rows
+    # The CSV writes each double as the shortest text that reads back to it: the same numbers.
+    numeric = [c for c in parquet.columns if parquet[c].dtype.kind == "f"]
+    assert numeric and np.array_equal(csv[numeric].to_numpy(), parquet[numeric].to_numpy(), equal_nan=True)
 
 
 def test_plant_model_error_changes_the_plant_only():

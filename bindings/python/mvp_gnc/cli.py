@@ -72,6 +72,18 @@ COMMANDS: list[tuple[tuple[str, ...], str, Callable[[], bool] | None, str]] = [
 _PIP_NAMES = {"dask": "distributed", "yaml": "PyYAML", "cv2": "opencv-python"}
 
 
+def log_outputs(log, csv: bool) -> list:
+    """The ``write_outputs`` steps of a run's log, as ``mvp-gnc sim`` and ``mvp-gnc step`` write
+    it: log.parquet, and log.csv too with ``csv`` (their ``--csv``) or instead when pyarrow is not
+    installed (the Parquet writer then writes nothing)."""
+    import importlib.util
+
+    steps = [("log.parquet", lambda p: log.to_parquet(p))]
+    if csv or importlib.util.find_spec("pyarrow") is None:
+        steps.append(("log.csv", lambda p: log.to_csv(p)))
+    return steps
+
+
 def missing_package(err: ImportError) -> str | None:
     """The Python package outside mvp_gnc that ``err`` says could not be imported (``pyarrow`` for
     ``pyarrow.parquet``), or None for an import error of mvp_gnc's own (a bug, shown as it is)."""

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from . import _core
-from .cli import file_text, write_outputs
+from .cli import file_text, log_outputs, write_outputs
 from .describe import figure, verdict
 
 
@@ -47,10 +47,7 @@ def _sim(args: argparse.Namespace) -> int:
     s = res.summary
     if not args.json:
         print(mission_summary_text(s))
-    # The log as Parquet (pyarrow), as CSV too on request or when pyarrow is missing.
-    steps = [("log.parquet", lambda p: res.log.to_parquet(p))]
-    if args.csv or not _have_pyarrow():
-        steps.append(("log.csv", lambda p: res.log.to_csv(p)))
+    steps = log_outputs(res.log, args.csv)
     steps.append(("summary.json", lambda p: missions.write_summary(s, p)))
     if args.sensors:
         from .analysis.logs import write_sensor_streams
@@ -90,11 +87,6 @@ def _sim(args: argparse.Namespace) -> int:
 
 
 _SENSOR_TYPES = ("imu", "dvl", "depth", "gps", "ahrs", "usbl")
-
-
-def _have_pyarrow() -> bool:
-    import importlib.util
-    return importlib.util.find_spec("pyarrow") is not None
 
 
 def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.MissionFaults":

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from . import _core
 from ._core import load_vehicle
-from .cli import file_text, write_outputs
+from .cli import file_text, log_outputs, write_outputs
 from .describe import figure, verdict
 
 
@@ -54,9 +54,7 @@ def _step(args: argparse.Namespace) -> int:
         print(step_summary_text(summary, args.duration))
     title = (f"{vehicle.name}: {args.mode} mode, {res.dof} step "
              f"{figure(args.step, _STEP_UNITS[res.dof])}")
-    files = write_outputs(out, [
-        ("log.csv", lambda p: res.log.to_csv(p)),
-        ("log.parquet", lambda p: res.log.to_parquet(p)),
+    files = write_outputs(out, log_outputs(res.log, args.csv) + [
         ("step.png", lambda p: plot_response(res.log, mode_dofs, p, title=title)),
         ("summary.json", lambda p: p.write_text(json.dumps(summary, indent=2) + "\n")),
     ], progress=not args.json)
@@ -74,8 +72,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     """The ``mvp-gnc step`` subcommand."""
     p = sub.add_parser("step", help="closed-loop step response in simulation",
                        description="Simulate a step on one DOF in a control mode (controller, "
-                       "allocator, thrust curves and the 6-DOF simulator) and write log.csv (and "
-                       "log.parquet), step.png and summary.json (rise_time_s 10-90 %, "
+                       "allocator, thrust curves and the 6-DOF simulator) and write log.parquet "
+                       "(docs/log_format.md; log.csv too with --csv, or instead when pyarrow is not "
+                       "installed), step.png and summary.json (rise_time_s 10-90 %, "
                        "overshoot_percent, settling_time_s 2 % band, steady_state_error, "
                        "max_thrust_N). Prints a summary with a verdict first, then the details. "
                        "VALUE in SI units: m, rad, m/s.")
@@ -90,5 +89,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--physics-rate", type=float, default=_core.DEFAULT_PHYSICS_RATE_HZ,
                    help="physics rate, Hz (default %(default)g)")
     p.add_argument("--current", default="", help="ocean current north,east,down in m/s")
+    p.add_argument("--csv", action="store_true",
+                   help="also write the log as log.csv (default: log.parquet only)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_step)
