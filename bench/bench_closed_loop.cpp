@@ -15,6 +15,11 @@
 //   bench_closed_loop --smoke      the three examples, 2 s, 2 repeats (part of the test command)
 // Without vehicles: examples/alpha, articulated_auv, bluerov2_heavy. One `json: {...}` line per
 // vehicle for the harness.
+//
+// Then the same manoeuvre with the vehicle's computer whole in the loop (the figure the goal
+// ≥ 2000× per CPU second is stated on): navigation on (the EKF fed by the vehicle's simulated
+// sensors, the controller on its estimate) and a helm flying it (a two-state mission: hold, then at
+// 1 s the step), at the same rates; `json: {"bench": "closed_loop_gnc", ...}` per vehicle.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,7 +29,9 @@
 #include <string>
 #include <vector>
 
+#include "mvp/config/mission_yaml.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
+#include "mvp/guidance/mission_helm.hpp"
 #include "mvp/runtime/simulated_loop.hpp"
 
 #include "bench_stats.hpp"
@@ -84,6 +91,30 @@ Manoeuvre depth_heading_step(const mvp::Vehicle& v) {
   step.setpoint[mvp::index(mvp::Dof::yaw)] = mvp::kPi / 2.0;
   m.events = {hold, step};
   return m;
+}
+
+// The manoeuvre as a mission for the helm: state `hold` holds the mode's DOFs at the start (u at
+// 0.5 m/s where the mode has it) for 1 s (a timer), then state `step` holds z + 1 m and yaw + 90°.
+std::string manoeuvre_mission(const std::string& vehicle_path, const mvp::Vehicle& v, const Manoeuvre& m) {
+  auto hold = [&](bool stepped) {
+    std::string h;
+    for (mvp::Dof d : mvp::kAllDofs) {
+      if (!v.control_modes[static_cast<std::size_t>(m.mode)].dofs.contains(d)) continue;
+      double value = m.events[0].setpoint[mvp::index(d)];
+      if (stepped && d == mvp::Dof::z) value = 3.0;
+      if (stepped && d == mvp::Dof::yaw) value = mvp::kPi / 2.0;
+      h += std::string(h.empty() ? "" : ", ") + mvp::to_string(d) + ": " + std::to_string(value);
+    }
+    return "{" + h + "}";
+  };
+  return "name: closed_loop_step\n"
+         "vehicle: " + vehicle_path + "\n"
+         "behaviors:\n  wait: {type: timer, duration_s: 1.0}\n"
+         "states:\n"
+         "  hold:\n    mode: " + m.mode_name + "\n    hold: " + hold(false) +
+         "\n    behaviors:\n      wait: {priority: 1, on_done: step}\n    transitions: [step]\n"
+         "  step:\n    mode: " + m.mode_name + "\n    hold: " + hold(true) + "\n"
+         "initial: hold\n";
 }
 
 const char* kUsage =
@@ -232,6 +263,40 @@ int main(int argc, char** argv) {
                   vehicle.name.c_str(), man.mode_name.c_str(), duration, repeats, med_cpu, med, best,
                   ctl_us, alloc_us, plant_us, plant_us / steps, z_err, yaw_err, fallbacks);
       ok = ok && std::isfinite(med_cpu) && fallbacks == 0 && std::isfinite(z_err);
+
+      // The vehicle's computer whole: EKF on the simulated sensors and the helm.
+      const mvp::Mission mission = mvp::load_mission_from_string(manoeuvre_mission(path, vehicle, man), path);
+      mvp::SimulatedLoopSettings gnc_settings = settings;
+      gnc_settings.loop.navigation = true;
+      mvp::SimulatedLoop gnc_loop(vehicle, gnc_settings);
+      gnc_loop.set_helm(mvp::build_helm(mission, vehicle));
+      std::vector<double> gnc_factor, gnc_factor_cpu;
+      const mvp::LoopLog* gnc_log = nullptr;
+      for (int r = -1; r < repeats; ++r) {
+        gnc_loop.reset(man.initial);
+        const double c0 = thread_cpu_s();
+        const auto t0 = Clock::now();
+        gnc_log = &gnc_loop.run(duration, {});
+        const auto t1 = Clock::now();
+        const double c1 = thread_cpu_s();
+        if (r >= 0) {
+          gnc_factor.push_back(duration / seconds(t0, t1));
+          gnc_factor_cpu.push_back(duration / (c1 - c0));
+        }
+      }
+      const double* gnc_last = &gnc_log->state[static_cast<std::size_t>(gnc_log->rows - 1) * 12];
+      const double gnc_z_err = std::abs(gnc_last[mvp::index(mvp::Dof::z)] - 3.0);
+      const double gnc_cpu = median(gnc_factor_cpu), gnc_wall = median(gnc_factor);
+      const double goal = 2000.0;
+      std::printf("  %-18s with the EKF (simulated sensors) and the helm: %7.0fx real time per CPU "
+                  "second, %7.0fx per wall second; goal >= %.0fx per CPU second: %s (final |z err| %.3f m)\n",
+                  "", gnc_cpu, gnc_wall, goal, gnc_cpu >= goal ? "MET" : "MISSED", gnc_z_err);
+      std::printf("json: {\"bench\": \"closed_loop_gnc\", \"vehicle\": \"%s\", \"mode\": \"%s\", "
+                  "\"duration_s\": %.6f, \"repeats\": %d, \"realtime_factor_cpu\": %.3f, "
+                  "\"realtime_factor\": %.3f, \"goal\": %.1f, \"z_error_m\": %.6g}\n",
+                  vehicle.name.c_str(), man.mode_name.c_str(), duration, repeats, gnc_cpu, gnc_wall, goal,
+                  gnc_z_err);
+      ok = ok && std::isfinite(gnc_cpu) && std::isfinite(gnc_z_err);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_closed_loop: %s\n", e.what());

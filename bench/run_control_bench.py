@@ -134,13 +134,15 @@ def main(argv=None) -> int:
           f"+1 m depth and +90 deg heading\n  C++: {duration:.0f} s simulated, median of {repeats}; "
           f"numpy: {np_duration:g} s simulated, median of {np_repeats}; numpy {np.__version__}")
 
-    loop_rows = run_json([str(exes["bench_closed_loop"]), *paths, "--duration", str(duration),
-                          "--repeats", str(repeats)])
+    loop_all = run_json([str(exes["bench_closed_loop"]), *paths, "--duration", str(duration),
+                         "--repeats", str(repeats)])
+    loop_rows = [r for r in loop_all if r["bench"] == "closed_loop"]
+    gnc_rows = [r for r in loop_all if r["bench"] == "closed_loop_gnc"]
     ctl_rows = run_json([str(exes["bench_controller"]), *paths] + (["--smoke"] if args.smoke else []))
 
     table = []
     goal_met = True
-    for v, path, lr, cr in zip(VEHICLES, paths, loop_rows, ctl_rows):
+    for v, path, lr, gr, cr in zip(VEHICLES, paths, loop_rows, gnc_rows, ctl_rows):
         vehicle = mvp_gnc.load_vehicle(path)
         np_cpu, np_factor, np_log = numpy_loop(vehicle, np_duration, np_repeats)
         ref = cpp_loop(vehicle, np_duration)
@@ -150,8 +152,9 @@ def main(argv=None) -> int:
                                                 2 * math.pi) - math.pi)))
         states = cpp_loop(vehicle, 2.0 if args.smoke else 20.0)["state"]
         np_ns = numpy_controller_ns(vehicle, states, 1 if args.smoke else 3, 50)
-        goal_met = goal_met and lr["realtime_factor_cpu"] >= GOAL
+        goal_met = goal_met and gr["realtime_factor_cpu"] >= GOAL
         table.append(dict(vehicle=v, mode=lr["mode"], ours=lr["realtime_factor_cpu"], peer=np_cpu,
+                          gnc=gr["realtime_factor_cpu"], gnc_wall=gr["realtime_factor"],
                           ours_wall=lr["realtime_factor"], peer_wall=np_factor,
                           ctl=lr["controller_us"], alloc=lr["allocator_us"], plant=lr["plant_us"],
                           rk4=lr["rk4_step_us"], z_err=lr["z_error_m"], yaw_err=lr["yaw_error_rad"],
@@ -161,12 +164,15 @@ def main(argv=None) -> int:
     print()
     print("1. Real-time factor: simulated seconds per second of one core (the thread's CPU time) and per")
     print("   wall-clock second (also counts other processes' turns on a shared machine); median;")
-    print("   ratio = ours / numpy, per CPU second; goal on the CPU figure")
+    print("   ratio = ours / numpy, per CPU second (controller, allocator, plant: the loop numpy also runs);")
+    print("   + EKF + helm: the same manoeuvre with navigation on (the EKF on the simulated sensors) and a")
+    print("   helm flying it, the figure the goal is stated on (CPU)")
     print(f"  {'vehicle':16} {'mode':8} {'mvp C++ cpu':>11} {'numpy cpu':>10} {'ratio':>7}   "
-          f"{'mvp C++ wall':>12} {'numpy wall':>10}   goal {GOAL:.0f}x")
+          f"{'mvp C++ wall':>12} {'numpy wall':>10}   {'+ EKF + helm cpu':>16} {'wall':>7}   goal {GOAL:.0f}x")
     for r in table:
         print(f"  {r['vehicle']:16} {r['mode']:8} {r['ours']:10.0f}x {r['peer']:9.2f}x {r['ours'] / r['peer']:6.0f}x   "
-              f"{r['ours_wall']:11.0f}x {r['peer_wall']:9.2f}x   {'yes' if r['ours'] >= GOAL else 'NO'}")
+              f"{r['ours_wall']:11.0f}x {r['peer_wall']:9.2f}x   {r['gnc']:15.0f}x {r['gnc_wall']:6.0f}x   "
+              f"{'yes' if r['gnc'] >= GOAL else 'NO'}")
     print()
     print("   C++ loop, where the time goes (per 10 ms control cycle, instrumented pass), and the manoeuvre")
     print(f"  {'vehicle':16} {'controller':>10} {'allocator':>10} {'plant':>8} {'RK4 step':>9}   "
@@ -184,8 +190,9 @@ def main(argv=None) -> int:
         print(f"  {r['vehicle']:16} {r['mode']:8} {r['dofs']:>4} {r['step_ns']:7.1f}ns {r['step_fb_ns']:8.1f}ns "
               f"{r['np_ns']:8.0f}ns {r['np_ns'] / r['step_ns']:6.0f}x")
     print()
-    met = sum(r["ours"] >= GOAL for r in table)
-    print(f"summary: real-time goal {GOAL:.0f}x per CPU second met on {met}/{len(table)} vehicles"
+    met = sum(r["gnc"] >= GOAL for r in table)
+    print(f"summary: real-time goal {GOAL:.0f}x per CPU second with the EKF and the helm in the loop met on "
+          f"{met}/{len(table)} vehicles"
           + ("" if goal_met else " (MISSED on the others)"))
     print("json: " + json.dumps(table))
     return 0

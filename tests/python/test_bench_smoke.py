@@ -67,7 +67,9 @@ def test_control_bench_smoke() -> None:
         # The numpy loop is the same loop: it flies the same manoeuvre as the C++ one (to the QP
         # solvers' tolerance), and every figure is a positive number.
         assert r["dz"] < 1e-3 and r["dyaw"] < 1e-2, r
-        for key in ("ours", "peer", "ours_wall", "peer_wall", "step_ns", "np_ns", "plant", "alloc"):
+        # ... and the loop with the EKF and the helm (the goal's figure) has its own.
+        for key in ("ours", "peer", "ours_wall", "peer_wall", "gnc", "gnc_wall", "step_ns", "np_ns", "plant",
+                    "alloc"):
             assert r[key] > 0.0, (key, r)
 
 
