@@ -5,8 +5,9 @@ exactly, with the same cases run on the campaign engine's process pool.
 
 The file in the repository was written by the studies' own per-study loops, before they ran on the
 campaign engine (their modules as at aaf087b, run on the current C++ core: the EKF's fixed-size
-update moved their numbers by up to 3e-10 relative), so the test checks that the move changed no
-number.
+update moved their numbers by up to 3e-10 relative; its P − W Wᵀ update and the predict on the
+kinematic rows only, by up to 6.4e-10 relative, the curves' digests with them), so the test checks
+that the move changed no number.
 Floats are stored as JSON numbers (repr: they read back bit for bit); each run's error-vs-distance
 curve as the SHA-256 of its float64 bytes.
 

@@ -90,29 +90,21 @@ const char* kalman_step(const NavErrorMatrix& P, const int* idx, const Vector3& 
   MatM S = MatM::Zero();
   for (int c = 0; c < nc; ++c) S.noalias() += Hs.col(cols[c]) * PHt.row(cols[c]);
   S += Rs;
+  // S = L Lᵀ; the one factorisation gives the gate's NIS and the update.
   const Eigen::LLT<MatM> llt(S);
   if (llt.info() != Eigen::Success) return kSingular;
-  const VecM Sr = llt.solve(r);
-  out.mahalanobis_sq = r.dot(Sr);
+  const VecM u = llt.matrixL().solve(r);  // L⁻¹ r
+  out.mahalanobis_sq = u.squaredNorm();   // rᵀ S⁻¹ r
   if (gating && !(out.mahalanobis_sq <= out.gate)) return kGated;
-  // S⁻¹ column by column (vector solves: unrolled at M ≤ 3), then Kᵀ = S⁻¹ (P Hᵀ)ᵀ.
-  MatM S_inv;
-  for (int a = 0; a < M; ++a) S_inv.col(a) = llt.solve(MatM::Identity().col(a));
-  const MatMxN Kt = S_inv * PHt.transpose();
-  const MatNxM K = Kt.transpose();
-  dx.noalias() = PHt * Sr;
-  // Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ, expanded: P − K (H P) − (K H P)ᵀ + K S Kᵀ, which is
-  // P − K Uᵀ − U Kᵀ with U = P Hᵀ − ½ K S: one symmetric rank-2M update [K U] [U K]ᵀ of N × 2M
-  // blocks (a lazy product: the general kernel costs more than the flops at these sizes). Like the
-  // factored form it is first-order insensitive to errors in K; the caller symmetrises.
-  Eigen::Matrix<double, kN, 2 * M> left, right;
-  left.template leftCols<M>() = K;
-  left.template rightCols<M>() = PHt;
-  left.template rightCols<M>().noalias() -= 0.5 * K * S;
-  right.template leftCols<M>() = left.template rightCols<M>();
-  right.template rightCols<M>() = K;
+  // W = P Hᵀ L⁻ᵀ (N × M): the error dx = K r = W L⁻¹ r, and with the optimal gain the Joseph form
+  // (I − K H) P (I − K H)ᵀ + K R Kᵀ equals P − K S Kᵀ = P − W Wᵀ: one symmetric rank-M update
+  // (half the flops of the expanded Joseph form's rank-2M one), with P − W Wᵀ ⪯ P by construction.
+  // The caller symmetrises.
+  MatNxM W = PHt;
+  llt.matrixL().solveInPlace(W.transpose());
+  dx.noalias() = W * u;
   P_new = P;
-  P_new.noalias() -= left.lazyProduct(right.transpose());
+  P_new.noalias() -= W.lazyProduct(W.transpose());
   return nullptr;
 }
 
@@ -408,7 +400,7 @@ double Ekf::yaw_variance(double reported_std_rad) const noexcept {
 
 // ---- prediction -----------------------------------------------------------------------------------
 
-void Ekf::propagate(const ImuSample& imu) noexcept {
+bool Ekf::propagate(const ImuSample& imu) noexcept {
   const double dt = imu.time_s - time_s_;
   const Pose& mount = settings_.imu_mount;
   const Matrix3 Ri = mount.rotation();
@@ -422,37 +414,59 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   const Quaternion dq = quaternion_exp(w * dt);
   const Matrix3 R_half = (x_.q * quaternion_exp(0.5 * dt * w)).toRotationMatrix();
   const Vector3 a = R_half * f + g;
-  x_.p += x_.v * dt + 0.5 * a * dt * dt;
-  x_.v += a * dt;
-  x_.q = (x_.q * dq).normalized();
+  const Vector3 p_new = x_.p + x_.v * dt + 0.5 * a * dt * dt;
+  const Vector3 v_new = x_.v + a * dt;
+  const Quaternion q_new = (x_.q * dq).normalized();
 
-  // P ← Φ P Φᵀ + Q dt with Φ = I + (a few 3 × 3 blocks): apply Φᵀ to block columns twice,
-  // P' = (P Φᵀ)ᵀ Φᵀ = Φ P Φᵀ (P symmetric), about a fifth of the flops of two dense N × N products.
-  // Column blocks of the column-major P are contiguous (they vectorise; row blocks are strided).
+  // P ← Φ P Φᵀ + Q dt. Φ = I except in the rows of the kinematic states a = (position, velocity,
+  // attitude), each a sum of a few 3 × 3 blocks; the other rows b (biases, sensor errors) are
+  // those of I. So with A = P Φ_aᵀ (N × 9: P's columns through Φ_a's blocks):
+  //   P'_aa = Φ_a A (= Aᵀ Φ_aᵀ restricted to a's rows, P symmetric), P'_ba = A_b, P'_ab = A_bᵀ,
+  //   P'_bb = P_bb:
+  // 27 of the N × N entries' worth of 3 × 3 block products on N rows, then on 9, and only P'_aa to
+  // symmetrise. Column blocks of the column-major P are contiguous (they vectorise), and the small
+  // block products are lazy (the general product kernel costs more than the flops at these sizes).
+  constexpr int kA = 9;  // position, velocity, attitude: the rows Φ changes
+  static_assert(kP == 0 && kV == 3 && kTh == 6 && kBg == kA, "the kinematic states lead the error state");
   const Matrix3 Rf = R * skew(f);
-  const Matrix3 phi_p_th = -0.5 * dt * dt * Rf, phi_p_ba = -0.5 * dt * dt * R;
-  const Matrix3 phi_v_th = -dt * Rf, phi_v_ba = -dt * R;
-  const Matrix3 phi_th_th = dq.toRotationMatrix().transpose();
-  auto apply_phi_t = [&](const NavErrorMatrix& M, NavErrorMatrix& out) {  // out = M Φᵀ
-    out.middleCols<3>(kP) = M.middleCols<3>(kP) + dt * M.middleCols<3>(kV);
-    out.middleCols<3>(kP).noalias() += M.middleCols<3>(kTh) * phi_p_th.transpose();
-    out.middleCols<3>(kP).noalias() += M.middleCols<3>(kBa) * phi_p_ba.transpose();
-    out.middleCols<3>(kV) = M.middleCols<3>(kV);
-    out.middleCols<3>(kV).noalias() += M.middleCols<3>(kTh) * phi_v_th.transpose();
-    out.middleCols<3>(kV).noalias() += M.middleCols<3>(kBa) * phi_v_ba.transpose();
-    out.middleCols<3>(kTh) = -dt * M.middleCols<3>(kBg);
-    out.middleCols<3>(kTh).noalias() += M.middleCols<3>(kTh) * phi_th_th.transpose();
-    out.middleCols<kN - kBg>(kBg) = M.middleCols<kN - kBg>(kBg);  // biases, sensor errors: constant
+  const Matrix3 phi_p_th_t = (-0.5 * dt * dt * Rf).transpose(), phi_p_ba_t = (-0.5 * dt * dt * R).transpose();
+  const Matrix3 phi_v_th_t = (-dt * Rf).transpose(), phi_v_ba_t = (-dt * R).transpose();
+  const Matrix3 phi_th_th_t = dq.toRotationMatrix();  // (Φ_θθ = dR(ω dt)ᵀ)ᵀ
+  // out = M Φ_aᵀ for the rows of M (M: rows × N, out: rows × 9).
+  auto apply_phi_a_t = [&](const auto& M, auto& out) {
+    out.template middleCols<3>(kP) = M.template middleCols<3>(kP) + dt * M.template middleCols<3>(kV);
+    out.template middleCols<3>(kP).noalias() += M.template middleCols<3>(kTh).lazyProduct(phi_p_th_t);
+    out.template middleCols<3>(kP).noalias() += M.template middleCols<3>(kBa).lazyProduct(phi_p_ba_t);
+    out.template middleCols<3>(kV) = M.template middleCols<3>(kV);
+    out.template middleCols<3>(kV).noalias() += M.template middleCols<3>(kTh).lazyProduct(phi_v_th_t);
+    out.template middleCols<3>(kV).noalias() += M.template middleCols<3>(kBa).lazyProduct(phi_v_ba_t);
+    out.template middleCols<3>(kTh) = -dt * M.template middleCols<3>(kBg);
+    out.template middleCols<3>(kTh).noalias() += M.template middleCols<3>(kTh).lazyProduct(phi_th_th_t);
   };
-  NavErrorMatrix A, P;
-  apply_phi_t(x_.P, A);
-  const NavErrorMatrix At = A.transpose();
-  apply_phi_t(At, P);
-  P.diagonal().noalias() += Qc_.diagonal() * dt;  // Q is diagonal (constructor)
-  x_.P = 0.5 * (P + P.transpose());
+  Eigen::Matrix<double, kN, kA> A;
+  apply_phi_a_t(x_.P, A);
+  const Eigen::Matrix<double, kA, kN> At = A.transpose();
+  Eigen::Matrix<double, kA, kA> Paa;
+  apply_phi_a_t(At, Paa);
+  Paa.diagonal().noalias() += Qc_.diagonal().head<kA>() * dt;  // Q is diagonal (constructor)
+  const Eigen::Matrix<double, kN - kA, 1> diag_bb =
+      x_.P.diagonal().tail<kN - kA>() + Qc_.diagonal().tail<kN - kA>() * dt;
+  // Within range a sample cannot overflow, but a long gap or a state already near the limits could:
+  // keep the last finite state rather than let NaN or Inf spread to every later estimate.
+  if (!(p_new.allFinite() && v_new.allFinite() && q_new.coeffs().allFinite() && A.allFinite() &&
+        Paa.allFinite() && diag_bb.allFinite()))
+    return false;
+  x_.p = p_new;
+  x_.v = v_new;
+  x_.q = q_new;
+  x_.P.topLeftCorner<kA, kA>() = 0.5 * (Paa + Paa.transpose());
+  x_.P.bottomLeftCorner<kN - kA, kA>() = A.bottomRows<kN - kA>();
+  x_.P.topRightCorner<kA, kN - kA>() = At.rightCols<kN - kA>();
+  x_.P.diagonal().tail<kN - kA>() = diag_bb;
   omega_ = w;
   have_rate_ = true;
   time_s_ = imu.time_s;
+  return true;
 }
 
 void Ekf::push_imu_entry(const ImuSample& sample) noexcept {
@@ -479,20 +493,7 @@ UpdateResult Ekf::predict(const ImuSample& imu) noexcept {
   if (!(imu.angular_rate_rad_s.cwiseAbs().maxCoeff() <= settings_.gyro_range_rad_s) ||
       !(imu.specific_force_m_s2.cwiseAbs().maxCoeff() <= settings_.accel_range_m_s2))
     return {Status::rejected, kImuBeyondRange};
-  // Within range a sample cannot overflow, but a long gap or a state already near the limits could:
-  // keep the last finite state rather than let NaN or Inf spread to every later estimate.
-  const Nominal before = x_;
-  const Vector3 omega_before = omega_;
-  const bool had_rate = have_rate_;
-  const double time_before = time_s_;
-  propagate(imu);
-  if (!x_.finite()) {
-    x_ = before;
-    omega_ = omega_before;
-    have_rate_ = had_rate;
-    time_s_ = time_before;
-    return {Status::rejected, kStateNotFinite};
-  }
+  if (!propagate(imu)) return {Status::rejected, kStateNotFinite};  // the filter as it was
   push_imu_entry(imu);
   return r;
 }
@@ -753,7 +754,7 @@ UpdateResult Ekf::replay_from(const StoredMeasurement& m) noexcept {
   for (int i = k; i < imu_count_; ++i) {
     if (i > k) {
       ImuEntry& e = imu_entry(i);
-      propagate(e.sample);
+      propagate(e.sample);  // a sample that would go non-finite leaves the state as it was, as in predict
       e.after = x_;
       e.omega = omega_;
       e.have_rate = have_rate_;

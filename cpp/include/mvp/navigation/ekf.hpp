@@ -47,8 +47,9 @@
 // (floored at (σ/10)²), since b_ψ is already a state of σ_bψ: counted once, not twice.
 // Each update: residual r = z − h(x), H = ∂h/∂δx, S = H P Hᵀ + R_z, Mahalanobis d² = rᵀ S⁻¹ r gated
 // against the chi-square quantile of the masked dimension (gate_probability), K = P Hᵀ S⁻¹,
-// Joseph form P⁺ = (I − K H) P (I − K H)ᵀ + K R_z Kᵀ (then symmetrised), injection x ⊕ K r and the
-// attitude-reset Jacobian G = I − ½ [δθ]× applied to P.
+// P⁺ = (I − K H) P (I − K H)ᵀ + K R_z Kᵀ, which for this optimal K is P − K S Kᵀ, computed as
+// P − W Wᵀ with W = P Hᵀ L⁻ᵀ (S = L Lᵀ, the factorisation the gate used; then symmetrised),
+// injection x ⊕ K r and the attitude-reset Jacobian G = I − ½ [δθ]× applied to P.
 //
 // Time. The filter time is the time of the last IMU sample. A measurement stamped at or after it is
 // fused at once (it waits at most one IMU interval). One stamped BEFORE it (late) is, with replay on
@@ -367,7 +368,9 @@ class Ekf {
   /// The common update over the selected rows of a 3-row model.
   UpdateResult correct(const Vector3& residual, const NavJacobian& H,
                        const Matrix3& R, const std::array<bool, 3>& use) noexcept;
-  void propagate(const ImuSample& imu) noexcept;
+  /// One IMU step of the nominal state and P. Returns false, the filter untouched, when the state
+  /// or the covariance would become non-finite.
+  bool propagate(const ImuSample& imu) noexcept;
   void store(const StoredMeasurement& m) noexcept;
   UpdateResult replay_from(const StoredMeasurement& m) noexcept;
   UpdateResult record(NavSensor sensor, const UpdateResult& r, double time_s) noexcept;
