@@ -2,9 +2,14 @@
 // solving the problems in their recorded order (each cycle warm-starts from the previous one, as in
 // allocate()). Timing is batched: blocks of B consecutive solves are timed together, every pass over
 // the sequence times every block once, and a block's per-solve time is its median over the passes
-// divided by B; the median and p99 are over the blocks. DAQP's driver (bench/daqp/daqp_replay.c)
-// times the same way; bench/run_allocation_bench.py runs both and prints them side by side.
-//   bench_qp_replay PROBLEMS.bin [--passes P] [--block B] [--solutions OUT.txt]
+// divided by B; the median and p99 are over the blocks. With --block-us U the block size is chosen
+// by time instead, B = U / (the mean solve time of the untimed warm-up pass), so that a block of a
+// 0.3 µs solve is as long as one of a 4 µs solve (a block of a few µs is a few clock reads and one
+// interrupt from a wrong figure); with --min-seconds S the passes are raised until the timed part
+// lasts S (a run of a few ms can sit wholly in another process's burst). DAQP's driver
+// (bench/daqp/daqp_replay.c) times the same way with the same options; bench/run_allocation_bench.py
+// runs both and prints them side by side.
+//   bench_qp_replay PROBLEMS.bin [--passes P] [--block B | --block-us U] [--min-seconds S] [--solutions OUT.txt]
 //   bench_qp_replay --smoke      a small synthetic sequence (part of the test command)
 // The last line printed is `json: {...}` for the harness. --solutions writes one line per problem:
 // status, iterations, then x (%.17g), from a first pass with a fresh solver.
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
   bool smoke = false;
   std::string input, solutions_path;
   int passes = 31, block = 10;
+  double block_us = 0.0, min_seconds = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--smoke") {
@@ -72,13 +78,17 @@ int main(int argc, char** argv) {
       passes = std::atoi(argv[++i]);
     } else if (a == "--block" && i + 1 < argc) {
       block = std::atoi(argv[++i]);
+    } else if (a == "--block-us" && i + 1 < argc) {
+      block_us = std::atof(argv[++i]);
+    } else if (a == "--min-seconds" && i + 1 < argc) {
+      min_seconds = std::atof(argv[++i]);
     } else if (a == "--solutions" && i + 1 < argc) {
       solutions_path = argv[++i];
     } else if (input.empty() && a[0] != '-') {
       input = a;
     } else {
-      std::fprintf(stderr, "usage: bench_qp_replay PROBLEMS.bin [--passes P] [--block B] "
-                           "[--solutions OUT.txt] | --smoke\n");
+      std::fprintf(stderr, "usage: bench_qp_replay PROBLEMS.bin [--passes P] [--block B | --block-us U] "
+                           "[--min-seconds S] [--solutions OUT.txt] | --smoke\n");
       return 2;
     }
   }
@@ -86,7 +96,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_qp_replay: no input file (or --smoke)\n");
     return 2;
   }
-  if (passes < 1 || block < 1) return 2;
+  if (passes < 1 || block < 1 || !(block_us >= 0.0) || !(min_seconds >= 0.0)) return 2;
   std::vector<bench::Problem> problems;
   try {
     problems = smoke ? synthetic(200) : bench::read_problems(input);
@@ -130,21 +140,34 @@ int main(int argc, char** argv) {
     if (out != nullptr) std::fclose(out);
   }
 
-  // Timing: one solver kept across passes (pass 0 is a warm-up, not counted).
+  // Timing: one solver kept across passes; the warm-up pass (the whole sequence, timed as one) is
+  // not counted and gives the mean solve time that sizes blocks and passes by time.
+  mvp::DenseQpSolver solver(n_max, m_max);
+  double sink = 0.0;
+  {
+    const auto t0 = Clock::now();
+    for (const auto& v : views) solver.solve(v, true);
+    const auto t1 = Clock::now();
+    sink += solver.solution()[0];
+    const double mean_us = std::chrono::duration<double, std::micro>(t1 - t0).count() /
+                           static_cast<double>(std::max<std::size_t>(1, views.size()));
+    if (block_us > 0.0 && mean_us > 0.0)
+      block = std::max(1, std::min(static_cast<int>(std::lround(block_us / mean_us)),
+                                   static_cast<int>(std::max<std::size_t>(1, views.size() / 20))));
+    if (min_seconds > 0.0 && mean_us > 0.0)
+      passes = std::max(passes, static_cast<int>(std::ceil(min_seconds * 1e6 / (mean_us * static_cast<double>(views.size())))));
+  }
   const std::size_t blocks = problems.size() / static_cast<std::size_t>(block);
   std::vector<std::vector<double>> times(static_cast<std::size_t>(passes),
                                          std::vector<double>(blocks));
-  mvp::DenseQpSolver solver(n_max, m_max);
-  double sink = 0.0;
-  for (int pass = -1; pass < passes; ++pass) {
+  for (int pass = 0; pass < passes; ++pass) {
     for (std::size_t k = 0; k < blocks; ++k) {
       const std::size_t first = k * static_cast<std::size_t>(block);
       const auto t0 = Clock::now();
       for (int j = 0; j < block; ++j) solver.solve(views[first + static_cast<std::size_t>(j)], true);
       const auto t1 = Clock::now();
       sink += solver.solution()[0];
-      if (pass >= 0) times[static_cast<std::size_t>(pass)][k] =
-          std::chrono::duration<double, std::nano>(t1 - t0).count();
+      times[static_cast<std::size_t>(pass)][k] = std::chrono::duration<double, std::nano>(t1 - t0).count();
     }
   }
   const bench::BlockStats st = bench::block_stats(times, block);

@@ -9,6 +9,10 @@ at 20 Hz run through Allocator.allocate, every cycle's QP recorded before alloca
   - DAQP, C API, workspace kept, warm (bench/daqp/daqp_replay.c, compiled once by the set-up,
     bench/setup_peers.py, from DAQP's pinned PyPI source distribution into build/bench-peers/, -O2,
     no -march=native)   same batched blocks
+  Both drivers size their blocks by time, alike (--block-us, default 20 µs: B = 20 µs / the warm-up
+  pass's mean solve), and raise their passes until a run's timed part lasts --min-seconds (0.3 s):
+  in blocks of 10, a 0.27 µs solve made 2.7 µs blocks and a run's timed part about 25 ms, short
+  enough for one burst of another process on the shared cores to move a whole run's figure.
   - OSQP warm (one solver, update() each cycle) and OSQP set up every cycle (MVP's way), with MVP's
     settings (eps_abs = eps_rel = 1e-3, eps_prim_inf = eps_dual_inf = 1e-4, scaling off, no polish),
     timed by OSQP's own C-side timers (setup_time + solve_time, update_time + solve_time) per solve
@@ -278,7 +282,14 @@ def main(argv=None) -> int:
                     help="where problem files are written (default build/bench-peers)")
     ap.add_argument("--cycles", type=int, default=None, help="cycles per case (default 3000; smoke 60)")
     ap.add_argument("--passes", type=int, default=None, help="timed passes (default 31; smoke 3)")
-    ap.add_argument("--block", type=int, default=10, help="solves per timed block (default 10)")
+    ap.add_argument("--block", type=int, default=10,
+                    help="solves per timed block of bench_allocate (default 10)")
+    ap.add_argument("--block-us", type=float, default=20.0,
+                    help="QP replays (ours and DAQP alike): blocks sized by time, about this many µs "
+                         "each, from each driver's warm-up mean (default 20; 0: --block solves)")
+    ap.add_argument("--min-seconds", type=float, default=None,
+                    help="QP replays: passes raised until a run's timed part lasts this long, s "
+                         "(default 0.3; smoke 0)")
     ap.add_argument("--repeats", type=int, default=None,
                     help="interleaved process runs of each C bench, medians over runs reported "
                          "(default 10; smoke 1)")
@@ -286,6 +297,8 @@ def main(argv=None) -> int:
     cycles = args.cycles or (60 if args.smoke else 3000)
     passes = args.passes or (3 if args.smoke else 31)
     block = args.block
+    block_us = args.block_us
+    min_seconds = args.min_seconds if args.min_seconds is not None else (0.0 if args.smoke else 0.3)
     repeats = args.repeats or (1 if args.smoke else 10)
     bench_dir = Path(args.build_dir) / "bench"
     replay = bench_dir / "bench_qp_replay"
@@ -314,8 +327,12 @@ def main(argv=None) -> int:
         return 2
 
     print("Thruster allocation QP benchmark" + (" -- SMOKE RUN, figures not meaningful" if args.smoke else ""))
-    print(f"  {cycles} cycles per case at {qpp.CONTROL_RATE_HZ:.0f} Hz, level attitude; timed blocks of "
-          f"{block} consecutive solves, {passes} passes; median / p99 over blocks of the per-solve time;\n"
+    sizing = (f"QP replays: blocks of ~{block_us:g} µs of consecutive solves (sized by each driver from its "
+              f"warm-up mean), at least {passes} passes and {min_seconds:g} s timed per run; allocate(): "
+              f"blocks of {block} solves, {passes} passes" if block_us > 0 else
+              f"timed blocks of {block} consecutive solves, {passes} passes")
+    print(f"  {cycles} cycles per case at {qpp.CONTROL_RATE_HZ:.0f} Hz, level attitude; {sizing};\n"
+          f"  median / p99 over blocks of the per-solve time;\n"
           f"  C benches run {repeats}x as separate processes, interleaved (ours, DAQP, allocate); each figure is\n"
           f"  the median over those runs of a run's median (p99: of its p99)")
     print(f"  peers: DAQP {daqp_version} (C, from its sdist, -O2), OSQP {version('osqp')} (Python package, "
@@ -331,15 +348,20 @@ def main(argv=None) -> int:
         qpp.write_tau(tfile, tau, dofs, dt)
         ours_sol, daqp_sol = data / f"{slug}.ours.txt", data / f"{slug}.daqp.txt"
         common = ["--passes", str(passes), "--block", str(block)]
+        # The QP replays, ours and DAQP's alike: blocks and passes sized by time (a 0.3 µs solve in
+        # blocks of 10 is a 3 µs block, and a run's timed part a few ms: one interrupt or another
+        # process's burst then moves a whole run's figure).
+        qp_common = (["--passes", str(passes), "--block-us", str(block_us), "--min-seconds", str(min_seconds)]
+                     if block_us > 0 else common)
         # Interleaved process runs (ours, DAQP, allocate, ours, ...): the machine is shared, so each
         # figure is the median over runs of a run's median (p99: of its p99), and the pairwise
         # ratio DAQP / ours of each run is kept for the worst-run figure.
         runs_o, runs_d, runs_a = [], [], []
         for rep in range(repeats):
             sol = ["--solutions", str(ours_sol)] if rep == 0 else []
-            o, _ = run_json([str(replay), str(pfile), *common, *sol])
+            o, _ = run_json([str(replay), str(pfile), *qp_common, *sol])
             sol = ["--solutions", str(daqp_sol)] if rep == 0 else []
-            d, _ = run_json([str(daqp_exe), str(pfile), *common, *sol])
+            d, _ = run_json([str(daqp_exe), str(pfile), *qp_common, *sol])
             a, _ = run_json([str(allocate), str(REPO / case.vehicle), str(tfile), *common])
             runs_o.append(o)
             runs_d.append(d)
@@ -371,7 +393,9 @@ def main(argv=None) -> int:
         ms = sorted({p["A"].shape[0] for p in problems})
         active = np.mean([np.sum((np.abs(x - p["lb"]) < 1e-12) | (np.abs(x - p["ub"]) < 1e-12))
                           for p, x in zip(problems, ours_x)])
+        sizes = [(o.get("block"), d.get("block"), o.get("passes"), d.get("passes")) for o, d in zip(runs_o, runs_d)]
         rows.append(dict(case=case.name, n=n, m=ms, ours=ours, daqp=dq, alloc=alloc, run_ratios=run_ratios,
+                         sizes=sizes,
                          osqp_cold=(np.median(osqp_cold), pct(osqp_cold, 99)),
                          osqp_warm=(np.median(osqp_warm), pct(osqp_warm, 99)),
                          quadprog=(np.median(qp_t), pct(qp_t, 99)),
@@ -393,6 +417,9 @@ def main(argv=None) -> int:
         print(f"  {r['case']:22} {r['n']:>3} {m:>6}  {f2(r['ours']['median_us'], r['ours']['p99_us']):>13}  "
               f"{f2(r['daqp']['median_us'], r['daqp']['p99_us']):>13}  {f2(*r['osqp_warm']):>13}  "
               f"{f2(*r['osqp_cold']):>13}  {f2(*r['quadprog']):>13}")
+    if block_us > 0:
+        print("  solves per block / passes (ours; DAQP), first run: " + ", ".join(
+            f"{r['case']} {r['sizes'][0][0]}/{r['sizes'][0][2]}; {r['sizes'][0][1]}/{r['sizes'][0][3]}" for r in rows))
     print("  * quadprog: quadprog.solve_qp(G, a, C, b) alone, cold (no warm start), on matrices prebuilt in\n"
           "    numpy outside the timed region (the Python call and quadprog's input conversion are inside);\n"
           "    OSQP: its C-side timers (update+solve warm, setup+solve cold); both one solve per sample\n"

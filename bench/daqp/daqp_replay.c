@@ -1,7 +1,8 @@
 /* DAQP peer of bench_qp_replay: the same recorded allocation QPs, solved in order by DAQP's
  * C API with its workspace kept (warm start: each solve starts from the previous working set), timed
  * the same way (blocks of B consecutive solves; a block's per-solve time is its median over the passes
- * divided by B; median and p99 over the blocks).
+ * divided by B; median and p99 over the blocks; --block-us and --min-seconds size blocks and passes by
+ * time from the warm-up pass's mean solve time, as bench_qp_replay does).
  *
  * Not vendored: bench/setup_peers.py (run once by scripts/setup.sh) downloads DAQP's pinned PyPI source
  * distribution and compiles this file against its csrc/ into build/bench-peers/ (-O2, no -march=native).
@@ -13,7 +14,7 @@
  * workspace: problems with fewer rows than the largest are padded with zero rows with infinite bounds,
  * which DAQP sets aside (DAQP_ZERO_ROW), so every problem is the recorded one.
  *
- *   daqp_replay PROBLEMS.bin [--passes P] [--block B] [--solutions OUT.txt]
+ *   daqp_replay PROBLEMS.bin [--passes P] [--block B | --block-us U] [--min-seconds S] [--solutions OUT.txt]
  * Problem file format: bench/qp_problems.py. The last line printed is `json: {...}`.
  */
 #define _POSIX_C_SOURCE 199309L
@@ -115,19 +116,24 @@ int main(int argc, char** argv) {
   const char* input = NULL;
   const char* solutions = NULL;
   int passes = 31, block = 10, count = 0, n_max = 0, m_max = 0, i, k, pass;
+  double block_us = 0.0, min_seconds = 0.0;
   Problem* probs = NULL;
   for (i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--passes") && i + 1 < argc) passes = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--block") && i + 1 < argc) block = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--block-us") && i + 1 < argc) block_us = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--min-seconds") && i + 1 < argc) min_seconds = atof(argv[++i]);
     else if (!strcmp(argv[i], "--solutions") && i + 1 < argc) solutions = argv[++i];
     else if (input == NULL && argv[i][0] != '-') input = argv[i];
     else {
-      fprintf(stderr, "usage: daqp_replay PROBLEMS.bin [--passes P] [--block B] [--solutions OUT]\n");
+      fprintf(stderr, "usage: daqp_replay PROBLEMS.bin [--passes P] [--block B | --block-us U] "
+                      "[--min-seconds S] [--solutions OUT]\n");
       return 2;
     }
   }
-  if (input == NULL || passes < 1 || block < 1) {
-    fprintf(stderr, "usage: daqp_replay PROBLEMS.bin [--passes P] [--block B] [--solutions OUT]\n");
+  if (input == NULL || passes < 1 || block < 1 || !(block_us >= 0.0) || !(min_seconds >= 0.0)) {
+    fprintf(stderr, "usage: daqp_replay PROBLEMS.bin [--passes P] [--block B | --block-us U] "
+                      "[--min-seconds S] [--solutions OUT]\n");
     return 2;
   }
   if (read_file(input, &probs, &count, &n_max, &m_max) != 0) {
@@ -169,8 +175,8 @@ int main(int argc, char** argv) {
   res.lam = lam;
 
   int not_optimal = 0, total_iter = 0, max_iter = 0;
-  const int blocks = count / block;
-  double* times = calloc((size_t)passes * (blocks > 0 ? blocks : 1), sizeof(double));
+  int blocks = count / block;
+  double* times = NULL; /* allocated after the warm-up pass, which sizes blocks and passes */
   double sink = 0.0;
   /* Round -2: correctness (fresh workspace, solutions written); -1: warm-up; 0..passes-1 timed. */
   for (pass = -2; pass < passes; ++pass) {
@@ -208,12 +214,14 @@ int main(int argc, char** argv) {
       }
       if (out != NULL) fclose(out);
     } else {
-      /* Warm-up (pass -1) and timed passes share this structure; the workspace is set up once per
+      /* Warm-up (pass -1: the whole sequence as one block, its mean solve time sizes blocks and
+       * passes by time) and timed passes share this structure; the workspace is set up once per
        * pass, outside the timed blocks, and kept across the whole sequence. */
-      for (int b = 0; b < blocks; ++b) {
-        const int first = b * block;
+      const int pass_blocks = pass < 0 ? 1 : blocks, pass_block = pass < 0 ? count : block;
+      for (int b = 0; b < pass_blocks; ++b) {
+        const int first = b * pass_block;
         const double t0 = now_ns();
-        for (int j = 0; j < block; ++j) {
+        for (int j = 0; j < pass_block; ++j) {
           const Problem* p = &probs[first + j];
           qp.H = p->H;
           qp.f = p->f;
@@ -225,7 +233,22 @@ int main(int argc, char** argv) {
         }
         const double t1 = now_ns();
         sink += x[0];
-        if (pass >= 0) times[(size_t)pass * blocks + b] = t1 - t0;
+        if (pass >= 0) {
+          times[(size_t)pass * blocks + b] = t1 - t0;
+        } else {
+          const double mean_us = count > 0 ? (t1 - t0) / 1000.0 / count : 0.0;
+          if (block_us > 0.0 && mean_us > 0.0) {
+            const int cap = count / 20 > 1 ? count / 20 : 1;
+            block = (int)lround(block_us / mean_us);
+            block = block < 1 ? 1 : (block > cap ? cap : block);
+          }
+          if (min_seconds > 0.0 && mean_us > 0.0) {
+            const int need = (int)ceil(min_seconds * 1e6 / (mean_us * count));
+            if (need > passes) passes = need;
+          }
+          blocks = count / block;
+          times = calloc((size_t)passes * (blocks > 0 ? blocks : 1), sizeof(double));
+        }
       }
     }
     work.settings = NULL; /* ours, not the workspace's */
@@ -257,9 +280,11 @@ int main(int argc, char** argv) {
   printf("  per solve: median %.3f us  p99 %.3f us  max %.3f us  mean %.3f us\n", med, p99, mx, mean);
   printf("  not optimal %d, iterations mean %.2f max %d\n", not_optimal,
          count ? (double)total_iter / count : 0.0, max_iter);
-  printf("json: {\"solver\": \"daqp\", \"problems\": %d, \"median_us\": %.6f, \"p99_us\": %.6f, "
+  printf("json: {\"solver\": \"daqp\", \"problems\": %d, \"block\": %d, \"passes\": %d, "
+         "\"median_us\": %.6f, \"p99_us\": %.6f, "
          "\"max_us\": %.6f, \"mean_us\": %.6f, \"not_optimal\": %d, \"mean_iterations\": %.4f, "
          "\"max_iterations\": %d}\n",
-         count, med, p99, mx, mean, not_optimal, count ? (double)total_iter / count : 0.0, max_iter);
+         count, block, passes, med, p99, mx, mean, not_optimal, count ? (double)total_iter / count : 0.0,
+         max_iter);
   return isfinite(sink) ? 0 : 1;
 }
