@@ -3,7 +3,7 @@
 // allocate()). Timing is batched: blocks of B consecutive solves are timed together, every pass over
 // the sequence times every block once, and a block's per-solve time is its median over the passes
 // divided by B; the median and p99 are over the blocks. With --block-us U the block size is chosen
-// by time instead, B = U / (the mean solve time of the untimed warm-up pass), so that a block of a
+// by time instead, B = U / (the untimed warm-up pass's solve time, median of chunks of 20), so that a block of a
 // 0.3 µs solve is as long as one of a 4 µs solve (a block of a few µs is a few clock reads and one
 // interrupt from a wrong figure); with --min-seconds S the passes are raised until the timed part
 // lasts S (a run of a few ms can sit wholly in another process's burst). DAQP's driver
@@ -13,6 +13,7 @@
 //   bench_qp_replay --smoke      a small synthetic sequence (part of the test command)
 // The last line printed is `json: {...}` for the harness. --solutions writes one line per problem:
 // status, iterations, then x (%.17g), from a first pass with a fresh solver.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -145,12 +146,21 @@ int main(int argc, char** argv) {
   mvp::DenseQpSolver solver(n_max, m_max);
   double sink = 0.0;
   {
-    const auto t0 = Clock::now();
-    for (const auto& v : views) solver.solve(v, true);
-    const auto t1 = Clock::now();
+    // The warm-up timed in chunks of 20 solves, the per-solve figure their median: a preemption
+    // during the warm-up (a few hundred µs in all) must not size the blocks.
+    constexpr std::size_t kChunk = 20;
+    std::vector<double> chunk_us;
+    for (std::size_t first = 0; first < views.size(); first += kChunk) {
+      const std::size_t end = std::min(views.size(), first + kChunk);
+      const auto t0 = Clock::now();
+      for (std::size_t j = first; j < end; ++j) solver.solve(views[j], true);
+      const auto t1 = Clock::now();
+      if (end - first == kChunk)
+        chunk_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / kChunk);
+    }
     sink += solver.solution()[0];
-    const double mean_us = std::chrono::duration<double, std::micro>(t1 - t0).count() /
-                           static_cast<double>(std::max<std::size_t>(1, views.size()));
+    std::sort(chunk_us.begin(), chunk_us.end());
+    const double mean_us = chunk_us.empty() ? 0.0 : chunk_us[chunk_us.size() / 2];
     if (block_us > 0.0 && mean_us > 0.0)
       block = std::max(1, std::min(static_cast<int>(std::lround(block_us / mean_us)),
                                    static_cast<int>(std::max<std::size_t>(1, views.size() / 20))));

@@ -217,7 +217,11 @@ int main(int argc, char** argv) {
       /* Warm-up (pass -1: the whole sequence as one block, its mean solve time sizes blocks and
        * passes by time) and timed passes share this structure; the workspace is set up once per
        * pass, outside the timed blocks, and kept across the whole sequence. */
-      const int pass_blocks = pass < 0 ? 1 : blocks, pass_block = pass < 0 ? count : block;
+      /* The warm-up in chunks of 20 solves, the per-solve figure their median (as bench_qp_replay:
+       * a preemption during the short warm-up must not size the blocks). */
+      const int chunk = 20;
+      const int pass_blocks = pass < 0 ? count / chunk : blocks, pass_block = pass < 0 ? chunk : block;
+      double* warm = pass < 0 ? calloc(pass_blocks > 0 ? pass_blocks : 1, sizeof(double)) : NULL;
       for (int b = 0; b < pass_blocks; ++b) {
         const int first = b * pass_block;
         const double t0 = now_ns();
@@ -235,8 +239,15 @@ int main(int argc, char** argv) {
         sink += x[0];
         if (pass >= 0) {
           times[(size_t)pass * blocks + b] = t1 - t0;
-        } else {
-          const double mean_us = count > 0 ? (t1 - t0) / 1000.0 / count : 0.0;
+        } else if (warm != NULL) {
+          warm[b] = (t1 - t0) / 1000.0 / chunk;
+        }
+      }
+      if (pass < 0) {
+        if (pass_blocks > 0) qsort(warm, pass_blocks, sizeof(double), cmp_double);
+        const double mean_us = pass_blocks > 0 ? warm[pass_blocks / 2] : 0.0;
+        free(warm);
+        {
           if (block_us > 0.0 && mean_us > 0.0) {
             const int cap = count / 20 > 1 ? count / 20 : 1;
             block = (int)lround(block_us / mean_us);
