@@ -8,7 +8,10 @@
 namespace py = pybind11;
 using namespace mvp;
 
-void bind_actuators(py::module_& m) {
+void bind_actuators(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "actuators", "Actuators: thrust curves (command <-> force; shapes, Bernstein pieces, "
+      "current) and thrust commands.");
   m.attr("MAX_CURVE_PIECES") = kMaxCurvePieces;
   py::class_<ThrustCurvePieces>(m, "ThrustCurvePieces", R"doc(
 A piecewise thrust-curve branch in Bernstein form (YAML: ``forward: {knots, bernstein}``).

@@ -80,7 +80,10 @@ int thruster_index(const PyAllocator& a, const py::object& which) {
 
 }  // namespace
 
-void bind_allocation(py::module_& m) {
+void bind_allocation(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "allocation", "Allocation: body wrench -> thruster forces (weighted QP with limits) and the "
+      "dense QP solver.");
   py::enum_<QpStatus>(m, "QpStatus", "Outcome of the dense QP solver.")
       .value("optimal", QpStatus::optimal)
       .value("iteration_limit", QpStatus::iteration_limit)

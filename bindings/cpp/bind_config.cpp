@@ -25,7 +25,10 @@ py::dict gains_dict(const ControlMode& mode) {
 
 }  // namespace
 
-void bind_config(py::module_& m) {
+void bind_config(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "config", "Configuration: the vehicle description (thrusters, body, sensors, control modes) "
+      "and its YAML.");
   py::class_<Limits>(m, "Limits", "A closed interval [min, max].")
       .def(py::init<double, double>(), py::arg("min"), py::arg("max"))
       .def_readonly("min", &Limits::min)

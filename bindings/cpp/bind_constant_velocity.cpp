@@ -3,14 +3,15 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "mvp/core/numerics.hpp"
 #include "mvp/navigation/constant_velocity.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
 using namespace mvp;
 
-void bind_constant_velocity(py::module_& m) {
+void bind_constant_velocity(py::module_& parent) {
+  // Navigation's submodule (its docstring is bind_navigation's).
+  py::module_ m = parent.def_submodule("navigation");
   py::class_<ConstantVelocityUpdate>(m, "ConstantVelocityUpdate", "Outcome of one position fix.")
       .def_readonly("status", &ConstantVelocityUpdate::status, "ok (fused) or rejected.")
       .def_property_readonly("reason", [](const ConstantVelocityUpdate& u) { return std::string(u.reason); })
@@ -23,22 +24,6 @@ void bind_constant_velocity(py::module_& m) {
         return std::string("ConstantVelocityUpdate(") + to_string(u.status) + ", '" + u.reason +
                "', nis=" + format_short(u.nis) + ")";
       });
-
-  m.def("chi_square_quantile", &chi_square_quantile, py::arg("dof"), py::arg("probability"),
-        R"doc(Quantile of the χ² distribution.
-
-Parameters
-----------
-dof : int
-    Degrees of freedom, 1, 2 or 3.
-probability : float
-    In (0, 1).
-
-Returns
--------
-float
-    x with P(χ²_dof ≤ x) = probability.
-)doc");
 
   py::class_<ConstantVelocityFilter>(m, "ConstantVelocityFilter", R"doc(
 Constant-velocity Kalman filter for position fixes (USBL / acoustic positions): state (p, v) in the

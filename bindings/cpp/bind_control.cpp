@@ -55,7 +55,9 @@ PidGains gains_from(double p, double i, double d, double integral_limit, double 
 
 }  // namespace
 
-void bind_control(py::module_& m) {
+void bind_control(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "control", "Control: PID per DOF with anti-windup and the vehicle's controller.");
   py::enum_<AntiWindup>(m, "AntiWindup", "How a PID's integral is kept from winding up (pid.hpp).")
       .value("back_calculation", AntiWindup::back_calculation,
              "track the achieved value with Kt = c / Tt (default)")

@@ -5,6 +5,7 @@
 
 #include "mvp/core/dof.hpp"
 #include "mvp/core/error.hpp"
+#include "mvp/core/numerics.hpp"
 #include "mvp/core/rotation.hpp"
 #include "mvp/core/status.hpp"
 #include "numpy_args.hpp"
@@ -21,7 +22,10 @@ Eigen::Vector4d wxyz(const Quaternion& q) { return Eigen::Vector4d(q.w(), q.x(),
 
 }  // namespace
 
-void bind_core(py::module_& m) {
+void bind_core(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "core", "Core: DOF names and parsing, rotations (ZYX Euler, quaternions), statuses, "
+      "configuration errors.");
   py::class_<ConfigIssue>(m, "ConfigIssue",
                           "One configuration error or warning: `path = value: expected`.")
       .def(py::init<std::string, std::string, std::string>(), py::arg("path"), py::arg("value"),
@@ -184,5 +188,20 @@ Returns
 -------
 float or numpy.ndarray
     The same angle(s) in (-π, π].
+)doc");
+  m.def("chi_square_quantile", &chi_square_quantile, py::arg("dof"), py::arg("probability"),
+        R"doc(Quantile of the χ² distribution.
+
+Parameters
+----------
+dof : int
+    Degrees of freedom, 1, 2 or 3.
+probability : float
+    In (0, 1).
+
+Returns
+-------
+float
+    x with P(χ²_dof ≤ x) = probability.
 )doc");
 }

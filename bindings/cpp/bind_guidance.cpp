@@ -107,7 +107,10 @@ py::dict output_dict(const Helm& helm) {
 
 }  // namespace
 
-void bind_guidance(py::module_& m) {
+void bind_guidance(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "guidance", "Guidance: behaviors (Python subclasses work), the helm, missions and their "
+      "faults.");
   py::enum_<BehaviorStatus>(m, "BehaviorStatus", "Outcome of a behavior's cycle.")
       .value("running", BehaviorStatus::running)
       .value("done", BehaviorStatus::done)

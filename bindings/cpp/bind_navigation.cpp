@@ -1,4 +1,5 @@
-// mvp_gnc._core.navigation: geodesy, the measurement structs and the error-state EKF.
+// mvp_gnc._core.navigation: geodesy, the measurement structs and the error-state EKF (the
+// constant-velocity filter joins them from bind_constant_velocity.cpp).
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -52,8 +53,9 @@ void vec3_property(py::class_<T>& c, const char* name, Vector3 T::*member, const
 void bind_navigation(py::module_& parent) {
   py::module_ m = parent.def_submodule(
       "navigation",
-      "Navigation: geodesy (geodetic <-> local NED), the measurement structs and the error-state "
-      "EKF (IMU-driven; DVL, depth, GPS, AHRS and USBL updates). World NED, body FRD, SI, radians.");
+      "Navigation: geodesy (geodetic <-> local NED), the measurement structs, the error-state "
+      "EKF (IMU-driven; DVL, depth, GPS, AHRS and USBL updates) and the constant-velocity "
+      "position-fix filter. World NED, body FRD, SI, radians.");
 
   // ---- geodesy ------------------------------------------------------------------------------------
   py::class_<LocalNed>(m, "LocalNed", R"doc(

@@ -152,7 +152,10 @@ py::dict recorded_readings_dict(const std::vector<SensorReadings>& rec) {
 
 }  // namespace
 
-void bind_runtime(py::module_& m) {
+void bind_runtime(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "runtime", "Runtime: the simulated closed loop (sensors, EKF, helm, controller, allocation, "
+      "simulator in C++).");
   m.attr("SIMULATED_MAGNETIC_EPOCH") = kSimulatedMagneticEpoch;
   // The keyword defaults are those of the settings structs, so that they live in one place.
   const SimulatedLoopSettings d{};

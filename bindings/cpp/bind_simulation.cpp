@@ -38,7 +38,10 @@ void bind_sensors(py::module_& m);  // below
 
 }  // namespace
 
-void bind_simulation(py::module_& m) {
+void bind_simulation(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "simulation", "Simulation: 6-DOF vehicle simulator, sensor models (IMU, DVL, depth, AHRS, "
+      "GPS, USBL, magnetometer) and faults.");
   py::class_<SimulatorSettings>(m, "SimulatorSettings", "Settings of the simulator.")
       .def(py::init([](double dt, double thruster_time_constant, const py::object& current,
                        std::uint64_t seed) {

@@ -1,4 +1,7 @@
-// mvp_gnc._core: the C++ core exposed to Python. One bind_<module>.cpp per C++ module.
+// mvp_gnc._core: the C++ core exposed to Python. One bind_<module>.cpp per C++ module, each binding
+// into the submodule _core.<module> (the constant-velocity filter into navigation, beside the EKF),
+// so that the stubs split the same way; __version__ and the HAVE_* flags stay at the root. The
+// calls keep their order: a default argument's value must have its type bound already.
 #include <pybind11/pybind11.h>
 
 namespace py = pybind11;
