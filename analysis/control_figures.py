@@ -213,7 +213,7 @@ def vehicle(name: str) -> Any:
 
 
 def _start_state(start: Mapping[str, float]) -> np.ndarray:
-    from .._core import DOF_NAMES
+    from .._core.core import DOF_NAMES
     state = np.zeros(12)
     state[2] = 2.0
     for k, v in start.items():
@@ -249,7 +249,7 @@ def run_step(case: StepCase) -> Any:
 
 def _current_task(case: CurrentCase) -> tuple[str, str, dict[str, Any]]:
     from .. import sim
-    from .._core import DOF_NAMES
+    from .._core.core import DOF_NAMES
     state = _start_state(case.start)
     dofs = vehicle(case.vehicle).mode(case.mode).dofs
     hold = {d: float(state[DOF_NAMES.index(d)]) for d in dofs}

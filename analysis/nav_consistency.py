@@ -29,7 +29,7 @@ import numpy as np
 
 def _one_job(job: tuple) -> dict[str, Any]:
     """One run in a worker: the vehicle comes as its canonical YAML (a Vehicle does not pickle)."""
-    from .._core import load_vehicle_string
+    from .._core.config import load_vehicle_string
 
     text, *rest = job
     return _one(load_vehicle_string(text), *rest)
@@ -100,7 +100,7 @@ def monte_carlo(vehicle: Any, *, runs: int = 50, duration_s: float = 120.0, samp
 def _run(args: argparse.Namespace) -> int:
     import json
 
-    from .._core import load_vehicle
+    from .._core.config import load_vehicle
 
     path = Path(args.vehicle)
     if not path.is_file():

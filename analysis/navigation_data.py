@@ -92,7 +92,7 @@ def fuse_fixes(table: FixTable, acceleration_noise_m2_s3: float = DEFAULT_ACCELE
     s = raw["std_m"].to_numpy()
     cov[:, 0, 0] = cov[:, 1, 1] = s * s
     cov[:, 2, 2] = depth_std_m ** 2
-    f = _core.ConstantVelocityFilter(acceleration_noise_m2_s3=acceleration_noise_m2_s3,
+    f = _core.navigation.ConstantVelocityFilter(acceleration_noise_m2_s3=acceleration_noise_m2_s3,
                                      gating=gating, gate_probability=gate_probability)
     r = f.run(raw["t_s"].to_numpy(), raw[["x_m", "y_m", "z_m"]].to_numpy(), cov)
     p, v = r["position_m"], r["velocity_m_s"]
@@ -182,7 +182,7 @@ def compare(table: FixTable, **fuse_kwargs) -> Comparison:
     tt, xyt = track["t_s"].to_numpy(), track[["x_m", "y_m"]].to_numpy()
     fused = track["fused"].to_numpy()
     nis_all = track["nis"].to_numpy()
-    gate = _core.chi_square_quantile(3, fuse_kwargs.get("gate_probability", 0.999))
+    gate = _core.core.chi_square_quantile(3, fuse_kwargs.get("gate_probability", 0.999))
     d = _interp_xy(tt, xyt, tv) - xyv
     lo, hi = calm_segment(track)
     mv, mr, mt = ((tv >= lo) & (tv <= hi)), ((tr >= lo) & (tr <= hi)), ((tt > lo) & (tt < hi))

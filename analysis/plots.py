@@ -12,7 +12,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .._core import DOF_NAMES
+from .._core.core import DOF_NAMES
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad",
           "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s"}
@@ -125,7 +125,7 @@ def plot_response(log: "Any", dofs: Sequence[str], path: str | Path, title: str 
 
 
 def _path_figure(result: "Any") -> "Any":
-    from .._core import PathFollowingBehavior
+    from .._core.guidance import PathFollowingBehavior
 
     raw = result.log.raw
     x = raw["state"]

@@ -57,7 +57,7 @@ HEADING_GOAL_RAD = 0.5 * DEG
 def mag_hard_iron_T() -> np.ndarray:
     from mvp_gnc import _core
 
-    f = _core.earth_magnetic_field(55.7, 12.6, 0.0, _core.SIMULATED_MAGNETIC_EPOCH)["total_T"]
+    f = _core.simulation.earth_magnetic_field(55.7, 12.6, 0.0, _core.runtime.SIMULATED_MAGNETIC_EPOCH)["total_T"]
     d = np.asarray(INJECTED["mag_hard_iron_direction"], dtype=float)
     return INJECTED["mag_hard_iron_fraction"] * f * d / np.linalg.norm(d)
 
@@ -168,7 +168,7 @@ def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0, mission: Opt
                for k, d in streams.streams.items()}
         w = SensorStreams(cut, streams.datum, f"{streams.source} [{a:.0f}, {a + window_s:.0f}) s", streams.magnetic_field)
         t0 = time.perf_counter()
-        calibrate_sensors(w, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
+        calibrate_sensors(w, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.runtime.SIMULATED_MAGNETIC_EPOCH)
         lines.append(f"  [{a:.0f}, {a + window_s:.0f}) s: {time.perf_counter() - t0:.2f} s (goal < 10 s)")
         a += window_s
     return "\n".join(lines)
@@ -198,7 +198,7 @@ def one_seed(seed: int, vehicle_path: Path, mission: Optional[dict] = None) -> d
     from mvp_gnc import _core
 
     # The magnetic model (where installed) at the simulator's epoch, so that both see one field.
-    cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
+    cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.runtime.SIMULATED_MAGNETIC_EPOCH)
     t_cal = time.perf_counter() - t0
     truth = truths(vehicle)
     out = {"seed": seed, "mission": dict(mission or {}), "sim_s": t_sim, "calibrate_s": t_cal, "log_s": float(res.log.raw["time_s"][-1]),

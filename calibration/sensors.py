@@ -161,8 +161,8 @@ def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GRO
         w = np.column_stack([d[:, 2, 1] - d[:, 1, 2], d[:, 0, 2] - d[:, 2, 0], d[:, 1, 0] - d[:, 0, 1]]) / 2
         w /= np.diff(t_att)[:, None]
         rate = np.vstack([w, w[-1:]])
-    ahrs_spec = _core.ahrs_settings(s_ahrs)
-    dvl_spec = _core.dvl_settings(s_dvl)
+    ahrs_spec = _core.simulation.ahrs_settings(s_ahrs)
+    dvl_spec = _core.simulation.dvl_settings(s_dvl)
     valid = np.asarray(dvl["valid"], dtype=bool)
     if valid.sum() < 10:
         raise CalibrationInputError(f"{streams.source}: dvl.valid = {int(valid.sum())} valid pings: expected "
@@ -221,7 +221,7 @@ def prepare_inputs(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GRO
         rho_g = float(vehicle.body.water_density_kg_m3) * GRAVITY_M_S2
         inputs["depth_time_s"] = np.asarray(depth["time_s"], dtype=float)
         inputs["depth_m"] = (np.asarray(depth["pressure_Pa"], dtype=float) - ATMOSPHERE_PA) / rho_g
-        inputs["depth_noise_m"] = max(float(_core.depth_settings(s_depth).noise_m), 1e-3)
+        inputs["depth_noise_m"] = max(float(_core.simulation.depth_settings(s_depth).noise_m), 1e-3)
         inputs["depth_lever_arm_m"] = np.asarray(s_depth.mount.position_m)
     inputs["estimate"] = estimate
     inputs["datum"] = datum
@@ -242,7 +242,7 @@ def magnetic_reference(streams: Any, declination_rad: Optional[float] = None, ye
         year = now.year + (now.timetuple().tm_yday - 1) / 365.25
     ref = None
     if streams.datum is not None:
-        model = _core.magnetic_model_field(float(streams.datum[0]), float(streams.datum[1]), float(streams.datum[2]),
+        model = _core.simulation.magnetic_model_field(float(streams.datum[0]), float(streams.datum[1]), float(streams.datum[2]),
                                            float(year))
         if model is not None:
             ref = {k: model[k] for k in ("declination_rad", "inclination_rad", "total_T", "source")}
@@ -308,14 +308,14 @@ def calibrate_magnetometer(streams: Any, vehicle: Any, declination_rad: Optional
     total = ref["total_T"] if ref["total_T"] is not None else float(np.median(np.linalg.norm(field, axis=1)))
     incl_known = ref["inclination_rad"] is not None
     t_att, rpy, _ = _body_attitude(ahrs, s_ahrs)
-    spec = _core.ahrs_settings(s_ahrs)
+    spec = _core.simulation.ahrs_settings(s_ahrs)
     losses = {"none": _core.calibration.RobustLoss.none, "huber": _core.calibration.RobustLoss.huber,
               "cauchy": _core.calibration.RobustLoss.cauchy, "soft_l1": _core.calibration.RobustLoss.soft_l1}
     try:
         out = _core.calibration.calibrate_magnetometer(
             t_att, rpy, max(float(spec.attitude_noise_rad), 1e-4), max(float(spec.heading_noise_rad), 1e-4),
             np.asarray(mag["time_s"], dtype=float), field,
-            max(float(_core.magnetometer_settings(s_mag).noise_T), 1e-9), np.asarray(s_mag.mount.rpy),
+            max(float(_core.simulation.magnetometer_settings(s_mag).noise_T), 1e-9), np.asarray(s_mag.mount.rpy),
             float(total), float(ref["declination_rad"]),
             float(ref["inclination_rad"]) if incl_known else 1.0, prior_inclination_rad=0.1 if incl_known else 1.0,
             loss=losses[loss], loss_scale=float(loss_scale))

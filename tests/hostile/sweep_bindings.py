@@ -58,22 +58,22 @@ def arity(fn) -> int:
 
 
 def instances(vehicle_path: str) -> dict[str, object]:
-    v = _core.load_vehicle(vehicle_path)
+    v = _core.config.load_vehicle(vehicle_path)
     out: dict[str, object] = {"Vehicle": v}
     factories = {
-        "ThrustCurve": lambda: _core.ThrustCurve([0.0, 30.0]),
-        "Allocator": lambda: _core.Allocator(v),
-        "Controller": lambda: _core.Controller(v),
-        "Pid": lambda: _core.Pid(p=1.0),
-        "Simulator": lambda: _core.Simulator(v),
-        "DenseQpSolver": lambda: _core.DenseQpSolver(4, 4),
-        "SimulatedLoop": lambda: _core.SimulatedLoop(v),
-        "ConstantVelocityFilter": lambda: _core.ConstantVelocityFilter(),
-        "ImuModel": lambda: _core.ImuModel(_core.ImuSettings.preset("mems")),
-        "DvlModel": lambda: _core.DvlModel(_core.DvlSettings.preset("a50")),
-        "DepthModel": lambda: _core.DepthModel(_core.DepthSettings()),
-        "AhrsModel": lambda: _core.AhrsModel(_core.AhrsSettings.preset("mems")),
-        "BehaviorInput": lambda: _core.BehaviorInput(),
+        "ThrustCurve": lambda: _core.actuators.ThrustCurve([0.0, 30.0]),
+        "Allocator": lambda: _core.allocation.Allocator(v),
+        "Controller": lambda: _core.control.Controller(v),
+        "Pid": lambda: _core.control.Pid(p=1.0),
+        "Simulator": lambda: _core.simulation.Simulator(v),
+        "DenseQpSolver": lambda: _core.allocation.DenseQpSolver(4, 4),
+        "SimulatedLoop": lambda: _core.runtime.SimulatedLoop(v),
+        "ConstantVelocityFilter": lambda: _core.navigation.ConstantVelocityFilter(),
+        "ImuModel": lambda: _core.simulation.ImuModel(_core.simulation.ImuSettings.preset("mems")),
+        "DvlModel": lambda: _core.simulation.DvlModel(_core.simulation.DvlSettings.preset("a50")),
+        "DepthModel": lambda: _core.simulation.DepthModel(_core.simulation.DepthSettings()),
+        "AhrsModel": lambda: _core.simulation.AhrsModel(_core.simulation.AhrsSettings.preset("mems")),
+        "BehaviorInput": lambda: _core.guidance.BehaviorInput(),
     }
     nav = getattr(_core, "navigation", None)
     if nav is not None and hasattr(nav, "Ekf"):
@@ -116,10 +116,18 @@ def callables(owner) -> list[tuple[str, object]]:
     return out
 
 
+def modules(mod: types.ModuleType) -> list[types.ModuleType]:
+    """mod and, recursively, its submodules (mvp_gnc._core.config, ...), in name order."""
+    out = [mod]
+    for name in sorted(dir(mod)):
+        sub = getattr(mod, name)
+        if isinstance(sub, types.ModuleType) and sub.__name__.startswith(mod.__name__ + "."):
+            out += modules(sub)
+    return out
+
+
 def main() -> None:
-    modules = [_core] + [getattr(_core, n) for n in dir(_core)
-                         if isinstance(getattr(_core, n), types.ModuleType)]
-    for mod in modules:
+    for mod in modules(_core):
         for name, fn in callables(mod):
             n = max(1, arity(fn))
             for bad_name, bad in BAD.items():

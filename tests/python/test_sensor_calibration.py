@@ -328,7 +328,7 @@ def test_magnetometer_calibration_recovers_iron_and_mount_within_sigma(mag_calib
     assert math.degrees(g["heading_rms_before_rad"]) > 5.0
     assert math.degrees(g["heading_rms_after_rad"]) < 1.5  # the AHRS's own noise
     text = cal.summary_text()
-    model = mvp_gnc._core.magnetic_model_field(55.7, 12.6, 0.0, 2025.0)
+    model = mvp_gnc._core.simulation.magnetic_model_field(55.7, 12.6, 0.0, 2025.0)
     assert "magnetometer:" in text
     assert ("declination +5.00 deg from the log's field (given (GeographicLib's magnetic model data not installed)"
             if model is None else "from GeographicLib MagneticModel") in text
@@ -356,7 +356,7 @@ def test_cli_only_mag_says_where_the_declination_came_from_and_bad_input(run, tm
     logs.write_sensor_streams(res.readings, logdir, streams.datum)  # no field in sensors.json
     rc = mvp_cli.main(["calibrate-sensors", str(logdir), "--vehicle", str(ALPHA), "--only", "mag", "--dry-run"])
     err = capsys.readouterr().err
-    if mvp_gnc._core.magnetic_model_field(55.7, 12.6, 0.0, 2025.0) is None:
+    if mvp_gnc._core.simulation.magnetic_model_field(55.7, 12.6, 0.0, 2025.0) is None:
         assert rc == 2 and "declination = (not given): GeographicLib's magnetic model data is not installed" in err
         rc = mvp_cli.main(["calibrate-sensors", str(logdir), "--vehicle", str(ALPHA), "--only", "mag", "--dry-run",
                            "--declination", str(math.radians(5.0)), "--json"])

@@ -41,7 +41,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from . import _core
-from ._core import ConfigError
+from ._core.core import ConfigError
 from .sim import thruster_energy
 
 # Figures of one run (name -> unit, description); the campaign's `figures` picks the reported ones.
@@ -249,7 +249,7 @@ def load_campaign(path: str | Path) -> Campaign:
     from . import missions
 
     path = Path(path)
-    text = _core.read_config_file(path).decode("utf-8")
+    text = _core.config.read_config_file(path).decode("utf-8")
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as err:
@@ -274,7 +274,7 @@ def load_campaign(path: str | Path) -> Campaign:
     track_every = _number(doc.get("track_every_s", 1.0), "track_every_s", low=0.0, low_open=True)
 
     # The mission, with the overrides merged, loaded once here to check it.
-    mission_doc = yaml.safe_load(_core.read_config_file(mission_path).decode("utf-8"))
+    mission_doc = yaml.safe_load(_core.config.read_config_file(mission_path).decode("utf-8"))
     overrides = doc.get("mission_overrides")
     if overrides is not None:
         if not isinstance(overrides, dict):
@@ -283,7 +283,7 @@ def load_campaign(path: str | Path) -> Campaign:
     mission_doc = missions._expand_kml(mission_doc, mission_path.parent)
     mission_text = yaml.safe_dump(mission_doc, sort_keys=False)
     try:
-        mission = _core.load_mission_from_string(mission_text.encode("utf-8"), str(mission_path),
+        mission = _core.guidance.load_mission_from_string(mission_text.encode("utf-8"), str(mission_path),
                                                  str(mission_path.parent))
     except ConfigError as err:
         raise ConfigError(f"mission ({mission_path}{' with mission_overrides' if overrides else ''}): {err}") from None
@@ -351,7 +351,7 @@ def load_campaign(path: str | Path) -> Campaign:
                     off = [off] if not isinstance(off, list) else off
                     off = tuple(_number(x, f"{p}.offset") for x in off)
                     try:  # the offset's size and the sensor taking one, as the loop checks them
-                        _core.SensorFault(item["sensor"], offset=off[0] if len(off) == 1 else list(off))
+                        _core.guidance.SensorFault(item["sensor"], offset=off[0] if len(off) == 1 else list(off))
                     except ValueError as err:
                         raise ConfigError(f"{p}.offset: {err}") from None
                 s_specs.append(SensorFaultSpec(
@@ -451,22 +451,22 @@ def _faults(campaign: Campaign, p: dict[str, Any]) -> Any:
     thrusters, sensors, links = [], [], []
     for i, _ in enumerate(campaign.thruster_faults):
         if p[f"p_thruster_fault{i}"]:
-            thrusters.append(_core.ThrusterFault(p[f"p_thruster_fault{i}"], from_s=max(0.0, p[f"p_thruster_fault{i}_at_s"]),
+            thrusters.append(_core.guidance.ThrusterFault(p[f"p_thruster_fault{i}"], from_s=max(0.0, p[f"p_thruster_fault{i}_at_s"]),
                                                  to_s=p[f"p_thruster_fault{i}_to_s"]))
     for i, f in enumerate(campaign.sensor_faults):
         t0 = p[f"p_sensor_fault{i}_from_s"]
         if t0 == t0:
             off = None if f.offset is None else (f.offset[0] if len(f.offset) == 1 else list(f.offset))
-            sensors.append(_core.SensorFault(f.sensor, from_s=max(0.0, t0), to_s=p[f"p_sensor_fault{i}_to_s"], offset=off))
+            sensors.append(_core.guidance.SensorFault(f.sensor, from_s=max(0.0, t0), to_s=p[f"p_sensor_fault{i}_to_s"], offset=off))
     for i, _ in enumerate(campaign.motor_link_faults):
         t0 = p[f"p_motor_link_fault{i}_at_s"]
         if t0 == t0:
-            links.append(_core.MotorLinkFault(from_s=max(0.0, t0), to_s=p[f"p_motor_link_fault{i}_to_s"]))
-    return _core.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
+            links.append(_core.guidance.MotorLinkFault(from_s=max(0.0, t0), to_s=p[f"p_motor_link_fault{i}_to_s"]))
+    return _core.guidance.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
 
 
 def _mission(campaign: Campaign) -> Any:
-    return _core.load_mission_from_string(campaign.mission_text.encode("utf-8"), campaign.mission_path,
+    return _core.guidance.load_mission_from_string(campaign.mission_text.encode("utf-8"), campaign.mission_path,
                                           campaign.mission_base)
 
 
@@ -1070,7 +1070,7 @@ def plot_report(df: "Any", campaign: Campaign, out: str | Path) -> list[Path]:
     mission = _mission(campaign)
     helm = mission.build_helm(mission.vehicle())
     for b in helm.behaviors:
-        if isinstance(b, _core.PathFollowingBehavior):
+        if isinstance(b, _core.guidance.PathFollowingBehavior):
             pts = np.asarray(b.points)
             ax.plot(pts[:, 1], pts[:, 0], "k--", lw=1, marker="o", ms=4, label="waypoints", zorder=3)
     ax.plot([], [], color="0.75", label=f"completed ({int((ok['outcome'] == 'completed').sum())})")

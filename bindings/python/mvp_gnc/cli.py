@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from . import __version__, _core
-from ._core import ConfigError
+from ._core.core import ConfigError
 from .describe import figure
 
 

@@ -10,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from ._core import ConfigError, ThrusterKind, Vehicle, load_vehicle
+from ._core.core import ConfigError
+from ._core.config import ThrusterKind, Vehicle, load_vehicle
 
 
 def _vec(v: Any, digits: int = 3) -> str:

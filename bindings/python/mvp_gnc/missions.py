@@ -25,7 +25,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import _core
-from ._core import Mission, MissionFaults, PathFollowingBehavior, SimulatedLoop
+from ._core.guidance import Mission, MissionFaults, PathFollowingBehavior
+from ._core.runtime import SimulatedLoop
 
 _KEEPS_ALTITUDE = {"absolute", "relativeToGround", "relativeToSeaFloor"}
 
@@ -150,10 +151,10 @@ def _expand_kml(doc: dict, base: Path) -> dict:
             continue
         extra = set(spec) - {"kml", "default_depth_m", "placemark"}
         if extra:
-            raise _core.ConfigError(f"waypoints.{name}.{sorted(extra)[0]} = {spec[sorted(extra)[0]]}: "
+            raise _core.core.ConfigError(f"waypoints.{name}.{sorted(extra)[0]} = {spec[sorted(extra)[0]]}: "
                                     "unknown key (expected one of: kml, default_depth_m, placemark)")
         if "default_depth_m" not in spec:
-            raise _core.ConfigError(f"waypoints.{name}.default_depth_m = (missing): required with kml: "
+            raise _core.core.ConfigError(f"waypoints.{name}.default_depth_m = (missing): required with kml: "
                                     "the depth of points without a negative altitude, m")
         pts = kml_waypoints(base / spec["kml"], float(spec["default_depth_m"]), spec.get("placemark"))
         lists[name] = {"frame": "geodetic", "points": pts.tolist()}
@@ -184,7 +185,7 @@ def load_mission(path: str | Path) -> Mission:
     path = Path(path)
     # The C++ loader is the one validator (UTF-8, YAML syntax, aliases, keys); PyYAML only looks for
     # KML imports first, and whatever it cannot read is left for the C++ loader to report.
-    text = _core.read_config_file(path)
+    text = _core.config.read_config_file(path)
     base = path.resolve().parent
     doc = None
     if b"kml" in text:
@@ -195,7 +196,7 @@ def load_mission(path: str | Path) -> Mission:
     if isinstance(doc, dict) and isinstance(doc.get("waypoints"), dict) and any(
             isinstance(v, dict) and "kml" in v for v in doc["waypoints"].values()):
         text = yaml.safe_dump(_expand_kml(doc, base), sort_keys=False).encode("utf-8")
-    return _core.load_mission_from_string(text, str(path), str(base))
+    return _core.guidance.load_mission_from_string(text, str(path), str(base))
 
 
 @dataclasses.dataclass
@@ -297,7 +298,7 @@ def run_mission(mission: str | Path | Mission, *, duration_s: float | None = Non
         readings = loop.recorded_readings()
         readings["datum"] = loop.datum
         # The Earth's field the simulated magnetometer saw (the model's where installed, else the default).
-        readings["magnetic_field"] = _core.earth_magnetic_field(*loop.datum, _core.SIMULATED_MAGNETIC_EPOCH)
+        readings["magnetic_field"] = _core.simulation.earth_magnetic_field(*loop.datum, _core.runtime.SIMULATED_MAGNETIC_EPOCH)
     return MissionResult(mission, vehicle, helm, log, wall, summary, readings)
 
 
@@ -505,7 +506,7 @@ def schedule_mission(vehicle_file: str | Path, mode: str, dofs: Sequence[str], t
         vehicle_ref = os.path.relpath(vehicle_file, base)
     hold = dict(hold or {})
     after = dict(end_hold) if end_hold is not None else {
-        **hold, **{d: 0.0 for d in dofs if str(_core.parse_dof(d)) in ("u", "v", "w", "p", "q", "r")}}
+        **hold, **{d: 0.0 for d in dofs if str(_core.core.parse_dof(d)) in ("u", "v", "w", "p", "q", "r")}}
     rows = [[float(f"{x:.6g}") for x in row] for row in table]
     states = {
         "excite": {"mode": mode, "behaviors": {"schedule": {"priority": 10, "on_done": "settle"}}},

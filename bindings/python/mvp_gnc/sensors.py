@@ -18,7 +18,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ._core import sensor_truth
+from ._core.simulation import sensor_truth
 
 TRUTH_KEYS = ("time_s", "position_m", "quaternion_wxyz", "velocity", "linear_acceleration_body",
               "angular_acceleration_body")

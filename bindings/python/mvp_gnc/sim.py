@@ -20,8 +20,14 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ._core import (DEFAULT_CONTROL_RATE_HZ, DEFAULT_PHYSICS_RATE_HZ, DEFAULT_THRUSTER_TIME_CONSTANT_S,
-                    DOF_NAMES, SimulatedLoop, Status, Vehicle, parse_dof)
+from ._core.core import DOF_NAMES, Status, parse_dof
+from ._core.config import (
+    DEFAULT_CONTROL_RATE_HZ,
+    DEFAULT_PHYSICS_RATE_HZ,
+    DEFAULT_THRUSTER_TIME_CONSTANT_S,
+    Vehicle,
+)
+from ._core.runtime import SimulatedLoop
 from .analysis.metrics import step_metrics
 
 _STATUS = {int(s.value): str(s) for s in (Status.ok, Status.saturated, Status.fallback, Status.rejected)}
@@ -416,7 +422,7 @@ def run_task(task: tuple[str, str, dict[str, Any]]) -> Any:
     -------
     SimLog or StepResult
     """
-    from ._core import load_vehicle
+    from ._core.config import load_vehicle
 
     what, vehicle_file, kwargs = task
     vehicle = load_vehicle(str(vehicle_file))

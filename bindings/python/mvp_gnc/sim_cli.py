@@ -97,7 +97,7 @@ def _have_pyarrow() -> bool:
     return importlib.util.find_spec("pyarrow") is not None
 
 
-def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.MissionFaults":
+def parse_faults(specs: list[str], base: "_core.guidance.MissionFaults") -> "_core.guidance.MissionFaults":
     """``--fault`` values added to the mission's own faults: ``TARGET@FROM[-TO][+OFFSET]`` where
     TARGET is a thruster's name, a sensor type (imu, dvl, depth, gps, ahrs, usbl) or
     ``motor_link`` (the motor controller's link carries nothing), FROM and TO are s from the start
@@ -118,16 +118,16 @@ def parse_faults(specs: list[str], base: "_core.MissionFaults") -> "_core.Missio
             raise ValueError(f"--fault = {spec}: expected TARGET@FROM[-TO][+OFFSET] (e.g. sway_bow@100, "
                              "dvl@100-160, depth@200-260+0.5)")
         if target == "motor_link" and off is None:
-            links.append(_core.MotorLinkFault(from_s=t0, to_s=t1))
+            links.append(_core.guidance.MotorLinkFault(from_s=t0, to_s=t1))
         elif target in _SENSOR_TYPES:
             value = None if off is None else (off[0] if len(off) == 1 else off)
-            sensors.append(_core.SensorFault(target, from_s=t0, to_s=t1, offset=value))
+            sensors.append(_core.guidance.SensorFault(target, from_s=t0, to_s=t1, offset=value))
         elif off is not None:
             raise ValueError(f"--fault = {spec}: an offset applies to a sensor ({', '.join(_SENSOR_TYPES)}), "
                              f"not to {'the motor link' if target == 'motor_link' else 'thruster ' + target}")
         else:
-            thrusters.append(_core.ThrusterFault(target, from_s=t0, to_s=t1))
-    return _core.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
+            thrusters.append(_core.guidance.ThrusterFault(target, from_s=t0, to_s=t1))
+    return _core.guidance.MissionFaults(thrusters=thrusters, sensors=sensors, motor_link=links)
 
 
 def mission_summary_text(s: dict) -> str:

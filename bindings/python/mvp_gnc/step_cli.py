@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from . import _core
-from ._core import load_vehicle
+from ._core.config import load_vehicle
 from .cli import file_text, write_outputs
 from .describe import figure, verdict
 
@@ -85,9 +85,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step", required=True, type=float, metavar="VALUE", help="step size (SI, rad)")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
-    p.add_argument("--control-rate", type=float, default=_core.DEFAULT_CONTROL_RATE_HZ,
+    p.add_argument("--control-rate", type=float, default=_core.config.DEFAULT_CONTROL_RATE_HZ,
                    help="control rate, Hz (default %(default)g)")
-    p.add_argument("--physics-rate", type=float, default=_core.DEFAULT_PHYSICS_RATE_HZ,
+    p.add_argument("--physics-rate", type=float, default=_core.config.DEFAULT_PHYSICS_RATE_HZ,
                    help="physics rate, Hz (default %(default)g)")
     p.add_argument("--current", default="", help="ocean current north,east,down in m/s")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")

@@ -3,7 +3,7 @@ Ceres fits of the calibration tools (use mvp_gnc.calibration).
 """
 from __future__ import annotations
 import collections.abc
-import mvp_gnc._core
+import mvp_gnc._core.actuators
 import numpy
 import numpy.typing
 import typing
@@ -436,11 +436,11 @@ class ThrustFit:
         """
         F(u, V) in N (command scalar or array; V in volts, ignored without voltages).
         """
-    def shape(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.ThrustCurveShape:
+    def shape(self, voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.actuators.ThrustCurveShape:
         """
         The slice at V as a ThrustCurveShape (monomial forward/reverse in u, low -> high).
         """
-    def spec(self, voltages: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = [], nominal_voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.ThrustCurveSpec:
+    def spec(self, voltages: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = [], nominal_voltage_V: typing.SupportsFloat | typing.SupportsIndex = ...) -> mvp_gnc._core.actuators.ThrustCurveSpec:
         """
         A ThrustCurveSpec: one shape, or a voltage table at `voltages` (V, increasing; default: the data voltages).
         """

@@ -6,7 +6,8 @@ comparison that reports what the convex formulation gives up (see
 cpp/include/mvp/reference/articulated_reference.hpp).
 """
 from __future__ import annotations
-import mvp_gnc._core
+import mvp_gnc._core.allocation
+import mvp_gnc._core.config
 import numpy
 import numpy.typing
 import typing
@@ -72,15 +73,15 @@ class ReferenceSettings:
     convex_seed: bool
     target_seed: bool
     thrust: ReferenceThrust
-    def __init__(self, horizon: typing.SupportsInt | typing.SupportsIndex = 4, thrust: typing.Any = 'reversible', allocator: mvp_gnc._core.AllocatorSettings = ..., convex_seed: bool = True, target_seed: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 200, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-08, print_level: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, horizon: typing.SupportsInt | typing.SupportsIndex = 4, thrust: typing.Any = 'reversible', allocator: mvp_gnc._core.allocation.AllocatorSettings = ..., convex_seed: bool = True, target_seed: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 200, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-08, print_level: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
-    def allocator(self) -> mvp_gnc._core.AllocatorSettings:
+    def allocator(self) -> mvp_gnc._core.allocation.AllocatorSettings:
         """
         W, ε and the convex seed's settings (as the Allocator's).
         """
     @allocator.setter
-    def allocator(self, arg0: mvp_gnc._core.AllocatorSettings) -> None:
+    def allocator(self, arg0: mvp_gnc._core.allocation.AllocatorSettings) -> None:
         ...
     @property
     def horizon(self) -> int:
@@ -114,7 +115,7 @@ class ArticulatedReference:
     minimise Σ_t ‖W(τ*_t − M(α_t) F_t)‖² + ε‖F_t‖² over signed forces F and servo angles α, with force
     limits, angle limits and |α_t − α_{t−1}| ≤ ω δt. W and ε as the Allocator's.
     """
-    def __init__(self, vehicle: mvp_gnc._core.Vehicle, settings: ReferenceSettings = ...) -> None:
+    def __init__(self, vehicle: mvp_gnc._core.config.Vehicle, settings: ReferenceSettings = ...) -> None:
         ...
     def angle_limits(self, thruster: typing.SupportsInt | typing.SupportsIndex) -> tuple[float, float]:
         """
@@ -142,7 +143,7 @@ def articulated_auv_manoeuvres(cycles: typing.SupportsInt | typing.SupportsIndex
     """
     The seven manoeuvres for examples/articulated_auv (mode flight5): list of dicts with name, description, wrenches (cycles, 12), attitudes (3,) or (cycles, 3).
     """
-def compare(vehicle: mvp_gnc._core.Vehicle, dofs: typing.Any = 'flight5', manoeuvres: typing.Any = None, dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, cycles: typing.SupportsInt | typing.SupportsIndex = 60, settings: ReferenceSettings = ...) -> list:
+def compare(vehicle: mvp_gnc._core.config.Vehicle, dofs: typing.Any = 'flight5', manoeuvres: typing.Any = None, dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, cycles: typing.SupportsInt | typing.SupportsIndex = 60, settings: ReferenceSettings = ...) -> list:
     """
     Per manoeuvre: (a) the real-time convex Allocator as configured, (b) the Ipopt reference with
     reversible thrusters, (c) the Ipopt reference with forward thrust only, all from servo angles 0.
@@ -153,7 +154,7 @@ def compare(vehicle: mvp_gnc._core.Vehicle, dofs: typing.Any = 'flight5', manoeu
     only the reference meets the demand, 1 when both do),
     violations, times, and the full runs under convex, reference, reference_forward).
     """
-def run_convex(vehicle: mvp_gnc._core.Vehicle, wrenches: numpy.typing.ArrayLike, dofs: typing.Any, attitudes: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, settings: mvp_gnc._core.AllocatorSettings = ..., initial_angles_rad: numpy.typing.ArrayLike = None) -> dict:
+def run_convex(vehicle: mvp_gnc._core.config.Vehicle, wrenches: numpy.typing.ArrayLike, dofs: typing.Any, attitudes: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), dt: typing.SupportsFloat | typing.SupportsIndex = 0.1, settings: mvp_gnc._core.allocation.AllocatorSettings = ..., initial_angles_rad: numpy.typing.ArrayLike = None) -> dict:
     """
     The real-time convex Allocator run cycle by cycle (vehicle as configured); the same dict as ArticulatedReference.run (windows = iterations = 0).
     """

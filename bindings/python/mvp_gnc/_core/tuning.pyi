@@ -3,8 +3,8 @@ Model identification from logs with Ceres (use mvp_gnc.tuning).
 """
 from __future__ import annotations
 import collections.abc
-import mvp_gnc._core
 import mvp_gnc._core.calibration
+import mvp_gnc._core.config
 import numpy
 import numpy.typing
 import typing
@@ -605,7 +605,7 @@ class TuningResult:
     def history(self) -> list[float]:
         ...
     @property
-    def initial(self) -> mvp_gnc._core.ControlMode:
+    def initial(self) -> mvp_gnc._core.config.ControlMode:
         ...
     @property
     def initial_eval(self) -> TuningEvaluation:
@@ -620,7 +620,7 @@ class TuningResult:
     def seconds(self) -> float:
         ...
     @property
-    def simc(self) -> mvp_gnc._core.ControlMode:
+    def simc(self) -> mvp_gnc._core.config.ControlMode:
         ...
     @property
     def simc_eval(self) -> TuningEvaluation:
@@ -638,60 +638,60 @@ class TuningResult:
     def termination(self) -> str:
         ...
     @property
-    def tuned(self) -> mvp_gnc._core.ControlMode:
+    def tuned(self) -> mvp_gnc._core.config.ControlMode:
         ...
     @property
     def tuned_eval(self) -> TuningEvaluation:
         ...
-def apply_model(vehicle: mvp_gnc._core.Vehicle, model: IdentifiedModel) -> mvp_gnc._core.Vehicle:
+def apply_model(vehicle: mvp_gnc._core.config.Vehicle, model: IdentifiedModel) -> mvp_gnc._core.config.Vehicle:
     """
     A copy of the vehicle with the model's DOFs' added mass (M_ii - M_RB,ii), linear and quadratic damping diagonal terms replaced.
     """
-def available_wrench(vehicle: mvp_gnc._core.Vehicle, mode: str) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def available_wrench(vehicle: mvp_gnc._core.config.Vehicle, mode: str) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     Largest wrench the allocator gives on each DOF of the mode, at rest and level: shape (12,), N or N m (0 outside the mode).
     """
-def corner_vehicle(vehicle: mvp_gnc._core.Vehicle, mode: str, options: TuningOptions, corner: typing.SupportsInt | typing.SupportsIndex, dofs: collections.abc.Sequence[str] = []) -> mvp_gnc._core.Vehicle:
+def corner_vehicle(vehicle: mvp_gnc._core.config.Vehicle, mode: str, options: TuningOptions, corner: typing.SupportsInt | typing.SupportsIndex, dofs: collections.abc.Sequence[str] = []) -> mvp_gnc._core.config.Vehicle:
     """
     The vehicle on robustness corner 0 (nominal) .. 4 (M+D-, M-D+, M+D+, M-D-) for the mode's velocity DOFs (or those of `dofs`, e.g. all six), spreads from options.
     """
-def default_tuning_steps(vehicle: mvp_gnc._core.Vehicle, mode: str, settle_s: typing.SupportsFloat | typing.SupportsIndex = 30.0) -> list[TuningStep]:
+def default_tuning_steps(vehicle: mvp_gnc._core.config.Vehicle, mode: str, settle_s: typing.SupportsFloat | typing.SupportsIndex = 30.0) -> list[TuningStep]:
     """
     One step per DOF of the mode with the control_figures bounds (list[TuningStep]).
     """
-def evaluate_gains(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, gains: numpy.typing.ArrayLike) -> TuningEvaluation:
+def evaluate_gains(vehicle: mvp_gnc._core.config.Vehicle, options: TuningOptions, gains: numpy.typing.ArrayLike) -> TuningEvaluation:
     """
     Fly every scenario of the objective with gains (n_dofs, 3) and judge them (TuningEvaluation).
     """
-def gains_array(mode: mvp_gnc._core.ControlMode) -> numpy.typing.NDArray[numpy.float64]:
+def gains_array(mode: mvp_gnc._core.config.ControlMode) -> numpy.typing.NDArray[numpy.float64]:
     """
     p, i, d per DOF of a ControlMode (DOF order): shape (n_dofs, 3).
     """
-def identify_model(vehicle: mvp_gnc._core.Vehicle, data: IdentificationData, options: IdentificationOptions) -> IdentificationResult:
+def identify_model(vehicle: mvp_gnc._core.config.Vehicle, data: IdentificationData, options: IdentificationOptions) -> IdentificationResult:
     """
     Fit the simulator's model of options.dofs to the data, starting from the vehicle's values (mvp/tuning/identification.hpp). Raises ValueError naming the field on bad input.
     """
-def model_acceleration(vehicle: mvp_gnc._core.Vehicle, model: IdentifiedModel, velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"], pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"], wrench: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+def model_acceleration(vehicle: mvp_gnc._core.config.Vehicle, model: IdentifiedModel, velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"], pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"], wrench: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     The model's acceleration of its DOFs at one state (velocity (6,), pose (6,), lagged wrench (6,)).
     """
-def simc_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, steps: collections.abc.Sequence[TuningStep] = [], control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> numpy.typing.NDArray[numpy.float64]:
+def simc_gains(vehicle: mvp_gnc._core.config.Vehicle, mode: str, steps: collections.abc.Sequence[TuningStep] = [], control_rate_Hz: typing.SupportsFloat | typing.SupportsIndex = 20.0, thruster_time_constant_s: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> numpy.typing.NDArray[numpy.float64]:
     """
     SIMC (Skogestad 2003) p, i, d per DOF of the mode on a first-order-plus-delay fit of the model: shape (n_dofs, 3).
     """
-def simulate_model(vehicle: mvp_gnc._core.Vehicle, data: IdentificationData, model: IdentifiedModel, begin: typing.SupportsInt | typing.SupportsIndex, end: typing.SupportsInt | typing.SupportsIndex, substep_s: typing.SupportsFloat | typing.SupportsIndex = 0.025) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+def simulate_model(vehicle: mvp_gnc._core.config.Vehicle, data: IdentificationData, model: IdentifiedModel, begin: typing.SupportsInt | typing.SupportsIndex, end: typing.SupportsInt | typing.SupportsIndex, substep_s: typing.SupportsFloat | typing.SupportsIndex = 0.025) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     Open-loop prediction of the model's DOFs over samples [begin, end), from the measured velocity at begin: shape (end - begin, len(model.dofs)).
     """
-def tune_mode(vehicle: mvp_gnc._core.Vehicle, options: TuningOptions, progress: typing.Any = None) -> TuningResult:
+def tune_mode(vehicle: mvp_gnc._core.config.Vehicle, options: TuningOptions, progress: typing.Any = None) -> TuningResult:
     """
     Tune the p, i, d of options.mode on the vehicle's model with NLopt; progress(evaluation, objective, max_violation) after each evaluation. Raises ValueError naming the field on bad input (unknown mode, a step outside the mode).
     """
-def with_gains(vehicle: mvp_gnc._core.Vehicle, mode: str, gains: numpy.typing.ArrayLike) -> mvp_gnc._core.Vehicle:
+def with_gains(vehicle: mvp_gnc._core.config.Vehicle, mode: str, gains: numpy.typing.ArrayLike) -> mvp_gnc._core.config.Vehicle:
     """
     A copy of the vehicle with the mode's p, i, d replaced by gains (n_dofs, 3) in DOF order.
     """
-def with_mode(vehicle: mvp_gnc._core.Vehicle, mode: mvp_gnc._core.ControlMode) -> mvp_gnc._core.Vehicle:
+def with_mode(vehicle: mvp_gnc._core.config.Vehicle, mode: mvp_gnc._core.config.ControlMode) -> mvp_gnc._core.config.Vehicle:
     """
     A copy of the vehicle with mode.name's gains (p, i, d and limits) replaced by mode's.
     """
