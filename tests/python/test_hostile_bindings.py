@@ -57,6 +57,11 @@ def test_sweep_of_every_binding_with_bad_types() -> None:
         pytest.fail(f"crash (exit {proc.returncode}) in {started[-1] if started else '?'}:\n"
                     f"{proc.stderr[-2000:]}")
     assert len(results) > 1500  # the sweep reached the whole API
+    # ... through _core's submodules: the module-level functions of each are called
+    reached = {r["call"].split("#")[0].rsplit(".", 1)[0] for r in results
+               if r["call"].startswith("mvp_gnc._core.")}
+    assert {"mvp_gnc._core.core", "mvp_gnc._core.config", "mvp_gnc._core.simulation",
+            "mvp_gnc._core.guidance"} <= reached, sorted(reached)
     made = [r for r in results if r["call"].startswith("make ")]
     assert made == [], made
     bad = [r for r in results if r["outcome"] not in ("ok", "TypeError", "ValueError", "ConfigError",
