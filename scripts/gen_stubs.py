@@ -1,6 +1,6 @@
-"""Regenerates the type stubs of the compiled module (bindings/python/mvp_gnc/_core/*.pyi) with
-pybind11-stubgen, with numpy.typing types where the bindings take or give arrays (see
-ARRAY_PARAMETERS). Run after changing a binding:  python scripts/gen_stubs.py
+"""Regenerates the type stubs of the compiled module (bindings/python/mvp_gnc/_core/*.pyi: the root
+and one per submodule) with pybind11-stubgen, with numpy.typing types where the bindings take or
+give arrays (see ARRAY_PARAMETERS). Run after changing a binding:  python scripts/gen_stubs.py
 tests/python/test_stubs.py fails when the committed stubs differ from what this script writes."""
 
 from __future__ import annotations
@@ -46,9 +46,21 @@ def _numpy_types(text: str) -> str:
     funcs = "|".join(SCALAR_OR_ARRAY)
     text = re.sub(rf"(def (?:{funcs})\(.*\)) -> typing\.Any:",
                   r"\1 -> numpy.typing.NDArray[numpy.float64] | float:", text)
-    if "numpy.typing." in text and "import numpy.typing\n" not in text:
-        text = text.replace("import numpy\n", "import numpy\nimport numpy.typing\n", 1)
+    for module in ("numpy", "numpy.typing"):
+        if f"{module}." in text and f"\nimport {module}\n" not in text:
+            text = _add_import(text, module)
     return text
+
+
+def _add_import(text: str, module: str) -> str:
+    """`import module` in the sorted block of plain imports at the top of a stub (a submodule's stub
+    has no numpy import of its own when only the typing.Any above became numpy.typing)."""
+    lines = text.split("\n")
+    imports = [i for i, line in enumerate(lines) if line.startswith("import ")]
+    at = next((i for i in imports if lines[i] > f"import {module}"), imports[-1] + 1 if imports else
+              next(i for i, line in enumerate(lines) if line.startswith("from __future__")) + 1)
+    lines.insert(at, f"import {module}")
+    return "\n".join(lines)
 
 
 def generate(out_dir: Path) -> Path:

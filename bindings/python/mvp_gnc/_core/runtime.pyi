@@ -4,6 +4,8 @@ Runtime: the simulated closed loop (sensors, EKF, helm, controller, allocation, 
 from __future__ import annotations
 import mvp_gnc._core.config
 import mvp_gnc._core.guidance
+import numpy
+import numpy.typing
 import typing
 __all__: list[str] = ['SIMULATED_MAGNETIC_EPOCH', 'SimulatedLoop']
 class SimulatedLoop:
