@@ -103,7 +103,7 @@ def test_step_cli_writes_log_plot_and_summary(tmp_path: Path, capsys) -> None:
     assert (out / "step.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "settling_time_s" in capsys.readouterr().out
     parquet = sim.read_log(out / "log.parquet")
-    rows = round(40 * mvp_gnc._core.DEFAULT_CONTROL_RATE_HZ)  # one row per control cycle
+    rows = round(40 * mvp_gnc._core.config.DEFAULT_CONTROL_RATE_HZ)  # one row per control cycle
     assert len(parquet) == rows and parquet["true.z"].iloc[-1] == pytest.approx(3.0, abs=0.05)
 
 
@@ -115,7 +115,7 @@ def test_step_cli_writes_the_csv_too_on_csv(tmp_path: Path, capsys) -> None:
     doc = json.loads(capsys.readouterr().out)
     assert doc["files"][:2] == [str(out / "log.parquet"), str(out / "log.csv")]
     parquet, csv = sim.read_log(out / "log.parquet"), sim.read_log(out / "log.csv")
-    rows = round(5 * mvp_gnc._core.DEFAULT_CONTROL_RATE_HZ)
+    rows = round(5 * mvp_gnc._core.config.DEFAULT_CONTROL_RATE_HZ)
     assert list(csv.columns) == list(parquet.columns) and len(csv) == len(parquet) == rows
     # The CSV writes each double as the shortest text that reads back to it: the same numbers.
     numeric = [c for c in parquet.columns if parquet[c].dtype.kind == "f"]
