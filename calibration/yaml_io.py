@@ -15,6 +15,7 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Optional, Sequence, Union
 
+import numpy as np
 import yaml
 
 from .. import ThrustCurveSpec, load_vehicle
@@ -310,8 +311,8 @@ def _calibration_edit(text: str, path: Path, name: str, item, entries: dict, val
         if not isinstance(v, yaml.MappingNode):
             raise ValueError(f"{path}: sensors.{name}.calibration = (not a mapping): expected the mapping to update")
         items = {kk.value: text[vv.start_mark.index:vv.end_mark.index].strip() for kk, vv in v.value}
-    for key, x in values.items():
-        items[key] = _num(float(x))
+    for key, x in values.items():  # a number, or a list of them (the IMU's bias 3-vectors)
+        items[key] = ("[" + ", ".join(_num(float(xi)) for xi in x) + "]") if np.ndim(x) else _num(float(x))
     flow = "{" + ", ".join(f"{k}: {x}" for k, x in items.items()) + "}"
     if "calibration" in entries:
         v = entries["calibration"][1]
@@ -350,7 +351,6 @@ def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Opti
     such block) just above that sensor's list entry. Writes ``out`` (default: in place) after the
     result loads with ``mvp_gnc.load_vehicle`` with those mounts and calibration values. Returns
     the text."""
-    import numpy as np
 
     calibration = dict(calibration or {})
 
@@ -444,7 +444,7 @@ def update_vehicle_sensor_mounts(vehicle: PathLike, mounts: dict, comments: Opti
                     raise ValueError(f"{path}: sensors.{s.name}.mount = (written): expected it to load back "
                                      "as the calibrated mount")
             for key, x in calibration.get(s.name, {}).items():
-                if getattr(s.calibration, key) != float(x):
+                if not np.array_equal(np.asarray(getattr(s.calibration, key), dtype=float), np.asarray(x, dtype=float)):
                     raise ValueError(f"{path}: sensors.{s.name}.calibration.{key} = {getattr(s.calibration, key)}: "
                                      f"expected it to load back as the calibrated {float(x)!r}")
 

@@ -122,12 +122,22 @@ simulator's sensor models do not read them. Defaults: no correction.
                      "Stamp minus true time of each reading, s (> 0: stamped late), in [-1, 1].")
       .def_readwrite("zero_offset_m", &ReadingCalibration::zero_offset_m,
                      "Depth: it reads the true depth plus this, m, in [-10, 10].")
+      .def_property("gyro_bias_rad_s", [](const ReadingCalibration& c) { return c.gyro_bias_rad_s; },
+                    [](ReadingCalibration& c, const Vector3& v) { c.gyro_bias_rad_s = v; },
+                    "IMU: (3,) its gyro reads the true rate plus this, rad/s, sensor frame; each in [-0.1, 0.1].")
+      .def_property("accel_bias_m_s2", [](const ReadingCalibration& c) { return c.accel_bias_m_s2; },
+                    [](ReadingCalibration& c, const Vector3& v) { c.accel_bias_m_s2 = v; },
+                    "IMU: (3,) its accelerometer reads the true specific force plus this, m/s², sensor frame; "
+                    "each in [-1, 1].")
       .def("is_default", &ReadingCalibration::is_default)
       .def("__eq__", [](const ReadingCalibration& a, const ReadingCalibration& b) { return a == b; })
       .def("__repr__", [](const ReadingCalibration& c) {
         return "ReadingCalibration(scale_factor=" + format_number(c.scale_factor) +
                ", time_offset_s=" + format_number(c.time_offset_s) +
-               ", zero_offset_m=" + format_number(c.zero_offset_m) + ")";
+               ", zero_offset_m=" + format_number(c.zero_offset_m) + ", gyro_bias_rad_s=[" +
+               format_number(c.gyro_bias_rad_s[0]) + ", " + format_number(c.gyro_bias_rad_s[1]) + ", " +
+               format_number(c.gyro_bias_rad_s[2]) + "], accel_bias_m_s2=[" + format_number(c.accel_bias_m_s2[0]) +
+               ", " + format_number(c.accel_bias_m_s2[1]) + ", " + format_number(c.accel_bias_m_s2[2]) + "])";
       });
   py::class_<SensorConfig>(m, "Sensor", "A sensor and its mount in the body frame.")
       .def_readonly("name", &SensorConfig::name)

@@ -271,6 +271,9 @@ listing every violation.
       .def_readwrite("history_length", &EkfSettings::history_length, "IMU samples kept for replay.")
       .def_readwrite("measurement_history_length", &EkfSettings::measurement_history_length)
       .def_readonly("imu_mount", &EkfSettings::imu_mount)
+      .def_readwrite("imu_calibration", &EkfSettings::imu_calibration,
+                     "The IMU's ReadingCalibration: gyro_bias_rad_s and accel_bias_m_s2 (sensor frame) "
+                     "subtracted from every sample.")
       .def("set_imu_mount",
            [](EkfSettings& s, const py::object& position_m, const py::object& rpy_rad) {
              s.imu_mount = Pose::from_rpy(py_args::vector<3>(position_m, "position_m"),

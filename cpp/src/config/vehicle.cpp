@@ -109,8 +109,10 @@ const std::vector<std::string>& sensor_calibration_names(SensorType type) {
   static const std::vector<std::string> dvl = {"scale_factor", "time_offset_s"};
   static const std::vector<std::string> depth = {"zero_offset_m", "time_offset_s"};
   static const std::vector<std::string> clock_only = {"time_offset_s"};
+  static const std::vector<std::string> imu = {"gyro_bias_rad_s", "accel_bias_m_s2"};
   static const std::vector<std::string> none;
   switch (type) {
+    case SensorType::imu: return imu;
     case SensorType::dvl: return dvl;
     case SensorType::depth: return depth;
     case SensorType::gps:
@@ -120,10 +122,14 @@ const std::vector<std::string>& sensor_calibration_names(SensorType type) {
   }
 }
 
-Limits sensor_calibration_limits(const std::string& name) {
+Limits sensor_calibration_limits(const std::string& key) {
+  // An axis of a vector key (`gyro_bias_rad_s[1]`) has the key's range.
+  const std::string name = key.substr(0, key.find('['));
   if (name == "scale_factor") return {0.5, 1.5};
   if (name == "time_offset_s") return {-1.0, 1.0};
   if (name == "zero_offset_m") return {-10.0, 10.0};
+  if (name == "gyro_bias_rad_s") return {-0.1, 0.1};
+  if (name == "accel_bias_m_s2") return {-1.0, 1.0};
   return {0.0, 0.0};
 }
 
@@ -139,6 +145,11 @@ std::vector<ConfigIssue> ReadingCalibration::validate(const std::string& prefix)
   check("scale_factor", scale_factor, "");
   check("time_offset_s", time_offset_s, " s");
   check("zero_offset_m", zero_offset_m, " m");
+  for (int i = 0; i < 3; ++i) {  // per axis, paths `prefix.<key>[i]`
+    const std::string axis = "[" + std::to_string(i) + "]";
+    check(("gyro_bias_rad_s" + axis).c_str(), gyro_bias_rad_s[i], " rad/s");
+    check(("accel_bias_m_s2" + axis).c_str(), accel_bias_m_s2[i], " m/s^2");
+  }
   return out;
 }
 

@@ -694,6 +694,22 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
           std::string known;
           for (const auto& n : keys) known += (known.empty() ? "" : ", ") + n;
           for (const auto& name : keys) {
+            if (name == "gyro_bias_rad_s" || name == "accel_bias_m_s2") {  // the imu's 3-vectors, sensor frame
+              if (auto x = cm.numbers(name, false, 3, name + " (x, y, z), sensor frame")) {
+                const Limits l = sensor_calibration_limits(name);
+                for (double xi : *x) {
+                  if (!l.contains(xi)) {
+                    issues.error(cm.at(name), render(cm.get(name)),
+                                 "each must be in [" + format_number(l.min) + ", " + format_number(l.max) + "]");
+                    ok = false;
+                    break;
+                  }
+                }
+                (name == "gyro_bias_rad_s" ? s.calibration.gyro_bias_rad_s : s.calibration.accel_bias_m_s2) =
+                    Vector3((*x)[0], (*x)[1], (*x)[2]);
+              }
+              continue;
+            }
             if (auto x = cm.number(name, false, "one of " + known + " (docs/vehicle_config.md)")) {
               const Limits l = sensor_calibration_limits(name);
               if (!(std::isfinite(*x) && l.contains(*x))) {

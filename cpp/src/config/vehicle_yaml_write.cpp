@@ -210,6 +210,15 @@ std::string vehicle_to_yaml(const Vehicle& v) {
         const ReadingCalibration& c = s.calibration;
         out << YAML::Key << "calibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
         for (const auto& name : sensor_calibration_names(s.type)) {
+          if (name == "gyro_bias_rad_s" || name == "accel_bias_m_s2") {
+            const Vector3& bias = name == "gyro_bias_rad_s" ? c.gyro_bias_rad_s : c.accel_bias_m_s2;
+            if (!bias.isZero(0.0)) {
+              out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+              for (int i = 0; i < 3; ++i) out << Num{bias[i]};
+              out << YAML::EndSeq;
+            }
+            continue;
+          }
           const double x = name == "scale_factor" ? c.scale_factor
                            : name == "time_offset_s" ? c.time_offset_s : c.zero_offset_m;
           const double none = name == "scale_factor" ? 1.0 : 0.0;

@@ -243,11 +243,12 @@ void Ekf::propagate(const ImuSample& imu) noexcept {
   const double dt = imu.time_s - time_s_;
   const Pose& mount = settings_.imu_mount;
   const Matrix3 Ri = mount.rotation();
-  const Vector3 w = Ri * imu.angular_rate_rad_s - x_.bg;
+  const ReadingCalibration& cal = settings_.imu_calibration;
+  const Vector3 w = Ri * (imu.angular_rate_rad_s - cal.gyro_bias_rad_s) - x_.bg;
   // ω̇ by difference of the bias-corrected rates (the bias cancels), then both lever-arm terms.
   const Vector3 w_dot = have_rate_ ? Vector3((w - omega_) / dt) : Vector3::Zero();
   const Vector3& r_i = mount.position_m;
-  const Vector3 f = Ri * imu.specific_force_m_s2 - w.cross(w.cross(r_i)) - w_dot.cross(r_i) - x_.ba;
+  const Vector3 f = Ri * (imu.specific_force_m_s2 - cal.accel_bias_m_s2) - w.cross(w.cross(r_i)) - w_dot.cross(r_i) - x_.ba;
   const Matrix3 R = x_.q.toRotationMatrix();
   const Vector3 g(0.0, 0.0, settings_.gravity_m_s2);
   const Quaternion dq = quaternion_exp(w * dt);

@@ -81,6 +81,7 @@ void EkfSettings::validate() const {
       issues.push_back({path + ".orientation", format_number(n), "must be a unit quaternion (norm 1)"});
   };
   check_pose("ekf.imu_mount", imu_mount);
+  for (auto& issue : imu_calibration.validate("ekf.imu_calibration")) issues.push_back(std::move(issue));
   for (int i = 0; i < kNumNavSensors; ++i) {
     const std::string path = std::string("ekf.sensors.") + to_string(static_cast<NavSensor>(i));
     check_pose(path + ".mount", sensors[static_cast<std::size_t>(i)].mount);
@@ -125,6 +126,7 @@ EkfSettings EkfSettings::from_vehicle(const Vehicle& vehicle) {
     switch (c.type) {
       case SensorType::imu: {
         s.imu_mount = c.mount;
+        s.imu_calibration = c.calibration;
         if (c.rate_Hz > 0.0) s.imu_timeout_s = std::max(0.1, 10.0 / c.rate_Hz);
         // The unit the simulator builds from the same entry (sensors/sensor_settings.hpp): its
         // preset, then its specs on top. Without a preset, only the figures the specs give replace

@@ -356,12 +356,53 @@ TEST(VehicleYaml, ReadingCalibrationRejectsBadValuesNamingFieldExpectedAndReceiv
   EXPECT_EQ(first_error(dvl + "1.01\n").rfind("sensors[1].calibration = 1.01: expected a mapping", 0), 0u);
   EXPECT_EQ(first_error(kReadingHead + kDepthEntry + "    calibration: {zero_offset_m: 12}\n"),
             "sensors[2].calibration.zero_offset_m = 12: must be finite and in [-10, 10]");
-  // The IMU is the clock the others are against: it takes none.
+  // The IMU is the clock the others are against: no time offset (its biases only, below).
   const std::string imu_with =
       kUpToSensors + "  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: {time_offset_s: 0.1}}\n";
   const std::string imu_error = first_error(imu_with);
-  EXPECT_EQ(imu_error.rfind("sensors[0].calibration = ", 0), 0u) << imu_error;
-  EXPECT_NE(imu_error.find(": no calibration keys for a imu sensor"), std::string::npos) << imu_error;
+  EXPECT_EQ(imu_error.rfind("sensors[0].calibration.time_offset_s = 0.1: unknown key (expected one of: ", 0), 0u)
+      << imu_error;
+  EXPECT_NE(imu_error.find("gyro_bias_rad_s"), std::string::npos) << imu_error;
+}
+
+const std::string kImuWith = kUpToSensors + "  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: ";
+
+TEST(VehicleYaml, ImuBiasesLoadWriteAndLoadBackAsThreeVectors) {
+  const Vehicle v = load_vehicle_from_string(
+      kImuWith + "{gyro_bias_rad_s: [0.00024, -0.0011875, 0.0013], accel_bias_m_s2: [-0.0153, 0.0295, -0.00058]}}\n");
+  const ReadingCalibration& c = v.sensors[0].calibration;
+  EXPECT_EQ(c.gyro_bias_rad_s, Vector3(0.00024, -0.0011875, 0.0013));
+  EXPECT_EQ(c.accel_bias_m_s2, Vector3(-0.0153, 0.0295, -0.00058));
+  EXPECT_FALSE(c.is_default());
+  EXPECT_EQ(c.scale_factor, 1.0);
+  const std::string text = vehicle_to_yaml(v);
+  EXPECT_NE(text.find("calibration: {gyro_bias_rad_s: [0.00024, -0.0011875, 0.0013], accel_bias_m_s2: "
+                      "[-0.0153, 0.0295, -0.00058]}"), std::string::npos) << text;
+  const Vehicle again = load_vehicle_from_string(text);
+  EXPECT_TRUE(again == v);
+  // One key alone: the other stays zero and is not written.
+  const Vehicle g = load_vehicle_from_string(kImuWith + "{gyro_bias_rad_s: [0, 0, 0.001]}}\n");
+  EXPECT_EQ(g.sensors[0].calibration.accel_bias_m_s2, Vector3::Zero());
+  EXPECT_EQ(vehicle_to_yaml(g).find("accel_bias_m_s2"), std::string::npos);
+}
+
+TEST(VehicleYaml, ImuBiasesRejectBadValuesNamingFieldExpectedAndReceived) {
+  EXPECT_EQ(first_error(kImuWith + "{gyro_bias_rad_s: [0, 0.2, 0]}}\n"),
+            "sensors[0].calibration.gyro_bias_rad_s = [0, 0.2, 0]: each must be in [-0.1, 0.1]");
+  EXPECT_EQ(first_error(kImuWith + "{accel_bias_m_s2: [0, 0, -1.5]}}\n"),
+            "sensors[0].calibration.accel_bias_m_s2 = [0, 0, -1.5]: each must be in [-1, 1]");
+  const std::string two = first_error(kImuWith + "{accel_bias_m_s2: [0.01, 0.02]}}\n");
+  EXPECT_EQ(two.rfind("sensors[0].calibration.accel_bias_m_s2 = [0.01, 0.02]: expected a list of 3 numbers", 0), 0u)
+      << two;
+  // A bias on a DVL: not its key.
+  EXPECT_EQ(first_error(kReadingHead + "    calibration: {gyro_bias_rad_s: [0, 0, 0]}\n").rfind(
+                "sensors[1].calibration.gyro_bias_rad_s = [0, 0, 0]: unknown key (expected one of: ", 0), 0u);
+  // validate() on a built one names the axis.
+  ReadingCalibration c;
+  c.accel_bias_m_s2 = Vector3(0.0, 2.0, 0.0);
+  const auto issues = c.validate("sensors[0].calibration");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].path, "sensors[0].calibration.accel_bias_m_s2[1]");
 }
 
 }  // namespace

@@ -738,6 +738,51 @@ TEST(Ekf, ReadingCalibrationIsUndoneOnEveryReading) {
   }
 }
 
+TEST(Ekf, ImuCalibrationIsSubtractedFromEverySample) {
+  // Two filters over one motion: one fed the true IMU readings, one fed readings with a gyro bias
+  // of 0.0012 rad/s and an accelerometer bias of 20 mg per axis, told so by its calibration (a
+  // mount turned by pi about x, as ALPHA's: the biases are in the sensor's frame). They must
+  // agree; a third, fed the biased readings without the calibration, drifts.
+  EkfSettings truth_settings = mems_settings();
+  truth_settings.imu_mount = Pose::from_rpy(Vector3(0.15, 0.0, 0.1), Vector3(kPi, 0.0, 0.0));
+  EkfSettings calibrated_settings = truth_settings;
+  const Vector3 bg(0.0012, -0.0008, 0.0011), ba(0.19, -0.2, 0.15);
+  calibrated_settings.imu_calibration.gyro_bias_rad_s = bg;
+  calibrated_settings.imu_calibration.accel_bias_m_s2 = ba;
+  Ekf truth(truth_settings), calibrated(calibrated_settings), raw(truth_settings);
+  for (Ekf* e : {&truth, &calibrated, &raw}) e->initialise(EkfInitialState{});
+  const Matrix3 Rt = truth_settings.imu_mount.rotation().transpose();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 1; k <= 500; ++k) {
+    ImuSample m;
+    m.time_s = 0.01 * k;
+    m.angular_rate_rad_s = Rt * Vector3(0.01 * n(rng), 0.01 * n(rng), 0.05 + 0.01 * n(rng));
+    m.specific_force_m_s2 = Rt * Vector3(0.02 * n(rng), 0.02 * n(rng), -kGravity + 0.02 * n(rng));
+    truth.predict(m);
+    ImuSample off = m;
+    off.angular_rate_rad_s += bg;
+    off.specific_force_m_s2 += ba;
+    calibrated.predict(off);
+    raw.predict(off);
+  }
+  EXPECT_LT((calibrated.position() - truth.position()).norm(), 1e-9);
+  EXPECT_LT((calibrated.velocity() - truth.velocity()).norm(), 1e-9);
+  EXPECT_LT((calibrated.covariance() - truth.covariance()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((raw.position() - truth.position()).norm(), 0.5);  // 0.3 m/s² over 5 s: ~3 m
+  // The settings check the vehicle file's ranges.
+  EkfSettings bad = truth_settings;
+  bad.imu_calibration.gyro_bias_rad_s = Vector3(0.0, 0.5, 0.0);
+  try {
+    Ekf e(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    EXPECT_EQ(e.issues()[0].to_string(),
+              "ekf.imu_calibration.gyro_bias_rad_s[1] = 0.5: must be finite and in [-0.1, 0.1] rad/s");
+  }
+}
+
 TEST(Ekf, TooOldOrReplayOffIsRejectedNeverFusedAtTheWrongTime) {
   EkfSettings s;
   s.history_length = 50;
@@ -1256,7 +1301,10 @@ TEST(Ekf, SettingsFromVehicleTakeMountsAndImuSpecs) {
   SensorConfig second_dvl = dvl;
   second_dvl.mount = Pose::from_rpy(Vector3(1.0, 0, 0), Vector3::Zero());
   v.sensors = {imu, dvl, second_dvl};
+  v.sensors[0].calibration.gyro_bias_rad_s = Vector3(1e-3, -2e-3, 5e-4);
+  v.sensors[0].calibration.accel_bias_m_s2 = Vector3(0.02, 0.0, -0.01);
   const EkfSettings s = EkfSettings::from_vehicle(v);
+  EXPECT_EQ(s.imu_calibration, v.sensors[0].calibration);  // the IMU's calibration, as the others'
   EXPECT_EQ(s.gyro_noise_rad_s_sqrtHz, 3e-4);
   EXPECT_NEAR(s.gyro_bias_walk_rad_s2_sqrtHz, 1e-4 * std::sqrt(2.0 / 200.0), 1e-15);
   EXPECT_EQ(s.sensor(NavSensor::dvl).mount, dvl.mount);

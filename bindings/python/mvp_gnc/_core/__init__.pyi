@@ -948,6 +948,22 @@ class ReadingCalibration:
     def is_default(self) -> bool:
         ...
     @property
+    def accel_bias_m_s2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        IMU: (3,) its accelerometer reads the true specific force plus this, m/s², sensor frame; each in [-1, 1].
+        """
+    @accel_bias_m_s2.setter
+    def accel_bias_m_s2(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_bias_rad_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        IMU: (3,) its gyro reads the true rate plus this, rad/s, sensor frame; each in [-0.1, 0.1].
+        """
+    @gyro_bias_rad_s.setter
+    def gyro_bias_rad_s(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
     def scale_factor(self) -> float:
         """
         DVL: it reads scale_factor x the true velocity (1.01: +1 %), in [0.5, 1.5].

@@ -557,6 +557,14 @@ class EkfSettings:
     def history_length(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def imu_calibration(self) -> mvp_gnc._core.ReadingCalibration:
+        """
+        The IMU's ReadingCalibration: gyro_bias_rad_s and accel_bias_m_s2 (sensor frame) subtracted from every sample.
+        """
+    @imu_calibration.setter
+    def imu_calibration(self, arg0: mvp_gnc._core.ReadingCalibration) -> None:
+        ...
+    @property
     def imu_mount(self) -> mvp_gnc._core.Pose:
         ...
     @property

@@ -133,22 +133,31 @@ struct ReadingCalibration {
   /// IMU's clock.
   double time_offset_s = 0.0;
   double zero_offset_m = 0.0;  ///< depth: it reads the true depth plus this, m (the pressure zero)
+  /// imu: its gyro reads the true rate plus this, rad/s, and its accelerometer the true specific
+  /// force plus accel_bias_m_s2, m/s² (sensor frame; static segments, calibration/imu.py).
+  Vector3 gyro_bias_rad_s = Vector3::Zero();
+  Vector3 accel_bias_m_s2 = Vector3::Zero();
   bool is_default() const noexcept {
-    return scale_factor == 1.0 && time_offset_s == 0.0 && zero_offset_m == 0.0;
+    return scale_factor == 1.0 && time_offset_s == 0.0 && zero_offset_m == 0.0 &&
+           gyro_bias_rad_s.isZero(0.0) && accel_bias_m_s2.isZero(0.0);
   }
   /// Every value out of its range (sensor_calibration_limits), paths `prefix.<key>`.
   std::vector<ConfigIssue> validate(const std::string& prefix) const;
   bool operator==(const ReadingCalibration& o) const {
     return scale_factor == o.scale_factor && time_offset_s == o.time_offset_s &&
-           zero_offset_m == o.zero_offset_m;
+           zero_offset_m == o.zero_offset_m && gyro_bias_rad_s == o.gyro_bias_rad_s &&
+           accel_bias_m_s2 == o.accel_bias_m_s2;
   }
 };
 /// Calibration keys a sensor type accepts: dvl `scale_factor`, `time_offset_s`; depth
-/// `zero_offset_m`, `time_offset_s`; gps, ahrs, usbl `time_offset_s`; none for the imu (the clock
-/// the others are against), camera and magnetometer.
+/// `zero_offset_m`, `time_offset_s`; gps, ahrs, usbl `time_offset_s`; imu `gyro_bias_rad_s`,
+/// `accel_bias_m_s2` (3-vectors; no time offset: the clock the others are against); none for the
+/// camera and magnetometer.
 const std::vector<std::string>& sensor_calibration_names(SensorType type);
 /// The closed range of a calibration value: scale_factor [0.5, 1.5] (beyond: not a DVL),
-/// time_offset_s [-1, 1] s (the filter's replay history must hold it), zero_offset_m [-10, 10] m.
+/// time_offset_s [-1, 1] s (the filter's replay history must hold it), zero_offset_m [-10, 10] m;
+/// per axis gyro_bias_rad_s [-0.1, 0.1] rad/s and accel_bias_m_s2 [-1, 1] m/s² (beyond: a broken
+/// sensor, not a bias).
 Limits sensor_calibration_limits(const std::string& name);
 
 struct SensorConfig {

@@ -126,6 +126,11 @@ struct NavSensorSettings {
 struct EkfSettings {
   // --- IMU -------------------------------------------------------------------------------------
   Pose imu_mount;                                  ///< IMU frame in the body frame
+  /// The IMU's calibration (the vehicle file's `calibration:`): its gyro_bias_rad_s and
+  /// accel_bias_m_s2 (sensor frame) are subtracted from every sample before the mount turns it,
+  /// as every reading's calibration is undone; the bias states b_g, b_a then hold what is left
+  /// (the in-run drift, or a turn-on bias that changed since), their initial σ kept.
+  ReadingCalibration imu_calibration;
   double gyro_noise_rad_s_sqrtHz = 1.2217e-4;      ///< angle random walk σ_g, rad/s/√Hz (> 0)
   double accel_noise_m_s2_sqrtHz = 5.8840e-4;      ///< velocity random walk σ_a, m/s²/√Hz (> 0)
   double gyro_bias_walk_rad_s2_sqrtHz = 3.1667e-6; ///< gyro bias random walk σ_bg, rad/s²/√Hz (≥ 0)
