@@ -3,8 +3,10 @@
 are the only ones) with the mounting errors injected into the simulated sensors — DVL yaw 2°, pitch
 1°, roll 0.5°, scale +1 %, GNSS lever arm off by 0.15 m (x), depth offset 0.2 m, DVL time offset
 0.15 s, the magnetometer's hard iron 30 % of the Earth's field and soft iron 10 % (the spectral norm
-of W − I) and its mount off by (0.5, −1, 2)° — then ``calibrate_sensors`` (dvl, gnss, depth, mag) on
-the raw streams, per seed. Prints, per parameter, the worst error over the seeds against the goal,
+of W − I) and its mount off by (0.5, −1, 2)°, the IMU flown mounted off by (0.4, −0.6, 1)° (a copy of
+the vehicle file) with the turn-on biases the simulator draws per seed — then ``calibrate_sensors``
+(dvl, gnss, depth, imu, mag; the Earth's rate off: the simulator neglects it) on the raw streams,
+per seed. Prints, per parameter, the worst error over the seeds against the goal,
 and how many seeds have the error within 3σ (and 2σ); then the dead-reckoning drift without GPS (DVL
 + attitude, over the whole run, final horizontal error / distance travelled) with the file's mounts,
 the calibrated ones and the true ones; then the magnetometer's heading error against the true
@@ -13,15 +15,17 @@ tilt) and per sample (the noisy samples, the AHRS's roll and pitch), RMS per see
 
     python bench/sensor_calibration_bench.py --seeds 20 [--json out.json] [--gnss-noise H,V] [--spin-turns N]
 
-``--spin-turns N`` flies the calibration mission with N turns in place at each end (default 4):
+``--spin-turns N`` flies the calibration mission with N turns in place at each end (default 24):
 the GNSS lever arm's σ falls as 1.5 m / √N_eff with every fix of a turn in place
-(docs/sensor_calibration.md: 24 turns for about 1.1 cm with ALPHA's receiver).
+(docs/sensor_calibration.md: the default 24 turns for about 1.1 cm with ALPHA's receiver, 4 for the
+shorter run of before, 1.85 cm).
 
 The drift is also printed through the vehicle file ``write_vehicle`` writes (its DVL mount and
 ``calibration``, observed values only), loaded back.
 
-``--timing`` times the calibration (dvl, gnss, depth, mag) of each 30 min window of one seed's log
-(the time goal: a 30 min log in under 10 s).
+``--timing`` times the calibration (dvl, gnss, depth, mag; imu too in the first window, which holds
+the still segment) of each 30 min window of one seed's log (the time goal: a 30 min log in under
+10 s).
 
 ``--gnss-noise H,V`` flies the same run with another GNSS receiver (1σ horizontal and vertical
 white noise, m; ALPHA's file has 1.5 and 3.0): the GNSS lever arm and the depth offset are read
@@ -49,7 +53,10 @@ INJECTED = {"dvl_rpy_rad": (0.5 * DEG, 1.0 * DEG, 2.0 * DEG), "dvl_scale": 0.01,
             # the magnetometer: hard iron 30 % of the field (direction fixed), soft iron of spectral norm 0.1
             "mag_hard_iron_fraction": 0.30, "mag_hard_iron_direction": (0.6, -0.5, 0.62),
             "mag_soft_iron": ((0.0811, 0.0405, -0.027), (0.0405, -0.0676, 0.0338), (-0.027, 0.0338, 0.0541)),
-            "mag_rpy_rad": (0.5 * DEG, -1.0 * DEG, 2.0 * DEG)}
+            "mag_rpy_rad": (0.5 * DEG, -1.0 * DEG, 2.0 * DEG),
+            # the IMU's mount: flown with the file's mount followed by this rotation (a copy of the
+            # vehicle file), calibrated with the file's
+            "imu_rpy_rad": (0.4 * DEG, -0.6 * DEG, 1.0 * DEG)}
 #: The goal on the magnetometer's heading error after calibration, RMS, worst over the seeds.
 HEADING_GOAL_RAD = 0.5 * DEG
 
@@ -62,7 +69,9 @@ def mag_hard_iron_T() -> np.ndarray:
     return INJECTED["mag_hard_iron_fraction"] * f * d / np.linalg.norm(d)
 
 
-def truths(vehicle) -> dict:
+def truths(vehicle, biases: Optional[dict] = None) -> dict:
+    """parameter -> (truth, goal); ``biases``: the IMU's turn-on biases of the seed
+    (``imu_truth_biases``; the report's rows without them read the first run's)."""
     from mvp_gnc.calibration.sensors import _sensor
 
     gps = _sensor(vehicle, "gps").mount.position_m
@@ -74,7 +83,35 @@ def truths(vehicle) -> dict:
             "dvl.lever_arm_x": (dvl[0], None), "dvl.lever_arm_y": (dvl[1], None), "dvl.lever_arm_z": (dvl[2], None),
             "gps.lever_arm_x": (gps[0] + arm[0], 0.03), "gps.lever_arm_y": (gps[1] + arm[1], 0.03),
             "gps.lever_arm_z": (gps[2] + arm[2], None), "depth.offset": (INJECTED["depth_offset_m"], 0.02),
-            "depth.scale": (0.0, None), **mag_truths()}
+            "depth.scale": (0.0, None), **mag_truths(), **imu_truths(biases)}
+
+
+def imu_truths(biases: Optional[dict]) -> dict:
+    out = {}
+    for key, unit in (("gyro_bias", "rad_s"), ("accel_bias", "m_s2")):
+        for i, a in enumerate("xyz"):
+            out[f"imu.{key}_{a}"] = (float(biases[f"{key}_{unit}"][i]) if biases else float("nan"), None)
+    for i, a in enumerate(("roll", "pitch", "yaw")):
+        out[f"imu.{a}"] = (INJECTED["imu_rpy_rad"][i], None)
+    return out
+
+
+def with_imu_mount_error(vehicle_path: Path) -> Path:
+    """A copy of the vehicle file (a temporary directory) whose IMU mount is the file's followed by
+    INJECTED["imu_rpy_rad"]: the vehicle the simulator flies (the calibration gets the file's)."""
+    import tempfile
+
+    import yaml
+
+    from mvp_gnc.calibration.sensors import rotation_from_rpy, rpy_from_rotation
+
+    doc = yaml.safe_load(Path(vehicle_path).read_text())
+    imu = [e for e in doc.get("sensors", []) if e.get("type") == "imu"][0]
+    r = rotation_from_rpy(np.asarray(imu["mount"].get("rpy_rad", [0.0, 0.0, 0.0]), dtype=float))[0]
+    imu["mount"]["rpy_rad"] = [float(x) for x in rpy_from_rotation(r @ rotation_from_rpy(INJECTED["imu_rpy_rad"])[0])[0]]
+    out = Path(tempfile.mkdtemp(prefix="mvp-cal-bench-")) / Path(vehicle_path).name
+    out.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return out
 
 
 def mag_truths() -> dict:
@@ -167,9 +204,12 @@ def timing(seed: int, vehicle_path: Path, window_s: float = 1800.0, mission: Opt
         cut = {k: {kk: vv[(d["time_s"] >= a) & (d["time_s"] < a + window_s)] for kk, vv in d.items()}
                for k, d in streams.streams.items()}
         w = SensorStreams(cut, streams.datum, f"{streams.source} [{a:.0f}, {a + window_s:.0f}) s", streams.magnetic_field)
+        # the imu group where the window holds the still segment (the run's start)
+        groups = ("dvl", "gnss", "depth", "mag") + (("imu",) if a == 0.0 else ())
         t0 = time.perf_counter()
-        calibrate_sensors(w, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
-        lines.append(f"  [{a:.0f}, {a + window_s:.0f}) s: {time.perf_counter() - t0:.2f} s (goal < 10 s)")
+        calibrate_sensors(w, vehicle, groups, year=_core.SIMULATED_MAGNETIC_EPOCH, earth_rate=False)
+        lines.append(f"  [{a:.0f}, {a + window_s:.0f}) s, {'+'.join(groups)}: {time.perf_counter() - t0:.2f} s "
+                     "(goal < 10 s)")
         a += window_s
     return "\n".join(lines)
 
@@ -189,20 +229,28 @@ def one_seed(seed: int, vehicle_path: Path, mission: Optional[dict] = None) -> d
     from mvp_gnc.calibration import calibrate_sensors, prepare_inputs
     from mvp_gnc.calibration.maneuver import simulate_calibration_run
 
+    from mvp_gnc.calibration.imu import imu_truth_biases
+
     errors = injected_errors()
     vehicle = load_vehicle(str(vehicle_path))
+    flown = with_imu_mount_error(vehicle_path)
     t0 = time.perf_counter()
-    res, streams = simulate_calibration_run(vehicle_path, errors, seed=seed, **(mission or {}))
+    res, streams = simulate_calibration_run(flown, errors, seed=seed, **(mission or {}))
     t_sim = time.perf_counter() - t0
     t0 = time.perf_counter()
     from mvp_gnc import _core
 
     # The magnetic model (where installed) at the simulator's epoch, so that both see one field.
-    cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH)
+    # earth_rate off: the simulator neglects the Earth's rotation.
+    cal = calibrate_sensors(streams, vehicle, ("dvl", "gnss", "depth", "imu", "mag"), year=_core.SIMULATED_MAGNETIC_EPOCH,
+                            earth_rate=False)
     t_cal = time.perf_counter() - t0
-    truth = truths(vehicle)
+    biases = imu_truth_biases(load_vehicle(str(flown)), seed)
+    truth = truths(vehicle, biases)
     out = {"seed": seed, "mission": dict(mission or {}), "sim_s": t_sim, "calibrate_s": t_cal, "log_s": float(res.log.raw["time_s"][-1]),
-           "params": {}, "residuals": cal.residual_rms()}
+           "params": {}, "residuals": cal.residual_rms(),
+           "imu_truth": {k: np.asarray(v).tolist() for k, v in biases.items()},
+           "depth_gnss": {k: cal.parameter("depth.offset").get(k) for k in ("gnss_estimate", "gnss_std")}}
     for p in cal.parameters:
         if p["name"] in truth:
             out["params"][p["name"]] = {"estimate": p["estimate"], "std": p["std"], "error": p["estimate"] - truth[p["name"]][0],
@@ -263,7 +311,8 @@ def report(runs: list, vehicle) -> str:
     options = ", ".join(f"{k}={v}" for k, v in runs[0].get("mission", {}).items()) or "defaults"
     lines = [f"sensor calibration, {n} seeds (ALPHA, calibration mission ({options}), injected: DVL roll/pitch/yaw 0.5/1/2 deg, "
              "scale +1 %, GNSS lever arm +0.15 m x, depth offset 0.2 m, DVL time offset 0.15 s; magnetometer hard "
-             "iron 30 % of the field, soft iron 10 %, mount 0.5/-1/2 deg)",
+             "iron 30 % of the field, soft iron 10 %, mount 0.5/-1/2 deg; IMU mount 0.4/-0.6/1 deg; the IMU's "
+             "turn-on biases as the simulator draws them per seed)",
              f"  log {np.mean([r['log_s'] for r in runs]):.0f} s per run; calibration {np.mean([r['calibrate_s'] for r in runs]):.2f} s "
              f"mean, {max(r['calibrate_s'] for r in runs):.2f} s worst",
              f"  {'parameter':<17} {'worst |error|':>14} {'goal':>9} {'mean sigma':>11} {'<=3 sigma':>10} {'<=2 sigma':>10}  verdict"]
@@ -275,6 +324,10 @@ def report(runs: list, vehicle) -> str:
             continue
         if name.split(".")[-1] in ("roll", "pitch", "yaw"):
             f, u = 1 / DEG, "deg"
+        elif ".gyro_bias_" in name:
+            f, u = 3600 / DEG, "deg/h"
+        elif ".accel_bias_" in name:
+            f, u = 1000 / 9.80665, "mg"
         elif ".hard_iron_" in name:
             f, u = 1e6, "uT"
         elif ".soft_iron_" in name:
@@ -292,6 +345,7 @@ def report(runs: list, vehicle) -> str:
                    "OVER goal" if goal is not None else "(no goal: within 2 sigma in %d/%d)" % (in2, n))
         lines.append(f"  {name:<17} {f * worst:>10.3g} {u:<3} {(f * goal if goal else float('nan')):>9.3g} "
                      f"{f * float(np.mean(sig)):>11.3g} {in3:>7}/{n:<2} {in2:>7}/{n:<2}  {verdict}")
+    lines += imu_lines(runs, vehicle)
     d = {k: np.array([r[k] for r in runs]) for k in ("drift_file_pct", "drift_calibrated_pct", "drift_true_pct")}
     lines.append("  dead-reckoning drift without GPS (DVL + attitude over the whole calibration run, the same run the "
                  "mounts were calibrated on; final horizontal error / distance travelled), mean (worst):")
@@ -320,6 +374,30 @@ def report(runs: list, vehicle) -> str:
     return "\n".join(lines)
 
 
+def imu_lines(runs: list, vehicle) -> list:
+    """The IMU's biases against its turn-on σ (worst error of the seeds / σ_turn-on per sensor) and
+    the depth zero from the GNSS heights alone (what the floating segment replaced)."""
+    from mvp_gnc import _core
+    from mvp_gnc.calibration.sensors import _sensor
+
+    if not all("imu_truth" in r for r in runs):
+        return []
+    spec = _core.imu_settings(_sensor(vehicle, "imu"))
+    out = []
+    for key, sig, f, u in (("gyro_bias", spec.gyro_turn_on_bias_rad_s, 3600 / DEG, "deg/h"),
+                           ("accel_bias", spec.accel_turn_on_bias_m_s2, 1000 / 9.80665, "mg")):
+        errs = np.array([[r["params"][f"imu.{key}_{a}"]["error"] for a in "xyz"] for r in runs])
+        worst = float(np.max(np.abs(errs)))
+        out.append(f"  imu {key.replace('_', ' ')}: worst |error| {f * worst:.3g} {u} of all axes and seeds against the "
+                   f"turn-on sigma {f * sig:.3g} {u}: {100 * worst / sig:.1f} % of it")
+    g = [r["depth_gnss"] for r in runs if r.get("depth_gnss", {}).get("gnss_estimate") is not None]
+    if g:
+        e = np.array([x["gnss_estimate"] - INJECTED["depth_offset_m"] for x in g])
+        out.append(f"  depth offset from the GNSS heights alone (before the floating segment): worst |error| "
+                   f"{100 * np.max(np.abs(e)):.2f} cm, mean sigma {100 * np.mean([x['gnss_std'] for x in g]):.2f} cm")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=20)
@@ -333,7 +411,7 @@ def main(argv=None) -> int:
                     help="the GNSS receiver's 1σ horizontal,vertical noise, m (default: the vehicle file's)")
     ap.add_argument("--spin-turns", type=int,
                     help="turns in place at the start and at the end of the calibration mission (default: "
-                         "calibration_mission's, 4; the GNSS lever arm's information grows with them)")
+                         "calibration_mission's, 24; the GNSS lever arm's information grows with them)")
     args = ap.parse_args(argv)
     mission = {} if args.spin_turns is None else {"spin_turns": args.spin_turns}
     if args.gnss_noise:

@@ -1,6 +1,6 @@
 """Calibration tools of mvp-gnc: thrust curves fitted from manufacturer bench data, and the sensors'
 mountings (DVL rotation, scale, lever arm, time offset; GNSS lever arm; depth zero; the
-magnetometer's hard and soft iron and mount) from logs
+magnetometer's hard and soft iron and mount; the IMU's biases from static segments and its mount) from logs
 (``calibrate_sensors``, docs/sensor_calibration.md; CLI ``mvp-gnc calibrate-sensors``).
 
 >>> from mvp_gnc import calibration as cal
@@ -24,6 +24,7 @@ from .readers import (COMMAND_UNITS, FORCE_UNITS, CommandMapping, ThrustDataErro
                       normalize_command_unit, normalize_force_unit, read_thrust_csv,
                       read_thrust_data, read_thrust_xlsx, table_from_arrays)
 from .maneuver import calibration_mission
+from .imu import calibrate_imu, floating_port_depth, static_segments
 from .sensors import (CalibrationInputError, SensorCalibration, calibrate_magnetometer, calibrate_sensors,
                       calibration_updates, dead_reckon, heading_from_magnetometer, magnetic_reference, mount_updates,
                       plot_magnetometer, plot_report, prepare_inputs, write_vehicle)
@@ -35,6 +36,7 @@ __all__ = [
     "COMMAND_UNITS", "FORCE_UNITS", "CalibrationInputError", "SensorCalibration", "calibrate_magnetometer",
     "calibrate_sensors", "heading_from_magnetometer", "magnetic_reference", "plot_magnetometer",
     "TrackAlignmentResult", "TrackInputError", "align_track_file", "plot_alignment",
+    "calibrate_imu", "floating_port_depth", "static_segments",
     "calibration_mission", "calibration_updates", "dead_reckon", "mount_updates", "plot_report", "prepare_inputs", "write_vehicle",
     "update_vehicle_sensor_mounts", "MVP_T200_POLYNOMIAL", "CommandMapping", "RobustLoss",
     "ThrustCurveFit", "ThrustDataError", "ThrustFit", "ThrustFitOptions", "ThrustObjective",

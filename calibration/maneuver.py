@@ -1,6 +1,10 @@
 """A calibration run for the sensors' mountings, as a mission (docs/missions.md) the simulator and the
 vehicle's helm run. What each part observes (docs/sensor_calibration.md, "The calibration run"):
 
+0. floating at rest at the surface for ``still_s`` (a control mode that holds only rates and
+   speeds, at 0: the depth is left to the buoyancy, so the hull floats at its hydrostatic draft):
+   the IMU's gyro and accelerometer biases (static segments) and the pressure sensor's zero
+   against the draft (calibration/imu.py);
 1. turns in place at the surface (surge 0, the heading stepped round ``spin_turns`` times): the
    antenna swings about the centre of gravity with no DVL velocity, so the GNSS lever arm is seen
    apart from the DVL time offset (which at speed looks like a lever arm along the track);
@@ -62,7 +66,7 @@ SPIN_STEP_RAD = math.pi / 2
 def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = None, *, leg_m: float = 80.0,
                         radius_m: float = 12.0, depth_m: float = 8.0, speed_m_s: float = 0.8,
                         second_speed_m_s: float = 0.5, surface_z_m: float = 0.1, wait_s: float = 20.0,
-                        spin_turns: int = 4, spin_step_s: float = 15.0, yoyo_legs: int = 24,
+                        still_s: float = 120.0, spin_turns: int = 24, spin_step_s: float = 15.0, yoyo_legs: int = 24,
                         yoyo_leg_m: float = 25.0, yoyo_top_m: Optional[float] = None,
                         fast_speed_m_s: float = 1.0, datum: tuple = (55.7, 12.6, 0.0),
                         mag_turns: int = 1, mag_pitch_rad: float = 0.3, mag_depth_m: float = 3.0) -> dict:
@@ -82,12 +86,19 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     surface_z_m : float
         Depth held at the surface (awash: the GNSS antenna above the water), m.
     wait_s : float
-        Wait at the start for GNSS fixes, s.
+        Wait at the start for GNSS fixes, s (without the still segment; with it the fixes come in
+        while floating).
+    still_s : float
+        Floating at rest at the start, s (0: none), in the vehicle's first control mode whose
+        DOFs are all speeds and rates (u v w p q r), held at 0: the IMU's static segment and
+        the depth zero against the floating draft (calibration/imu.py); the turns in place
+        follow at once (a hover after it would join the static segment, off the draft).
     spin_turns : int
         Full turns in place at the surface, at the start and again at the end (0: none). Each
         turn (60 s at the default step) adds 300 GNSS fixes at 5 Hz, each carrying the whole
-        information of a fix on the antenna's lever arm: with a 1.5 m receiver 24 turns bring its
-        σ to about 1.1 cm (docs/sensor_calibration.md).
+        information of a fix on the antenna's lever arm: with a 1.5 m receiver the default 24
+        bring its σ to about 1.1 cm, the 3 cm goal in the worst of 20 seeds
+        (docs/sensor_calibration.md).
     spin_step_s : float
         Time held at each 90° heading step of a turn in place, s.
     yoyo_legs, yoyo_leg_m : int, float
@@ -119,6 +130,8 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
             raise ValueError(f"{name} = {v}: must be > 0 and finite")
     if not (0 < mag_pitch_rad < 0.6 and math.isfinite(mag_pitch_rad)):
         raise ValueError(f"mag_pitch_rad = {mag_pitch_rad}: must be in (0, 0.6) rad")
+    if not (still_s >= 0 and math.isfinite(still_s)):
+        raise ValueError(f"still_s = {still_s}: must be >= 0 and finite")
     if not (mag_depth_m > 0 and math.isfinite(mag_depth_m)):
         raise ValueError(f"mag_depth_m = {mag_depth_m}: must be > 0 and finite")
     for name, n, least in (("spin_turns", spin_turns, 0), ("yoyo_legs", yoyo_legs, 1), ("mag_turns", mag_turns, 0)):
@@ -157,8 +170,15 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
     def follow_state(name: str, behavior: str) -> None:
         order.append((name, {"mode": "flight", "behaviors": {behavior: {"priority": 10}}}))
 
-    order.append(("start", {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": 0.0},
-                            "behaviors": {"wait_for_fixes": {"priority": 1}}}))
+    if still_s > 0:  # the fixes come in meanwhile: no wait after it (a hover would join the static segment)
+        mode = _still_mode(vehicle)
+        behaviors["still"] = {"type": "timer", "duration_s": float(still_s)}
+        del behaviors["wait_for_fixes"]
+        order.append(("still", {"mode": mode.name, "hold": {str(d): 0.0 for d in mode.dofs},
+                                "behaviors": {"still": {"priority": 1}}}))
+    else:
+        order.append(("start", {"mode": "flight", "hold": {"pitch": 0.0, "u": 0.0, "z": z0, "yaw": 0.0},
+                                "behaviors": {"wait_for_fixes": {"priority": 1}}}))
     spin("spin")
     if int(mag_turns) > 0:  # pitched turns at depth for the magnetometer's vertical terms
         spin("mag_up", int(mag_turns), float(mag_pitch_rad), float(mag_depth_m))
@@ -195,7 +215,7 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
 
     yoyo_s = sum(math.hypot(yoyo_leg_m, depth_m - top) / (fast_speed_m_s if k % 2 == 0 else second_speed_m_s)
                  for k in range(n_legs))
-    expected_s = (wait_s + 2 * 4 * spin_turns * spin_step_s + 2 * 4 * mag_turns * spin_step_s
+    expected_s = ((still_s if still_s > 0 else wait_s) + 2 * 4 * spin_turns * spin_step_s + 2 * 4 * mag_turns * spin_step_s
                   + 1.3 * (4 * leg_m / speed_m_s + 4 * math.pi * radius_m / second_speed_m_s + yoyo_s
                            + far / speed_m_s + 4 * leg_m / second_speed_m_s + 2 * depth_m / 0.3))
     doc = {
@@ -205,7 +225,7 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
         "waypoints": waypoints,
         "behaviors": behaviors,
         "states": states,
-        "initial": "start",
+        "initial": order[0][0],
         "simulation": {
             "duration_s": float(round(1.2 * expected_s + 60.0)),
             "control_rate_Hz": 20.0, "physics_rate_Hz": 500.0,
@@ -222,6 +242,23 @@ def calibration_mission(vehicle_path: PathLike, out_path: Optional[PathLike] = N
                       "  mvp-gnc calibrate-sensors RUN_DIR --vehicle VEHICLE.yaml\n"
                       "Simulated mounting errors can be added under simulation.mount_errors (docs/missions.md).")
     return doc
+
+
+#: The DOFs a mode may hold at 0 to leave the vehicle at rest and its depth to the buoyancy.
+_RATE_DOFS = {"u", "v", "w", "p", "q", "r"}
+
+
+def _still_mode(vehicle_path: Path):
+    """The vehicle's first control mode whose DOFs are all speeds and rates (held at 0: no depth
+    or attitude setpoint, the hull floats at its draft); ValueError naming the modes when none."""
+    from .. import load_vehicle
+
+    v = load_vehicle(str(vehicle_path))
+    for mode in v.control_modes:
+        if set(map(str, mode.dofs)) <= _RATE_DOFS:
+            return mode
+    raise ValueError(f"vehicle {v.name}: control_modes = {', '.join(m.name for m in v.control_modes)}: expected one "
+                     "whose DOFs are all speeds and rates (u v w p q r) for the still segment; add one, or still_s = 0")
 
 
 def path_length_m(doc: dict) -> float:

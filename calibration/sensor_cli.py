@@ -20,7 +20,8 @@ def _calibrate(args: argparse.Namespace) -> int:
         streams = read_sensor_streams(args.logs)
         res = calibrate_sensors(streams, args.vehicle, only, surface_height_m=args.surface_height,
                                 loss=args.loss, min_fixes=args.min_fixes, declination_rad=args.declination,
-                                year=args.year)
+                                year=args.year, earth_rate=not args.no_earth_rate,
+                                surface_draft_m=args.surface_draft, surface_draft_std_m=args.surface_draft_std)
     except (LogError, CalibrationInputError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -56,7 +57,7 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 
 #: calibration-mission's options: argparse name -> calibration_mission keyword (defaults live there).
-_MISSION_OPTIONS = {"leg": "leg_m", "radius": "radius_m", "depth": "depth_m", "speed": "speed_m_s",
+_MISSION_OPTIONS = {"still": "still_s", "leg": "leg_m", "radius": "radius_m", "depth": "depth_m", "speed": "speed_m_s",
                     "second_speed": "second_speed_m_s", "spin_turns": "spin_turns", "yoyo_legs": "yoyo_legs",
                     "mag_turns": "mag_turns", "mag_pitch": "mag_pitch_rad"}
 
@@ -76,7 +77,8 @@ def _mission(args: argparse.Namespace) -> int:
     given = {k: getattr(args, a) for a, k in _MISSION_OPTIONS.items() if getattr(args, a) is not None}
     doc = calibration_mission(args.vehicle, args.out, **given)
     o = {k: given.get(k, v) for k, v in _mission_defaults().items()}
-    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path ({o['spin_turns']} turns in place, "
+    print(f"wrote {args.out}: {path_length_m(doc):.0f} m of path ({o['still_s']:g} s floating at rest, "
+          f"{o['spin_turns']} turns in place, "
           f"{o['mag_turns']} at each of +/-{o['mag_pitch_rad']:g} rad pitch at depth, box "
           f"{o['leg_m']:g} m, figure-eight radius {o['radius_m']:g} m, {o['yoyo_legs']} yo-yo legs down to "
           f"{o['depth_m']:g} m, the return, a box, {o['spin_turns']} turns in place), up to "
@@ -102,7 +104,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("logs", nargs="+", help="run directories with sensor_<stream>.csv (or those files)")
     p.add_argument("--vehicle", required=True, help="the vehicle YAML the logs were recorded with")
     p.add_argument("--only", default=",".join(DEFAULT_GROUPS),
-                   help="parameter groups: dvl, gnss, depth (the default), mag (the magnetometer: add it, e.g. "
+                   help="parameter groups: dvl, gnss, depth, imu (the default), mag (the magnetometer: add it, e.g. "
                    "dvl,gnss,depth,mag, or alone), dvl-lever-arm, vertical")
     p.add_argument("--out", help="write the updated vehicle YAML here (default: in place)")
     p.add_argument("--report", metavar="DIR", help="write summary.json, summary.txt, tracks.png, residuals.png here")
@@ -116,6 +118,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="magnetic declination, rad, east of true north + (mag: overrides GeographicLib's model; "
                    "needed when its data is not installed and the log does not state its field)")
     p.add_argument("--year", type=float, default=None, help="decimal year for the magnetic model (default: now)")
+    p.add_argument("--no-earth-rate", action="store_true",
+                   help="imu: do not remove the Earth's rate from the gyro bias (a log of mvp-gnc sim: the simulator "
+                   "neglects the Earth's rotation)")
+    p.add_argument("--surface-draft", type=float, default=None,
+                   help="depth: the pressure port's depth floating at rest, m, measured on the hull (default: the "
+                   "vehicle model's hydrostatic draft); the depth zero is read over the first static segment")
+    p.add_argument("--surface-draft-std", type=float, default=None,
+                   help="1-sigma of the draft, m (0.005 given, 0.01 from the model)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_calibrate)
 
@@ -127,7 +137,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     q.add_argument("vehicle", help="vehicle YAML")
     q.add_argument("--out", required=True, help="mission YAML to write")
     d = _mission_defaults()
-    for flag, key, unit, what in (("--leg", "leg_m", "m", "box leg"), ("--radius", "radius_m", "m", "figure-eight loop radius"),
+    for flag, key, unit, what in (("--still", "still_s", "s", "floating at rest at the start (IMU biases, depth zero)"),
+                                  ("--leg", "leg_m", "m", "box leg"), ("--radius", "radius_m", "m", "figure-eight loop radius"),
                                   ("--depth", "depth_m", "m", "deep end of the yo-yo"),
                                   ("--speed", "speed_m_s", "m/s", "surge speed of the first box and the return"),
                                   ("--second-speed", "second_speed_m_s", "m/s",

@@ -51,8 +51,10 @@ GROUPS = {
     "vertical": ("vertical_lever_arms",),
     # The magnetometer's own fit (calibrate_magnetometer): no flag of the DVL fit.
     "mag": (),
+    # The IMU's biases and mount (calibration/imu.py): no flag of the DVL fit either.
+    "imu": (),
 }
-DEFAULT_GROUPS = ("dvl", "gnss", "depth")
+DEFAULT_GROUPS = ("dvl", "gnss", "depth", "imu")
 #: A parameter is "not observed" when its σ is above this fraction of its prior σ, "weak" above
 #: WEAK_FRACTION; a pair is "correlated" above CORRELATED.
 UNOBSERVED_FRACTION = 0.5
@@ -73,7 +75,17 @@ ADVICE = {
     "lever_arm_x": "turns at the surface (the antenna swings about the centre of gravity)",
     "lever_arm_y": "turns at the surface (the antenna swings about the centre of gravity)",
     "lever_arm_z": "pitch and roll at the surface, and GNSS heights (weak: measure it on the drawing)",
-    "depth.offset": "time at the surface with GNSS heights (limited by the GNSS vertical noise)",
+    "depth.offset": ("floating at rest at the surface (the draft known) before the run, or in air on deck; "
+                     "else GNSS heights (limited by their vertical noise)"),
+    "imu.gyro_bias_x": "the vehicle at rest (floating, on deck, on the seabed) for a minute or more",
+    "imu.gyro_bias_y": "the vehicle at rest (floating, on deck, on the seabed) for a minute or more",
+    "imu.gyro_bias_z": "the vehicle at rest (floating, on deck, on the seabed) for a minute or more",
+    "imu.accel_bias_x": "rest with an independent tilt reference, and turns for the IMU's mount (else it is the tilt)",
+    "imu.accel_bias_y": "rest with an independent tilt reference, and turns for the IMU's mount (else it is the tilt)",
+    "imu.accel_bias_z": "the vehicle at rest (the component along gravity)",
+    "imu.roll": "turns (yaw rate: the IMU's x and y gyros see it through a tilted mount)",
+    "imu.pitch": "turns (yaw rate: the IMU's x and y gyros see it through a tilted mount)",
+    "imu.yaw": "pitch and roll rates (dives and climbs, pitched turns): level turns do not observe it",
     "depth.scale": "dives over a larger depth range",
     "magnetometer.hard_iron_x": "turns in place (a full turn sweeps the field through the sensor's x and y)",
     "magnetometer.hard_iron_y": "turns in place (a full turn sweeps the field through the sensor's x and y)",
@@ -92,6 +104,7 @@ ADVICE = {
 #: The Earth's field where neither GeographicLib's model nor the log says: the magnetometer's fit
 #: then needs the declination given (the intensity only scales W, the inclination is estimated).
 MAG_GROUP = "mag"
+IMU_GROUP = "imu"
 
 
 class CalibrationInputError(ValueError):
@@ -359,7 +372,9 @@ class SensorCalibration:
     correlation: (p, p); raw: the DVL fit's C++ result dict (residuals before/after, tracks; None
     when only the magnetometer was calibrated); findings: the observability report's lines;
     vehicle: the vehicle it was run for; magnetometer: :func:`calibrate_magnetometer`'s dict (None
-    when not asked for)."""
+    when not asked for); imu: :func:`mvp_gnc.calibration.imu.calibrate_imu`'s dict (static
+    segments, biases, mount fit, depth zero of the floating segment; None when not asked for or
+    skipped)."""
 
     parameters: list
     correlation: np.ndarray
@@ -369,6 +384,7 @@ class SensorCalibration:
     only: tuple
     sources: str = ""
     magnetometer: Optional[dict] = None
+    imu: Optional[dict] = None
 
     def parameter(self, name: str) -> dict:
         for p in self.parameters:
@@ -428,6 +444,13 @@ class SensorCalibration:
             ref = g["reference"]
             lines.append(f"  declination {math.degrees(ref['declination_rad']):+.2f} deg from {ref['source']}; "
                          f"intensity {1e6 * ref['total_T']:.1f} uT from {ref['total_source']}")
+        if self.imu is not None:
+            i = self.imu
+            still = sum(b - a for a, b in i["segments"])
+            lines.append(f"  imu: {len(i['segments'])} static segment(s), {still:.0f} s at rest; mount from "
+                         f"{i['mount']['windows']} turning windows of the gyro against the attitude source"
+                         + (f"; depth zero {100 * i['depth_zero_m']:+.2f} +- {100 * i['depth_zero_std_m']:.2f} cm "
+                            f"floating at rest (draft from {i['draft_source']})" if "depth_zero_m" in i else ""))
         observed = [p for p in self.parameters if p["status"] == "observed"]
         poor = [p for p in self.parameters if p["status"] in ("weak", "not observed")]
         lines.append("  determined: " + (", ".join(f"{p['name']} {_value(p)}" for p in observed) or "nothing"))
@@ -467,6 +490,18 @@ class SensorCalibration:
         if self.raw is not None:
             out.update({"variance_factor": self.raw["variance_factor"], "segments": self.raw["segments"],
                         "fixes": int(len(self.raw["fix_time_s"])), "converged": bool(self.raw["converged"])})
+        if self.imu is not None:
+            i = self.imu
+            out["imu"] = {"segments": [list(x) for x in i["segments"]],
+                          "gyro_bias_rad_s": np.asarray(i["gyro_bias_rad_s"]).tolist(),
+                          "gyro_bias_std_rad_s": np.asarray(i["gyro_bias_std_rad_s"]).tolist(),
+                          "accel_bias_m_s2": np.asarray(i["accel_bias_m_s2"]).tolist(),
+                          "accel_bias_std_m_s2": np.asarray(i["accel_bias_std_m_s2"]).tolist(),
+                          "mount_rpy_rad": np.asarray(i["mount_rpy_rad"]).tolist(),
+                          "mount_windows": int(i["mount"]["windows"]), "notes": list(i["notes"])}
+            for k in ("depth_zero_m", "depth_zero_std_m", "draft_m", "draft_std_m", "draft_source"):
+                if k in i:
+                    out["imu"][k] = i[k]
         if self.magnetometer is not None:
             g = self.magnetometer
             out["magnetometer"] = {
@@ -489,6 +524,10 @@ def _display(p: dict) -> tuple:
         return 1000.0, "ms"
     if p["unit"] == "T":
         return 1e6, "uT"
+    if p["unit"] == "rad/s":
+        return 180.0 / math.pi * 3600.0, "deg/h"
+    if p["unit"] == "m/s^2":
+        return 1000.0 / GRAVITY_M_S2, "mg"
     return 100.0, "cm"
 
 
@@ -539,7 +578,9 @@ def _advice(name: str) -> str:
 def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_GROUPS, *,
                       surface_height_m: Optional[float] = None, loss: str = "huber", loss_scale: float = 3.0,
                       max_time_offset_s: float = 1.0, min_fixes: int = 20,
-                      declination_rad: Optional[float] = None, year: Optional[float] = None) -> SensorCalibration:
+                      declination_rad: Optional[float] = None, year: Optional[float] = None,
+                      earth_rate: bool = True, surface_draft_m: Optional[float] = None,
+                      surface_draft_std_m: Optional[float] = None) -> SensorCalibration:
     """Calibrates the sensors' mountings from raw streams.
 
     Parameters
@@ -573,6 +614,18 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
         (:func:`magnetic_reference`; the report says which).
     year : float, optional
         Decimal year for the magnetic model (default: now).
+    earth_rate : bool
+        ``imu``: remove the Earth's rate from the gyro bias (False for this project's simulated
+        logs: the simulator neglects the Earth's rotation).
+    surface_draft_m, surface_draft_std_m : float, optional
+        ``depth`` with ``imu``: the pressure port's depth floating at rest (m) and its 1σ; default
+        the vehicle model's hydrostatic draft (calibration/imu.py).
+
+    The ``imu`` group (default): the IMU's gyro and accelerometer biases from static segments and
+    its mount rotation from its gyro against the attitude source (:func:`calibrate_imu`); with
+    ``depth``, the depth zero from the first static segment floating at the surface, combined
+    (inverse variance) with the GNSS heights'. With the default groups a log without an IMU
+    stream or a static segment skips it (a finding says so); asked for alone, that is an error.
 
     Returns
     -------
@@ -598,7 +651,7 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
     raw = None
     params: list = []
     corr = np.zeros((0, 0))
-    dvl_groups = tuple(g for g in only if g != MAG_GROUP)
+    dvl_groups = tuple(g for g in only if g not in (MAG_GROUP, IMU_GROUP))
     if dvl_groups:
         inputs = prepare_inputs(streams, vehicle, dvl_groups, surface_height_m)
         inputs.pop("datum")
@@ -619,8 +672,85 @@ def calibrate_sensors(streams: Any, vehicle: Any, only: Sequence[str] = DEFAULT_
         both[len(params):, len(params):] = m_corr
         params += [dict(p) for p in mag["parameters"]]
         corr = both
-    findings = _observability(params, corr)
-    return SensorCalibration(params, corr, raw, findings, vehicle.name, only, streams.source, mag)
+    imu = None
+    skipped = []
+    if IMU_GROUP in only:
+        from .imu import calibrate_imu
+
+        try:
+            imu = calibrate_imu(streams, vehicle, earth_rate=earth_rate, depth="depth" in only,
+                                surface_draft_m=surface_draft_m, surface_draft_std_m=surface_draft_std_m)
+        except ValueError as err:
+            if only != DEFAULT_GROUPS:
+                raise CalibrationInputError(str(err)) from None
+            skipped.append(f"imu: skipped ({err})")
+    if imu is not None:
+        i_params, i_corr = _imu_parameters(imu, vehicle)
+        n0 = len(params)
+        _combine_depth_zero(params, imu)
+        if len(params) > n0:
+            grown = np.eye(len(params))
+            grown[:n0, :n0] = corr
+            corr = grown
+        both = np.eye(len(params) + len(i_params))
+        both[:len(params), :len(params)] = corr
+        both[len(params):, len(params):] = i_corr
+        params += i_params
+        corr = both
+    findings = skipped + _observability(params, corr)
+    if imu is not None:
+        findings += imu["notes"]
+    return SensorCalibration(params, corr, raw, findings, vehicle.name, only, streams.source, mag, imu)
+
+
+def _imu_parameters(imu: dict, vehicle: Any) -> tuple:
+    """The IMU's parameters (biases, mount error) as parameter dicts, priors the IMU's turn-on σ
+    (10 % of a 0.01 rad/s and 0.1 m/s² floor when the spec has none) and 10° per mount axis; and
+    their correlation (each bias triple's own, the mount's)."""
+    spec = _core.imu_settings(_sensor(vehicle, "imu"))
+    prior_g = float(spec.gyro_turn_on_bias_rad_s) or 0.01
+    prior_a = float(spec.accel_turn_on_bias_m_s2) or 0.1
+    out = []
+    blocks = []
+    for key, unit, prior, cov in (("gyro_bias", "rad/s", prior_g, np.diag(imu["gyro_bias_std_rad_s"] ** 2)),
+                                  ("accel_bias", "m/s^2", prior_a, imu["accel_bias_covariance"])):
+        value = imu[f"{key}_rad_s" if unit == "rad/s" else f"{key}_m_s2"]
+        for i, a in enumerate("xyz"):
+            out.append({"name": f"imu.{key}_{a}", "unit": unit, "nominal": 0.0, "estimate": float(value[i]),
+                        "std": float(math.sqrt(cov[i, i])), "prior_std": prior, "estimated": True})
+        blocks.append(cov)
+    m = imu["mount"]
+    ok = imu["mount_observed"]
+    for i, a in enumerate(("roll", "pitch", "yaw")):
+        out.append({"name": f"imu.{a}", "unit": "rad", "nominal": 0.0, "estimate": float(m["rpy_error_rad"][i]) if ok else 0.0,
+                    "std": float(math.sqrt(m["covariance"][i, i])) if ok else math.radians(10.0),
+                    "prior_std": math.radians(10.0), "estimated": True})
+    blocks.append(m["covariance"] if ok else np.eye(3))
+    corr = np.eye(len(out))
+    for k, c in enumerate(blocks):
+        d = np.sqrt(np.diag(c))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cc = np.nan_to_num(c / np.outer(d, d))
+        np.fill_diagonal(cc, 1.0)
+        corr[3 * k:3 * k + 3, 3 * k:3 * k + 3] = cc
+    return out, corr
+
+
+def _combine_depth_zero(params: list, imu: dict) -> None:
+    """The depth zero: the floating segment's (imu["depth_zero_m"]) and the GNSS heights' (the DVL
+    fit's depth.offset, when estimated) combined by inverse variance, in place."""
+    if "depth_zero_m" not in imu:
+        return
+    p = next((q for q in params if q["name"] == "depth.offset" and q["estimated"]), None)
+    b, sb = imu["depth_zero_m"], imu["depth_zero_std_m"]
+    if p is None:
+        params.append({"name": "depth.offset", "unit": "m", "nominal": 0.0, "estimate": b, "std": sb,
+                       "prior_std": 1.0, "estimated": True})
+        return
+    w1, w2 = 1.0 / p["std"] ** 2, 1.0 / sb ** 2
+    p["gnss_estimate"], p["gnss_std"] = p["estimate"], p["std"]
+    p["estimate"] = (w1 * p["estimate"] + w2 * b) / (w1 + w2)
+    p["std"] = math.sqrt(1.0 / (w1 + w2))
 
 
 # ---- writing the vehicle file ---------------------------------------------------------------------
@@ -638,6 +768,12 @@ def mount_updates(result: SensorCalibration, vehicle: Any) -> dict:
         if np.any(err != 0.0):
             r = s_mag.mount.rotation @ rotation_from_rpy(err)[0]
             out[s_mag.name] = {"position_m": np.asarray(s_mag.mount.position_m), "rpy_rad": rpy_from_rotation(r)[0]}
+    s_imu = _sensor(vehicle, "imu")
+    if s_imu is not None and result.imu is not None:
+        err = np.array([ok[f"imu.{a}"]["estimate"] if f"imu.{a}" in ok else 0.0 for a in ("roll", "pitch", "yaw")])
+        if np.any(err != 0.0):
+            r = s_imu.mount.rotation @ rotation_from_rpy(err)[0]
+            out[s_imu.name] = {"position_m": np.asarray(s_imu.mount.position_m), "rpy_rad": rpy_from_rotation(r)[0]}
     if result.raw is None:
         return out
     s_dvl = _sensor(vehicle, "dvl")
@@ -680,9 +816,15 @@ CALIBRATION_FIELDS = {
 }
 
 
+#: The IMU's calibration keys (3-vectors, sensor frame) and their rounding; parameter names
+#: ``imu.gyro_bias_x`` ... (the key less its unit, then the axis).
+IMU_CALIBRATION_FIELDS = {"gyro_bias_rad_s": 9, "accel_bias_m_s2": 7}
+
+
 def calibration_updates(result: SensorCalibration, vehicle: Any) -> dict:
     """The new reading calibrations: ``{sensor name: {"scale_factor": x, "time_offset_s": s,
-    "zero_offset_m": m}}`` (each key only where its parameter is ``observed``, as for the mounts:
+    "zero_offset_m": m}}`` and the IMU's ``{"gyro_bias_rad_s": [3], "accel_bias_m_s2": [3]}``
+    (the observed axes, the file's value for the others) (each key only where its parameter is ``observed``, as for the mounts:
     weak and not observed ones are reported, not written). scale_factor: the DVL reads it times the
     truth; time_offset_s: the DVL's stamp minus the true time, s; zero_offset_m: the pressure
     sensor reads the depth plus it, m."""
@@ -694,6 +836,20 @@ def calibration_updates(result: SensorCalibration, vehicle: Any) -> dict:
         s = _sensor(vehicle, kind)
         if s is not None:
             out.setdefault(s.name, {})[key] = round(float(value(p["estimate"])), digits)
+    s_imu = _sensor(vehicle, "imu")
+    if s_imu is not None and result.imu is not None:
+        by_name = {p["name"]: p for p in result.parameters}
+        for key, digits in IMU_CALIBRATION_FIELDS.items():
+            # each axis where observed, else the file's value
+            value = np.array(getattr(s_imu.calibration, key), dtype=float)
+            changed = False
+            for i, a in enumerate("xyz"):
+                p = by_name.get(f"imu.{key.rsplit('_', 2)[0]}_{a}")
+                if p is not None and p["status"] == "observed":
+                    value[i] = round(float(p["estimate"]), digits)
+                    changed = True
+            if changed:
+                out.setdefault(s_imu.name, {})[key] = [float(x) for x in value]
     return out
 
 
@@ -728,7 +884,12 @@ def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Option
             lines.append("hard_iron_T = " + _list_text(g["hard_iron_T"]) + ", correction M = W^-1 (rows) = "
                          + "; ".join(_list_text(row, 6) for row in np.asarray(g["correction"]))
                          + " (not in the vehicle file: apply c = M (m - h) in the driver)")
-        else:
+        elif kind == "imu":
+            i = result.imu
+            lines.append(f"biases over {len(i['segments'])} static segment(s) ({sum(b - a for a, b in i['segments']):.0f} s "
+                         f"at rest), mount from {i['mount']['windows']} turning windows against the attitude source; "
+                         + "; ".join(i["notes"]))
+        elif result.raw is not None:
             lines.append(f"dead-reckoned track vs the fixes (30 s means) RMS {rms['track_rms_before_m']:.2f} m -> "
                          f"{rms['track_rms_after_m']:.2f} m")
         for p in result.parameters:
@@ -736,6 +897,14 @@ def write_vehicle(result: SensorCalibration, vehicle_path: PathLike, out: Option
                 note = "" if p["status"] == "observed" else f" ({p['status']}: not applied)"
                 if p["name"] in CALIBRATION_FIELDS and p["status"] == "observed":
                     note = f" (calibration.{CALIBRATION_FIELDS[p['name']][1]})"
+                if kind == "imu" and "_bias_" in p["name"] and p["status"] == "observed":
+                    note = " (calibration.{}_bias_{})".format(p["name"].split(".")[1].split("_")[0],
+                                                              "rad_s" if "gyro" in p["name"] else "m_s2")
+                if p["name"] == "depth.offset" and result.imu is not None and "depth_zero_m" in result.imu:
+                    note += (f" (floating at rest {100 * result.imu['depth_zero_m']:+.2f} +- "
+                             f"{100 * result.imu['depth_zero_std_m']:.2f} cm, draft from {result.imu['draft_source']}"
+                             + (f"; GNSS heights {100 * p['gnss_estimate']:+.2f} +- {100 * p['gnss_std']:.2f} cm" if "gnss_estimate" in p else "")
+                             + ")")
                 if p["name"] == "depth.scale" or ".hard_iron_" in p["name"] or ".soft_iron_" in p["name"]:
                     note = " (not in the vehicle file: apply it in the driver)"
                 if p["name"] == "magnetometer.inclination":

@@ -46,7 +46,8 @@ def run(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def calibration(run):
-    return calibrate_sensors(run[1], load_vehicle(str(ALPHA)))
+    # earth_rate off: the simulator neglects the Earth's rotation (the imu group's gyro bias)
+    return calibrate_sensors(run[1], load_vehicle(str(ALPHA)), earth_rate=False)
 
 
 def test_mount_errors_load_from_the_mission_and_bad_ones_name_the_field(tmp_path):
@@ -117,7 +118,7 @@ def test_write_vehicle_changes_the_observed_mounts_only_and_says_where_they_came
     shutil.copy(ALPHA, target)
     before = target.read_text()
     written = write_vehicle(calibration, target, logs=["run1"])
-    assert set(written) == {"dvl", "gps", "depth"}
+    assert set(written) == {"dvl", "gps", "depth", "imu"}  # the IMU: its biases and mount (the imu group)
     assert set(written["depth"]) == {"calibration"}  # its mount is not estimated
     after = target.read_text()
     v = load_vehicle(str(target))
@@ -135,12 +136,12 @@ def test_write_vehicle_changes_the_observed_mounts_only_and_says_where_they_came
     # Every line that is not a sensor's mount, its new calibration or the comment blocks is unchanged.
     changed = [ln for ln in after.splitlines() if ln not in before.splitlines()]
     assert all(ln.lstrip().startswith(("#", "mount:", "calibration:")) for ln in changed), changed
-    assert sum(ln.lstrip().startswith("calibration:") for ln in changed) == 2  # dvl and depth
+    assert sum(ln.lstrip().startswith("calibration:") for ln in changed) == 3  # dvl, depth and imu
     # A second write replaces the comment block instead of stacking another, and the calibration.
     write_vehicle(calibration, target, logs=["run2"])
     again = target.read_text()
-    assert again.count("written by mvp-gnc (calibrate-sensors)") == 3  # dvl, gps and depth, once each
-    assert again.count("calibration: {") == 2
+    assert again.count("written by mvp-gnc (calibrate-sensors)") == 4  # dvl, gps, depth and imu, once each
+    assert again.count("calibration: {") == 3
 
 
 def test_calibrated_readings_go_into_the_vehicle_file_and_load_back(calibration, tmp_path):
@@ -163,11 +164,13 @@ def test_calibrated_readings_go_into_the_vehicle_file_and_load_back(calibration,
     assert abs(depth.zero_offset_m - 0.2) < 3.5 * zero["std"]
     assert depth.scale_factor == 1.0 and dvl.zero_offset_m == 0.0  # the keys of the other type untouched
     # The other sensors have none; the navigation filter takes them from the file.
-    assert all(s.calibration.is_default() for s in v.sensors if s.name not in ("dvl", "depth"))
+    assert all(s.calibration.is_default() for s in v.sensors if s.name not in ("dvl", "depth", "imu"))
     from mvp_gnc import navigation
 
     ekf = navigation.EkfSettings.from_vehicle(v)
     assert ekf.sensor("dvl").calibration == dvl and ekf.sensor("depth").calibration == depth
+    imu = next(s for s in v.sensors if s.name == "imu").calibration
+    assert not imu.is_default() and ekf.imu_calibration == imu  # the IMU's biases, subtracted from its samples
     # A weak or unobserved one is reported, not written: with the depth offset not observed, the
     # file's zero offset stays.
     import dataclasses
@@ -226,13 +229,17 @@ def test_bad_input_too_few_fixes_and_no_motion(run):
 def test_calibration_mission_loads_and_covers_turns_both_ways(tmp_path):
     doc = calibration_mission(ALPHA, tmp_path / "cal.yaml", leg_m=30.0, spin_turns=1, yoyo_legs=4)
     m = mvp_gnc.load_mission(tmp_path / "cal.yaml")
-    assert m.states == (["start"] + [f"spin_{k}" for k in range(4)] + [f"mag_up_{k}" for k in range(4)]
+    assert m.states == (["still"] + [f"spin_{k}" for k in range(4)] + [f"mag_up_{k}" for k in range(4)]
                         + [f"mag_down_{k}" for k in range(4)] + ["surface_box", "figure_eight"]
                         + [f"yoyo_{k}" for k in range(4)] + ["surface_return", "last_box"]
                         + [f"spin_end_{k}" for k in range(4)] + ["finished"])
     eight = np.asarray(doc["waypoints"]["surface_eight"]["points"])
     assert eight[:, 1].max() > 15 and eight[:, 1].min() < -15  # loops east and west of the start
     # Turns in place: surge 0, the heading held at each quarter in turn, ending where it started.
+    # It starts floating at rest: a mode of speeds and rates only (ALPHA's teleop), held at 0.
+    assert doc["initial"] == "still" and doc["states"]["still"]["mode"] == "teleop"
+    assert doc["states"]["still"]["hold"] == {"u": 0.0, "q": 0.0, "r": 0.0}
+    assert doc["behaviors"]["still"] == {"type": "timer", "duration_s": 120.0}
     yaws = [doc["states"][f"spin_{k}"]["hold"]["yaw"] for k in range(4)]
     assert yaws == pytest.approx([math.pi / 2, math.pi, -math.pi / 2, 0.0])
     assert all(doc["states"][f"spin_{k}"]["hold"]["u"] == 0.0 for k in range(4))
@@ -252,6 +259,10 @@ def test_calibration_mission_loads_and_covers_turns_both_ways(tmp_path):
     assert path_length_m(doc) == pytest.approx(120 + eight + yoyo + 100 + 120, abs=0.01)
     with pytest.raises(ValueError, match="leg_m = -1: must be > 0"):
         calibration_mission(ALPHA, None, leg_m=-1)
+    with pytest.raises(ValueError, match="still_s = -5: must be >= 0"):
+        calibration_mission(ALPHA, None, still_s=-5)
+    plain = calibration_mission(ALPHA, None, still_s=0.0)
+    assert "still" not in plain["states"] and plain["initial"] == "start"  # then a wait for fixes at the surface
     with pytest.raises(ValueError, match="yoyo_legs = 0: must be a whole number >= 1"):
         calibration_mission(ALPHA, None, yoyo_legs=0)
     with pytest.raises(ValueError, match=r"yoyo_top_m = 9: must be < depth_m \(8.0\)"):
@@ -406,7 +417,127 @@ def test_reading_calibration_edit_keeps_the_entry_and_replaces_its_values(tmp_pa
     with pytest.raises(mvp_gnc.ConfigError, match=r"calibration.scale_factor = 3: must be finite and in \[0.5, 1.5\]"):
         update_vehicle_sensor_mounts(target, {}, calibration={"dvl": {"scale_factor": 3.0}})
     assert target.read_text() == before
-    # The flow entry (the IMU takes no calibration key: the loader says so).
-    with pytest.raises(mvp_gnc.ConfigError, match="no calibration keys for a imu sensor"):
+    # The flow entry: the IMU takes no time offset (the loader says so), its biases as 3-vectors.
+    with pytest.raises(mvp_gnc.ConfigError, match=r"calibration.time_offset_s = 0.01: unknown key"):
         update_vehicle_sensor_mounts(target, {}, calibration={"imu": {"time_offset_s": 0.01}})
     assert target.read_text() == before
+    update_vehicle_sensor_mounts(target, {}, calibration={"imu": {"gyro_bias_rad_s": [1e-3, -2e-4, 5e-4]}})
+    imu = [s for s in load_vehicle(str(target)).sensors if s.name == "imu"][0]
+    assert list(imu.calibration.gyro_bias_rad_s) == [1e-3, -2e-4, 5e-4] and not imu.calibration.accel_bias_m_s2.any()
+    assert "calibration: {gyro_bias_rad_s: [0.001, -0.0002, 0.0005]}" in target.read_text()
+
+
+# ---- the IMU: biases from the still segment, its mount, the depth zero floating at rest -----------
+
+IMU_MOUNT_ERROR = (0.4 * DEG, -0.6 * DEG, 1.0 * DEG)
+
+
+@pytest.fixture(scope="module")
+def imu_run(tmp_path_factory):
+    """A short calibration run flown with ALPHA's IMU mounted off by IMU_MOUNT_ERROR (a copy of the
+    vehicle file; the calibration gets the original), starting with 90 s floating at rest."""
+    from mvp_gnc.calibration.sensors import rotation_from_rpy, rpy_from_rotation
+
+    work = tmp_path_factory.mktemp("imurun")
+    doc = yaml.safe_load(ALPHA.read_text())
+    imu = [e for e in doc["sensors"] if e["type"] == "imu"][0]
+    r = rotation_from_rpy(np.asarray(imu["mount"]["rpy_rad"], dtype=float))[0] @ rotation_from_rpy(IMU_MOUNT_ERROR)[0]
+    imu["mount"]["rpy_rad"] = [float(x) for x in rpy_from_rotation(r)[0]]
+    flown = work / "alpha_imu_off.yaml"
+    flown.write_text(yaml.safe_dump(doc, sort_keys=False))
+    res, streams = simulate_calibration_run(flown, MountErrors(**ERRORS), seed=3, work_dir=work, still_s=90.0,
+                                            leg_m=25.0, radius_m=8.0, depth_m=4.0, spin_turns=3, yoyo_legs=6,
+                                            yoyo_leg_m=15.0)
+    return res, streams, flown
+
+
+def test_imu_biases_mount_and_depth_zero_recovered_within_sigma(imu_run):
+    from mvp_gnc.calibration.imu import imu_truth_biases
+
+    res, streams, flown = imu_run
+    cal = calibrate_sensors(streams, load_vehicle(str(ALPHA)), earth_rate=False)
+    truth = imu_truth_biases(load_vehicle(str(flown)), 3)
+    i = cal.imu
+    # One static segment: the 90 s floating at the start (the settling heave cut off), none of the
+    # turns in place' 15 s holds nor a steady leg.
+    assert len(i["segments"]) == 1 and 0.0 <= i["segments"][0][0] < 20.0 and 85.0 < i["segments"][0][1] <= 91.0
+    for key, unit, sigma_max in (("gyro_bias", "rad_s", 5e-5), ("accel_bias", "m_s2", 0.012)):
+        for k, a in enumerate("xyz"):
+            p = cal.parameter(f"imu.{key}_{a}")
+            err = p["estimate"] - truth[f"{key}_{unit}"][k]
+            assert abs(err) < 3.0 * p["std"], (p, truth)
+            assert p["std"] < sigma_max, p
+    # Along gravity the accelerometer's own noise and in-run bias only: 0.1 mg against 2 mg turn-on.
+    assert cal.parameter("imu.accel_bias_z")["std"] < 2e-4
+    for k, a in enumerate(("roll", "pitch", "yaw")):
+        p = cal.parameter(f"imu.{a}")
+        assert abs(p["estimate"] - IMU_MOUNT_ERROR[k]) < 3.0 * p["std"], p
+        assert p["status"] == "observed"
+    assert cal.parameter("imu.roll")["std"] < 0.1 * DEG and cal.parameter("imu.yaw")["std"] < 0.3 * DEG
+    # The depth zero: floating at rest against the hull's hydrostatic draft, combined with the
+    # GNSS heights; the draft's assumed 1 cm dominates its sigma.
+    d = cal.parameter("depth.offset")
+    assert abs(i["depth_zero_m"] - 0.2) < 0.005 and abs(d["estimate"] - 0.2) < 3 * d["std"]
+    assert d["std"] < 0.011 < d["gnss_std"]
+    text = cal.summary_text()
+    assert "imu: 1 static segment(s)" in text and "floating at rest" in text
+
+
+def test_floating_draft_is_the_simulators_equilibrium(imu_run):
+    from mvp_gnc.calibration.imu import floating_port_depth
+    from mvp_gnc.calibration.sensors import rotation_from_rpy
+
+    res, streams, _ = imu_run
+    v = load_vehicle(str(ALPHA))
+    raw = res.log.raw
+    m = (raw["time_s"] > 40.0) & (raw["time_s"] < 85.0)
+    rpy = raw["state"][m, 3:6]
+    r = rotation_from_rpy(rpy)
+    port = [s for s in v.sensors if s.name == "depth"][0].mount.position_m
+    true_port = raw["state"][m, 2] + r[:, 2, :] @ np.asarray(port)
+    model = floating_port_depth(v, port, r)
+    assert np.max(np.abs(model - true_port)) < 1e-3
+    assert 0.07 < float(np.mean(model)) < 0.1  # ALPHA floats 0.84 % buoyant: awash, the port 9 cm down
+
+
+def test_imu_calibration_written_into_the_vehicle_file_and_loads_back(imu_run, tmp_path):
+    res, streams, _ = imu_run
+    target = tmp_path / "v.yaml"
+    shutil.copy(ALPHA, target)
+    cal = calibrate_sensors(streams, load_vehicle(str(ALPHA)), earth_rate=False)
+    written = write_vehicle(cal, target, logs=["imu-run"])
+    v = load_vehicle(str(target))
+    s_imu = [s for s in v.sensors if str(s.type).endswith("imu")][0]
+    observed = [a for a in "xyz" if cal.parameter(f"imu.gyro_bias_{a}")["status"] == "observed"]
+    assert observed == ["x", "y", "z"]
+    assert np.allclose(s_imu.calibration.gyro_bias_rad_s, [cal.parameter(f"imu.gyro_bias_{a}")["estimate"] for a in "xyz"],
+                       atol=1e-9)
+    assert s_imu.calibration.accel_bias_m_s2[2] == pytest.approx(cal.parameter("imu.accel_bias_z")["estimate"], abs=1e-7)
+    assert "calibration" in written[s_imu.name] and "rpy_rad" in written[s_imu.name]
+    # The mount: the file's followed by the estimated error.
+    from mvp_gnc.calibration.sensors import rotation_from_rpy
+    base = load_vehicle(str(ALPHA))
+    r0 = [s for s in base.sensors if str(s.type).endswith("imu")][0].mount.rotation
+    err = rotation_from_rpy([cal.parameter(f"imu.{a}")["estimate"] for a in ("roll", "pitch", "yaw")])[0]
+    assert np.allclose(s_imu.mount.rotation, r0 @ err, atol=1e-6)
+    text = target.read_text()
+    assert "static segment(s)" in text and "calibration.gyro_bias_rad_s" in text
+
+
+def test_imu_earth_rate_and_bad_input(imu_run):
+    from mvp_gnc.calibration.imu import EARTH_RATE_RAD_S, calibrate_imu
+
+    _, streams, _ = imu_run
+    v = load_vehicle(str(ALPHA))
+    off = calibrate_imu(streams, v, earth_rate=False, depth=False)
+    on = calibrate_imu(streams, v, earth_rate=True, depth=False)
+    # The Earth's rate removed: the estimates differ by it, whole, in the sensor's axes.
+    assert np.linalg.norm(off["gyro_bias_rad_s"] - on["gyro_bias_rad_s"]) == pytest.approx(EARTH_RATE_RAD_S, rel=1e-3)
+    assert any("latitude 55.700" in n for n in on["notes"])
+    # No static segment (the run without its first 100 s): asked for, an error naming it.
+    cut = logs.SensorStreams({k: {kk: vv[d["time_s"] > 100.0] for kk, vv in d.items()} for k, d in streams.streams.items()},
+                             streams.datum, "cut")
+    with pytest.raises(CalibrationInputError, match=r"static segments = none of 30 s or more"):
+        calibrate_sensors(cut, v, ("imu",))
+    # With the default groups it is skipped, and the report says so.
+    assert calibrate_sensors(cut, v).findings[0].startswith("imu: skipped (cut: static segments = none")
