@@ -227,18 +227,29 @@ def mount_from_rates(imu: dict, t_att: np.ndarray, rpy_att: np.ndarray, r_file: 
     # The gyro's rotation over each window: its samples composed. A sample stamped t_k is the
     # mean rate over (t_{k-1}, t_k] (an integrating IMU): the samples from the first stamped after
     # ta to the first stamped at or after tb, the two ends cut at ta and tb.
-    phi_g = np.zeros((len(ta), 3))
+    phi_g = np.full((len(ta), 3), np.nan)
     ia_all = np.searchsorted(t, ta, side="right")
     ib_all = np.searchsorted(t, tb, side="left")
-    for n in range(len(ta)):
-        ia, ib = ia_all[n], ib_all[n]
-        if ia < 1 or ib >= len(t) or ib - ia < 2:
-            phi_g[n] = np.nan
-            continue
-        lo = np.concatenate([[ta[n]], t[ia:ib]])
-        hi = np.concatenate([t[ia:ib], [tb[n]]])
-        steps = (w[ia:ib + 1] - b0) * (hi - lo)[:, None]
-        phi_g[n] = _log(_compose(_exp(steps))[None])[0]
+    ok = (ia_all >= 1) & (ib_all < len(t)) & (ib_all - ia_all >= 2)
+    if np.any(ok):
+        # All windows at once: each one's steps padded with zero rotations (identities) to the
+        # longest, then composed by batched pairwise reduction (the same products, vectorised).
+        idx = np.flatnonzero(ok)
+        length = int(np.max(ib_all[idx] - ia_all[idx])) + 1
+        k = ia_all[idx, None] + np.arange(length)[None, :]          # sample indices (n, L)
+        last = ib_all[idx, None]
+        k = np.minimum(k, len(t) - 1)
+        lo = np.where(np.arange(length)[None, :] == 0, ta[idx, None], t[np.maximum(k - 1, 0)])
+        hi = np.where(k >= last, tb[idx, None], t[k])
+        dt_k = np.where(k <= last, hi - lo, 0.0)
+        dt_k = np.where(np.arange(length)[None, :] > (last - ia_all[idx, None]), 0.0, dt_k)
+        steps = (w[k] - b0) * dt_k[..., None]                       # (n, L, 3)
+        r = _exp(steps.reshape(-1, 3)).reshape(len(idx), length, 3, 3)
+        while r.shape[1] > 1:
+            if r.shape[1] % 2:
+                r = np.concatenate([r, np.broadcast_to(np.eye(3), (len(idx), 1, 3, 3))], axis=1)
+            r = r[:, 0::2] @ r[:, 1::2]
+        phi_g[idx] = _log(r[:, 0])
     good = np.isfinite(phi_g).all(axis=1) & (np.linalg.norm(phi_b, axis=1) > min_rotation_rad)
     phi_b, phi_g, ta, tb = phi_b[good], phi_g[good], ta[good], tb[good]
     starts, ends = starts[good], ends[good]
