@@ -10,6 +10,8 @@
 #include "mvp/config/config_file.hpp"
 #include "mvp/config/vehicle_yaml.hpp"
 
+#include "field_binding.hpp"
+
 namespace py = pybind11;
 using namespace mvp;
 
@@ -110,25 +112,12 @@ void bind_config(py::module_& m) {
       .value("imu", SensorType::imu).value("dvl", SensorType::dvl).value("depth", SensorType::depth)
       .value("gps", SensorType::gps).value("ahrs", SensorType::ahrs).value("usbl", SensorType::usbl)
       .value("camera", SensorType::camera).value("magnetometer", SensorType::magnetometer);
-  py::class_<ReadingCalibration>(m, "ReadingCalibration", R"doc(
+  py::class_<ReadingCalibration> calibration(m, "ReadingCalibration", R"doc(
 What a calibration found about a sensor's readings (a vehicle file sensor entry's ``calibration:``,
 written by ``mvp-gnc calibrate-sensors``); the navigation filter undoes them on every reading, the
 simulator's sensor models do not read them. Defaults: no correction.
-)doc")
-      .def(py::init<>())
-      .def_readwrite("scale_factor", &ReadingCalibration::scale_factor,
-                     "DVL: it reads scale_factor x the true velocity (1.01: +1 %), in [0.5, 1.5].")
-      .def_readwrite("time_offset_s", &ReadingCalibration::time_offset_s,
-                     "Stamp minus true time of each reading, s (> 0: stamped late), in [-1, 1].")
-      .def_readwrite("zero_offset_m", &ReadingCalibration::zero_offset_m,
-                     "Depth: it reads the true depth plus this, m, in [-10, 10].")
-      .def("is_default", &ReadingCalibration::is_default)
-      .def("__eq__", [](const ReadingCalibration& a, const ReadingCalibration& b) { return a == b; })
-      .def("__repr__", [](const ReadingCalibration& c) {
-        return "ReadingCalibration(scale_factor=" + format_number(c.scale_factor) +
-               ", time_offset_s=" + format_number(c.time_offset_s) +
-               ", zero_offset_m=" + format_number(c.zero_offset_m) + ")";
-      });
+)doc");
+  field_binding::bind_fields(calibration).def("is_default", &ReadingCalibration::is_default);
   py::class_<SensorConfig>(m, "Sensor", "A sensor and its mount in the body frame.")
       .def_readonly("name", &SensorConfig::name)
       .def_readonly("type", &SensorConfig::type)
@@ -143,17 +132,8 @@ simulator's sensor models do not read them. Defaults: no correction.
         return d;
       });
 
-  py::class_<PidGains>(m, "PidGains", "PID gains of one DOF.")
-      .def_readonly("p", &PidGains::p)
-      .def_readonly("i", &PidGains::i)
-      .def_readonly("d", &PidGains::d)
-      .def_readonly("integral_limit", &PidGains::integral_limit)
-      .def_readonly("output_limit", &PidGains::output_limit)
-      .def("__repr__", [](const PidGains& g) {
-        return "PidGains(p=" + format_number(g.p) + ", i=" + format_number(g.i) +
-               ", d=" + format_number(g.d) + ", integral_limit=" + format_number(g.integral_limit) +
-               ", output_limit=" + format_number(g.output_limit) + ")";
-      });
+  py::class_<PidGains> gains(m, "PidGains", "PID gains of one DOF.");
+  field_binding::bind_fields(gains);
 
   py::class_<ControlMode>(m, "ControlMode", "A named set of DOFs with PID gains per DOF.")
       .def_readonly("name", &ControlMode::name)

@@ -7,6 +7,7 @@
 
 #include "mvp/control/controller.hpp"
 #include "mvp/control/pid.hpp"
+#include "field_binding.hpp"
 #include "numpy_args.hpp"
 
 namespace py = pybind11;
@@ -64,31 +65,8 @@ void bind_control(py::module_& m) {
              "(no tail after a shortfall when Ki is small)")
       .def("__str__", [](AntiWindup a) { return std::string(to_string(a)); });
 
-  py::class_<PidSettings>(m, "PidSettings", "Settings of one PID loop (see Pid).")
-      .def(py::init([](double derivative_filter_s, double back_calculation_gain, double max_dt_s,
-                       bool angle, AntiWindup anti_windup) {
-             PidSettings s;
-             s.derivative_filter_s = derivative_filter_s;
-             s.back_calculation_gain = back_calculation_gain;
-             s.max_dt_s = max_dt_s;
-             s.angle = angle;
-             s.anti_windup = anti_windup;
-             validate(s);
-             return s;
-           }),
-           py::arg("derivative_filter_s") = 0.05, py::arg("back_calculation_gain") = 1.0,
-           py::arg("max_dt_s") = 1.0, py::arg("angle") = false,
-           py::arg("anti_windup") = AntiWindup::back_calculation)
-      .def_readwrite("derivative_filter_s", &PidSettings::derivative_filter_s,
-                     "Tf of the first-order filter on the measured derivative, s (>= 0).")
-      .def_readwrite("back_calculation_gain", &PidSettings::back_calculation_gain,
-                     "c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI); 0 = clamp only.")
-      .def_readwrite("max_dt_s", &PidSettings::max_dt_s,
-                     "dt above this is a restart (no derivative, no integration), s.")
-      .def_readwrite("angle", &PidSettings::angle, "Wrap the error and the difference to (-pi, pi].")
-      .def_readwrite("anti_windup", &PidSettings::anti_windup,
-                     "AntiWindup.back_calculation (default) or .conditional (back_calculation_gain "
-                     "unused).");
+  py::class_<PidSettings> pid_settings(m, "PidSettings", "Settings of one PID loop (see Pid).");
+  field_binding::bind_fields(pid_settings, [](const PidSettings& s) { validate(s); });
 
   py::class_<PidOutput>(m, "PidOutput", "What one Pid step produced.")
       .def_readonly("output", &PidOutput::output, "u = clip(v, ±output_limit).")
@@ -192,34 +170,8 @@ gains : PidGains
       .def_property_readonly("primed", &Pid::primed)
       .def_property_readonly("last", &Pid::last);
 
-  py::class_<ControllerSettings>(m, "ControllerSettings", "Settings of the Controller.")
-      .def(py::init([](double derivative_filter_s, double back_calculation_gain, double max_dt_s,
-                       bool restoring_feedforward, bool bumpless_transfer, AntiWindup anti_windup) {
-             ControllerSettings s;
-             s.derivative_filter_s = derivative_filter_s;
-             s.back_calculation_gain = back_calculation_gain;
-             s.max_dt_s = max_dt_s;
-             s.restoring_feedforward = restoring_feedforward;
-             s.bumpless_transfer = bumpless_transfer;
-             s.anti_windup = anti_windup;
-             validate(s);
-             return s;
-           }),
-           py::arg("derivative_filter_s") = 0.05, py::arg("back_calculation_gain") = 1.0,
-           py::arg("max_dt_s") = 1.0, py::arg("restoring_feedforward") = false,
-           py::arg("bumpless_transfer") = true, py::arg("anti_windup") = AntiWindup::back_calculation)
-      .def_readwrite("derivative_filter_s", &ControllerSettings::derivative_filter_s,
-                     "Tf of the filter on the measured derivative, s.")
-      .def_readwrite("back_calculation_gain", &ControllerSettings::back_calculation_gain,
-                     "c in Kt = c / Tt per DOF; 0 = integral clamp only (MVP).")
-      .def_readwrite("max_dt_s", &ControllerSettings::max_dt_s,
-                     "dt above this is a restart (no derivative, no integration), s.")
-      .def_readwrite("restoring_feedforward", &ControllerSettings::restoring_feedforward,
-                     "Add g(η) (cancels weight and buoyancy) on the mode's DOFs.")
-      .def_readwrite("bumpless_transfer", &ControllerSettings::bumpless_transfer,
-                     "On a mode switch the integral absorbs a staying DOF's change of gains.")
-      .def_readwrite("anti_windup", &ControllerSettings::anti_windup,
-                     "AntiWindup.back_calculation (default) or .conditional, for every DOF.");
+  py::class_<ControllerSettings> controller_settings(m, "ControllerSettings", "Settings of the Controller.");
+  field_binding::bind_fields(controller_settings, [](const ControllerSettings& s) { validate(s); });
 
   py::class_<ControlOutput>(m, "ControlOutput", "One Controller step (arrays (12,), DOF order).")
       .def_property_readonly("tau", [](const ControlOutput& o) { return o.tau; },

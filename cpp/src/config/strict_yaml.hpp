@@ -8,16 +8,19 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mvp/config/config_file.hpp"
 #include "mvp/config/vehicle.hpp"
 #include "mvp/core/error.hpp"
+#include "mvp/core/fields.hpp"
 #include "mvp/core/numerics.hpp"
 
 namespace mvp::strict_yaml {
@@ -355,6 +358,43 @@ class Map {
     return node[key];
   }
 };
+
+/// Reads into `s` the fields of S (core/fields.hpp) whose tags have a bit of `tags` from the
+/// mapping `m`: a number, or a list of 3 for a Vector3, or true / false, each within its declared
+/// range; absent ones keep their value, missing required ones are reported (the field's doc says
+/// what it is). Keys of other fields are left to Map::finish (unknown keys). Every problem is
+/// reported; returns false if a value was out of its range.
+template <class S>
+bool read_fields(Map& m, S& s, std::uint32_t tags = ~std::uint32_t{0}) {
+  bool ok = true;
+  for_each_field<S>([&](const auto& f) {
+    if (!(f.tags & tags)) return;
+    using T = typename std::decay_t<decltype(f)>::Type;
+    if constexpr (std::is_same_v<T, double>) {
+      const auto x = m.number(f.name, f.required, f.doc);
+      if (!x) return;
+      s.*f.member = *x;
+      if (!in_field_range(f.range, *x)) {
+        m.issues().error(m.at(f.name), format_number(*x), f.expected());
+        ok = false;
+      }
+    } else if constexpr (std::is_same_v<T, Vector3>) {
+      const auto x = m.numbers(f.name, f.required, 3, f.doc);
+      if (!x) return;
+      const Vector3 v((*x)[0], (*x)[1], (*x)[2]);
+      s.*f.member = v;
+      if (!in_field_range(f.range, v)) {
+        m.issues().error(m.at(f.name), field_value_text(v), f.expected());
+        ok = false;
+      }
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (const auto x = m.boolean(f.name, f.required, f.doc)) s.*f.member = *x;
+    } else {
+      static_assert(std::is_same_v<T, double>, "read_fields reads numbers, 3-vectors and booleans");
+    }
+  });
+  return ok;
+}
 
 inline std::string indexed(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";

@@ -1,6 +1,7 @@
 #include "mvp/config/vehicle.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mvp {
@@ -106,40 +107,16 @@ double sensor_spec_max(SensorType type, const std::string& name) {
 }
 
 const std::vector<std::string>& sensor_calibration_names(SensorType type) {
-  static const std::vector<std::string> dvl = {"scale_factor", "time_offset_s"};
-  static const std::vector<std::string> depth = {"zero_offset_m", "time_offset_s"};
-  static const std::vector<std::string> clock_only = {"time_offset_s"};
-  static const std::vector<std::string> none;
-  switch (type) {
-    case SensorType::dvl: return dvl;
-    case SensorType::depth: return depth;
-    case SensorType::gps:
-    case SensorType::ahrs:
-    case SensorType::usbl: return clock_only;
-    default: return none;
-  }
-}
-
-Limits sensor_calibration_limits(const std::string& name) {
-  if (name == "scale_factor") return {0.5, 1.5};
-  if (name == "time_offset_s") return {-1.0, 1.0};
-  if (name == "zero_offset_m") return {-10.0, 10.0};
-  return {0.0, 0.0};
-}
-
-std::vector<ConfigIssue> ReadingCalibration::validate(const std::string& prefix) const {
-  std::vector<ConfigIssue> out;
-  auto check = [&](const char* name, double v, const char* unit) {
-    const Limits l = sensor_calibration_limits(name);
-    if (!(std::isfinite(v) && l.contains(v))) {
-      out.push_back({prefix + "." + name, format_number(v),
-                     "must be finite and in [" + format_number(l.min) + ", " + format_number(l.max) + "]" + unit});
+  static const auto names = [] {
+    std::array<std::vector<std::string>, kNumSensorTypes> out;
+    for (std::size_t t = 0; t < kNumSensorTypes; ++t) {
+      for_each_field<ReadingCalibration>([&](const auto& f) {
+        if (f.tags & sensor_type_bit(static_cast<SensorType>(t))) out[t].push_back(f.name);
+      });
     }
-  };
-  check("scale_factor", scale_factor, "");
-  check("time_offset_s", time_offset_s, " s");
-  check("zero_offset_m", zero_offset_m, " m");
-  return out;
+    return out;
+  }();
+  return names[static_cast<std::size_t>(type)];
 }
 
 bool ThrusterConfig::operator==(const ThrusterConfig& o) const {

@@ -683,29 +683,14 @@ void read_sensors(Map& top, Vehicle& v, const FrameMap& frames, Issues& issues) 
     if (m.has("calibration") && ok) {
       // What a calibration found about the readings (config/vehicle.hpp ReadingCalibration): the
       // keys the type takes, each finite and in its range; absent keys keep "no correction".
-      const auto& keys = sensor_calibration_names(s.type);
-      if (keys.empty()) {
+      if (sensor_calibration_names(s.type).empty()) {
         issues.error(m.at("calibration"), render(m.get("calibration")),
                      std::string("no calibration keys for a ") + to_string(s.type) + " sensor");
         ok = false;
       } else {
         Map cm(m.get("calibration"), m.at("calibration"), issues);
         if (cm.ok()) {
-          std::string known;
-          for (const auto& n : keys) known += (known.empty() ? "" : ", ") + n;
-          for (const auto& name : keys) {
-            if (auto x = cm.number(name, false, "one of " + known + " (docs/vehicle_config.md)")) {
-              const Limits l = sensor_calibration_limits(name);
-              if (!(std::isfinite(*x) && l.contains(*x))) {
-                issues.error(cm.at(name), format_number(*x),
-                             "must be finite and in [" + format_number(l.min) + ", " + format_number(l.max) + "]");
-                ok = false;
-              }
-              if (name == "scale_factor") s.calibration.scale_factor = *x;
-              else if (name == "time_offset_s") s.calibration.time_offset_s = *x;
-              else if (name == "zero_offset_m") s.calibration.zero_offset_m = *x;
-            }
-          }
+          ok = read_fields(cm, s.calibration, sensor_type_bit(s.type)) && ok;
           cm.finish();
         } else {
           ok = false;
@@ -825,25 +810,8 @@ void read_control_modes(Map& top, Vehicle& v, Issues& issues) {
         continue;
       }
       PidGains gains;
-      gains.p = g.number("p", true, "proportional gain, >= 0").value_or(0.0);
-      gains.i = g.number_or("i", 0.0, "integral gain, >= 0");
-      gains.d = g.number_or("d", 0.0, "derivative gain, >= 0");
-      gains.integral_limit = g.number_or("integral_limit", kInf, "bound of the integral term, > 0");
-      gains.output_limit = g.number_or("output_limit", kInf, "bound of the output, > 0");
+      ok = read_fields(g, gains) && ok;
       g.finish();
-      for (auto [k, x] : {std::pair<const char*, double>{"p", gains.p}, {"i", gains.i}, {"d", gains.d}}) {
-        if (!(x >= 0.0 && std::isfinite(x))) {
-          issues.error(g.at(k), format_number(x), "must be >= 0 and finite");
-          ok = false;
-        }
-      }
-      for (auto [k, x] : {std::pair<const char*, double>{"integral_limit", gains.integral_limit},
-                          {"output_limit", gains.output_limit}}) {
-        if (!(x > 0.0)) {
-          issues.error(g.at(k), format_number(x), "must be > 0 (omit: unbounded)");
-          ok = false;
-        }
-      }
       mode.dofs.insert(*dof);
       mode.gains[static_cast<std::size_t>(index(*dof))] = gains;
       limit_paths[*dof] = g.at("integral_limit");

@@ -6,8 +6,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <string>
+#include <type_traits>
 
 #include "mvp/core/error.hpp"
 
@@ -48,6 +50,28 @@ void emit_matrix(YAML::Emitter& out, const M& m) {
     emit_vec(out, row);
   }
   out << YAML::EndSeq;
+}
+
+// The fields of s (core/fields.hpp) whose tags have a bit of `tags`, as a flow mapping in the
+// list's order; with only_changed, only those that differ from the default (what the reader
+// leaves out), so that a default stays out of the file.
+template <class S>
+void emit_fields(YAML::Emitter& out, const S& s, std::uint32_t tags, bool only_changed) {
+  const S defaults{};
+  out << YAML::Flow << YAML::BeginMap;
+  for_each_field<S>([&](const auto& f) {
+    if (!(f.tags & tags) || (only_changed && s.*f.member == defaults.*f.member)) return;
+    out << YAML::Key << f.name << YAML::Value;
+    using T = typename std::decay_t<decltype(f)>::Type;
+    if constexpr (std::is_same_v<T, double>) {
+      out << Num{s.*f.member};
+    } else if constexpr (std::is_same_v<T, Vector3>) {
+      emit_vec(out, s.*f.member);
+    } else {
+      out << s.*f.member;
+    }
+  });
+  out << YAML::EndMap;
 }
 
 void emit_pose(YAML::Emitter& out, const Pose& p) {
@@ -207,15 +231,8 @@ std::string vehicle_to_yaml(const Vehicle& v) {
         out << YAML::EndMap;
       }
       if (!s.calibration.is_default()) {
-        const ReadingCalibration& c = s.calibration;
-        out << YAML::Key << "calibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
-        for (const auto& name : sensor_calibration_names(s.type)) {
-          const double x = name == "scale_factor" ? c.scale_factor
-                           : name == "time_offset_s" ? c.time_offset_s : c.zero_offset_m;
-          const double none = name == "scale_factor" ? 1.0 : 0.0;
-          if (x != none) out << YAML::Key << name << YAML::Value << Num{x};
-        }
-        out << YAML::EndMap;
+        out << YAML::Key << "calibration" << YAML::Value;
+        emit_fields(out, s.calibration, sensor_type_bit(s.type), true);
       }
       out << YAML::EndMap;
     }
@@ -227,14 +244,8 @@ std::string vehicle_to_yaml(const Vehicle& v) {
     for (const auto& mode : v.control_modes) {
       out << YAML::Key << mode.name << YAML::Value << YAML::BeginMap;
       for (Dof dof : mode.dofs.to_vector()) {
-        const PidGains& g = mode.gain(dof);
-        out << YAML::Key << to_string(dof) << YAML::Value << YAML::Flow << YAML::BeginMap;
-        out << YAML::Key << "p" << YAML::Value << Num{g.p};
-        out << YAML::Key << "i" << YAML::Value << Num{g.i};
-        out << YAML::Key << "d" << YAML::Value << Num{g.d};
-        out << YAML::Key << "integral_limit" << YAML::Value << Num{g.integral_limit};
-        out << YAML::Key << "output_limit" << YAML::Value << Num{g.output_limit};
-        out << YAML::EndMap;
+        out << YAML::Key << to_string(dof) << YAML::Value;
+        emit_fields(out, mode.gain(dof), ~std::uint32_t{0}, false);
       }
       out << YAML::EndMap;
     }

@@ -13,24 +13,12 @@ constexpr unsigned bit(Dof d) noexcept { return 1u << index(d); }
 
 PidSettings pid_settings(const ControllerSettings& s, Dof dof) {
   PidSettings p;
-  p.derivative_filter_s = s.derivative_filter_s;
-  p.back_calculation_gain = s.back_calculation_gain;
-  p.anti_windup = s.anti_windup;
-  p.max_dt_s = s.max_dt_s;
+  static_cast<PidLoopSettings&>(p) = s;
   p.angle = is_angle(dof);
   return p;
 }
 
 }  // namespace
-
-void validate(const ControllerSettings& s, const std::string& path) {
-  PidSettings p;
-  p.derivative_filter_s = s.derivative_filter_s;
-  p.back_calculation_gain = s.back_calculation_gain;
-  p.anti_windup = s.anti_windup;
-  p.max_dt_s = s.max_dt_s;
-  validate(p, path);
-}
 
 Controller::Controller(const Vehicle& vehicle, ControllerSettings settings)
     : settings_(settings), modes_(vehicle.control_modes) {

@@ -24,16 +24,8 @@ const char* to_string(AntiWindup mode) noexcept {
   return "unknown";
 }
 
-void validate(const PidSettings& s, const std::string& path) {
-  std::vector<ConfigIssue> issues;
-  if (!(std::isfinite(s.derivative_filter_s) && s.derivative_filter_s >= 0.0))
-    issues.push_back({path + ".derivative_filter_s", format_number(s.derivative_filter_s),
-                      "must be finite and >= 0 (s)"});
-  if (!(std::isfinite(s.back_calculation_gain) && s.back_calculation_gain >= 0.0))
-    issues.push_back({path + ".back_calculation_gain", format_number(s.back_calculation_gain),
-                      "must be finite and >= 0 (0 = integral clamp only)"});
-  if (!(std::isfinite(s.max_dt_s) && s.max_dt_s > 0.0))
-    issues.push_back({path + ".max_dt_s", format_number(s.max_dt_s), "must be finite and > 0 (s)"});
+void validate(const PidLoopSettings& s, const std::string& path) {
+  std::vector<ConfigIssue> issues = field_range_issues(s, path);
   if (s.anti_windup != AntiWindup::back_calculation && s.anti_windup != AntiWindup::conditional)
     issues.push_back({path + ".anti_windup", std::to_string(static_cast<int>(s.anti_windup)),
                       "must be back_calculation or conditional"});
@@ -41,16 +33,7 @@ void validate(const PidSettings& s, const std::string& path) {
 }
 
 void validate(const PidGains& g, const std::string& path) {
-  std::vector<ConfigIssue> issues;
-  for (auto [name, x] : {std::pair<const char*, double>{"p", g.p}, {"i", g.i}, {"d", g.d}}) {
-    if (!(std::isfinite(x) && x >= 0.0))
-      issues.push_back({path + "." + name, format_number(x), "must be finite and >= 0"});
-  }
-  for (auto [name, x] : {std::pair<const char*, double>{"integral_limit", g.integral_limit},
-                         {"output_limit", g.output_limit}}) {
-    if (!(x > 0.0))  // inf allowed (no limit); NaN fails
-      issues.push_back({path + "." + name, format_number(x), "must be > 0 (inf: no limit)"});
-  }
+  std::vector<ConfigIssue> issues = field_range_issues(g, path);
   if (!issues.empty()) throw ConfigError(std::move(issues));
 }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "mvp/actuators/thrust_curve.hpp"
 #include "mvp/core/dof.hpp"
 #include "mvp/core/error.hpp"
+#include "mvp/core/fields.hpp"
 #include "mvp/core/rotation.hpp"
 #include "mvp/core/types.hpp"
 
@@ -122,34 +124,54 @@ const char* to_string(SensorType type) noexcept;
 std::optional<SensorType> sensor_type_from_string(const std::string& name) noexcept;
 constexpr const char* kSensorTypeNames = "imu, dvl, depth, gps, ahrs, usbl, camera or magnetometer";
 
+/// Bit of a sensor type in a field's tags (ReadingCalibration::fields: the types taking a key).
+constexpr std::uint32_t sensor_type_bit(SensorType type) { return 1u << static_cast<unsigned>(type); }
+
 /// What a calibration found about a sensor's readings (a sensor entry's `calibration:`, written by
 /// `mvp-gnc calibrate-sensors`): the navigation filter undoes them on every reading
 /// (EkfSettings::from_vehicle). The simulator's sensor models do not read them: a simulated sensor's
 /// errors are the mission's `mount_errors` (config/mission.hpp), the truth the calibration finds.
-/// Defaults: no correction. Which keys a type takes: sensor_calibration_names().
+/// Defaults: no correction. The field list (core/fields.hpp) gives each key's range and the
+/// sensor types taking it (its tags): sensor_calibration_names().
 struct ReadingCalibration {
   double scale_factor = 1.0;   ///< dvl: it reads scale_factor × the true velocity (1.01: +1 %)
+  double zero_offset_m = 0.0;  ///< depth: it reads the true depth plus this, m (the pressure zero)
   /// Stamp minus true time of each reading, s (> 0: stamped late, e.g. on receipt); against the
   /// IMU's clock.
   double time_offset_s = 0.0;
-  double zero_offset_m = 0.0;  ///< depth: it reads the true depth plus this, m (the pressure zero)
-  bool is_default() const noexcept {
-    return scale_factor == 1.0 && time_offset_s == 0.0 && zero_offset_m == 0.0;
+
+  /// The keys in the order a file lists them; scale_factor [0.5, 1.5] (beyond: not a DVL),
+  /// zero_offset_m [-10, 10] m, time_offset_s [-1, 1] s (the filter's replay history must hold it).
+  /// The IMU takes none: it is the clock the others are against.
+  static constexpr auto fields() {
+    using R = ReadingCalibration;
+    constexpr std::uint32_t clocked = sensor_type_bit(SensorType::dvl) | sensor_type_bit(SensorType::depth) |
+                                      sensor_type_bit(SensorType::gps) | sensor_type_bit(SensorType::ahrs) |
+                                      sensor_type_bit(SensorType::usbl);
+    return std::make_tuple(
+        field("scale_factor", &R::scale_factor,
+              "DVL: it reads scale_factor x the true velocity (1.01: +1 %), in [0.5, 1.5].")
+            .in(0.5, 1.5)
+            .only(sensor_type_bit(SensorType::dvl)),
+        field("zero_offset_m", &R::zero_offset_m, "Depth: it reads the true depth plus this, m, in [-10, 10].")
+            .in(-10.0, 10.0, "m")
+            .only(sensor_type_bit(SensorType::depth)),
+        field("time_offset_s", &R::time_offset_s,
+              "Stamp minus true time of each reading, s (> 0: stamped late), in [-1, 1].")
+            .in(-1.0, 1.0, "s")
+            .only(clocked));
   }
-  /// Every value out of its range (sensor_calibration_limits), paths `prefix.<key>`.
-  std::vector<ConfigIssue> validate(const std::string& prefix) const;
-  bool operator==(const ReadingCalibration& o) const {
-    return scale_factor == o.scale_factor && time_offset_s == o.time_offset_s &&
-           zero_offset_m == o.zero_offset_m;
+  bool is_default() const { return fields_default(*this); }
+  /// Every value out of its range, paths `prefix.<key>`.
+  std::vector<ConfigIssue> validate(const std::string& prefix) const {
+    return field_range_issues(*this, prefix);
   }
+  bool operator==(const ReadingCalibration& o) const { return fields_equal(*this, o); }
 };
-/// Calibration keys a sensor type accepts: dvl `scale_factor`, `time_offset_s`; depth
-/// `zero_offset_m`, `time_offset_s`; gps, ahrs, usbl `time_offset_s`; none for the imu (the clock
-/// the others are against), camera and magnetometer.
+/// Calibration keys a sensor type accepts (the fields whose tags hold the type): dvl
+/// `scale_factor`, `time_offset_s`; depth `zero_offset_m`, `time_offset_s`; gps, ahrs, usbl
+/// `time_offset_s`; none for the imu, camera and magnetometer.
 const std::vector<std::string>& sensor_calibration_names(SensorType type);
-/// The closed range of a calibration value: scale_factor [0.5, 1.5] (beyond: not a DVL),
-/// time_offset_s [-1, 1] s (the filter's replay history must hold it), zero_offset_m [-10, 10] m.
-Limits sensor_calibration_limits(const std::string& name);
 
 struct SensorConfig {
   std::string name;
@@ -185,10 +207,22 @@ struct PidGains {
   double d = 0.0;
   double integral_limit = kInf;  ///< |integral contribution| bound (in the DOF's force/torque units)
   double output_limit = kInf;    ///< |output| bound, N or N·m
-  bool operator==(const PidGains& o) const {
-    return p == o.p && i == o.i && d == o.d && integral_limit == o.integral_limit &&
-           output_limit == o.output_limit;
+
+  /// A control mode's gains of one DOF (`control_modes.<mode>.<dof>`): p required, the others
+  /// optional.
+  static constexpr auto fields() {
+    using G = PidGains;
+    constexpr const char* no_limit = "(inf or omitted: no limit)";
+    return std::make_tuple(
+        field("p", &G::p, "Proportional gain, >= 0 (output units per unit of error).").at_least(0.0).needed(),
+        field("i", &G::i, "Integral gain, >= 0 (output units per unit of error and second).").at_least(0.0),
+        field("d", &G::d, "Derivative gain, >= 0 (output units per unit of error rate).").at_least(0.0),
+        field("integral_limit", &G::integral_limit, "Bound of the integral term, > 0, output units (inf: none).")
+            .at_least(0.0, true, false, no_limit),
+        field("output_limit", &G::output_limit, "Bound of the output, > 0, N or N·m (inf: none).")
+            .at_least(0.0, true, false, no_limit));
   }
+  bool operator==(const PidGains& o) const { return fields_equal(*this, o); }
 };
 
 /// The defaults of every loop and plant that runs a vehicle (VehicleLoop, the simulated loop, a

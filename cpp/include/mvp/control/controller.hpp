@@ -52,24 +52,24 @@
 
 namespace mvp {
 
-struct ControllerSettings {
-  /// First-order filter time constant on the measured derivative, s (≥ 0).
-  double derivative_filter_s = 0.05;
-  /// c in the anti-windup tracking gain Kt = c / Tt, Tt = √(Ti·Td) (PID) or Ti (PI), per DOF
-  /// (pid.hpp); dimensionless, ≥ 0; 0 = clamp the integral only (MVP's behaviour).
-  double back_calculation_gain = 1.0;
-  /// back_calculation (default) or conditional integration, per DOF (pid.hpp says when to use which).
-  AntiWindup anti_windup = AntiWindup::back_calculation;
-  /// dt above this is a restart (no derivative, no integration), s (> 0, finite).
-  double max_dt_s = 1.0;
+/// The Controller's settings: the PID loop settings every DOF shares (pid.hpp PidLoopSettings, whose
+/// validate() checks them) and its own.
+struct ControllerSettings : PidLoopSettings {
   /// Add Fossen's g(η) (the wrench cancelling weight and buoyancy) on the mode's DOFs.
   bool restoring_feedforward = false;
   /// On a mode switch, let the integral of a staying DOF absorb its change of gains (no output jump).
   bool bumpless_transfer = true;
-};
 
-/// Throws ConfigError listing every invalid field.
-void validate(const ControllerSettings& settings, const std::string& path = "settings");
+  static constexpr auto fields() {
+    using S = ControllerSettings;
+    return std::tuple_cat(
+        PidLoopSettings::fields(),
+        std::make_tuple(field("restoring_feedforward", &S::restoring_feedforward,
+                              "Add g(eta) (cancels weight and buoyancy) on the mode's DOFs."),
+                        field("bumpless_transfer", &S::bumpless_transfer,
+                              "On a mode switch the integral absorbs a staying DOF's change of gains.")));
+  }
+};
 
 struct ControlOutput {
   /// Desired wrench on the mode's DOFs (0 elsewhere), DOF order: world rows in the world frame

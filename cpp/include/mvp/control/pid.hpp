@@ -42,7 +42,11 @@
 // allocate nothing. Bad input (non-finite values, dt ≤ 0) gives output 0 with Status::fallback and
 // leaves the state untouched.
 
+#include <string>
+#include <tuple>
+
 #include "mvp/config/vehicle.hpp"
+#include "mvp/core/fields.hpp"
 #include "mvp/core/status.hpp"
 
 namespace mvp {
@@ -54,16 +58,45 @@ enum class AntiWindup {
 };
 const char* to_string(AntiWindup mode) noexcept;
 
-struct PidSettings {
+/// The settings every PID loop has, a Pid's and the Controller's for all its DOFs (controller.hpp):
+/// one field list, so each default lives here only.
+struct PidLoopSettings {
   double derivative_filter_s = 0.05;   ///< Tf of the derivative filter, s (≥ 0; 0 = no filter)
   double back_calculation_gain = 1.0;  ///< c in Kt = c / Tt (≥ 0; 0 = clamp the integral only)
   AntiWindup anti_windup = AntiWindup::back_calculation;  ///< conditional: c is not used
   double max_dt_s = 1.0;               ///< dt above this is a restart (no derivative, no integration), s (> 0, finite)
-  bool angle = false;                  ///< wrap the error and the finite difference to (−π, π]
+
+  static constexpr auto fields() {
+    using S = PidLoopSettings;
+    return std::make_tuple(
+        field("derivative_filter_s", &S::derivative_filter_s,
+              "Tf of the first-order filter on the measured derivative, s (>= 0; 0: no filter).")
+            .at_least(0.0, false, true, "(s)"),
+        field("back_calculation_gain", &S::back_calculation_gain,
+              "c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI), per DOF; 0 = clamp the integral only "
+              "(MVP).")
+            .at_least(0.0, false, true, "(0 = integral clamp only)"),
+        field("anti_windup", &S::anti_windup,
+              "AntiWindup.back_calculation (default) or .conditional (back_calculation_gain unused)."),
+        field("max_dt_s", &S::max_dt_s, "dt above this is a restart (no derivative, no integration), s.")
+            .at_least(0.0, true, true, "(s)"));
+  }
 };
 
-/// Throws ConfigError listing every invalid field of `settings` (paths start with `path`).
-void validate(const PidSettings& settings, const std::string& path = "settings");
+/// One loop's settings: the shared ones and whether its quantity is an angle.
+struct PidSettings : PidLoopSettings {
+  bool angle = false;                  ///< wrap the error and the finite difference to (−π, π]
+
+  static constexpr auto fields() {
+    return std::tuple_cat(PidLoopSettings::fields(),
+                          std::make_tuple(field("angle", &PidSettings::angle,
+                                                "Wrap the error and the difference to (-pi, pi].")));
+  }
+};
+
+/// Throws ConfigError listing every invalid field of `settings` (paths start with `path`); the
+/// ranges are those of PidLoopSettings::fields().
+void validate(const PidLoopSettings& settings, const std::string& path = "settings");
 /// Throws ConfigError listing every invalid gain (p, i, d ≥ 0 finite; limits > 0, may be inf).
 void validate(const PidGains& gains, const std::string& path = "gains");
 
