@@ -219,9 +219,8 @@ thrusters:
   EXPECT_NE(what.find("not beside voltage_table"), std::string::npos) << what;
 }
 
-// A camera sensor: intrinsics and distortion in its specs, the optical frame's pose as its mount.
-const std::string kCameraHead = R"(
-name: cam
+// A one-thruster vehicle up to its sensor list, which a test fills.
+const std::string kUpToSensors = R"(name: t
 body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
        hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
 hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
@@ -230,7 +229,10 @@ thrusters:
   - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
      thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
 sensors:
-  - name: camera
+)";
+
+// A camera sensor: intrinsics and distortion in its specs, the optical frame's pose as its mount.
+const std::string kCameraHead = kUpToSensors + R"(  - name: camera
     type: camera
     mount: {position_m: [0.3, 0.0, 0.15], rpy_rad: [0.0, 0.0, 1.5707963267948966]}
     rate_Hz: 0.5
@@ -278,18 +280,6 @@ TEST(VehicleYaml, CameraWithoutIntrinsicsNamesWhatIsMissing) {
   EXPECT_EQ(first_error(kCameraHead + "    specs: {width_px: 480, height_px: 360, fx_px: 0, fy_px: 380, cx_px: 239.5, cy_px: 179.5}\n"),
             "sensors[0].specs.fx_px = 0: must be > 0");
 }
-
-// A one-thruster vehicle up to its sensor list, which a test fills.
-const std::string kUpToSensors = R"(name: t
-body: {mass_kg: 10, inertia_kg_m2: [1, 1, 1], cb_m: [0, 0, 0], volume_m3: 0.01,
-       hull: {shape: cylinder, length_m: 1, diameter_m: 0.2}}
-hydrodynamics: {added_mass: [1, 1, 1, 1, 1, 1], linear_damping: [1, 1, 1, 1, 1, 1],
-                quadratic_damping: [1, 1, 1, 1, 1, 1]}
-thrusters:
-  - {name: a, kind: fixed, pose: {position_m: [0, 0, 0], rpy_rad: [0, 0, 0]},
-     thrust_curve: {coefficients: [0, 10]}, limits_N: {min: -5, max: 5}}
-sensors:
-)";
 
 // A vehicle with a DVL, a depth sensor and an IMU, each entry ending where a test adds keys.
 const std::string kReadingHead = kUpToSensors + R"(  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100}
@@ -348,20 +338,43 @@ TEST(VehicleYaml, ReadingCalibrationRejectsBadValuesNamingFieldExpectedAndReceiv
   EXPECT_EQ(first_error(dvl + "{time_offset_s: .nan}\n").rfind(
                 "sensors[1].calibration.time_offset_s = .nan: expected a number", 0), 0u);
   EXPECT_EQ(first_error(dvl + "{time_offset_s: -1.5}\n"),
-            "sensors[1].calibration.time_offset_s = -1.5: must be finite and in [-1, 1]");
+            "sensors[1].calibration.time_offset_s = -1.5: must be finite and in [-1, 1] s");
   // A key of another type (the depth zero on a DVL), a value that is not a number, not a mapping.
   EXPECT_EQ(first_error(dvl + "{zero_offset_m: 0.2}\n").rfind(
                 "sensors[1].calibration.zero_offset_m = 0.2: unknown key (expected one of: ", 0), 0u);
   EXPECT_EQ(first_error(dvl + "{scale_factor: fast}\n").rfind("sensors[1].calibration.scale_factor = fast", 0), 0u);
   EXPECT_EQ(first_error(dvl + "1.01\n").rfind("sensors[1].calibration = 1.01: expected a mapping", 0), 0u);
   EXPECT_EQ(first_error(kReadingHead + kDepthEntry + "    calibration: {zero_offset_m: 12}\n"),
-            "sensors[2].calibration.zero_offset_m = 12: must be finite and in [-10, 10]");
+            "sensors[2].calibration.zero_offset_m = 12: must be finite and in [-10, 10] m");
   // The IMU is the clock the others are against: it takes none.
   const std::string imu_with =
       kUpToSensors + "  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100, calibration: {time_offset_s: 0.1}}\n";
   const std::string imu_error = first_error(imu_with);
   EXPECT_EQ(imu_error.rfind("sensors[0].calibration = ", 0), 0u) << imu_error;
   EXPECT_NE(imu_error.find(": no calibration keys for a imu sensor"), std::string::npos) << imu_error;
+}
+
+TEST(VehicleYaml, ControlModeGainsReadAndWriteThroughTheirFieldList) {
+  const std::string head = kUpToSensors + "  - {name: imu, type: imu, mount: {position_m: [0, 0, 0]}, rate_Hz: 100}\n" +
+                           "control_modes:\n  hold:\n    u: ";
+  const Vehicle v = load_vehicle_from_string(head + "{p: 2, i: 0.5, output_limit: 3}\n");
+  ASSERT_EQ(v.control_modes.size(), 1u);
+  const PidGains& g = v.control_modes[0].gain(Dof::u);
+  EXPECT_EQ(g.p, 2.0);
+  EXPECT_EQ(g.i, 0.5);
+  EXPECT_EQ(g.d, 0.0);               // omitted: the struct's default
+  EXPECT_EQ(g.integral_limit, kInf);  // omitted: no limit
+  EXPECT_EQ(g.output_limit, 3.0);
+  // Every gain written, in the list's order, and read back the same.
+  const std::string text = vehicle_to_yaml(v);
+  EXPECT_NE(text.find("u: {p: 2, i: 0.5, d: 0, integral_limit: .inf, output_limit: 3}"), std::string::npos) << text;
+  EXPECT_TRUE(load_vehicle_from_string(text) == v);
+  EXPECT_EQ(first_error(head + "{i: 1}\n").rfind("control_modes.hold.u.p = (missing): required: Proportional gain", 0), 0u);
+  EXPECT_EQ(first_error(head + "{p: -1}\n"), "control_modes.hold.u.p = -1: must be finite and >= 0");
+  EXPECT_EQ(first_error(head + "{p: 1, output_limit: 0}\n"),
+            "control_modes.hold.u.output_limit = 0: must be > 0 (inf or omitted: no limit)");
+  EXPECT_EQ(first_error(head + "{p: 1, kp: 2}\n").rfind("control_modes.hold.u.kp = 2: unknown key (expected one of: ", 0), 0u);
+  EXPECT_EQ(first_error(head + "{p: fast}\n").rfind("control_modes.hold.u.p = fast: expected a number", 0), 0u);
 }
 
 }  // namespace
