@@ -941,8 +941,10 @@ class ReadingCalibration:
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: ReadingCalibration) -> bool:
         ...
-    def __init__(self) -> None:
-        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (scale_factor=1, zero_offset_m=0, time_offset_s=0).
+        """
     def __repr__(self) -> str:
         ...
     def is_default(self) -> bool:
@@ -1002,22 +1004,54 @@ class PidGains:
     """
     PID gains of one DOF.
     """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: PidGains) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (p=0, i=0, d=0, integral_limit=inf, output_limit=inf).
+        """
     def __repr__(self) -> str:
         ...
     @property
     def d(self) -> float:
+        """
+        Derivative gain, >= 0 (output units per unit of error rate).
+        """
+    @d.setter
+    def d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def i(self) -> float:
+        """
+        Integral gain, >= 0 (output units per unit of error and second).
+        """
+    @i.setter
+    def i(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def integral_limit(self) -> float:
+        """
+        Bound of the integral term, > 0, output units (inf: none).
+        """
+    @integral_limit.setter
+    def integral_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def output_limit(self) -> float:
+        """
+        Bound of the output, > 0, N or N·m (inf: none).
+        """
+    @output_limit.setter
+    def output_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def p(self) -> float:
+        """
+        Proportional gain, >= 0 (output units per unit of error).
+        """
+    @p.setter
+    def p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class ControlMode:
     """
@@ -1501,7 +1535,14 @@ class PidSettings:
     """
     Settings of one PID loop (see Pid).
     """
-    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, angle: bool = False, anti_windup: AntiWindup = ...) -> None:
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: PidSettings) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (derivative_filter_s=0.05, back_calculation_gain=1, anti_windup=<AntiWindup.back_calculation: 0>, max_dt_s=1, angle=False).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def angle(self) -> bool:
@@ -1522,7 +1563,7 @@ class PidSettings:
     @property
     def back_calculation_gain(self) -> float:
         """
-        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI); 0 = clamp only.
+        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI), per DOF; 0 = clamp the integral only (MVP).
         """
     @back_calculation_gain.setter
     def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1530,7 +1571,7 @@ class PidSettings:
     @property
     def derivative_filter_s(self) -> float:
         """
-        Tf of the first-order filter on the measured derivative, s (>= 0).
+        Tf of the first-order filter on the measured derivative, s (>= 0; 0: no filter).
         """
     @derivative_filter_s.setter
     def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1696,12 +1737,19 @@ class ControllerSettings:
     """
     Settings of the Controller.
     """
-    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, restoring_feedforward: bool = False, bumpless_transfer: bool = True, anti_windup: AntiWindup = ...) -> None:
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ControllerSettings) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (derivative_filter_s=0.05, back_calculation_gain=1, anti_windup=<AntiWindup.back_calculation: 0>, max_dt_s=1, restoring_feedforward=False, bumpless_transfer=True).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def anti_windup(self) -> AntiWindup:
         """
-        AntiWindup.back_calculation (default) or .conditional, for every DOF.
+        AntiWindup.back_calculation (default) or .conditional (back_calculation_gain unused).
         """
     @anti_windup.setter
     def anti_windup(self, arg0: AntiWindup) -> None:
@@ -1709,7 +1757,7 @@ class ControllerSettings:
     @property
     def back_calculation_gain(self) -> float:
         """
-        c in Kt = c / Tt per DOF; 0 = integral clamp only (MVP).
+        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI), per DOF; 0 = clamp the integral only (MVP).
         """
     @back_calculation_gain.setter
     def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1725,7 +1773,7 @@ class ControllerSettings:
     @property
     def derivative_filter_s(self) -> float:
         """
-        Tf of the filter on the measured derivative, s.
+        Tf of the first-order filter on the measured derivative, s (>= 0; 0: no filter).
         """
     @derivative_filter_s.setter
     def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1741,7 +1789,7 @@ class ControllerSettings:
     @property
     def restoring_feedforward(self) -> bool:
         """
-        Add g(η) (cancels weight and buoyancy) on the mode's DOFs.
+        Add g(eta) (cancels weight and buoyancy) on the mode's DOFs.
         """
     @restoring_feedforward.setter
     def restoring_feedforward(self, arg0: bool) -> None:
