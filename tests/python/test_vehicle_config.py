@@ -90,7 +90,7 @@ MUTATIONS: list[tuple[str, Callable[[dict[str, Any]], None], str]] = [
     ("unknown sensor spec", setter("sensors[0].specs", {"wobble": 1}), "sensors[0].specs.wobble = 1: unknown key"),
     ("unknown DOF in mode", setter("control_modes.flight.altitude", {"p": 1}), "control_modes.flight.altitude = {p: 1}: unknown key"),
     ("alias duplicates DOF", setter("control_modes.flight.depth", {"p": 1}), "DOF z given twice"),
-    ("negative gain", setter("control_modes.flight.z.p", -10), "control_modes.flight.z.p = -10: must be >= 0"),
+    ("negative gain", setter("control_modes.flight.z.p", -10), "control_modes.flight.z.p = -10: must be finite and >= 0"),
     ("gain as list", setter("control_modes.flight.u.i", [1, 2]), "control_modes.flight.u.i = [1, 2]: expected a number"),
     ("zero integral limit", setter("control_modes.flight.u.integral_limit", 0), "control_modes.flight.u.integral_limit = 0: must be > 0"),
     ("frame with both poses", setter("frames.base_link.frame_in_body", {"position_m": [0, 0, 0], "rpy_rad": [0, 0, 0]}), "frames.base_link.body_in_frame = given with frame_in_body"),
