@@ -378,21 +378,22 @@ TEST(VehicleYaml, ImuBiasesLoadWriteAndLoadBackAsThreeVectors) {
 
 TEST(VehicleYaml, ImuBiasesRejectBadValuesNamingFieldExpectedAndReceived) {
   EXPECT_EQ(first_error(kImuWith + "{gyro_bias_rad_s: [0, 0.2, 0]}}\n"),
-            "sensors[0].calibration.gyro_bias_rad_s = [0, 0.2, 0]: each must be in [-0.1, 0.1]");
+            "sensors[0].calibration.gyro_bias_rad_s = [0, 0.2, 0]: must be finite and in [-0.1, 0.1] rad/s, each axis");
   EXPECT_EQ(first_error(kImuWith + "{accel_bias_m_s2: [0, 0, -1.5]}}\n"),
-            "sensors[0].calibration.accel_bias_m_s2 = [0, 0, -1.5]: each must be in [-1, 1]");
+            "sensors[0].calibration.accel_bias_m_s2 = [0, 0, -1.5]: must be finite and in [-1, 1] m/s^2, each axis");
   const std::string two = first_error(kImuWith + "{accel_bias_m_s2: [0.01, 0.02]}}\n");
   EXPECT_EQ(two.rfind("sensors[0].calibration.accel_bias_m_s2 = [0.01, 0.02]: expected a list of 3 numbers", 0), 0u)
       << two;
   // A bias on a DVL: not its key.
   EXPECT_EQ(first_error(kReadingHead + "    calibration: {gyro_bias_rad_s: [0, 0, 0]}\n").rfind(
                 "sensors[1].calibration.gyro_bias_rad_s = [0, 0, 0]: unknown key (expected one of: ", 0), 0u);
-  // validate() on a built one names the axis.
+  // validate() on a built one names the key and gives the whole vector received.
   ReadingCalibration c;
   c.accel_bias_m_s2 = Vector3(0.0, 2.0, 0.0);
   const auto issues = c.validate("sensors[0].calibration");
   ASSERT_EQ(issues.size(), 1u);
-  EXPECT_EQ(issues[0].path, "sensors[0].calibration.accel_bias_m_s2[1]");
+  EXPECT_EQ(issues[0].to_string(),
+            "sensors[0].calibration.accel_bias_m_s2 = [0, 2, 0]: must be finite and in [-1, 1] m/s^2, each axis");
 }
 
 TEST(VehicleYaml, ControlModeGainsReadAndWriteThroughTheirFieldList) {

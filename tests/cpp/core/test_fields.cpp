@@ -82,7 +82,8 @@ TEST(Fields, SensorCalibrationNamesComeFromTheFieldTags) {
   EXPECT_EQ(sensor_calibration_names(SensorType::depth), (std::vector<std::string>{"zero_offset_m", "time_offset_s"}));
   for (SensorType t : {SensorType::gps, SensorType::ahrs, SensorType::usbl})
     EXPECT_EQ(sensor_calibration_names(t), (std::vector<std::string>{"time_offset_s"})) << to_string(t);
-  for (SensorType t : {SensorType::imu, SensorType::camera, SensorType::magnetometer})
+  EXPECT_EQ(sensor_calibration_names(SensorType::imu), (std::vector<std::string>{"gyro_bias_rad_s", "accel_bias_m_s2"}));
+  for (SensorType t : {SensorType::camera, SensorType::magnetometer})
     EXPECT_TRUE(sensor_calibration_names(t).empty()) << to_string(t);
 }
 

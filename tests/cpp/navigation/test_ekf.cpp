@@ -779,7 +779,7 @@ TEST(Ekf, ImuCalibrationIsSubtractedFromEverySample) {
   } catch (const ConfigError& e) {
     ASSERT_EQ(e.issues().size(), 1u);
     EXPECT_EQ(e.issues()[0].to_string(),
-              "ekf.imu_calibration.gyro_bias_rad_s[1] = 0.5: must be finite and in [-0.1, 0.1] rad/s");
+              "ekf.imu_calibration.gyro_bias_rad_s = [0, 0.5, 0]: must be finite and in [-0.1, 0.1] rad/s, each axis");
   }
 }
 

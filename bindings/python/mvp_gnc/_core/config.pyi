@@ -349,11 +349,29 @@ class ReadingCalibration:
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: ReadingCalibration) -> bool:
         ...
-    def __init__(self) -> None:
-        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (scale_factor=1, zero_offset_m=0, time_offset_s=0, gyro_bias_rad_s=[0, 0, 0], accel_bias_m_s2=[0, 0, 0]).
+        """
     def __repr__(self) -> str:
         ...
     def is_default(self) -> bool:
+        ...
+    @property
+    def accel_bias_m_s2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        IMU: (3,) its accelerometer reads the true specific force plus this, m/s², sensor frame; each in [-1, 1].
+        """
+    @accel_bias_m_s2.setter
+    def accel_bias_m_s2(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def gyro_bias_rad_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        IMU: (3,) its gyro reads the true rate plus this, rad/s, sensor frame; each in [-0.1, 0.1].
+        """
+    @gyro_bias_rad_s.setter
+    def gyro_bias_rad_s(self, arg1: typing.Any) -> None:
         ...
     @property
     def scale_factor(self) -> float:
@@ -410,22 +428,54 @@ class PidGains:
     """
     PID gains of one DOF.
     """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: PidGains) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (p=0, i=0, d=0, integral_limit=inf, output_limit=inf).
+        """
     def __repr__(self) -> str:
         ...
     @property
     def d(self) -> float:
+        """
+        Derivative gain, >= 0 (output units per unit of error rate).
+        """
+    @d.setter
+    def d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def i(self) -> float:
+        """
+        Integral gain, >= 0 (output units per unit of error and second).
+        """
+    @i.setter
+    def i(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def integral_limit(self) -> float:
+        """
+        Bound of the integral term, > 0, output units (inf: none).
+        """
+    @integral_limit.setter
+    def integral_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def output_limit(self) -> float:
+        """
+        Bound of the output, > 0, N or N·m (inf: none).
+        """
+    @output_limit.setter
+    def output_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def p(self) -> float:
+        """
+        Proportional gain, >= 0 (output units per unit of error).
+        """
+    @p.setter
+    def p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class ControlMode:
     """

@@ -63,7 +63,14 @@ class PidSettings:
     """
     Settings of one PID loop (see Pid).
     """
-    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, angle: bool = False, anti_windup: AntiWindup = ...) -> None:
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: PidSettings) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (derivative_filter_s=0.05, back_calculation_gain=1, anti_windup=<AntiWindup.back_calculation: 0>, max_dt_s=1, angle=False).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def angle(self) -> bool:
@@ -84,7 +91,7 @@ class PidSettings:
     @property
     def back_calculation_gain(self) -> float:
         """
-        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI); 0 = clamp only.
+        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI), per DOF; 0 = clamp the integral only (MVP).
         """
     @back_calculation_gain.setter
     def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -92,7 +99,7 @@ class PidSettings:
     @property
     def derivative_filter_s(self) -> float:
         """
-        Tf of the first-order filter on the measured derivative, s (>= 0).
+        Tf of the first-order filter on the measured derivative, s (>= 0; 0: no filter).
         """
     @derivative_filter_s.setter
     def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -258,12 +265,19 @@ class ControllerSettings:
     """
     Settings of the Controller.
     """
-    def __init__(self, derivative_filter_s: typing.SupportsFloat | typing.SupportsIndex = 0.05, back_calculation_gain: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_dt_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, restoring_feedforward: bool = False, bumpless_transfer: bool = True, anti_windup: AntiWindup = ...) -> None:
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ControllerSettings) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Keyword arguments named as the fields; the others keep their defaults (derivative_filter_s=0.05, back_calculation_gain=1, anti_windup=<AntiWindup.back_calculation: 0>, max_dt_s=1, restoring_feedforward=False, bumpless_transfer=True).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def anti_windup(self) -> AntiWindup:
         """
-        AntiWindup.back_calculation (default) or .conditional, for every DOF.
+        AntiWindup.back_calculation (default) or .conditional (back_calculation_gain unused).
         """
     @anti_windup.setter
     def anti_windup(self, arg0: AntiWindup) -> None:
@@ -271,7 +285,7 @@ class ControllerSettings:
     @property
     def back_calculation_gain(self) -> float:
         """
-        c in Kt = c / Tt per DOF; 0 = integral clamp only (MVP).
+        c in Kt = c / Tt, Tt = sqrt(Kd/Ki) (PID) or Kp/Ki (PI), per DOF; 0 = clamp the integral only (MVP).
         """
     @back_calculation_gain.setter
     def back_calculation_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -287,7 +301,7 @@ class ControllerSettings:
     @property
     def derivative_filter_s(self) -> float:
         """
-        Tf of the filter on the measured derivative, s.
+        Tf of the first-order filter on the measured derivative, s (>= 0; 0: no filter).
         """
     @derivative_filter_s.setter
     def derivative_filter_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -303,7 +317,7 @@ class ControllerSettings:
     @property
     def restoring_feedforward(self) -> bool:
         """
-        Add g(η) (cancels weight and buoyancy) on the mode's DOFs.
+        Add g(eta) (cancels weight and buoyancy) on the mode's DOFs.
         """
     @restoring_feedforward.setter
     def restoring_feedforward(self, arg0: bool) -> None:

@@ -1,12 +1,164 @@
 """
-Navigation: geodesy (geodetic <-> local NED), the measurement structs and the error-state EKF (IMU-driven; DVL, depth, GPS, AHRS and USBL updates). World NED, body FRD, SI, radians.
+Navigation: geodesy (geodetic <-> local NED), the measurement structs, the error-state EKF (IMU-driven; DVL, depth, GPS, AHRS and USBL updates) and the constant-velocity position-fix filter. World NED, body FRD, SI, radians.
 """
 from __future__ import annotations
-import mvp_gnc._core
+import mvp_gnc._core.config
+import mvp_gnc._core.core
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AttitudeMeasurement', 'DepthMeasurement', 'DvlMeasurement', 'Ekf', 'EkfInitialState', 'EkfSettings', 'GpsFix', 'HeadingMeasurement', 'ImuSample', 'LocalNed', 'NavSensor', 'NavSensorSettings', 'PositionFix', 'PositionFrame', 'SensorHealth', 'UpdateResult']
+__all__: list[str] = ['AttitudeMeasurement', 'ConstantVelocityFilter', 'ConstantVelocityUpdate', 'DepthMeasurement', 'DvlMeasurement', 'Ekf', 'EkfInitialState', 'EkfSettings', 'GpsFix', 'HeadingMeasurement', 'ImuSample', 'LocalNed', 'NavSensor', 'NavSensorSettings', 'PositionFix', 'PositionFrame', 'SensorHealth', 'UpdateResult']
+class ConstantVelocityUpdate:
+    """
+    Outcome of one position fix.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def innovation_covariance_m2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3, 3) S = P_pp + R, m².
+        """
+    @property
+    def innovation_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) y = z − p̂ at the fix time, m.
+        """
+    @property
+    def nis(self) -> float:
+        """
+        Normalised innovation squared yᵀS⁻¹y.
+        """
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def status(self) -> mvp_gnc._core.core.Status:
+        """
+        ok (fused) or rejected.
+        """
+class ConstantVelocityFilter:
+    """
+    Constant-velocity Kalman filter for position fixes (USBL / acoustic positions): state (p, v) in the
+    fixes' Cartesian frame (m, m/s), white-noise acceleration of spectral density
+    acceleration_noise_m2_s3 per axis, fixes z = p + n with their own 3×3 covariance, χ²₃ gate on the
+    normalised innovation (on by default), Joseph-form update. The first fix initialises (v = 0,
+    σ_v = initial_velocity_std_m_s). Fixes must come in time order. Equations in
+    cpp/include/mvp/navigation/constant_velocity.hpp.
+    """
+    def __init__(self, acceleration_noise_m2_s3: typing.SupportsFloat | typing.SupportsIndex = 0.05, initial_velocity_std_m_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, gating: bool = True, gate_probability: typing.SupportsFloat | typing.SupportsIndex = 0.999) -> None:
+        """
+        A constant-velocity position filter.
+        
+        Parameters
+        ----------
+        acceleration_noise_m2_s3 : float
+            White-acceleration spectral density, m²/s³.
+        initial_velocity_std_m_s : float
+            Velocity uncertainty at the first fix, m/s.
+        gating : bool
+            Reject fixes whose NIS exceeds the χ² gate.
+        gate_probability : float
+            The gate's probability (3 DOF χ² quantile).
+        """
+    def predict(self, time_s: typing.SupportsFloat | typing.SupportsIndex) -> mvp_gnc._core.core.Status:
+        """
+        Predict to a later time.
+        
+        Parameters
+        ----------
+        time_s : float
+            s.
+        
+        Returns
+        -------
+        Status
+            ok; fallback for an earlier or non-finite time.
+        """
+    def reset(self) -> None:
+        """
+        Forget everything; the next fix initialises.
+        """
+    def run(self, time_s: numpy.typing.ArrayLike, position_m: numpy.typing.ArrayLike, covariance_m2: numpy.typing.ArrayLike) -> dict:
+        """
+        Fuse N fixes in order.
+        
+        Parameters
+        ----------
+        time_s : array_like, shape (N,)
+            s.
+        position_m : array_like, shape (N, 3)
+            m.
+        covariance_m2 : array_like, shape (N, 3, 3)
+            m².
+        
+        Returns
+        -------
+        dict
+            position_m and velocity_m_s (N, 3) (the estimate after each fix), innovation_m (N, 3),
+            nis (N,), fused (N,) bool, reason (list of N str).
+        """
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, position_m: numpy.typing.ArrayLike, covariance_m2: numpy.typing.ArrayLike) -> ConstantVelocityUpdate:
+        """
+        Fuse one position fix.
+        
+        Parameters
+        ----------
+        time_s : float
+            Time of the fix, s.
+        position_m : array_like, shape (3,)
+            Position, m (the fixes' frame, e.g. local NED).
+        covariance_m2 : array_like, shape (3, 3)
+            Its covariance, m² (symmetric positive definite).
+        
+        Returns
+        -------
+        ConstantVelocityUpdate
+            Status (ok: fused, rejected), reason, innovation and NIS.
+        """
+    @property
+    def covariance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        """
+        (6, 6) covariance of (p, v).
+        """
+    @property
+    def fused(self) -> int:
+        """
+        Fixes fused so far.
+        """
+    @property
+    def gate_threshold(self) -> float:
+        """
+        χ²₃ quantile of gate_probability.
+        """
+    @property
+    def initialized(self) -> bool:
+        ...
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m.
+        """
+    @property
+    def rejected(self) -> int:
+        """
+        Fixes rejected so far.
+        """
+    @property
+    def state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) (p, v).
+        """
+    @property
+    def time_s(self) -> float:
+        """
+        Filter time, s.
+        """
+    @property
+    def velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m/s.
+        """
 class LocalNed:
     """
     Local NED (north, east, down; m) coordinates about a WGS84 datum, exact (ECEF via GeographicLib,
@@ -366,12 +518,12 @@ class NavSensorSettings:
         Mount: lever arm (3,) m and ZYX rpy (3,) rad in the body frame.
         """
     @property
-    def calibration(self) -> mvp_gnc._core.ReadingCalibration:
+    def calibration(self) -> mvp_gnc._core.config.ReadingCalibration:
         """
         Corrections undone on each reading (ReadingCalibration: the stamp less time_offset_s, the DVL velocity / scale_factor, the depth - zero_offset_m).
         """
     @calibration.setter
-    def calibration(self, arg0: mvp_gnc._core.ReadingCalibration) -> None:
+    def calibration(self, arg0: mvp_gnc._core.config.ReadingCalibration) -> None:
         ...
     @property
     def mask(self) -> tuple:
@@ -382,7 +534,7 @@ class NavSensorSettings:
     def mask(self, arg1: typing.Any) -> None:
         ...
     @property
-    def mount(self) -> mvp_gnc._core.Pose:
+    def mount(self) -> mvp_gnc._core.config.Pose:
         """
         Pose of the sensor in the body frame.
         """
@@ -401,7 +553,7 @@ class EkfSettings:
     listing every violation.
     """
     @staticmethod
-    def from_vehicle(vehicle: mvp_gnc._core.Vehicle) -> EkfSettings:
+    def from_vehicle(vehicle: mvp_gnc._core.config.Vehicle) -> EkfSettings:
         """
         Mounts, IMU figures and the DVL scale / AHRS heading bias / depth offset 1-sigma (each sensor's preset, then its specs, as the simulator reads them) from a vehicle's sensors list.
         """
@@ -557,15 +709,15 @@ class EkfSettings:
     def history_length(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def imu_calibration(self) -> mvp_gnc._core.ReadingCalibration:
+    def imu_calibration(self) -> mvp_gnc._core.config.ReadingCalibration:
         """
         The IMU's ReadingCalibration: gyro_bias_rad_s and accel_bias_m_s2 (sensor frame) subtracted from every sample.
         """
     @imu_calibration.setter
-    def imu_calibration(self, arg0: mvp_gnc._core.ReadingCalibration) -> None:
+    def imu_calibration(self, arg0: mvp_gnc._core.config.ReadingCalibration) -> None:
         ...
     @property
-    def imu_mount(self) -> mvp_gnc._core.Pose:
+    def imu_mount(self) -> mvp_gnc._core.config.Pose:
         ...
     @property
     def imu_timeout_s(self) -> float:
@@ -725,7 +877,7 @@ class UpdateResult:
         Late, fused by rewind and replay.
         """
     @property
-    def status(self) -> mvp_gnc._core.Status:
+    def status(self) -> mvp_gnc._core.core.Status:
         ...
 class SensorHealth:
     """
