@@ -13,7 +13,8 @@ def test_reading_calibration_keywords_defaults_equality_repr():
     assert (d.scale_factor, d.zero_offset_m, d.time_offset_s) == (1.01, 0.0, 0.15)
     assert not d.is_default() and d != c
     assert d == mvp_gnc.ReadingCalibration(time_offset_s=0.15, scale_factor=1.01)
-    assert repr(d) == "ReadingCalibration(scale_factor=1.01, zero_offset_m=0, time_offset_s=0.15)"
+    assert repr(d) == ("ReadingCalibration(scale_factor=1.01, zero_offset_m=0, time_offset_s=0.15, "
+                       "gyro_bias_rad_s=[0, 0, 0], accel_bias_m_s2=[0, 0, 0])")
     d.zero_offset_m = -0.2
     assert d.zero_offset_m == -0.2
     assert "in [0.5, 1.5]" in mvp_gnc.ReadingCalibration.scale_factor.__doc__
@@ -21,7 +22,8 @@ def test_reading_calibration_keywords_defaults_equality_repr():
 
 def test_unknown_keyword_and_wrong_type_name_the_field():
     with pytest.raises(ValueError, match=r"scale = 1\.1: unknown keyword of ReadingCalibration \(expected one of: "
-                                         r"scale_factor, zero_offset_m, time_offset_s\)"):
+                                         r"scale_factor, zero_offset_m, time_offset_s, gyro_bias_rad_s, "
+                                         r"accel_bias_m_s2\)"):
         mvp_gnc.ReadingCalibration(scale=1.1)
     with pytest.raises(ValueError, match=r"^scale_factor = 'fast'"):
         mvp_gnc.ReadingCalibration(scale_factor="fast")
